@@ -1,0 +1,140 @@
+//! The fiber model (Favier, section II): St X_tt − (T X_s)_s + Γ X_ssss = D (u − X_t) + F_c.
+//!
+//! Public surface used by the runner:
+//! - [`Physics`], [`Numerics`], [`Initial`] and [`SceneSpec`]: the resolved, serializable settings
+//!   (exactly what a cache key hashes).
+//! - [`Simulation`]: the integrator state; [`Simulation::run_sampled`] streams [`Sample`]s.
+//! - [`Checkpoint`]: full integrator state, restore-and-continue is bit-identical.
+
+use crate::flow::FlowSpec;
+use serde::{Deserialize, Serialize};
+
+/// Physical parameters of one scene (dimensionless, as in the paper).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Physics {
+    /// Stokes number St (inertia / viscous drag). 0 selects the overdamped model. Paper: 1e-2.
+    pub stokes: f64,
+    /// Bending rigidity Γ. Paper: 1e-5 … 1.
+    pub rigidity: f64,
+    /// Fiber length λ = L_f / L_u.
+    pub length: f64,
+    /// Fiber radius r0 (contact range is 2 r0). Paper: 1e-2.
+    pub radius: f64,
+    /// Contact force magnitude F0; `None` turns contact off (a "ghost" fiber). Paper: 1e3.
+    pub contact_force: Option<f64>,
+    /// Length penalty K in ∂_t|X_s| = K (1 − |X_s|). Paper: 1e3.
+    pub penalty: f64,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Self {
+            stokes: 1e-2,
+            rigidity: 1e-3,
+            length: 4.0,
+            radius: 1e-2,
+            contact_force: Some(1e3),
+            penalty: 1e3,
+        }
+    }
+}
+
+/// Numerical settings: every field changes the result, so all of them are hashed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Numerics {
+    /// Grid points N. Cost O(N) per step; accuracy ~ (λ/N)^fd_order.
+    pub points: usize,
+    /// Finite-difference order: 2, 4 or 6 (default 6).
+    pub fd_order: usize,
+    /// BDF/extrapolation order: 1, 2 or 3 (default 3).
+    pub bdf_order: usize,
+    /// Requested time step (turnover times). The effective step is the largest dt' ≤ dt that
+    /// divides the sample interval, so samples fall exactly on steps.
+    pub dt: f64,
+    /// Grid clustering towards the ends, 0 (uniform) … <1 (strong). Default 0.25:
+    /// spacing at the ends is (1 − c), in the middle (1 + c) times the mean spacing.
+    pub grid_clustering: f64,
+    /// Stop with an error when the relative length error exceeds this. Default 1e-2.
+    pub max_length_error: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            points: 256,
+            fd_order: 6,
+            bdf_order: 3,
+            dt: 1e-3,
+            grid_clustering: 0.25,
+            max_length_error: 1e-2,
+        }
+    }
+}
+
+/// Initial conformation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Initial {
+    /// Straight, at rest, orientation uniform on the sphere and centre uniform in the unit cell
+    /// (drawn from the realization seed with ChaCha).
+    RandomStraight,
+    /// Straight fiber along x deformed by free–free beam mode `mode` (1, 2, 3 …) of amplitude
+    /// `amplitude` in y, at rest.
+    Mode { mode: usize, amplitude: f64 },
+    /// A given curve (resampled to the grid by arc length, rescaled to length λ), at rest.
+    Curve(Vec<[f64; 3]>),
+}
+
+/// Everything that defines one realization except its seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SceneSpec {
+    pub flow: FlowSpec,
+    pub physics: Physics,
+    pub numerics: Numerics,
+    pub initial: Initial,
+}
+
+/// Health of the current state.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    /// |L(t) − λ| / λ with L the polygonal length of the grid points.
+    pub length_error: f64,
+    /// max over grid points of | |X_s| − 1 |.
+    pub max_stretch_error: f64,
+    /// Minimum distance between grid points distant along the fiber (contact exclusion applied);
+    /// infinite when no such pair is within the search range.
+    pub min_distance: f64,
+    /// Number of grid-point pairs within 2 r0.
+    pub active_contacts: usize,
+    /// Steps taken so far.
+    pub steps: u64,
+}
+
+/// Why a realization stopped.
+#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
+pub enum FiberError {
+    #[error("invalid setting `{field}`: {message}")]
+    InvalidSetting { field: String, message: String },
+    #[error("numerical instability at t = {time}: {cause}")]
+    Unstable { time: f64, cause: String, diagnostics: Diagnostics },
+    #[error("self-crossing with contact on between samples at t = {time} (segments {i} and {j})")]
+    SelfCrossing { time: f64, i: usize, j: usize, diagnostics: Diagnostics },
+    #[error("checkpoint does not match this scene: {0}")]
+    CheckpointMismatch(String),
+}
+
+/// One streamed conformation.
+pub struct Sample<'a> {
+    pub index: usize,
+    pub time: f64,
+    /// Grid-point positions (N of them).
+    pub positions: &'a [[f64; 3]],
+    /// Arc-length coordinate of each grid point (non-uniform grid).
+    pub arclength: &'a [f64],
+    pub diagnostics: Diagnostics,
+}
+
+mod grid;
+mod simulation;
+pub use grid::{grid_points, points_for_spacing, widest_spacing};
+pub use simulation::{Checkpoint, Simulation, StageTimers};

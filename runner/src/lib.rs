@@ -1,0 +1,12 @@
+//! The knotflow runner: manifests, cache, execution, reports. The `runner` binary is a thin
+//! layer over this library.
+
+pub mod cache;
+pub mod execute;
+pub mod knots_cmd;
+pub mod manifest;
+pub mod plots;
+pub mod record;
+pub mod report;
+pub mod scene;
+pub mod simulate_cmd;

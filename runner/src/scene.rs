@@ -1,0 +1,326 @@
+//! The scene keys shared by `runner simulate SCENE.yaml` and a manifest's `scene:` block.
+//! Defined once here; [`SceneConfig::resolve`] validates ranges and builds the engine's
+//! [`SceneSpec`].
+
+use engine::fiber::{Initial, Numerics, Physics, SceneSpec};
+use engine::flow::FlowSpec;
+use serde::{Deserialize, Serialize};
+use serde_yaml::Value;
+
+/// An invalid key: its name (dotted path) and what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{key}`: {message}")]
+pub struct KeyError {
+    pub key: String,
+    pub message: String,
+}
+
+impl KeyError {
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { key: key.into(), message: message.into() }
+    }
+}
+
+/// Raw scene keys as written in YAML. Every key is optional; defaults are the paper's.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneConfig {
+    /// `L7`, `111`, `RF`, `none`, `{abc: [A, B, C]}`, `{angles: [phi, psi]}`,
+    /// `{uniform: [ux, uy, uz]}`, `{linear: [[..],[..],[..]]}`. Default L7.
+    pub flow: Option<Value>,
+    /// Stokes number St ≥ 0 (0 = overdamped). Default 1e-2.
+    pub stokes: Option<f64>,
+    /// Bending rigidity Γ > 0. Default 1e-3.
+    pub rigidity: Option<f64>,
+    /// Fiber length λ > 0. Default 4.
+    pub length: Option<f64>,
+    /// Fiber radius r0 > 0. Default 1e-2.
+    pub radius: Option<f64>,
+    /// Contact force F0 > 0, or `off` / 0 for a ghost fiber. Default 1e3.
+    pub contact_force: Option<Value>,
+    /// Length penalty K ≥ 0. Default 1e3.
+    pub penalty: Option<f64>,
+    /// Grid points N (default: `points_per_length` × λ, at least 64).
+    pub points: Option<usize>,
+    /// Grid points per unit length, used when `points` is absent. Default 64.
+    pub points_per_length: Option<f64>,
+    /// Finite-difference order 2, 4 or 6. Default 6.
+    pub fd_order: Option<usize>,
+    /// BDF order 1, 2 or 3. Default 3.
+    pub bdf_order: Option<usize>,
+    /// Time step (turnover times). Default from the engine.
+    pub dt: Option<f64>,
+    /// Grid clustering towards the ends, 0 ≤ c < 1.
+    pub grid_clustering: Option<f64>,
+    /// Relative length error that stops a realization.
+    pub max_length_error: Option<f64>,
+    /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
+    pub initial: Option<Value>,
+    /// Duration in turnover times (`runner simulate` only; manifests use `run.duration`).
+    pub duration: Option<f64>,
+    /// Samples per turnover time. Default 4.
+    pub samples_per_time: Option<f64>,
+    /// Seed of the realization (`runner simulate` only; manifests derive seeds from keys).
+    pub seed: Option<u64>,
+}
+
+/// A scene ready to run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResolvedScene {
+    pub spec: SceneSpec,
+    pub duration: f64,
+    pub samples_per_time: f64,
+    pub seed: u64,
+}
+
+fn positive(key: &str, v: f64) -> Result<f64, KeyError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(KeyError::new(key, format!("must be a finite number > 0, got {v}")))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<f64, KeyError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(KeyError::new(key, format!("must be a finite number ≥ 0, got {v}")))
+    }
+}
+
+fn f64_list<const N: usize>(key: &str, v: &Value) -> Result<[f64; N], KeyError> {
+    let seq = v
+        .as_sequence()
+        .filter(|s| s.len() == N)
+        .ok_or_else(|| KeyError::new(key, format!("expected a list of {N} numbers")))?;
+    let mut out = [0.0; N];
+    for (o, x) in out.iter_mut().zip(seq) {
+        *o = x
+            .as_f64()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| KeyError::new(key, format!("expected finite numbers, got {x:?}")))?;
+    }
+    Ok(out)
+}
+
+/// Parses the `flow` key.
+pub fn parse_flow(v: &Value) -> Result<FlowSpec, KeyError> {
+    let key = "flow";
+    if let Some(label) = v.as_str() {
+        return match label.to_ascii_lowercase().as_str() {
+            "none" => Ok(FlowSpec::None),
+            _ => FlowSpec::from_label(label).map_err(|e| KeyError::new(key, e.to_string())),
+        };
+    }
+    if let Some(n) = v.as_u64() {
+        // YAML reads `flow: 111` as a number.
+        return FlowSpec::from_label(&n.to_string()).map_err(|e| KeyError::new(key, e.to_string()));
+    }
+    let map = v.as_mapping().filter(|m| m.len() == 1).ok_or_else(|| {
+        KeyError::new(key, "expected a label (L7, 111, RF, none) or one of {abc: [A,B,C]}, {angles: [phi, psi]}, {uniform: [..]}, {linear: [[..],[..],[..]]}")
+    })?;
+    let (kind, body) = map.iter().next().unwrap();
+    let kind = kind.as_str().unwrap_or("");
+    let sub = format!("flow.{kind}");
+    let spec = match kind {
+        "abc" => FlowSpec::Abc(f64_list::<3>(&sub, body)?),
+        "angles" => {
+            let [phi, psi] = f64_list::<2>(&sub, body)?;
+            FlowSpec::from_angles(phi, psi)
+        }
+        "uniform" => FlowSpec::Uniform(f64_list::<3>(&sub, body)?),
+        "linear" => {
+            let rows = body
+                .as_sequence()
+                .filter(|s| s.len() == 3)
+                .ok_or_else(|| KeyError::new(&sub, "expected three rows of three numbers"))?;
+            let mut g = [[0.0; 3]; 3];
+            for (i, r) in rows.iter().enumerate() {
+                g[i] = f64_list::<3>(&sub, r)?;
+            }
+            FlowSpec::Linear(g)
+        }
+        other => {
+            return Err(KeyError::new(
+                key,
+                format!("unknown flow kind `{other}`: expected abc, angles, uniform or linear"),
+            ))
+        }
+    };
+    spec.normalised().map_err(|e| KeyError::new(key, e.to_string()))
+}
+
+/// Parses `contact_force`: a positive number, or `off` / 0.
+pub fn parse_contact(v: &Value) -> Result<Option<f64>, KeyError> {
+    let key = "contact_force";
+    if let Some(s) = v.as_str() {
+        return match s {
+            "off" => Ok(None),
+            _ => Err(KeyError::new(key, format!("expected a number or `off`, got `{s}`"))),
+        };
+    }
+    if v.as_bool() == Some(false) {
+        return Ok(None); // YAML 1.1 readers may turn `off` into false
+    }
+    match v.as_f64() {
+        Some(f) if f == 0.0 => Ok(None),
+        Some(f) => positive(key, f).map(Some),
+        None => Err(KeyError::new(key, "expected a number or `off`")),
+    }
+}
+
+/// Parses `initial`. Relative curve paths are resolved against `base_dir`.
+pub fn parse_initial(v: &Value, base_dir: &std::path::Path) -> Result<Initial, KeyError> {
+    let key = "initial";
+    if let Some(s) = v.as_str() {
+        return match s {
+            "random_straight" => Ok(Initial::RandomStraight),
+            _ => Err(KeyError::new(key, format!("unknown initial state `{s}`: expected random_straight, {{mode: n, amplitude: a}} or {{file: path}}"))),
+        };
+    }
+    let map = v
+        .as_mapping()
+        .ok_or_else(|| KeyError::new(key, "expected random_straight, {mode, amplitude} or {file}"))?;
+    if let Some(file) = map.get("file") {
+        let path = file
+            .as_str()
+            .ok_or_else(|| KeyError::new("initial.file", "expected a path"))?;
+        let path = base_dir.join(path);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| KeyError::new("initial.file", format!("cannot read {}: {e}", path.display())))?;
+        let curve = read_curve(&text)
+            .map_err(|e| KeyError::new("initial.file", format!("{}: {e}", path.display())))?;
+        return Ok(Initial::Curve(curve));
+    }
+    let mode = map
+        .get("mode")
+        .and_then(Value::as_u64)
+        .filter(|&m| m >= 1)
+        .ok_or_else(|| KeyError::new("initial.mode", "expected an integer ≥ 1"))?;
+    let amplitude = map
+        .get("amplitude")
+        .and_then(Value::as_f64)
+        .filter(|a| a.is_finite())
+        .ok_or_else(|| KeyError::new("initial.amplitude", "expected a finite number"))?;
+    for k in map.keys() {
+        let k = k.as_str().unwrap_or("?");
+        if k != "mode" && k != "amplitude" {
+            return Err(KeyError::new(format!("initial.{k}"), "unknown key (expected mode, amplitude or file)"));
+        }
+    }
+    Ok(Initial::Mode { mode: mode as usize, amplitude })
+}
+
+/// Reads a curve: lines of `x y z` (a leading count line, as in KymoKnot's format, is skipped).
+/// Errors name the line.
+pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
+    let mut pts = Vec::new();
+    for (no, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        if fields.len() == 1 && pts.is_empty() && fields[0].parse::<usize>().is_ok() {
+            continue;
+        }
+        if fields.len() != 3 {
+            return Err(format!("line {}: expected `x y z`, got {} fields", no + 1, fields.len()));
+        }
+        let mut p = [0.0; 3];
+        for (k, f) in fields.iter().enumerate() {
+            p[k] = f
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("line {}: `{f}` is not a finite number", no + 1))?;
+        }
+        pts.push(p);
+    }
+    if pts.len() < 4 {
+        return Err(format!("a curve needs at least 4 points, found {}", pts.len()));
+    }
+    Ok(pts)
+}
+
+impl SceneConfig {
+    /// Validates every key and builds the engine settings. `base_dir` resolves relative paths.
+    pub fn resolve(&self, base_dir: &std::path::Path) -> Result<ResolvedScene, KeyError> {
+        let d = Physics::default();
+        let flow = match &self.flow {
+            Some(v) => parse_flow(v)?,
+            None => FlowSpec::from_label("L7").expect("L7 is in Table I"),
+        };
+        let length = positive("length", self.length.unwrap_or(d.length))?;
+        let radius = positive("radius", self.radius.unwrap_or(d.radius))?;
+        let physics = Physics {
+            stokes: non_negative("stokes", self.stokes.unwrap_or(d.stokes))?,
+            rigidity: positive("rigidity", self.rigidity.unwrap_or(d.rigidity))?,
+            length,
+            radius,
+            contact_force: match &self.contact_force {
+                Some(v) => parse_contact(v)?,
+                None => d.contact_force,
+            },
+            penalty: non_negative("penalty", self.penalty.unwrap_or(d.penalty))?,
+        };
+        let dn = Numerics::default();
+        let points = match (self.points, self.points_per_length) {
+            (Some(n), _) => n,
+            (None, ppl) => {
+                let ppl = positive("points_per_length", ppl.unwrap_or(64.0))?;
+                ((ppl * length).ceil() as usize).max(64)
+            }
+        };
+        let numerics = Numerics {
+            points,
+            fd_order: self.fd_order.unwrap_or(dn.fd_order),
+            bdf_order: self.bdf_order.unwrap_or(dn.bdf_order),
+            dt: positive("dt", self.dt.unwrap_or(dn.dt))?,
+            grid_clustering: self.grid_clustering.unwrap_or(dn.grid_clustering),
+            max_length_error: positive(
+                "max_length_error",
+                self.max_length_error.unwrap_or(dn.max_length_error),
+            )?,
+        };
+        if ![2, 4, 6].contains(&numerics.fd_order) {
+            return Err(KeyError::new("fd_order", format!("must be 2, 4 or 6, got {}", numerics.fd_order)));
+        }
+        if !(1..=3).contains(&numerics.bdf_order) {
+            return Err(KeyError::new("bdf_order", format!("must be 1, 2 or 3, got {}", numerics.bdf_order)));
+        }
+        if !(0.0..1.0).contains(&numerics.grid_clustering) {
+            return Err(KeyError::new("grid_clustering", "must be in [0, 1)"));
+        }
+        let min_points = numerics.fd_order + 6;
+        if points < min_points {
+            return Err(KeyError::new("points", format!("{points} is too few: at least {min_points} for fd_order {}", numerics.fd_order)));
+        }
+        if points > 200_000 {
+            return Err(KeyError::new("points", format!("{points} is beyond what one fiber realization can hold sensibly (limit 200000)")));
+        }
+        if physics.contact_force.is_some() {
+            let widest = engine::fiber::widest_spacing(length, points, numerics.grid_clustering);
+            if widest > 2.0 * radius {
+                let needed = engine::fiber::points_for_spacing(length, 2.0 * radius, numerics.grid_clustering);
+                return Err(KeyError::new(
+                    "points",
+                    format!("{points} points leave a grid spacing of {widest:.4} > 2·radius = {:.4}, so contact could miss crossings: use at least {needed} points (or turn contact_force off)", 2.0 * radius),
+                ));
+            }
+        }
+        let samples_per_time = positive("samples_per_time", self.samples_per_time.unwrap_or(4.0))?;
+        let duration = non_negative("duration", self.duration.unwrap_or(10.0))?;
+        let initial = match &self.initial {
+            Some(v) => parse_initial(v, base_dir)?,
+            None => Initial::RandomStraight,
+        };
+        Ok(ResolvedScene {
+            spec: SceneSpec { flow, physics, numerics, initial },
+            duration,
+            samples_per_time,
+            seed: self.seed.unwrap_or(0),
+        })
+    }
+}
