@@ -3,6 +3,9 @@
 //!
 //! The engine has no CLI, YAML or file-format code: the `runner` crate owns those.
 
+// Index loops mirror the stencil and band formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 pub mod fiber;
 pub mod flow;
 pub mod knot;

@@ -26,6 +26,9 @@ pub struct KnotsArgs {
 
 /// Runs the command; returns the process exit status.
 pub fn run(args: &KnotsArgs) -> i32 {
-    eprintln!("runner knots: not implemented yet ({})", args.file.display());
+    eprintln!(
+        "runner knots: not implemented yet ({})",
+        args.file.display()
+    );
     1
 }

@@ -23,7 +23,9 @@ pub struct Snapshot {
 pub enum Outcome {
     Completed,
     /// The engine stopped with a typed error; the series holds the samples before it.
-    Failed { error: String },
+    Failed {
+        error: String,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

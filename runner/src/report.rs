@@ -56,7 +56,10 @@ pub fn render_report(
     let _ = template_dir;
     let path = out_dir.join(format!("{}.md", input.name));
     std::fs::create_dir_all(out_dir).map_err(|e| ReportError::Io(out_dir.to_path_buf(), e))?;
-    std::fs::write(&path, format!("# {}\n\n(report placeholder)\n", input.title))
-        .map_err(|e| ReportError::Io(path.clone(), e))?;
+    std::fs::write(
+        &path,
+        format!("# {}\n\n(report placeholder)\n", input.title),
+    )
+    .map_err(|e| ReportError::Io(path.clone(), e))?;
     Ok(path)
 }

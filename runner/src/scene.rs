@@ -17,7 +17,10 @@ pub struct KeyError {
 
 impl KeyError {
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { key: key.into(), message: message.into() }
+        Self {
+            key: key.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -77,7 +80,10 @@ fn positive(key: &str, v: f64) -> Result<f64, KeyError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(KeyError::new(key, format!("must be a finite number > 0, got {v}")))
+        Err(KeyError::new(
+            key,
+            format!("must be a finite number > 0, got {v}"),
+        ))
     }
 }
 
@@ -85,7 +91,10 @@ fn non_negative(key: &str, v: f64) -> Result<f64, KeyError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(KeyError::new(key, format!("must be a finite number ≥ 0, got {v}")))
+        Err(KeyError::new(
+            key,
+            format!("must be a finite number ≥ 0, got {v}"),
+        ))
     }
 }
 
@@ -148,7 +157,8 @@ pub fn parse_flow(v: &Value) -> Result<FlowSpec, KeyError> {
             ))
         }
     };
-    spec.normalised().map_err(|e| KeyError::new(key, e.to_string()))
+    spec.normalised()
+        .map_err(|e| KeyError::new(key, e.to_string()))
 }
 
 /// Parses `contact_force`: a positive number, or `off` / 0.
@@ -157,7 +167,10 @@ pub fn parse_contact(v: &Value) -> Result<Option<f64>, KeyError> {
     if let Some(s) = v.as_str() {
         return match s {
             "off" => Ok(None),
-            _ => Err(KeyError::new(key, format!("expected a number or `off`, got `{s}`"))),
+            _ => Err(KeyError::new(
+                key,
+                format!("expected a number or `off`, got `{s}`"),
+            )),
         };
     }
     if v.as_bool() == Some(false) {
@@ -179,16 +192,20 @@ pub fn parse_initial(v: &Value, base_dir: &std::path::Path) -> Result<Initial, K
             _ => Err(KeyError::new(key, format!("unknown initial state `{s}`: expected random_straight, {{mode: n, amplitude: a}} or {{file: path}}"))),
         };
     }
-    let map = v
-        .as_mapping()
-        .ok_or_else(|| KeyError::new(key, "expected random_straight, {mode, amplitude} or {file}"))?;
+    let map = v.as_mapping().ok_or_else(|| {
+        KeyError::new(key, "expected random_straight, {mode, amplitude} or {file}")
+    })?;
     if let Some(file) = map.get("file") {
         let path = file
             .as_str()
             .ok_or_else(|| KeyError::new("initial.file", "expected a path"))?;
         let path = base_dir.join(path);
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| KeyError::new("initial.file", format!("cannot read {}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            KeyError::new(
+                "initial.file",
+                format!("cannot read {}: {e}", path.display()),
+            )
+        })?;
         let curve = read_curve(&text)
             .map_err(|e| KeyError::new("initial.file", format!("{}: {e}", path.display())))?;
         return Ok(Initial::Curve(curve));
@@ -206,10 +223,16 @@ pub fn parse_initial(v: &Value, base_dir: &std::path::Path) -> Result<Initial, K
     for k in map.keys() {
         let k = k.as_str().unwrap_or("?");
         if k != "mode" && k != "amplitude" {
-            return Err(KeyError::new(format!("initial.{k}"), "unknown key (expected mode, amplitude or file)"));
+            return Err(KeyError::new(
+                format!("initial.{k}"),
+                "unknown key (expected mode, amplitude or file)",
+            ));
         }
     }
-    Ok(Initial::Mode { mode: mode as usize, amplitude })
+    Ok(Initial::Mode {
+        mode: mode as usize,
+        amplitude,
+    })
 }
 
 /// Reads a curve: lines of `x y z` (a leading count line, as in KymoKnot's format, is skipped).
@@ -226,7 +249,11 @@ pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
             continue;
         }
         if fields.len() != 3 {
-            return Err(format!("line {}: expected `x y z`, got {} fields", no + 1, fields.len()));
+            return Err(format!(
+                "line {}: expected `x y z`, got {} fields",
+                no + 1,
+                fields.len()
+            ));
         }
         let mut p = [0.0; 3];
         for (k, f) in fields.iter().enumerate() {
@@ -239,7 +266,10 @@ pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
         pts.push(p);
     }
     if pts.len() < 4 {
-        return Err(format!("a curve needs at least 4 points, found {}", pts.len()));
+        return Err(format!(
+            "a curve needs at least 4 points, found {}",
+            pts.len()
+        ));
     }
     Ok(pts)
 }
@@ -285,17 +315,29 @@ impl SceneConfig {
             )?,
         };
         if ![2, 4, 6].contains(&numerics.fd_order) {
-            return Err(KeyError::new("fd_order", format!("must be 2, 4 or 6, got {}", numerics.fd_order)));
+            return Err(KeyError::new(
+                "fd_order",
+                format!("must be 2, 4 or 6, got {}", numerics.fd_order),
+            ));
         }
         if !(1..=3).contains(&numerics.bdf_order) {
-            return Err(KeyError::new("bdf_order", format!("must be 1, 2 or 3, got {}", numerics.bdf_order)));
+            return Err(KeyError::new(
+                "bdf_order",
+                format!("must be 1, 2 or 3, got {}", numerics.bdf_order),
+            ));
         }
         if !(0.0..1.0).contains(&numerics.grid_clustering) {
             return Err(KeyError::new("grid_clustering", "must be in [0, 1)"));
         }
         let min_points = numerics.fd_order + 6;
         if points < min_points {
-            return Err(KeyError::new("points", format!("{points} is too few: at least {min_points} for fd_order {}", numerics.fd_order)));
+            return Err(KeyError::new(
+                "points",
+                format!(
+                    "{points} is too few: at least {min_points} for fd_order {}",
+                    numerics.fd_order
+                ),
+            ));
         }
         if points > 200_000 {
             return Err(KeyError::new("points", format!("{points} is beyond what one fiber realization can hold sensibly (limit 200000)")));
@@ -303,7 +345,11 @@ impl SceneConfig {
         if physics.contact_force.is_some() {
             let widest = engine::fiber::widest_spacing(length, points, numerics.grid_clustering);
             if widest > 2.0 * radius {
-                let needed = engine::fiber::points_for_spacing(length, 2.0 * radius, numerics.grid_clustering);
+                let needed = engine::fiber::points_for_spacing(
+                    length,
+                    2.0 * radius,
+                    numerics.grid_clustering,
+                );
                 return Err(KeyError::new(
                     "points",
                     format!("{points} points leave a grid spacing of {widest:.4} > 2·radius = {:.4}, so contact could miss crossings: use at least {needed} points (or turn contact_force off)", 2.0 * radius),
@@ -317,7 +363,12 @@ impl SceneConfig {
             None => Initial::RandomStraight,
         };
         Ok(ResolvedScene {
-            spec: SceneSpec { flow, physics, numerics, initial },
+            spec: SceneSpec {
+                flow,
+                physics,
+                numerics,
+                initial,
+            },
             duration,
             samples_per_time,
             seed: self.seed.unwrap_or(0),

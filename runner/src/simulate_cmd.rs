@@ -1,7 +1,11 @@
-//! `runner simulate SCENE.yaml --out DIR` (issue 2).
+//! `runner simulate SCENE.yaml --out DIR`: one realization, conformations written as they are
+//! sampled (KymoKnot's format, which `runner knots` reads back).
 
+use crate::scene::{ResolvedScene, SceneConfig};
 use clap::Args;
-use std::path::PathBuf;
+use engine::fiber::Simulation;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug, Clone)]
 pub struct SimulateArgs {
@@ -15,8 +19,115 @@ pub struct SimulateArgs {
     pub vtk: bool,
 }
 
-/// Runs the command; returns the process exit status.
+/// Reads and validates a scene file; errors name the key (and line, for YAML errors).
+pub fn load_scene(path: &Path) -> Result<ResolvedScene, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let config: SceneConfig =
+        serde_yaml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    config.resolve(base).map_err(|e| {
+        let line = text
+            .lines()
+            .position(|l| {
+                l.trim_start()
+                    .starts_with(&format!("{}:", e.key.split('.').next().unwrap_or("")))
+            })
+            .map(|l| format!(" (line {})", l + 1))
+            .unwrap_or_default();
+        format!("{}: {e}{line}", path.display())
+    })
+}
+
+/// Runs the command; returns the process exit status (2 for bad input, 1 for a failed run).
 pub fn run(args: &SimulateArgs) -> i32 {
-    eprintln!("runner simulate: not implemented yet ({})", args.scene.display());
-    1
+    let scene = match load_scene(&args.scene) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    match simulate(&scene, &args.out, args.vtk) {
+        Ok(true) => 0,
+        Ok(false) => 1,
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
+
+/// Writes the outputs; returns whether the realization completed.
+fn simulate(scene: &ResolvedScene, out: &Path, vtk: bool) -> Result<bool, String> {
+    let io = |e: std::io::Error| format!("{}: {e}", out.display());
+    std::fs::create_dir_all(out).map_err(io)?;
+    let mut sim = Simulation::new(&scene.spec, scene.seed, scene.samples_per_time)
+        .map_err(|e| e.to_string())?;
+    let mut xyz = BufWriter::new(std::fs::File::create(out.join("conformations.xyz")).map_err(io)?);
+    let mut times = BufWriter::new(std::fs::File::create(out.join("times.txt")).map_err(io)?);
+    let mut write_error: Option<std::io::Error> = None;
+    let mut samples = 0usize;
+    let vtk_dir = out.join("vtk");
+    if vtk {
+        std::fs::create_dir_all(&vtk_dir).map_err(io)?;
+    }
+    let mut analyzer = engine::knot::KnotAnalyzer::new(engine::knot::KnotOptions::default());
+    let clock = std::time::Instant::now();
+    let result = sim.run_sampled(scene.duration, &mut |s| {
+        let mut write = || -> std::io::Result<()> {
+            writeln!(xyz, "{}", s.positions.len())?;
+            for p in s.positions {
+                writeln!(xyz, "{:.10e} {:.10e} {:.10e}", p[0], p[1], p[2])?;
+            }
+            writeln!(times, "{}", s.time)?;
+            if vtk {
+                let knotted = match analyzer.analyze_open(s.positions) {
+                    Ok(r) => r.portion.map(|p| (p.start, p.end)),
+                    Err(_) => None,
+                };
+                let path = vtk_dir.join(format!("sample_{:06}.vtk", s.index));
+                crate::export::write_vtk_polyline(&path, s.positions, knotted)?;
+            }
+            Ok(())
+        };
+        samples += 1;
+        match write() {
+            Ok(()) => true,
+            Err(e) => {
+                write_error = Some(e);
+                false
+            }
+        }
+    });
+    let wall = clock.elapsed().as_secs_f64();
+    if let Some(e) = write_error {
+        return Err(io(e));
+    }
+    xyz.flush().map_err(io)?;
+    times.flush().map_err(io)?;
+    let (status, error) = match &result {
+        Ok(()) => ("completed", serde_json::Value::Null),
+        Err(e) => ("failed", serde_json::to_value(e).unwrap_or_default()),
+    };
+    let summary = serde_json::json!({
+        "status": status,
+        "error": error,
+        "error_message": result.as_ref().err().map(|e| e.to_string()),
+        "scene": scene,
+        "engine_version": engine::NUMERICS_VERSION,
+        "effective_dt": sim.dt(),
+        "penalty_rate": sim.penalty_rate(),
+        "final_time": sim.time(),
+        "samples": samples,
+        "wall_seconds": wall,
+        "wall_seconds_per_turnover": wall / sim.time().max(f64::MIN_POSITIVE),
+        "worst_diagnostics": sim.worst_diagnostics(),
+        "stage_seconds": sim.timers(),
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("summary.json"), text).map_err(io)?;
+    if let Err(e) = &result {
+        eprintln!("realization stopped: {e}");
+    }
+    Ok(result.is_ok())
 }

@@ -64,7 +64,7 @@ impl Default for Numerics {
             points: 256,
             fd_order: 6,
             bdf_order: 3,
-            dt: 1e-3,
+            dt: 2e-3,
             grid_clustering: 0.25,
             max_length_error: 1e-2,
         }
@@ -116,9 +116,18 @@ pub enum FiberError {
     #[error("invalid setting `{field}`: {message}")]
     InvalidSetting { field: String, message: String },
     #[error("numerical instability at t = {time}: {cause}")]
-    Unstable { time: f64, cause: String, diagnostics: Diagnostics },
+    Unstable {
+        time: f64,
+        cause: String,
+        diagnostics: Diagnostics,
+    },
     #[error("self-crossing with contact on between samples at t = {time} (segments {i} and {j})")]
-    SelfCrossing { time: f64, i: usize, j: usize, diagnostics: Diagnostics },
+    SelfCrossing {
+        time: f64,
+        i: usize,
+        j: usize,
+        diagnostics: Diagnostics,
+    },
     #[error("checkpoint does not match this scene: {0}")]
     CheckpointMismatch(String),
 }
@@ -134,7 +143,16 @@ pub struct Sample<'a> {
     pub diagnostics: Diagnostics,
 }
 
+mod banded;
+mod contact;
+mod fd;
 mod grid;
+mod initial;
 mod simulation;
+mod stepper;
+pub use contact::find_crossing;
+pub use fd::{fornberg_weights, Derivatives, Stencil};
 pub use grid::{grid_points, points_for_spacing, widest_spacing};
+pub use initial::{free_free_mode, free_free_wavenumber};
 pub use simulation::{Checkpoint, Simulation, StageTimers};
+pub use stepper::History;

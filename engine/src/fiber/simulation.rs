@@ -1,77 +1,364 @@
-//! PLACEHOLDER integrator so that the runner can be built against the final API.
-//! The real integrator replaces this file (issue 2).
+//! The integrator of one realization.
+//!
+//! Order of operations in one step from level n to n+1 (fixed; determinism depends on it):
+//! 1. derivatives X_s … X_ssss of X^n and V_s of V^n (FD on the non-uniform grid);
+//! 2. flow u(X^n) and ∇u(X^n) (skipped for a quiescent fluid);
+//! 3. contact forces F_c(X^n) from the cell list (skipped when contact is off);
+//! 4. tension T^n from its boundary-value problem (banded solve);
+//! 5. explicit terms E^n (model-dependent); push E^n and T^n into their histories;
+//! 6. extrapolate E*, T* (b_j) and the BDF sums Σ a_j X, Σ a_j V;
+//! 7. assemble the implicit operator c0 I + Γ D4 − L_{T*} with free-end rows, factor, solve
+//!    for X^{n+1} (three right-hand sides, one matrix); V^{n+1} from the BDF formula;
+//! 8. checks: finite values, length error, strand passage (contact on only).
+//!
+//! Inertial model (St > 0), with V = X_t and D = I − ½ X_s X_sᵀ:
+//!   St V_t + V + Γ X_ssss − (T X_s)_s = u − ½ X_s X_s·(u − V) + F_c,
+//! the left side implicit (isotropic, so one scalar banded matrix serves x, y and z), the right
+//! side explicit. Tension (T = 0 at the ends), from ∂_s(eq)·X_s and the twice-differentiated
+//! constraint, with the length penalty entering as a target for ë, e = ½(|X_s|² − 1):
+//!   T_ss − |X_ss|² T = St(ë* − |V_s|²) − Γ(3|X_sss|² + 4 X_ss·X_ssss) − ½ X_s·(u_s − V_s)
+//!                      + ½ X_ss·(u − V) − X_s·∂_s F_c,    ë* = −2κ ė − κ² e,  ė = X_s·V_s
+//! (the ½ X_s·V_s = ½ ė term vanishes for the exact constraint; keeping it makes the discrete
+//! constraint follow ë* instead of an extra drag-damped version of it).
+//!
+//! Stability, measured: BDF3 is only A(α)-stable, and with St > 0 the weakly damped bending
+//! oscillations (eigenvalues −1/2St ± i√(Γk⁴/St)) fall inside its instability lobe (Re z ≥
+//! −0.083) when dt < St/6; such settings are rejected with an error. BDF1/2 are A-stable.
+//! Overdamped model (St = 0): X_t = u + (I + X_s X_sᵀ)[(T X_s)_s − Γ X_ssss + F_c], with
+//! −Γ X_ssss and 2 T_s X_s + T X_ss implicit and the tangential bending part
+//! X_s·X_ssss = −3 X_ss·X_sss explicit; tension (Tornberg & Shelley 2004, eq. 24):
+//!   2T_ss − |X_ss|² T = K|X_s|(1 − |X_s|) − X_s·u_s − Γ(6|X_sss|² + 7 X_ss·X_ssss)
+//!                       − 2 X_s·∂_s F_c − X_ss·F_c.
+//! κ is the penalty K capped at 1/(4 dt): the penalty acts through explicitly extrapolated
+//! tension, and a relaxation faster than the step cannot be followed (the cap is reported in
+//! the summary as `penalty_rate`).
 
+use super::banded::BandedLu;
+use super::contact::{find_crossing, ContactModel};
+use super::fd::Derivatives;
+use super::grid::grid_points;
+use super::initial::initial_positions;
+use super::stepper::{coefficients, combine, combine3, History};
 use super::*;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha20Rng;
+use crate::flow::Flow;
+use std::time::Instant;
 
-/// Wall time spent per stage of a step (seconds).
+/// Wall time spent per stage of a step (seconds, accumulated).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTimers {
+    pub derivatives: f64,
     pub flow: f64,
-    pub bending: f64,
-    pub tension: f64,
     pub contact: f64,
-    pub other: f64,
+    pub tension: f64,
+    pub implicit: f64,
+    pub checks: f64,
 }
 
-/// Full integrator state, serializable.
+/// Full integrator state: restoring it continues bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
     pub step: u64,
     pub next_sample: usize,
-    pub history: Vec<Vec<[f64; 3]>>,
+    /// Positions, newest first (up to bdf_order levels).
+    pub x: History<[f64; 3]>,
+    /// Velocities, newest first.
+    pub v: History<[f64; 3]>,
+    /// Explicit terms, newest first.
+    pub explicit: History<[f64; 3]>,
+    /// Tension, newest first.
+    pub tension: History<f64>,
+    /// Worst diagnostics so far.
+    pub worst: Diagnostics,
+    pub points: usize,
+    pub dt: f64,
+}
+
+struct Scratch {
+    xs: Vec<[f64; 3]>,
+    xss: Vec<[f64; 3]>,
+    xsss: Vec<[f64; 3]>,
+    xssss: Vec<[f64; 3]>,
+    vs: Vec<[f64; 3]>,
+    u: Vec<[f64; 3]>,
+    us: Vec<[f64; 3]>,
+    fc: Vec<[f64; 3]>,
+    fcs: Vec<[f64; 3]>,
+    e: Vec<[f64; 3]>,
+    rhs: Vec<[f64; 3]>,
+    sum_x: Vec<[f64; 3]>,
+    sum_v: Vec<[f64; 3]>,
+    x_star: Vec<[f64; 3]>,
+    t: Vec<[f64; 1]>,
+    t_star: Vec<f64>,
+    t_s: Vec<f64>,
+    prev_x: Vec<[f64; 3]>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        let z3 = vec![[0.0; 3]; n];
+        Self {
+            xs: z3.clone(),
+            xss: z3.clone(),
+            xsss: z3.clone(),
+            xssss: z3.clone(),
+            vs: z3.clone(),
+            u: z3.clone(),
+            us: z3.clone(),
+            fc: z3.clone(),
+            fcs: z3.clone(),
+            e: z3.clone(),
+            rhs: z3.clone(),
+            sum_x: z3.clone(),
+            sum_v: z3.clone(),
+            x_star: z3.clone(),
+            t: vec![[0.0]; n],
+            t_star: vec![0.0; n],
+            t_s: vec![0.0; n],
+            prev_x: z3,
+        }
+    }
 }
 
 pub struct Simulation {
-    positions: Vec<[f64; 3]>,
-    arclength: Vec<f64>,
-    step: u64,
+    physics: Physics,
+    numerics: Numerics,
+    flow: Box<dyn Flow>,
+    s: Vec<f64>,
+    /// Trapezoid quadrature weights on the grid.
+    quad: Vec<f64>,
+    ops: Derivatives,
     dt: f64,
     steps_per_sample: u64,
-    next_sample: usize,
+    penalty_rate: f64,
+    contact: Option<ContactModel>,
+    implicit_lu: BandedLu,
+    tension_lu: BandedLu,
+    band: usize,
+    state: Checkpoint,
+    scratch: Scratch,
     timers: StageTimers,
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn invalid(field: &str, message: String) -> FiberError {
+    FiberError::InvalidSetting {
+        field: field.into(),
+        message,
+    }
 }
 
 impl Simulation {
     /// New realization from `spec` and `seed`, sampled `samples_per_time` times per turnover time.
     pub fn new(spec: &SceneSpec, seed: u64, samples_per_time: f64) -> Result<Self, FiberError> {
-        let n = spec.numerics.points;
-        let lambda = spec.physics.length;
-        let mut rng = ChaCha20Rng::seed_from_u64(seed);
-        let origin = [rng.gen::<f64>(), rng.gen::<f64>(), rng.gen::<f64>()];
-        let arclength: Vec<f64> = (0..n).map(|i| lambda * i as f64 / (n - 1) as f64).collect();
-        let positions = arclength.iter().map(|&s| [origin[0] + s, origin[1], origin[2]]).collect();
+        let mut sim = Self::empty(spec, samples_per_time)?;
+        let x0 = initial_positions(&spec.initial, &sim.s, spec.physics.length, seed)?;
+        let n = x0.len();
+        sim.state.x.push(x0, spec.numerics.bdf_order);
+        sim.state.v.push(vec![[0.0; 3]; n], spec.numerics.bdf_order);
+        sim.state.worst = sim.diagnostics_now();
+        Ok(sim)
+    }
+
+    /// Restores a realization from a checkpoint taken with the same `spec`.
+    pub fn restore(
+        spec: &SceneSpec,
+        cp: &Checkpoint,
+        samples_per_time: f64,
+    ) -> Result<Self, FiberError> {
+        let mut sim = Self::empty(spec, samples_per_time)?;
+        if cp.points != spec.numerics.points || cp.dt != sim.dt {
+            return Err(FiberError::CheckpointMismatch(format!(
+                "checkpoint has N = {}, dt = {}; scene has N = {}, dt = {}",
+                cp.points, cp.dt, spec.numerics.points, sim.dt
+            )));
+        }
+        let ok = |len: usize| len == spec.numerics.points;
+        if cp.x.levels.is_empty()
+            || !cp
+                .x
+                .levels
+                .iter()
+                .chain(&cp.v.levels)
+                .chain(&cp.explicit.levels)
+                .all(|l| ok(l.len()))
+            || !cp.tension.levels.iter().all(|l| ok(l.len()))
+        {
+            return Err(FiberError::CheckpointMismatch(
+                "history levels have the wrong length".into(),
+            ));
+        }
+        sim.state = cp.clone();
+        Ok(sim)
+    }
+
+    fn empty(spec: &SceneSpec, samples_per_time: f64) -> Result<Self, FiberError> {
+        let p = spec.physics.clone();
+        let num = spec.numerics.clone();
+        let positive = |f: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(f, format!("must be > 0, got {v}")))
+            }
+        };
+        positive("rigidity", p.rigidity)?;
+        positive("length", p.length)?;
+        positive("radius", p.radius)?;
+        positive("dt", num.dt)?;
+        positive("samples_per_time", samples_per_time)?;
+        if !(p.stokes.is_finite() && p.stokes >= 0.0) {
+            return Err(invalid("stokes", format!("must be ≥ 0, got {}", p.stokes)));
+        }
+        if !(p.penalty.is_finite() && p.penalty >= 0.0) {
+            return Err(invalid(
+                "penalty",
+                format!("must be ≥ 0, got {}", p.penalty),
+            ));
+        }
+        if ![2, 4, 6].contains(&num.fd_order) {
+            return Err(invalid(
+                "fd_order",
+                format!("must be 2, 4 or 6, got {}", num.fd_order),
+            ));
+        }
+        if !(1..=3).contains(&num.bdf_order) {
+            return Err(invalid(
+                "bdf_order",
+                format!("must be 1, 2 or 3, got {}", num.bdf_order),
+            ));
+        }
+        if num.points < num.fd_order + 6 {
+            return Err(invalid(
+                "points",
+                format!("{} is too few for fd_order {}", num.points, num.fd_order),
+            ));
+        }
+        if p.stokes > 0.0 && num.bdf_order == 3 && num.dt < p.stokes / 6.0 {
+            return Err(invalid(
+                "dt",
+                format!(
+                    "BDF3 with St = {} is unstable for dt < St/6 = {:.3e} (its stability region misses the weakly damped bending oscillations): use dt ≥ {:.3e} or bdf_order 2",
+                    p.stokes, p.stokes / 6.0, p.stokes / 6.0
+                ),
+            ));
+        }
+        let flow = spec
+            .flow
+            .build()
+            .map_err(|e| invalid("flow", e.to_string()))?;
+        let n = num.points;
+        let s = grid_points(p.length, n, num.grid_clustering);
+        let mut quad = vec![0.0; n];
+        for i in 0..n - 1 {
+            let h = s[i + 1] - s[i];
+            quad[i] += 0.5 * h;
+            quad[i + 1] += 0.5 * h;
+        }
+        let ops = Derivatives::new(&s, num.fd_order);
+        let band = ops.d.iter().map(|d| d.width).max().unwrap_or(1);
         let interval = 1.0 / samples_per_time;
-        let steps_per_sample = (interval / spec.numerics.dt).ceil().max(1.0) as u64;
+        let steps_per_sample = (interval / num.dt * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let dt = interval / steps_per_sample as f64;
+        let contact = p
+            .contact_force
+            .map(|f0| ContactModel::new(f0, p.radius, &s));
         Ok(Self {
-            positions,
-            arclength,
-            step: 0,
-            dt: interval / steps_per_sample as f64,
+            penalty_rate: p.penalty.min(0.25 / dt),
+            physics: p,
+            numerics: num,
+            flow,
+            quad,
+            dt,
             steps_per_sample,
-            next_sample: 0,
+            contact,
+            implicit_lu: BandedLu::new(n, band - 1, band - 1),
+            tension_lu: BandedLu::new(n, band - 1, band - 1),
+            band,
+            state: Checkpoint {
+                step: 0,
+                next_sample: 0,
+                x: History::new(),
+                v: History::new(),
+                explicit: History::new(),
+                tension: History::new(),
+                worst: Diagnostics::default(),
+                points: n,
+                dt,
+            },
+            scratch: Scratch::new(n),
             timers: StageTimers::default(),
+            ops,
+            s,
         })
     }
 
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.dt
+        self.state.step as f64 * self.dt
     }
+    /// The effective time step.
     pub fn dt(&self) -> f64 {
         self.dt
     }
+    /// The length-penalty rate actually used (K capped at 1/(4 dt)).
+    pub fn penalty_rate(&self) -> f64 {
+        self.penalty_rate
+    }
     pub fn positions(&self) -> &[[f64; 3]] {
-        &self.positions
+        self.state.x.newest()
+    }
+    pub fn velocities(&self) -> &[[f64; 3]] {
+        self.state.v.newest()
     }
     pub fn arclength(&self) -> &[f64] {
-        &self.arclength
-    }
-    pub fn diagnostics(&self) -> Diagnostics {
-        Diagnostics { steps: self.step, min_distance: f64::INFINITY, ..Default::default() }
+        &self.s
     }
     pub fn timers(&self) -> &StageTimers {
         &self.timers
+    }
+    /// Worst diagnostics since the start (max errors, min distance, max contacts).
+    pub fn worst_diagnostics(&self) -> &Diagnostics {
+        &self.state.worst
+    }
+
+    /// Diagnostics of the current state.
+    pub fn diagnostics(&self) -> Diagnostics {
+        self.diagnostics_now()
+    }
+
+    fn diagnostics_now(&self) -> Diagnostics {
+        let x = self.state.x.newest();
+        let mut xs = vec![[0.0; 3]; x.len()];
+        self.ops.d[0].apply3(x, &mut xs);
+        let (length_error, max_stretch_error) = self.length_errors(&xs);
+        let (min_distance, active_contacts) = match &self.contact {
+            Some(c) => (c.min_distance.min(c.range), c.pairs.len()),
+            None => (f64::MAX, 0),
+        };
+        Diagnostics {
+            length_error,
+            max_stretch_error,
+            min_distance,
+            active_contacts,
+            steps: self.state.step,
+        }
+    }
+
+    fn length_errors(&self, xs: &[[f64; 3]]) -> (f64, f64) {
+        let mut len = 0.0;
+        let mut worst: f64 = 0.0;
+        for (w, d) in self.quad.iter().zip(xs) {
+            let m = dot(*d, *d).sqrt();
+            len += w * m;
+            worst = worst.max((m - 1.0).abs());
+        }
+        (
+            (len - self.physics.length).abs() / self.physics.length,
+            worst,
+        )
     }
 
     /// Integrates until time `until`, calling `on_sample` at every sample time reached (sample 0
@@ -83,35 +370,284 @@ impl Simulation {
     ) -> Result<(), FiberError> {
         let last_step = (until / self.dt).round() as u64;
         loop {
-            if self.step == self.next_sample as u64 * self.steps_per_sample {
+            if self.state.step == self.state.next_sample as u64 * self.steps_per_sample {
+                let diagnostics = self.diagnostics_now();
                 let sample = Sample {
-                    index: self.next_sample,
+                    index: self.state.next_sample,
                     time: self.time(),
-                    positions: &self.positions,
-                    arclength: &self.arclength,
-                    diagnostics: self.diagnostics(),
+                    positions: self.state.x.newest(),
+                    arclength: &self.s,
+                    diagnostics,
                 };
-                self.next_sample += 1;
+                self.state.next_sample += 1;
                 if !on_sample(&sample) {
                     return Ok(());
                 }
             }
-            if self.step >= last_step {
+            if self.state.step >= last_step {
                 return Ok(());
             }
-            self.step += 1;
+            self.step()?;
         }
     }
 
-    pub fn checkpoint(&self) -> Checkpoint {
-        Checkpoint { step: self.step, next_sample: self.next_sample, history: vec![self.positions.clone()] }
+    /// Advances one step.
+    pub fn step(&mut self) -> Result<(), FiberError> {
+        let n = self.numerics.points;
+        let order = self.numerics.bdf_order.min(self.state.x.levels.len());
+        let (a0, a, b) = coefficients(order);
+        let st = self.physics.stokes;
+        let gamma = self.physics.rigidity;
+        let dt = self.dt;
+        let time = self.time();
+        let inertial = st > 0.0;
+
+        // 1. Derivatives.
+        let clock = Instant::now();
+        let sc = &mut self.scratch;
+        {
+            let x = self.state.x.newest();
+            let [d1, d2, d3, d4] = &self.ops.d;
+            d1.apply3(x, &mut sc.xs);
+            d2.apply3(x, &mut sc.xss);
+            d3.apply3(x, &mut sc.xsss);
+            d4.apply3(x, &mut sc.xssss);
+            if inertial {
+                d1.apply3(self.state.v.newest(), &mut sc.vs);
+            }
+        }
+        let mut lap = clock.elapsed().as_secs_f64();
+        self.timers.derivatives += lap;
+
+        // 2. Flow.
+        let clock = Instant::now();
+        if self.flow.is_quiescent() {
+            sc.u.iter_mut().for_each(|v| *v = [0.0; 3]);
+            sc.us.iter_mut().for_each(|v| *v = [0.0; 3]);
+        } else {
+            let x = self.state.x.newest();
+            for i in 0..n {
+                let (u, g) = self.flow.velocity_and_gradient(x[i], time);
+                sc.u[i] = u;
+                let t = sc.xs[i];
+                sc.us[i] = [0, 1, 2].map(|r| g[r][0] * t[0] + g[r][1] * t[1] + g[r][2] * t[2]);
+            }
+        }
+        lap = clock.elapsed().as_secs_f64();
+        self.timers.flow += lap;
+
+        // 3. Contact.
+        let clock = Instant::now();
+        let contact_on = self.contact.is_some();
+        if let Some(c) = &mut self.contact {
+            c.forces(self.state.x.newest(), &self.s, &mut sc.fc);
+            self.ops.d[0].apply3(&sc.fc, &mut sc.fcs);
+        }
+        self.timers.contact += clock.elapsed().as_secs_f64();
+
+        // 4. Tension.
+        let clock = Instant::now();
+        let kappa = self.penalty_rate;
+        self.tension_lu.clear();
+        let d1 = &self.ops.d[0];
+        let d2 = &self.ops.d[1];
+        let tension_scale = if inertial { 1.0 } else { 2.0 };
+        for i in 1..n - 1 {
+            let (lo, w) = d2.row(i);
+            for (k, wk) in w.iter().enumerate() {
+                self.tension_lu.add(i, lo + k, tension_scale * wk);
+            }
+            let (xs, xss, xsss, xssss) = (sc.xs[i], sc.xss[i], sc.xsss[i], sc.xssss[i]);
+            self.tension_lu.add(i, i, -dot(xss, xss));
+            let bend = |c3: f64, c4: f64| gamma * (c3 * dot(xsss, xsss) + c4 * dot(xss, xssss));
+            let stretch = dot(xs, xs).sqrt();
+            let (fc, fcs) = if contact_on {
+                (sc.fc[i], sc.fcs[i])
+            } else {
+                ([0.0; 3], [0.0; 3])
+            };
+            sc.t[i][0] = if inertial {
+                let v = self.state.v.newest()[i];
+                let vs = sc.vs[i];
+                let e = 0.5 * (dot(xs, xs) - 1.0);
+                let edot = dot(xs, vs);
+                let eddot = -2.0 * kappa * edot - kappa * kappa * e;
+                let w = [0, 1, 2].map(|k| sc.u[i][k] - v[k]);
+                st * (eddot - dot(vs, vs)) - bend(3.0, 4.0) - 0.5 * (dot(xs, sc.us[i]) - edot)
+                    + 0.5 * dot(xss, w)
+                    - dot(xs, fcs)
+            } else {
+                kappa * stretch * (1.0 - stretch)
+                    - dot(xs, sc.us[i])
+                    - bend(6.0, 7.0)
+                    - 2.0 * dot(xs, fcs)
+                    - dot(xss, fc)
+            };
+        }
+        for i in [0, n - 1] {
+            self.tension_lu.add(i, i, 1.0);
+            sc.t[i][0] = 0.0;
+        }
+        self.tension_lu.factor().map_err(|e| FiberError::Unstable {
+            time,
+            cause: format!("tension operator singular at row {}", e.row),
+            diagnostics: self.state.worst.clone(),
+        })?;
+        self.tension_lu.solve(&mut sc.t);
+        let tension: Vec<f64> = sc.t.iter().map(|t| t[0]).collect();
+        self.timers.tension += clock.elapsed().as_secs_f64();
+
+        // 5. Explicit terms.
+        let clock = Instant::now();
+        for i in 0..n {
+            let t = sc.xs[i];
+            let fc = if contact_on { sc.fc[i] } else { [0.0; 3] };
+            sc.e[i] = if inertial {
+                let v = self.state.v.newest()[i];
+                let w = [0, 1, 2].map(|k| sc.u[i][k] - v[k]);
+                let tw = dot(t, w);
+                [0, 1, 2].map(|k| sc.u[i][k] - 0.5 * t[k] * tw + fc[k])
+            } else {
+                let tang = 3.0 * gamma * dot(sc.xss[i], sc.xsss[i]) + dot(t, fc);
+                [0, 1, 2].map(|k| sc.u[i][k] + fc[k] + t[k] * tang)
+            };
+        }
+        let depth = self.numerics.bdf_order;
+        self.state.explicit.push_from(&sc.e, depth);
+        self.state.tension.push_from(&tension, depth);
+
+        // 6. Extrapolations and BDF sums.
+        combine3(&self.state.explicit, b, &mut sc.e);
+        combine(&self.state.tension, b, &mut sc.t_star);
+        combine3(&self.state.x, a, &mut sc.sum_x);
+        combine3(&self.state.v, a, &mut sc.sum_v);
+        d1.apply(&sc.t_star, &mut sc.t_s);
+
+        // 7. Implicit solve.
+        let (c0, cx, cv) = if inertial {
+            (
+                st * a0 * a0 / (dt * dt) + a0 / dt,
+                st * a0 / (dt * dt) + 1.0 / dt,
+                st / dt,
+            )
+        } else {
+            (a0 / dt, 1.0 / dt, 0.0)
+        };
+        let ts_factor = if inertial { 1.0 } else { 2.0 };
+        let lu = &mut self.implicit_lu;
+        lu.clear();
+        let [d1, d2, d3, d4] = &self.ops.d;
+        // Contact stiffness c_i enters as c_i (X^{n+1} − X*) with X* the order-k extrapolation:
+        // consistent to the scheme's order, and it damps the stiff explicit contact spring.
+        if let Some(c) = &self.contact {
+            combine3(&self.state.x, b, &mut sc.x_star);
+            for i in 2..n - 2 {
+                let k = c.stiffness[i];
+                if k > 0.0 {
+                    lu.add(i, i, k);
+                    for d in 0..3 {
+                        sc.e[i][d] += k * sc.x_star[i][d];
+                    }
+                }
+            }
+        }
+        for i in 2..n - 2 {
+            lu.add(i, i, c0);
+            let (lo, w) = d4.row(i);
+            for (k, wk) in w.iter().enumerate() {
+                lu.add(i, lo + k, gamma * wk);
+            }
+            let (lo, w) = d2.row(i);
+            for (k, wk) in w.iter().enumerate() {
+                lu.add(i, lo + k, -sc.t_star[i] * wk);
+            }
+            let (lo, w) = d1.row(i);
+            for (k, wk) in w.iter().enumerate() {
+                lu.add(i, lo + k, -ts_factor * sc.t_s[i] * wk);
+            }
+            sc.rhs[i] = [0, 1, 2].map(|k| sc.e[i][k] + cx * sc.sum_x[i][k] + cv * sc.sum_v[i][k]);
+        }
+        // Free ends: X_ss = 0 and X_sss = 0 replace the equations of the two end points.
+        for (row, op, at) in [
+            (0, d2, 0),
+            (1, d3, 0),
+            (n - 2, d3, n - 1),
+            (n - 1, d2, n - 1),
+        ] {
+            let (lo, w) = op.row(at);
+            for (k, wk) in w.iter().enumerate() {
+                lu.add(row, lo + k, *wk);
+            }
+            sc.rhs[row] = [0.0; 3];
+        }
+        lu.factor().map_err(|e| FiberError::Unstable {
+            time,
+            cause: format!("implicit operator singular at row {}", e.row),
+            diagnostics: self.state.worst.clone(),
+        })?;
+        lu.solve(&mut sc.rhs);
+        let x_new = &sc.rhs;
+        sc.prev_x.copy_from_slice(self.state.x.newest());
+        let v_new: Vec<[f64; 3]> = (0..n)
+            .map(|i| [0, 1, 2].map(|k| (a0 * x_new[i][k] - sc.sum_x[i][k]) / dt))
+            .collect();
+        self.state.x.push_from(x_new, depth);
+        self.state.v.push(v_new, depth);
+        self.state.step += 1;
+        self.timers.implicit += clock.elapsed().as_secs_f64();
+        let _ = self.band;
+
+        // 8. Checks.
+        let clock = Instant::now();
+        let result = self.check(time + dt);
+        self.timers.checks += clock.elapsed().as_secs_f64();
+        result
     }
 
-    pub fn restore(spec: &SceneSpec, cp: &Checkpoint, samples_per_time: f64) -> Result<Self, FiberError> {
-        let mut sim = Self::new(spec, 0, samples_per_time)?;
-        sim.step = cp.step;
-        sim.next_sample = cp.next_sample;
-        sim.positions = cp.history[0].clone();
-        Ok(sim)
+    fn check(&mut self, time: f64) -> Result<(), FiberError> {
+        let x = self.state.x.newest();
+        if let Some(i) = x.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(FiberError::Unstable {
+                time,
+                cause: format!("non-finite position at grid point {i}"),
+                diagnostics: self.state.worst.clone(),
+            });
+        }
+        let diag = self.diagnostics_now();
+        let w = &mut self.state.worst;
+        w.length_error = w.length_error.max(diag.length_error);
+        w.max_stretch_error = w.max_stretch_error.max(diag.max_stretch_error);
+        w.min_distance = if w.steps == 0 && w.min_distance == 0.0 {
+            diag.min_distance
+        } else {
+            w.min_distance.min(diag.min_distance)
+        };
+        w.active_contacts = w.active_contacts.max(diag.active_contacts);
+        w.steps = diag.steps;
+        if diag.length_error > self.numerics.max_length_error || !diag.length_error.is_finite() {
+            return Err(FiberError::Unstable {
+                time,
+                cause: format!(
+                    "relative length error {:.3e} exceeds max_length_error {:.1e}",
+                    diag.length_error, self.numerics.max_length_error
+                ),
+                diagnostics: diag,
+            });
+        }
+        if let Some(c) = &self.contact {
+            if let Some((i, j)) = find_crossing(&self.scratch.prev_x, x, &c.pairs) {
+                return Err(FiberError::SelfCrossing {
+                    time,
+                    i,
+                    j,
+                    diagnostics: diag,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    pub fn checkpoint(&self) -> Checkpoint {
+        self.state.clone()
     }
 }

@@ -33,6 +33,26 @@ impl Flow for AbcFlow {
     }
 
     #[inline]
+    fn velocity_and_gradient(&self, x: [f64; 3], _: f64) -> ([f64; 3], [[f64; 3]; 3]) {
+        let (sx, cx) = (TWO_PI * x[0]).sin_cos();
+        let (sy, cy) = (TWO_PI * x[1]).sin_cos();
+        let (sz, cz) = (TWO_PI * x[2]).sin_cos();
+        let k = TWO_PI;
+        (
+            [
+                self.a * sz + self.b * cy,
+                self.c * sx + self.a * cz,
+                self.b * sy + self.c * cx,
+            ],
+            [
+                [0.0, -k * self.b * sy, k * self.a * cz],
+                [k * self.c * cx, 0.0, -k * self.a * sz],
+                [-k * self.c * sx, k * self.b * cy, 0.0],
+            ],
+        )
+    }
+
+    #[inline]
     fn gradient(&self, x: [f64; 3], _: f64) -> [[f64; 3]; 3] {
         let (sx, cx) = (TWO_PI * x[0]).sin_cos();
         let (sy, cy) = (TWO_PI * x[1]).sin_cos();

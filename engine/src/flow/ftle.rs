@@ -13,7 +13,17 @@ pub struct FtleEstimate {
 
 /// FTLE over `horizon` turnover times, averaged over `tracers` seeded tracers.
 /// (Owned by the statistics work: see issue 4.)
-pub fn finite_time_lyapunov(flow: &dyn Flow, horizon: f64, tracers: usize, seed: u64) -> FtleEstimate {
+pub fn finite_time_lyapunov(
+    flow: &dyn Flow,
+    horizon: f64,
+    tracers: usize,
+    seed: u64,
+) -> FtleEstimate {
     let _ = (flow, seed);
-    FtleEstimate { mean: f64::NAN, std_error: f64::NAN, tracers, horizon }
+    FtleEstimate {
+        mean: f64::NAN,
+        std_error: f64::NAN,
+        tracers,
+        horizon,
+    }
 }

@@ -15,6 +15,10 @@ pub trait Flow: Send + Sync {
     fn velocity(&self, x: [f64; 3], t: f64) -> [f64; 3];
     /// Velocity gradient `g[i][j] = ∂u_i/∂x_j` at `x` and time `t`.
     fn gradient(&self, x: [f64; 3], t: f64) -> [[f64; 3]; 3];
+    /// Velocity and gradient together (flows override this to share work).
+    fn velocity_and_gradient(&self, x: [f64; 3], t: f64) -> ([f64; 3], [[f64; 3]; 3]) {
+        (self.velocity(x, t), self.gradient(x, t))
+    }
     /// True when the flow is zero everywhere, so callers may skip its evaluation.
     fn is_quiescent(&self) -> bool {
         false
@@ -144,7 +148,10 @@ mod tests {
     #[test]
     fn labels_are_normalised_and_match_angles() {
         for row in TABLE_I {
-            let FlowSpec::Abc(c) = FlowSpec::from_label(row.label).unwrap().normalised().unwrap()
+            let FlowSpec::Abc(c) = FlowSpec::from_label(row.label)
+                .unwrap()
+                .normalised()
+                .unwrap()
             else {
                 panic!()
             };
@@ -153,7 +160,13 @@ mod tests {
             };
             for k in 0..3 {
                 // Table I prints four decimals.
-                assert!((c[k] - d[k]).abs() < 2e-3, "{} {k}: {} vs {}", row.label, c[k], d[k]);
+                assert!(
+                    (c[k] - d[k]).abs() < 2e-3,
+                    "{} {k}: {} vs {}",
+                    row.label,
+                    c[k],
+                    d[k]
+                );
             }
         }
         assert!(FlowSpec::from_label("L13").is_err());

@@ -27,7 +27,10 @@ pub struct KnotOptions {
 
 impl Default for KnotOptions {
     fn default() -> Self {
-        Self { closure: Closure::MinimallyInterfering, locate: true }
+        Self {
+            closure: Closure::MinimallyInterfering,
+            locate: true,
+        }
     }
 }
 

@@ -1,0 +1,180 @@
+//! Banded LU with partial pivoting (the scheme of LAPACK's gbtrf/gbtrs), O(N · kl · (kl+ku)).
+//! The fiber's implicit operators are banded with half-widths set by the FD stencils.
+
+/// A square banded matrix, row-major band storage: row i holds columns i−kl ..= i+ku+kl (the
+/// extra kl columns receive fill-in from pivoting).
+#[derive(Clone, Debug)]
+pub struct BandedLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    /// Row stride = kl + ku + kl + 1; entry (i, j) at i*stride + (j + kl − i).
+    data: Vec<f64>,
+    pivots: Vec<usize>,
+    factored: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SingularMatrix {
+    pub row: usize,
+}
+
+impl BandedLu {
+    pub fn new(n: usize, kl: usize, ku: usize) -> Self {
+        let stride = 2 * kl + ku + 1;
+        Self {
+            n,
+            kl,
+            ku,
+            data: vec![0.0; n * stride],
+            pivots: vec![0; n],
+            factored: false,
+        }
+    }
+
+    #[inline]
+    fn stride(&self) -> usize {
+        2 * self.kl + self.ku + 1
+    }
+
+    pub fn clear(&mut self) {
+        self.data.iter_mut().for_each(|x| *x = 0.0);
+        self.factored = false;
+    }
+
+    /// Adds `v` to entry (i, j); |i − j| must lie within the band.
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        debug_assert!(
+            j + self.kl >= i && j <= i + self.ku,
+            "({i},{j}) outside band"
+        );
+        let s = self.stride();
+        self.data[i * s + j + self.kl - i] += v;
+    }
+
+    /// Factorises in place.
+    pub fn factor(&mut self) -> Result<(), SingularMatrix> {
+        let (n, kl) = (self.n, self.kl);
+        let s = self.stride();
+        let width = kl + self.ku; // max column offset above the diagonal after fill-in
+        for k in 0..n {
+            // Pivot search in column k over rows k ..= k+kl.
+            let last = (k + kl).min(n - 1);
+            let mut p = k;
+            let mut best = self.data[k * s + kl].abs();
+            for i in k + 1..=last {
+                let v = self.data[i * s + k + kl - i].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if best == 0.0 || !best.is_finite() {
+                return Err(SingularMatrix { row: k });
+            }
+            self.pivots[k] = p;
+            let jmax = (k + width).min(n - 1);
+            if p != k {
+                for j in k..=jmax {
+                    let (a, b) = (k * s + j + kl - k, p * s + j + kl - p);
+                    self.data.swap(a, b);
+                }
+            }
+            let pivot = self.data[k * s + kl];
+            for i in k + 1..=last {
+                let lik = self.data[i * s + k + kl - i] / pivot;
+                self.data[i * s + k + kl - i] = lik;
+                if lik != 0.0 {
+                    for j in k + 1..=jmax {
+                        let ukj = self.data[k * s + j + kl - k];
+                        self.data[i * s + j + kl - i] -= lik * ukj;
+                    }
+                }
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solves A x = b in place for `M` right-hand sides stored per row.
+    pub fn solve<const M: usize>(&self, b: &mut [[f64; M]]) {
+        assert!(self.factored, "solve before factor");
+        let (n, kl) = (self.n, self.kl);
+        let s = self.stride();
+        let width = kl + self.ku;
+        for k in 0..n {
+            let p = self.pivots[k];
+            if p != k {
+                b.swap(k, p);
+            }
+            let bk = b[k];
+            for i in k + 1..=(k + kl).min(n - 1) {
+                let l = self.data[i * s + k + kl - i];
+                for c in 0..M {
+                    b[i][c] -= l * bk[c];
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let mut acc = b[k];
+            for j in k + 1..=(k + width).min(n - 1) {
+                let u = self.data[k * s + j + kl - k];
+                for c in 0..M {
+                    acc[c] -= u * b[j][c];
+                }
+            }
+            let d = self.data[k * s + kl];
+            for c in 0..M {
+                b[k][c] = acc[c] / d;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn solves_random_banded_system_needing_pivots() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (n, kl, ku) = (60, 3, 4);
+        let mut dense = vec![vec![0.0; n]; n];
+        let mut lu = BandedLu::new(n, kl, ku);
+        for i in 0..n {
+            for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
+                // Zero diagonal forces pivoting.
+                let v = if i == j {
+                    0.0
+                } else {
+                    rng.gen_range(-1.0..1.0)
+                };
+                dense[i][j] = v;
+                lu.add(i, j, v);
+            }
+        }
+        let x: Vec<[f64; 2]> = (0..n).map(|i| [i as f64, (i as f64).sin()]).collect();
+        let mut b: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let mut r = [0.0; 2];
+                for j in 0..n {
+                    r[0] += dense[i][j] * x[j][0];
+                    r[1] += dense[i][j] * x[j][1];
+                }
+                r
+            })
+            .collect();
+        lu.factor().unwrap();
+        lu.solve(&mut b);
+        for i in 0..n {
+            for c in 0..2 {
+                assert!(
+                    (b[i][c] - x[i][c]).abs() < 1e-9 * (1.0 + x[i][c].abs()),
+                    "{i} {c}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,296 @@
+//! Self-contact (Favier eq. 12): F_c^{ij} = F0 (1 − |d|/2r0)² d/|d| for |d| < 2 r0 between grid
+//! points that are distant along the fiber, found with a sorted cell list in O(N log N) per step
+//! (the sort of N keys is negligible next to the rest of a step for N ≤ a few thousand).
+//!
+//! Arc-length exclusion: points closer than π r0 along the fiber never interact. A fiber bent
+//! with radius of curvature R ≥ r0 keeps points further than π r0 apart in arc length at a
+//! chord 2R sin(Δs/2R) ≥ 2 r0 up to Δs = π r0, so the exclusion removes exactly the pairs that
+//! would repel merely because they are neighbours on a smoothly bent fiber. It is also at least
+//! one grid spacing (validation keeps spacing ≤ 2 r0), so adjacent points never interact.
+
+/// Pairwise contact forces and the diagnostics that come with them.
+///
+/// Each pair force is spread along the fiber with a Gaussian of arc-length width σ = max(r0,
+/// 2 ds_max) (normalised so that the total force is kept). A force on a single grid point is
+/// not resolved by the high-order derivatives the tension equation takes of it, and near a
+/// free end the unresolved tangential part stretches the fiber faster than the tension can
+/// respond (measured: L7, λ = 4, Γ = 1e-3 failed at t ≈ 11 for every dt tried without it).
+pub struct ContactModel {
+    pub f0: f64,
+    pub range: f64,
+    pub exclusion: f64,
+    keys: Vec<(u64, u32)>,
+    /// Active pairs (i < j) of the last evaluation.
+    pub pairs: Vec<(u32, u32)>,
+    pub min_distance: f64,
+    /// Per-point contact stiffness Σ_j |∂F/∂d| + F/d of the last evaluation, used by the
+    /// integrator to stabilise the explicit contact force.
+    pub stiffness: Vec<f64>,
+    /// Smoothing kernel: for grid point i, weights over points `kernel_start[i]..` (sum to 1
+    /// against the quadrature weights of the receiving points).
+    kernel_start: Vec<usize>,
+    kernel: Vec<Vec<f64>>,
+    /// Unsmoothed pair forces of the last evaluation.
+    pub(crate) raw: Vec<[f64; 3]>,
+}
+
+const CELL_BITS: u64 = 21;
+const CELL_OFFSET: i64 = 1 << (CELL_BITS - 1);
+
+fn cell_key(c: [i64; 3]) -> u64 {
+    let m = (1u64 << CELL_BITS) - 1;
+    let f = |v: i64| ((v + CELL_OFFSET) as u64) & m;
+    (f(c[0]) << (2 * CELL_BITS)) | (f(c[1]) << CELL_BITS) | f(c[2])
+}
+
+impl ContactModel {
+    pub fn new(f0: f64, radius: f64, s: &[f64]) -> Self {
+        let n = s.len();
+        let ds_max = s.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+        let sigma = radius.max(2.0 * ds_max);
+        let mut kernel_start = Vec::with_capacity(n);
+        let mut kernel = Vec::with_capacity(n);
+        for i in 0..n {
+            let lo = s.partition_point(|&x| x < s[i] - 3.0 * sigma);
+            let hi = s.partition_point(|&x| x <= s[i] + 3.0 * sigma);
+            let w: Vec<f64> = (lo..hi)
+                .map(|k| (-0.5 * ((s[k] - s[i]) / sigma).powi(2)).exp())
+                .collect();
+            let total: f64 = w.iter().sum();
+            kernel_start.push(lo);
+            kernel.push(w.into_iter().map(|x| x / total).collect());
+        }
+        Self {
+            kernel_start,
+            kernel,
+            raw: vec![[0.0; 3]; n],
+            f0,
+            range: 2.0 * radius,
+            exclusion: std::f64::consts::PI * radius,
+            keys: Vec::new(),
+            pairs: Vec::new(),
+            min_distance: f64::INFINITY,
+            stiffness: Vec::new(),
+        }
+    }
+
+    /// Adds contact forces at each point to `force` (which it first zeroes).
+    pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) {
+        let raw_force = &mut self.raw;
+        raw_force.iter_mut().for_each(|f| *f = [0.0; 3]);
+        self.stiffness.clear();
+        self.stiffness.resize(x.len(), 0.0);
+        self.keys.clear();
+        let range = self.range;
+        let cell = |p: [f64; 3]| p.map(|v| (v / range).floor() as i64);
+        self.keys.extend(
+            x.iter()
+                .enumerate()
+                .map(|(i, &p)| (cell_key(cell(p)), i as u32)),
+        );
+        self.keys.sort_unstable();
+        self.pairs.clear();
+        self.min_distance = f64::INFINITY;
+        let r2 = self.range * self.range;
+        for i in 0..x.len() {
+            let c = cell(x[i]);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let key = cell_key([c[0] + dx, c[1] + dy, c[2] + dz]);
+                        let from = self.keys.partition_point(|&(k, _)| k < key);
+                        for &(k, j) in &self.keys[from..] {
+                            if k != key {
+                                break;
+                            }
+                            let j = j as usize;
+                            if j <= i || s[j] - s[i] < self.exclusion {
+                                continue;
+                            }
+                            let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
+                            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                            if d2 >= r2 {
+                                continue;
+                            }
+                            let dist = d2.sqrt();
+                            self.min_distance = self.min_distance.min(dist);
+                            self.pairs.push((i as u32, j as u32));
+                            if dist == 0.0 {
+                                continue; // direction undefined; neighbours will push apart
+                            }
+                            let gap = 1.0 - dist / self.range;
+                            let mag = self.f0 * gap * gap / dist;
+                            let k = 2.0 * self.f0 * gap / self.range + mag;
+                            self.stiffness[i] += k;
+                            self.stiffness[j] += k;
+                            for k in 0..3 {
+                                raw_force[i][k] += mag * d[k];
+                                raw_force[j][k] -= mag * d[k];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        force.iter_mut().for_each(|f| *f = [0.0; 3]);
+        for (i, f) in raw_force.iter().enumerate() {
+            if *f == [0.0; 3] {
+                continue;
+            }
+            let lo = self.kernel_start[i];
+            for (k, w) in self.kernel[i].iter().enumerate() {
+                for c in 0..3 {
+                    force[lo + k][c] += w * f[c];
+                }
+            }
+        }
+        // Cell order must not leak into results: sum order above depends only on the sorted
+        // (cell, index) keys, which are a pure function of the positions.
+    }
+}
+
+/// Signed volume of the tetrahedron (p1, p2, q1, q2).
+fn orientation(p1: [f64; 3], p2: [f64; 3], q1: [f64; 3], q2: [f64; 3]) -> f64 {
+    let a = sub(p2, p1);
+    let b = sub(q1, p1);
+    let c = sub(q2, p1);
+    a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+        + a[2] * (b[0] * c[1] - b[1] * c[0])
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
+    [
+        a[0] + t * (b[0] - a[0]),
+        a[1] + t * (b[1] - a[1]),
+        a[2] + t * (b[2] - a[2]),
+    ]
+}
+
+/// Parameters (u, v) of the closest points of segments p(u) = p1 + u(p2−p1), q(v) likewise.
+fn closest_parameters(p1: [f64; 3], p2: [f64; 3], q1: [f64; 3], q2: [f64; 3]) -> (f64, f64, f64) {
+    let d1 = sub(p2, p1);
+    let d2 = sub(q2, q1);
+    let r = sub(p1, q1);
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let (a, e, f) = (dot(d1, d1), dot(d2, d2), dot(d2, r));
+    let (b, c) = (dot(d1, d2), dot(d1, r));
+    let denom = a * e - b * b;
+    let mut u = if denom > 1e-300 {
+        ((b * f - c * e) / denom).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let mut v = (b * u + f) / e;
+    if v < 0.0 {
+        v = 0.0;
+        u = (-c / a).clamp(0.0, 1.0);
+    } else if v > 1.0 {
+        v = 1.0;
+        u = ((b - c) / a).clamp(0.0, 1.0);
+    }
+    let pu = lerp(p1, p2, u);
+    let qv = lerp(q1, q2, v);
+    let g = sub(pu, qv);
+    (u, v, dot(g, g).sqrt())
+}
+
+/// Detects a strand passage between two states of the polyline, for the segments next to the
+/// given point pairs (a crossing needs endpoints within 2 r0 when segments are ≤ 2 r0 long).
+/// Returns the first crossing segment pair (lowest indices first).
+pub fn find_crossing(
+    before: &[[f64; 3]],
+    after: &[[f64; 3]],
+    candidate_pairs: &[(u32, u32)],
+) -> Option<(usize, usize)> {
+    let n = before.len();
+    let mut found: Option<(usize, usize)> = None;
+    for &(pi, pj) in candidate_pairs {
+        let (pi, pj) = (pi as usize, pj as usize);
+        for a in pi.saturating_sub(1)..=pi.min(n - 2) {
+            for b in pj.saturating_sub(1)..=pj.min(n - 2) {
+                if b < a + 2 {
+                    continue;
+                }
+                let v0 = orientation(before[a], before[a + 1], before[b], before[b + 1]);
+                let v1 = orientation(after[a], after[a + 1], after[b], after[b + 1]);
+                if v0 == 0.0 || v0 * v1 >= 0.0 {
+                    continue;
+                }
+                // At the coplanar instant the segments either intersect or pass beside.
+                let tau = v0 / (v0 - v1);
+                let at = |k: usize| lerp(before[k], after[k], tau);
+                let (u, v, dist) = closest_parameters(at(a), at(a + 1), at(b), at(b + 1));
+                let moved = [a, a + 1, b, b + 1]
+                    .iter()
+                    .map(|&k| {
+                        let d = sub(after[k], before[k]);
+                        (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+                    })
+                    .fold(0.0, f64::max);
+                if u > 0.0 && u < 1.0 && v > 0.0 && v < 1.0 && dist <= 2.0 * moved {
+                    let pair = (a, b);
+                    if found.is_none_or(|f| pair < f) {
+                        found = Some(pair);
+                    }
+                }
+            }
+        }
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_follows_the_quadratic_law_and_excludes_neighbours() {
+        // Two points 0.01 apart in space but far apart along the fiber (grid spacing ≫ σ
+        // keeps the smoothing kernel on one point).
+        let s = [0.0, 0.5, 1.0];
+        let mut c = ContactModel::new(1e3, 0.01, &s);
+        let x = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.01, 0.0, 0.0]];
+        let mut f = [[0.0; 3]; 3];
+        c.forces(&x, &s, &mut f);
+        let expected = 1e3 * (1.0 - 0.01 / 0.02_f64).powi(2);
+        assert!((c.raw[0][0] + expected).abs() < 1e-9 && (c.raw[2][0] - expected).abs() < 1e-9);
+        assert_eq!(c.pairs.len(), 1);
+        // Smoothing along the fiber keeps the total force (zero: action = reaction) and
+        // the force on each side of the pair.
+        let total: f64 = f.iter().map(|v| v[0]).sum();
+        assert!(total.abs() < 1e-9, "{total}");
+        // Within the exclusion length: no force.
+        let s = [0.0, 0.5, 0.02];
+        let mut c = ContactModel::new(1e3, 0.01, &s);
+        c.forces(&x, &s, &mut f);
+        assert!(c.pairs.is_empty() && f[0] == [0.0; 3]);
+    }
+
+    #[test]
+    fn detects_a_strand_passage_and_not_a_near_miss() {
+        // Segment 0–1 along x at z = +h before and z = −h after; segment 2–3 along y at z = 0.
+        let h = 0.004;
+        let before = [
+            [-0.01, 0.0, h],
+            [0.01, 0.0, h],
+            [0.0, -0.01, 0.0],
+            [0.0, 0.01, 0.0],
+        ];
+        let mut after = before;
+        after[0][2] = -h;
+        after[1][2] = -h;
+        assert_eq!(find_crossing(&before, &after, &[(0, 3)]), Some((0, 2)));
+        // Same motion but shifted sideways so the segments pass beside each other.
+        let mut b2 = before;
+        let mut a2 = after;
+        for p in [0, 1] {
+            b2[p][1] += 0.05;
+            a2[p][1] += 0.05;
+        }
+        assert_eq!(find_crossing(&b2, &a2, &[(0, 3)]), None);
+    }
+}

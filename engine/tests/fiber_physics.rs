@@ -1,0 +1,455 @@
+//! Physics of the fiber integrator against analytic results and measured convergence orders.
+
+use engine::fiber::*;
+use engine::flow::FlowSpec;
+
+fn scene(flow: FlowSpec, physics: Physics, numerics: Numerics, initial: Initial) -> SceneSpec {
+    SceneSpec {
+        flow,
+        physics,
+        numerics,
+        initial,
+    }
+}
+
+fn quiet(stokes: f64, rigidity: f64, length: f64) -> Physics {
+    Physics {
+        stokes,
+        rigidity,
+        length,
+        radius: 0.01,
+        contact_force: None,
+        penalty: 1e3,
+    }
+}
+
+/// Projection of y(s) on free–free mode `beta` (trapezoid quadrature on the grid).
+fn modal_amplitude(s: &[f64], x: &[[f64; 3]], beta: f64, length: f64) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..s.len() - 1 {
+        let h = s[i + 1] - s[i];
+        for j in [i, i + 1] {
+            let p = free_free_mode(beta, length, s[j]).0;
+            num += 0.5 * h * x[j][1] * p;
+            den += 0.5 * h * p * p;
+        }
+    }
+    num / den
+}
+
+/// Test 1: decay rates of the first three free–free modes match the slow root of
+/// St r² + r + Γ k⁴ = 0, within 1 %, for St = 0 and St = 1e-2.
+#[test]
+fn free_free_modes_relax_at_the_beam_rates() {
+    for (stokes, dt) in [(0.0, 1e-3), (1e-2, 2e-3)] {
+        for mode in 1..=3 {
+            let (gamma, length) = (1e-3, 1.0);
+            let spec = scene(
+                FlowSpec::None,
+                quiet(stokes, gamma, length),
+                Numerics {
+                    points: 64,
+                    dt,
+                    ..Numerics::default()
+                },
+                Initial::Mode {
+                    mode,
+                    amplitude: 1e-3,
+                },
+            );
+            let beta = free_free_wavenumber(mode);
+            let g = gamma * (beta / length).powi(4);
+            let r = if stokes > 0.0 {
+                (-1.0 + (1.0 - 4.0 * stokes * g).sqrt()) / (2.0 * stokes)
+            } else {
+                -g
+            };
+            let mut sim = Simulation::new(&spec, 1, 100.0).unwrap();
+            // Wait for the fast root (−1/St) to die out, then fit over two e-folds.
+            let t1 = 0.3_f64.max(0.3 / -r).min(1.0);
+            sim.run_sampled(t1, &mut |_| true).unwrap();
+            let (ta, a1) = (
+                sim.time(),
+                modal_amplitude(sim.arclength(), sim.positions(), beta, length),
+            );
+            sim.run_sampled(t1 + 2.0 / -r, &mut |_| true).unwrap();
+            let a2 = modal_amplitude(sim.arclength(), sim.positions(), beta, length);
+            let rate = (a2 / a1).ln() / (sim.time() - ta);
+            let rel = (rate - r).abs() / r.abs();
+            assert!(
+                rel < 0.01,
+                "St={stokes} mode {mode}: rate {rate:.5} vs {r:.5} (rel {rel:.2e})"
+            );
+            assert!(sim.worst_diagnostics().length_error < 1e-6);
+        }
+    }
+}
+
+/// Test 2: a straight fiber at rest in a uniform flow: the normal velocity relaxes at rate
+/// 1/St, the tangential at 1/(2 St). The fiber lies along x; the flow has both components.
+#[test]
+fn uniform_flow_relaxation_rates() {
+    let st = 1e-2;
+    let u = [0.6, 0.0, 0.8];
+    let spec = scene(
+        FlowSpec::Uniform(u),
+        quiet(st, 1e-2, 1.0),
+        Numerics {
+            points: 32,
+            dt: 2e-4,
+            bdf_order: 2,
+            ..Numerics::default()
+        },
+        Initial::Mode {
+            mode: 1,
+            amplitude: 0.0,
+        },
+    );
+    let mut sim = Simulation::new(&spec, 0, 1000.0).unwrap();
+    for t in [0.5 * st, st, 2.0 * st] {
+        sim.run_sampled(t, &mut |_| true).unwrap();
+        let v = sim.velocities();
+        let mean = |k: usize| v.iter().map(|p| p[k]).sum::<f64>() / v.len() as f64;
+        let normal = u[2] * (1.0 - (-t / st).exp());
+        let tangential = u[0] * (1.0 - (-t / (2.0 * st)).exp());
+        assert!(
+            (mean(2) - normal).abs() < 1e-3 * u[2],
+            "normal at t={t}: {} vs {normal}",
+            mean(2)
+        );
+        assert!(
+            (mean(0) - tangential).abs() < 1e-3 * u[0],
+            "tangential at t={t}: {} vs {tangential}",
+            mean(0)
+        );
+    }
+}
+
+/// Test 3: a very stiff fiber in a rigid-rotation linear flow turns with it; length is kept.
+#[test]
+fn stiff_fiber_rotates_rigidly() {
+    let omega = 1.0;
+    let g = [[0.0, -omega, 0.0], [omega, 0.0, 0.0], [0.0, 0.0, 0.0]];
+    for stokes in [0.0, 1e-2] {
+        let spec = scene(
+            FlowSpec::Linear(g),
+            quiet(stokes, 10.0, 1.0),
+            Numerics {
+                points: 48,
+                dt: 2e-3,
+                ..Numerics::default()
+            },
+            Initial::Mode {
+                mode: 1,
+                amplitude: 0.0,
+            },
+        );
+        let mut sim = Simulation::new(&spec, 0, 10.0).unwrap();
+        let x0 = sim.positions().to_vec();
+        let t = 1.0;
+        sim.run_sampled(t, &mut |_| true).unwrap();
+        // With inertia the fiber lags the flow by ≈ St ω at steady rotation.
+        let angle = omega * t
+            - if stokes > 0.0 {
+                (stokes * omega).atan()
+            } else {
+                0.0
+            };
+        let (c, s) = (angle.cos(), angle.sin());
+        let err = x0
+            .iter()
+            .zip(sim.positions())
+            .map(|(p, q)| {
+                ((c * p[0] - s * p[1] - q[0]).powi(2)
+                    + (s * p[0] + c * p[1] - q[1]).powi(2)
+                    + q[2].powi(2))
+                .sqrt()
+            })
+            .fold(0.0, f64::max);
+        let tol = if stokes > 0.0 { 2e-3 } else { 1e-5 };
+        assert!(
+            err < tol,
+            "St={stokes}: max deviation from rigid rotation {err:.2e}"
+        );
+        // BDF3 chords of the rotation shorten the fiber at O(dt³) per unit time.
+        assert!(
+            sim.worst_diagnostics().length_error < 1e-5,
+            "{:?}",
+            sim.worst_diagnostics()
+        );
+    }
+}
+
+/// Space convergence: end-point position at a short time in flow L7, versus a fine grid.
+#[test]
+fn space_convergence_matches_fd_order() {
+    for order in [2, 4, 6] {
+        let run = |n: usize| {
+            let spec = scene(
+                FlowSpec::from_label("L7").unwrap(),
+                quiet(0.0, 1e-2, 1.0),
+                Numerics {
+                    points: n,
+                    dt: 2e-4,
+                    fd_order: order,
+                    ..Numerics::default()
+                },
+                Initial::Mode {
+                    mode: 2,
+                    amplitude: 0.05,
+                },
+            );
+            let mut sim = Simulation::new(&spec, 0, 20.0).unwrap();
+            sim.run_sampled(0.05, &mut |_| true).unwrap();
+            let x = sim.positions();
+            [x[0], x[n - 1]]
+        };
+        let reference = run(160);
+        let err = |n: usize| {
+            let r = run(n);
+            (0..2)
+                .flat_map(|e| (0..3).map(move |k| (e, k)))
+                .map(|(e, k)| (r[e][k] - reference[e][k]).abs())
+                .fold(0.0, f64::max)
+        };
+        let ns = [20, 28, 40];
+        let errs: Vec<f64> = ns.iter().map(|&n| err(n)).collect();
+        let slope = fit_slope(
+            &ns.map(|n| (n as f64).ln()),
+            &errs.iter().map(|e| e.ln()).collect::<Vec<_>>(),
+        );
+        assert!(
+            (-slope - order as f64).abs() < 0.5 || -slope > order as f64,
+            "fd_order {order}: observed {:.2} ({errs:?})",
+            -slope
+        );
+    }
+}
+
+fn fit_slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Time convergence: overdamped relaxation of mode 3 started from an exact (smooth) history,
+/// so that the start-up does not pollute the observed order; versus a fine-dt reference.
+#[test]
+fn time_convergence_matches_bdf_order() {
+    let (gamma, length, n) = (1e-3, 1.0, 48);
+    let beta = free_free_wavenumber(3);
+    let r = -gamma * (beta / length).powi(4);
+    for order in 1..=3 {
+        let run = |dt: f64| {
+            let spec = scene(
+                FlowSpec::None,
+                quiet(0.0, gamma, length),
+                Numerics {
+                    points: n,
+                    dt,
+                    bdf_order: order,
+                    ..Numerics::default()
+                },
+                Initial::Mode {
+                    mode: 3,
+                    amplitude: 1e-3,
+                },
+            );
+            let sim = Simulation::new(&spec, 0, 1.0 / dt).unwrap();
+            let shape: Vec<[f64; 3]> = sim.positions().to_vec();
+            let mut cp = sim.checkpoint();
+            let level = |j: usize| -> Vec<[f64; 3]> {
+                let f = (-r * j as f64 * dt).exp();
+                shape.iter().map(|p| [p[0], p[1] * f, p[2]]).collect()
+            };
+            let vel = |j: usize| -> Vec<[f64; 3]> {
+                let f = (-r * j as f64 * dt).exp();
+                shape.iter().map(|p| [0.0, r * p[1] * f, 0.0]).collect()
+            };
+            cp.x = History {
+                levels: (0..order).map(level).collect(),
+            };
+            cp.v = History {
+                levels: (0..order).map(vel).collect(),
+            };
+            cp.explicit = History {
+                levels: vec![vec![[0.0; 3]; n]; order - 1],
+            };
+            cp.tension = History {
+                levels: vec![vec![0.0; n]; order - 1],
+            };
+            let mut sim = Simulation::restore(&spec, &cp, 1.0 / dt).unwrap();
+            sim.run_sampled(0.2, &mut |_| true).unwrap();
+            modal_amplitude(sim.arclength(), sim.positions(), beta, length)
+        };
+        let reference = run(0.2 / 1600.0);
+        let dts = [0.2 / 25.0, 0.2 / 50.0, 0.2 / 100.0];
+        let errs: Vec<f64> = dts.iter().map(|&dt| (run(dt) - reference).abs()).collect();
+        let slope = fit_slope(
+            &dts.map(f64::ln),
+            &errs.iter().map(|e| e.ln()).collect::<Vec<_>>(),
+        );
+        assert!(
+            (slope - order as f64).abs() < 0.5,
+            "BDF{order}: observed {slope:.2} ({errs:?})"
+        );
+    }
+}
+
+fn l7_scene(length: f64, points: usize) -> SceneSpec {
+    scene(
+        FlowSpec::from_label("L7").unwrap(),
+        Physics {
+            length,
+            ..Physics::default()
+        },
+        Numerics {
+            points,
+            ..Numerics::default()
+        },
+        Initial::RandomStraight,
+    )
+}
+
+/// Test 6: same seed → bit-identical trajectory; checkpoint/restore → bit-identical continuation.
+#[test]
+fn determinism_and_checkpoint_restore() {
+    let spec = l7_scene(2.0, 128);
+    let run = |until: f64| {
+        let mut sim = Simulation::new(&spec, 42, 4.0).unwrap();
+        sim.run_sampled(until, &mut |_| true).unwrap();
+        sim
+    };
+    let a = run(2.0);
+    let b = run(2.0);
+    assert_eq!(a.positions(), b.positions());
+    let half = run(1.0);
+    // Round-trip through JSON, as the runner stores it.
+    let text = serde_json::to_string(&half.checkpoint()).unwrap();
+    let cp: Checkpoint = serde_json::from_str(&text).unwrap();
+    let mut resumed = Simulation::restore(&spec, &cp, 4.0).unwrap();
+    resumed.run_sampled(2.0, &mut |_| true).unwrap();
+    assert_eq!(resumed.positions(), a.positions());
+    assert_eq!(resumed.time(), a.time());
+    let other = Simulation::new(&spec, 43, 4.0).unwrap();
+    assert_ne!(
+        other.positions(),
+        Simulation::new(&spec, 42, 4.0).unwrap().positions()
+    );
+}
+
+/// Test 7: extremes give a valid run or a typed error — never NaN in the output.
+#[test]
+fn extremes_are_valid_or_typed_errors() {
+    let cases = [
+        (
+            "Γ=1e-5",
+            Physics {
+                rigidity: 1e-5,
+                length: 2.0,
+                ..Physics::default()
+            },
+            128,
+        ),
+        (
+            "Γ=10",
+            Physics {
+                rigidity: 10.0,
+                length: 2.0,
+                ..Physics::default()
+            },
+            128,
+        ),
+        (
+            "λ=0.5",
+            Physics {
+                length: 0.5,
+                ..Physics::default()
+            },
+            64,
+        ),
+        (
+            "λ=12",
+            Physics {
+                length: 12.0,
+                ..Physics::default()
+            },
+            768,
+        ),
+        (
+            "St=0",
+            Physics {
+                stokes: 0.0,
+                length: 2.0,
+                ..Physics::default()
+            },
+            128,
+        ),
+        (
+            "St=1",
+            Physics {
+                stokes: 1.0,
+                length: 2.0,
+                ..Physics::default()
+            },
+            128,
+        ),
+    ];
+    for (name, physics, points) in cases {
+        // St = 1 with BDF3 would need dt ≥ St/6; BDF2 (A-stable) with a small step instead.
+        let (dt, bdf_order) = if physics.stokes >= 1.0 {
+            (1e-2, 2)
+        } else {
+            (2e-3, 3)
+        };
+        let spec = scene(
+            FlowSpec::from_label("L7").unwrap(),
+            physics,
+            Numerics {
+                points,
+                dt,
+                bdf_order,
+                ..Numerics::default()
+            },
+            Initial::RandomStraight,
+        );
+        let mut sim = Simulation::new(&spec, 5, 4.0).unwrap();
+        let mut finite = true;
+        let result = sim.run_sampled(3.0, &mut |s| {
+            finite &= s.positions.iter().all(|p| p.iter().all(|v| v.is_finite()));
+            true
+        });
+        assert!(finite, "{name}: a sample contained a non-finite value");
+        match result {
+            Ok(()) => assert!(
+                sim.worst_diagnostics().length_error < 1e-3,
+                "{name}: {:?}",
+                sim.worst_diagnostics()
+            ),
+            Err(FiberError::Unstable { .. }) | Err(FiberError::SelfCrossing { .. }) => {}
+            Err(e) => panic!("{name}: unexpected error {e}"),
+        }
+    }
+}
+
+/// BDF3 with inertia and dt < St/6 is rejected with an error naming `dt`.
+#[test]
+fn unstable_bdf3_window_is_rejected() {
+    let spec = scene(
+        FlowSpec::None,
+        quiet(1e-2, 1e-3, 1.0),
+        Numerics {
+            points: 32,
+            dt: 1e-3,
+            bdf_order: 3,
+            ..Numerics::default()
+        },
+        Initial::RandomStraight,
+    );
+    match Simulation::new(&spec, 0, 4.0) {
+        Err(FiberError::InvalidSetting { field, .. }) => assert_eq!(field, "dt"),
+        other => panic!("expected an InvalidSetting error, got {:?}", other.err()),
+    }
+}
