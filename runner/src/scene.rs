@@ -177,7 +177,7 @@ pub fn parse_contact(v: &Value) -> Result<Option<f64>, KeyError> {
         return Ok(None); // YAML 1.1 readers may turn `off` into false
     }
     match v.as_f64() {
-        Some(f) if f == 0.0 => Ok(None),
+        Some(0.0) => Ok(None),
         Some(f) => positive(key, f).map(Some),
         None => Err(KeyError::new(key, "expected a number or `off`")),
     }
