@@ -21,7 +21,7 @@ fn main() {
         numerics: Numerics {
             points,
             dt,
-            bdf_order: g(6, 3.0) as usize,
+            bdf_order: g(6, 2.0) as usize,
             ..Numerics::default()
         },
         initial: Initial::RandomStraight,

@@ -59,7 +59,7 @@ impl BandedLu {
         let s = self.stride();
         let width = kl + self.ku; // max column offset above the diagonal after fill-in
         for k in 0..n {
-            // Pivot search in column k over rows k ..= k+kl.
+            // Pivot search in column k over rows k ..= k+kl; entry (i, k) sits at offset k+kl−i.
             let last = (k + kl).min(n - 1);
             let mut p = k;
             let mut best = self.data[k * s + kl].abs();
@@ -75,20 +75,26 @@ impl BandedLu {
             }
             self.pivots[k] = p;
             let jmax = (k + width).min(n - 1);
+            let cols = jmax - k + 1;
             if p != k {
-                for j in k..=jmax {
-                    let (a, b) = (k * s + j + kl - k, p * s + j + kl - p);
-                    self.data.swap(a, b);
-                }
+                // Columns k..=jmax of rows k and p: offsets kl.. in row k, kl+k−p.. in row p.
+                let (head, tail) = self.data.split_at_mut(p * s);
+                let row_k = &mut head[k * s + kl..k * s + kl + cols];
+                let row_p = &mut tail[kl + k - p..kl + k - p + cols];
+                row_k.swap_with_slice(row_p);
             }
             let pivot = self.data[k * s + kl];
+            let (head, tail) = self.data.split_at_mut((k + 1) * s);
+            let u_row = &head[k * s + kl + 1..k * s + kl + cols];
             for i in k + 1..=last {
-                let lik = self.data[i * s + k + kl - i] / pivot;
-                self.data[i * s + k + kl - i] = lik;
+                let base = (i - k - 1) * s;
+                let at = base + k + kl - i;
+                let lik = tail[at] / pivot;
+                tail[at] = lik;
                 if lik != 0.0 {
-                    for j in k + 1..=jmax {
-                        let ukj = self.data[k * s + j + kl - k];
-                        self.data[i * s + j + kl - i] -= lik * ukj;
+                    let target = &mut tail[at + 1..at + cols];
+                    for (t, u) in target.iter_mut().zip(u_row) {
+                        *t -= lik * u;
                     }
                 }
             }
@@ -118,10 +124,11 @@ impl BandedLu {
         }
         for k in (0..n).rev() {
             let mut acc = b[k];
-            for j in k + 1..=(k + width).min(n - 1) {
-                let u = self.data[k * s + j + kl - k];
+            let jmax = (k + width).min(n - 1);
+            let row = &self.data[k * s + kl + 1..k * s + kl + 1 + (jmax - k)];
+            for (u, bj) in row.iter().zip(&b[k + 1..=jmax]) {
                 for c in 0..M {
-                    acc[c] -= u * b[j][c];
+                    acc[c] -= u * bj[c];
                 }
             }
             let d = self.data[k * s + kl];

@@ -1,6 +1,7 @@
 //! Self-contact (Favier eq. 12): F_c^{ij} = F0 (1 − |d|/2r0)² d/|d| for |d| < 2 r0 between grid
-//! points that are distant along the fiber, found with a sorted cell list in O(N log N) per step
-//! (the sort of N keys is negligible next to the rest of a step for N ≤ a few thousand).
+//! points that are distant along the fiber. Candidate pairs come from a sorted cell list with a
+//! Verlet skin (rebuilt only when some point has moved half the skin), so a step costs O(N) for
+//! the displacement check plus the candidates, and a rebuild O(N log N).
 //!
 //! Arc-length exclusion: points closer than π r0 along the fiber never interact. A fiber bent
 //! with radius of curvature R ≥ r0 keeps points further than π r0 apart in arc length at a
@@ -19,13 +20,16 @@ pub struct ContactModel {
     pub f0: f64,
     pub range: f64,
     pub exclusion: f64,
+    /// Verlet skin: candidates are kept within range + skin.
+    pub skin: f64,
     keys: Vec<(u64, u32)>,
+    candidates: Vec<(u32, u32)>,
+    reference: Vec<[f64; 3]>,
+    /// Number of candidate-list rebuilds (for the benchmark's breakdown).
+    pub rebuilds: u64,
     /// Active pairs (i < j) of the last evaluation.
     pub pairs: Vec<(u32, u32)>,
     pub min_distance: f64,
-    /// Per-point contact stiffness Σ_j |∂F/∂d| + F/d of the last evaluation, used by the
-    /// integrator to stabilise the explicit contact force.
-    pub stiffness: Vec<f64>,
     /// Smoothing kernel: for grid point i, weights over points `kernel_start[i]..` (sum to 1
     /// against the quadrature weights of the receiving points).
     kernel_start: Vec<usize>,
@@ -67,72 +71,52 @@ impl ContactModel {
             f0,
             range: 2.0 * radius,
             exclusion: std::f64::consts::PI * radius,
+            skin: 2.0 * radius,
             keys: Vec::new(),
+            candidates: Vec::new(),
+            reference: Vec::new(),
+            rebuilds: 0,
             pairs: Vec::new(),
             min_distance: f64::INFINITY,
-            stiffness: Vec::new(),
         }
     }
 
-    /// Adds contact forces at each point to `force` (which it first zeroes).
+    /// Contact forces at each point (overwrites `force`).
     pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) {
+        if self.needs_rebuild(x) {
+            self.rebuild(x, s);
+        }
         let raw_force = &mut self.raw;
         raw_force.iter_mut().for_each(|f| *f = [0.0; 3]);
-        self.stiffness.clear();
-        self.stiffness.resize(x.len(), 0.0);
-        self.keys.clear();
-        let range = self.range;
-        let cell = |p: [f64; 3]| p.map(|v| (v / range).floor() as i64);
-        self.keys.extend(
-            x.iter()
-                .enumerate()
-                .map(|(i, &p)| (cell_key(cell(p)), i as u32)),
-        );
-        self.keys.sort_unstable();
         self.pairs.clear();
         self.min_distance = f64::INFINITY;
         let r2 = self.range * self.range;
-        for i in 0..x.len() {
-            let c = cell(x[i]);
-            for dx in -1..=1 {
-                for dy in -1..=1 {
-                    for dz in -1..=1 {
-                        let key = cell_key([c[0] + dx, c[1] + dy, c[2] + dz]);
-                        let from = self.keys.partition_point(|&(k, _)| k < key);
-                        for &(k, j) in &self.keys[from..] {
-                            if k != key {
-                                break;
-                            }
-                            let j = j as usize;
-                            if j <= i || s[j] - s[i] < self.exclusion {
-                                continue;
-                            }
-                            let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
-                            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                            if d2 >= r2 {
-                                continue;
-                            }
-                            let dist = d2.sqrt();
-                            self.min_distance = self.min_distance.min(dist);
-                            self.pairs.push((i as u32, j as u32));
-                            if dist == 0.0 {
-                                continue; // direction undefined; neighbours will push apart
-                            }
-                            let gap = 1.0 - dist / self.range;
-                            let mag = self.f0 * gap * gap / dist;
-                            let k = 2.0 * self.f0 * gap / self.range + mag;
-                            self.stiffness[i] += k;
-                            self.stiffness[j] += k;
-                            for k in 0..3 {
-                                raw_force[i][k] += mag * d[k];
-                                raw_force[j][k] -= mag * d[k];
-                            }
-                        }
-                    }
-                }
+        // Sorted candidate order fixes the summation order, so results do not depend on when
+        // the list was last rebuilt (a restored run rebuilds at a different step).
+        for &(i, j) in &self.candidates {
+            let (i, j) = (i as usize, j as usize);
+            let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
+            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if d2 >= r2 {
+                continue;
+            }
+            let dist = d2.sqrt();
+            self.min_distance = self.min_distance.min(dist);
+            self.pairs.push((i as u32, j as u32));
+            if dist == 0.0 {
+                continue; // direction undefined; neighbours will push apart
+            }
+            let gap = 1.0 - dist / self.range;
+            let mag = self.f0 * gap * gap / dist;
+            for k in 0..3 {
+                raw_force[i][k] += mag * d[k];
+                raw_force[j][k] -= mag * d[k];
             }
         }
         force.iter_mut().for_each(|f| *f = [0.0; 3]);
+        if self.pairs.is_empty() {
+            return;
+        }
         for (i, f) in raw_force.iter().enumerate() {
             if *f == [0.0; 3] {
                 continue;
@@ -144,8 +128,62 @@ impl ContactModel {
                 }
             }
         }
-        // Cell order must not leak into results: sum order above depends only on the sorted
-        // (cell, index) keys, which are a pure function of the positions.
+    }
+
+    /// Verlet criterion: the candidate list stays complete while no point has moved more than
+    /// half the skin since it was built.
+    fn needs_rebuild(&self, x: &[[f64; 3]]) -> bool {
+        if self.reference.len() != x.len() {
+            return true;
+        }
+        let limit = 0.25 * self.skin * self.skin;
+        x.iter().zip(&self.reference).any(|(p, q)| {
+            let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > limit
+        })
+    }
+
+    /// Candidate pairs within range + skin, from a sorted cell list (cells of that size).
+    fn rebuild(&mut self, x: &[[f64; 3]], s: &[f64]) {
+        let size = self.range + self.skin;
+        let cell = |p: [f64; 3]| p.map(|v| (v / size).floor() as i64);
+        self.keys.clear();
+        self.keys.extend(
+            x.iter()
+                .enumerate()
+                .map(|(i, &p)| (cell_key(cell(p)), i as u32)),
+        );
+        self.keys.sort_unstable();
+        self.candidates.clear();
+        let r2 = size * size;
+        for i in 0..x.len() {
+            let c = cell(x[i]);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    // z is the lowest field of the key: the three z-neighbours are one run.
+                    let lo = cell_key([c[0] + dx, c[1] + dy, c[2] - 1]);
+                    let hi = cell_key([c[0] + dx, c[1] + dy, c[2] + 1]);
+                    let from = self.keys.partition_point(|&(k, _)| k < lo);
+                    for &(k, j) in &self.keys[from..] {
+                        if k > hi {
+                            break;
+                        }
+                        let j = j as usize;
+                        if j <= i || s[j] - s[i] < self.exclusion {
+                            continue;
+                        }
+                        let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
+                        if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < r2 {
+                            self.candidates.push((i as u32, j as u32));
+                        }
+                    }
+                }
+            }
+        }
+        self.candidates.sort_unstable();
+        self.reference.clear();
+        self.reference.extend_from_slice(x);
+        self.rebuilds += 1;
     }
 }
 

@@ -46,7 +46,11 @@ pub struct Numerics {
     pub points: usize,
     /// Finite-difference order: 2, 4 or 6 (default 6).
     pub fd_order: usize,
-    /// BDF/extrapolation order: 1, 2 or 3 (default 3).
+    /// BDF/extrapolation order: 1, 2 or 3. Default 2, measured: BDF2 is A-stable and runs L7,
+    /// λ = 4, Γ = 1e-3 with contact at dt = 2e-3 for 100 turnover times (length error 1.4e-5);
+    /// BDF3 (order 3 in the convergence tests) is only A(α)-stable: with St > 0 it needs
+    /// dt ≥ St/6 for the bending oscillations, and above that the explicit contact force
+    /// destabilises it (failed at t ≈ 10 in the same run). Use 3 for smooth, contact-free work.
     pub bdf_order: usize,
     /// Requested time step (turnover times). The effective step is the largest dt' ≤ dt that
     /// divides the sample interval, so samples fall exactly on steps.
@@ -63,7 +67,7 @@ impl Default for Numerics {
         Self {
             points: 256,
             fd_order: 6,
-            bdf_order: 3,
+            bdf_order: 2,
             dt: 2e-3,
             grid_clustering: 0.25,
             max_length_error: 1e-2,

@@ -87,7 +87,6 @@ struct Scratch {
     rhs: Vec<[f64; 3]>,
     sum_x: Vec<[f64; 3]>,
     sum_v: Vec<[f64; 3]>,
-    x_star: Vec<[f64; 3]>,
     t: Vec<[f64; 1]>,
     t_star: Vec<f64>,
     t_s: Vec<f64>,
@@ -111,7 +110,6 @@ impl Scratch {
             rhs: z3.clone(),
             sum_x: z3.clone(),
             sum_v: z3.clone(),
-            x_star: z3.clone(),
             t: vec![[0.0]; n],
             t_star: vec![0.0; n],
             t_s: vec![0.0; n],
@@ -134,7 +132,6 @@ pub struct Simulation {
     contact: Option<ContactModel>,
     implicit_lu: BandedLu,
     tension_lu: BandedLu,
-    band: usize,
     state: Checkpoint,
     scratch: Scratch,
     timers: StageTimers,
@@ -259,7 +256,32 @@ impl Simulation {
             quad[i + 1] += 0.5 * h;
         }
         let ops = Derivatives::new(&s, num.fd_order);
-        let band = ops.d.iter().map(|d| d.width).max().unwrap_or(1);
+        // Exact band half-widths of the two operators, from the stencil rows they use.
+        let bands = |rows: &[(usize, &super::fd::Stencil, usize)]| {
+            rows.iter().fold((0, 0), |(kl, ku), &(row, op, at)| {
+                let (lo, _) = op.row(at);
+                (
+                    kl.max(row.saturating_sub(lo)),
+                    ku.max((lo + op.width - 1).saturating_sub(row)),
+                )
+            })
+        };
+        let [o1, o2, o3, o4] = &ops.d;
+        let mut implicit_rows = vec![
+            (0, o2, 0),
+            (1, o3, 0),
+            (n - 2, o3, n - 1),
+            (n - 1, o2, n - 1),
+        ];
+        let mut tension_rows = Vec::new();
+        for i in 1..n - 1 {
+            if (2..n - 2).contains(&i) {
+                implicit_rows.extend([(i, o4, i), (i, o2, i), (i, o1, i)]);
+            }
+            tension_rows.push((i, o2, i));
+        }
+        let (ikl, iku) = bands(&implicit_rows);
+        let (tkl, tku) = bands(&tension_rows);
         let interval = 1.0 / samples_per_time;
         let steps_per_sample = (interval / num.dt * (1.0 - 1e-12)).ceil().max(1.0) as u64;
         let dt = interval / steps_per_sample as f64;
@@ -275,9 +297,8 @@ impl Simulation {
             dt,
             steps_per_sample,
             contact,
-            implicit_lu: BandedLu::new(n, band - 1, band - 1),
-            tension_lu: BandedLu::new(n, band - 1, band - 1),
-            band,
+            implicit_lu: BandedLu::new(n, ikl, iku),
+            tension_lu: BandedLu::new(n, tkl, tku),
             state: Checkpoint {
                 step: 0,
                 next_sample: 0,
@@ -494,7 +515,9 @@ impl Simulation {
             diagnostics: self.state.worst.clone(),
         })?;
         self.tension_lu.solve(&mut sc.t);
-        let tension: Vec<f64> = sc.t.iter().map(|t| t[0]).collect();
+        for (o, t) in sc.t_s.iter_mut().zip(&sc.t) {
+            *o = t[0]; // t_s is free until step 6: reuse it to hand T^n to the history
+        }
         self.timers.tension += clock.elapsed().as_secs_f64();
 
         // 5. Explicit terms.
@@ -514,7 +537,7 @@ impl Simulation {
         }
         let depth = self.numerics.bdf_order;
         self.state.explicit.push_from(&sc.e, depth);
-        self.state.tension.push_from(&tension, depth);
+        self.state.tension.push_from(&sc.t_s, depth);
 
         // 6. Extrapolations and BDF sums.
         combine3(&self.state.explicit, b, &mut sc.e);
@@ -537,20 +560,6 @@ impl Simulation {
         let lu = &mut self.implicit_lu;
         lu.clear();
         let [d1, d2, d3, d4] = &self.ops.d;
-        // Contact stiffness c_i enters as c_i (X^{n+1} − X*) with X* the order-k extrapolation:
-        // consistent to the scheme's order, and it damps the stiff explicit contact spring.
-        if let Some(c) = &self.contact {
-            combine3(&self.state.x, b, &mut sc.x_star);
-            for i in 2..n - 2 {
-                let k = c.stiffness[i];
-                if k > 0.0 {
-                    lu.add(i, i, k);
-                    for d in 0..3 {
-                        sc.e[i][d] += k * sc.x_star[i][d];
-                    }
-                }
-            }
-        }
         for i in 2..n - 2 {
             lu.add(i, i, c0);
             let (lo, w) = d4.row(i);
@@ -588,14 +597,13 @@ impl Simulation {
         lu.solve(&mut sc.rhs);
         let x_new = &sc.rhs;
         sc.prev_x.copy_from_slice(self.state.x.newest());
-        let v_new: Vec<[f64; 3]> = (0..n)
-            .map(|i| [0, 1, 2].map(|k| (a0 * x_new[i][k] - sc.sum_x[i][k]) / dt))
-            .collect();
+        for i in 0..n {
+            sc.sum_v[i] = [0, 1, 2].map(|k| (a0 * x_new[i][k] - sc.sum_x[i][k]) / dt);
+        }
         self.state.x.push_from(x_new, depth);
-        self.state.v.push(v_new, depth);
+        self.state.v.push_from(&sc.sum_v, depth);
         self.state.step += 1;
         self.timers.implicit += clock.elapsed().as_secs_f64();
-        let _ = self.band;
 
         // 8. Checks.
         let clock = Instant::now();
