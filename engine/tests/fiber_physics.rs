@@ -453,3 +453,25 @@ fn unstable_bdf3_window_is_rejected() {
         other => panic!("expected an InvalidSetting error, got {:?}", other.err()),
     }
 }
+
+/// Test 4: flow L7, λ = 4, Γ = 1e-3, with contact, 100 turnover times: relative length error
+/// < 1e-3 at every sample and no self-crossing (a crossing would stop the run with
+/// `FiberError::SelfCrossing`).
+#[test]
+fn l7_with_contact_keeps_length_and_topology_for_100_turnovers() {
+    for seed in [3, 11] {
+        let spec = l7_scene(4.0, 256);
+        let mut sim = Simulation::new(&spec, seed, 4.0).unwrap();
+        let mut worst: f64 = 0.0;
+        let mut contacts = 0;
+        sim.run_sampled(100.0, &mut |s| {
+            worst = worst.max(s.diagnostics.length_error);
+            contacts += s.diagnostics.active_contacts;
+            true
+        })
+        .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        assert!(worst < 1e-3, "seed {seed}: length error {worst:.2e} at a sample");
+        assert!(sim.worst_diagnostics().length_error < 1e-3, "{:?}", sim.worst_diagnostics());
+        eprintln!("seed {seed}: worst length error {worst:.2e}, contact-sample count {contacts}, min distance {:.4}", sim.worst_diagnostics().min_distance);
+    }
+}

@@ -29,9 +29,11 @@
 //! X_s·X_ssss = −3 X_ss·X_sss explicit; tension (Tornberg & Shelley 2004, eq. 24):
 //!   2T_ss − |X_ss|² T = K|X_s|(1 − |X_s|) − X_s·u_s − Γ(6|X_sss|² + 7 X_ss·X_ssss)
 //!                       − 2 X_s·∂_s F_c − X_ss·F_c.
-//! κ is the penalty K capped at 1/(4 dt): the penalty acts through explicitly extrapolated
-//! tension, and a relaxation faster than the step cannot be followed (the cap is reported in
-//! the summary as `penalty_rate`).
+//! In both, κ (the penalty K capped at 1/(2 dt)) stands for K: the penalty acts through
+//! explicitly extrapolated tension, and a relaxation faster than the step cannot be followed.
+//! Measured on L7, λ = 4, Γ = 1e-3 with contact, BDF2, dt = 2e-3: a cap of 1/dt diverges in
+//! 20 steps, 1/(4 dt) lets the length error reach 1e-3 in dense contact, 1/(2 dt) keeps it
+//! below 1e-5. The rate used is reported in the summary as `penalty_rate`.
 
 use super::banded::BandedLu;
 use super::contact::{find_crossing, ContactModel};
@@ -289,7 +291,7 @@ impl Simulation {
             .contact_force
             .map(|f0| ContactModel::new(f0, p.radius, &s));
         Ok(Self {
-            penalty_rate: p.penalty.min(0.25 / dt),
+            penalty_rate: p.penalty.min(0.5 / dt),
             physics: p,
             numerics: num,
             flow,
@@ -324,7 +326,7 @@ impl Simulation {
     pub fn dt(&self) -> f64 {
         self.dt
     }
-    /// The length-penalty rate actually used (K capped at 1/(4 dt)).
+    /// The length-penalty rate actually used (K capped at 1/(2 dt)).
     pub fn penalty_rate(&self) -> f64 {
         self.penalty_rate
     }
