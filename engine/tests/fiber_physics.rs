@@ -470,8 +470,15 @@ fn l7_with_contact_keeps_length_and_topology_for_100_turnovers() {
             true
         })
         .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-        assert!(worst < 1e-3, "seed {seed}: length error {worst:.2e} at a sample");
-        assert!(sim.worst_diagnostics().length_error < 1e-3, "{:?}", sim.worst_diagnostics());
+        assert!(
+            worst < 1e-3,
+            "seed {seed}: length error {worst:.2e} at a sample"
+        );
+        assert!(
+            sim.worst_diagnostics().length_error < 1e-3,
+            "{:?}",
+            sim.worst_diagnostics()
+        );
         eprintln!("seed {seed}: worst length error {worst:.2e}, contact-sample count {contacts}, min distance {:.4}", sim.worst_diagnostics().min_distance);
     }
 }

@@ -11,6 +11,9 @@ pub struct BandedLu {
     /// Row stride = kl + ku + kl + 1; entry (i, j) at i*stride + (j + kl − i).
     data: Vec<f64>,
     pivots: Vec<usize>,
+    /// Last column holding a non-zero of each row of U (i + ku unless pivoting filled it in):
+    /// row operations stop there, so a factorisation that never pivots costs N·kl·ku.
+    row_end: Vec<usize>,
     factored: bool,
 }
 
@@ -28,6 +31,7 @@ impl BandedLu {
             ku,
             data: vec![0.0; n * stride],
             pivots: vec![0; n],
+            row_end: vec![0; n],
             factored: false,
         }
     }
@@ -57,7 +61,9 @@ impl BandedLu {
     pub fn factor(&mut self) -> Result<(), SingularMatrix> {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
-        let width = kl + self.ku; // max column offset above the diagonal after fill-in
+        for i in 0..n {
+            self.row_end[i] = (i + self.ku).min(n - 1);
+        }
         for k in 0..n {
             // Pivot search in column k over rows k ..= k+kl; entry (i, k) sits at offset k+kl−i.
             let last = (k + kl).min(n - 1);
@@ -74,9 +80,11 @@ impl BandedLu {
                 return Err(SingularMatrix { row: k });
             }
             self.pivots[k] = p;
-            let jmax = (k + width).min(n - 1);
+            let jmax = self.row_end[k].max(self.row_end[p]);
             let cols = jmax - k + 1;
             if p != k {
+                self.row_end.swap(k, p);
+                self.row_end[k] = jmax;
                 // Columns k..=jmax of rows k and p: offsets kl.. in row k, kl+k−p.. in row p.
                 let (head, tail) = self.data.split_at_mut(p * s);
                 let row_k = &mut head[k * s + kl..k * s + kl + cols];
@@ -96,6 +104,7 @@ impl BandedLu {
                     for (t, u) in target.iter_mut().zip(u_row) {
                         *t -= lik * u;
                     }
+                    self.row_end[i] = self.row_end[i].max(jmax);
                 }
             }
         }
@@ -108,7 +117,6 @@ impl BandedLu {
         assert!(self.factored, "solve before factor");
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
-        let width = kl + self.ku;
         for k in 0..n {
             let p = self.pivots[k];
             if p != k {
@@ -124,7 +132,7 @@ impl BandedLu {
         }
         for k in (0..n).rev() {
             let mut acc = b[k];
-            let jmax = (k + width).min(n - 1);
+            let jmax = self.row_end[k];
             let row = &self.data[k * s + kl + 1..k * s + kl + 1 + (jmax - k)];
             for (u, bj) in row.iter().zip(&b[k + 1..=jmax]) {
                 for c in 0..M {
