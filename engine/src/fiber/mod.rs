@@ -147,6 +147,7 @@ pub struct Sample<'a> {
     pub diagnostics: Diagnostics,
 }
 
+pub mod bench;
 mod banded;
 mod contact;
 mod fd;

@@ -1,0 +1,45 @@
+//! Wall-time measurement of one realization (what `runner bench` reports): seeded and sized
+//! from its arguments, single-threaded, never asserted in tests.
+
+use super::*;
+use std::time::Instant;
+
+/// Cost and accuracy of one measured run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BenchResult {
+    pub length: f64,
+    pub points: usize,
+    pub dt: f64,
+    pub bdf_order: usize,
+    pub contact: bool,
+    pub reached: f64,
+    pub wall_seconds: f64,
+    pub seconds_per_turnover: f64,
+    pub worst_length_error: f64,
+    pub steps: u64,
+    pub stages: StageTimers,
+    /// `None` when the run completed.
+    pub error: Option<String>,
+}
+
+/// Runs `spec` with `seed` for `duration` turnover times (no sample consumer).
+pub fn measure(spec: &SceneSpec, seed: u64, duration: f64) -> Result<BenchResult, FiberError> {
+    let mut sim = Simulation::new(spec, seed, 4.0)?;
+    let clock = Instant::now();
+    let outcome = sim.run_sampled(duration, &mut |_| true);
+    let wall = clock.elapsed().as_secs_f64();
+    Ok(BenchResult {
+        length: spec.physics.length,
+        points: spec.numerics.points,
+        dt: sim.dt(),
+        bdf_order: spec.numerics.bdf_order,
+        contact: spec.physics.contact_force.is_some(),
+        reached: sim.time(),
+        wall_seconds: wall,
+        seconds_per_turnover: wall / sim.time().max(f64::MIN_POSITIVE),
+        worst_length_error: sim.worst_diagnostics().length_error,
+        steps: sim.worst_diagnostics().steps,
+        stages: sim.timers().clone(),
+        error: outcome.err().map(|e| e.to_string()),
+    })
+}
