@@ -130,15 +130,23 @@ impl ContactModel {
         }
     }
 
-    /// Verlet criterion: the candidate list stays complete while no point has moved more than
-    /// half the skin since it was built.
+    /// Verlet criterion: pair distances change by at most |δ_i − c| + |δ_j − c| for the
+    /// displacements δ since the list was built and any common vector c; with c the mean
+    /// displacement, a fiber carried along by the flow keeps its list for longer.
     fn needs_rebuild(&self, x: &[[f64; 3]]) -> bool {
         if self.reference.len() != x.len() {
             return true;
         }
+        let n = x.len() as f64;
+        let mut mean = [0.0; 3];
+        for (p, q) in x.iter().zip(&self.reference) {
+            for k in 0..3 {
+                mean[k] += (p[k] - q[k]) / n;
+            }
+        }
         let limit = 0.25 * self.skin * self.skin;
         x.iter().zip(&self.reference).any(|(p, q)| {
-            let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+            let d = [0, 1, 2].map(|k| p[k] - q[k] - mean[k]);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > limit
         })
     }

@@ -147,8 +147,8 @@ pub struct Sample<'a> {
     pub diagnostics: Diagnostics,
 }
 
-pub mod bench;
 mod banded;
+pub mod bench;
 mod contact;
 mod fd;
 mod grid;
