@@ -3,6 +3,16 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod fit;
+pub mod knot_types;
+pub mod lifetimes;
+pub mod probability;
+
+pub use fit::{fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts};
+pub use knot_types::{parse_knot_name, KnotType, KnotTypeCounts};
+pub use lifetimes::{knot_events, knot_sizes, log_binned_pdf, Lifetimes, Pdf, TREFOIL_ROPELENGTH};
+pub use probability::{knot_probability, probability_from_indicators, ProbabilityEstimate};
+
 /// Per-sample knot state of one realization, stored column-wise so that numpy users can load
 /// each column as an array. `kinds[knot[i]]` is the knot name at sample i (`kinds[0]` is `0_1`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

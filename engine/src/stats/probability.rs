@@ -1,0 +1,200 @@
+//! Knot probability at one parameter point, with three error bars:
+//!
+//! - **binomial** √(p(1−p)/n): the paper's, exact only if every sample were independent;
+//! - **between realizations**: the cluster-sampling variance of the ratio estimator
+//!   p = Σk_r / Σn_r over realizations r (independent by construction), valid for any
+//!   correlation within a realization;
+//! - **batch means**: each series cut into contiguous batches longer than the correlation time;
+//!   the spread of batch fractions gives the error of their mean.
+//!
+//! The integrated autocorrelation time τ (in samples, Sokal's self-consistent window) gives the
+//! effective sample size n_eff = n / τ.
+
+use super::KnotSeries;
+use serde::{Deserialize, Serialize};
+
+/// Knot probability of one parameter point and its error bars.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProbabilityEstimate {
+    /// Fraction of knotted samples over all realizations.
+    pub p: f64,
+    /// Samples in total.
+    pub samples: usize,
+    /// Knotted samples in total.
+    pub knotted: usize,
+    /// Realizations with at least one sample.
+    pub realizations: usize,
+    /// √(p(1−p)/n), treating samples as independent (the paper's error bar).
+    pub binomial_error: f64,
+    /// Standard error from the spread of per-realization fractions; `None` with < 2 realizations.
+    pub between_realizations_error: Option<f64>,
+    /// Standard error from batch means within series; `None` with < 2 batches.
+    pub batch_means_error: Option<f64>,
+    /// Batch length used for `batch_means_error` (samples).
+    pub batch_length: usize,
+    /// Integrated autocorrelation time of the knotted indicator, in samples (1 = independent).
+    pub autocorrelation_time: f64,
+    /// n / τ.
+    pub effective_samples: f64,
+}
+
+/// Fewest realizations for which the between-realization error is preferred as the honest one.
+pub const MIN_REALIZATIONS_FOR_SPREAD: usize = 4;
+
+impl ProbabilityEstimate {
+    /// The error bar that accounts for correlation: between realizations when there are at
+    /// least [`MIN_REALIZATIONS_FOR_SPREAD`] of them, otherwise batch means, otherwise the
+    /// binomial error inflated by √τ.
+    pub fn honest_error(&self) -> f64 {
+        match (self.between_realizations_error, self.batch_means_error) {
+            (Some(e), _) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => e,
+            (_, Some(e)) => e,
+            (Some(e), None) => e,
+            (None, None) => self.binomial_error * self.autocorrelation_time.max(1.0).sqrt(),
+        }
+    }
+
+    /// Which estimate [`Self::honest_error`] used, for reports.
+    pub fn honest_error_method(&self) -> &'static str {
+        match (self.between_realizations_error, self.batch_means_error) {
+            (Some(_), _) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => "between realizations",
+            (_, Some(_)) => "batch means",
+            (Some(_), None) => "between realizations",
+            (None, None) => "binomial × √τ",
+        }
+    }
+
+    /// Error bar to weight fits with: the honest error, floored for points with no (or only)
+    /// knotted samples by the binomial error of (k + ½)/(n_eff + 1), so that a zero count still
+    /// carries information instead of an infinite weight.
+    pub fn fit_sigma(&self) -> f64 {
+        let n_eff = self.effective_samples.max(1.0);
+        let p_floor = (self.p * n_eff + 0.5) / (n_eff + 1.0);
+        let floor = (p_floor * (1.0 - p_floor) / n_eff).sqrt();
+        self.honest_error().max(floor)
+    }
+}
+
+/// Knot probability from the series of all realizations at one parameter point.
+pub fn knot_probability(series: &[&KnotSeries]) -> ProbabilityEstimate {
+    let indicators: Vec<Vec<bool>> = series
+        .iter()
+        .filter(|s| !s.is_empty())
+        .map(|s| (0..s.len()).map(|i| s.is_knotted(i)).collect())
+        .collect();
+    probability_from_indicators(&indicators)
+}
+
+/// Same as [`knot_probability`] on plain knotted/unknotted sequences (one per realization).
+pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEstimate {
+    let realizations: Vec<&Vec<bool>> = realizations.iter().filter(|r| !r.is_empty()).collect();
+    let samples: usize = realizations.iter().map(|r| r.len()).sum();
+    let knotted: usize = realizations.iter().map(|r| r.iter().filter(|&&k| k).count()).sum();
+    let r_count = realizations.len();
+    if samples == 0 {
+        return ProbabilityEstimate {
+            p: f64::NAN,
+            samples,
+            knotted,
+            realizations: 0,
+            binomial_error: f64::NAN,
+            between_realizations_error: None,
+            batch_means_error: None,
+            batch_length: 0,
+            autocorrelation_time: f64::NAN,
+            effective_samples: 0.0,
+        };
+    }
+    let n = samples as f64;
+    let p = knotted as f64 / n;
+    let binomial_error = (p * (1.0 - p) / n).sqrt();
+
+    // Ratio estimator variance: R/(R−1) Σ n_r² (f_r − p)² / (Σ n_r)².
+    let between_realizations_error = (r_count >= 2).then(|| {
+        let ss: f64 = realizations
+            .iter()
+            .map(|r| {
+                let nr = r.len() as f64;
+                let kr = r.iter().filter(|&&k| k).count() as f64;
+                (kr - p * nr).powi(2)
+            })
+            .sum();
+        let rf = r_count as f64;
+        (rf / (rf - 1.0) * ss).sqrt() / n
+    });
+
+    let tau = autocorrelation_time(&realizations, p);
+    let (batch_means_error, batch_length) = batch_means(&realizations, tau);
+
+    ProbabilityEstimate {
+        p,
+        samples,
+        knotted,
+        realizations: r_count,
+        binomial_error,
+        between_realizations_error,
+        batch_means_error,
+        batch_length,
+        autocorrelation_time: tau,
+        effective_samples: n / tau,
+    }
+}
+
+/// Integrated autocorrelation time τ = 1 + 2 Σ_{k=1}^{M} ρ_k of the indicator, pooled over
+/// realizations (lags never cross a realization boundary). The window M is the smallest with
+/// M ≥ 5 τ(M) (Sokal 1997), which keeps the noise of the far tail out. Returns 1 for a constant
+/// series (no variance: nothing to correlate).
+fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
+    let centred: Vec<Vec<f64>> = realizations
+        .iter()
+        .map(|r| r.iter().map(|&k| f64::from(u8::from(k)) - p).collect())
+        .collect();
+    let c0: f64 = centred.iter().flatten().map(|x| x * x).sum();
+    if c0 <= 0.0 {
+        return 1.0;
+    }
+    let longest = centred.iter().map(Vec::len).max().unwrap_or(0);
+    let mut tau = 1.0;
+    for lag in 1..longest {
+        let mut c = 0.0;
+        let mut pairs = 0usize;
+        for r in &centred {
+            if r.len() > lag {
+                c += r.iter().zip(&r[lag..]).map(|(a, b)| a * b).sum::<f64>();
+                pairs += r.len() - lag;
+            }
+        }
+        let total: usize = centred.iter().map(Vec::len).sum();
+        // Normalise per pair, relative to the lag-0 variance per sample.
+        let rho = (c / pairs as f64) / (c0 / total as f64);
+        tau += 2.0 * rho;
+        if lag as f64 >= 5.0 * tau {
+            break;
+        }
+    }
+    tau.max(1.0)
+}
+
+/// Batch means: batches of length b = max(⌈10τ⌉, ⌊√n_shortest⌋), shortened to half the data
+/// when that would leave fewer than two batches. Batches never cross realizations; a series' tail shorter than b
+/// is left out of this estimate only (it still counts in p).
+fn batch_means(realizations: &[&Vec<bool>], tau: f64) -> (Option<f64>, usize) {
+    let total: usize = realizations.iter().map(|r| r.len()).sum();
+    let shortest = realizations.iter().map(|r| r.len()).min().unwrap_or(0);
+    let mut b = ((10.0 * tau).ceil() as usize).max((shortest as f64).sqrt() as usize).max(1);
+    if total / b < 2 {
+        b = (total / 2).max(1);
+    }
+    let means: Vec<f64> = realizations
+        .iter()
+        .flat_map(|r| r.chunks_exact(b))
+        .map(|c| c.iter().filter(|&&k| k).count() as f64 / b as f64)
+        .collect();
+    let m = means.len();
+    if m < 2 {
+        return (None, b);
+    }
+    let mean = means.iter().sum::<f64>() / m as f64;
+    let var = means.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (m as f64 - 1.0);
+    (Some((var / m as f64).sqrt()), b)
+}
