@@ -3,6 +3,7 @@
 
 pub mod cache;
 pub mod execute;
+pub mod export;
 pub mod knots_cmd;
 pub mod manifest;
 pub mod plots;

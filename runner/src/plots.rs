@@ -1,1 +1,496 @@
-//! (to be written)
+//! SVG figures for reports (plotters, SVG backend only).
+//!
+//! Text: plotters' SVG backend writes `<text>` elements itself and, without its `ttf` feature,
+//! sizes labels with a built-in estimate (`style::font::naive`), so no system font or font-kit
+//! is needed; the viewer picks a sans-serif font. Logarithmic axes are drawn by plotting
+//! log10 of the data on a linear axis with tick labels formatted back to values, which keeps
+//! one code path for lin/log and handles data spanning decades.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// A figure that could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("figure {path}: {message}")]
+pub struct PlotError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+fn finish(path: &Path, result: DrawResult) -> Result<(), PlotError> {
+    result.map_err(|e| PlotError { path: path.to_path_buf(), message: e.to_string() })
+}
+
+/// Axis scale.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scale {
+    Linear,
+    Log,
+}
+
+impl Scale {
+    fn map(self, v: f64) -> Option<f64> {
+        match self {
+            Scale::Linear => v.is_finite().then_some(v),
+            Scale::Log => (v.is_finite() && v > 0.0).then(|| v.log10()),
+        }
+    }
+    fn label(self, v: f64) -> String {
+        match self {
+            Scale::Linear => short_number(v),
+            Scale::Log => short_number(10f64.powf(v)),
+        }
+    }
+}
+
+/// Compact number for tick labels.
+pub fn short_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-2..1e4).contains(&a) {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        let s = format!("{v:.1e}");
+        s.replace(".0e", "e")
+    }
+}
+
+/// Padded range of the mapped values (never empty).
+fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 {
+        let w = if lo.abs() > 0.0 { lo.abs() * 0.1 } else { 0.5 };
+        return (lo - w, hi + w);
+    }
+    let w = (hi - lo) * pad;
+    (lo - w, hi + w)
+}
+
+fn palette(i: usize) -> RGBColor {
+    const COLOURS: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(23, 190, 207),
+    ];
+    COLOURS[i % COLOURS.len()]
+}
+
+/// One data point with two error bars.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ErrorPoint {
+    pub x: f64,
+    pub y: f64,
+    /// Drawn thin with caps (e.g. the binomial error).
+    pub thin_error: f64,
+    /// Drawn thick without caps (e.g. the correlation-aware error).
+    pub thick_error: f64,
+}
+
+/// A labelled set of points with an optional smooth curve (a fit).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub label: String,
+    pub points: Vec<ErrorPoint>,
+    pub fit: Option<Vec<(f64, f64)>>,
+}
+
+/// Points with two error bars and fit curves. Points that the scale cannot show (y ≤ 0 on a
+/// log axis) are left out; lower error bars that would cross zero on a log axis are clipped.
+pub fn error_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    (x_scale, y_scale): (Scale, Scale),
+    curves: &[Curve],
+) -> Result<(), PlotError> {
+    finish(path, draw_error_plot(path, title, x_label, y_label, x_scale, y_scale, curves))
+}
+
+fn draw_error_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    xs: Scale,
+    ys: Scale,
+    curves: &[Curve],
+) -> DrawResult {
+    let visible = |p: &ErrorPoint| xs.map(p.x).is_some() && ys.map(p.y).is_some();
+    let (x0, x1) = range(
+        curves.iter().flat_map(|c| c.points.iter().filter(|p| visible(p)).filter_map(|p| xs.map(p.x))),
+        0.06,
+    );
+    let y_floor = curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .filter(|p| p.y > 0.0)
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min)
+        / 3.0;
+    let y_lo = |p: &ErrorPoint| {
+        let lo = p.y - p.thin_error.max(p.thick_error);
+        if ys == Scale::Log && lo <= 0.0 {
+            y_floor
+        } else {
+            lo
+        }
+    };
+    let (y0, y1) = range(
+        curves.iter().flat_map(|c| {
+            c.points
+                .iter()
+                .filter(|p| visible(p))
+                .flat_map(|p| [ys.map(y_lo(p)), ys.map(p.y + p.thin_error.max(p.thick_error))])
+                .flatten()
+        }),
+        0.06,
+    );
+    let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&|v| xs.label(*v))
+        .y_label_formatter(&|v| ys.label(*v))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    for (i, curve) in curves.iter().enumerate() {
+        let colour = palette(i);
+        let pts: Vec<(f64, f64)> = curve
+            .points
+            .iter()
+            .filter(|p| visible(p))
+            .filter_map(|p| Some((xs.map(p.x)?, ys.map(p.y)?)))
+            .collect();
+        chart
+            .draw_series(pts.iter().map(|&(x, y)| Circle::new((x, y), 4, colour.filled())))?
+            .label(curve.label.clone())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        let cap = (x1 - x0) * 0.006;
+        for p in curve.points.iter().filter(|p| visible(p)) {
+            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.y + p.thick_error)) else { continue };
+            if let Some(bottom) = ys.map((p.y - p.thick_error).max(if ys == Scale::Log { y_floor } else { f64::NEG_INFINITY })) {
+                chart.draw_series(std::iter::once(PathElement::new(vec![(x, bottom), (x, top)], colour.stroke_width(3))))?;
+            }
+            let top = ys.map(p.y + p.thin_error);
+            let bottom = ys.map((p.y - p.thin_error).max(if ys == Scale::Log { y_floor } else { f64::NEG_INFINITY }));
+            if let (Some(t), Some(b)) = (top, bottom) {
+                let thin = BLACK.stroke_width(1);
+                chart.draw_series([
+                    PathElement::new(vec![(x, b), (x, t)], thin),
+                    PathElement::new(vec![(x - cap, t), (x + cap, t)], thin),
+                    PathElement::new(vec![(x - cap, b), (x + cap, b)], thin),
+                ])?;
+            }
+        }
+        if let Some(fit) = &curve.fit {
+            let line: Vec<(f64, f64)> = fit
+                .iter()
+                .filter_map(|&(x, y)| Some((xs.map(x)?, ys.map(y)?)))
+                .filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1)
+                .collect();
+            chart.draw_series(DashedLineSeries::new(line, 6, 4, colour.stroke_width(2)))?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// A labelled polyline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Line {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Lines with markers, and an optional labelled vertical marker line (e.g. a bound).
+pub fn line_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    (x_scale, y_scale): (Scale, Scale),
+    lines: &[Line],
+    vertical: Option<(f64, &str)>,
+) -> Result<(), PlotError> {
+    finish(path, draw_line_plot(path, title, x_label, y_label, x_scale, y_scale, lines, vertical))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_line_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    xs: Scale,
+    ys: Scale,
+    lines: &[Line],
+    vertical: Option<(f64, &str)>,
+) -> DrawResult {
+    let mapped: Vec<Vec<(f64, f64)>> = lines
+        .iter()
+        .map(|l| l.points.iter().filter_map(|&(x, y)| Some((xs.map(x)?, ys.map(y)?))).collect())
+        .collect();
+    let vx = vertical.and_then(|(v, _)| xs.map(v));
+    let (x0, x1) = range(mapped.iter().flatten().map(|p| p.0).chain(vx), 0.05);
+    let (y0, y1) = range(mapped.iter().flatten().map(|p| p.1), 0.08);
+    let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_label_formatter(&|v| xs.label(*v))
+        .y_label_formatter(&|v| ys.label(*v))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    for (i, (line, pts)) in lines.iter().zip(&mapped).enumerate() {
+        let colour = palette(i);
+        chart
+            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+            .label(line.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
+    }
+    if let (Some(x), Some((_, label))) = (vx, vertical) {
+        chart
+            .draw_series(DashedLineSeries::new(vec![(x, y0), (x, y1)], 4, 4, BLACK.stroke_width(1)))?
+            .label(label.to_string())
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// One bar of a bar chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bar {
+    pub label: String,
+    pub value: f64,
+    pub error: f64,
+    /// Text drawn above the bar (e.g. an unknotting number).
+    pub annotation: Option<String>,
+    /// Bars with the same group share a colour (e.g. a crossing number).
+    pub group: usize,
+}
+
+/// Vertical bars with error bars and annotations.
+pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Result<(), PlotError> {
+    finish(path, draw_bar_chart(path, title, y_label, bars))
+}
+
+fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> DrawResult {
+    let n = bars.len().max(1);
+    let top = bars
+        .iter()
+        .map(|b| b.value + if b.error.is_finite() { b.error } else { 0.0 })
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max)
+        .max(1e-12)
+        * 1.15;
+    let width = (60 + 28 * n as u32).clamp(600, 1600);
+    let root = SVGBackend::new(path, (width, 520)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(60)
+        .y_label_area_size(70)
+        .build_cartesian_2d((0..n).into_segmented(), 0.0..top)?;
+    let labels: Vec<String> = bars.iter().map(|b| b.label.clone()).collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .y_desc(y_label)
+        .x_labels(n)
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => labels.get(*i).cloned().unwrap_or_default(),
+            SegmentValue::Last => String::new(),
+        })
+        .x_label_style(("sans-serif", 12))
+        .y_label_formatter(&|v| short_number(*v))
+        .draw()?;
+    for (i, bar) in bars.iter().enumerate() {
+        let colour = palette(bar.group);
+        let value = if bar.value.is_finite() { bar.value } else { 0.0 };
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), value)],
+            colour.mix(0.8).filled(),
+        )))?;
+        if bar.error.is_finite() && bar.error > 0.0 {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![
+                    (SegmentValue::CenterOf(i), (value - bar.error).max(0.0)),
+                    (SegmentValue::CenterOf(i), value + bar.error),
+                ],
+                BLACK.stroke_width(1),
+            )))?;
+        }
+        if let Some(text) = &bar.annotation {
+            let y = value + if bar.error.is_finite() { bar.error } else { 0.0 } + top * 0.02;
+            chart.draw_series(std::iter::once(Text::new(
+                text.clone(),
+                (SegmentValue::CenterOf(i), y),
+                ("sans-serif", 13).into_font().color(&BLACK),
+            )))?;
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Knotted portion of one sample, as arc-length bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KnottedSpan {
+    pub time: f64,
+    pub duration: f64,
+    pub s_start: f64,
+    pub s_end: f64,
+}
+
+/// Arc length along the fiber versus time, knotted portions in red (Favier Fig. 1b).
+pub fn kymograph(
+    path: &Path,
+    title: &str,
+    (t0, t1): (f64, f64),
+    length: f64,
+    spans: &[KnottedSpan],
+) -> Result<(), PlotError> {
+    finish(path, draw_kymograph(path, title, (t0, t1), length, spans))
+}
+
+fn draw_kymograph(path: &Path, title: &str, (t0, t1): (f64, f64), length: f64, spans: &[KnottedSpan]) -> DrawResult {
+    let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
+    let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart: ChartContext<_, Cartesian2d<RangedCoordf64, RangedCoordf64>> = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, 0.0..length)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (turnover times)")
+        .y_desc("arc length s")
+        .x_label_formatter(&|v| short_number(*v))
+        .y_label_formatter(&|v| short_number(*v))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    chart.draw_series(std::iter::once(Rectangle::new([(t0, 0.0), (t1, length)], RGBColor(198, 219, 239).filled())))?;
+    chart.draw_series(spans.iter().map(|s| {
+        Rectangle::new([(s.time, s.s_start), (s.time + s.duration, s.s_end)], RGBColor(214, 39, 40).filled())
+    }))?;
+    root.present()?;
+    Ok(())
+}
+
+/// One conformation panel: projected points and the knotted index range (inclusive).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConformationPanel {
+    pub title: String,
+    pub points: Vec<(f64, f64)>,
+    pub knotted: Option<(usize, usize)>,
+}
+
+/// Conformations side by side, fiber in blue, knotted portion in red (Favier Figs. 1a, 4a).
+pub fn conformations(path: &Path, title: &str, panels: &[ConformationPanel]) -> Result<(), PlotError> {
+    finish(path, draw_conformations(path, title, panels))
+}
+
+fn draw_conformations(path: &Path, title: &str, panels: &[ConformationPanel]) -> DrawResult {
+    let k = panels.len().max(1);
+    let root = SVGBackend::new(path, (360 * k as u32, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 20))?;
+    let areas = root.split_evenly((1, k));
+    for (panel, area) in panels.iter().zip(areas.iter()) {
+        let (x0, x1) = range(panel.points.iter().map(|p| p.0), 0.05);
+        let (y0, y1) = range(panel.points.iter().map(|p| p.1), 0.05);
+        // Equal aspect: widen the narrower axis.
+        let half = 0.5 * (x1 - x0).max(y1 - y0);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 14))
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
+        chart
+            .configure_mesh()
+            .x_labels(4)
+            .y_labels(4)
+            .x_label_formatter(&|v| short_number(*v))
+            .y_label_formatter(&|v| short_number(*v))
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        chart.draw_series(LineSeries::new(panel.points.clone(), RGBColor(31, 119, 180).stroke_width(2)))?;
+        if let Some((a, b)) = panel.knotted {
+            let b = b.min(panel.points.len().saturating_sub(1));
+            if a <= b {
+                chart.draw_series(LineSeries::new(panel.points[a..=b].to_vec(), RGBColor(214, 39, 40).stroke_width(3)))?;
+            }
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// A placeholder figure that says why the real one could not be drawn, so that every figure the
+/// template lists exists.
+pub fn message_figure(path: &Path, title: &str, message: &str) -> Result<(), PlotError> {
+    let draw = || -> DrawResult {
+        let root = SVGBackend::new(path, (700, 200)).into_drawing_area();
+        root.fill(&WHITE)?;
+        root.draw(&Text::new(title.to_string(), (20, 40), ("sans-serif", 20).into_font()))?;
+        root.draw(&Text::new(message.to_string(), (20, 100), ("sans-serif", 15).into_font()))?;
+        root.present()?;
+        Ok(())
+    };
+    finish(path, draw())
+}

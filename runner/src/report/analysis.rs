@@ -1,0 +1,287 @@
+//! From cached records to per-point statistics and fits (no file output here).
+
+use crate::record::{Outcome, RealizationRecord};
+use engine::fiber::SceneSpec;
+use engine::flow::{FlowSpec, TABLE_I};
+use engine::stats::{
+    fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard, FitModel, FitPoint, KnotSeries,
+    KnotTypeCounts, Lifetimes, ProbabilityEstimate, RealizationCounts,
+};
+use serde_json::{Map, Value};
+use std::cmp::Ordering;
+
+/// All realizations of one sweep point and their statistics.
+#[derive(Debug)]
+pub struct PointStats<'a> {
+    pub point: Map<String, Value>,
+    /// `key = value, …` in manifest order (`(single point)` without a sweep).
+    pub label: String,
+    pub flow: String,
+    pub scene: Option<SceneSpec>,
+    pub records: Vec<&'a RealizationRecord>,
+    pub failed: usize,
+    pub estimate: ProbabilityEstimate,
+    pub types: KnotTypeCounts,
+    pub lifetimes: Lifetimes,
+    pub sizes: Vec<f64>,
+    pub counts: Vec<RealizationCounts>,
+}
+
+impl PointStats<'_> {
+    /// Numeric sweep coordinate `key`, or the scene's value for physics keys.
+    pub fn coordinate(&self, key: &str) -> Option<f64> {
+        if let Some(v) = self.point.get(key).and_then(Value::as_f64) {
+            return Some(v);
+        }
+        let physics = &self.scene.as_ref()?.physics;
+        match key {
+            "rigidity" => Some(physics.rigidity),
+            "length" => Some(physics.length),
+            "stokes" => Some(physics.stokes),
+            "radius" => Some(physics.radius),
+            _ => None,
+        }
+    }
+
+    pub fn contact(&self) -> bool {
+        self.scene.as_ref().is_none_or(|s| s.physics.contact_force.is_some())
+    }
+
+    pub fn series(&self) -> Vec<&KnotSeries> {
+        self.records.iter().map(|r| &r.series).collect()
+    }
+}
+
+/// The engine scene of a record: `settings` is the resolved `SceneSpec` (or holds it under
+/// `spec`).
+pub fn scene_of(record: &RealizationRecord) -> Option<SceneSpec> {
+    serde_json::from_value(record.settings.clone())
+        .ok()
+        .or_else(|| serde_json::from_value(record.settings.get("spec")?.clone()).ok())
+}
+
+/// Table I label of a flow (coefficients compared after normalisation), else a description.
+pub fn flow_label(flow: &FlowSpec) -> String {
+    match flow.normalised() {
+        Ok(FlowSpec::Abc(c)) => TABLE_I
+            .iter()
+            .find(|row| {
+                let FlowSpec::Abc(d) = FlowSpec::Abc(row.abc()).normalised().unwrap_or(FlowSpec::None) else {
+                    return false;
+                };
+                (0..3).all(|k| (c[k] - d[k]).abs() < 2e-3)
+            })
+            .map_or_else(|| format!("ABC({:.3}, {:.3}, {:.3})", c[0], c[1], c[2]), |row| row.label.to_string()),
+        Ok(FlowSpec::None) => "none".into(),
+        Ok(FlowSpec::Uniform(_)) => "uniform".into(),
+        Ok(FlowSpec::Linear(_)) => "linear".into(),
+        Err(_) => "invalid".into(),
+    }
+}
+
+pub fn format_value(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), crate::plots::short_number),
+        other => other.to_string(),
+    }
+}
+
+fn compare_values(a: Option<&Value>, b: Option<&Value>) -> Ordering {
+    match (a.and_then(Value::as_f64), b.and_then(Value::as_f64)) {
+        (Some(x), Some(y)) => x.total_cmp(&y),
+        _ => format_value(a.unwrap_or(&Value::Null)).cmp(&format_value(b.unwrap_or(&Value::Null))),
+    }
+}
+
+/// Groups records by sweep point (sorted by the sweep keys in manifest order) and computes
+/// each point's statistics.
+pub fn group_points<'a>(records: &'a [RealizationRecord], sweep_keys: &[String]) -> Vec<PointStats<'a>> {
+    let mut groups: Vec<(String, Vec<&'a RealizationRecord>)> = Vec::new();
+    for r in records {
+        let key = serde_json::to_string(&r.point).unwrap_or_default();
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(r),
+            None => groups.push((key, vec![r])),
+        }
+    }
+    let mut points: Vec<PointStats<'a>> = groups.into_iter().map(|(_, mut recs)| {
+        recs.sort_by_key(|r| r.realization);
+        let point = recs[0].point.clone();
+        let scene = scene_of(recs[0]);
+        let flow = match point.get("flow") {
+            Some(Value::String(s)) => s.clone(),
+            Some(v @ Value::Number(_)) => v.to_string(),
+            _ => scene.as_ref().map_or_else(|| "?".into(), |s| flow_label(&s.flow)),
+        };
+        let mut label_keys: Vec<&String> = sweep_keys.iter().filter(|k| point.contains_key(*k)).collect();
+        label_keys.extend(point.keys().filter(|k| !sweep_keys.contains(k)));
+        let label = if label_keys.is_empty() {
+            "(single point)".to_string()
+        } else {
+            label_keys.iter().map(|k| format!("{k} = {}", format_value(&point[*k]))).collect::<Vec<_>>().join(", ")
+        };
+        let series: Vec<&KnotSeries> = recs.iter().map(|r| &r.series).collect();
+        let mut lifetimes = Lifetimes::default();
+        for s in &series {
+            lifetimes.extend(Lifetimes::from_series(s));
+        }
+        let counts = series
+            .iter()
+            .map(|s| RealizationCounts {
+                samples: s.len(),
+                knotted: (0..s.len()).filter(|&i| s.is_knotted(i)).count(),
+                events: knot_events(s),
+            })
+            .collect();
+        PointStats {
+            failed: recs.iter().filter(|r| matches!(r.outcome, Outcome::Failed { .. })).count(),
+            estimate: knot_probability(&series),
+            types: KnotTypeCounts::from_series(&series),
+            sizes: knot_sizes(&series),
+            lifetimes,
+            counts,
+            point,
+            label,
+            flow,
+            scene,
+            records: recs,
+        }
+    })
+    .collect();
+    points.sort_by(|a, b| {
+        sweep_keys
+            .iter()
+            .map(|k| compare_values(a.point.get(k), b.point.get(k)))
+            .find(|o| o.is_ne())
+            .unwrap_or(Ordering::Equal)
+    });
+    points
+}
+
+/// The sweep key that a law is a function of.
+pub fn abscissa(model: FitModel) -> &'static str {
+    match model {
+        FitModel::GammaExponential => "rigidity",
+        FitModel::LengthPowerLaw => "length",
+    }
+}
+
+/// Paper values (Favier Fig. 2 and Fig. 6a) for a law, flow and contact setting.
+pub fn paper_values(model: FitModel, flow: &str, contact: bool) -> Option<Vec<(&'static str, f64)>> {
+    Some(match (model, flow, contact) {
+        (FitModel::GammaExponential, "L7", true) => vec![("alpha", 2.6e-3), ("beta", 9.6e4)],
+        (FitModel::GammaExponential, "L11", true) => vec![("alpha", 1.4e-3), ("beta", 2.4e4)],
+        (FitModel::GammaExponential, "111", true) => vec![("alpha", 4.2e-4), ("beta", 2.1e4)],
+        (FitModel::LengthPowerLaw, "L7", true) => vec![("lambda_c", 2.1), ("delta", 2.9)],
+        (FitModel::LengthPowerLaw, "L11", true) => vec![("lambda_c", 1.6), ("delta", 4.2)],
+        (FitModel::LengthPowerLaw, "111", true) => vec![("lambda_c", 1.8), ("delta", 2.8)],
+        (FitModel::LengthPowerLaw, "L7", false) => vec![("lambda_c", 2.35), ("delta", 1.98)],
+        _ => return None,
+    })
+}
+
+/// One fitted (or refused) curve.
+#[derive(Debug)]
+pub struct CurveFit {
+    pub model: FitModel,
+    /// The coordinates shared by the curve's points (all but the abscissa), e.g. `flow = L7`.
+    pub curve: String,
+    pub flow: String,
+    pub contact: bool,
+    /// Indices into the point list.
+    pub members: Vec<usize>,
+    pub outcome: Result<engine::stats::fit::Fit, FitError>,
+}
+
+/// Curve label of a point: its coordinates except `exclude`, plus contact when off.
+pub fn curve_label(p: &PointStats, sweep_keys: &[String], exclude: &str) -> String {
+    let mut parts: Vec<String> = sweep_keys
+        .iter()
+        .filter(|k| k.as_str() != exclude)
+        .filter_map(|k| p.point.get(k).map(|v| format!("{k} = {}", format_value(v))))
+        .collect();
+    if !p.point.contains_key("flow") {
+        parts.insert(0, format!("flow = {}", p.flow));
+    }
+    if !p.contact() && !p.point.contains_key("contact_force") {
+        parts.push("no contact".into());
+    }
+    parts.join(", ")
+}
+
+/// Curves of points along `key`: groups of points sharing every other coordinate.
+pub fn curves_along(points: &[PointStats], sweep_keys: &[String], key: &str) -> Vec<(String, Vec<usize>)> {
+    let mut curves: Vec<(String, Vec<usize>)> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        if p.coordinate(key).is_none() {
+            continue;
+        }
+        let label = curve_label(p, sweep_keys, key);
+        match curves.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, v)) => v.push(i),
+            None => curves.push((label, vec![i])),
+        }
+    }
+    for (_, members) in &mut curves {
+        members.sort_by(|&a, &b| points[a].coordinate(key).unwrap_or(0.0).total_cmp(&points[b].coordinate(key).unwrap_or(0.0)));
+    }
+    curves
+}
+
+/// The fits to make: those named in the manifest, else the laws whose abscissa is swept.
+pub fn fits_to_make(names: &[String], sweep_keys: &[String]) -> (Vec<FitModel>, Vec<String>) {
+    let mut unknown = Vec::new();
+    let models: Vec<FitModel> = if names.is_empty() {
+        [FitModel::GammaExponential, FitModel::LengthPowerLaw]
+            .into_iter()
+            .filter(|m| sweep_keys.iter().any(|k| k == abscissa(*m)))
+            .collect()
+    } else {
+        names
+            .iter()
+            .filter_map(|n| {
+                let m = FitModel::from_name(n);
+                if m.is_none() {
+                    unknown.push(n.clone());
+                }
+                m
+            })
+            .collect()
+    };
+    (models, unknown)
+}
+
+/// Fits every curve along each model's abscissa. Seeds are fixed so that a report is
+/// reproducible from the cache.
+pub fn fit_curves(points: &[PointStats], sweep_keys: &[String], models: &[FitModel], guard: &FitGuard) -> Vec<CurveFit> {
+    let mut out = Vec::new();
+    for &model in models {
+        let key = abscissa(model);
+        for (ci, (curve, members)) in curves_along(points, sweep_keys, key).into_iter().enumerate() {
+            let fit_input: Vec<FitPoint> = members
+                .iter()
+                .map(|&i| FitPoint {
+                    x: points[i].coordinate(key).unwrap_or(f64::NAN),
+                    sigma: points[i].estimate.fit_sigma(),
+                    realizations: points[i].counts.clone(),
+                })
+                .collect();
+            let outcome = if members.len() < 2 {
+                Err(FitError::TooThin(format!("{key} takes a single value on this curve")))
+            } else {
+                fit_points(model, &fit_input, guard, 0x5eed + ci as u64)
+            };
+            let first = &points[members[0]];
+            out.push(CurveFit {
+                model,
+                curve,
+                flow: first.flow.clone(),
+                contact: first.contact(),
+                members,
+                outcome,
+            });
+        }
+    }
+    out
+}
