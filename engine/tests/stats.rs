@@ -1,4 +1,5 @@
 //! Statistics against synthetic data with known answers.
+#![allow(clippy::needless_range_loop)] // parameters are indexed k = 0, 1, 2 in every array
 
 use engine::stats::fit::{fit_once, levenberg_marquardt};
 use engine::stats::knot_types::PrimeKnot;
@@ -41,13 +42,18 @@ fn honest_error_exceeds_binomial_on_correlated_series_and_matches_the_true_sprea
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let mut estimates = Vec::new();
     for _ in 0..60 {
-        let data: Vec<Vec<bool>> = (0..12).map(|_| telegraph(&mut rng, 4000, p, rate)).collect();
+        let data: Vec<Vec<bool>> = (0..12)
+            .map(|_| telegraph(&mut rng, 4000, p, rate))
+            .collect();
         estimates.push(probability_from_indicators(&data));
     }
     let ps: Vec<f64> = estimates.iter().map(|e| e.p).collect();
     let mean_p = ps.iter().sum::<f64>() / ps.len() as f64;
-    let true_spread = (ps.iter().map(|x| (x - mean_p).powi(2)).sum::<f64>() / (ps.len() - 1) as f64).sqrt();
-    let avg = |f: &dyn Fn(&ProbabilityEstimate) -> f64| estimates.iter().map(f).sum::<f64>() / estimates.len() as f64;
+    let true_spread =
+        (ps.iter().map(|x| (x - mean_p).powi(2)).sum::<f64>() / (ps.len() - 1) as f64).sqrt();
+    let avg = |f: &dyn Fn(&ProbabilityEstimate) -> f64| {
+        estimates.iter().map(f).sum::<f64>() / estimates.len() as f64
+    };
     let binomial = avg(&|e| e.binomial_error);
     let between = avg(&|e| e.between_realizations_error.unwrap());
     let batch = avg(&|e| e.batch_means_error.unwrap());
@@ -58,10 +64,18 @@ fn honest_error_exceeds_binomial_on_correlated_series_and_matches_the_true_sprea
     // The honest estimates match the spread of p over independent data sets (60 sets: the
     // spread itself is known to ~10 %, each error bar to a few %).
     for (name, e) in [("between", between), ("batch", batch)] {
-        assert!((e / true_spread - 1.0).abs() < 0.3, "{name}: {e} vs true {true_spread}");
+        assert!(
+            (e / true_spread - 1.0).abs() < 0.3,
+            "{name}: {e} vs true {true_spread}"
+        );
     }
-    assert!((tau / tau_exact - 1.0).abs() < 0.3, "τ {tau} vs {tau_exact}");
-    assert!(estimates.iter().all(|e| e.honest_error() > 3.0 * e.binomial_error));
+    assert!(
+        (tau / tau_exact - 1.0).abs() < 0.3,
+        "τ {tau} vs {tau_exact}"
+    );
+    assert!(estimates
+        .iter()
+        .all(|e| e.honest_error() > 3.0 * e.binomial_error));
     assert_eq!(estimates[0].honest_error_method(), "between realizations");
 }
 
@@ -72,17 +86,24 @@ fn honest_error_equals_binomial_on_independent_samples() {
     let mut taus = Vec::new();
     // Compare variances (unbiased), not standard errors (biased low by √ for few realizations).
     for _ in 0..80 {
-        let data: Vec<Vec<bool>> = (0..10).map(|_| (0..2000).map(|_| rng.gen::<f64>() < 0.2).collect()).collect();
+        let data: Vec<Vec<bool>> = (0..10)
+            .map(|_| (0..2000).map(|_| rng.gen::<f64>() < 0.2).collect())
+            .collect();
         let e = probability_from_indicators(&data);
         let var = |x: f64| (x / e.binomial_error).powi(2);
-        ratios.push((var(e.between_realizations_error.unwrap()), var(e.batch_means_error.unwrap())));
+        ratios.push((
+            var(e.between_realizations_error.unwrap()),
+            var(e.batch_means_error.unwrap()),
+        ));
         taus.push(e.autocorrelation_time);
     }
     let n = ratios.len() as f64;
     let between = ratios.iter().map(|r| r.0).sum::<f64>() / n;
     let batch = ratios.iter().map(|r| r.1).sum::<f64>() / n;
     let tau = taus.iter().sum::<f64>() / n;
-    println!("variance ratios: between/binomial {between:.3}, batch/binomial {batch:.3}, τ {tau:.3}");
+    println!(
+        "variance ratios: between/binomial {between:.3}, batch/binomial {batch:.3}, τ {tau:.3}"
+    );
     // 80 sets × 9 degrees of freedom: the mean ratio is known to ±0.05 (1σ).
     assert!((between - 1.0).abs() < 0.15, "{between}");
     assert!((batch - 1.0).abs() < 0.15, "{batch}");
@@ -113,7 +134,11 @@ fn lm_recovers_exact_parameters_from_noiseless_data() {
     let sigma: Vec<f64> = y.iter().map(|v| 0.1 * v).collect();
     let fit = fit_once(model, &x, &y, &sigma).unwrap();
     for k in 0..2 {
-        assert!((fit.params[k] / truth[k] - 1.0).abs() < 1e-6, "{:?}", fit.params);
+        assert!(
+            (fit.params[k] / truth[k] - 1.0).abs() < 1e-6,
+            "{:?}",
+            fit.params
+        );
     }
     let model = FitModel::LengthPowerLaw;
     let truth = [6e-5, 2.1, 2.9];
@@ -122,32 +147,57 @@ fn lm_recovers_exact_parameters_from_noiseless_data() {
     let sigma: Vec<f64> = y.iter().map(|v| 0.1 * v).collect();
     let fit = fit_once(model, &x, &y, &sigma).unwrap();
     for k in 0..3 {
-        assert!((fit.params[k] / truth[k] - 1.0).abs() < 1e-5, "{:?}", fit.params);
+        assert!(
+            (fit.params[k] / truth[k] - 1.0).abs() < 1e-5,
+            "{:?}",
+            fit.params
+        );
     }
     // A plain LM use: a line through exact points.
     let line = |t: &[f64], x: f64| t[0] + t[1] * x;
-    let r = levenberg_marquardt(&line, &[0.0, 1.0, 2.0], &[1.0, 3.0, 5.0], &[1.0; 3], &[0.0, 0.0]).unwrap();
+    let r = levenberg_marquardt(
+        &line,
+        &[0.0, 1.0, 2.0],
+        &[1.0, 3.0, 5.0],
+        &[1.0; 3],
+        &[0.0, 0.0],
+    )
+    .unwrap();
     assert!((r.params[0] - 1.0).abs() < 1e-8 && (r.params[1] - 2.0).abs() < 1e-8);
     // Covariance of a 3-point unweighted line: Var(slope) = 1 / Σ(x − x̄)² = 1/2.
     assert!((r.covariance[1][1] - 0.5).abs() < 1e-6);
 }
 
 /// Per-realization telegraph data at each x for probability law `p_of`.
-fn synthetic_points(rng: &mut ChaCha8Rng, xs: &[f64], p_of: &dyn Fn(f64) -> f64, realizations: usize, samples: usize) -> Vec<FitPoint> {
+fn synthetic_points(
+    rng: &mut ChaCha8Rng,
+    xs: &[f64],
+    p_of: &dyn Fn(f64) -> f64,
+    realizations: usize,
+    samples: usize,
+) -> Vec<FitPoint> {
     xs.iter()
         .map(|&x| {
             let p = p_of(x);
-            let data: Vec<Vec<bool>> = (0..realizations).map(|_| telegraph(rng, samples, p, 0.2)).collect();
+            let data: Vec<Vec<bool>> = (0..realizations)
+                .map(|_| telegraph(rng, samples, p, 0.2))
+                .collect();
             let estimate = probability_from_indicators(&data);
             let counts = data
                 .iter()
                 .map(|d| RealizationCounts {
                     samples: d.len(),
                     knotted: d.iter().filter(|&&k| k).count(),
-                    events: (0..d.len()).filter(|&i| d[i] && (i == 0 || !d[i - 1])).count(),
+                    events: (0..d.len())
+                        .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
+                        .count(),
                 })
                 .collect();
-            FitPoint { x, sigma: estimate.fit_sigma(), realizations: counts }
+            FitPoint {
+                x,
+                sigma: estimate.fit_sigma(),
+                realizations: counts,
+            }
         })
         .collect()
 }
@@ -159,7 +209,13 @@ fn gamma_fit_recovers_known_parameters_within_its_intervals() {
     let model = FitModel::GammaExponential;
     // A low-Γ point below the peak is excluded by the high-Γ rule.
     let xs = [5e-4, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3];
-    let law = |g: f64| if g < 1e-3 { 1e-4 } else { model.evaluate(&truth, g) };
+    let law = |g: f64| {
+        if g < 1e-3 {
+            1e-4
+        } else {
+            model.evaluate(&truth, g)
+        }
+    };
     let points = synthetic_points(&mut rng, &xs, &law, 16, 40_000);
     let fit = fit_points(model, &points, &FitGuard::default(), 5).unwrap();
     println!("{fit:?}");
@@ -167,9 +223,16 @@ fn gamma_fit_recovers_known_parameters_within_its_intervals() {
     assert!(fit.bootstrap_converged > 150);
     for k in 0..2 {
         let (lo, hi) = fit.interval_95[k];
-        assert!(lo <= truth[k] && truth[k] <= hi, "param {k}: {} not in [{lo}, {hi}]", truth[k]);
+        assert!(
+            lo <= truth[k] && truth[k] <= hi,
+            "param {k}: {} not in [{lo}, {hi}]",
+            truth[k]
+        );
         // The interval is informative: narrower than the value itself.
-        assert!(hi - lo < 0.5 * truth[k], "param {k}: interval [{lo}, {hi}] too wide");
+        assert!(
+            hi - lo < 0.5 * truth[k],
+            "param {k}: interval [{lo}, {hi}] too wide"
+        );
     }
 }
 
@@ -184,7 +247,11 @@ fn power_law_fit_recovers_known_parameters_within_its_intervals() {
     println!("{fit:?}");
     for k in 0..3 {
         let (lo, hi) = fit.interval_95[k];
-        assert!(lo <= truth[k] && truth[k] <= hi, "param {k}: {} not in [{lo}, {hi}]", truth[k]);
+        assert!(
+            lo <= truth[k] && truth[k] <= hi,
+            "param {k}: {} not in [{lo}, {hi}]",
+            truth[k]
+        );
     }
     let (lo, hi) = fit.interval_95[1];
     assert!(hi - lo < 1.5, "λc interval [{lo}, {hi}] is uninformative");
@@ -192,30 +259,54 @@ fn power_law_fit_recovers_known_parameters_within_its_intervals() {
 
 #[test]
 fn thin_statistics_are_refused_not_fitted() {
-    let counts = |k: usize| vec![RealizationCounts { samples: 1000, knotted: k, events: k.min(1) }];
+    let counts = |k: usize| {
+        vec![RealizationCounts {
+            samples: 1000,
+            knotted: k,
+            events: k.min(1),
+        }]
+    };
     let points: Vec<FitPoint> = [0.0, 0.0, 3.0, 5.0]
         .iter()
         .zip([1e-3, 2e-3, 3e-3, 4e-3])
-        .map(|(&k, x)| FitPoint { x, sigma: 1e-3, realizations: counts(k as usize) })
+        .map(|(&k, x)| FitPoint {
+            x,
+            sigma: 1e-3,
+            realizations: counts(k as usize),
+        })
         .collect();
     // Only two points carry knots (P peaks at the last one for the Γ law anyway).
     match fit_points(FitModel::LengthPowerLaw, &points, &FitGuard::default(), 1) {
-        Err(FitError::TooThin(reason)) => assert!(reason.contains("2 point(s) with knots"), "{reason}"),
+        Err(FitError::TooThin(reason)) => {
+            assert!(reason.contains("2 point(s) with knots"), "{reason}")
+        }
         other => panic!("expected TooThin, got {other:?}"),
     }
     // Enough points but too few events.
     let points: Vec<FitPoint> = (1..=5)
-        .map(|i| FitPoint { x: 2.0 + i as f64, sigma: 1e-3, realizations: counts(i) })
+        .map(|i| FitPoint {
+            x: 2.0 + i as f64,
+            sigma: 1e-3,
+            realizations: counts(i),
+        })
         .collect();
     match fit_points(FitModel::LengthPowerLaw, &points, &FitGuard::default(), 1) {
-        Err(FitError::TooThin(reason)) => assert!(reason.contains("5 knotting event(s)"), "{reason}"),
+        Err(FitError::TooThin(reason)) => {
+            assert!(reason.contains("5 knotting event(s)"), "{reason}")
+        }
         other => panic!("expected TooThin, got {other:?}"),
     }
 }
 
 #[test]
 fn knot_names_parse_with_chirality_families_and_composites() {
-    let prime = |c, f, i| KnotType::Prime(PrimeKnot { crossings: c, family: f, index: i });
+    let prime = |c, f, i| {
+        KnotType::Prime(PrimeKnot {
+            crossings: c,
+            family: f,
+            index: i,
+        })
+    };
     assert_eq!(parse_knot_name("0_1").unwrap(), KnotType::Unknot);
     assert_eq!(parse_knot_name("3_1").unwrap(), prime(3, None, 1));
     assert_eq!(parse_knot_name("+5_2").unwrap(), prime(5, None, 2));
@@ -225,7 +316,18 @@ fn knot_names_parse_with_chirality_families_and_composites() {
     assert_eq!(parse_knot_name("12n_25").unwrap(), prime(12, Some('n'), 25));
     assert_eq!(
         parse_knot_name("3_1#-4_1").unwrap(),
-        KnotType::Composite(vec![PrimeKnot { crossings: 3, family: None, index: 1 }, PrimeKnot { crossings: 4, family: None, index: 1 }])
+        KnotType::Composite(vec![
+            PrimeKnot {
+                crossings: 3,
+                family: None,
+                index: 1
+            },
+            PrimeKnot {
+                crossings: 4,
+                family: None,
+                index: 1
+            }
+        ])
     );
     for bad in ["", "31", "3_x", "x_1", "0_2", "3_0", "unknown"] {
         let e = parse_knot_name(bad).unwrap_err();
@@ -237,9 +339,11 @@ fn knot_names_parse_with_chirality_families_and_composites() {
 fn knot_type_fractions_by_crossing_within_crossing_and_by_unknotting() {
     let mut s = KnotSeries::new();
     // 10 knotted samples: 4× 3_1 (both chiralities), 2× 5_1, 1× 5_2, 2× composite, 1 unreadable.
-    for (i, name) in ["0_1", "+3_1", "-3_1", "3_1", "3_1", "5_1", "5_1", "5_2", "3_1#3_1", "3_1#4_1", "?", "0_1"]
-        .iter()
-        .enumerate()
+    for (i, name) in [
+        "0_1", "+3_1", "-3_1", "3_1", "3_1", "5_1", "5_1", "5_2", "3_1#3_1", "3_1#4_1", "?", "0_1",
+    ]
+    .iter()
+    .enumerate()
     {
         s.push(i as f64, name, None);
     }
@@ -248,7 +352,11 @@ fn knot_type_fractions_by_crossing_within_crossing_and_by_unknotting() {
     assert_eq!(c.composite, 2);
     assert_eq!(c.unreadable, 1);
     assert_eq!(c.by_crossing.get(&3), Some(&4));
-    assert_eq!(c.by_crossing.get(&4), None, "composites are not counted under a crossing number");
+    assert_eq!(
+        c.by_crossing.get(&4),
+        None,
+        "composites are not counted under a crossing number"
+    );
     let (f, e) = c.crossing_fraction(5);
     assert!((f - 0.3).abs() < 1e-15 && (e - (0.3f64 * 0.7 / 10.0).sqrt()).abs() < 1e-15);
     assert!((c.composite_fraction().0 - 0.2).abs() < 1e-15);
@@ -272,7 +380,12 @@ fn knot_type_fractions_by_crossing_within_crossing_and_by_unknotting() {
 #[test]
 fn lifetimes_split_complete_and_censored_runs() {
     // dt = 0.5: runs at [1,2] (complete, 1.0), [5] (complete, 0.5), [0] and [8,9] censored.
-    let s = series_of(&[true, false, true, true, false, true, false, false, true, true], 0.5);
+    let s = series_of(
+        &[
+            true, false, true, true, false, true, false, false, true, true,
+        ],
+        0.5,
+    );
     let l = Lifetimes::from_series(&s);
     assert_eq!(l.complete, vec![1.0, 0.5]);
     assert_eq!(l.censored, vec![0.5, 1.0]);
@@ -284,16 +397,27 @@ fn lifetimes_split_complete_and_censored_runs() {
 #[test]
 fn log_binned_pdf_integrates_to_one_and_follows_an_exponential_law() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    let values: Vec<f64> = (0..200_000).map(|_| -(1.0 - rng.gen::<f64>()).ln()).collect();
+    let values: Vec<f64> = (0..200_000)
+        .map(|_| -(1.0 - rng.gen::<f64>()).ln())
+        .collect();
     let pdf = log_binned_pdf(&values, 5).unwrap();
-    let integral: f64 = pdf.density.iter().zip(pdf.edges.windows(2)).map(|(d, w)| d * (w[1] - w[0])).sum();
+    let integral: f64 = pdf
+        .density
+        .iter()
+        .zip(pdf.edges.windows(2))
+        .map(|(d, w)| d * (w[1] - w[0]))
+        .sum();
     assert!((integral - 1.0).abs() < 1e-12);
     assert_eq!(pdf.total, values.len());
     // Bins with ≥ 1000 counts: density within 5 % of the bin average of e^{−t}.
     for (k, w) in pdf.edges.windows(2).enumerate() {
         if pdf.counts[k] >= 1000 {
             let exact = ((-w[0]).exp() - (-w[1]).exp()) / (w[1] - w[0]);
-            assert!((pdf.density[k] / exact - 1.0).abs() < 0.05, "bin {k}: {} vs {exact}", pdf.density[k]);
+            assert!(
+                (pdf.density[k] / exact - 1.0).abs() < 0.05,
+                "bin {k}: {} vs {exact}",
+                pdf.density[k]
+            );
         }
     }
     assert!(log_binned_pdf(&[0.0, -1.0], 5).is_none());

@@ -25,7 +25,11 @@ fn rotation_has_exponent_zero_and_shear_decays_as_log_t_over_t() {
         let e = finite_time_lyapunov(&shear, horizon, 2, 3);
         // F = [[1, T], [0, 1]]: σ_max = (T + √(T² + 4)) / 2.
         let exact = ((horizon + (horizon * horizon + 4.0).sqrt()) / 2.0).ln() / horizon;
-        assert!((e.mean - exact).abs() < 1e-9, "T = {horizon}: {} vs {exact}", e.mean);
+        assert!(
+            (e.mean - exact).abs() < 1e-9,
+            "T = {horizon}: {} vs {exact}",
+            e.mean
+        );
     }
     let long = finite_time_lyapunov(&shear, 500.0, 1, 3).mean;
     assert!(long < 0.015, "shear FTLE should tend to 0, got {long}");
@@ -44,8 +48,14 @@ fn chaotic_abc_flow_keeps_its_exponent_and_roberts_flow_loses_it() {
     let r100 = finite_time_lyapunov(roberts.as_ref(), 100.0, 16, 7).mean;
     let r400 = finite_time_lyapunov(roberts.as_ref(), 400.0, 16, 7).mean;
     println!("L10: {c100:.4} → {c400:.4}; RF: {r100:.4} → {r400:.4}");
-    assert!(c400 > 0.2 && c400 / c100 > 0.75, "L10 FTLE should settle: {c100} → {c400}");
-    assert!(r400 / r100 < 0.45, "RF FTLE should decay like ln T / T: {r100} → {r400}");
+    assert!(
+        c400 > 0.2 && c400 / c100 > 0.75,
+        "L10 FTLE should settle: {c100} → {c400}"
+    );
+    assert!(
+        r400 / r100 < 0.45,
+        "RF FTLE should decay like ln T / T: {r100} → {r400}"
+    );
     assert!(r400 < 0.1 * c400);
 }
 

@@ -38,13 +38,28 @@ pub trait ConformationExporter {
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
-    #[error("conformation at t = {time}: knotted range {start}..={end} is outside its {points} points")]
-    BadRange { time: f64, start: usize, end: usize, points: usize },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error(
+        "conformation at t = {time}: knotted range {start}..={end} is outside its {points} points"
+    )]
+    BadRange {
+        time: f64,
+        start: usize,
+        end: usize,
+        points: usize,
+    },
 }
 
 /// `<dir>/<stem>_<index:06>.<ext>`: frame files that ParaView groups into a time series.
-pub fn frame_path(dir: &Path, stem: &str, index: usize, exporter: &dyn ConformationExporter) -> PathBuf {
+pub fn frame_path(
+    dir: &Path,
+    stem: &str,
+    index: usize,
+    exporter: &dyn ConformationExporter,
+) -> PathBuf {
     dir.join(format!("{stem}_{index:06}.{}", exporter.extension()))
 }
 
@@ -64,7 +79,10 @@ pub fn write_conformation(
             });
         }
     }
-    let io = |source| ExportError::Io { path: path.to_path_buf(), source };
+    let io = |source| ExportError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(io)?;
     }

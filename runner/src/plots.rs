@@ -21,7 +21,10 @@ pub struct PlotError {
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
 fn finish(path: &Path, result: DrawResult) -> Result<(), PlotError> {
-    result.map_err(|e| PlotError { path: path.to_path_buf(), message: e.to_string() })
+    result.map_err(|e| PlotError {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
 }
 
 /// Axis scale.
@@ -123,7 +126,10 @@ pub fn error_plot(
     (x_scale, y_scale): (Scale, Scale),
     curves: &[Curve],
 ) -> Result<(), PlotError> {
-    finish(path, draw_error_plot(path, title, x_label, y_label, x_scale, y_scale, curves))
+    finish(
+        path,
+        draw_error_plot(path, title, x_label, y_label, x_scale, y_scale, curves),
+    )
 }
 
 fn draw_error_plot(
@@ -137,7 +143,12 @@ fn draw_error_plot(
 ) -> DrawResult {
     let visible = |p: &ErrorPoint| xs.map(p.x).is_some() && ys.map(p.y).is_some();
     let (x0, x1) = range(
-        curves.iter().flat_map(|c| c.points.iter().filter(|p| visible(p)).filter_map(|p| xs.map(p.x))),
+        curves.iter().flat_map(|c| {
+            c.points
+                .iter()
+                .filter(|p| visible(p))
+                .filter_map(|p| xs.map(p.x))
+        }),
         0.06,
     );
     let y_floor = curves
@@ -160,7 +171,12 @@ fn draw_error_plot(
             c.points
                 .iter()
                 .filter(|p| visible(p))
-                .flat_map(|p| [ys.map(y_lo(p)), ys.map(p.y + p.thin_error.max(p.thick_error))])
+                .flat_map(|p| {
+                    [
+                        ys.map(y_lo(p)),
+                        ys.map(p.y + p.thin_error.max(p.thick_error)),
+                    ]
+                })
                 .flatten()
         }),
         0.06,
@@ -190,17 +206,33 @@ fn draw_error_plot(
             .filter_map(|p| Some((xs.map(p.x)?, ys.map(p.y)?)))
             .collect();
         chart
-            .draw_series(pts.iter().map(|&(x, y)| Circle::new((x, y), 4, colour.filled())))?
+            .draw_series(
+                pts.iter()
+                    .map(|&(x, y)| Circle::new((x, y), 4, colour.filled())),
+            )?
             .label(curve.label.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
         let cap = (x1 - x0) * 0.006;
         for p in curve.points.iter().filter(|p| visible(p)) {
-            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.y + p.thick_error)) else { continue };
-            if let Some(bottom) = ys.map((p.y - p.thick_error).max(if ys == Scale::Log { y_floor } else { f64::NEG_INFINITY })) {
-                chart.draw_series(std::iter::once(PathElement::new(vec![(x, bottom), (x, top)], colour.stroke_width(3))))?;
+            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.y + p.thick_error)) else {
+                continue;
+            };
+            if let Some(bottom) = ys.map((p.y - p.thick_error).max(if ys == Scale::Log {
+                y_floor
+            } else {
+                f64::NEG_INFINITY
+            })) {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(x, bottom), (x, top)],
+                    colour.stroke_width(3),
+                )))?;
             }
             let top = ys.map(p.y + p.thin_error);
-            let bottom = ys.map((p.y - p.thin_error).max(if ys == Scale::Log { y_floor } else { f64::NEG_INFINITY }));
+            let bottom = ys.map((p.y - p.thin_error).max(if ys == Scale::Log {
+                y_floor
+            } else {
+                f64::NEG_INFINITY
+            }));
             if let (Some(t), Some(b)) = (top, bottom) {
                 let thin = BLACK.stroke_width(1);
                 chart.draw_series([
@@ -246,7 +278,12 @@ pub fn line_plot(
     lines: &[Line],
     vertical: Option<(f64, &str)>,
 ) -> Result<(), PlotError> {
-    finish(path, draw_line_plot(path, title, x_label, y_label, x_scale, y_scale, lines, vertical))
+    finish(
+        path,
+        draw_line_plot(
+            path, title, x_label, y_label, x_scale, y_scale, lines, vertical,
+        ),
+    )
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -262,7 +299,12 @@ fn draw_line_plot(
 ) -> DrawResult {
     let mapped: Vec<Vec<(f64, f64)>> = lines
         .iter()
-        .map(|l| l.points.iter().filter_map(|&(x, y)| Some((xs.map(x)?, ys.map(y)?))).collect())
+        .map(|l| {
+            l.points
+                .iter()
+                .filter_map(|&(x, y)| Some((xs.map(x)?, ys.map(y)?)))
+                .collect()
+        })
         .collect();
     let vx = vertical.and_then(|(v, _)| xs.map(v));
     let (x0, x1) = range(mapped.iter().flatten().map(|p| p.0).chain(vx), 0.05);
@@ -288,12 +330,19 @@ fn draw_line_plot(
         chart
             .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
             .label(line.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
         chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
     }
     if let (Some(x), Some((_, label))) = (vx, vertical) {
         chart
-            .draw_series(DashedLineSeries::new(vec![(x, y0), (x, y1)], 4, 4, BLACK.stroke_width(1)))?
+            .draw_series(DashedLineSeries::new(
+                vec![(x, y0), (x, y1)],
+                4,
+                4,
+                BLACK.stroke_width(1),
+            ))?
             .label(label.to_string())
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
     }
@@ -341,7 +390,7 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
         .margin(12)
         .x_label_area_size(60)
         .y_label_area_size(70)
-        .build_cartesian_2d((0..n).into_segmented(), 0.0..top)?;
+        .build_cartesian_2d((0..n.max(2) - 1).into_segmented(), 0.0..top)?;
     let labels: Vec<String> = bars.iter().map(|b| b.label.clone()).collect();
     chart
         .configure_mesh()
@@ -349,7 +398,9 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
         .y_desc(y_label)
         .x_labels(n)
         .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => labels.get(*i).cloned().unwrap_or_default(),
+            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
+                labels.get(*i).cloned().unwrap_or_default()
+            }
             SegmentValue::Last => String::new(),
         })
         .x_label_style(("sans-serif", 12))
@@ -357,9 +408,16 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
         .draw()?;
     for (i, bar) in bars.iter().enumerate() {
         let colour = palette(bar.group);
-        let value = if bar.value.is_finite() { bar.value } else { 0.0 };
+        let value = if bar.value.is_finite() {
+            bar.value
+        } else {
+            0.0
+        };
         chart.draw_series(std::iter::once(Rectangle::new(
-            [(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), value)],
+            [
+                (SegmentValue::Exact(i), 0.0),
+                (SegmentValue::Exact(i + 1), value),
+            ],
             colour.mix(0.8).filled(),
         )))?;
         if bar.error.is_finite() && bar.error > 0.0 {
@@ -372,7 +430,13 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
             )))?;
         }
         if let Some(text) = &bar.annotation {
-            let y = value + if bar.error.is_finite() { bar.error } else { 0.0 } + top * 0.02;
+            let y = value
+                + if bar.error.is_finite() {
+                    bar.error
+                } else {
+                    0.0
+                }
+                + top * 0.02;
             chart.draw_series(std::iter::once(Text::new(
                 text.clone(),
                 (SegmentValue::CenterOf(i), y),
@@ -404,16 +468,23 @@ pub fn kymograph(
     finish(path, draw_kymograph(path, title, (t0, t1), length, spans))
 }
 
-fn draw_kymograph(path: &Path, title: &str, (t0, t1): (f64, f64), length: f64, spans: &[KnottedSpan]) -> DrawResult {
+fn draw_kymograph(
+    path: &Path,
+    title: &str,
+    (t0, t1): (f64, f64),
+    length: f64,
+    spans: &[KnottedSpan],
+) -> DrawResult {
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
     let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart: ChartContext<_, Cartesian2d<RangedCoordf64, RangedCoordf64>> = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(t0..t1, 0.0..length)?;
+    let mut chart: ChartContext<_, Cartesian2d<RangedCoordf64, RangedCoordf64>> =
+        ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(t0..t1, 0.0..length)?;
     chart
         .configure_mesh()
         .x_desc("time (turnover times)")
@@ -422,9 +493,15 @@ fn draw_kymograph(path: &Path, title: &str, (t0, t1): (f64, f64), length: f64, s
         .y_label_formatter(&|v| short_number(*v))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
-    chart.draw_series(std::iter::once(Rectangle::new([(t0, 0.0), (t1, length)], RGBColor(198, 219, 239).filled())))?;
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(t0, 0.0), (t1, length)],
+        RGBColor(198, 219, 239).filled(),
+    )))?;
     chart.draw_series(spans.iter().map(|s| {
-        Rectangle::new([(s.time, s.s_start), (s.time + s.duration, s.s_end)], RGBColor(214, 39, 40).filled())
+        Rectangle::new(
+            [(s.time, s.s_start), (s.time + s.duration, s.s_end)],
+            RGBColor(214, 39, 40).filled(),
+        )
     }))?;
     root.present()?;
     Ok(())
@@ -439,7 +516,11 @@ pub struct ConformationPanel {
 }
 
 /// Conformations side by side, fiber in blue, knotted portion in red (Favier Figs. 1a, 4a).
-pub fn conformations(path: &Path, title: &str, panels: &[ConformationPanel]) -> Result<(), PlotError> {
+pub fn conformations(
+    path: &Path,
+    title: &str,
+    panels: &[ConformationPanel],
+) -> Result<(), PlotError> {
     finish(path, draw_conformations(path, title, panels))
 }
 
@@ -469,11 +550,17 @@ fn draw_conformations(path: &Path, title: &str, panels: &[ConformationPanel]) ->
             .y_label_formatter(&|v| short_number(*v))
             .light_line_style(WHITE.mix(0.0))
             .draw()?;
-        chart.draw_series(LineSeries::new(panel.points.clone(), RGBColor(31, 119, 180).stroke_width(2)))?;
+        chart.draw_series(LineSeries::new(
+            panel.points.clone(),
+            RGBColor(31, 119, 180).stroke_width(2),
+        ))?;
         if let Some((a, b)) = panel.knotted {
             let b = b.min(panel.points.len().saturating_sub(1));
             if a <= b {
-                chart.draw_series(LineSeries::new(panel.points[a..=b].to_vec(), RGBColor(214, 39, 40).stroke_width(3)))?;
+                chart.draw_series(LineSeries::new(
+                    panel.points[a..=b].to_vec(),
+                    RGBColor(214, 39, 40).stroke_width(3),
+                ))?;
             }
         }
     }
@@ -487,8 +574,16 @@ pub fn message_figure(path: &Path, title: &str, message: &str) -> Result<(), Plo
     let draw = || -> DrawResult {
         let root = SVGBackend::new(path, (700, 200)).into_drawing_area();
         root.fill(&WHITE)?;
-        root.draw(&Text::new(title.to_string(), (20, 40), ("sans-serif", 20).into_font()))?;
-        root.draw(&Text::new(message.to_string(), (20, 100), ("sans-serif", 15).into_font()))?;
+        root.draw(&Text::new(
+            title.to_string(),
+            (20, 40),
+            ("sans-serif", 20).into_font(),
+        ))?;
+        root.draw(&Text::new(
+            message.to_string(),
+            (20, 100),
+            ("sans-serif", 15).into_font(),
+        ))?;
         root.present()?;
         Ok(())
     };

@@ -67,10 +67,19 @@ pub const DEFAULT_TEMPLATE: &str = "default.md.tera";
 
 /// Renders `<out_dir>/<name>.md` and its SVG figures (in `<out_dir>/<name>/`); returns the
 /// Markdown path.
-pub fn render_report(input: &ReportInput, template_dir: &Path, out_dir: &Path) -> Result<PathBuf, ReportError> {
-    let template_name = input.settings.template.clone().unwrap_or_else(|| DEFAULT_TEMPLATE.to_string());
+pub fn render_report(
+    input: &ReportInput,
+    template_dir: &Path,
+    out_dir: &Path,
+) -> Result<PathBuf, ReportError> {
+    let template_name = input
+        .settings
+        .template
+        .clone()
+        .unwrap_or_else(|| DEFAULT_TEMPLATE.to_string());
     let template_path = template_dir.join(&template_name);
-    let template_text = std::fs::read_to_string(&template_path).map_err(|e| ReportError::Io(template_path.clone(), e))?;
+    let template_text = std::fs::read_to_string(&template_path)
+        .map_err(|e| ReportError::Io(template_path.clone(), e))?;
     let (models, unknown) = analysis::fits_to_make(&input.settings.fits, &input.sweep_keys);
     if let Some(name) = unknown.into_iter().next() {
         return Err(ReportError::UnknownFit(name));
@@ -257,7 +266,13 @@ impl FigureWriter<'_> {
     fn path(&self, key: &str) -> PathBuf {
         self.dir.join(format!("{key}.svg"))
     }
-    fn add(&mut self, key: &str, title: &str, caption: String, drawn: Result<(), String>) -> Result<(), ReportError> {
+    fn add(
+        &mut self,
+        key: &str,
+        title: &str,
+        caption: String,
+        drawn: Result<(), String>,
+    ) -> Result<(), ReportError> {
         let note = match drawn {
             Ok(()) => String::new(),
             Err(reason) => {
@@ -299,7 +314,11 @@ fn build_context(
         .records
         .iter()
         .filter_map(|r| match &r.outcome {
-            Outcome::Failed { error } => Some(format!("realization {} of {}: {error}", r.realization, analysis::format_value(&serde_json::Value::Object(r.point.clone())))),
+            Outcome::Failed { error } => Some(format!(
+                "realization {} of `{}`: {error}",
+                r.realization,
+                serde_json::Value::Object(r.point.clone())
+            )),
             Outcome::Completed => None,
         })
         .collect();
@@ -333,7 +352,11 @@ fn build_context(
                 n_eff: sig(e.effective_samples),
                 honest: sig(e.honest_error()),
                 method: e.honest_error_method().to_string(),
-                ratio: if e.binomial_error > 0.0 { sig(e.honest_error() / e.binomial_error) } else { "—".into() },
+                ratio: if e.binomial_error > 0.0 {
+                    sig(e.honest_error() / e.binomial_error)
+                } else {
+                    "—".into()
+                },
             }
         })
         .collect();
@@ -341,7 +364,10 @@ fn build_context(
     let fit_rows = fit_table(fits);
 
     // Knot types by crossing number, per point.
-    let mut crossings: Vec<u32> = points.iter().flat_map(|p| p.types.by_crossing.keys().copied()).collect();
+    let mut crossings: Vec<u32> = points
+        .iter()
+        .flat_map(|p| p.types.by_crossing.keys().copied())
+        .collect();
     crossings.sort_unstable();
     crossings.dedup();
     let mut crossing_columns: Vec<String> = crossings.iter().map(|c| format!("{c}_x")).collect();
@@ -349,9 +375,16 @@ fn build_context(
     let crossing_rows = points
         .iter()
         .map(|p| {
-            let mut cells: Vec<String> = crossings.iter().map(|&c| sig(p.types.crossing_fraction(c).0)).collect();
+            let mut cells: Vec<String> = crossings
+                .iter()
+                .map(|&c| sig(p.types.crossing_fraction(c).0))
+                .collect();
             cells.push(sig(p.types.composite_fraction().0));
-            CellsRow { point: p.label.clone(), knotted: p.types.knotted, cells }
+            CellsRow {
+                point: p.label.clone(),
+                knotted: p.types.knotted,
+                cells,
+            }
         })
         .collect();
 
@@ -391,7 +424,11 @@ fn build_context(
                 events: l.events(),
                 complete: l.complete.len(),
                 censored: l.censored.len(),
-                mean: if complete.is_empty() { "—".into() } else { sig(complete.iter().sum::<f64>() / complete.len() as f64) },
+                mean: if complete.is_empty() {
+                    "—".into()
+                } else {
+                    sig(complete.iter().sum::<f64>() / complete.len() as f64)
+                },
                 median: sig(median(&mut complete)),
                 longest_censored: sig(l.censored.iter().copied().fold(f64::NAN, f64::max)),
             }
@@ -402,13 +439,23 @@ fn build_context(
         .map(|p| SizeRow {
             point: p.label.clone(),
             located: p.sizes.len(),
-            mean: if p.sizes.is_empty() { "—".into() } else { sig(p.sizes.iter().sum::<f64>() / p.sizes.len() as f64) },
+            mean: if p.sizes.is_empty() {
+                "—".into()
+            } else {
+                sig(p.sizes.iter().sum::<f64>() / p.sizes.len() as f64)
+            },
             smallest: sig(p.sizes.iter().copied().fold(f64::NAN, f64::min)),
-            trefoil_bound: sig(TREFOIL_ROPELENGTH * p.scene.as_ref().map_or(f64::NAN, |s| s.physics.radius)),
+            trefoil_bound: sig(
+                TREFOIL_ROPELENGTH * p.scene.as_ref().map_or(f64::NAN, |s| s.physics.radius)
+            ),
         })
         .collect();
 
-    let mut writer = FigureWriter { dir: figure_dir, prefix: input.name.clone(), figures: Vec::new() };
+    let mut writer = FigureWriter {
+        dir: figure_dir,
+        prefix: input.name.clone(),
+        figures: Vec::new(),
+    };
     draw_figures(&mut writer, input, points, fits, &pooled, &within)?;
 
     Ok(Context {
@@ -473,7 +520,11 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                         interval_68: format!("[{}, {}]", sig(l68), sig(h68)),
                         interval_95: format!("[{}, {}]", sig(l95), sig(h95)),
                         paper: paper_value,
-                        chi2_dof: if fit.dof > 0 { sig(fit.chi2 / fit.dof as f64) } else { "—".into() },
+                        chi2_dof: if fit.dof > 0 {
+                            sig(fit.chi2 / fit.dof as f64)
+                        } else {
+                            "—".into()
+                        },
                         points: fit.x_used.len(),
                     });
                 }
@@ -491,7 +542,12 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                 interval_68: String::new(),
                 interval_95: String::new(),
                 paper: paper
-                    .map(|p| p.iter().map(|(n, v)| format!("{n} = {}", sig(*v))).collect::<Vec<_>>().join(", "))
+                    .map(|p| {
+                        p.iter()
+                            .map(|(n, v)| format!("{n} = {}", sig(*v)))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    })
                     .unwrap_or_else(|| "—".into()),
                 chi2_dof: String::new(),
                 points: f.members.len(),
@@ -502,7 +558,10 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
 }
 
 fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {
-    let per_point: Vec<f64> = points.iter().map(|p| p.estimate.samples as f64 / input.samples_per_time.max(f64::MIN_POSITIVE)).collect();
+    let per_point: Vec<f64> = points
+        .iter()
+        .map(|p| p.estimate.samples as f64 / input.samples_per_time.max(f64::MIN_POSITIVE))
+        .collect();
     let least = per_point.iter().copied().fold(f64::INFINITY, f64::min);
     let events: usize = points.iter().map(|p| p.lifetimes.events()).sum();
     let refused = fits.iter().filter(|f| f.outcome.is_err()).count();
@@ -524,7 +583,9 @@ fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> 
          model itself is not yet right (the intervals only account for sampling noise between realizations). ",
     );
     if refused > 0 {
-        note.push_str(&format!("{refused} fit(s) were refused as too thin rather than reported as numbers."));
+        note.push_str(&format!(
+            "{refused} fit(s) were refused as too thin rather than reported as numbers."
+        ));
     }
     note
 }
@@ -545,72 +606,155 @@ fn draw_figures(
     };
     let bars = "Thin bars with caps: binomial error √(p(1−p)/n) (the paper's); thick bars: the error that accounts for \
                 correlation between samples (see the table). Points with P = 0 cannot be shown on a log scale.";
-    let numeric_keys: Vec<&String> =
-        input.sweep_keys.iter().filter(|k| points.iter().any(|p| p.point.get(*k).is_some_and(|v| v.is_number()))).collect();
+    let numeric_keys: Vec<&String> = input
+        .sweep_keys
+        .iter()
+        .filter(|k| {
+            points
+                .iter()
+                .any(|p| p.point.get(*k).is_some_and(|v| v.is_number()))
+        })
+        .collect();
 
     // Probability versus each numeric sweep key, with the fits along it.
     for key in &numeric_keys {
-        let fit_model = [FitModel::GammaExponential, FitModel::LengthPowerLaw].into_iter().find(|m| analysis::abscissa(*m) == key.as_str());
+        let fit_model = [FitModel::GammaExponential, FitModel::LengthPowerLaw]
+            .into_iter()
+            .find(|m| analysis::abscissa(*m) == key.as_str());
         let curves: Vec<Curve> = analysis::curves_along(points, &input.sweep_keys, key)
             .into_iter()
             .map(|(label, members)| {
-                let xs: Vec<f64> = members.iter().filter_map(|&i| points[i].coordinate(key)).collect();
+                let xs: Vec<f64> = members
+                    .iter()
+                    .filter_map(|&i| points[i].coordinate(key))
+                    .collect();
                 let fit = fit_model.and_then(|m| fit_line(fits, m, &label, &xs));
-                Curve { label, points: members.iter().map(|&i| error_point(&points[i], points[i].coordinate(key).unwrap_or(f64::NAN))).collect(), fit }
+                Curve {
+                    label,
+                    points: members
+                        .iter()
+                        .map(|&i| {
+                            error_point(&points[i], points[i].coordinate(key).unwrap_or(f64::NAN))
+                        })
+                        .collect(),
+                    fit,
+                }
             })
             .collect();
         let log_x = key.as_str() == "rigidity";
         let figure_key = format!("probability_{key}");
         let drawn = if curves.iter().any(|c| c.points.iter().any(|p| p.y > 0.0)) {
-            plots::error_plot(&w.path(&figure_key), &format!("Knot probability vs {key}"), key, "knot probability", (if log_x { Scale::Log } else { Scale::Linear }, Scale::Log), &curves)?;
+            plots::error_plot(
+                &w.path(&figure_key),
+                &format!("Knot probability vs {key}"),
+                key,
+                "knot probability",
+                (if log_x { Scale::Log } else { Scale::Linear }, Scale::Log),
+                &curves,
+            )?;
             Ok(())
         } else {
             Err("no knotted sample at any point".to_string())
         };
-        let fit_text = if fit_model.is_some() { " Dashed: weighted least-squares fit of the law in the fit table." } else { "" };
-        w.add(&figure_key, &format!("Knot probability vs {key}"), format!("Log scale. {bars}{fit_text}"), drawn)?;
+        let fit_text = if fit_model.is_some() {
+            " Dashed: weighted least-squares fit of the law in the fit table."
+        } else {
+            ""
+        };
+        w.add(
+            &figure_key,
+            &format!("Knot probability vs {key}"),
+            format!("Log scale. {bars}{fit_text}"),
+            drawn,
+        )?;
 
         if key.as_str() == "rigidity" {
             let squared: Vec<Curve> = curves
                 .iter()
                 .map(|c| Curve {
                     label: c.label.clone(),
-                    points: c.points.iter().map(|p| ErrorPoint { x: p.x * p.x, ..p.clone() }).collect(),
-                    fit: c.fit.as_ref().map(|f| f.iter().map(|&(x, y)| (x * x, y)).collect()),
+                    points: c
+                        .points
+                        .iter()
+                        .map(|p| ErrorPoint {
+                            x: p.x * p.x,
+                            ..p.clone()
+                        })
+                        .collect(),
+                    fit: c
+                        .fit
+                        .as_ref()
+                        .map(|f| f.iter().map(|&(x, y)| (x * x, y)).collect()),
                 })
                 .collect();
             let drawn = if squared.iter().any(|c| c.points.iter().any(|p| p.y > 0.0)) {
-                plots::error_plot(&w.path("probability_gamma_squared"), "Knot probability vs rigidity squared", "rigidity^2", "knot probability", (Scale::Linear, Scale::Log), &squared)?;
+                plots::error_plot(
+                    &w.path("probability_gamma_squared"),
+                    "Knot probability vs rigidity squared",
+                    "rigidity^2",
+                    "knot probability",
+                    (Scale::Linear, Scale::Log),
+                    &squared,
+                )?;
                 Ok(())
             } else {
                 Err("no knotted sample at any point".to_string())
             };
-            w.add("probability_gamma_squared", "Knot probability vs Γ² (lin-log)", format!("Favier Fig. 2a inset: an exponential in Γ² is a straight line. {bars}"), drawn)?;
+            w.add(
+                "probability_gamma_squared",
+                "Knot probability vs Γ² (lin-log)",
+                format!("Favier Fig. 2a inset: an exponential in Γ² is a straight line. {bars}"),
+                drawn,
+            )?;
         }
         if key.as_str() == "length" {
             let mut curves_lc = Vec::new();
             for f in fits.iter().filter(|f| f.model == FitModel::LengthPowerLaw) {
                 let Ok(fit) = &f.outcome else { continue };
                 let lc = fit.params[1];
-                let pts: Vec<ErrorPoint> = f.members.iter().filter_map(|&i| {
-                    let x = points[i].coordinate("length")? - lc;
-                    (x > 0.0).then(|| error_point(&points[i], x))
-                }).collect();
+                let pts: Vec<ErrorPoint> = f
+                    .members
+                    .iter()
+                    .filter_map(|&i| {
+                        let x = points[i].coordinate("length")? - lc;
+                        (x > 0.0).then(|| error_point(&points[i], x))
+                    })
+                    .collect();
                 let xmax = pts.iter().map(|p| p.x).fold(0.0, f64::max);
                 let xmin = pts.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
-                let line = (0..=60).map(|k| {
-                    let x = xmin * (xmax / xmin).powf(k as f64 / 60.0);
-                    (x, fit.params[0] * x.powf(fit.params[2]))
-                }).collect();
-                curves_lc.push(Curve { label: format!("{} (λc = {})", f.curve, sig(lc)), points: pts, fit: Some(line) });
+                let line = (0..=60)
+                    .map(|k| {
+                        let x = xmin * (xmax / xmin).powf(k as f64 / 60.0);
+                        (x, fit.params[0] * x.powf(fit.params[2]))
+                    })
+                    .collect();
+                curves_lc.push(Curve {
+                    label: format!("{} (λc = {})", f.curve, sig(lc)),
+                    points: pts,
+                    fit: Some(line),
+                });
             }
             let drawn = if curves_lc.iter().any(|c| !c.points.is_empty()) {
-                plots::error_plot(&w.path("probability_lambda_minus_lambda_c"), "Knot probability vs length above threshold", "lambda - lambda_c", "knot probability", (Scale::Log, Scale::Log), &curves_lc)?;
+                plots::error_plot(
+                    &w.path("probability_lambda_minus_lambda_c"),
+                    "Knot probability vs length above threshold",
+                    "lambda - lambda_c",
+                    "knot probability",
+                    (Scale::Log, Scale::Log),
+                    &curves_lc,
+                )?;
                 Ok(())
             } else {
                 Err("no power-law fit succeeded (see the fit table)".to_string())
             };
-            w.add("probability_lambda_minus_lambda_c", "Knot probability vs λ − λc (log-log)", format!("Favier Fig. 2b inset: the power law is a straight line of slope δ. {bars}"), drawn)?;
+            w.add(
+                "probability_lambda_minus_lambda_c",
+                "Knot probability vs λ − λc (log-log)",
+                format!(
+                    "Favier Fig. 2b inset: the power law is a straight line of slope δ. {bars}"
+                ),
+                drawn,
+            )?;
         }
     }
 
@@ -620,14 +764,51 @@ fn draw_figures(
     distinct.sort_unstable();
     distinct.dedup();
     if input.sweep_keys.iter().any(|k| k == "flow") || distinct.len() > 1 {
-        let mut pts = Vec::new();
+        let mut ftle_of: Vec<(String, f64)> = Vec::new();
+        let mut curves: Vec<Curve> = Vec::new();
         for p in &flows {
-            let Ok(flow) = p.scene.as_ref().expect("filtered").flow.build() else { continue };
-            let ftle = engine::flow::finite_time_lyapunov(flow.as_ref(), FTLE_HORIZON, FTLE_TRACERS, 1);
-            pts.push(error_point(p, ftle.mean));
+            let ftle = match ftle_of.iter().find(|(f, _)| *f == p.flow) {
+                Some((_, v)) => *v,
+                None => {
+                    let Ok(flow) = p.scene.as_ref().expect("filtered").flow.build() else {
+                        continue;
+                    };
+                    let v = engine::flow::finite_time_lyapunov(
+                        flow.as_ref(),
+                        FTLE_HORIZON,
+                        FTLE_TRACERS,
+                        1,
+                    )
+                    .mean;
+                    ftle_of.push((p.flow.clone(), v));
+                    v
+                }
+            };
+            let label = analysis::curve_label(p, &input.sweep_keys, "flow");
+            let label = if label.is_empty() {
+                "flows".to_string()
+            } else {
+                label
+            };
+            match curves.iter_mut().find(|c| c.label == label) {
+                Some(c) => c.points.push(error_point(p, ftle)),
+                None => curves.push(Curve {
+                    label,
+                    points: vec![error_point(p, ftle)],
+                    fit: None,
+                }),
+            }
         }
+        let pts: Vec<ErrorPoint> = curves.iter().flat_map(|c| c.points.clone()).collect();
         let drawn = if pts.iter().any(|p| p.y > 0.0) {
-            plots::error_plot(&w.path("probability_ftle"), "Knot probability vs FTLE", "FTLE (1/turnover time)", "knot probability", (Scale::Linear, Scale::Log), &[Curve { label: "flows".into(), points: pts, fit: None }])?;
+            plots::error_plot(
+                &w.path("probability_ftle"),
+                "Knot probability vs FTLE",
+                "FTLE (1/turnover time)",
+                "knot probability",
+                (Scale::Linear, Scale::Log),
+                &curves,
+            )?;
             Ok(())
         } else {
             Err("no knotted sample for any flow".to_string())
@@ -637,41 +818,106 @@ fn draw_figures(
 
     // Knot types by crossing number versus the first numeric sweep key (Fig. 4b).
     let x_key = numeric_keys.first().map(|k| k.as_str());
-    let mut crossings: Vec<u32> = points.iter().flat_map(|p| p.types.by_crossing.keys().copied()).collect();
+    let mut crossings: Vec<u32> = points
+        .iter()
+        .flat_map(|p| p.types.by_crossing.keys().copied())
+        .collect();
     crossings.sort_unstable();
     crossings.dedup();
-    let x_of = |i: usize, p: &PointStats| x_key.and_then(|k| p.coordinate(k)).unwrap_or(i as f64);
+    // One curve only (the one with most knotted samples), so that lines join comparable points.
+    let chosen: Vec<usize> = match x_key {
+        Some(k) => analysis::curves_along(points, &input.sweep_keys, k)
+            .into_iter()
+            .max_by_key(|(_, m)| m.iter().map(|&i| points[i].types.knotted).sum::<usize>())
+            .map(|(_, m)| m)
+            .unwrap_or_default(),
+        None => (0..points.len()).collect(),
+    };
+    let chosen_label = x_key
+        .and_then(|k| {
+            chosen
+                .first()
+                .map(|&i| analysis::curve_label(&points[i], &input.sweep_keys, k))
+        })
+        .unwrap_or_default();
+    let x_of = |i: usize| {
+        x_key
+            .and_then(|k| points[i].coordinate(k))
+            .unwrap_or(i as f64)
+    };
+    let with_knots: Vec<usize> = chosen
+        .iter()
+        .copied()
+        .filter(|&i| points[i].types.knotted > 0)
+        .collect();
     let mut lines: Vec<Line> = crossings
         .iter()
         .map(|&c| Line {
             label: format!("{c}_x"),
-            points: points.iter().enumerate().filter(|(_, p)| p.types.knotted > 0).map(|(i, p)| (x_of(i, p), p.types.crossing_fraction(c).0)).collect(),
+            points: with_knots
+                .iter()
+                .map(|&i| (x_of(i), points[i].types.crossing_fraction(c).0))
+                .collect(),
         })
         .collect();
-    if points.iter().any(|p| p.types.composite > 0) {
-        lines.push(Line { label: "composite".into(), points: points.iter().enumerate().filter(|(_, p)| p.types.knotted > 0).map(|(i, p)| (x_of(i, p), p.types.composite_fraction().0)).collect() });
+    if with_knots.iter().any(|&i| points[i].types.composite > 0) {
+        lines.push(Line {
+            label: "composite".into(),
+            points: with_knots
+                .iter()
+                .map(|&i| (x_of(i), points[i].types.composite_fraction().0))
+                .collect(),
+        });
     }
     let drawn = if lines.is_empty() {
         Err("no identified knot".to_string())
     } else {
-        plots::line_plot(&w.path("knot_crossing"), "Knots by crossing number", x_key.unwrap_or("point"), "fraction of knotted samples", (Scale::Linear, Scale::Linear), &lines, None)?;
+        plots::line_plot(
+            &w.path("knot_crossing"),
+            "Knots by crossing number",
+            x_key.unwrap_or("point"),
+            "fraction of knotted samples",
+            (Scale::Linear, Scale::Linear),
+            &lines,
+            None,
+        )?;
         Ok(())
     };
-    w.add("knot_crossing", "Fraction of knots by crossing number", "Favier Fig. 4b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.".into(), drawn)?;
+    w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 4b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
 
     // Types within their crossing number, with unknotting numbers (Fig. 4c).
     let type_bars: Vec<Bar> = within
         .iter()
-        .map(|t| Bar { label: t.name.clone(), value: t.fraction, error: t.error, annotation: t.unknotting.map(|u| u.to_string()), group: t.crossings as usize })
+        .map(|t| Bar {
+            label: t.name.clone(),
+            value: t.fraction,
+            error: t.error,
+            annotation: t.unknotting.map(|u| u.to_string()),
+            group: t.crossings as usize,
+        })
         .collect();
     let drawn = if type_bars.is_empty() {
         Err("no identified prime knot".to_string())
     } else {
-        plots::bar_chart(&w.path("knot_types"), "Knot types within their crossing number", "fraction within crossing number", &type_bars)?;
+        plots::bar_chart(
+            &w.path("knot_types"),
+            "Knot types within their crossing number",
+            "fraction within crossing number",
+            &type_bars,
+        )?;
         Ok(())
     };
-    let unknot_note = if input.unknotting.is_some() { "Numbers above the bars: unknotting numbers." } else { "No unknotting-number table was given to the report." };
-    w.add("knot_types", "Knot types within their crossing number", format!("Favier Fig. 4c, pooled over all points; binomial error bars. {unknot_note}"), drawn)?;
+    let unknot_note = if input.unknotting.is_some() {
+        "Numbers above the bars: unknotting numbers."
+    } else {
+        "No unknotting-number table was given to the report."
+    };
+    w.add(
+        "knot_types",
+        "Knot types within their crossing number",
+        format!("Favier Fig. 4c, pooled over all points; binomial error bars. {unknot_note}"),
+        drawn,
+    )?;
 
     let drawn = match input.unknotting {
         None => Err("no unknotting-number table was given to the report".to_string()),
@@ -680,13 +926,33 @@ fn draw_figures(
             if by_u.is_empty() {
                 Err("no prime knot with at most 9 crossings".to_string())
             } else {
-                let bars: Vec<Bar> = by_u.iter().map(|(u, (fr, er))| Bar { label: u.map_or_else(|| "unknown".into(), |u| format!("u = {u}")), value: *fr, error: *er, annotation: None, group: 0 }).collect();
-                plots::bar_chart(&w.path("knot_unknotting"), "Knots by unknotting number", "fraction of prime knots (≤ 9 crossings)", &bars)?;
+                let bars: Vec<Bar> = by_u
+                    .iter()
+                    .map(|(u, (fr, er))| Bar {
+                        label: u.map_or_else(|| "unknown".into(), |u| format!("u = {u}")),
+                        value: *fr,
+                        error: *er,
+                        annotation: None,
+                        group: 0,
+                    })
+                    .collect();
+                plots::bar_chart(
+                    &w.path("knot_unknotting"),
+                    "Knots by unknotting number",
+                    "fraction of prime knots (≤ 9 crossings)",
+                    &bars,
+                )?;
                 Ok(())
             }
         }
     };
-    w.add("knot_unknotting", "Fraction of knots by unknotting number", "Favier Fig. 4c inset: prime knots with at most 9 crossings, pooled over all points.".into(), drawn)?;
+    w.add(
+        "knot_unknotting",
+        "Fraction of knots by unknotting number",
+        "Favier Fig. 4c inset: prime knots with at most 9 crossings, pooled over all points."
+            .into(),
+        drawn,
+    )?;
 
     // Lifetime and size PDFs: the points with the most events (at most 6 curves).
     let mut ranked: Vec<usize> = (0..points.len()).collect();
@@ -696,15 +962,31 @@ fn draw_figures(
         .take(6)
         .filter_map(|&i| {
             let pdf = log_binned_pdf(&points[i].lifetimes.complete, 5)?;
-            let pts = pdf.centres(true).into_iter().zip(pdf.density).filter(|(_, d)| *d > 0.0).collect();
-            Some(Line { label: points[i].label.clone(), points: pts })
+            let pts = pdf
+                .centres(true)
+                .into_iter()
+                .zip(pdf.density)
+                .filter(|(_, d)| *d > 0.0)
+                .collect();
+            Some(Line {
+                label: points[i].label.clone(),
+                points: pts,
+            })
         })
         .collect();
     let censored: usize = points.iter().map(|p| p.lifetimes.censored.len()).sum();
     let drawn = if lifetime_lines.is_empty() {
         Err("no knot both appeared and disappeared within a realization".to_string())
     } else {
-        plots::line_plot(&w.path("knot_lifetimes"), "Knot lifetime PDF", "lifetime (turnover times)", "PDF", (Scale::Log, Scale::Log), &lifetime_lines, None)?;
+        plots::line_plot(
+            &w.path("knot_lifetimes"),
+            "Knot lifetime PDF",
+            "lifetime (turnover times)",
+            "PDF",
+            (Scale::Log, Scale::Log),
+            &lifetime_lines,
+            None,
+        )?;
         Ok(())
     };
     w.add("knot_lifetimes", "PDF of knot lifetimes", format!("Favier Fig. 6b: log-binned PDF of the time from a knot's appearance to its disappearance. {censored} knot(s) present at the start or end of a realization are censored (their lifetime is unknown) and left out."), drawn)?;
@@ -716,26 +998,52 @@ fn draw_figures(
         .filter_map(|&i| {
             let pdf = engine::stats::lifetimes::linear_pdf(&points[i].sizes, 20)?;
             let pts = pdf.centres(false).into_iter().zip(pdf.density).collect();
-            Some(Line { label: points[i].label.clone(), points: pts })
+            Some(Line {
+                label: points[i].label.clone(),
+                points: pts,
+            })
         })
         .collect();
-    let radius = points.iter().find_map(|p| p.scene.as_ref().map(|s| s.physics.radius));
+    let radius = points
+        .iter()
+        .find_map(|p| p.scene.as_ref().map(|s| s.physics.radius));
     let bound = radius.map(|r| TREFOIL_ROPELENGTH * r);
     let drawn = if size_lines.is_empty() {
         Err("no knotted portion was located".to_string())
     } else {
-        plots::line_plot(&w.path("knot_sizes"), "Knot size PDF", "knot size (arc length)", "PDF", (Scale::Linear, Scale::Linear), &size_lines, bound.map(|b| (b, "trefoil bound 16.372 r0")))?;
+        plots::line_plot(
+            &w.path("knot_sizes"),
+            "Knot size PDF",
+            "knot size (arc length)",
+            "PDF",
+            (Scale::Linear, Scale::Linear),
+            &size_lines,
+            bound.map(|b| (b, "trefoil bound 16.372 r0")),
+        )?;
         Ok(())
     };
     w.add("knot_sizes", "PDF of knot sizes", format!("Favier Fig. 7a: arc length of the knotted portion; dashed line: the minimal trefoil length 16.372 r0 = {} quoted by Favier.", opt(bound)), drawn)?;
 
     // Kymograph of the realization with the most knotted samples (Fig. 1b).
-    let best = input.records.iter().max_by_key(|r| (0..r.series.len()).filter(|&i| r.series.is_knotted(i)).count());
+    let best = input.records.iter().max_by_key(|r| {
+        (0..r.series.len())
+            .filter(|&i| r.series.is_knotted(i))
+            .count()
+    });
     let drawn = match best {
-        Some(r) if (0..r.series.len()).any(|i| r.series.is_knotted(i) && r.series.start[i] >= 0) => {
+        Some(r)
+            if (0..r.series.len()).any(|i| r.series.is_knotted(i) && r.series.start[i] >= 0) =>
+        {
             let scene = analysis::scene_of(r);
             let (length, arclength) = match &scene {
-                Some(s) => (s.physics.length, engine::fiber::grid_points(s.physics.length, s.numerics.points, s.numerics.grid_clustering)),
+                Some(s) => (
+                    s.physics.length,
+                    engine::fiber::grid_points(
+                        s.physics.length,
+                        s.numerics.points,
+                        s.numerics.grid_clustering,
+                    ),
+                ),
                 None => {
                     let n = r.series.end.iter().copied().max().unwrap_or(1).max(1) as usize + 1;
                     (1.0, (0..n).map(|i| i as f64 / (n - 1) as f64).collect())
@@ -746,7 +1054,11 @@ fn draw_figures(
             let spans = kymograph_spans(&r.series, dt, &s_of);
             let t0 = r.series.time.first().copied().unwrap_or(0.0);
             let t1 = r.series.time.last().copied().unwrap_or(1.0) + dt;
-            let title = format!("Knotted portion, realization {} ({})", r.realization, analysis::format_value(&serde_json::Value::Object(r.point.clone())));
+            let label = points
+                .iter()
+                .find(|p| p.records.iter().any(|x| x.key == r.key))
+                .map_or_else(String::new, |p| p.label.clone());
+            let title = format!("Knotted portion, realization {} ({label})", r.realization);
             plots::kymograph(&w.path("kymograph"), &title, (t0, t1), length, &spans)?;
             Ok(())
         }
@@ -755,25 +1067,45 @@ fn draw_figures(
     w.add("kymograph", "Knotted portion versus time", "Favier Fig. 1b: arc length along the fiber versus time for the realization with the most knotted samples; red: the knotted portion.".into(), drawn)?;
 
     // Snapshot conformations, knotted ones first (Figs. 1a, 4a).
-    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = input.records.iter().flat_map(|r| r.snapshots.iter().map(move |s| (r, s))).collect();
+    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = input
+        .records
+        .iter()
+        .flat_map(|r| r.snapshots.iter().map(move |s| (r, s)))
+        .collect();
     snaps.sort_by_key(|(_, s)| u8::from(s.start < 0));
     let panels: Vec<ConformationPanel> = snaps
         .iter()
         .filter(|(_, s)| s.positions.len() >= 2)
         .take(3)
         .map(|(r, s)| ConformationPanel {
-            title: format!("{} at t = {} (realization {})", s.knot, sig(s.time), r.realization),
+            title: format!(
+                "{} at t = {} (realization {})",
+                s.knot,
+                sig(s.time),
+                r.realization
+            ),
             points: s.positions.iter().map(|p| (p[0], p[1])).collect(),
-            knotted: (s.start >= 0 && s.end >= s.start).then_some((s.start as usize, s.end as usize)),
+            knotted: (s.start >= 0 && s.end >= s.start)
+                .then_some((s.start as usize, s.end as usize)),
         })
         .collect();
     let drawn = if panels.is_empty() {
         Err("no snapshot in the records".to_string())
     } else {
-        plots::conformations(&w.path("conformations"), "Conformations (x-y projection)", &panels)?;
+        plots::conformations(
+            &w.path("conformations"),
+            "Conformations (x-y projection)",
+            &panels,
+        )?;
         Ok(())
     };
-    w.add("conformations", "Fiber conformations", "Favier Figs. 1a, 4a: projection on the x-y plane; blue: fiber, red: knotted portion.".into(), drawn)?;
+    w.add(
+        "conformations",
+        "Fiber conformations",
+        "Favier Figs. 1a, 4a: projection on the x-y plane; blue: fiber, red: knotted portion."
+            .into(),
+        drawn,
+    )?;
     Ok(())
 }
 
@@ -784,13 +1116,24 @@ const FTLE_HORIZON: f64 = 50.0;
 
 /// Knotted spans for the kymograph, merged into at most ~2000 time bins so that long runs do
 /// not make huge SVG files (a bin spans the union of its samples' knotted portions).
-fn kymograph_spans(series: &engine::stats::KnotSeries, dt: f64, s_of: &dyn Fn(i64) -> f64) -> Vec<KnottedSpan> {
-    let located: Vec<usize> = (0..series.len()).filter(|&i| series.is_knotted(i) && series.start[i] >= 0).collect();
+fn kymograph_spans(
+    series: &engine::stats::KnotSeries,
+    dt: f64,
+    s_of: &dyn Fn(i64) -> f64,
+) -> Vec<KnottedSpan> {
+    let located: Vec<usize> = (0..series.len())
+        .filter(|&i| series.is_knotted(i) && series.start[i] >= 0)
+        .collect();
     const MAX_SPANS: usize = 2000;
     if located.len() <= MAX_SPANS {
         return located
             .iter()
-            .map(|&i| KnottedSpan { time: series.time[i], duration: dt, s_start: s_of(series.start[i]), s_end: s_of(series.end[i]) })
+            .map(|&i| KnottedSpan {
+                time: series.time[i],
+                duration: dt,
+                s_start: s_of(series.start[i]),
+                s_end: s_of(series.end[i]),
+            })
             .collect();
     }
     let t0 = series.time[0];
@@ -804,22 +1147,43 @@ fn kymograph_spans(series: &engine::stats::KnotSeries, dt: f64, s_of: &dyn Fn(i6
     }
     bins.iter()
         .enumerate()
-        .filter_map(|(b, span)| span.map(|(a, e)| KnottedSpan { time: t0 + b as f64 * width, duration: width, s_start: a, s_end: e }))
+        .filter_map(|(b, span)| {
+            span.map(|(a, e)| KnottedSpan {
+                time: t0 + b as f64 * width,
+                duration: width,
+                s_start: a,
+                s_end: e,
+            })
+        })
         .collect()
 }
 
 /// Points of the fitted curve for `label`, spanning the fitted range.
-fn fit_line(fits: &[CurveFit], model: FitModel, label: &str, xs: &[f64]) -> Option<Vec<(f64, f64)>> {
+fn fit_line(
+    fits: &[CurveFit],
+    model: FitModel,
+    label: &str,
+    xs: &[f64],
+) -> Option<Vec<(f64, f64)>> {
     let f = fits.iter().find(|f| f.model == model && f.curve == label)?;
     let fit = f.outcome.as_ref().ok()?;
-    let lo = fit.x_used.iter().copied().fold(f64::INFINITY, f64::min).min(xs.iter().copied().fold(f64::INFINITY, f64::min));
+    let lo = fit
+        .x_used
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .min(xs.iter().copied().fold(f64::INFINITY, f64::min));
     let hi = fit.x_used.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let lo = match model {
         FitModel::GammaExponential => fit.x_used.iter().copied().fold(f64::INFINITY, f64::min),
         FitModel::LengthPowerLaw => lo.max(fit.params[1]),
     };
-    Some((0..=80).map(|k| {
-        let x = lo + (hi - lo) * k as f64 / 80.0;
-        (x, model.evaluate(&fit.params, x))
-    }).collect())
+    Some(
+        (0..=80)
+            .map(|k| {
+                let x = lo + (hi - lo) * k as f64 / 80.0;
+                (x, model.evaluate(&fit.params, x))
+            })
+            .collect(),
+    )
 }

@@ -68,15 +68,15 @@ fn largest_eigenvalue(mut a: Mat) -> f64 {
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
             // a ← Jᵀ a J with J the rotation in the (p, q) plane.
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for row in a.iter_mut() {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
+            let (row_p, row_q) = (a[p], a[q]);
             for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+                a[p][k] = c * row_p[k] - s * row_q[k];
+                a[q][k] = s * row_p[k] + c * row_q[k];
             }
         }
     }
@@ -90,12 +90,21 @@ fn tracer_ftle(flow: &dyn Flow, x0: [f64; 3], horizon: f64) -> f64 {
     let mut x = x0;
     let mut f: Mat = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut log_scale = 0.0;
-    let rhs = |x: [f64; 3], f: &Mat, t: f64| (flow.velocity(x, t), mat_mul(&flow.gradient(x, t), f));
+    let rhs =
+        |x: [f64; 3], f: &Mat, t: f64| (flow.velocity(x, t), mat_mul(&flow.gradient(x, t), f));
     for n in 0..steps {
         let t = n as f64 * h;
         let (k1x, k1f) = rhs(x, &f, t);
-        let (k2x, k2f) = rhs(axpy_vec(x, 0.5 * h, k1x), &axpy_mat(&f, 0.5 * h, &k1f), t + 0.5 * h);
-        let (k3x, k3f) = rhs(axpy_vec(x, 0.5 * h, k2x), &axpy_mat(&f, 0.5 * h, &k2f), t + 0.5 * h);
+        let (k2x, k2f) = rhs(
+            axpy_vec(x, 0.5 * h, k1x),
+            &axpy_mat(&f, 0.5 * h, &k1f),
+            t + 0.5 * h,
+        );
+        let (k3x, k3f) = rhs(
+            axpy_vec(x, 0.5 * h, k2x),
+            &axpy_mat(&f, 0.5 * h, &k2f),
+            t + 0.5 * h,
+        );
         let (k4x, k4f) = rhs(axpy_vec(x, h, k3x), &axpy_mat(&f, h, &k3f), t + h);
         for i in 0..3 {
             x[i] += h / 6.0 * (k1x[i] + 2.0 * k2x[i] + 2.0 * k3x[i] + k4x[i]);
@@ -119,9 +128,19 @@ fn tracer_ftle(flow: &dyn Flow, x0: [f64; 3], horizon: f64) -> f64 {
 /// FTLE over `horizon` turnover times, averaged over `tracers` tracers drawn uniformly in the
 /// unit cell [0, 1)³ from a ChaCha8 stream seeded with `seed`. `std_error` is the standard
 /// deviation over tracers divided by √tracers (NaN for a single tracer).
-pub fn finite_time_lyapunov(flow: &dyn Flow, horizon: f64, tracers: usize, seed: u64) -> FtleEstimate {
+pub fn finite_time_lyapunov(
+    flow: &dyn Flow,
+    horizon: f64,
+    tracers: usize,
+    seed: u64,
+) -> FtleEstimate {
     if !(horizon.is_finite() && horizon > 0.0) || tracers == 0 {
-        return FtleEstimate { mean: f64::NAN, std_error: f64::NAN, tracers, horizon };
+        return FtleEstimate {
+            mean: f64::NAN,
+            std_error: f64::NAN,
+            tracers,
+            horizon,
+        };
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let values: Vec<f64> = (0..tracers)
@@ -137,5 +156,10 @@ pub fn finite_time_lyapunov(flow: &dyn Flow, horizon: f64, tracers: usize, seed:
     } else {
         f64::NAN
     };
-    FtleEstimate { mean, std_error, tracers, horizon }
+    FtleEstimate {
+        mean,
+        std_error,
+        tracers,
+        horizon,
+    }
 }

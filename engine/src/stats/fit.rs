@@ -39,10 +39,14 @@ pub fn levenberg_marquardt(
     start: &[f64],
 ) -> Result<LmResult, FitError> {
     if x.len() != y.len() || x.len() != sigma.len() {
-        return Err(FitError::InvalidInput("x, y and sigma differ in length".into()));
+        return Err(FitError::InvalidInput(
+            "x, y and sigma differ in length".into(),
+        ));
     }
     if sigma.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
-        return Err(FitError::InvalidInput("every sigma must be finite and > 0".into()));
+        return Err(FitError::InvalidInput(
+            "every sigma must be finite and > 0".into(),
+        ));
     }
     let m = start.len();
     let chi2_of = |theta: &[f64]| -> f64 {
@@ -55,7 +59,9 @@ pub fn levenberg_marquardt(
     let mut theta = start.to_vec();
     let mut chi2 = chi2_of(&theta);
     if !chi2.is_finite() {
-        return Err(FitError::InvalidInput("model is not finite at the start point".into()));
+        return Err(FitError::InvalidInput(
+            "model is not finite at the start point".into(),
+        ));
     }
     let mut mu = 1e-3;
     let mut iterations = 0;
@@ -117,7 +123,12 @@ fn finish(
     let jac = jacobian(model, &theta, x);
     let (a, _) = normal_equations(&jac, &theta, model, x, y, sigma);
     let covariance = invert(&a).unwrap_or_else(|| vec![vec![f64::NAN; theta.len()]; theta.len()]);
-    Ok(LmResult { params: theta, chi2, covariance, iterations })
+    Ok(LmResult {
+        params: theta,
+        chi2,
+        covariance,
+        iterations,
+    })
 }
 
 /// Central differences with a step relative to each parameter.
@@ -170,17 +181,22 @@ fn normal_equations(
 /// Gaussian elimination with partial pivoting (the systems are 2×2 or 3×3).
 fn solve(a: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
-    let mut m: Vec<Vec<f64>> = a.iter().zip(b).map(|(r, &bi)| r.iter().copied().chain([bi]).collect()).collect();
+    let mut m: Vec<Vec<f64>> = a
+        .iter()
+        .zip(b)
+        .map(|(r, &bi)| r.iter().copied().chain([bi]).collect())
+        .collect();
     for c in 0..n {
         let pivot = (c..n).max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))?;
         if m[pivot][c].abs() < 1e-300 || !m[pivot][c].is_finite() {
             return None;
         }
         m.swap(c, pivot);
-        for r in c + 1..n {
-            let f = m[r][c] / m[c][c];
-            for k in c..=n {
-                m[r][k] -= f * m[c][k];
+        let pivot_row = m[c].clone();
+        for row in m.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot_row[c];
+            for (x, p) in row.iter_mut().zip(&pivot_row).skip(c) {
+                *x -= f * p;
             }
         }
     }
@@ -201,7 +217,11 @@ fn invert(a: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
         })
         .collect();
     let columns = columns?;
-    Some((0..n).map(|r| (0..n).map(|c| columns[c][r]).collect()).collect())
+    Some(
+        (0..n)
+            .map(|r| (0..n).map(|c| columns[c][r]).collect())
+            .collect(),
+    )
 }
 
 /// The two laws of the paper.
@@ -298,7 +318,11 @@ pub struct FitGuard {
 
 impl Default for FitGuard {
     fn default() -> Self {
-        Self { min_points_with_knots: 3, min_events: 10, bootstrap: 200 }
+        Self {
+            min_points_with_knots: 3,
+            min_events: 10,
+            bootstrap: 200,
+        }
     }
 }
 
@@ -332,15 +356,23 @@ pub fn fit_points(
     guard: &FitGuard,
     seed: u64,
 ) -> Result<Fit, FitError> {
-    let mut points: Vec<FitPoint> = points.iter().filter(|p| p.probability().is_finite()).cloned().collect();
+    let mut points: Vec<FitPoint> = points
+        .iter()
+        .filter(|p| p.probability().is_finite())
+        .cloned()
+        .collect();
     points.sort_by(|a, b| a.x.total_cmp(&b.x));
     if model == FitModel::GammaExponential {
-        if let Some(peak) = (0..points.len()).max_by(|&i, &j| points[i].probability().total_cmp(&points[j].probability())) {
+        if let Some(peak) = (0..points.len())
+            .max_by(|&i, &j| points[i].probability().total_cmp(&points[j].probability()))
+        {
             points.drain(..peak);
         }
     }
     let with_knots = points.iter().filter(|p| p.probability() > 0.0).count();
-    let needed = guard.min_points_with_knots.max(model.parameter_names().len());
+    let needed = guard
+        .min_points_with_knots
+        .max(model.parameter_names().len());
     if with_knots < needed {
         return Err(FitError::TooThin(format!(
             "{with_knots} point(s) with knots, at least {needed} needed"
@@ -418,7 +450,12 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 }
 
 /// One LM fit from a data-driven start.
-pub fn fit_once(model: FitModel, x: &[f64], y: &[f64], sigma: &[f64]) -> Result<LmResult, FitError> {
+pub fn fit_once(
+    model: FitModel,
+    x: &[f64],
+    y: &[f64],
+    sigma: &[f64],
+) -> Result<LmResult, FitError> {
     let f = move |theta: &[f64], xi: f64| model.evaluate(theta, xi);
     match model {
         FitModel::GammaExponential => {
@@ -444,10 +481,12 @@ pub fn fit_once(model: FitModel, x: &[f64], y: &[f64], sigma: &[f64]) -> Result<
                 .filter(|(_, &yi)| yi > 0.0)
                 .map(|(&xi, _)| xi)
                 .fold(f64::INFINITY, f64::min);
-            let span = x.iter().copied().fold(f64::NEG_INFINITY, f64::max) - x.iter().copied().fold(f64::INFINITY, f64::min);
+            let span = x.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - x.iter().copied().fold(f64::INFINITY, f64::min);
             let mut best: Option<(f64, [f64; 3])> = None;
             for i in 1..=200 {
-                let lc = first_knotted - span.max(first_knotted.abs() * 0.5).max(1e-6) * (i as f64 / 200.0);
+                let lc = first_knotted
+                    - span.max(first_knotted.abs() * 0.5).max(1e-6) * (i as f64 / 200.0);
                 let (xs, ys, ws): (Vec<f64>, Vec<f64>, Vec<f64>) = multiunzip(
                     x.iter()
                         .zip(y)
@@ -463,12 +502,13 @@ pub fn fit_once(model: FitModel, x: &[f64], y: &[f64], sigma: &[f64]) -> Result<
                         .zip(sigma)
                         .map(|((&xi, &yi), &si)| ((yi - model.evaluate(&theta, xi)) / si).powi(2))
                         .sum();
-                    if chi2.is_finite() && best.map_or(true, |(c, _)| chi2 < c) {
+                    if chi2.is_finite() && best.is_none_or(|(c, _)| chi2 < c) {
                         best = Some((chi2, theta));
                     }
                 }
             }
-            let (_, start) = best.ok_or_else(|| FitError::TooThin("fewer than 2 points with knots".into()))?;
+            let (_, start) =
+                best.ok_or_else(|| FitError::TooThin("fewer than 2 points with knots".into()))?;
             levenberg_marquardt(&f, x, y, sigma, &start)
         }
     }
@@ -496,7 +536,12 @@ fn weighted_line(x: &[f64], y: &[f64], w: &[f64]) -> Option<(f64, f64)> {
     if sxx <= 0.0 {
         return None;
     }
-    let sxy: f64 = x.iter().zip(y).zip(w).map(|((a, c), b)| b * (a - mx) * (c - my)).sum();
+    let sxy: f64 = x
+        .iter()
+        .zip(y)
+        .zip(w)
+        .map(|((a, c), b)| b * (a - mx) * (c - my))
+        .sum();
     let slope = sxy / sxx;
     Some((my - slope * mx, slope))
 }

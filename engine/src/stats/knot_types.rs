@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One prime factor of a knot name.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub struct PrimeKnot {
     pub crossings: u32,
     /// `Some('a')` / `Some('n')` for the alternating / non-alternating tables (11 crossings on).
@@ -44,18 +44,25 @@ pub struct KnotNameError {
 
 /// Parses a knot name.
 pub fn parse_knot_name(name: &str) -> Result<KnotType, KnotNameError> {
-    let err = |reason: &str| KnotNameError { name: name.to_string(), reason: reason.to_string() };
+    let err = |reason: &str| KnotNameError {
+        name: name.to_string(),
+        reason: reason.to_string(),
+    };
     let parts: Vec<&str> = name.trim().split('#').collect();
     let mut primes = Vec::with_capacity(parts.len());
     for part in &parts {
         let body = part.trim().trim_start_matches(['+', '-']);
-        let (head, index) = body.split_once('_').ok_or_else(|| err("no `_` between crossings and index"))?;
+        let (head, index) = body
+            .split_once('_')
+            .ok_or_else(|| err("no `_` between crossings and index"))?;
         let index: u32 = index.parse().map_err(|_| err("index is not a number"))?;
         let (digits, family) = match head.chars().last() {
             Some(c @ ('a' | 'n')) => (&head[..head.len() - 1], Some(c)),
             _ => (head, None),
         };
-        let crossings: u32 = digits.parse().map_err(|_| err("crossing number is not a number"))?;
+        let crossings: u32 = digits
+            .parse()
+            .map_err(|_| err("crossing number is not a number"))?;
         if crossings == 0 {
             if index != 1 || parts.len() > 1 {
                 return Err(err("0_1 is the only knot with 0 crossings"));
@@ -65,7 +72,11 @@ pub fn parse_knot_name(name: &str) -> Result<KnotType, KnotNameError> {
         if index == 0 {
             return Err(err("indices start at 1"));
         }
-        primes.push(PrimeKnot { crossings, family, index });
+        primes.push(PrimeKnot {
+            crossings,
+            family,
+            index,
+        });
     }
     Ok(match primes.len() {
         1 => KnotType::Prime(primes.pop().expect("one element")),
@@ -94,7 +105,8 @@ impl KnotTypeCounts {
         let mut out = Self::default();
         for s in series {
             // Parse each distinct name once.
-            let parsed: Vec<Result<KnotType, KnotNameError>> = s.kinds.iter().map(|k| parse_knot_name(k)).collect();
+            let parsed: Vec<Result<KnotType, KnotNameError>> =
+                s.kinds.iter().map(|k| parse_knot_name(k)).collect();
             for &k in &s.knot {
                 if k == 0 {
                     continue;
@@ -168,7 +180,10 @@ impl KnotTypeCounts {
                 }
             }
         }
-        counts.into_iter().map(|(u, c)| (u, fraction(c, total))).collect()
+        counts
+            .into_iter()
+            .map(|(u, c)| (u, fraction(c, total)))
+            .collect()
     }
 }
 
@@ -184,12 +199,6 @@ pub struct TypeFraction {
     pub unknotting: Option<u32>,
     #[serde(skip)]
     sort_key: PrimeKnot,
-}
-
-impl Default for PrimeKnot {
-    fn default() -> Self {
-        Self { crossings: 0, family: None, index: 0 }
-    }
 }
 
 fn fraction(count: usize, total: usize) -> (f64, f64) {

@@ -83,7 +83,11 @@ pub fn knot_events(series: &KnotSeries) -> usize {
 pub fn knot_sizes(series: &[&KnotSeries]) -> Vec<f64> {
     series
         .iter()
-        .flat_map(|s| (0..s.len()).filter(|&i| s.is_knotted(i) && s.size[i] > 0.0).map(|i| s.size[i]))
+        .flat_map(|s| {
+            (0..s.len())
+                .filter(|&i| s.is_knotted(i) && s.size[i] > 0.0)
+                .map(|i| s.size[i])
+        })
         .collect()
 }
 
@@ -105,7 +109,13 @@ impl Pdf {
     pub fn centres(&self, log: bool) -> Vec<f64> {
         self.edges
             .windows(2)
-            .map(|w| if log { (w[0] * w[1]).sqrt() } else { 0.5 * (w[0] + w[1]) })
+            .map(|w| {
+                if log {
+                    (w[0] * w[1]).sqrt()
+                } else {
+                    0.5 * (w[0] + w[1])
+                }
+            })
             .collect()
     }
 }
@@ -113,16 +123,26 @@ impl Pdf {
 /// PDF with logarithmically spaced bins between the smallest and largest positive values.
 /// `None` when there are no positive values.
 pub fn log_binned_pdf(values: &[f64], bins_per_decade: usize) -> Option<Pdf> {
-    let positive: Vec<f64> = values.iter().copied().filter(|v| v.is_finite() && *v > 0.0).collect();
+    let positive: Vec<f64> = values
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .collect();
     let lo = positive.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = positive.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if positive.is_empty() {
         return None;
     }
-    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo / 1.5, hi * 1.5) };
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo / 1.5, hi * 1.5)
+    };
     let decades = (hi / lo).log10();
     let bins = ((decades * bins_per_decade as f64).ceil() as usize).max(1);
-    let edges: Vec<f64> = (0..=bins).map(|k| lo * 10f64.powf(decades * k as f64 / bins as f64)).collect();
+    let edges: Vec<f64> = (0..=bins)
+        .map(|k| lo * 10f64.powf(decades * k as f64 / bins as f64))
+        .collect();
     Some(histogram(&positive, edges, true))
 }
 
@@ -134,9 +154,15 @@ pub fn linear_pdf(values: &[f64], bins: usize) -> Option<Pdf> {
     }
     let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) };
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.5, hi + 0.5)
+    };
     let bins = bins.max(1);
-    let edges: Vec<f64> = (0..=bins).map(|k| lo + (hi - lo) * k as f64 / bins as f64).collect();
+    let edges: Vec<f64> = (0..=bins)
+        .map(|k| lo + (hi - lo) * k as f64 / bins as f64)
+        .collect();
     Some(histogram(&finite, edges, false))
 }
 
@@ -145,7 +171,11 @@ fn histogram(values: &[f64], edges: Vec<f64>, log: bool) -> Pdf {
     let (lo, hi) = (edges[0], edges[bins]);
     let mut counts = vec![0usize; bins];
     for &v in values {
-        let f = if log { (v / lo).ln() / (hi / lo).ln() } else { (v - lo) / (hi - lo) };
+        let f = if log {
+            (v / lo).ln() / (hi / lo).ln()
+        } else {
+            (v - lo) / (hi - lo)
+        };
         let k = ((f * bins as f64).floor() as isize).clamp(0, bins as isize - 1) as usize;
         counts[k] += 1;
     }
@@ -155,5 +185,10 @@ fn histogram(values: &[f64], edges: Vec<f64>, log: bool) -> Pdf {
         .zip(edges.windows(2))
         .map(|(&c, w)| c as f64 / (total as f64 * (w[1] - w[0])))
         .collect();
-    Pdf { edges, density, counts, total }
+    Pdf {
+        edges,
+        density,
+        counts,
+        total,
+    }
 }

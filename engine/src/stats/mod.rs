@@ -33,7 +33,10 @@ pub struct KnotSeries {
 
 impl KnotSeries {
     pub fn new() -> Self {
-        Self { kinds: vec!["0_1".to_string()], ..Default::default() }
+        Self {
+            kinds: vec!["0_1".to_string()],
+            ..Default::default()
+        }
     }
 
     /// Appends one sample.

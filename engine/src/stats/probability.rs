@@ -57,7 +57,9 @@ impl ProbabilityEstimate {
     /// Which estimate [`Self::honest_error`] used, for reports.
     pub fn honest_error_method(&self) -> &'static str {
         match (self.between_realizations_error, self.batch_means_error) {
-            (Some(_), _) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => "between realizations",
+            (Some(_), _) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => {
+                "between realizations"
+            }
             (_, Some(_)) => "batch means",
             (Some(_), None) => "between realizations",
             (None, None) => "binomial × √τ",
@@ -89,7 +91,10 @@ pub fn knot_probability(series: &[&KnotSeries]) -> ProbabilityEstimate {
 pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEstimate {
     let realizations: Vec<&Vec<bool>> = realizations.iter().filter(|r| !r.is_empty()).collect();
     let samples: usize = realizations.iter().map(|r| r.len()).sum();
-    let knotted: usize = realizations.iter().map(|r| r.iter().filter(|&&k| k).count()).sum();
+    let knotted: usize = realizations
+        .iter()
+        .map(|r| r.iter().filter(|&&k| k).count())
+        .sum();
     let r_count = realizations.len();
     if samples == 0 {
         return ProbabilityEstimate {
@@ -140,10 +145,15 @@ pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEst
     }
 }
 
+/// Largest lag summed for τ (cost is O(samples × lags)).
+pub const MAX_LAG: usize = 20_000;
+
 /// Integrated autocorrelation time τ = 1 + 2 Σ_{k=1}^{M} ρ_k of the indicator, pooled over
 /// realizations (lags never cross a realization boundary). The window M is the smallest with
 /// M ≥ 5 τ(M) (Sokal 1997), which keeps the noise of the far tail out. Returns 1 for a constant
-/// series (no variance: nothing to correlate).
+/// series (no variance: nothing to correlate). The window is capped at half the longest series
+/// (and at [`MAX_LAG`]): a τ that reaches the cap is a lower bound, and the batch-means and
+/// between-realization errors, which need no window, are then the ones to trust.
 fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
     let centred: Vec<Vec<f64>> = realizations
         .iter()
@@ -154,8 +164,9 @@ fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
         return 1.0;
     }
     let longest = centred.iter().map(Vec::len).max().unwrap_or(0);
+    let total: usize = centred.iter().map(Vec::len).sum();
     let mut tau = 1.0;
-    for lag in 1..longest {
+    for lag in 1..(longest / 2).min(MAX_LAG) {
         let mut c = 0.0;
         let mut pairs = 0usize;
         for r in &centred {
@@ -164,7 +175,6 @@ fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
                 pairs += r.len() - lag;
             }
         }
-        let total: usize = centred.iter().map(Vec::len).sum();
         // Normalise per pair, relative to the lag-0 variance per sample.
         let rho = (c / pairs as f64) / (c0 / total as f64);
         tau += 2.0 * rho;
@@ -181,7 +191,9 @@ fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
 fn batch_means(realizations: &[&Vec<bool>], tau: f64) -> (Option<f64>, usize) {
     let total: usize = realizations.iter().map(|r| r.len()).sum();
     let shortest = realizations.iter().map(|r| r.len()).min().unwrap_or(0);
-    let mut b = ((10.0 * tau).ceil() as usize).max((shortest as f64).sqrt() as usize).max(1);
+    let mut b = ((10.0 * tau).ceil() as usize)
+        .max((shortest as f64).sqrt() as usize)
+        .max(1);
     if total / b < 2 {
         b = (total / 2).max(1);
     }

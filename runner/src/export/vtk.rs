@@ -17,7 +17,12 @@ impl ConformationExporter for VtkPolyline {
         let n = c.positions.len();
         writeln!(out, "# vtk DataFile Version 3.0")?;
         // The header line is free text (at most 256 characters): time and knot type.
-        let knot: String = c.knot.chars().filter(|ch| !ch.is_control()).take(64).collect();
+        let knot: String = c
+            .knot
+            .chars()
+            .filter(|ch| !ch.is_control())
+            .take(64)
+            .collect();
         writeln!(out, "knotflow conformation t={} knot={}", c.time, knot)?;
         writeln!(out, "ASCII")?;
         writeln!(out, "DATASET POLYDATA")?;

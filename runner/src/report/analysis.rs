@@ -4,8 +4,8 @@ use crate::record::{Outcome, RealizationRecord};
 use engine::fiber::SceneSpec;
 use engine::flow::{FlowSpec, TABLE_I};
 use engine::stats::{
-    fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard, FitModel, FitPoint, KnotSeries,
-    KnotTypeCounts, Lifetimes, ProbabilityEstimate, RealizationCounts,
+    fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard, FitModel, FitPoint,
+    KnotSeries, KnotTypeCounts, Lifetimes, ProbabilityEstimate, RealizationCounts,
 };
 use serde_json::{Map, Value};
 use std::cmp::Ordering;
@@ -44,7 +44,9 @@ impl PointStats<'_> {
     }
 
     pub fn contact(&self) -> bool {
-        self.scene.as_ref().is_none_or(|s| s.physics.contact_force.is_some())
+        self.scene
+            .as_ref()
+            .is_none_or(|s| s.physics.contact_force.is_some())
     }
 
     pub fn series(&self) -> Vec<&KnotSeries> {
@@ -66,12 +68,18 @@ pub fn flow_label(flow: &FlowSpec) -> String {
         Ok(FlowSpec::Abc(c)) => TABLE_I
             .iter()
             .find(|row| {
-                let FlowSpec::Abc(d) = FlowSpec::Abc(row.abc()).normalised().unwrap_or(FlowSpec::None) else {
+                let FlowSpec::Abc(d) = FlowSpec::Abc(row.abc())
+                    .normalised()
+                    .unwrap_or(FlowSpec::None)
+                else {
                     return false;
                 };
                 (0..3).all(|k| (c[k] - d[k]).abs() < 2e-3)
             })
-            .map_or_else(|| format!("ABC({:.3}, {:.3}, {:.3})", c[0], c[1], c[2]), |row| row.label.to_string()),
+            .map_or_else(
+                || format!("ABC({:.3}, {:.3}, {:.3})", c[0], c[1], c[2]),
+                |row| row.label.to_string(),
+            ),
         Ok(FlowSpec::None) => "none".into(),
         Ok(FlowSpec::Uniform(_)) => "uniform".into(),
         Ok(FlowSpec::Linear(_)) => "linear".into(),
@@ -82,7 +90,9 @@ pub fn flow_label(flow: &FlowSpec) -> String {
 pub fn format_value(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
-        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), crate::plots::short_number),
+        Value::Number(n) => n
+            .as_f64()
+            .map_or_else(|| n.to_string(), crate::plots::short_number),
         other => other.to_string(),
     }
 }
@@ -96,7 +106,10 @@ fn compare_values(a: Option<&Value>, b: Option<&Value>) -> Ordering {
 
 /// Groups records by sweep point (sorted by the sweep keys in manifest order) and computes
 /// each point's statistics.
-pub fn group_points<'a>(records: &'a [RealizationRecord], sweep_keys: &[String]) -> Vec<PointStats<'a>> {
+pub fn group_points<'a>(
+    records: &'a [RealizationRecord],
+    sweep_keys: &[String],
+) -> Vec<PointStats<'a>> {
     let mut groups: Vec<(String, Vec<&'a RealizationRecord>)> = Vec::new();
     for r in records {
         let key = serde_json::to_string(&r.point).unwrap_or_default();
@@ -105,50 +118,64 @@ pub fn group_points<'a>(records: &'a [RealizationRecord], sweep_keys: &[String])
             None => groups.push((key, vec![r])),
         }
     }
-    let mut points: Vec<PointStats<'a>> = groups.into_iter().map(|(_, mut recs)| {
-        recs.sort_by_key(|r| r.realization);
-        let point = recs[0].point.clone();
-        let scene = scene_of(recs[0]);
-        let flow = match point.get("flow") {
-            Some(Value::String(s)) => s.clone(),
-            Some(v @ Value::Number(_)) => v.to_string(),
-            _ => scene.as_ref().map_or_else(|| "?".into(), |s| flow_label(&s.flow)),
-        };
-        let mut label_keys: Vec<&String> = sweep_keys.iter().filter(|k| point.contains_key(*k)).collect();
-        label_keys.extend(point.keys().filter(|k| !sweep_keys.contains(k)));
-        let label = if label_keys.is_empty() {
-            "(single point)".to_string()
-        } else {
-            label_keys.iter().map(|k| format!("{k} = {}", format_value(&point[*k]))).collect::<Vec<_>>().join(", ")
-        };
-        let series: Vec<&KnotSeries> = recs.iter().map(|r| &r.series).collect();
-        let mut lifetimes = Lifetimes::default();
-        for s in &series {
-            lifetimes.extend(Lifetimes::from_series(s));
-        }
-        let counts = series
-            .iter()
-            .map(|s| RealizationCounts {
-                samples: s.len(),
-                knotted: (0..s.len()).filter(|&i| s.is_knotted(i)).count(),
-                events: knot_events(s),
-            })
-            .collect();
-        PointStats {
-            failed: recs.iter().filter(|r| matches!(r.outcome, Outcome::Failed { .. })).count(),
-            estimate: knot_probability(&series),
-            types: KnotTypeCounts::from_series(&series),
-            sizes: knot_sizes(&series),
-            lifetimes,
-            counts,
-            point,
-            label,
-            flow,
-            scene,
-            records: recs,
-        }
-    })
-    .collect();
+    let mut points: Vec<PointStats<'a>> = groups
+        .into_iter()
+        .map(|(_, mut recs)| {
+            recs.sort_by_key(|r| r.realization);
+            let point = recs[0].point.clone();
+            let scene = scene_of(recs[0]);
+            let flow = match point.get("flow") {
+                Some(Value::String(s)) => s.clone(),
+                Some(v @ Value::Number(_)) => v.to_string(),
+                _ => scene
+                    .as_ref()
+                    .map_or_else(|| "?".into(), |s| flow_label(&s.flow)),
+            };
+            let mut label_keys: Vec<&String> = sweep_keys
+                .iter()
+                .filter(|k| point.contains_key(*k))
+                .collect();
+            label_keys.extend(point.keys().filter(|k| !sweep_keys.contains(k)));
+            let label = if label_keys.is_empty() {
+                "(single point)".to_string()
+            } else {
+                label_keys
+                    .iter()
+                    .map(|k| format!("{k} = {}", format_value(&point[*k])))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let series: Vec<&KnotSeries> = recs.iter().map(|r| &r.series).collect();
+            let mut lifetimes = Lifetimes::default();
+            for s in &series {
+                lifetimes.extend(Lifetimes::from_series(s));
+            }
+            let counts = series
+                .iter()
+                .map(|s| RealizationCounts {
+                    samples: s.len(),
+                    knotted: (0..s.len()).filter(|&i| s.is_knotted(i)).count(),
+                    events: knot_events(s),
+                })
+                .collect();
+            PointStats {
+                failed: recs
+                    .iter()
+                    .filter(|r| matches!(r.outcome, Outcome::Failed { .. }))
+                    .count(),
+                estimate: knot_probability(&series),
+                types: KnotTypeCounts::from_series(&series),
+                sizes: knot_sizes(&series),
+                lifetimes,
+                counts,
+                point,
+                label,
+                flow,
+                scene,
+                records: recs,
+            }
+        })
+        .collect();
     points.sort_by(|a, b| {
         sweep_keys
             .iter()
@@ -168,7 +195,11 @@ pub fn abscissa(model: FitModel) -> &'static str {
 }
 
 /// Paper values (Favier Fig. 2 and Fig. 6a) for a law, flow and contact setting.
-pub fn paper_values(model: FitModel, flow: &str, contact: bool) -> Option<Vec<(&'static str, f64)>> {
+pub fn paper_values(
+    model: FitModel,
+    flow: &str,
+    contact: bool,
+) -> Option<Vec<(&'static str, f64)>> {
     Some(match (model, flow, contact) {
         (FitModel::GammaExponential, "L7", true) => vec![("alpha", 2.6e-3), ("beta", 9.6e4)],
         (FitModel::GammaExponential, "L11", true) => vec![("alpha", 1.4e-3), ("beta", 2.4e4)],
@@ -211,7 +242,11 @@ pub fn curve_label(p: &PointStats, sweep_keys: &[String], exclude: &str) -> Stri
 }
 
 /// Curves of points along `key`: groups of points sharing every other coordinate.
-pub fn curves_along(points: &[PointStats], sweep_keys: &[String], key: &str) -> Vec<(String, Vec<usize>)> {
+pub fn curves_along(
+    points: &[PointStats],
+    sweep_keys: &[String],
+    key: &str,
+) -> Vec<(String, Vec<usize>)> {
     let mut curves: Vec<(String, Vec<usize>)> = Vec::new();
     for (i, p) in points.iter().enumerate() {
         if p.coordinate(key).is_none() {
@@ -224,7 +259,12 @@ pub fn curves_along(points: &[PointStats], sweep_keys: &[String], key: &str) -> 
         }
     }
     for (_, members) in &mut curves {
-        members.sort_by(|&a, &b| points[a].coordinate(key).unwrap_or(0.0).total_cmp(&points[b].coordinate(key).unwrap_or(0.0)));
+        members.sort_by(|&a, &b| {
+            points[a]
+                .coordinate(key)
+                .unwrap_or(0.0)
+                .total_cmp(&points[b].coordinate(key).unwrap_or(0.0))
+        });
     }
     curves
 }
@@ -254,11 +294,19 @@ pub fn fits_to_make(names: &[String], sweep_keys: &[String]) -> (Vec<FitModel>, 
 
 /// Fits every curve along each model's abscissa. Seeds are fixed so that a report is
 /// reproducible from the cache.
-pub fn fit_curves(points: &[PointStats], sweep_keys: &[String], models: &[FitModel], guard: &FitGuard) -> Vec<CurveFit> {
+pub fn fit_curves(
+    points: &[PointStats],
+    sweep_keys: &[String],
+    models: &[FitModel],
+    guard: &FitGuard,
+) -> Vec<CurveFit> {
     let mut out = Vec::new();
     for &model in models {
         let key = abscissa(model);
-        for (ci, (curve, members)) in curves_along(points, sweep_keys, key).into_iter().enumerate() {
+        for (ci, (curve, members)) in curves_along(points, sweep_keys, key)
+            .into_iter()
+            .enumerate()
+        {
             let fit_input: Vec<FitPoint> = members
                 .iter()
                 .map(|&i| FitPoint {
@@ -268,7 +316,9 @@ pub fn fit_curves(points: &[PointStats], sweep_keys: &[String], models: &[FitMod
                 })
                 .collect();
             let outcome = if members.len() < 2 {
-                Err(FitError::TooThin(format!("{key} takes a single value on this curve")))
+                Err(FitError::TooThin(format!(
+                    "{key} takes a single value on this curve"
+                )))
             } else {
                 fit_points(model, &fit_input, guard, 0x5eed + ci as u64)
             };

@@ -1,0 +1,429 @@
+//! Reports render from hand-built records alone (no simulation), contain every table and
+//! figure of the template, and every SVG is well-formed XML. roxmltree (dev-only) is a small,
+//! dependency-free XML parser: it checks well-formedness strictly, which a regex could not.
+
+use engine::fiber::{Diagnostics, Initial, Numerics, Physics, SceneSpec};
+use engine::flow::FlowSpec;
+use engine::stats::KnotSeries;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use runner::record::{Outcome, RealizationRecord, Snapshot};
+use runner::report::{render_report, ReportInput, ReportSettings};
+use serde_json::{json, Map, Value};
+use std::path::{Path, PathBuf};
+
+fn templates() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../templates")
+}
+
+fn unknotting(name: &str) -> Option<u32> {
+    match name {
+        "3_1" | "4_1" | "5_2" => Some(1),
+        "5_1" => Some(2),
+        _ => None,
+    }
+}
+
+fn scene(flow: &str, rigidity: f64, length: f64, contact: bool) -> SceneSpec {
+    SceneSpec {
+        flow: FlowSpec::from_label(flow).unwrap().normalised().unwrap(),
+        physics: Physics {
+            rigidity,
+            length,
+            contact_force: contact.then_some(1e3),
+            ..Physics::default()
+        },
+        numerics: Numerics {
+            points: 128,
+            ..Numerics::default()
+        },
+        initial: Initial::RandomStraight,
+    }
+}
+
+/// A record whose knotted indicator is a telegraph process with stationary fraction `p`.
+fn record(
+    rng: &mut ChaCha8Rng,
+    point: Map<String, Value>,
+    spec: &SceneSpec,
+    realization: usize,
+    samples: usize,
+    p: f64,
+) -> RealizationRecord {
+    let names = ["3_1", "-3_1", "+3_1", "4_1", "5_1", "5_2", "3_1#4_1"];
+    let n = spec.numerics.points as i64;
+    let mut series = KnotSeries::new();
+    let mut state = rng.gen::<f64>() < p;
+    let mut name = names[0];
+    let rate = 0.2;
+    for i in 0..samples {
+        let flip = if state { (1.0 - p) * rate } else { p * rate };
+        if rng.gen::<f64>() < flip {
+            state = !state;
+            name = names[rng.gen_range(0..names.len())];
+        }
+        let t = 5.0 + i as f64 * 0.25;
+        if state {
+            let start = rng.gen_range(0..n / 2);
+            let end = start + rng.gen_range(10..n / 2);
+            series.push(
+                t,
+                name,
+                Some((
+                    start as usize,
+                    end as usize,
+                    (end - start) as f64 * spec.physics.length / (n - 1) as f64,
+                )),
+            );
+        } else {
+            series.push(t, "0_1", None);
+        }
+    }
+    let helix: Vec<[f64; 3]> = (0..n)
+        .map(|i| {
+            let s = i as f64 / 10.0;
+            [s.cos() * (1.0 + 0.1 * s), s.sin(), 0.05 * s]
+        })
+        .collect();
+    RealizationRecord {
+        key: format!("{:064x}", rng.gen::<u128>()),
+        engine_version: engine::NUMERICS_VERSION.into(),
+        settings: serde_json::to_value(spec).unwrap(),
+        point,
+        realization,
+        seed: realization as u64,
+        outcome: if realization == 5 {
+            Outcome::Failed {
+                error: "numerical instability at t = 9: test".into(),
+            }
+        } else {
+            Outcome::Completed
+        },
+        wall_seconds: 12.5,
+        steps: 1000,
+        diagnostics: Diagnostics::default(),
+        series,
+        snapshots: vec![
+            Snapshot {
+                time: 7.0,
+                knot: "3_1".into(),
+                start: 10,
+                end: 60,
+                positions: helix.clone(),
+            },
+            Snapshot {
+                time: 8.0,
+                knot: "0_1".into(),
+                start: -1,
+                end: -1,
+                positions: helix,
+            },
+        ],
+    }
+}
+
+fn input(
+    name: &str,
+    sweep_keys: &[&str],
+    records: Vec<RealizationRecord>,
+    fits: &[&str],
+) -> ReportInput {
+    ReportInput {
+        name: name.into(),
+        title: format!("Test report {name}"),
+        description: "Hand-built records with a known knot probability.".into(),
+        profile: "test".into(),
+        manifest_text: "name: test\nsweep: {rigidity: [1e-3, 2e-3]}\n".into(),
+        engine_version: engine::NUMERICS_VERSION.into(),
+        sweep_keys: sweep_keys.iter().map(|s| s.to_string()).collect(),
+        duration: 10005.0,
+        transient: 5.0,
+        samples_per_time: 4.0,
+        settings: ReportSettings {
+            template: None,
+            fits: fits.iter().map(|s| s.to_string()).collect(),
+        },
+        planned: records.len() + 2,
+        records,
+        unknotting: Some(unknotting),
+    }
+}
+
+fn gamma_sweep() -> ReportInput {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut records = Vec::new();
+    for (flow, alpha, beta) in [("L7", 2.6e-2, 9.6e4), ("L11", 1.4e-2, 2.4e4)] {
+        for rigidity in [5e-4, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3] {
+            let spec = scene(flow, rigidity, 4.0, true);
+            let p = alpha * (-beta * rigidity * rigidity).exp();
+            for r in 0..6 {
+                let point: Map<String, Value> = [
+                    ("flow".to_string(), json!(flow)),
+                    ("rigidity".to_string(), json!(rigidity)),
+                ]
+                .into_iter()
+                .collect();
+                records.push(record(&mut rng, point, &spec, r, 20_000, p));
+            }
+        }
+    }
+    input(
+        "gamma",
+        &["flow", "rigidity"],
+        records,
+        &["gamma_exponential"],
+    )
+}
+
+/// Every `![..](file)` link of the Markdown.
+fn image_links(md: &str) -> Vec<String> {
+    md.match_indices("](")
+        .filter_map(|(i, _)| {
+            let rest = &md[i + 2..];
+            let end = rest.find(')')?;
+            let link = &rest[..end];
+            link.ends_with(".svg").then(|| link.to_string())
+        })
+        .collect()
+}
+
+fn check_figures(md: &str, out: &Path, expected: &[&str]) {
+    let links = image_links(md);
+    for key in expected {
+        assert!(
+            links.iter().any(|l| l.ends_with(&format!("/{key}.svg"))),
+            "figure {key} missing from the report: {links:?}"
+        );
+    }
+    for link in &links {
+        let path = out.join(link);
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let doc = roxmltree::Document::parse(&text)
+            .unwrap_or_else(|e| panic!("{} is not XML: {e}", path.display()));
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        assert!(
+            doc.descendants().any(|n| n.has_tag_name("text")),
+            "{} has no text",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn gamma_sweep_report_has_every_table_and_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = gamma_sweep();
+    if let Ok(keep) = std::env::var("KNOTFLOW_KEEP_REPORT") {
+        render_report(&input, &templates(), Path::new(&keep)).unwrap();
+    }
+    let md_path = render_report(&input, &templates(), dir.path()).unwrap();
+    let md = std::fs::read_to_string(&md_path).unwrap();
+    for heading in [
+        "## What was run",
+        "## Knot probability",
+        "## Fits",
+        "## Knot types",
+        "## Knot lifetimes and sizes",
+        "## Figures",
+    ] {
+        assert!(md.contains(heading), "missing {heading}");
+    }
+    for header in [
+        "| Point | Flow | Realizations |",
+        "| Curve | Law | Parameter |",
+        "| Point | Knotted samples |",
+        "| Knot | Crossings |",
+        "| Point | Knot events |",
+        "| Point | Located knotted samples |",
+    ] {
+        assert!(md.contains(header), "missing table {header}");
+    }
+    // Both error bars, per point: 12 points.
+    let rows = md.lines().filter(|l| l.starts_with("| flow = ")).count();
+    assert!(rows >= 12, "{rows} point rows");
+    assert!(md.contains(engine::NUMERICS_VERSION) && md.contains(&input.records[0].key));
+    assert!(md.contains("2 missing from the cache") && md.contains("numerical instability"));
+    // Fitted parameters next to the paper's (β = 9.6e4 for L7 prints as 96000).
+    assert!(
+        md.contains("| flow = L7 | P = α exp(−β Γ²) | beta |"),
+        "{md}"
+    );
+    assert!(md.contains("96000") && md.contains("24000"));
+    assert!(
+        !md.contains("too thin"),
+        "the synthetic data are rich enough to fit"
+    );
+    assert!(md.contains("3_1#4_1") || md.contains("composite"));
+    check_figures(
+        &md,
+        dir.path(),
+        &[
+            "probability_rigidity",
+            "probability_gamma_squared",
+            "probability_ftle",
+            "knot_crossing",
+            "knot_types",
+            "knot_unknotting",
+            "knot_lifetimes",
+            "knot_sizes",
+            "kymograph",
+            "conformations",
+        ],
+    );
+    assert!(!md.contains("Not drawn"), "every figure has data here");
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("gamma/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["probability_rows"].as_array().unwrap().len(), 12);
+}
+
+#[test]
+fn fitted_beta_of_synthetic_sweep_brackets_the_generating_value() {
+    let dir = tempfile::tempdir().unwrap();
+    render_report(&gamma_sweep(), &templates(), dir.path()).unwrap();
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("gamma/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let row = summary["fit_rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["curve"] == "flow = L7" && r["parameter"] == "beta")
+        .unwrap()
+        .clone();
+    let interval = row["interval_95"]
+        .as_str()
+        .unwrap()
+        .trim_matches(['[', ']'])
+        .split(", ")
+        .map(|s| s.parse::<f64>().unwrap())
+        .collect::<Vec<_>>();
+    assert!(interval[0] <= 9.6e4 && 9.6e4 <= interval[1], "{row}");
+}
+
+#[test]
+fn length_sweep_report_fits_the_power_law_and_draws_the_inset() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let mut records = Vec::new();
+    for length in [2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0] {
+        let spec = scene("L7", 1e-3, length, true);
+        let p: f64 = if length > 2.1 {
+            6e-5 * (length - 2.1f64).powf(2.9)
+        } else {
+            0.0
+        };
+        for r in 0..6 {
+            let point: Map<String, Value> = [("length".to_string(), json!(length))]
+                .into_iter()
+                .collect();
+            records.push(record(&mut rng, point, &spec, r, 20_000, p));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let input = input("length", &["length"], records, &[]);
+    let md =
+        std::fs::read_to_string(render_report(&input, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(
+        md.contains("| flow = L7 | P = A (λ − λc)^δ | lambda_c |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| 2.10 |") && md.contains("| 2.90 |"),
+        "paper values next to the fit"
+    );
+    check_figures(
+        &md,
+        dir.path(),
+        &[
+            "probability_length",
+            "probability_lambda_minus_lambda_c",
+            "knot_crossing",
+            "kymograph",
+        ],
+    );
+    let inset = md
+        .split("### Knot probability vs λ − λc")
+        .nth(1)
+        .unwrap()
+        .split("###")
+        .next()
+        .unwrap();
+    assert!(!inset.contains("Not drawn"), "{inset}");
+}
+
+#[test]
+fn thin_statistics_say_so_and_every_figure_still_exists() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut records = Vec::new();
+    for (i, rigidity) in [1e-3, 2e-3, 3e-3].into_iter().enumerate() {
+        let spec = scene("L7", rigidity, 4.0, true);
+        let point: Map<String, Value> = [("rigidity".to_string(), json!(rigidity))]
+            .into_iter()
+            .collect();
+        // One knotted point only.
+        records.push(record(
+            &mut rng,
+            point,
+            &spec,
+            0,
+            400,
+            if i == 0 { 0.05 } else { 0.0 },
+        ));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let md = std::fs::read_to_string(
+        render_report(
+            &input("thin", &["rigidity"], records, &["gamma_exponential"]),
+            &templates(),
+            dir.path(),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert!(md.contains("**too thin for a fit:"), "{md}");
+    check_figures(&md, dir.path(), &["probability_rigidity", "knot_lifetimes"]);
+
+    // No records at all: still a report, every figure says why it is empty.
+    let empty = input("empty", &["rigidity"], Vec::new(), &[]);
+    let md =
+        std::fs::read_to_string(render_report(&empty, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(md.contains("Realizations found / planned | 0 / 2"));
+    assert!(md.contains("Not drawn"));
+    check_figures(
+        &md,
+        dir.path(),
+        &["knot_types", "kymograph", "conformations"],
+    );
+}
+
+#[test]
+fn reports_are_reproducible_and_bad_settings_are_named() {
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    let input = gamma_sweep();
+    let ma = std::fs::read(render_report(&input, &templates(), a.path()).unwrap()).unwrap();
+    let mb = std::fs::read(render_report(&input, &templates(), b.path()).unwrap()).unwrap();
+    assert_eq!(ma, mb);
+    for f in ["probability_rigidity.svg", "kymograph.svg", "summary.json"] {
+        assert_eq!(
+            std::fs::read(a.path().join("gamma").join(f)).unwrap(),
+            std::fs::read(b.path().join("gamma").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let mut bad = input.clone();
+    bad.settings.fits = vec!["cubic".into()];
+    let e = render_report(&bad, &templates(), a.path())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("report.fits") && e.contains("cubic"), "{e}");
+    bad.settings.fits.clear();
+    bad.settings.template = Some("missing.md.tera".into());
+    let e = render_report(&bad, &templates(), a.path())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing.md.tera"), "{e}");
+}
