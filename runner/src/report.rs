@@ -609,6 +609,8 @@ fn draw_figures(
     let numeric_keys: Vec<&String> = input
         .sweep_keys
         .iter()
+        // `flow: 111` reads as a number but is a label.
+        .filter(|k| k.as_str() != "flow")
         .filter(|k| {
             points
                 .iter()
@@ -765,21 +767,35 @@ fn draw_figures(
     distinct.dedup();
     if input.sweep_keys.iter().any(|k| k == "flow") || distinct.len() > 1 {
         let mut ftle_of: Vec<(String, f64)> = Vec::new();
+        // Flows whose FTLE is Alexakis' (Table I reference) rather than measured here.
+        let mut referenced: Vec<String> = Vec::new();
         let mut curves: Vec<Curve> = Vec::new();
         for p in &flows {
             let ftle = match ftle_of.iter().find(|(f, _)| *f == p.flow) {
                 Some((_, v)) => *v,
                 None => {
-                    let Ok(flow) = p.scene.as_ref().expect("filtered").flow.build() else {
-                        continue;
+                    let reference = engine::flow::TABLE_I
+                        .iter()
+                        .find(|row| row.label == p.flow)
+                        .and_then(|row| row.ftle_reference);
+                    let v = match reference {
+                        Some(v) => {
+                            referenced.push(p.flow.clone());
+                            v
+                        }
+                        None => {
+                            let Ok(flow) = p.scene.as_ref().expect("filtered").flow.build() else {
+                                continue;
+                            };
+                            engine::flow::finite_time_lyapunov(
+                                flow.as_ref(),
+                                FTLE_HORIZON,
+                                FTLE_TRACERS,
+                                1,
+                            )
+                            .mean
+                        }
                     };
-                    let v = engine::flow::finite_time_lyapunov(
-                        flow.as_ref(),
-                        FTLE_HORIZON,
-                        FTLE_TRACERS,
-                        1,
-                    )
-                    .mean;
                     ftle_of.push((p.flow.clone(), v));
                     v
                 }
@@ -813,7 +829,7 @@ fn draw_figures(
         } else {
             Err("no knotted sample for any flow".to_string())
         };
-        w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 5. FTLE measured here ({FTLE_TRACERS} tracers, horizon {FTLE_HORIZON} turnover times, largest singular value of the deformation gradient), not Alexakis' values. {bars}"), drawn)?;
+        w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 5. FTLE from Alexakis (2011) where Table I has it ({}); otherwise measured here ({FTLE_TRACERS} tracers, horizon {FTLE_HORIZON} turnover times, largest singular value of the deformation gradient; not Alexakis' definition, so compare trends, not values). {bars}", if referenced.is_empty() { "none here".to_string() } else { referenced.join(", ") }), drawn)?;
     }
 
     // Knot types by crossing number versus the first numeric sweep key (Fig. 4b).

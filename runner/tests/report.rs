@@ -427,3 +427,42 @@ fn reports_are_reproducible_and_bad_settings_are_named() {
         .to_string();
     assert!(e.contains("missing.md.tera"), "{e}");
 }
+
+#[test]
+fn flow_sweep_compares_flows_by_ftle_and_reads_numeric_labels() {
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let mut records = Vec::new();
+    // YAML reads `flow: 111` as a number: it is still a label, not a numeric axis.
+    for (flow, value, p) in [
+        ("111", json!(111), 0.002),
+        ("L7", json!("L7"), 0.01),
+        ("RF", json!("RF"), 0.004),
+    ] {
+        let spec = scene(flow, 2e-3, 4.0, true);
+        for r in 0..3 {
+            let point: Map<String, Value> =
+                [("flow".to_string(), value.clone())].into_iter().collect();
+            records.push(record(&mut rng, point, &spec, r, 4000, p));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let md = std::fs::read_to_string(
+        render_report(
+            &input("flows", &["flow"], records, &[]),
+            &templates(),
+            dir.path(),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert!(!md.contains("probability_flow.svg"));
+    assert!(md.contains("| flow = 111 | 111 |"), "{md}");
+    assert!(md.contains("No fit was asked for"));
+    check_figures(&md, dir.path(), &["probability_ftle", "knot_types"]);
+    let ftle = std::fs::read_to_string(dir.path().join("flows/probability_ftle.svg")).unwrap();
+    assert_eq!(
+        ftle.matches("<circle").count(),
+        3 + 1,
+        "three flows and one legend marker"
+    );
+}
