@@ -253,12 +253,29 @@ fn draw_error_plot(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_position(curves))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+/// Keeps the legend off the data: lower right for rising data, upper right otherwise.
+fn legend_position(curves: &[Curve]) -> SeriesLabelPosition {
+    let rising = curves
+        .iter()
+        .find(|c| c.points.len() >= 2)
+        .is_some_and(|c| {
+            let mut pts: Vec<&ErrorPoint> = c.points.iter().filter(|p| p.y > 0.0).collect();
+            pts.sort_by(|a, b| a.x.total_cmp(&b.x));
+            pts.len() >= 2 && pts[pts.len() - 1].y > pts[0].y
+        });
+    if rising {
+        SeriesLabelPosition::LowerRight
+    } else {
+        SeriesLabelPosition::UpperRight
+    }
 }
 
 /// A labelled polyline.
@@ -413,13 +430,15 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
         } else {
             0.0
         };
-        chart.draw_series(std::iter::once(Rectangle::new(
+        let mut rect = Rectangle::new(
             [
                 (SegmentValue::Exact(i), 0.0),
                 (SegmentValue::Exact(i + 1), value),
             ],
             colour.mix(0.8).filled(),
-        )))?;
+        );
+        rect.set_margin(0, 0, 4, 4);
+        chart.draw_series(std::iter::once(rect))?;
         if bar.error.is_finite() && bar.error > 0.0 {
             chart.draw_series(std::iter::once(PathElement::new(
                 vec![

@@ -324,6 +324,9 @@ fn length_sweep_report_fits_the_power_law_and_draws_the_inset() {
     }
     let dir = tempfile::tempdir().unwrap();
     let input = input("length", &["length"], records, &[]);
+    if let Ok(keep) = std::env::var("KNOTFLOW_KEEP_REPORT") {
+        render_report(&input, &templates(), Path::new(&keep)).unwrap();
+    }
     let md =
         std::fs::read_to_string(render_report(&input, &templates(), dir.path()).unwrap()).unwrap();
     assert!(
