@@ -422,3 +422,35 @@ fn log_binned_pdf_integrates_to_one_and_follows_an_exponential_law() {
     }
     assert!(log_binned_pdf(&[0.0, -1.0], 5).is_none());
 }
+
+#[test]
+fn bootstrap_intervals_cover_the_truth_at_about_their_nominal_rate() {
+    // Sixty independent synthetic sweeps of 6 points × 12 realizations. Measured coverage of β
+    // by the 95 % interval is about 90 % (percentile bootstrap over only 12 realizations runs
+    // slightly narrow); we require ≥ 80 % (48/60), which a calibrated interval fails with
+    // probability < 1e-6, and a 68 % interval that covers neither almost never nor always.
+    let truth = [2.6e-3, 9.6e4];
+    let model = FitModel::GammaExponential;
+    let xs = [1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3];
+    let (mut in95, mut in68) = (0, 0);
+    let runs = 60;
+    for seed in 0..runs {
+        let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
+        let points = synthetic_points(&mut rng, &xs, &|g| model.evaluate(&truth, g), 12, 30_000);
+        let guard = FitGuard {
+            bootstrap: 100,
+            ..FitGuard::default()
+        };
+        let fit = fit_points(model, &points, &guard, seed).unwrap();
+        let (lo, hi) = fit.interval_95[1];
+        in95 += usize::from(lo <= truth[1] && truth[1] <= hi);
+        let (lo, hi) = fit.interval_68[1];
+        in68 += usize::from(lo <= truth[1] && truth[1] <= hi);
+    }
+    println!("β covered: 95 % interval {in95}/{runs}, 68 % interval {in68}/{runs}");
+    assert!(in95 >= 48, "95 % interval covered β in {in95}/{runs}");
+    assert!(
+        (28..=52).contains(&in68),
+        "68 % interval covered β in {in68}/{runs}"
+    );
+}

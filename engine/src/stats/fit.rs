@@ -281,7 +281,9 @@ pub struct RealizationCounts {
     pub events: usize,
 }
 
-/// One parameter point of a fit: its abscissa, error bar, and per-realization counts.
+/// One parameter point of a fit: its abscissa, error bar, and per-realization counts. The error
+/// bars start the fit and set the pooled variance inflation; the final weights come from the
+/// model (see [`fit_points`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FitPoint {
     pub x: f64,
@@ -303,6 +305,59 @@ impl FitPoint {
     pub fn events(&self) -> usize {
         self.realizations.iter().map(|r| r.events).sum()
     }
+    pub fn samples(&self) -> usize {
+        self.realizations.iter().map(|r| r.samples).sum()
+    }
+}
+
+/// Pooled variance inflation κ = Var(p̂) / (p̂(1−p̂)/n) over the points with 0 < p̂ < 1: the
+/// factor by which correlation between samples widens the binomial variance (≈ the
+/// integrated autocorrelation time). Pooled, because per point it is as noisy as the counts.
+fn variance_inflation(points: &[FitPoint]) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for p in points {
+        let (q, n) = (p.probability(), p.samples() as f64);
+        if q > 0.0 && q < 1.0 && p.sigma.is_finite() {
+            num += p.sigma * p.sigma * n;
+            den += q * (1.0 - q);
+        }
+    }
+    if den > 0.0 {
+        (num / den).max(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// A fit whose weights come from the model, not the data (iteratively reweighted): first with
+/// the measured error bars, then with σ_i² = κ f_i (1 − f_i) / n_i at the fitted f_i. Weights
+/// taken from each point's own count favour points that fluctuate low (a low count has a small
+/// error bar) and bias the fit; model weights do not, and they are smooth in the bootstrap.
+/// f_i is floored at 1/(2 n_i) so that points where the model vanishes keep a finite weight.
+fn fit_reweighted(
+    model: FitModel,
+    x: &[f64],
+    y: &[f64],
+    sigma: &[f64],
+    n: &[f64],
+    inflation: f64,
+) -> Result<LmResult, FitError> {
+    let mut fit = fit_once(model, x, y, sigma)?;
+    let f = move |theta: &[f64], xi: f64| model.evaluate(theta, xi);
+    for _ in 0..4 {
+        let weights: Vec<f64> = x
+            .iter()
+            .zip(n)
+            .map(|(&xi, &ni)| {
+                let fi = model
+                    .evaluate(&fit.params, xi)
+                    .clamp(0.5 / ni, 1.0 - 0.5 / ni);
+                (inflation * fi * (1.0 - fi) / ni).sqrt()
+            })
+            .collect();
+        fit = levenberg_marquardt(&f, x, y, &weights, &fit.params)?;
+    }
+    Ok(fit)
 }
 
 /// When a data set is too thin to fit: the guard reports a reason instead of a number.
@@ -347,6 +402,10 @@ pub struct Fit {
 
 /// Fits `model` to the points, with bootstrap over realizations (seeded ChaCha8).
 ///
+/// Weights: iteratively reweighted from the model, σ_i² = κ f_i (1 − f_i) / n_i, with κ the
+/// variance inflation pooled over points from their error bars. Each bootstrap replicate draws
+/// each point's realizations with replacement and refits the same way.
+///
 /// For [`FitModel::GammaExponential`] only the high-Γ side is fitted: points at or beyond the
 /// maximum of P. For [`FitModel::LengthPowerLaw`] all points are used (those below λc contribute
 /// through the model's zero).
@@ -388,12 +447,14 @@ pub fn fit_points(
     let x: Vec<f64> = points.iter().map(|p| p.x).collect();
     let sigma: Vec<f64> = points.iter().map(|p| p.sigma).collect();
     let y: Vec<f64> = points.iter().map(FitPoint::probability).collect();
-    let best = fit_once(model, &x, &y, &sigma)?;
+    let n: Vec<f64> = points.iter().map(|p| p.samples() as f64).collect();
+    let inflation = variance_inflation(&points);
+    let best = fit_reweighted(model, &x, &y, &sigma, &n, inflation)?;
 
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut replicates: Vec<Vec<f64>> = Vec::new();
     for _ in 0..guard.bootstrap {
-        let yb: Vec<f64> = points
+        let (yb, nb): (Vec<f64>, Vec<f64>) = points
             .iter()
             .map(|p| {
                 let r = p.realizations.len();
@@ -404,16 +465,16 @@ pub fn fit_points(
                     k += c.knotted;
                 }
                 if n == 0 {
-                    0.0
+                    (0.0, 1.0)
                 } else {
-                    k as f64 / n as f64
+                    (k as f64 / n as f64, n as f64)
                 }
             })
-            .collect();
+            .unzip();
         if yb.iter().filter(|&&v| v > 0.0).count() < model.parameter_names().len() {
             continue;
         }
-        if let Ok(f) = fit_once(model, &x, &yb, &sigma) {
+        if let Ok(f) = fit_reweighted(model, &x, &yb, &sigma, &nb, inflation) {
             replicates.push(f.params);
         }
     }
