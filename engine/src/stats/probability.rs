@@ -145,16 +145,16 @@ pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEst
     }
 }
 
-/// Largest lag summed for τ (cost is O(samples × lags)).
-pub const MAX_LAG: usize = 20_000;
-
 /// Integrated autocorrelation time τ = 1 + 2 Σ_{k=1}^{M} ρ_k of the indicator, pooled over
 /// realizations (lags never cross a realization boundary). The window M is the smallest with
 /// M ≥ 5 τ(M) (Sokal 1997), which keeps the noise of the far tail out. Returns 1 for a constant
-/// series (no variance: nothing to correlate). The window is capped at half the longest series
-/// (and at [`MAX_LAG`]): a τ that reaches the cap is a lower bound, and the batch-means and
-/// between-realization errors, which need no window, are then the ones to trust.
+/// series (no variance: nothing to correlate). The window is capped at half the longest series:
+/// a τ that reaches the cap is a lower bound, and the batch-means and between-realization
+/// errors, which need no window, are then the ones to trust. Autocovariances come from FFTs
+/// (O(n log n)), so long, strongly correlated series stay cheap.
 fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
+    let longest = realizations.iter().map(|r| r.len()).max().unwrap_or(0);
+    let total: usize = realizations.iter().map(|r| r.len()).sum();
     let centred: Vec<Vec<f64>> = realizations
         .iter()
         .map(|r| r.iter().map(|&k| f64::from(u8::from(k)) - p).collect())
@@ -163,26 +163,104 @@ fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
     if c0 <= 0.0 {
         return 1.0;
     }
-    let longest = centred.iter().map(Vec::len).max().unwrap_or(0);
-    let total: usize = centred.iter().map(Vec::len).sum();
+    let variance = c0 / total as f64;
+    let pairs = |lag: usize| -> usize { centred.iter().map(|r| r.len().saturating_sub(lag)).sum() };
+    // Short windows: direct sums (cheaper than an FFT when τ is a few samples).
     let mut tau = 1.0;
-    for lag in 1..(longest / 2).min(MAX_LAG) {
-        let mut c = 0.0;
-        let mut pairs = 0usize;
-        for r in &centred {
-            if r.len() > lag {
-                c += r.iter().zip(&r[lag..]).map(|(a, b)| a * b).sum::<f64>();
-                pairs += r.len() - lag;
-            }
+    let direct_lags = DIRECT_LAGS.min(longest / 2);
+    for lag in 1..direct_lags {
+        let c: f64 = centred
+            .iter()
+            .filter(|r| r.len() > lag)
+            .map(|r| r.iter().zip(&r[lag..]).map(|(a, b)| a * b).sum::<f64>())
+            .sum();
+        tau += 2.0 * c / pairs(lag) as f64 / variance;
+        if lag as f64 >= 5.0 * tau {
+            return tau.max(1.0);
         }
-        // Normalise per pair, relative to the lag-0 variance per sample.
-        let rho = (c / pairs as f64) / (c0 / total as f64);
-        tau += 2.0 * rho;
+    }
+    // Long windows: all lags at once by FFT.
+    let mut products = vec![0.0; longest];
+    for r in &centred {
+        for (lag, c) in autocovariance_sums(r).into_iter().enumerate() {
+            products[lag] += c;
+        }
+    }
+    for lag in direct_lags.max(1)..longest / 2 {
+        tau += 2.0 * products[lag] / pairs(lag) as f64 / variance;
         if lag as f64 >= 5.0 * tau {
             break;
         }
     }
     tau.max(1.0)
+}
+
+/// Lags summed directly before switching to FFTs.
+const DIRECT_LAGS: usize = 64;
+
+/// Σ_t x_t x_{t+l} for every lag l < len, by zero-padded FFT (Wiener–Khinchin).
+fn autocovariance_sums(x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let m = (2 * n).next_power_of_two();
+    let mut re = vec![0.0; m];
+    let mut im = vec![0.0; m];
+    re[..n].copy_from_slice(x);
+    fft(&mut re, &mut im, false);
+    for k in 0..m {
+        re[k] = re[k] * re[k] + im[k] * im[k];
+        im[k] = 0.0;
+    }
+    fft(&mut re, &mut im, true);
+    re.truncate(n);
+    re
+}
+
+/// In-place iterative radix-2 FFT (length a power of two); `inverse` includes the 1/m.
+fn fft(re: &mut [f64], im: &mut [f64], inverse: bool) {
+    let m = re.len();
+    let mut j = 0;
+    for i in 1..m {
+        let mut bit = m >> 1;
+        while j & bit != 0 {
+            j ^= bit;
+            bit >>= 1;
+        }
+        j |= bit;
+        if i < j {
+            re.swap(i, j);
+            im.swap(i, j);
+        }
+    }
+    let sign = if inverse { 1.0 } else { -1.0 };
+    let mut len = 2;
+    while len <= m {
+        let angle = sign * 2.0 * std::f64::consts::PI / len as f64;
+        let (w_im, w_re) = angle.sin_cos();
+        for start in (0..m).step_by(len) {
+            let (mut u_re, mut u_im) = (1.0, 0.0);
+            for k in 0..len / 2 {
+                let (a, b) = (start + k, start + k + len / 2);
+                let t_re = re[b] * u_re - im[b] * u_im;
+                let t_im = re[b] * u_im + im[b] * u_re;
+                re[b] = re[a] - t_re;
+                im[b] = im[a] - t_im;
+                re[a] += t_re;
+                im[a] += t_im;
+                let next = u_re * w_re - u_im * w_im;
+                u_im = u_re * w_im + u_im * w_re;
+                u_re = next;
+            }
+        }
+        len <<= 1;
+    }
+    if inverse {
+        let scale = 1.0 / m as f64;
+        re.iter_mut().for_each(|v| *v *= scale);
+        im.iter_mut().for_each(|v| *v *= scale);
+    }
 }
 
 /// Batch means: batches of length b = max(⌈10τ⌉, ⌊√n_shortest⌋), shortened to half the data
@@ -209,4 +287,24 @@ fn batch_means(realizations: &[&Vec<bool>], tau: f64) -> (Option<f64>, usize) {
     let mean = means.iter().sum::<f64>() / m as f64;
     let var = means.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (m as f64 - 1.0);
     (Some((var / m as f64).sqrt()), b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fft_autocovariance_matches_the_direct_sum() {
+        let x: Vec<f64> = (0..37).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
+        let fast = autocovariance_sums(&x);
+        for lag in 0..x.len() {
+            let direct: f64 = x.iter().zip(&x[lag..]).map(|(a, b)| a * b).sum();
+            // Round-off of an m-point FFT: a few ε · m · Σx².
+            assert!(
+                (fast[lag] - direct).abs() < 1e-10 * (1.0 + direct.abs()),
+                "lag {lag}: {} vs {direct}",
+                fast[lag]
+            );
+        }
+    }
 }
