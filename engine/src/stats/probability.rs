@@ -186,8 +186,9 @@ fn autocorrelation_time(realizations: &[&Vec<bool>], p: f64) -> f64 {
             products[lag] += c;
         }
     }
-    for lag in direct_lags.max(1)..longest / 2 {
-        tau += 2.0 * products[lag] / pairs(lag) as f64 / variance;
+    let start = direct_lags.max(1);
+    for (lag, product) in products.iter().enumerate().take(longest / 2).skip(start) {
+        tau += 2.0 * product / pairs(lag) as f64 / variance;
         if lag as f64 >= 5.0 * tau {
             break;
         }
