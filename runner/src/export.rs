@@ -1,5 +1,6 @@
 //! Conformation exporters, one file per format behind [`ConformationExporter`].
-//! `runner simulate --vtk` writes one legacy-VTK polyline per sample with [`write_conformation`].
+//! `runner simulate --vtk` writes one legacy-VTK polyline per sample with [`write_vtk_polyline`]
+//! (or [`write_conformation`], which also records the time and knot type in the header).
 
 mod vtk;
 
@@ -92,7 +93,24 @@ pub fn write_conformation(
     out.flush().map_err(io)
 }
 
-/// Writes a legacy-VTK polyline with the point field `knotted` (0/1).
-pub fn write_vtk_polyline(path: &Path, conformation: &Conformation) -> Result<(), ExportError> {
-    write_conformation(path, conformation, &VtkPolyline)
+/// Writes a legacy-VTK polyline with the point field `knotted` (1 on points `start..=end`).
+/// Same signature as the placeholder that `runner simulate --vtk` calls; a knotted range
+/// outside the points is an `InvalidInput` error.
+pub fn write_vtk_polyline(
+    path: &Path,
+    points: &[[f64; 3]],
+    knotted: Option<(usize, usize)>,
+) -> std::io::Result<()> {
+    let conformation = Conformation {
+        time: f64::NAN,
+        knot: "",
+        positions: points,
+        knotted,
+    };
+    write_conformation(path, &conformation, &VtkPolyline).map_err(|e| match e {
+        ExportError::Io { source, .. } => source,
+        bad @ ExportError::BadRange { .. } => {
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, bad.to_string())
+        }
+    })
 }

@@ -56,9 +56,22 @@ fn vtk_files_are_written_per_frame_and_bad_ranges_are_refused() {
         positions: &positions,
         knotted: None,
     };
-    write_vtk_polyline(&path, &unknotted).unwrap();
+    write_conformation(&path, &unknotted, &VtkPolyline).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("# vtk DataFile Version 3.0\nknotflow conformation t=0 knot=0_1\n"));
     assert!(text.ends_with("LOOKUP_TABLE default\n0\n0\n0\n"));
+    // The call `runner simulate --vtk` makes.
+    write_vtk_polyline(&path, &positions, None).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("# vtk DataFile Version 3.0\nknotflow conformation\nASCII\n"));
+    assert!(text.ends_with("LOOKUP_TABLE default\n0\n0\n0\n"));
+    write_vtk_polyline(&path, &positions, Some((0, 1))).unwrap();
+    assert!(std::fs::read_to_string(&path)
+        .unwrap()
+        .ends_with("default\n1\n1\n0\n"));
+    let e = write_vtk_polyline(&path, &positions, Some((2, 5))).unwrap_err();
+    assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+    assert!(e.to_string().contains("2..=5"), "{e}");
     let bad = Conformation {
         knotted: Some((1, 3)),
         ..unknotted
