@@ -16,14 +16,18 @@ impl ConformationExporter for VtkPolyline {
     fn write(&self, c: &Conformation, out: &mut dyn Write) -> std::io::Result<()> {
         let n = c.positions.len();
         writeln!(out, "# vtk DataFile Version 3.0")?;
-        // The header line is free text (at most 256 characters): time and knot type.
+        // The header line is free text (at most 256 characters): time and knot type when known.
         let knot: String = c
             .knot
             .chars()
             .filter(|ch| !ch.is_control())
             .take(64)
             .collect();
-        writeln!(out, "knotflow conformation t={} knot={}", c.time, knot)?;
+        if c.time.is_finite() {
+            writeln!(out, "knotflow conformation t={} knot={}", c.time, knot)?;
+        } else {
+            writeln!(out, "knotflow conformation")?;
+        }
         writeln!(out, "ASCII")?;
         writeln!(out, "DATASET POLYDATA")?;
         writeln!(out, "POINTS {n} double")?;
