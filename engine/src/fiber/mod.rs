@@ -46,7 +46,11 @@ pub struct Numerics {
     pub points: usize,
     /// Finite-difference order: 2, 4 or 6 (default 6).
     pub fd_order: usize,
-    /// BDF/extrapolation order: 1, 2 or 3 (default 3).
+    /// BDF/extrapolation order: 1, 2 or 3. Default 2, measured: BDF2 is A-stable and runs L7,
+    /// λ = 4, Γ = 1e-3 with contact at dt = 2e-3 for 100 turnover times (length error 1.4e-5);
+    /// BDF3 (order 3 in the convergence tests) is only A(α)-stable: with St > 0 it needs
+    /// dt ≥ St/6 for the bending oscillations, and above that the explicit contact force
+    /// destabilises it (failed at t ≈ 10 in the same run). Use 3 for smooth, contact-free work.
     pub bdf_order: usize,
     /// Requested time step (turnover times). The effective step is the largest dt' ≤ dt that
     /// divides the sample interval, so samples fall exactly on steps.
@@ -63,8 +67,8 @@ impl Default for Numerics {
         Self {
             points: 256,
             fd_order: 6,
-            bdf_order: 3,
-            dt: 1e-3,
+            bdf_order: 2,
+            dt: 2e-3,
             grid_clustering: 0.25,
             max_length_error: 1e-2,
         }
@@ -116,9 +120,18 @@ pub enum FiberError {
     #[error("invalid setting `{field}`: {message}")]
     InvalidSetting { field: String, message: String },
     #[error("numerical instability at t = {time}: {cause}")]
-    Unstable { time: f64, cause: String, diagnostics: Diagnostics },
+    Unstable {
+        time: f64,
+        cause: String,
+        diagnostics: Diagnostics,
+    },
     #[error("self-crossing with contact on between samples at t = {time} (segments {i} and {j})")]
-    SelfCrossing { time: f64, i: usize, j: usize, diagnostics: Diagnostics },
+    SelfCrossing {
+        time: f64,
+        i: usize,
+        j: usize,
+        diagnostics: Diagnostics,
+    },
     #[error("checkpoint does not match this scene: {0}")]
     CheckpointMismatch(String),
 }
@@ -134,7 +147,16 @@ pub struct Sample<'a> {
     pub diagnostics: Diagnostics,
 }
 
+mod banded;
+mod contact;
+mod fd;
 mod grid;
+mod initial;
 mod simulation;
+mod stepper;
+pub use contact::find_crossing;
+pub use fd::{fornberg_weights, Derivatives, Stencil};
 pub use grid::{grid_points, points_for_spacing, widest_spacing};
+pub use initial::{free_free_mode, free_free_wavenumber};
 pub use simulation::{Checkpoint, Simulation, StageTimers};
+pub use stepper::History;

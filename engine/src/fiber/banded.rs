@@ -1,0 +1,195 @@
+//! Banded LU with partial pivoting (the scheme of LAPACK's gbtrf/gbtrs), O(N · kl · (kl+ku)).
+//! The fiber's implicit operators are banded with half-widths set by the FD stencils.
+
+/// A square banded matrix, row-major band storage: row i holds columns i−kl ..= i+ku+kl (the
+/// extra kl columns receive fill-in from pivoting).
+#[derive(Clone, Debug)]
+pub struct BandedLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    /// Row stride = kl + ku + kl + 1; entry (i, j) at i*stride + (j + kl − i).
+    data: Vec<f64>,
+    pivots: Vec<usize>,
+    /// Last column holding a non-zero of each row of U (i + ku unless pivoting filled it in):
+    /// row operations stop there, so a factorisation that never pivots costs N·kl·ku.
+    row_end: Vec<usize>,
+    factored: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SingularMatrix {
+    pub row: usize,
+}
+
+impl BandedLu {
+    pub fn new(n: usize, kl: usize, ku: usize) -> Self {
+        let stride = 2 * kl + ku + 1;
+        Self {
+            n,
+            kl,
+            ku,
+            data: vec![0.0; n * stride],
+            pivots: vec![0; n],
+            row_end: vec![0; n],
+            factored: false,
+        }
+    }
+
+    #[inline]
+    fn stride(&self) -> usize {
+        2 * self.kl + self.ku + 1
+    }
+
+    pub fn clear(&mut self) {
+        self.data.iter_mut().for_each(|x| *x = 0.0);
+        self.factored = false;
+    }
+
+    /// Adds `v` to entry (i, j); |i − j| must lie within the band.
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        debug_assert!(
+            j + self.kl >= i && j <= i + self.ku,
+            "({i},{j}) outside band"
+        );
+        let s = self.stride();
+        self.data[i * s + j + self.kl - i] += v;
+    }
+
+    /// Factorises in place.
+    pub fn factor(&mut self) -> Result<(), SingularMatrix> {
+        let (n, kl) = (self.n, self.kl);
+        let s = self.stride();
+        for i in 0..n {
+            self.row_end[i] = (i + self.ku).min(n - 1);
+        }
+        for k in 0..n {
+            // Pivot search in column k over rows k ..= k+kl; entry (i, k) sits at offset k+kl−i.
+            let last = (k + kl).min(n - 1);
+            let mut p = k;
+            let mut best = self.data[k * s + kl].abs();
+            for i in k + 1..=last {
+                let v = self.data[i * s + k + kl - i].abs();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if best == 0.0 || !best.is_finite() {
+                return Err(SingularMatrix { row: k });
+            }
+            self.pivots[k] = p;
+            let jmax = self.row_end[k].max(self.row_end[p]);
+            let cols = jmax - k + 1;
+            if p != k {
+                self.row_end.swap(k, p);
+                self.row_end[k] = jmax;
+                // Columns k..=jmax of rows k and p: offsets kl.. in row k, kl+k−p.. in row p.
+                let (head, tail) = self.data.split_at_mut(p * s);
+                let row_k = &mut head[k * s + kl..k * s + kl + cols];
+                let row_p = &mut tail[kl + k - p..kl + k - p + cols];
+                row_k.swap_with_slice(row_p);
+            }
+            let pivot = self.data[k * s + kl];
+            let (head, tail) = self.data.split_at_mut((k + 1) * s);
+            let u_row = &head[k * s + kl + 1..k * s + kl + cols];
+            for i in k + 1..=last {
+                let base = (i - k - 1) * s;
+                let at = base + k + kl - i;
+                let lik = tail[at] / pivot;
+                tail[at] = lik;
+                if lik != 0.0 {
+                    let target = &mut tail[at + 1..at + cols];
+                    for (t, u) in target.iter_mut().zip(u_row) {
+                        *t -= lik * u;
+                    }
+                    self.row_end[i] = self.row_end[i].max(jmax);
+                }
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solves A x = b in place for `M` right-hand sides stored per row.
+    pub fn solve<const M: usize>(&self, b: &mut [[f64; M]]) {
+        assert!(self.factored, "solve before factor");
+        let (n, kl) = (self.n, self.kl);
+        let s = self.stride();
+        for k in 0..n {
+            let p = self.pivots[k];
+            if p != k {
+                b.swap(k, p);
+            }
+            let bk = b[k];
+            for i in k + 1..=(k + kl).min(n - 1) {
+                let l = self.data[i * s + k + kl - i];
+                for c in 0..M {
+                    b[i][c] -= l * bk[c];
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let mut acc = b[k];
+            let jmax = self.row_end[k];
+            let row = &self.data[k * s + kl + 1..k * s + kl + 1 + (jmax - k)];
+            for (u, bj) in row.iter().zip(&b[k + 1..=jmax]) {
+                for c in 0..M {
+                    acc[c] -= u * bj[c];
+                }
+            }
+            let d = self.data[k * s + kl];
+            for c in 0..M {
+                b[k][c] = acc[c] / d;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn solves_random_banded_system_needing_pivots() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (n, kl, ku) = (60, 3, 4);
+        let mut dense = vec![vec![0.0; n]; n];
+        let mut lu = BandedLu::new(n, kl, ku);
+        for i in 0..n {
+            for j in i.saturating_sub(kl)..=(i + ku).min(n - 1) {
+                // Zero diagonal forces pivoting.
+                let v = if i == j {
+                    0.0
+                } else {
+                    rng.gen_range(-1.0..1.0)
+                };
+                dense[i][j] = v;
+                lu.add(i, j, v);
+            }
+        }
+        let x: Vec<[f64; 2]> = (0..n).map(|i| [i as f64, (i as f64).sin()]).collect();
+        let mut b: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let mut r = [0.0; 2];
+                for j in 0..n {
+                    r[0] += dense[i][j] * x[j][0];
+                    r[1] += dense[i][j] * x[j][1];
+                }
+                r
+            })
+            .collect();
+        lu.factor().unwrap();
+        lu.solve(&mut b);
+        for i in 0..n {
+            for c in 0..2 {
+                assert!(
+                    (b[i][c] - x[i][c]).abs() < 1e-9 * (1.0 + x[i][c].abs()),
+                    "{i} {c}"
+                );
+            }
+        }
+    }
+}
