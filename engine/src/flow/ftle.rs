@@ -90,8 +90,10 @@ fn tracer_ftle(flow: &dyn Flow, x0: [f64; 3], horizon: f64) -> f64 {
     let mut x = x0;
     let mut f: Mat = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     let mut log_scale = 0.0;
-    let rhs =
-        |x: [f64; 3], f: &Mat, t: f64| (flow.velocity(x, t), mat_mul(&flow.gradient(x, t), f));
+    let rhs = |x: [f64; 3], f: &Mat, t: f64| {
+        let (u, g) = flow.velocity_and_gradient(x, t);
+        (u, mat_mul(&g, f))
+    };
     for n in 0..steps {
         let t = n as f64 * h;
         let (k1x, k1f) = rhs(x, &f, t);
