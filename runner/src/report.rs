@@ -46,8 +46,6 @@ pub struct ReportInput {
     pub records: Vec<RealizationRecord>,
     /// Realizations planned in total (to say how many are missing).
     pub planned: usize,
-    /// Unknotting numbers from the knot table (added for issue 4); `None` leaves them out.
-    pub unknotting: Option<UnknottingLookup>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -66,11 +64,23 @@ pub enum ReportError {
 pub const DEFAULT_TEMPLATE: &str = "default.md.tera";
 
 /// Renders `<out_dir>/<name>.md` and its SVG figures (in `<out_dir>/<name>/`); returns the
-/// Markdown path.
+/// Markdown path. Without a knot table: unknotting numbers are left out (see
+/// [`render_report_with`]).
 pub fn render_report(
     input: &ReportInput,
     template_dir: &Path,
     out_dir: &Path,
+) -> Result<PathBuf, ReportError> {
+    render_report_with(input, template_dir, out_dir, None)
+}
+
+/// [`render_report`] with unknotting numbers from `unknotting` (the knot table's lookup, e.g.
+/// `|name| engine::knot::table::table().get(name)?.unknotting.parse().ok()`).
+pub fn render_report_with(
+    input: &ReportInput,
+    template_dir: &Path,
+    out_dir: &Path,
+    unknotting: Option<UnknottingLookup>,
 ) -> Result<PathBuf, ReportError> {
     let template_name = input
         .settings
@@ -90,7 +100,7 @@ pub fn render_report(
 
     let points = analysis::group_points(&input.records, &input.sweep_keys);
     let fits = analysis::fit_curves(&points, &input.sweep_keys, &models, &FitGuard::default());
-    let context = build_context(input, &points, &fits, &figure_dir)?;
+    let context = build_context(input, unknotting, &points, &fits, &figure_dir)?;
 
     let summary_path = figure_dir.join("summary.json");
     let summary = serde_json::to_string_pretty(&context).expect("the context is plain data");
@@ -306,6 +316,7 @@ fn median(v: &mut [f64]) -> f64 {
 
 fn build_context(
     input: &ReportInput,
+    unknotting: Option<UnknottingLookup>,
     points: &[PointStats],
     fits: &[CurveFit],
     figure_dir: &Path,
@@ -401,7 +412,7 @@ fn build_context(
             *pooled.by_crossing.entry(*k).or_default() += v;
         }
     }
-    let lookup = |name: &str| input.unknotting.and_then(|f| f(name));
+    let lookup = |name: &str| unknotting.and_then(|f| f(name));
     let within = pooled.within_crossing(&lookup);
     let type_rows = within
         .iter()
@@ -456,7 +467,15 @@ fn build_context(
         prefix: input.name.clone(),
         figures: Vec::new(),
     };
-    draw_figures(&mut writer, input, points, fits, &pooled, &within)?;
+    draw_figures(
+        &mut writer,
+        input,
+        unknotting,
+        points,
+        fits,
+        &pooled,
+        &within,
+    )?;
 
     Ok(Context {
         name: input.name.clone(),
@@ -593,6 +612,7 @@ fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> 
 fn draw_figures(
     w: &mut FigureWriter,
     input: &ReportInput,
+    unknotting: Option<UnknottingLookup>,
     points: &[PointStats],
     fits: &[CurveFit],
     pooled: &engine::stats::KnotTypeCounts,
@@ -923,7 +943,7 @@ fn draw_figures(
         )?;
         Ok(())
     };
-    let unknot_note = if input.unknotting.is_some() {
+    let unknot_note = if unknotting.is_some() {
         "Numbers above the bars: unknotting numbers."
     } else {
         "No unknotting-number table was given to the report."
@@ -935,7 +955,7 @@ fn draw_figures(
         drawn,
     )?;
 
-    let drawn = match input.unknotting {
+    let drawn = match unknotting {
         None => Err("no unknotting-number table was given to the report".to_string()),
         Some(f) => {
             let by_u = pooled.by_unknotting(&|n| f(n), 9);

@@ -8,9 +8,18 @@ use engine::stats::KnotSeries;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use runner::record::{Outcome, RealizationRecord, Snapshot};
-use runner::report::{render_report, ReportInput, ReportSettings};
+use runner::report::{render_report, render_report_with, ReportInput, ReportSettings};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
+
+/// Renders with the test's unknotting table.
+fn render(
+    input: &ReportInput,
+    templates: &Path,
+    out: &Path,
+) -> Result<PathBuf, runner::report::ReportError> {
+    render_report_with(input, templates, out, Some(unknotting))
+}
 
 fn templates() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../templates")
@@ -145,7 +154,6 @@ fn input(
         },
         planned: records.len() + 2,
         records,
-        unknotting: Some(unknotting),
     }
 }
 
@@ -215,9 +223,9 @@ fn gamma_sweep_report_has_every_table_and_figure() {
     let dir = tempfile::tempdir().unwrap();
     let input = gamma_sweep();
     if let Ok(keep) = std::env::var("KNOTFLOW_KEEP_REPORT") {
-        render_report(&input, &templates(), Path::new(&keep)).unwrap();
+        render(&input, &templates(), Path::new(&keep)).unwrap();
     }
-    let md_path = render_report(&input, &templates(), dir.path()).unwrap();
+    let md_path = render(&input, &templates(), dir.path()).unwrap();
     let md = std::fs::read_to_string(&md_path).unwrap();
     for heading in [
         "## What was run",
@@ -282,7 +290,7 @@ fn gamma_sweep_report_has_every_table_and_figure() {
 #[test]
 fn fitted_beta_of_synthetic_sweep_brackets_the_generating_value() {
     let dir = tempfile::tempdir().unwrap();
-    render_report(&gamma_sweep(), &templates(), dir.path()).unwrap();
+    render(&gamma_sweep(), &templates(), dir.path()).unwrap();
     let summary: Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("gamma/summary.json")).unwrap(),
     )
@@ -325,10 +333,9 @@ fn length_sweep_report_fits_the_power_law_and_draws_the_inset() {
     let dir = tempfile::tempdir().unwrap();
     let input = input("length", &["length"], records, &[]);
     if let Ok(keep) = std::env::var("KNOTFLOW_KEEP_REPORT") {
-        render_report(&input, &templates(), Path::new(&keep)).unwrap();
+        render(&input, &templates(), Path::new(&keep)).unwrap();
     }
-    let md =
-        std::fs::read_to_string(render_report(&input, &templates(), dir.path()).unwrap()).unwrap();
+    let md = std::fs::read_to_string(render(&input, &templates(), dir.path()).unwrap()).unwrap();
     assert!(
         md.contains("| flow = L7 | P = A (λ − λc)^δ | lambda_c |"),
         "{md}"
@@ -378,7 +385,7 @@ fn thin_statistics_say_so_and_every_figure_still_exists() {
     }
     let dir = tempfile::tempdir().unwrap();
     let md = std::fs::read_to_string(
-        render_report(
+        render(
             &input("thin", &["rigidity"], records, &["gamma_exponential"]),
             &templates(),
             dir.path(),
@@ -391,8 +398,7 @@ fn thin_statistics_say_so_and_every_figure_still_exists() {
 
     // No records at all: still a report, every figure says why it is empty.
     let empty = input("empty", &["rigidity"], Vec::new(), &[]);
-    let md =
-        std::fs::read_to_string(render_report(&empty, &templates(), dir.path()).unwrap()).unwrap();
+    let md = std::fs::read_to_string(render(&empty, &templates(), dir.path()).unwrap()).unwrap();
     assert!(md.contains("Realizations found / planned | 0 / 2"));
     assert!(md.contains("Not drawn"));
     check_figures(
@@ -407,8 +413,8 @@ fn reports_are_reproducible_and_bad_settings_are_named() {
     let a = tempfile::tempdir().unwrap();
     let b = tempfile::tempdir().unwrap();
     let input = gamma_sweep();
-    let ma = std::fs::read(render_report(&input, &templates(), a.path()).unwrap()).unwrap();
-    let mb = std::fs::read(render_report(&input, &templates(), b.path()).unwrap()).unwrap();
+    let ma = std::fs::read(render(&input, &templates(), a.path()).unwrap()).unwrap();
+    let mb = std::fs::read(render(&input, &templates(), b.path()).unwrap()).unwrap();
     assert_eq!(ma, mb);
     for f in ["probability_rigidity.svg", "kymograph.svg", "summary.json"] {
         assert_eq!(
@@ -419,13 +425,13 @@ fn reports_are_reproducible_and_bad_settings_are_named() {
     }
     let mut bad = input.clone();
     bad.settings.fits = vec!["cubic".into()];
-    let e = render_report(&bad, &templates(), a.path())
+    let e = render(&bad, &templates(), a.path())
         .unwrap_err()
         .to_string();
     assert!(e.contains("report.fits") && e.contains("cubic"), "{e}");
     bad.settings.fits.clear();
     bad.settings.template = Some("missing.md.tera".into());
-    let e = render_report(&bad, &templates(), a.path())
+    let e = render(&bad, &templates(), a.path())
         .unwrap_err()
         .to_string();
     assert!(e.contains("missing.md.tera"), "{e}");
@@ -450,7 +456,7 @@ fn flow_sweep_compares_flows_by_ftle_and_reads_numeric_labels() {
     }
     let dir = tempfile::tempdir().unwrap();
     let md = std::fs::read_to_string(
-        render_report(
+        render(
             &input("flows", &["flow"], records, &[]),
             &templates(),
             dir.path(),
@@ -468,4 +474,32 @@ fn flow_sweep_compares_flows_by_ftle_and_reads_numeric_labels() {
         3 + 1,
         "three flows and one legend marker"
     );
+}
+
+#[test]
+fn without_a_knot_table_unknotting_numbers_are_left_out_and_said_so() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let spec = scene("L7", 1e-3, 4.0, true);
+    let point: Map<String, Value> = [("rigidity".to_string(), json!(1e-3))]
+        .into_iter()
+        .collect();
+    let records = (0..3)
+        .map(|r| record(&mut rng, point.clone(), &spec, r, 3000, 0.05))
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let md = std::fs::read_to_string(
+        render_report(
+            &input("plain", &["rigidity"], records, &[]),
+            &templates(),
+            dir.path(),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert!(md.contains("No unknotting-number table was given to the report."));
+    assert!(
+        md.contains("| 3_1 | 3 |") && md.contains("| ? |"),
+        "unknown unknotting numbers show as ?"
+    );
+    check_figures(&md, dir.path(), &["knot_types", "knot_unknotting"]);
 }
