@@ -97,7 +97,8 @@ fn record(
     RealizationRecord {
         key: format!("{:064x}", rng.gen::<u128>()),
         engine_version: engine::NUMERICS_VERSION.into(),
-        settings: serde_json::to_value(spec).unwrap(),
+        // As the runner stores it: the scene nested in the canonical settings.
+        settings: json!({"engine": engine::NUMERICS_VERSION, "scene": spec, "run": {"duration": 10005.0}}),
         point,
         realization,
         seed: realization as u64,

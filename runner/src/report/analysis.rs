@@ -54,12 +54,16 @@ impl PointStats<'_> {
     }
 }
 
-/// The engine scene of a record: `settings` is the resolved `SceneSpec` (or holds it under
-/// `spec`).
+/// The engine scene of a record: `settings` is the resolved `SceneSpec`, or holds it under
+/// `scene` (the runner's canonical settings: `{engine, scene, run, analysis, …}`) or `spec`.
 pub fn scene_of(record: &RealizationRecord) -> Option<SceneSpec> {
     serde_json::from_value(record.settings.clone())
         .ok()
-        .or_else(|| serde_json::from_value(record.settings.get("spec")?.clone()).ok())
+        .or_else(|| {
+            ["scene", "spec"]
+                .iter()
+                .find_map(|k| serde_json::from_value(record.settings.get(*k)?.clone()).ok())
+        })
 }
 
 /// Table I label of a flow (coefficients compared after normalisation), else a description.
@@ -334,4 +338,54 @@ pub fn fit_curves(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::{Outcome, RealizationRecord};
+    use engine::fiber::{Diagnostics, Initial, Numerics, Physics};
+
+    fn record_with(settings: Value) -> RealizationRecord {
+        RealizationRecord {
+            key: "k".into(),
+            engine_version: "v".into(),
+            settings,
+            point: Map::new(),
+            realization: 0,
+            seed: 0,
+            outcome: Outcome::Completed,
+            wall_seconds: 0.0,
+            steps: 0,
+            diagnostics: Diagnostics::default(),
+            series: KnotSeries::new(),
+            snapshots: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn scene_and_flow_label_are_read_from_plain_or_nested_settings() {
+        let spec = SceneSpec {
+            flow: FlowSpec::from_label("L11").unwrap().normalised().unwrap(),
+            physics: Physics::default(),
+            numerics: Numerics::default(),
+            initial: Initial::RandomStraight,
+        };
+        let plain = serde_json::to_value(&spec).unwrap();
+        let nested =
+            serde_json::json!({"engine": "x", "scene": plain.clone(), "run": {"duration": 1.0}});
+        for settings in [plain, nested] {
+            let scene = scene_of(&record_with(settings)).expect("scene found");
+            assert_eq!(scene, spec);
+            assert_eq!(flow_label(&scene.flow), "L11");
+        }
+        assert!(scene_of(&record_with(serde_json::json!({"scene": 3}))).is_none());
+        // Table I prints four decimals: the unnormalised row still matches its label.
+        assert_eq!(flow_label(&FlowSpec::from_label("L7").unwrap()), "L7");
+        assert_eq!(
+            flow_label(&FlowSpec::Abc([1.0, 0.0, 0.0])),
+            "ABC(1.000, 0.000, 0.000)"
+        );
+        assert_eq!(flow_label(&FlowSpec::None), "none");
+    }
 }
