@@ -1060,6 +1060,12 @@ fn draw_figures(
     };
     w.add("knot_sizes", "PDF of knot sizes", format!("Favier Fig. 7a: arc length of the knotted portion; dashed line: the minimal trefoil length 16.372 r0 = {} quoted by Favier.", opt(bound)), drawn)?;
 
+    let point_label = |r: &RealizationRecord| {
+        points
+            .iter()
+            .find(|p| p.records.iter().any(|x| x.key == r.key))
+            .map_or_else(String::new, |p| p.label.clone())
+    };
     // Kymograph of the realization with the most knotted samples (Fig. 1b).
     let best = input.records.iter().max_by_key(|r| {
         (0..r.series.len())
@@ -1090,10 +1096,7 @@ fn draw_figures(
             let spans = kymograph_spans(&r.series, dt, &s_of);
             let t0 = r.series.time.first().copied().unwrap_or(0.0);
             let t1 = r.series.time.last().copied().unwrap_or(1.0) + dt;
-            let label = points
-                .iter()
-                .find(|p| p.records.iter().any(|x| x.key == r.key))
-                .map_or_else(String::new, |p| p.label.clone());
+            let label = point_label(r);
             let title = format!("Knotted portion, realization {} ({label})", r.realization);
             plots::kymograph(&w.path("kymograph"), &title, (t0, t1), length, &spans)?;
             Ok(())
@@ -1115,9 +1118,10 @@ fn draw_figures(
         .take(3)
         .map(|(r, s)| ConformationPanel {
             title: format!(
-                "{} at t = {} (realization {})",
+                "{} at t = {} ({}, #{})",
                 s.knot,
                 sig(s.time),
+                point_label(r),
                 r.realization
             ),
             points: s.positions.iter().map(|p| (p[0], p[1])).collect(),
