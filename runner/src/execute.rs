@@ -1,1 +1,479 @@
-//! (to be written)
+//! Running a plan: each realization integrates its scene, analyses every sample after the
+//! transient as it is produced, checkpoints every `checkpoint_every` turnover times, and ends
+//! as one record in the cache. Realizations run in parallel on a rayon pool; each one is
+//! single-threaded and depends only on its key, so results do not depend on `--jobs`.
+
+use crate::cache::{Cache, CacheError, CheckpointFile, CHECKPOINT_FORMAT};
+use crate::plan::{Plan, Task};
+use crate::progress::Progress;
+use crate::record::{Outcome, RealizationRecord, Snapshot};
+use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
+use engine::knot::KnotAnalyzer;
+use engine::stats::KnotSeries;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Knot name stored for a sample whose analysis failed (e.g. coincident points).
+pub const ANALYSIS_FAILED: &str = "?";
+
+/// Test hook: milliseconds to sleep per sample, read from this variable, so that tests can
+/// interrupt a run at a random point whatever the integrator's speed.
+pub const SAMPLE_DELAY_ENV: &str = "KNOTFLOW_TEST_SAMPLE_DELAY_MS";
+
+#[derive(Clone, Debug)]
+pub struct ExecOptions {
+    pub jobs: usize,
+    pub quiet: bool,
+    /// Set (by the Ctrl-C handler) to stop: realizations in progress stop at their next sample
+    /// and keep their last checkpoint.
+    pub stop: Arc<AtomicBool>,
+}
+
+/// How one realization ended in this run.
+#[derive(Debug)]
+pub enum TaskEnd {
+    /// Another runner (or an earlier run) had already stored it.
+    AlreadyCached,
+    Completed,
+    /// Stored with `Outcome::Failed`.
+    Failed(String),
+    Interrupted,
+    Error(CacheError),
+}
+
+#[derive(Debug, Default)]
+pub struct RunSummary {
+    pub computed: usize,
+    pub failed: usize,
+    pub already_cached: usize,
+    pub interrupted: usize,
+    pub errors: Vec<String>,
+}
+
+/// Runs `tasks` (indices into `plan.tasks`) on a pool of `opts.jobs` threads.
+pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions) -> RunSummary {
+    let samples_per_task = (plan.run.duration * plan.run.samples_per_time).floor() as u64 + 1;
+    let progress = Progress::new(
+        tasks.len() as u64,
+        samples_per_task * tasks.len() as u64,
+        opts.quiet,
+    );
+    let delay = std::env::var(SAMPLE_DELAY_ENV)
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|ms| *ms > 0.0)
+        .map(|ms| Duration::from_secs_f64(ms / 1000.0));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.max(1))
+        .build();
+    let run = || {
+        tasks
+            .par_iter()
+            .with_max_len(1)
+            .map(|&i| {
+                let task = &plan.tasks[i];
+                let end = run_one(plan, task, cache, &opts.stop, &progress, delay);
+                let label = task_label(plan, task);
+                match &end {
+                    TaskEnd::Completed => progress.task_done(&format!("done {label}")),
+                    TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
+                    TaskEnd::AlreadyCached => progress.task_done(""),
+                    TaskEnd::Interrupted => {}
+                    TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
+                }
+                end
+            })
+            .collect::<Vec<_>>()
+    };
+    let ends = match pool {
+        Ok(p) => p.install(run),
+        Err(_) => run(),
+    };
+    progress.finish();
+    let mut s = RunSummary::default();
+    for e in ends {
+        match e {
+            TaskEnd::AlreadyCached => s.already_cached += 1,
+            TaskEnd::Completed => s.computed += 1,
+            TaskEnd::Failed(_) => {
+                s.computed += 1;
+                s.failed += 1
+            }
+            TaskEnd::Interrupted => s.interrupted += 1,
+            TaskEnd::Error(e) => s.errors.push(e.to_string()),
+        }
+    }
+    s
+}
+
+/// `point {rigidity: 0.001} #3 (ab12cd34)`.
+pub fn task_label(plan: &Plan, task: &Task) -> String {
+    let coords = &plan.points[task.point].coords;
+    let point = if coords.is_empty() {
+        String::new()
+    } else {
+        format!("{} ", serde_json::Value::Object(coords.clone()))
+    };
+    format!(
+        "{point}#{} ({})",
+        task.realization,
+        &task.key[..12.min(task.key.len())]
+    )
+}
+
+/// The per-realization state that a checkpoint carries besides the integrator.
+struct Accumulator {
+    last_sample: Option<usize>,
+    series: KnotSeries,
+    snapshots: Vec<Snapshot>,
+    worst: Diagnostics,
+    last_positions: Vec<[f64; 3]>,
+    last_time: f64,
+    last_knot: (String, i64, i64),
+}
+
+/// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
+/// possible (f64::MAX, what a checkpoint stores), so that a resumed run folds identically.
+fn worse(w: &mut Diagnostics, d: &Diagnostics) {
+    let bad = |x: f64| if x.is_nan() { f64::MAX } else { x };
+    w.length_error = w.length_error.max(bad(d.length_error));
+    w.max_stretch_error = w.max_stretch_error.max(bad(d.max_stretch_error));
+    if !d.min_distance.is_nan() {
+        w.min_distance = w.min_distance.min(d.min_distance);
+    }
+    w.active_contacts = w.active_contacts.max(d.active_contacts);
+    w.steps = w.steps.max(d.steps);
+}
+
+/// JSON has no infinities: "no close pair" (infinite distance) is stored as f64::MAX, and a
+/// NaN from a blown-up state as f64::MAX too (the outcome says it failed).
+fn storable(mut d: Diagnostics) -> Diagnostics {
+    for v in [
+        &mut d.length_error,
+        &mut d.max_stretch_error,
+        &mut d.min_distance,
+    ] {
+        if !v.is_finite() {
+            *v = f64::MAX;
+        }
+    }
+    d
+}
+
+fn run_one(
+    plan: &Plan,
+    task: &Task,
+    cache: &Cache,
+    stop: &AtomicBool,
+    progress: &Progress,
+    delay: Option<Duration>,
+) -> TaskEnd {
+    match cache.load_record(&task.key) {
+        Ok(Some(_)) => return TaskEnd::AlreadyCached,
+        Ok(None) => {}
+        Err(CacheError::Corrupt { .. }) => {
+            if let Err(e) = cache.remove_record(&task.key) {
+                return TaskEnd::Error(e);
+            }
+        }
+        Err(e) => return TaskEnd::Error(e),
+    }
+    let started = Instant::now();
+    let spec = &plan.points[task.point].spec;
+    let run = &plan.run;
+    let spt = run.samples_per_time;
+
+    let fresh = || Accumulator {
+        last_sample: None,
+        series: KnotSeries::new(),
+        snapshots: Vec::new(),
+        worst: Diagnostics {
+            min_distance: f64::INFINITY,
+            ..Default::default()
+        },
+        last_positions: Vec::new(),
+        last_time: 0.0,
+        last_knot: ("0_1".into(), -1, -1),
+    };
+    let mut wall_before = 0.0;
+    let mut acc = fresh();
+    let restored = cache.load_checkpoint(&task.key).and_then(|cp| {
+        let sim = Simulation::restore(spec, &cp.simulation, spt).ok()?;
+        wall_before = cp.wall_seconds;
+        let knot = cp
+            .series
+            .knot
+            .last()
+            .map(|&k| cp.series.kinds[k as usize].clone())
+            .unwrap_or_else(|| "0_1".into());
+        let (s, e) = (
+            cp.series.start.last().copied().unwrap_or(-1),
+            cp.series.end.last().copied().unwrap_or(-1),
+        );
+        acc = Accumulator {
+            last_sample: cp.last_sample,
+            series: cp.series,
+            snapshots: cp.snapshots,
+            worst: cp.worst,
+            last_positions: cp.last_positions,
+            last_time: cp.last_time,
+            last_knot: (knot, s, e),
+        };
+        progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
+        Some(sim)
+    });
+    let mut sim = match restored {
+        Some(sim) => {
+            progress.println(&format!(
+                "[runner] resuming {} from its checkpoint at t = {}",
+                task_label(plan, task),
+                sim.time()
+            ));
+            sim
+        }
+        None => match Simulation::new(spec, task.seed, spt) {
+            Ok(sim) => sim,
+            Err(e) => {
+                return finish(
+                    plan,
+                    task,
+                    cache,
+                    fresh(),
+                    None,
+                    Some(e),
+                    wall_before + started.elapsed().as_secs_f64(),
+                )
+            }
+        },
+    };
+
+    let mut analyzer = KnotAnalyzer::new(plan.analysis.knot.clone());
+    let transient = run.transient - 1e-9 * run.transient.max(1.0);
+    let max_snapshots = plan.analysis.snapshots;
+    // Times within a millionth of a sample interval are the same time (the engine's clock may
+    // carry rounding from summing steps).
+    let eps = 1e-6 / spt;
+    let mut interrupted = false;
+    let mut error: Option<FiberError> = None;
+    while sim.time() < run.duration - eps {
+        let t0 = sim.time();
+        let chunk_end = (((t0 + eps) / run.checkpoint_every).floor() + 1.0) * run.checkpoint_every;
+        let until = chunk_end.min(run.duration);
+        let result = sim.run_sampled(until, &mut |s: &Sample| {
+            if stop.load(Ordering::Relaxed) {
+                interrupted = true;
+                return false;
+            }
+            // Already processed before a restore. By time, not index: the clock is what a
+            // checkpoint is sure to carry.
+            if acc.last_sample.is_some() && s.time <= acc.last_time + eps {
+                return true;
+            }
+            acc.last_sample = Some(s.index);
+            worse(&mut acc.worst, &s.diagnostics);
+            acc.last_positions.clear();
+            acc.last_positions.extend_from_slice(s.positions);
+            acc.last_time = s.time;
+            if s.time >= transient {
+                match analyzer.analyze_open(s.positions) {
+                    Ok(rep) => {
+                        let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));
+                        acc.series.push(s.time, &rep.knot, portion);
+                        let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
+                        acc.last_knot = (rep.knot.clone(), ps, pe);
+                        if rep.is_knotted()
+                            && acc.snapshots.len() < max_snapshots
+                            && !acc.snapshots.iter().any(|sn| sn.knot == rep.knot)
+                        {
+                            acc.snapshots.push(Snapshot {
+                                time: s.time,
+                                knot: rep.knot.clone(),
+                                start: ps,
+                                end: pe,
+                                positions: s.positions.to_vec(),
+                            });
+                        }
+                    }
+                    Err(_) => {
+                        acc.series.push(s.time, ANALYSIS_FAILED, None);
+                        acc.last_knot = (ANALYSIS_FAILED.into(), -1, -1);
+                    }
+                }
+            }
+            progress.samples(1);
+            if let Some(d) = delay {
+                std::thread::sleep(d);
+            }
+            true
+        });
+        if interrupted {
+            // Keep the last checkpoint: the state mid-chunk is not saved, so a resume replays
+            // exactly the steps an uninterrupted run takes.
+            return TaskEnd::Interrupted;
+        }
+        if let Err(e) = result {
+            // The state that failed is part of the worst diagnostics.
+            if let FiberError::Unstable { diagnostics, .. }
+            | FiberError::SelfCrossing { diagnostics, .. } = &e
+            {
+                worse(&mut acc.worst, diagnostics);
+            }
+            error = Some(e);
+            break;
+        }
+        if sim.time() <= t0 {
+            if sim.time() >= run.duration - 0.5 / spt {
+                break; // the clock stopped just short of the duration: the last sample is in
+            }
+            error = Some(FiberError::Unstable {
+                time: t0,
+                cause: "the integrator made no progress".into(),
+                diagnostics: sim.diagnostics(),
+            });
+            break;
+        }
+        if sim.time() < run.duration - eps {
+            let cp = CheckpointFile {
+                format: CHECKPOINT_FORMAT,
+                key: task.key.clone(),
+                simulation: sim.checkpoint(),
+                last_sample: acc.last_sample,
+                series: acc.series.clone(),
+                snapshots: acc.snapshots.clone(),
+                worst: storable(acc.worst.clone()),
+                last_positions: acc.last_positions.clone(),
+                last_time: acc.last_time,
+                wall_seconds: wall_before + started.elapsed().as_secs_f64(),
+            };
+            if let Err(e) = cache.write_checkpoint(&cp) {
+                return TaskEnd::Error(e);
+            }
+        }
+    }
+    let steps = sim.diagnostics().steps;
+    finish(
+        plan,
+        task,
+        cache,
+        acc,
+        Some(steps),
+        error,
+        wall_before + started.elapsed().as_secs_f64(),
+    )
+}
+
+fn finish(
+    plan: &Plan,
+    task: &Task,
+    cache: &Cache,
+    mut acc: Accumulator,
+    steps: Option<u64>,
+    error: Option<FiberError>,
+    wall_seconds: f64,
+) -> TaskEnd {
+    if !acc.last_positions.is_empty() {
+        let (knot, start, end) = acc.last_knot.clone();
+        acc.snapshots.push(Snapshot {
+            time: acc.last_time,
+            knot,
+            start,
+            end,
+            positions: std::mem::take(&mut acc.last_positions),
+        });
+    }
+    // A record must stay readable JSON: drop any conformation with a non-finite coordinate.
+    acc.snapshots
+        .retain(|s| s.time.is_finite() && s.positions.iter().flatten().all(|x| x.is_finite()));
+    let steps = steps.unwrap_or(0);
+    acc.worst.steps = steps;
+    let outcome = match &error {
+        None => Outcome::Completed,
+        Some(e) => Outcome::Failed {
+            error: e.to_string(),
+        },
+    };
+    let rec = RealizationRecord {
+        key: task.key.clone(),
+        engine_version: engine::NUMERICS_VERSION.to_string(),
+        settings: task.settings.clone(),
+        point: plan.points[task.point].coords.clone(),
+        realization: task.realization,
+        seed: task.seed,
+        outcome,
+        wall_seconds,
+        steps,
+        diagnostics: storable(acc.worst),
+        series: acc.series,
+        snapshots: acc.snapshots,
+    };
+    match cache.write_record(&rec) {
+        Ok(_) => {
+            cache.remove_checkpoint(&task.key);
+            match error {
+                None => TaskEnd::Completed,
+                Some(e) => TaskEnd::Failed(e.to_string()),
+            }
+        }
+        Err(e) => TaskEnd::Error(e),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::{parse, LoadOptions};
+    use std::path::Path;
+
+    fn plan() -> Plan {
+        let text = "name: t\nscene:\n  length: 1\n  points: 32\n  contact_force: off\nrun:\n  duration: 2\n  transient: 1\n  realizations: 2\n  checkpoint_every: 0.5\n";
+        parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn a_stopped_run_stores_nothing() {
+        let plan = plan();
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let opts = ExecOptions {
+            jobs: 1,
+            quiet: true,
+            stop: Arc::new(AtomicBool::new(true)),
+        };
+        let s = run_tasks(&plan, &cache, &[0, 1], &opts);
+        assert_eq!((s.computed, s.interrupted), (0, 2));
+        assert!(!cache.has_record(&plan.tasks[0].key));
+    }
+
+    #[test]
+    fn records_hold_the_samples_after_the_transient() {
+        let plan = plan();
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let opts = ExecOptions {
+            jobs: 2,
+            quiet: true,
+            stop: Arc::new(AtomicBool::new(false)),
+        };
+        let s = run_tasks(&plan, &cache, &[0, 1], &opts);
+        assert_eq!((s.computed, s.errors.len()), (2, 0));
+        let rec = cache.load_record(&plan.tasks[1].key).unwrap().unwrap();
+        // Samples at t = 1, 1.25, …, 2.
+        let expected = [1.0, 1.25, 1.5, 1.75, 2.0];
+        assert_eq!(rec.series.len(), expected.len());
+        for (t, e) in rec.series.time.iter().zip(expected) {
+            assert!((t - e).abs() < 1e-9, "{t} vs {e}");
+        }
+        assert_eq!(rec.seed, plan.tasks[1].seed);
+        assert_eq!(rec.realization, 1);
+        assert_eq!(rec.settings, plan.tasks[1].settings);
+        let last = rec.snapshots.last().unwrap();
+        assert!((last.time - 2.0).abs() < 1e-9);
+        assert_eq!(last.positions.len(), 32);
+        assert!(!cache.has_checkpoint(&plan.tasks[1].key));
+        // Rerunning finds both in the cache.
+        let again = run_tasks(&plan, &cache, &[0, 1], &opts);
+        assert_eq!((again.computed, again.already_cached), (0, 2));
+    }
+}

@@ -2,11 +2,14 @@
 //! layer over this library.
 
 pub mod cache;
+pub mod canonical;
 pub mod execute;
 pub mod export;
 pub mod knots_cmd;
 pub mod manifest;
+pub mod plan;
 pub mod plots;
+pub mod progress;
 pub mod record;
 pub mod report;
 pub mod scene;

@@ -1,0 +1,46 @@
+# Paper Figure 2(b): knot probability versus fiber length λ at Γ = 1e-3, flows L7, L11, 111.
+name: fig2b
+title: "Knot probability versus fiber length (Γ = 1e-3)"
+description: >
+  Favier, Figure 2(b). The resolution grows with the length (64 points per unit length, as
+  the contact range 2 r0 requires); the paper fits (λ − λc)^δ.
+default_profile: local
+scene:
+  stokes: 1.0e-2
+  rigidity: 1.0e-3
+  radius: 1.0e-2
+  contact_force: 1.0e+3
+  penalty: 1.0e+3
+  points_per_length: 64
+run:
+  duration: 1000
+  transient: 5
+  samples_per_time: 4
+  realizations: 4
+  checkpoint_every: 100
+analysis:
+  closure: minimally_interfering
+  locate: true
+sweep:
+  flow: [L7, L11, 111]
+  length: [2, 3, 4, 6, 8]
+report:
+  fits: [length_power_law]
+profiles:
+  paper:
+    run:
+      duration: 10000
+      transient: 0
+      realizations: 512
+      checkpoint_every: 500
+    sweep:
+      length: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+  local: {}
+  quick:
+    run:
+      duration: 100
+      realizations: 2
+      checkpoint_every: 25
+    sweep:
+      flow: [L7]
+      length: [3, 4, 6]

@@ -1,0 +1,46 @@
+# Paper Figure 6: the role of contact forces. (a) knot probability versus λ with and without
+# contact (Γ = 1e-3, flow L7); (b) PDF of knot lifetimes at λ = 12.
+name: fig6
+title: "Contact forces: knot probability and lifetimes with and without contact"
+description: >
+  Favier, the figure on contact forces. `contact_force: off` is a "ghost" fiber that may cross
+  itself. Lifetimes come from the per-sample knot series of each realization.
+default_profile: local
+scene:
+  flow: L7
+  stokes: 1.0e-2
+  rigidity: 1.0e-3
+  radius: 1.0e-2
+  penalty: 1.0e+3
+  points_per_length: 64
+run:
+  duration: 1000
+  transient: 5
+  samples_per_time: 4
+  realizations: 4
+  checkpoint_every: 100
+analysis:
+  closure: minimally_interfering
+  locate: true
+sweep:
+  contact_force: [1.0e+3, off]
+  length: [3, 4, 6, 8, 10]
+report:
+  fits: [length_power_law]
+profiles:
+  paper:
+    run:
+      duration: 10000
+      transient: 0
+      realizations: 512
+      checkpoint_every: 500
+    sweep:
+      length: [2.5, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+  local: {}
+  quick:
+    run:
+      duration: 100
+      realizations: 1
+      checkpoint_every: 25
+    sweep:
+      length: [4, 6]

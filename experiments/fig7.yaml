@@ -1,0 +1,45 @@
+# Paper Figure 7(a): PDF of the knot size (arc length of the shortest knotted portion) for
+# several λ at Γ = 1e-3, flow L7. The tight-knot bound is 16.372 r0 for the trefoil.
+name: fig7
+title: "Knot sizes for several fiber lengths (Γ = 1e-3)"
+description: >
+  Favier, the figure on tight knots: knots are located on the open chain (analysis.locate)
+  and their sizes collected over all knotted conformations.
+default_profile: local
+scene:
+  flow: L7
+  stokes: 1.0e-2
+  rigidity: 1.0e-3
+  radius: 1.0e-2
+  contact_force: 1.0e+3
+  penalty: 1.0e+3
+  points_per_length: 64
+run:
+  duration: 2000
+  transient: 5
+  samples_per_time: 4
+  realizations: 4
+  checkpoint_every: 100
+analysis:
+  closure: minimally_interfering
+  locate: true
+  snapshots: 8
+sweep:
+  length: [4, 6, 8]
+profiles:
+  paper:
+    run:
+      duration: 10000
+      transient: 0
+      realizations: 512
+      checkpoint_every: 500
+    sweep:
+      length: [4, 6, 8, 10, 12]
+  local: {}
+  quick:
+    run:
+      duration: 100
+      realizations: 2
+      checkpoint_every: 25
+    sweep:
+      length: [6]

@@ -1,0 +1,38 @@
+# The README's first command: `runner experiments/quickstart.yaml` (a few minutes on 2 cores).
+# Knot probability of a fiber in the ABC flow L7 for three lengths λ at Γ = 1e-3.
+name: quickstart
+title: "Quickstart: knot probability versus fiber length in the flow L7"
+description: >
+  A small version of the paper's Figure 2(b): a few short realizations per length, enough to
+  see the first knots and exercise the whole pipeline (simulate, analyse, cache, report).
+scene:
+  flow: L7
+  stokes: 1.0e-2
+  rigidity: 1.0e-3
+  radius: 1.0e-2
+  contact_force: 1.0e+3
+  penalty: 1.0e+3
+  points_per_length: 64     # N = 64 λ: 256 points at λ = 4
+run:
+  duration: 200             # turnover times per realization
+  transient: 10             # the initial straight fiber is not analysed
+  samples_per_time: 4
+  realizations: 4
+  checkpoint_every: 50
+analysis:
+  closure: minimally_interfering
+  locate: true
+sweep:
+  length: [4, 5, 6]
+report:
+  fits: [length_power_law]
+profiles:
+  quick:
+    run:
+      duration: 50
+      realizations: 2
+  local:
+    run:
+      duration: 2000
+      realizations: 8
+      checkpoint_every: 100

@@ -1,0 +1,265 @@
+//! The resolved plan of a manifest: every realization to run, its key and seed, and the cost
+//! estimate. Built by [`crate::manifest::load`]; nothing here touches the file system.
+
+use crate::canonical::{canonical_json, seed_from_key, sha256_hex, CanonicalError};
+use crate::report::ReportSettings;
+use engine::fiber::SceneSpec;
+use engine::knot::KnotOptions;
+use serde::{Deserialize, Serialize};
+
+/// The manifest's `run:` block, validated.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSettings {
+    /// Simulated time per realization (turnover times).
+    pub duration: f64,
+    /// Samples with time < transient are not analysed.
+    pub transient: f64,
+    /// Conformations sampled (and analysed) per turnover time.
+    pub samples_per_time: f64,
+    /// Realizations per sweep point.
+    pub realizations: usize,
+    /// Checkpoint interval (turnover times). Not part of the key: it does not change results.
+    pub checkpoint_every: f64,
+}
+
+/// The manifest's `analysis:` block, validated.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AnalysisSettings {
+    pub knot: KnotOptions,
+    /// How many first-of-their-type knotted conformations to keep per realization (the final
+    /// conformation is kept in addition).
+    pub snapshots: usize,
+}
+
+/// One parameter point of the sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanPoint {
+    /// Swept keys and their values, in sweep order (empty without a sweep).
+    pub coords: serde_json::Map<String, serde_json::Value>,
+    pub spec: SceneSpec,
+}
+
+/// One realization of one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Task {
+    pub key: String,
+    pub seed: u64,
+    /// Index into [`Plan::points`].
+    pub point: usize,
+    /// Realization index within its point.
+    pub realization: usize,
+    /// The canonical identity (what was hashed), as JSON.
+    pub settings: serde_json::Value,
+}
+
+/// Rough cost of a plan (see [`Estimate::of`] for the model).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Estimate {
+    /// Core-seconds for all tasks.
+    pub core_seconds: f64,
+    /// Largest single-realization cost (core-seconds).
+    pub max_task_seconds: f64,
+    /// Largest resident memory of one realization (bytes).
+    pub max_task_bytes: f64,
+    /// Cache size of all records (bytes).
+    pub cache_bytes: f64,
+}
+
+/// Assumed cost of one turnover time at N = 256, dt = 1e-3 (seconds); scales as N / dt.
+pub const SECONDS_PER_TURNOVER_N256: f64 = 0.05;
+/// Assumed cost of analysing one conformation of N = 256 points (seconds); scales as N².
+/// About what the knot analysis took on straight chains (quickstart sizes, one core of this
+/// machine); crumpled, knotted chains cost more.
+pub const SECONDS_PER_ANALYSIS_N256: f64 = 0.006;
+/// Bytes of JSON per stored sample (six columns written as text).
+pub const RECORD_BYTES_PER_SAMPLE: f64 = 64.0;
+
+impl Estimate {
+    /// Cost of one realization: duration × 0.05 s × (N/256) × (1e-3/dt) for the integrator plus
+    /// samples × 6 ms × (N/256)² for knot analysis. Memory: the series (40 B per sample) plus
+    /// the state and history (~16 copies of N points) plus the snapshots.
+    pub fn task(
+        spec: &SceneSpec,
+        run: &RunSettings,
+        analysis: &AnalysisSettings,
+    ) -> (f64, f64, f64) {
+        let n = spec.numerics.points as f64;
+        let scale = n / 256.0;
+        let samples = ((run.duration - run.transient) * run.samples_per_time).max(0.0) + 1.0;
+        let seconds = run.duration * SECONDS_PER_TURNOVER_N256 * scale * (1e-3 / spec.numerics.dt)
+            + samples * SECONDS_PER_ANALYSIS_N256 * scale * scale;
+        let bytes = samples * 40.0 + n * 24.0 * (16.0 + analysis.snapshots as f64 + 1.0);
+        let cache =
+            samples * RECORD_BYTES_PER_SAMPLE + n * 72.0 * (analysis.snapshots as f64 + 1.0);
+        (seconds, bytes, cache)
+    }
+}
+
+/// Everything a run needs, validated.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub name: String,
+    pub title: String,
+    pub description: String,
+    /// Selected profile (`base` when none).
+    pub profile: String,
+    pub manifest_text: String,
+    pub run: RunSettings,
+    pub analysis: AnalysisSettings,
+    pub report: ReportSettings,
+    pub sweep_keys: Vec<String>,
+    pub points: Vec<PlanPoint>,
+    pub tasks: Vec<Task>,
+    pub estimate: Estimate,
+}
+
+#[derive(Serialize)]
+struct RunIdentity {
+    duration: f64,
+    transient: f64,
+    samples_per_time: f64,
+}
+
+/// The cache key (hex SHA-256 of the canonical identity), the seed and the identity as JSON.
+pub fn identity(
+    spec: &SceneSpec,
+    run: &RunSettings,
+    analysis: &AnalysisSettings,
+    realization: usize,
+) -> Result<(String, u64, serde_json::Value), CanonicalError> {
+    Ok(PointIdentity::new(spec, run, analysis)?.realization(realization))
+}
+
+/// The identity of every realization of one point, serialised once: the canonical text is
+/// `{"analysis":…,"engine":…,"realization":N,"run":…,"scene":…}` (keys in sorted order), so
+/// only N changes between realizations.
+pub struct PointIdentity {
+    prefix: String,
+    suffix: String,
+    settings: serde_json::Value,
+}
+
+impl PointIdentity {
+    pub fn new(
+        spec: &SceneSpec,
+        run: &RunSettings,
+        analysis: &AnalysisSettings,
+    ) -> Result<Self, CanonicalError> {
+        let run = RunIdentity {
+            duration: run.duration,
+            transient: run.transient,
+            samples_per_time: run.samples_per_time,
+        };
+        let prefix = format!(
+            "{{\"analysis\":{},\"engine\":{},\"realization\":",
+            canonical_json(analysis)?,
+            canonical_json(&engine::NUMERICS_VERSION)?
+        );
+        let suffix = format!(
+            ",\"run\":{},\"scene\":{}}}",
+            canonical_json(&run)?,
+            canonical_json(spec)?
+        );
+        let settings = serde_json::from_str(&format!("{prefix}0{suffix}"))
+            .map_err(|e| CanonicalError::Serialize(e.to_string()))?;
+        Ok(Self {
+            prefix,
+            suffix,
+            settings,
+        })
+    }
+
+    /// Key, seed and settings of realization `index`.
+    pub fn realization(&self, index: usize) -> (String, u64, serde_json::Value) {
+        let key = sha256_hex(&format!("{}{index}{}", self.prefix, self.suffix));
+        let mut settings = self.settings.clone();
+        settings["realization"] = serde_json::Value::from(index);
+        (key.clone(), seed_from_key(&key), settings)
+    }
+}
+
+/// Human-readable duration.
+pub fn format_seconds(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 2.0 * 86400.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.1} days", s / 86400.0)
+    }
+}
+
+/// Human-readable byte count.
+pub fn format_bytes(b: f64) -> String {
+    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+    let mut v = b;
+    let mut u = 0;
+    while v >= 1024.0 && u + 1 < UNITS.len() {
+        v /= 1024.0;
+        u += 1;
+    }
+    format!("{v:.1} {}", UNITS[u])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hashed identity of one realization, as one struct: the reference for the splice.
+    #[derive(Serialize)]
+    struct Identity<'a> {
+        engine: &'a str,
+        scene: &'a SceneSpec,
+        run: RunIdentity,
+        analysis: &'a AnalysisSettings,
+        realization: usize,
+    }
+
+    #[test]
+    fn spliced_identity_is_the_canonical_serialisation() {
+        let spec = SceneSpec {
+            flow: engine::flow::FlowSpec::from_label("L11").unwrap(),
+            physics: Default::default(),
+            numerics: Default::default(),
+            initial: engine::fiber::Initial::Mode {
+                mode: 2,
+                amplitude: 0.1,
+            },
+        };
+        let run = RunSettings {
+            duration: 12.5,
+            transient: 1.0,
+            samples_per_time: 4.0,
+            realizations: 3,
+            checkpoint_every: 5.0,
+        };
+        let analysis = AnalysisSettings {
+            knot: KnotOptions::default(),
+            snapshots: 6,
+        };
+        let point = PointIdentity::new(&spec, &run, &analysis).unwrap();
+        for index in [0, 7, 511] {
+            let whole = Identity {
+                engine: engine::NUMERICS_VERSION,
+                scene: &spec,
+                run: RunIdentity {
+                    duration: 12.5,
+                    transient: 1.0,
+                    samples_per_time: 4.0,
+                },
+                analysis: &analysis,
+                realization: index,
+            };
+            let text = canonical_json(&whole).unwrap();
+            let (key, seed, settings) = point.realization(index);
+            assert_eq!(key, sha256_hex(&text));
+            assert_eq!(seed, seed_from_key(&key));
+            assert_eq!(
+                settings,
+                serde_json::from_str::<serde_json::Value>(&text).unwrap()
+            );
+        }
+    }
+}

@@ -1,0 +1,217 @@
+//! Malformed manifests: each one exits with status 2 and a message that names the key (and,
+//! where the key is written in block style, its line) — never a panic, never any work.
+
+use std::path::Path;
+use std::process::Command;
+
+const GOOD: &str = "name: t\nscene:\n  flow: L7\n  points: 16\n  contact_force: off\nrun:\n  duration: 2\n  realizations: 1\n";
+
+struct Case {
+    what: &'static str,
+    text: String,
+    args: &'static [&'static str],
+    /// Substrings the error message must contain.
+    expect: &'static [&'static str],
+}
+
+fn case(what: &'static str, text: impl Into<String>, expect: &'static [&'static str]) -> Case {
+    Case {
+        what,
+        text: text.into(),
+        args: &[],
+        expect,
+    }
+}
+
+fn run_plan(dir: &Path, text: &str, args: &[&str]) -> (i32, String) {
+    let path = dir.join("m.yaml");
+    std::fs::write(&path, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_runner"))
+        .arg("plan")
+        .arg(&path)
+        .arg("--cache-dir")
+        .arg(dir.join("cache"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
+    (out.status.code().unwrap_or(-1), text)
+}
+
+#[test]
+fn malformed_manifests_exit_2_naming_the_key() {
+    let g = |from: &str, to: &str| GOOD.replace(from, to);
+    let cases = vec![
+        case(
+            "broken YAML",
+            "name: t\nscene:\n  flow: [L7\n  points: 16\n",
+            &["invalid YAML", "m.yaml:"],
+        ),
+        case(
+            "unknown top-level key",
+            GOOD.replace("name: t", "nmae: t"),
+            &["`nmae`", "m.yaml:1:", "did you mean `name`"],
+        ),
+        case(
+            "unknown scene key",
+            g("points: 16", "points: 16\n  rigidty: 1e-3"),
+            &["`scene.rigidty`", "m.yaml:5:", "did you mean `rigidity`"],
+        ),
+        case(
+            "wrong type",
+            g("points: 16", "points: 16\n  rigidity: soft"),
+            &["`scene.rigidity`", "m.yaml:5:"],
+        ),
+        case(
+            "rigidity ≤ 0",
+            g("points: 16", "points: 16\n  rigidity: 0"),
+            &["`scene.rigidity`", "> 0"],
+        ),
+        case(
+            "length ≤ 0",
+            g("points: 16", "points: 16\n  length: -2"),
+            &["`scene.length`", "m.yaml:5:"],
+        ),
+        case(
+            "N too small for λ and r0",
+            g("  contact_force: off\n", "  length: 8\n"),
+            &["`scene.points`", "radius"],
+        ),
+        case(
+            "samples_per_time ≤ 0",
+            g("duration: 2", "duration: 2\n  samples_per_time: 0"),
+            &["`run.samples_per_time`", "m.yaml:8:"],
+        ),
+        case(
+            "unknown flow label",
+            g("flow: L7", "flow: L13"),
+            &["`scene.flow`", "L13"],
+        ),
+        case(
+            "empty sweep",
+            format!("{GOOD}sweep: {{}}\n"),
+            &["`sweep`", "empty"],
+        ),
+        case(
+            "empty sweep list",
+            format!("{GOOD}sweep:\n  rigidity: []\n"),
+            &["`sweep.rigidity`", "m.yaml:10:"],
+        ),
+        case(
+            "huge N",
+            g("points: 16", "points: 100000000"),
+            &["`scene.points`", "m.yaml:4:"],
+        ),
+        case(
+            "absurd plan (realizations)",
+            g("realizations: 1", "realizations: 100000000"),
+            &["`run.realizations`"],
+        ),
+        case(
+            "absurd plan (memory)",
+            g("duration: 2", "duration: 1e12\n  checkpoint_every: 1e11"),
+            &["`run.duration`", "memory"],
+        ),
+        case(
+            "transient ≥ duration",
+            g("duration: 2", "duration: 2\n  transient: 5"),
+            &["`run.transient`"],
+        ),
+        case(
+            "negative realizations",
+            g("realizations: 1", "realizations: -3"),
+            &["`run.realizations`", "m.yaml:8:"],
+        ),
+        case(
+            "duration in scene",
+            g("points: 16", "points: 16\n  duration: 5"),
+            &["`scene.duration`", "run.duration"],
+        ),
+        case(
+            "sweep of a non-scene key",
+            format!("{GOOD}sweep:\n  rigid: [1e-3]\n"),
+            &["`sweep.rigid`", "did you mean `rigidity`"],
+        ),
+        case(
+            "log range with bound ≤ 0",
+            format!("{GOOD}sweep:\n  rigidity: {{log: [0, 1], points: 3}}\n"),
+            &["`sweep.rigidity.log`"],
+        ),
+        case(
+            "swept value out of range",
+            format!("{GOOD}sweep:\n  rigidity: [1e-3, -1]\n"),
+            &["`sweep.rigidity`", "m.yaml:10:"],
+        ),
+        case(
+            "zip of unequal lists",
+            format!("{GOOD}combine: zip\nsweep:\n  rigidity: [1e-3, 1e-2]\n  length: [3, 4, 5]\n"),
+            &["`sweep.length`"],
+        ),
+        case(
+            "unknown closure",
+            format!("{GOOD}analysis:\n  closure: magic\n"),
+            &["`analysis.closure`", "m.yaml:10:"],
+        ),
+        case(
+            "missing name",
+            GOOD.replace("name: t\n", ""),
+            &["`name`", "required"],
+        ),
+        case("not a mapping", "- a\n- b\n", &["`manifest`"]),
+        case(
+            "unknown report key",
+            format!("{GOOD}report:\n  templat: x.md\n"),
+            &["`report.templat`", "did you mean `template`"],
+        ),
+        case(
+            "bad profile override",
+            format!(
+                "{GOOD}default_profile: quick\nprofiles:\n  quick:\n    run:\n      duraton: 1\n"
+            ),
+            &[
+                "`profiles.quick.run.duraton`",
+                "m.yaml:13:",
+                "did you mean `duration`",
+            ],
+        ),
+        case(
+            "unknown default profile",
+            format!("{GOOD}default_profile: quik\nprofiles:\n  quick: {{}}\n"),
+            &["`default_profile`", "did you mean `quick`"],
+        ),
+        Case {
+            what: "unknown --profile",
+            text: format!("{GOOD}profiles:\n  paper: {{}}\n"),
+            args: &["--profile", "papr"],
+            expect: &["`--profile`", "did you mean `paper`"],
+        },
+        case("empty file", "", &["`manifest`", "empty"]),
+    ];
+    assert!(cases.len() >= 15);
+    let dir = tempfile::tempdir().unwrap();
+    let mut failures = Vec::new();
+    for c in &cases {
+        let (code, msg) = run_plan(dir.path(), &c.text, c.args);
+        let missing: Vec<_> = c.expect.iter().filter(|e| !msg.contains(*e)).collect();
+        if code != 2 || !missing.is_empty() || msg.contains("panicked") {
+            failures.push(format!(
+                "{}: exit {code}, missing {missing:?}\n{msg}",
+                c.what
+            ));
+        }
+    }
+    assert!(
+        !dir.path().join("cache").exists(),
+        "an invalid manifest must not create the cache"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n---\n"));
+}
+
+#[test]
+fn the_good_manifest_is_accepted() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, msg) = run_plan(dir.path(), GOOD, &[]);
+    assert_eq!(code, 0, "{msg}");
+    assert!(msg.contains("1 realizations, 0 cached, 1 to run"), "{msg}");
+}
