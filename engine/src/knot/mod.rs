@@ -1,19 +1,44 @@
 //! Knot identification on open chains and closed rings (issue 5).
 //!
-//! PLACEHOLDER API: the names below are what the runner uses; the knot work fills them in.
+//! Pipeline for one ring: KMT triangle elimination in 3D ([`geometry`]), a generic projection
+//! (seeded random rotations, retried when degenerate) read as a signed Gauss code, Reidemeister
+//! I/II simplification ([`diagram`]), then exact invariants: the Alexander polynomial by Bareiss
+//! elimination over Z[t] ([`alexander`]) and the Jones polynomial from the Kauffman bracket by
+//! tangle contraction ([`jones`]). Both are looked up in the embedded KnotInfo table
+//! ([`table`]); every consistent entry is a candidate, simplest first, ties kept.
+//! Open chains are closed first ([`Closure`]); localisation shrinks the chain from each end by
+//! bisection while the closed sub-chain keeps the knot's determinant and Alexander polynomial.
 
+mod alexander;
+pub mod braid;
+pub mod diagram;
+mod geometry;
+mod jones;
+pub mod poly;
+pub mod table;
+
+use geometry::{close_chain, project, random_rotation, sphere_directions, Point, Reducer};
+use poly::Laurent;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+
+pub use braid::braid_closure;
+pub use diagram::Diagram;
 
 /// How an open chain is closed into a ring.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Closure {
-    /// Minimally-Interfering closure (Tubiana, Orlandini, Micheletti 2011).
+    /// Minimally-Interfering closure (Tubiana, Orlandini, Micheletti 2011): the ends are joined
+    /// directly when closer to each other than to the convex hull (approximated by a 64-facet
+    /// circumscribed polytope), otherwise each leaves the hull by its shortest way and the two
+    /// exits are joined by an arc far outside.
     #[default]
     MinimallyInterfering,
     /// Straight segment from the last point to the first.
     Direct,
-    /// Through two points far outside the chain.
+    /// Radially out from each end to three times the chain's radius, joined by an arc there.
     Outside,
 }
 
@@ -42,7 +67,7 @@ pub struct Portion {
 /// What identification found for one chain.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct KnotReport {
-    /// Best name: `0_1`, `3_1`, `+5_2`, `3_1#4_1` …
+    /// Best name: `0_1`, `3_1`, `+5_2`, `+3_1#4_1` …; `unknown` when no table entry matches.
     pub knot: String,
     /// All table entries consistent with the invariants, simplest first.
     pub candidates: Vec<String>,
@@ -54,6 +79,8 @@ pub struct KnotReport {
     /// stored as 2× exponent).
     pub jones: Vec<(i32, i64)>,
     pub portion: Option<Portion>,
+    /// Crossings of the simplified diagram the invariants were computed from.
+    pub crossings: usize,
 }
 
 impl KnotReport {
@@ -70,36 +97,207 @@ pub enum KnotError {
     NotFinite(usize),
     #[error("points {0} and {} coincide", .0 + 1)]
     CoincidentPoints(usize),
+    #[error("no generic projection found in {0} tries (does the curve intersect itself?)")]
+    Degenerate(usize),
+    #[error("invariant computation overflowed on a diagram with {0} crossings")]
+    Overflow(usize),
 }
 
-/// Streaming analyser: holds reusable work buffers between conformations.
+const SEED: u64 = 0x6b6e_6f74_666c_6f77;
+const MAX_PROJECTIONS: usize = 32;
+/// Above this many crossings a few more projections are tried, keeping the smallest diagram.
+const RETRY_ABOVE_CROSSINGS: usize = 12;
+const HULL_DIRECTIONS: usize = 64;
+
+/// Streaming analyser: holds reusable work buffers between conformations. Deterministic: the
+/// projection directions come from a generator reseeded with a fixed seed for every ring.
 pub struct KnotAnalyzer {
     options: KnotOptions,
+    reducer: Reducer,
+    dirs: Vec<Point>,
+    ring: Vec<Point>,
+    reduced: Vec<Point>,
+}
+
+fn validate(points: &[[f64; 3]]) -> Result<(), KnotError> {
+    if points.len() < 4 {
+        return Err(KnotError::TooFewPoints(points.len()));
+    }
+    if let Some(i) = points.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+        return Err(KnotError::NotFinite(i));
+    }
+    if let Some(i) = points.windows(2).position(|w| w[0] == w[1]) {
+        return Err(KnotError::CoincidentPoints(i));
+    }
+    Ok(())
+}
+
+/// Arc length of `points[start..=end]`.
+pub fn arc_length(points: &[[f64; 3]], start: usize, end: usize) -> f64 {
+    points[start..=end].windows(2).map(|w| geometry::norm(geometry::sub(w[1], w[0]))).sum()
+}
+
+/// Invariants of one ring.
+struct Invariants {
+    alexander: Laurent,
+    jones: Laurent,
+    crossings: usize,
 }
 
 impl KnotAnalyzer {
     pub fn new(options: KnotOptions) -> Self {
-        Self { options }
+        Self {
+            options,
+            reducer: Reducer::default(),
+            dirs: sphere_directions(HULL_DIRECTIONS),
+            ring: Vec::new(),
+            reduced: Vec::new(),
+        }
     }
     pub fn options(&self) -> &KnotOptions {
         &self.options
     }
+
     /// Identify (and, if `locate`, localise) the knot of an open chain.
     pub fn analyze_open(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
-        if points.len() < 4 {
-            return Err(KnotError::TooFewPoints(points.len()));
+        validate(points)?;
+        let mut ring = std::mem::take(&mut self.ring);
+        close_chain(points, self.options.closure, &self.dirs, &mut ring);
+        let result = self.ring_invariants(&ring);
+        self.ring = ring;
+        let inv = result?;
+        let mut report = identify(&inv);
+        if self.options.locate && inv.crossings >= 3 && inv.alexander != Laurent::one() {
+            report.portion = self.locate(points, &inv.alexander);
         }
-        Ok(KnotReport {
-            knot: "0_1".into(),
-            candidates: vec!["0_1".into()],
-            chirality: Some(0),
-            alexander: vec![1],
-            jones: vec![(0, 1)],
-            portion: None,
-        })
+        Ok(report)
     }
-    /// Identify the knot of a closed ring.
+
+    /// Identify the knot of a closed ring (a repeated first point at the end is dropped).
     pub fn analyze_ring(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
-        self.analyze_open(points)
+        validate(points)?;
+        let pts = if points.len() > 4 && points.first() == points.last() {
+            &points[..points.len() - 1]
+        } else {
+            points
+        };
+        if pts.first() == pts.last() {
+            return Err(KnotError::CoincidentPoints(pts.len() - 1));
+        }
+        let inv = self.ring_invariants(pts)?;
+        Ok(identify(&inv))
     }
+
+    /// KMT-reduced, projected and simplified diagram of a ring.
+    pub fn ring_diagram(&mut self, ring: &[[f64; 3]]) -> Result<Diagram, KnotError> {
+        let mut reduced = std::mem::take(&mut self.reduced);
+        self.reducer.reduce(ring, &mut reduced);
+        let result = diagram_of_reduced(&reduced);
+        self.reduced = reduced;
+        result
+    }
+
+    fn ring_invariants(&mut self, ring: &[[f64; 3]]) -> Result<Invariants, KnotError> {
+        let d = self.ring_diagram(ring)?;
+        let n = d.crossings();
+        if n < 3 {
+            return Ok(Invariants { alexander: Laurent::one(), jones: Laurent::one(), crossings: n });
+        }
+        let alexander = alexander::alexander(&d).ok_or(KnotError::Overflow(n))?;
+        let jones = jones::jones(&d.pd(), d.writhe()).ok_or(KnotError::Overflow(n))?;
+        Ok(Invariants { alexander, jones, crossings: n })
+    }
+
+    /// Whether `chain[s..=e]`, closed, has the knot's determinant and Alexander polynomial.
+    fn portion_is_knotted(&mut self, chain: &[[f64; 3]], s: usize, e: usize, det: u64, alex: &Laurent) -> bool {
+        if e < s + 3 {
+            return false;
+        }
+        let mut ring = std::mem::take(&mut self.ring);
+        close_chain(&chain[s..=e], self.options.closure, &self.dirs, &mut ring);
+        let d = self.ring_diagram(&ring);
+        self.ring = ring;
+        let Ok(d) = d else { return false };
+        if d.crossings() < 3 || alexander::determinant(&d) != Some(det) {
+            return false;
+        }
+        alexander::alexander(&d).as_ref() == Some(alex)
+    }
+
+    /// Top-down search for the shortest knotted portion: bisect the start with the end fixed,
+    /// then the end with the start fixed, twice. Each bisection keeps a verified knotted bound.
+    fn locate(&mut self, chain: &[[f64; 3]], alex: &Laurent) -> Option<Portion> {
+        let det = alex.eval_minus_one().unsigned_abs();
+        let (mut s, mut e) = (0usize, chain.len() - 1);
+        for _round in 0..2 {
+            let (mut lo, mut hi) = (s, e - 2);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if self.portion_is_knotted(chain, mid, e, det, alex) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            s = lo;
+            let (mut lo, mut hi) = (s + 2, e);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if self.portion_is_knotted(chain, s, mid, det, alex) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            e = hi;
+        }
+        Some(Portion { start: s, end: e, length: arc_length(chain, s, e) })
+    }
+}
+
+fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
+    if reduced.len() <= 3 {
+        return Ok(Diagram::default());
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+    let mut best: Option<Diagram> = None;
+    let mut valid = 0;
+    for _ in 0..MAX_PROJECTIONS {
+        let frame = random_rotation(&mut rng);
+        let Some(mut d) = project(reduced, &frame) else { continue };
+        d.simplify();
+        valid += 1;
+        if best.as_ref().map_or(true, |b| d.crossings() < b.crossings()) {
+            best = Some(d);
+        }
+        let n = best.as_ref().unwrap().crossings();
+        if n <= RETRY_ABOVE_CROSSINGS || valid >= 4 {
+            break;
+        }
+    }
+    best.ok_or(KnotError::Degenerate(MAX_PROJECTIONS))
+}
+
+fn identify(inv: &Invariants) -> KnotReport {
+    let t = table::table();
+    let matches = t.lookup(&inv.alexander, &inv.jones);
+    let candidates: Vec<String> = matches.iter().map(|m| t.signed_name(m)).collect();
+    let (knot, chirality) = match matches.first() {
+        Some(m) => (candidates[0].clone(), m.chirality),
+        None => ("unknown".to_string(), None),
+    };
+    KnotReport {
+        knot,
+        candidates,
+        chirality,
+        alexander: inv.alexander.coeffs().to_vec(),
+        jones: inv.jones.terms().into_iter().map(|(e, c)| (2 * e, c)).collect(),
+        portion: None,
+        crossings: inv.crossings,
+    }
+}
+
+/// Alexander and Jones polynomials of a diagram (exposed for tests and tools).
+pub fn diagram_invariants(d: &Diagram) -> Option<(Laurent, Laurent)> {
+    Some((alexander::alexander(d)?, jones::jones(&d.pd(), d.writhe())?))
 }

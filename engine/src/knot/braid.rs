@@ -1,0 +1,43 @@
+//! Closed 3D curves from braid words, for tests and benchmarks.
+
+use super::geometry::Point;
+
+/// The closure of a braid word (generator σ_i as `i`, its inverse as `-i`) as a closed polyline
+/// wound round the z axis: strand position p runs at radius `2s + p`; each generator turns the
+/// braid by `2π/len`, swapping two neighbouring strands, one passing above the other.
+/// `samples` points per strand per generator. Panics if the closure is not a knot.
+pub fn braid_closure(word: &[i32], samples: usize) -> Vec<Point> {
+    let strands = word.iter().map(|g| g.unsigned_abs() as usize).max().unwrap_or(0) + 1;
+    let len = word.len().max(1);
+    let radius0 = 2.0 * strands as f64;
+    let dphi = std::f64::consts::TAU / len as f64;
+    let mut pts = Vec::with_capacity(strands * len * samples);
+    let mut pos = 0usize;
+    for _lap in 0..strands {
+        for (step, &g) in word.iter().enumerate() {
+            let i = g.unsigned_abs() as usize - 1;
+            let (from, to, lift) = if pos == i {
+                (i, i + 1, if g > 0 { 1.0 } else { -1.0 })
+            } else if pos == i + 1 {
+                (i + 1, i, if g > 0 { -1.0 } else { 1.0 })
+            } else {
+                (pos, pos, 0.0)
+            };
+            for k in 0..samples {
+                let f = k as f64 / samples as f64;
+                let smooth = f * f * (3.0 - 2.0 * f);
+                let r = radius0 + from as f64 + (to as f64 - from as f64) * smooth;
+                let phi = (step as f64 + f) * dphi;
+                let z = 0.6 * lift * (std::f64::consts::PI * f).sin();
+                pts.push([r * phi.cos(), r * phi.sin(), z]);
+            }
+            pos = to;
+        }
+        if pos == 0 {
+            assert_eq!(pts.len(), strands * len * samples, "braid closure has several components");
+            break;
+        }
+    }
+    assert_eq!(pos, 0, "braid closure does not close");
+    pts
+}

@@ -1,0 +1,137 @@
+//! Knot diagrams as signed Gauss codes, Reidemeister I/II simplification and PD codes.
+
+use std::collections::HashMap;
+
+/// A knot diagram: the crossings met along the curve (`(crossing, is_over)`, each crossing twice)
+/// and each crossing's sign (+1 right-handed, −1 left-handed).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Diagram {
+    pub seq: Vec<(u32, bool)>,
+    pub sign: Vec<i8>,
+}
+
+impl Diagram {
+    pub fn crossings(&self) -> usize {
+        self.sign.len()
+    }
+
+    pub fn writhe(&self) -> i32 {
+        self.sign.iter().map(|&s| s as i32).sum()
+    }
+
+    /// Removes crossings by Reidemeister I (a crossing met twice in a row) and II (two crossings
+    /// joined by one edge where both are over and by another where both are under: the bigon they
+    /// bound is a face, since nothing can cross its edges) until neither applies.
+    pub fn simplify(&mut self) {
+        loop {
+            let l = self.seq.len();
+            if l == 0 {
+                return;
+            }
+            if let Some(i) = (0..l).find(|&i| self.seq[i].0 == self.seq[(i + 1) % l].0) {
+                let id = self.seq[i].0;
+                self.remove(&[id]);
+                continue;
+            }
+            let mut seen: HashMap<(u32, u32), bool> = HashMap::new();
+            let mut found = None;
+            for i in 0..l {
+                let (x, ox) = self.seq[i];
+                let (y, oy) = self.seq[(i + 1) % l];
+                if ox != oy {
+                    continue;
+                }
+                let key = (x.min(y), x.max(y));
+                match seen.get(&key) {
+                    Some(&o) if o != ox => {
+                        if self.sign[x as usize] == -self.sign[y as usize] {
+                            found = Some((x, y));
+                            break;
+                        }
+                    }
+                    Some(_) => {}
+                    None => {
+                        seen.insert(key, ox);
+                    }
+                }
+            }
+            match found {
+                Some((x, y)) => self.remove(&[x, y]),
+                None => return,
+            }
+        }
+    }
+
+    fn remove(&mut self, ids: &[u32]) {
+        let n = self.sign.len();
+        let mut new_id = vec![u32::MAX; n];
+        let mut sign = Vec::with_capacity(n);
+        for (k, &s) in self.sign.iter().enumerate() {
+            if !ids.contains(&(k as u32)) {
+                new_id[k] = sign.len() as u32;
+                sign.push(s);
+            }
+        }
+        self.seq = self
+            .seq
+            .iter()
+            .filter(|(c, _)| new_id[*c as usize] != u32::MAX)
+            .map(|&(c, o)| (new_id[c as usize], o))
+            .collect();
+        self.sign = sign;
+    }
+
+    /// For each crossing: `[position where it is passed under, position where passed over]`.
+    pub fn positions(&self) -> Vec<[usize; 2]> {
+        let mut pos = vec![[0usize; 2]; self.sign.len()];
+        for (p, &(c, over)) in self.seq.iter().enumerate() {
+            pos[c as usize][over as usize] = p;
+        }
+        pos
+    }
+
+    /// Planar-diagram code: edge `p` runs from position `p` to `p+1`; crossing
+    /// `[a, b, c, d]` lists its edges counter-clockwise starting from the incoming under-edge.
+    pub fn pd(&self) -> Vec<[u32; 4]> {
+        let l = self.seq.len();
+        self.positions()
+            .iter()
+            .zip(&self.sign)
+            .map(|(&[pu, po], &s)| {
+                let in_u = ((pu + l - 1) % l) as u32;
+                let out_u = pu as u32;
+                let in_o = ((po + l - 1) % l) as u32;
+                let out_o = po as u32;
+                if s > 0 {
+                    [in_u, out_o, out_u, in_o]
+                } else {
+                    [in_u, in_o, out_u, out_o]
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reidemeister_moves_remove_kinks_and_bigons() {
+        // A kink (crossing 0) then a bigon (1 over 2 over, later 2 under 1 under) on an unknot.
+        let mut d = Diagram {
+            seq: vec![(0, true), (0, false), (1, true), (2, true), (2, false), (1, false)],
+            sign: vec![1, 1, -1],
+        };
+        d.simplify();
+        assert_eq!(d.crossings(), 0);
+        // The trefoil's alternating code is irreducible.
+        let mut t = Diagram {
+            seq: vec![(0, true), (1, false), (2, true), (0, false), (1, true), (2, false)],
+            sign: vec![1, 1, 1],
+        };
+        t.simplify();
+        assert_eq!(t.crossings(), 3);
+        assert_eq!(t.writhe(), 3);
+    }
+}

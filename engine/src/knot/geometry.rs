@@ -1,0 +1,507 @@
+//! Curves in space: closures of open chains, KMT triangle elimination, projection to a diagram.
+
+use super::diagram::Diagram;
+use rand::Rng;
+
+pub type Point = [f64; 3];
+
+#[inline]
+pub(crate) fn sub(a: Point, b: Point) -> Point {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline]
+pub(crate) fn dot(a: Point, b: Point) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+#[inline]
+pub(crate) fn cross(a: Point, b: Point) -> Point {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+#[inline]
+pub(crate) fn norm(a: Point) -> f64 {
+    dot(a, a).sqrt()
+}
+#[inline]
+fn axpy(a: Point, s: f64, d: Point) -> Point {
+    [a[0] + s * d[0], a[1] + s * d[1], a[2] + s * d[2]]
+}
+fn unit(a: Point) -> Point {
+    let n = norm(a);
+    [a[0] / n, a[1] / n, a[2] / n]
+}
+
+/// Nearly uniform directions on the sphere (Fibonacci lattice): the facet normals of the
+/// polytope that stands in for the convex hull in the minimally-interfering closure.
+pub(crate) fn sphere_directions(n: usize) -> Vec<Point> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n)
+        .map(|k| {
+            let z = 1.0 - (2 * k + 1) as f64 / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden * k as f64;
+            [r * phi.cos(), r * phi.sin(), z]
+        })
+        .collect()
+}
+
+fn centroid_radius(pts: &[Point]) -> (Point, f64) {
+    let mut c = [0.0; 3];
+    for p in pts {
+        for k in 0..3 {
+            c[k] += p[k];
+        }
+    }
+    let inv = 1.0 / pts.len() as f64;
+    c = [c[0] * inv, c[1] * inv, c[2] * inv];
+    let r = pts.iter().map(|&p| norm(sub(p, c))).fold(0.0, f64::max);
+    (c, r.max(f64::MIN_POSITIVE))
+}
+
+/// Appends an arc from `from` to `to` (both at distance `radius` from `c`) on that sphere,
+/// in steps of at most 30°, so that every chord stays outside the sphere of radius `radius/2`.
+fn push_arc(out: &mut Vec<Point>, c: Point, radius: f64, from: Point, to: Point) {
+    let u = unit(sub(from, c));
+    let mut v = unit(sub(to, c));
+    let cosang = dot(u, v).clamp(-1.0, 1.0);
+    let mut ang = cosang.acos();
+    // Antipodal ends: go round through a perpendicular direction.
+    let mut w = sub(v, [u[0] * cosang, u[1] * cosang, u[2] * cosang]);
+    if norm(w) < 1e-6 {
+        let helper = if u[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        w = cross(u, helper);
+        ang = std::f64::consts::PI;
+        v = [-u[0], -u[1], -u[2]];
+    }
+    let _ = v;
+    let w = unit(w);
+    let steps = (ang / (std::f64::consts::PI / 6.0)).ceil().max(1.0) as usize;
+    for k in 0..=steps {
+        let a = ang * k as f64 / steps as f64;
+        let d = [u[0] * a.cos() + w[0] * a.sin(), u[1] * a.cos() + w[1] * a.sin(), u[2] * a.cos() + w[2] * a.sin()];
+        out.push(axpy(c, radius, d));
+    }
+}
+
+/// Closes an open chain into a ring: the chain's points followed by the closing points
+/// (the last closing point joins back to the first chain point).
+pub(crate) fn close_chain(chain: &[Point], closure: super::Closure, dirs: &[Point], out: &mut Vec<Point>) {
+    out.clear();
+    out.extend_from_slice(chain);
+    let first = chain[0];
+    let last = *chain.last().unwrap();
+    match closure {
+        super::Closure::Direct => {}
+        super::Closure::Outside => {
+            let (c, r) = centroid_radius(chain);
+            let far = 3.0 * r;
+            let radial = |p: Point| {
+                let d = sub(p, c);
+                if norm(d) > 1e-12 * r {
+                    unit(d)
+                } else {
+                    [0.0, 0.0, 1.0]
+                }
+            };
+            let f_last = axpy(c, far, radial(last));
+            let f_first = axpy(c, far, radial(first));
+            push_arc(out, c, far, f_last, f_first);
+        }
+        super::Closure::MinimallyInterfering => {
+            // Distance of an end to the hull, approximated by the polytope with facet normals
+            // `dirs` (an outer approximation of the convex hull), and the exit direction.
+            let support: Vec<f64> =
+                dirs.iter().map(|&d| chain.iter().map(|&p| dot(p, d)).fold(f64::NEG_INFINITY, f64::max)).collect();
+            let exit = |e: Point| {
+                let mut best = (f64::INFINITY, dirs[0]);
+                for (&d, &h) in dirs.iter().zip(&support) {
+                    let dist = h - dot(e, d);
+                    if dist < best.0 {
+                        best = (dist, d);
+                    }
+                }
+                (best.0.max(0.0), best.1)
+            };
+            let (d_first, n_first) = exit(first);
+            let (d_last, n_last) = exit(last);
+            // Tubiana et al. 2011: join the ends directly when they are closer to each other
+            // than to the hull; otherwise leave the hull along the shortest way and meet far out.
+            if norm(sub(first, last)) <= d_first + d_last {
+                return;
+            }
+            let (c, r) = centroid_radius(chain);
+            let far = 3.0 * r;
+            // Point on the exit ray at distance `far` from the centroid (the ray starts inside
+            // the sphere of radius r, so it meets the sphere of radius 3r once).
+            let ray_to_far = |e: Point, n: Point| {
+                let ec = sub(e, c);
+                let b = dot(ec, n);
+                let s = -b + (b * b - dot(ec, ec) + far * far).sqrt();
+                axpy(e, s, n)
+            };
+            let f_last = ray_to_far(last, n_last);
+            let f_first = ray_to_far(first, n_first);
+            push_arc(out, c, far, f_last, f_first);
+        }
+    }
+}
+
+/// KMT triangle elimination (Koniaris & Muthukumar 1991; Taylor 2000): a vertex is deleted when
+/// the triangle it spans with its neighbours meets no other edge, an isotopy of the ring.
+/// A uniform grid of edges (lazily invalidated, rebuilt as the ring halves) keeps each test local.
+#[derive(Default)]
+pub(crate) struct Reducer {
+    pts: Vec<Point>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+    alive: Vec<bool>,
+    version: Vec<u32>,
+    cells: Vec<Vec<(u32, u32)>>,
+    dims: [usize; 3],
+    origin: Point,
+    inv_h: f64,
+    grid_on: bool,
+    grid_built_at: usize,
+    stamp: Vec<u32>,
+    stamp_id: u32,
+}
+
+const GRID_MIN: usize = 96;
+const EPS: f64 = 1e-9;
+
+impl Reducer {
+    pub(crate) fn reduce(&mut self, ring: &[Point], out: &mut Vec<Point>) {
+        let n = ring.len();
+        out.clear();
+        if n <= 3 {
+            out.extend_from_slice(ring);
+            return;
+        }
+        self.pts.clear();
+        self.pts.extend_from_slice(ring);
+        self.next.clear();
+        self.next.extend((0..n as u32).map(|i| (i + 1) % n as u32));
+        self.prev.clear();
+        self.prev.extend((0..n as u32).map(|i| (i + n as u32 - 1) % n as u32));
+        self.alive.clear();
+        self.alive.resize(n, true);
+        self.version.clear();
+        self.version.resize(n, 0);
+        self.stamp.clear();
+        self.stamp.resize(n, 0);
+        self.stamp_id = 0;
+        let mut alive = n;
+        self.grid_on = false;
+        if n > GRID_MIN {
+            self.build_grid(alive);
+        }
+        let mut v = 0u32;
+        loop {
+            let mut changed = false;
+            for _ in 0..alive {
+                if alive <= 3 {
+                    break;
+                }
+                let a = self.prev[v as usize];
+                let c = self.next[v as usize];
+                if self.removable(a, v, c) {
+                    self.alive[v as usize] = false;
+                    self.next[a as usize] = c;
+                    self.prev[c as usize] = a;
+                    self.version[a as usize] += 1;
+                    alive -= 1;
+                    changed = true;
+                    if self.grid_on {
+                        if alive < GRID_MIN {
+                            self.grid_on = false;
+                        } else if alive * 2 < self.grid_built_at {
+                            self.build_grid(alive);
+                        } else {
+                            self.insert(a);
+                        }
+                    }
+                }
+                v = c;
+            }
+            if !changed || alive <= 3 {
+                break;
+            }
+        }
+        let start = v;
+        let mut u = start;
+        loop {
+            out.push(self.pts[u as usize]);
+            u = self.next[u as usize];
+            if u == start {
+                break;
+            }
+        }
+    }
+
+    fn build_grid(&mut self, alive: usize) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut total = 0.0;
+        for i in 0..self.pts.len() {
+            if !self.alive[i] {
+                continue;
+            }
+            let p = self.pts[i];
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+            total += norm(sub(self.pts[self.next[i] as usize], p));
+        }
+        let mut h = (total / alive as f64).max(1e-300);
+        let budget = 4 * alive + 64;
+        let dims = loop {
+            let d: [usize; 3] = std::array::from_fn(|k| ((hi[k] - lo[k]) / h).floor() as usize + 1);
+            if d[0] * d[1] * d[2] <= budget {
+                break d;
+            }
+            h *= 1.3;
+        };
+        self.dims = dims;
+        self.origin = lo;
+        self.inv_h = 1.0 / h;
+        let ncell = dims[0] * dims[1] * dims[2];
+        if self.cells.len() < ncell {
+            self.cells.resize_with(ncell, Vec::new);
+        }
+        for c in self.cells.iter_mut() {
+            c.clear();
+        }
+        self.grid_on = true;
+        self.grid_built_at = alive;
+        for i in 0..self.pts.len() {
+            if self.alive[i] {
+                self.insert(i as u32);
+            }
+        }
+    }
+
+    fn cell_range(&self, lo: Point, hi: Point) -> [[usize; 2]; 3] {
+        std::array::from_fn(|k| {
+            let a = ((lo[k] - self.origin[k]) * self.inv_h).floor().max(0.0) as usize;
+            let b = ((hi[k] - self.origin[k]) * self.inv_h).floor().max(0.0) as usize;
+            [a.min(self.dims[k] - 1), b.min(self.dims[k] - 1)]
+        })
+    }
+
+    fn insert(&mut self, s: u32) {
+        let p = self.pts[s as usize];
+        let q = self.pts[self.next[s as usize] as usize];
+        let lo = std::array::from_fn(|k| p[k].min(q[k]));
+        let hi = std::array::from_fn(|k| p[k].max(q[k]));
+        let r = self.cell_range(lo, hi);
+        let ver = self.version[s as usize];
+        for z in r[2][0]..=r[2][1] {
+            for y in r[1][0]..=r[1][1] {
+                for x in r[0][0]..=r[0][1] {
+                    let idx = (z * self.dims[1] + y) * self.dims[0] + x;
+                    self.cells[idx].push((s, ver));
+                }
+            }
+        }
+    }
+
+    fn removable(&mut self, a: u32, b: u32, c: u32) -> bool {
+        let (pa, pb, pc) = (self.pts[a as usize], self.pts[b as usize], self.pts[c as usize]);
+        let ab = sub(pb, pa);
+        let bc = sub(pc, pb);
+        if norm(cross(ab, bc)) <= 1e-12 * norm(ab) * norm(bc) {
+            return true; // b lies on the line through a and c: deleting it moves nothing
+        }
+        let lo: Point = std::array::from_fn(|k| pa[k].min(pb[k]).min(pc[k]));
+        let hi: Point = std::array::from_fn(|k| pa[k].max(pb[k]).max(pc[k]));
+        let skip = [self.prev[a as usize], a, b, c];
+        if !self.grid_on {
+            let stop = self.prev[a as usize];
+            let mut s = self.next[c as usize];
+            while s != stop {
+                let t = self.next[s as usize];
+                if self.hits(s, t, lo, hi, pa, pb, pc) {
+                    return false;
+                }
+                s = t;
+            }
+            return true;
+        }
+        self.stamp_id = self.stamp_id.wrapping_add(1);
+        if self.stamp_id == 0 {
+            self.stamp.iter_mut().for_each(|v| *v = 0);
+            self.stamp_id = 1;
+        }
+        let r = self.cell_range(lo, hi);
+        for z in r[2][0]..=r[2][1] {
+            for y in r[1][0]..=r[1][1] {
+                for x in r[0][0]..=r[0][1] {
+                    let idx = (z * self.dims[1] + y) * self.dims[0] + x;
+                    for k in 0..self.cells[idx].len() {
+                        let (s, ver) = self.cells[idx][k];
+                        let si = s as usize;
+                        if !self.alive[si] || self.version[si] != ver || self.stamp[si] == self.stamp_id {
+                            continue;
+                        }
+                        self.stamp[si] = self.stamp_id;
+                        if skip.contains(&s) {
+                            continue;
+                        }
+                        let t = self.next[si];
+                        if self.hits(s, t, lo, hi, pa, pb, pc) {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn hits(&self, s: u32, t: u32, lo: Point, hi: Point, a: Point, b: Point, c: Point) -> bool {
+        let p = self.pts[s as usize];
+        let q = self.pts[t as usize];
+        for k in 0..3 {
+            if p[k].max(q[k]) < lo[k] || p[k].min(q[k]) > hi[k] {
+                return false;
+            }
+        }
+        segment_hits_triangle(p, q, a, b, c)
+    }
+}
+
+/// Möller–Trumbore test of segment pq against triangle abc, erring towards "hit" (a kept vertex
+/// costs time, a wrongly deleted one changes the knot).
+fn segment_hits_triangle(p: Point, q: Point, a: Point, b: Point, c: Point) -> bool {
+    let e1 = sub(b, a);
+    let e2 = sub(c, a);
+    let dir = sub(q, p);
+    let h = cross(dir, e2);
+    let det = dot(e1, h);
+    let scale = norm(e1) * norm(e2) * norm(dir);
+    if det.abs() <= 1e-12 * scale {
+        let nrm = cross(e1, e2);
+        let dist = dot(sub(p, a), nrm).abs() / norm(nrm);
+        return dist <= 1e-9 * (norm(e1) + norm(e2));
+    }
+    let inv = 1.0 / det;
+    let s = sub(p, a);
+    let u = dot(s, h) * inv;
+    if !(-EPS..=1.0 + EPS).contains(&u) {
+        return false;
+    }
+    let qv = cross(s, e1);
+    let v = dot(dir, qv) * inv;
+    if v < -EPS || u + v > 1.0 + EPS {
+        return false;
+    }
+    let t = dot(e2, qv) * inv;
+    (-EPS..=1.0 + EPS).contains(&t)
+}
+
+/// A uniformly random rotation (Shoemake's quaternion method); rows are the new axes.
+pub(crate) fn random_rotation<R: Rng>(rng: &mut R) -> [Point; 3] {
+    let (u1, u2, u3): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    let (w, x, y, z) = (a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos());
+    [
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
+        [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
+        [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+    ]
+}
+
+/// Projects a ring along the third axis of `frame` and reads its diagram; `None` when the
+/// direction is not generic (a crossing at a vertex, overlapping edges, or equal depths).
+pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
+    let m = ring.len();
+    if m < 4 {
+        return Some(Diagram::default());
+    }
+    let proj: Vec<Point> = ring.iter().map(|&p| [dot(p, frame[0]), dot(p, frame[1]), dot(p, frame[2])]).collect();
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in &proj {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let scale = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    let cross2 = |u: [f64; 2], v: [f64; 2]| u[0] * v[1] - u[1] * v[0];
+    let seg = |i: usize| {
+        let a = proj[i];
+        let b = proj[(i + 1) % m];
+        (a, b, [b[0] - a[0], b[1] - a[1]])
+    };
+    // Consecutive edges folding back onto each other in projection.
+    for i in 0..m {
+        let (_, _, d1) = seg(i);
+        let (_, _, d2) = seg((i + 1) % m);
+        let l1 = d1[0].hypot(d1[1]);
+        let l2 = d2[0].hypot(d2[1]);
+        if l1 <= 1e-12 * scale || l2 <= 1e-12 * scale {
+            return None;
+        }
+        if cross2(d1, d2).abs() <= 1e-10 * l1 * l2 && d1[0] * d2[0] + d1[1] * d2[1] < 0.0 {
+            return None;
+        }
+    }
+    let mut occ: Vec<(f64, u32, bool)> = Vec::new();
+    let mut sign: Vec<i8> = Vec::new();
+    let boxes: Vec<[f64; 4]> = (0..m)
+        .map(|i| {
+            let (a, b, _) = seg(i);
+            [a[0].min(b[0]), a[0].max(b[0]), a[1].min(b[1]), a[1].max(b[1])]
+        })
+        .collect();
+    for i in 0..m {
+        let (a, _, d1) = seg(i);
+        let bi = boxes[i];
+        for j in i + 2..m {
+            if i == 0 && j == m - 1 {
+                continue;
+            }
+            let bj = boxes[j];
+            if bi[1] < bj[0] || bj[1] < bi[0] || bi[3] < bj[2] || bj[3] < bi[2] {
+                continue;
+            }
+            let (p, _, d2) = seg(j);
+            let den = cross2(d1, d2);
+            let l1 = d1[0].hypot(d1[1]);
+            let l2 = d2[0].hypot(d2[1]);
+            let ap = [p[0] - a[0], p[1] - a[1]];
+            if den.abs() <= 1e-10 * l1 * l2 {
+                if cross2(d1, ap).abs() <= 1e-10 * l1 * scale {
+                    return None; // collinear overlap in projection
+                }
+                continue;
+            }
+            let s = cross2(ap, d2) / den;
+            let t = cross2(ap, d1) / den;
+            let m_eps = 1e-9;
+            if s < -m_eps || s > 1.0 + m_eps || t < -m_eps || t > 1.0 + m_eps {
+                continue;
+            }
+            if s < m_eps || s > 1.0 - m_eps || t < m_eps || t > 1.0 - m_eps {
+                return None; // through a vertex
+            }
+            let zi = a[2] + s * (proj[(i + 1) % m][2] - a[2]);
+            let zj = p[2] + t * (proj[(j + 1) % m][2] - p[2]);
+            if (zi - zj).abs() <= 1e-12 * scale {
+                return None;
+            }
+            let id = sign.len() as u32;
+            let i_over = zi > zj;
+            let (o, u) = if i_over { (d1, d2) } else { (d2, d1) };
+            sign.push(if cross2(o, u) > 0.0 { 1 } else { -1 });
+            occ.push((i as f64 + s, id, i_over));
+            occ.push((j as f64 + t, id, !i_over));
+        }
+    }
+    occ.sort_by(|x, y| x.0.total_cmp(&y.0));
+    Some(Diagram { seq: occ.iter().map(|&(_, c, o)| (c, o)).collect(), sign })
+}
