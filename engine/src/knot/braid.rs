@@ -41,3 +41,46 @@ pub fn braid_closure(word: &[i32], samples: usize) -> Vec<Point> {
     assert_eq!(pos, 0, "braid closure does not close");
     pts
 }
+
+/// Resamples a closed polyline to `n` points equally spaced in arc length.
+pub fn resample_ring(ring: &[Point], n: usize) -> Vec<Point> {
+    let m = ring.len();
+    let seg = |i: usize| {
+        let (a, b) = (ring[i], ring[(i + 1) % m]);
+        ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt()
+    };
+    let total: f64 = (0..m).map(seg).sum();
+    let mut out = Vec::with_capacity(n);
+    let (mut i, mut acc) = (0usize, 0.0);
+    for k in 0..n {
+        let target = total * k as f64 / n as f64;
+        while acc + seg(i) < target && i + 1 < m {
+            acc += seg(i);
+            i += 1;
+        }
+        let f = ((target - acc) / seg(i)).clamp(0.0, 1.0);
+        let (a, b) = (ring[i], ring[(i + 1) % m]);
+        out.push(std::array::from_fn(|c| a[c] + f * (b[c] - a[c])));
+    }
+    out
+}
+
+/// A test knot: the braid closure of `word` (mirrored through z = 0 if `mirror`), randomly
+/// rotated, resampled to `n` points and displaced by uniform noise of amplitude `noise`
+/// (strands are about 1 apart); seeded.
+pub fn knot_curve(word: &[i32], mirror: bool, n: usize, noise: f64, seed: u64) -> Vec<Point> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut c = braid_closure(word, 8);
+    if mirror {
+        c.iter_mut().for_each(|p| p[2] = -p[2]);
+    }
+    let rot = super::geometry::random_rotation(&mut rng);
+    resample_ring(&c, n)
+        .into_iter()
+        .map(|p| {
+            let q: Point = std::array::from_fn(|r| rot[r][0] * p[0] + rot[r][1] * p[1] + rot[r][2] * p[2]);
+            std::array::from_fn(|r| q[r] + noise * (2.0 * rng.gen::<f64>() - 1.0))
+        })
+        .collect()
+}

@@ -4,7 +4,8 @@
 //! (seeded random rotations, retried when degenerate) read as a signed Gauss code, Reidemeister
 //! I/II simplification ([`diagram`]), then exact invariants: the Alexander polynomial by Bareiss
 //! elimination over Z[t] ([`alexander`]) and the Jones polynomial from the Kauffman bracket by
-//! tangle contraction ([`jones`]). Both are looked up in the embedded KnotInfo table
+//! tangle contraction ([`jones`]), and the signature by Gordon–Litherland ([`signature`]). All
+//! three are looked up in the embedded KnotInfo table
 //! ([`table`]); every consistent entry is a candidate, simplest first, ties kept.
 //! Open chains are closed first ([`Closure`]); localisation shrinks the chain from each end by
 //! bisection while the closed sub-chain keeps the knot's determinant and Alexander polynomial.
@@ -15,6 +16,7 @@ pub mod diagram;
 mod geometry;
 mod jones;
 pub mod poly;
+mod signature;
 pub mod table;
 
 use geometry::{close_chain, project, random_rotation, sphere_directions, Point, Reducer};
@@ -79,6 +81,8 @@ pub struct KnotReport {
     /// stored as 2× exponent).
     pub jones: Vec<(i32, i64)>,
     pub portion: Option<Portion>,
+    /// Knot signature (Gordon–Litherland); changes sign under mirroring.
+    pub signature: i32,
     /// Crossings of the simplified diagram the invariants were computed from.
     pub crossings: usize,
 }
@@ -141,6 +145,7 @@ pub fn arc_length(points: &[[f64; 3]], start: usize, end: usize) -> f64 {
 struct Invariants {
     alexander: Laurent,
     jones: Laurent,
+    signature: i32,
     crossings: usize,
 }
 
@@ -201,11 +206,12 @@ impl KnotAnalyzer {
         let d = self.ring_diagram(ring)?;
         let n = d.crossings();
         if n < 3 {
-            return Ok(Invariants { alexander: Laurent::one(), jones: Laurent::one(), crossings: n });
+            return Ok(Invariants { alexander: Laurent::one(), jones: Laurent::one(), signature: 0, crossings: n });
         }
         let alexander = alexander::alexander(&d).ok_or(KnotError::Overflow(n))?;
         let jones = jones::jones(&d.pd(), d.writhe()).ok_or(KnotError::Overflow(n))?;
-        Ok(Invariants { alexander, jones, crossings: n })
+        let signature = signature::signature(&d);
+        Ok(Invariants { alexander, jones, signature, crossings: n })
     }
 
     /// Whether `chain[s..=e]`, closed, has the knot's determinant and Alexander polynomial.
@@ -280,7 +286,7 @@ fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
 
 fn identify(inv: &Invariants) -> KnotReport {
     let t = table::table();
-    let matches = t.lookup(&inv.alexander, &inv.jones);
+    let matches = t.lookup(&inv.alexander, &inv.jones, inv.signature);
     let candidates: Vec<String> = matches.iter().map(|m| t.signed_name(m)).collect();
     let (knot, chirality) = match matches.first() {
         Some(m) => (candidates[0].clone(), m.chirality),
@@ -293,6 +299,7 @@ fn identify(inv: &Invariants) -> KnotReport {
         alexander: inv.alexander.coeffs().to_vec(),
         jones: inv.jones.terms().into_iter().map(|(e, c)| (2 * e, c)).collect(),
         portion: None,
+        signature: inv.signature,
         crossings: inv.crossings,
     }
 }
@@ -300,4 +307,9 @@ fn identify(inv: &Invariants) -> KnotReport {
 /// Alexander and Jones polynomials of a diagram (exposed for tests and tools).
 pub fn diagram_invariants(d: &Diagram) -> Option<(Laurent, Laurent)> {
     Some((alexander::alexander(d)?, jones::jones(&d.pd(), d.writhe())?))
+}
+
+/// Signature of the knot of a diagram (Gordon–Litherland).
+pub fn diagram_signature(d: &Diagram) -> i32 {
+    signature::signature(d)
 }

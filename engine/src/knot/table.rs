@@ -25,6 +25,8 @@ pub struct TableEntry {
     pub alexander: Laurent,
     /// Jones polynomial of the table's chirality ("+").
     pub jones: Laurent,
+    /// Signature of the table's chirality (KnotInfo's convention: −2 for the "+" trefoil).
+    pub signature: i32,
     /// Prime factors (index into the table, mirrored?); empty for primes and the unknot.
     pub factors: Vec<(usize, bool)>,
 }
@@ -64,11 +66,12 @@ impl KnotTable {
             braid: Vec::new(),
             alexander: Laurent::one(),
             jones: Laurent::one(),
+            signature: 0,
             factors: Vec::new(),
         }];
         for line in DATA.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
             let f: Vec<&str> = line.split(' ').collect();
-            assert_eq!(f.len(), 7, "knot table line: {line}");
+            assert_eq!(f.len(), 8, "knot table line: {line}");
             entries.push(TableEntry {
                 name: f[0].into(),
                 crossings: f[1].parse().expect("crossings"),
@@ -77,6 +80,7 @@ impl KnotTable {
                 braid: f[4].split(',').map(|g| g.parse().expect("braid generator")).collect(),
                 alexander: parse_poly(f[5]).alexander_normal(),
                 jones: parse_poly(f[6]),
+                signature: f[7].parse().expect("signature"),
                 factors: Vec::new(),
             });
         }
@@ -100,6 +104,7 @@ impl KnotTable {
                         braid: Vec::new(),
                         alexander: a.alexander.mul(&b.alexander).alexander_normal(),
                         jones: a.jones.mul(&jb),
+                        signature: a.signature + if mirrored { -b.signature } else { b.signature },
                         factors: vec![(i, false), (j, mirrored)],
                     });
                 }
@@ -125,16 +130,17 @@ impl KnotTable {
         self.by_alexander.get(alexander.coeffs()).map(Vec::as_slice).unwrap_or(&[])
     }
 
-    /// All entries consistent with both invariants, simplest (fewest crossings) first.
-    pub fn lookup(&self, alexander: &Laurent, jones: &Laurent) -> Vec<Match> {
+    /// All entries consistent with the Alexander and Jones polynomials and the signature (each
+    /// compared in the table's chirality and in its mirror), simplest (fewest crossings) first.
+    pub fn lookup(&self, alexander: &Laurent, jones: &Laurent, signature: i32) -> Vec<Match> {
         let mirror = jones.mirror();
         let mut out: Vec<Match> = self
             .with_alexander(alexander)
             .iter()
             .filter_map(|&k| {
                 let e = &self.entries[k];
-                let plus = e.jones == *jones;
-                let minus = e.jones == mirror;
+                let plus = e.jones == *jones && e.signature == signature;
+                let minus = e.jones == mirror && e.signature == -signature;
                 let chirality = match (plus, minus) {
                     (false, false) => return None,
                     (true, true) => (!e.chiral).then_some(0),

@@ -1,0 +1,134 @@
+//! Knot signature by the Gordon–Litherland formula: σ = sign(G) − μ, with G the Goeritz matrix of
+//! a checkerboard colouring of the diagram and μ the sum of the incidence numbers of the
+//! crossings of type II. Mirror images have opposite signatures, so it also carries chirality,
+//! and it separates pairs that Alexander and Jones confuse (5_1/10_132, 6_2/12n_25).
+
+use super::diagram::Diagram;
+
+/// Faces of the planar diagram: `face[x][k]` is the face at the corner of crossing `x` between
+/// its PD slots `k` and `k+1` (counter-clockwise). Returns the number of faces too.
+fn faces(pd: &[[u32; 4]]) -> (Vec<[usize; 4]>, usize) {
+    let n = pd.len();
+    // Where each edge label occurs: (crossing, slot), twice.
+    let mut occ: Vec<Vec<(usize, usize)>> = vec![Vec::new(); 2 * n];
+    for (x, c) in pd.iter().enumerate() {
+        for (s, &e) in c.iter().enumerate() {
+            occ[e as usize].push((x, s));
+        }
+    }
+    let mut face = vec![[usize::MAX; 4]; n];
+    let mut count = 0;
+    for x0 in 0..n {
+        for k0 in 0..4 {
+            if face[x0][k0] != usize::MAX {
+                continue;
+            }
+            let (mut x, mut k) = (x0, k0);
+            while face[x][k] == usize::MAX {
+                face[x][k] = count;
+                let slot = (k + 1) % 4;
+                let e = pd[x][slot] as usize;
+                let &(y, m) = occ[e].iter().find(|&&o| o != (x, slot)).expect("edge has two ends");
+                x = y;
+                k = m;
+            }
+            count += 1;
+        }
+    }
+    (face, count)
+}
+
+/// Number of positive minus number of negative eigenvalues (cyclic Jacobi rotations; the Goeritz
+/// matrix of a knot is non-singular, its determinant being ± the knot determinant).
+fn inertia(mut a: Vec<Vec<f64>>) -> i32 {
+    let n = a.len();
+    for _sweep in 0..100 {
+        let off: f64 = (0..n).flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i][j] * a[i][j]).sum();
+        if off < 1e-22 {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if a[p][q].abs() < 1e-300 {
+                    continue;
+                }
+                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[k][p], a[k][q]);
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+        }
+    }
+    (0..n).map(|i| if a[i][i] > 0.0 { 1 } else if a[i][i] < 0.0 { -1 } else { 0 }).sum()
+}
+
+/// Signature of the knot of a diagram (0 for fewer than 3 crossings).
+pub(crate) fn signature(d: &Diagram) -> i32 {
+    if d.crossings() < 3 {
+        return 0;
+    }
+    let pd = d.pd();
+    let (face, nf) = faces(&pd);
+    debug_assert_eq!(nf, pd.len() + 2, "a connected planar diagram has n + 2 faces");
+    // Checkerboard colouring: corners k and k+1 of a crossing lie across an edge.
+    let mut colour = vec![u8::MAX; nf];
+    colour[face[0][0]] = 0;
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for f in &face {
+            for k in 0..4 {
+                let (a, b) = (f[k], f[(k + 1) % 4]);
+                if colour[a] != u8::MAX && colour[b] == u8::MAX {
+                    colour[b] = 1 - colour[a];
+                    changed = true;
+                } else if colour[b] != u8::MAX && colour[a] == u8::MAX {
+                    colour[a] = 1 - colour[b];
+                    changed = true;
+                }
+            }
+        }
+    }
+    let mut white_index = vec![usize::MAX; nf];
+    let mut nw = 0;
+    for (f, &c) in colour.iter().enumerate() {
+        if c == 0 {
+            white_index[f] = nw;
+            nw += 1;
+        }
+    }
+    let mut g = vec![vec![0f64; nw]; nw];
+    let mut mu = 0i32;
+    for (x, f) in face.iter().enumerate() {
+        // Corners 1 and 3 (slots b–c and d–a) are the regions the A-smoothing joins; the
+        // incidence number η is −1 when they are white (checked against KnotInfo's signatures).
+        let a_white = colour[f[1]] == 0;
+        let eta: i32 = if a_white { -1 } else { 1 };
+        let (i, j) = if a_white { (white_index[f[1]], white_index[f[3]]) } else { (white_index[f[0]], white_index[f[2]]) };
+        if i != j {
+            let e = eta as f64;
+            g[i][j] -= e;
+            g[j][i] -= e;
+            g[i][i] += e;
+            g[j][j] += e;
+        }
+        // The oriented smoothing is the A-smoothing at positive crossings: type II when it
+        // joins the white corners.
+        if (d.sign[x] > 0) != a_white {
+            mu += eta;
+        }
+    }
+    let reduced: Vec<Vec<f64>> = g[1..].iter().map(|r| r[1..].to_vec()).collect();
+    inertia(reduced) - mu
+}
