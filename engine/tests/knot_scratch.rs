@@ -1,14 +1,13 @@
 use engine::knot::*;
 #[test]
 fn scratch() {
-    let t = table::table();
-    let mut bad = 0;
-    for e in t.entries.iter().filter(|e| e.is_prime() && e.crossings <= 10) {
-        let c = braid_closure(&e.braid, 6);
-        let mut a = KnotAnalyzer::new(KnotOptions::default());
-        let d = a.ring_diagram(&c).unwrap();
-        let s = engine::knot::diagram_signature(&d);
-        if s != e.signature { bad += 1; if bad < 10 { println!("{} sig {} table {} crossings {}", e.name, s, e.signature, d.crossings()); } }
+    let e = table::table().get("3_1").unwrap();
+    let ring = knot_curve(&e.braid, false, 300, 0.03, 11);
+    for cut in [1usize, 3, 5, 10, 20] {
+        let open = &ring[..ring.len() - cut];
+        for cl in [Closure::Direct, Closure::MinimallyInterfering, Closure::Outside] {
+            let r = KnotAnalyzer::new(KnotOptions { closure: cl, locate: false }).analyze_open(open).unwrap();
+            println!("cut {cut} {cl:?}: {} {}", r.knot, r.crossings);
+        }
     }
-    println!("bad {bad}");
 }

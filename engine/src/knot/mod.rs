@@ -25,7 +25,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-pub use braid::braid_closure;
+pub use braid::{braid_closure, knot_curve, resample_ring};
 pub use diagram::Diagram;
 
 /// How an open chain is closed into a ring.
