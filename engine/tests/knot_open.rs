@@ -1,0 +1,143 @@
+//! Open chains and rings that are unknotted by construction, closures, and localisation of a
+//! trefoil tied in a long straight chain (issue 5, tests 3 and 4).
+
+use engine::knot::{braid_closure, resample_ring, Closure, KnotAnalyzer, KnotError, KnotOptions};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn analyzer(closure: Closure, locate: bool) -> KnotAnalyzer {
+    KnotAnalyzer::new(KnotOptions { closure, locate })
+}
+
+/// A rough random walk whose x coordinate only increases: with any closure that leaves from the
+/// ends outwards it has one maximum and one minimum in x, so it is unknotted.
+fn monotone_walk(n: usize, seed: u64) -> Vec<[f64; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut p = [0.0f64; 3];
+    (0..n)
+        .map(|_| {
+            p[0] += rng.gen_range(0.02..0.2);
+            p[1] += rng.gen_range(-1.0..1.0);
+            p[2] += rng.gen_range(-1.0..1.0);
+            p
+        })
+        .collect()
+}
+
+/// A random ring that is star-shaped about the z axis: its projection on the xy plane is a
+/// simple closed curve, so it is unknotted, however rough its radius and height.
+fn star_ring(n: usize, seed: u64) -> Vec<[f64; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut r, mut z) = (10.0f64, 0.0f64);
+    (0..n)
+        .map(|k| {
+            r = (r + rng.gen_range(-0.5..0.5)).clamp(4.0, 16.0);
+            z = (z + rng.gen_range(-0.8..0.8)).clamp(-10.0, 10.0);
+            let phi = std::f64::consts::TAU * k as f64 / n as f64;
+            [r * phi.cos(), r * phi.sin(), z]
+        })
+        .collect()
+}
+
+#[test]
+fn unknotted_random_walks_and_rings_give_the_unknot() {
+    for (k, &n) in [4usize, 50, 256, 1000, 2000].iter().enumerate() {
+        for closure in [Closure::MinimallyInterfering, Closure::Direct, Closure::Outside] {
+            let walk = monotone_walk(n, 7 + k as u64);
+            let r = analyzer(closure, true).analyze_open(&walk).unwrap();
+            assert_eq!(r.knot, "0_1", "walk of {n} points, {closure:?}");
+            assert_eq!(r.portion, None);
+        }
+        if n >= 50 {
+            let ring = star_ring(n, 70 + k as u64);
+            let r = analyzer(Closure::MinimallyInterfering, false).analyze_ring(&ring).unwrap();
+            assert_eq!((r.knot.as_str(), r.alexander.as_slice()), ("0_1", &[1][..]), "ring of {n} points");
+        }
+    }
+}
+
+/// A trefoil (braid closure of σ1³, resampled to 200 points, lightly perturbed) cut open on its
+/// outer strand, with straight tails of 200 points each along ±y. Returns the chain and the
+/// index range of the knot.
+fn trefoil_in_straight_chain() -> (Vec<[f64; 3]>, usize, usize) {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let knot: Vec<[f64; 3]> = resample_ring(&braid_closure(&[1, 1, 1], 8), 200)
+        .into_iter()
+        .map(|p| std::array::from_fn(|c| p[c] + rng.gen_range(-0.02..0.02)))
+        .collect();
+    let r2 = |p: &[f64; 3]| p[0] * p[0] + p[1] * p[1];
+    let cut = (0..knot.len()).max_by(|&a, &b| r2(&knot[a]).total_cmp(&r2(&knot[b]))).unwrap();
+    // Rotate about z so that the cut point lies on +x; the curve runs counter-clockwise there.
+    let phi = knot[cut][1].atan2(knot[cut][0]);
+    let (c, s) = (phi.cos(), phi.sin());
+    let open: Vec<[f64; 3]> = (1..knot.len())
+        .map(|k| knot[(cut + k) % knot.len()])
+        .map(|p| [c * p[0] + s * p[1], -s * p[0] + c * p[1], p[2]])
+        .collect();
+    let (first, last) = (open[0], *open.last().unwrap());
+    let x0 = 8.0;
+    let tail_in: Vec<[f64; 3]> = (0..200)
+        .map(|k| {
+            let f = k as f64 / 200.0;
+            [x0 + f * (first[0] - x0), 60.0 + f * (first[1] - 60.0), f * first[2]]
+        })
+        .collect();
+    let tail_out: Vec<[f64; 3]> = (1..=200)
+        .map(|k| {
+            let f = k as f64 / 200.0;
+            [last[0] + f * (x0 - last[0]), last[1] + f * (-60.0 - last[1]), last[2] * (1.0 - f)]
+        })
+        .collect();
+    let start = tail_in.len();
+    let end = start + open.len() - 1;
+    let chain: Vec<[f64; 3]> = tail_in.into_iter().chain(open).chain(tail_out).collect();
+    (chain, start, end)
+}
+
+#[test]
+fn trefoil_in_a_long_straight_chain_is_localised() {
+    let (chain, k_start, k_end) = trefoil_in_straight_chain();
+    let knot_len = k_end - k_start;
+    for closure in [Closure::MinimallyInterfering, Closure::Direct, Closure::Outside] {
+        let r = analyzer(closure, true).analyze_open(&chain).unwrap();
+        assert_eq!(r.knot, "+3_1", "{closure:?}");
+        let p = r.portion.expect("a knotted chain has a knotted portion");
+        // Inside the knot (give or take a few points) and a good part of it.
+        assert!(p.start + 5 >= k_start && p.end <= k_end + 5, "{closure:?}: {p:?} vs knot {k_start}..{k_end}");
+        assert!(p.end - p.start >= knot_len / 3, "{closure:?}: {p:?} is too short to hold a trefoil");
+        eprintln!("{closure:?}: portion {p:?}, knot {k_start}..{k_end}");
+        let expected_length = engine::knot::arc_length(&chain, p.start, p.end);
+        assert!((p.length - expected_length).abs() < 1e-9);
+        // The portion found is itself knotted.
+        let sub = &chain[p.start..=p.end];
+        let again = analyzer(closure, false).analyze_open(sub).unwrap();
+        assert_eq!(again.knot, "+3_1");
+    }
+    let ring = analyzer(Closure::MinimallyInterfering, false).analyze_ring(&chain).unwrap();
+    assert_eq!(ring.knot, "+3_1");
+}
+
+#[test]
+fn malformed_chains_are_errors() {
+    let mut a = analyzer(Closure::MinimallyInterfering, true);
+    let ok = monotone_walk(10, 1);
+    assert_eq!(a.analyze_open(&ok[..3]), Err(KnotError::TooFewPoints(3)));
+    let mut nan = ok.clone();
+    nan[4][1] = f64::NAN;
+    assert_eq!(a.analyze_open(&nan), Err(KnotError::NotFinite(4)));
+    let mut dup = ok.clone();
+    dup[6] = dup[5];
+    assert_eq!(a.analyze_ring(&dup), Err(KnotError::CoincidentPoints(5)));
+}
+
+#[test]
+fn analysis_is_deterministic_and_history_free() {
+    let (chain, _, _) = trefoil_in_straight_chain();
+    let walk = monotone_walk(500, 9);
+    let mut a = analyzer(Closure::MinimallyInterfering, true);
+    let first = a.analyze_open(&chain).unwrap();
+    let _ = a.analyze_open(&walk).unwrap();
+    let second = a.analyze_open(&chain).unwrap();
+    assert_eq!(first, second);
+    assert_eq!(first, analyzer(Closure::MinimallyInterfering, true).analyze_open(&chain).unwrap());
+}
