@@ -1,6 +1,9 @@
 //! `runner knots FILE [--ring | --open] [--locate] [--closure NAME] [--json]` (issue 5).
 
 use clap::Args;
+use engine::knot::poly::Laurent;
+use engine::knot::{Closure, KnotAnalyzer, KnotError, KnotOptions, KnotReport};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
@@ -24,8 +27,323 @@ pub struct KnotsArgs {
     pub json: bool,
 }
 
+/// One chain read from the file: its points and the line each came from, or why it is malformed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainText {
+    /// 1-based position of the chain in the file.
+    pub chain: usize,
+    pub points: Vec<[f64; 3]>,
+    pub lines: Vec<usize>,
+    pub error: Option<String>,
+}
+
+fn parse_point(fields: &[&str], line: usize) -> Result<[f64; 3], String> {
+    if fields.len() != 3 {
+        return Err(format!("line {line}: expected `x y z`, found {} field(s)", fields.len()));
+    }
+    let mut p = [0.0; 3];
+    for (k, f) in fields.iter().enumerate() {
+        p[k] = f
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("line {line}: `{f}` is not a finite number"))?;
+    }
+    Ok(p)
+}
+
+/// Splits a file into chains. A line holding one integer N starts a chain of the next N lines
+/// (KymoKnot's format); otherwise consecutive `x y z` lines form a chain, ended by a blank line
+/// or the next header. `#` starts a comment line. A malformed chain keeps its first error and
+/// the reader goes on with the next chain.
+pub fn parse_chains(text: &str) -> Vec<ChainText> {
+    let lines: Vec<(usize, &str)> = text.lines().enumerate().map(|(k, l)| (k + 1, l.trim())).collect();
+    let mut chains = Vec::new();
+    let mut i = 0;
+    let new_chain = |n: usize| ChainText { chain: n, points: Vec::new(), lines: Vec::new(), error: None };
+    while i < lines.len() {
+        let (no, line) = lines[i];
+        if line.is_empty() || line.starts_with('#') {
+            i += 1;
+            continue;
+        }
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        let mut c = new_chain(chains.len() + 1);
+        if fields.len() == 1 && fields[0].parse::<usize>().is_ok() {
+            let n: usize = fields[0].parse().unwrap();
+            i += 1;
+            let mut got = 0;
+            while got < n {
+                let Some(&(lno, l)) = lines.get(i) else {
+                    c.error.get_or_insert(format!("line {no}: header announces {n} points, the file ends after {got}"));
+                    break;
+                };
+                i += 1;
+                if l.starts_with('#') {
+                    continue;
+                }
+                got += 1;
+                let f: Vec<&str> = l.split_whitespace().collect();
+                match parse_point(&f, lno) {
+                    Ok(p) => {
+                        c.points.push(p);
+                        c.lines.push(lno);
+                    }
+                    Err(e) => {
+                        c.error.get_or_insert(e);
+                    }
+                }
+            }
+        } else {
+            while i < lines.len() {
+                let (lno, l) = lines[i];
+                if l.is_empty() {
+                    break;
+                }
+                i += 1;
+                if l.starts_with('#') {
+                    continue;
+                }
+                let f: Vec<&str> = l.split_whitespace().collect();
+                if f.len() == 1 && f[0].parse::<usize>().is_ok() {
+                    i -= 1; // the next chain's header
+                    break;
+                }
+                match parse_point(&f, lno) {
+                    Ok(p) => {
+                        c.points.push(p);
+                        c.lines.push(lno);
+                    }
+                    Err(e) => {
+                        c.error.get_or_insert(e);
+                    }
+                }
+            }
+        }
+        chains.push(c);
+    }
+    chains
+}
+
+fn closure_from_name(name: &str) -> Option<Closure> {
+    match name {
+        "minimally-interfering" | "mi" => Some(Closure::MinimallyInterfering),
+        "direct" => Some(Closure::Direct),
+        "outside" => Some(Closure::Outside),
+        _ => None,
+    }
+}
+
+/// An engine error with point indices turned into file lines.
+fn describe(err: &KnotError, lines: &[usize]) -> String {
+    let line = |k: usize| lines.get(k).copied().unwrap_or(0);
+    match err {
+        KnotError::NotFinite(k) => format!("line {}: point {} is not finite", line(*k), k + 1),
+        KnotError::CoincidentPoints(k) => {
+            let next = if k + 1 < lines.len() { line(k + 1) } else { line(0) };
+            format!("lines {} and {}: consecutive points coincide", line(*k), next)
+        }
+        other => other.to_string(),
+    }
+}
+
+fn jones_exponent(twice: i32) -> serde_json::Value {
+    if twice % 2 == 0 {
+        serde_json::json!(twice / 2)
+    } else {
+        serde_json::json!(twice as f64 / 2.0)
+    }
+}
+
+fn jones_text(r: &KnotReport) -> String {
+    if r.jones.iter().all(|(e, _)| e % 2 == 0) {
+        Laurent::from_terms(&r.jones.iter().map(|&(e, c)| (e / 2, c)).collect::<Vec<_>>()).to_string()
+    } else {
+        format!("{:?} (t^(e/2), c)", r.jones)
+    }
+}
+
+fn json_line(chain: usize, n: usize, r: &KnotReport) -> String {
+    let (start, end) = match &r.portion {
+        Some(p) => (serde_json::json!(p.start), serde_json::json!(p.end)),
+        None => (serde_json::Value::Null, serde_json::Value::Null),
+    };
+    serde_json::json!({
+        "chain": chain,
+        "n_points": n,
+        "knot": r.knot,
+        "candidates": r.candidates,
+        "chirality": r.chirality,
+        "alexander": r.alexander,
+        "jones": r.jones.iter().map(|&(e, c)| serde_json::json!([jones_exponent(e), c])).collect::<Vec<_>>(),
+        "signature": r.signature,
+        "start": start,
+        "end": end,
+        "length": r.portion.as_ref().map(|p| p.length),
+    })
+    .to_string()
+}
+
+fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
+    let chir = match r.chirality {
+        Some(s) => format!("{s:+}"),
+        None => "undetermined".into(),
+    };
+    let mut s = format!(
+        "chain {chain} ({n} points): {}\n  candidates: {}\n  chirality: {chir}\n  alexander: {}\n  jones: {}\n  signature: {}\n",
+        r.knot,
+        if r.candidates.is_empty() { "none in the table (more than 12 crossings?)".into() } else { r.candidates.join(", ") },
+        Laurent::new(0, r.alexander.clone()),
+        jones_text(r),
+        r.signature,
+    );
+    if let Some(p) = &r.portion {
+        s.push_str(&format!("  knotted portion: points {}..={} (0-based), arc length {:.6}\n", p.start, p.end, p.length));
+    }
+    s
+}
+
+/// Runs the command writing results to `out` and errors to `err`; returns the exit status
+/// (0 when every chain was analysed, 1 when some chain failed, 2 for bad arguments).
+pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let Some(closure) = closure_from_name(&args.closure) else {
+        let _ = writeln!(
+            err,
+            "runner knots: --closure `{}` is unknown; use minimally-interfering, direct or outside",
+            args.closure
+        );
+        return 2;
+    };
+    let text = match std::fs::read_to_string(&args.file) {
+        Ok(t) => t,
+        Err(e) => {
+            let _ = writeln!(err, "runner knots: cannot read {}: {e}", args.file.display());
+            return 1;
+        }
+    };
+    let chains = parse_chains(&text);
+    if chains.is_empty() {
+        let _ = writeln!(err, "runner knots: {} holds no chain", args.file.display());
+        return 1;
+    }
+    let mut analyzer = KnotAnalyzer::new(KnotOptions { closure, locate: args.locate && !args.ring });
+    let mut failed = 0;
+    for c in &chains {
+        let result = match &c.error {
+            Some(e) => Err(e.clone()),
+            None => {
+                let r = if args.ring { analyzer.analyze_ring(&c.points) } else { analyzer.analyze_open(&c.points) };
+                r.map_err(|e| describe(&e, &c.lines))
+            }
+        };
+        match result {
+            Ok(r) => {
+                let line = if args.json { json_line(c.chain, c.points.len(), &r) + "\n" } else { text_block(c.chain, c.points.len(), &r) };
+                let _ = out.write_all(line.as_bytes());
+            }
+            Err(e) => {
+                failed += 1;
+                let _ = writeln!(err, "{}: chain {}: {e}", args.file.display(), c.chain);
+                if args.json {
+                    let _ = writeln!(out, "{}", serde_json::json!({"chain": c.chain, "error": e}));
+                }
+            }
+        }
+    }
+    i32::from(failed > 0)
+}
+
 /// Runs the command; returns the process exit status.
 pub fn run(args: &KnotsArgs) -> i32 {
-    eprintln!("runner knots: not implemented yet ({})", args.file.display());
-    1
+    let stdout = std::io::stdout();
+    let stderr = std::io::stderr();
+    run_to(args, &mut stdout.lock(), &mut stderr.lock())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(file: PathBuf, extra: &[&str]) -> KnotsArgs {
+        KnotsArgs {
+            file,
+            ring: extra.contains(&"ring"),
+            open: false,
+            locate: extra.contains(&"locate"),
+            closure: "minimally-interfering".into(),
+            json: extra.contains(&"json"),
+        }
+    }
+
+    fn trefoil_text() -> String {
+        let ring = engine::knot::knot_curve(&[1, 1, 1], false, 120, 0.02, 5);
+        ring.iter().map(|p| format!("{} {} {}\n", p[0], p[1], p[2])).collect()
+    }
+
+    #[test]
+    fn kymoknot_file_with_a_bad_chain_reports_the_others() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("chains.txt");
+        let tre = trefoil_text();
+        let square = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+        // chain 1: trefoil; chain 2: NaN on its third point (file line 125); chain 3: a square.
+        let text = format!("120\n{tre}4\n0 0 0\n1 0 0\nnan 1 0\n0 1 0\n4\n{square}");
+        std::fs::write(&path, text).unwrap();
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        let code = run_to(&args(path.clone(), &["ring", "json"]), &mut out, &mut err);
+        assert_eq!(code, 1);
+        let out = String::from_utf8(out).unwrap();
+        let rows: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(rows.len(), 3);
+        assert_eq!(rows[0]["knot"], "+3_1");
+        assert_eq!(rows[0]["n_points"], 120);
+        assert_eq!(rows[0]["alexander"], serde_json::json!([1, -1, 1]));
+        assert_eq!(rows[0]["jones"], serde_json::json!([[1, 1], [3, 1], [4, -1]]));
+        assert_eq!(rows[0]["chirality"], 1);
+        for key in ["chain", "n_points", "knot", "candidates", "chirality", "alexander", "jones", "start", "end"] {
+            assert!(rows[0].get(key).is_some(), "missing {key}");
+            assert!(rows[2].get(key).is_some(), "missing {key}");
+        }
+        assert_eq!(rows[1]["chain"], 2);
+        assert_eq!(rows[2]["knot"], "0_1");
+        let err = String::from_utf8(err).unwrap();
+        assert!(err.contains("chain 2: line 125: `nan` is not a finite number"), "{err}");
+    }
+
+    #[test]
+    fn plain_file_errors_name_the_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("plain.txt");
+        std::fs::write(&path, "0 0 0\n1 0 0\n1 0 0\n0 1 0\n0 1 1\n\n0 0 0\n1 2\n").unwrap();
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        assert_eq!(run_to(&args(path, &[]), &mut out, &mut err), 1);
+        let err = String::from_utf8(err).unwrap();
+        assert!(err.contains("chain 1: lines 2 and 3: consecutive points coincide"), "{err}");
+        assert!(err.contains("chain 2: line 8: expected `x y z`, found 2 field(s)"), "{err}");
+    }
+
+    #[test]
+    fn text_output_with_localisation() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("open.txt");
+        std::fs::write(&path, trefoil_text()).unwrap();
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        assert_eq!(run_to(&args(path.clone(), &["locate"]), &mut out, &mut err), 0, "{}", String::from_utf8_lossy(&err));
+        let out = String::from_utf8(out).unwrap();
+        assert!(out.starts_with("chain 1 (120 points): +3_1\n"), "{out}");
+        assert!(out.contains("alexander: 1 - t + t^2") && out.contains("jones: t + t^3 - t^4"), "{out}");
+        assert!(out.contains("knotted portion: points"), "{out}");
+        let mut bad = args(path, &[]);
+        bad.closure = "nearest".into();
+        let mut err = Vec::new();
+        assert_eq!(run_to(&bad, &mut Vec::new(), &mut err), 2);
+        assert!(String::from_utf8(err).unwrap().contains("--closure `nearest` is unknown"));
+    }
+
+    #[test]
+    fn truncated_kymoknot_chain_is_an_error() {
+        let chains = parse_chains("5\n0 0 0\n1 0 0\n");
+        assert_eq!(chains.len(), 1);
+        assert_eq!(chains[0].error.as_deref(), Some("line 1: header announces 5 points, the file ends after 2"));
+    }
 }
