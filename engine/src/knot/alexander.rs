@@ -1,5 +1,9 @@
-//! The Alexander polynomial: determinant of a minor of the Alexander matrix, computed exactly
-//! by fraction-free (Bareiss) elimination over Z[t] with overflow-checked i128 arithmetic.
+//! The Alexander polynomial: determinant of a minor of the Alexander matrix, computed exactly.
+//! Up to 46 crossings: evaluated at t = 1..n modulo the Mersenne primes 2^61−1 (and 2^31−1 when
+//! needed), interpolated and recombined (CRT); every coefficient is at most 4^(n−1) in size
+//! (Hadamard: each row's coefficients sum to at most 4 in absolute value), below half the
+//! modulus, so the result is exact. Larger diagrams: fraction-free (Bareiss) elimination over Z[t] with
+//! overflow-checked i128 arithmetic.
 
 use super::diagram::Diagram;
 use super::poly::Laurent;
@@ -109,7 +113,7 @@ fn det_poly(mut m: Vec<Vec<P>>) -> Option<P> {
     let mut negate = false;
     for k in 0..n - 1 {
         if m[k][k].is_empty() {
-            let r = (k + 1..n).find(|&r| !m[r][k].is_empty())?;
+            let Some(r) = (k + 1..n).find(|&r| !m[r][k].is_empty()) else { return Some(Vec::new()) };
             m.swap(k, r);
             negate = !negate;
         }
@@ -172,6 +176,165 @@ pub(crate) fn determinant(d: &Diagram) -> Option<u64> {
     det_int(minor).and_then(|v| u64::try_from(v.unsigned_abs()).ok())
 }
 
+/// Mersenne primes: reduction by shifts, no division.
+const P61: u64 = (1 << 61) - 1;
+const P31: u64 = (1 << 31) - 1;
+/// Up to this many crossings the modular route is exact (see the module doc).
+const MODULAR_MAX_CROSSINGS: usize = 46;
+
+#[inline]
+fn mulmod(a: u64, b: u64, p: u64) -> u64 {
+    if p == P61 {
+        let x = a as u128 * b as u128;
+        let r = (x as u64 & P61) + (x >> 61) as u64;
+        if r >= P61 {
+            r - P61
+        } else {
+            r
+        }
+    } else {
+        let x = a * b; // both < 2^31
+        let r = (x & P31) + (x >> 31);
+        let r = (r & P31) + (r >> 31);
+        if r >= P31 {
+            r - P31
+        } else {
+            r
+        }
+    }
+}
+
+#[inline]
+fn submod(a: u64, b: u64, p: u64) -> u64 {
+    if a >= b {
+        a - b
+    } else {
+        a + p - b
+    }
+}
+
+fn powmod(mut a: u64, mut e: u64, p: u64) -> u64 {
+    let mut r = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            r = mulmod(r, a, p);
+        }
+        a = mulmod(a, a, p);
+        e >>= 1;
+    }
+    r
+}
+
+fn invmod(a: u64, p: u64) -> u64 {
+    powmod(a, p - 2, p)
+}
+
+/// Determinant modulo a prime by Gaussian elimination (in place on a flat n×n matrix).
+fn det_mod(m: &mut [u64], n: usize, p: u64) -> u64 {
+    let mut det = 1u64;
+    for k in 0..n {
+        let Some(r) = (k..n).find(|&r| m[r * n + k] != 0) else { return 0 };
+        if r != k {
+            for j in 0..n {
+                m.swap(k * n + j, r * n + j);
+            }
+            det = submod(0, det, p);
+        }
+        let pivot = m[k * n + k];
+        det = mulmod(det, pivot, p);
+        let inv = invmod(pivot, p);
+        for i in k + 1..n {
+            let a = m[i * n + k];
+            if a == 0 {
+                continue;
+            }
+            let f = mulmod(a, inv, p);
+            for j in k + 1..n {
+                let b = m[k * n + j];
+                if b != 0 {
+                    m[i * n + j] = submod(m[i * n + j], mulmod(f, b, p), p);
+                }
+            }
+        }
+    }
+    det
+}
+
+/// Coefficients (mod p) of the polynomial of degree < n through (k + 1, ys[k]).
+fn interpolate_mod(ys: &[u64], p: u64) -> Vec<u64> {
+    let n = ys.len();
+    let xs: Vec<u64> = (1..=n as u64).collect();
+    let mut c = ys.to_vec();
+    for j in 1..n {
+        for i in (j..n).rev() {
+            let num = submod(c[i], c[i - 1], p);
+            c[i] = mulmod(num, invmod(xs[i] - xs[i - j], p), p);
+        }
+    }
+    let mut poly = vec![0u64; n];
+    for k in (0..n).rev() {
+        // poly = poly * (x - xs[k]) + c[k]
+        let mut next = vec![0u64; n];
+        for i in 0..n {
+            if poly[i] == 0 {
+                continue;
+            }
+            if i + 1 < n {
+                next[i + 1] = (next[i + 1] + poly[i]) % p;
+            }
+            next[i] = submod(next[i], mulmod(poly[i], xs[k], p), p);
+        }
+        next[0] = (next[0] + c[k]) % p;
+        poly = next;
+    }
+    poly
+}
+
+fn det_poly_mod(m: &[Vec<[i64; 2]>], p: u64) -> Vec<u64> {
+    let n = m.len(); // degree of the determinant <= n
+    let mut flat = vec![0u64; n * n];
+    let ys: Vec<u64> = (1..=n as i128 + 1)
+        .map(|t| {
+            for (i, row) in m.iter().enumerate() {
+                for (j, e) in row.iter().enumerate() {
+                    flat[i * n + j] = (e[0] as i128 + e[1] as i128 * t).rem_euclid(p as i128) as u64;
+                }
+            }
+            det_mod(&mut flat, n, p)
+        })
+        .collect();
+    interpolate_mod(&ys, p)
+}
+
+fn symmetric(x: u128, modulus: u128) -> i128 {
+    if x > modulus / 2 {
+        -((modulus - x) as i128)
+    } else {
+        x as i128
+    }
+}
+
+/// det over Z[t] of an n×n matrix of linear polynomials, n <= MODULAR_MAX_CROSSINGS − 1.
+fn modular_det_poly(m: &[Vec<[i64; 2]>]) -> Vec<i128> {
+    let c61 = det_poly_mod(m, P61);
+    // Hadamard: |coefficients| <= 4^n; one prime is enough while 2·4^n < P61.
+    if 2 * m.len() + 1 < 61 {
+        return trim(c61.iter().map(|&x| symmetric(x as u128, P61 as u128)).collect());
+    }
+    let c31 = det_poly_mod(m, P31);
+    let inv = invmod(P61 % P31, P31);
+    let modulus = P61 as u128 * P31 as u128;
+    trim(
+        c61.iter()
+            .zip(&c31)
+            .map(|(&a, &b)| {
+                let k = mulmod(submod(b, a % P31, P31), inv, P31);
+                symmetric(a as u128 + P61 as u128 * k as u128, modulus)
+            })
+            .collect(),
+    )
+}
+
 /// Alexander polynomial in normal form (lowest degree 0, lowest coefficient positive);
 /// `None` if intermediate coefficients overflow i128.
 pub(crate) fn alexander(d: &Diagram) -> Option<Laurent> {
@@ -179,6 +342,13 @@ pub(crate) fn alexander(d: &Diagram) -> Option<Laurent> {
     let n = m.len();
     if n <= 1 {
         return Some(Laurent::one());
+    }
+    if n <= MODULAR_MAX_CROSSINGS {
+        let minor: Vec<Vec<[i64; 2]>> = m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
+        let det = modular_det_poly(&minor);
+        let coeffs: Option<Vec<i64>> = det.iter().map(|&c| i64::try_from(c).ok()).collect();
+        let p = Laurent::new(0, coeffs?);
+        return (!p.is_zero()).then(|| p.alexander_normal());
     }
     let minor: Vec<Vec<P>> = m[..n - 1]
         .iter()
@@ -191,4 +361,40 @@ pub(crate) fn alexander(d: &Diagram) -> Option<Laurent> {
         return None;
     }
     Some(p.alexander_normal())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modular_and_bareiss_determinants_agree() {
+        // A 5×5 matrix of linear polynomials with mixed signs.
+        let m: Vec<Vec<[i64; 2]>> = (0..5)
+            .map(|i| (0..5).map(|j| [((i * 7 + j * 3) % 5) as i64 - 2, ((i + 2 * j) % 3) as i64 - 1]).collect())
+            .collect();
+        let poly: Vec<Vec<P>> =
+            m.iter().map(|r| r.iter().map(|e| trim(vec![e[0] as i128, e[1] as i128])).collect()).collect();
+        assert_eq!(Some(modular_det_poly(&m)), det_poly(poly));
+        // Large enough to need both primes: the Bareiss route must agree.
+        // An Alexander-matrix-shaped minor: under-arcs x → x+1, over-arc 7x+3 (mod 31),
+        // mixed signs; last row and column dropped.
+        let mut full = vec![vec![[0i64; 2]; 31]; 31];
+        for (x, row) in full.iter_mut().enumerate() {
+            let (k, i, j) = ((7 * x + 3) % 31, x, (x + 1) % 31);
+            let (ti, tj) = if x % 3 == 0 { ([-1, 0], [0, 1]) } else { ([0, 1], [-1, 0]) };
+            row[k][0] += 1;
+            row[k][1] -= 1;
+            row[i][0] += ti[0];
+            row[i][1] += ti[1];
+            row[j][0] += tj[0];
+            row[j][1] += tj[1];
+        }
+        let big: Vec<Vec<[i64; 2]>> = full[..30].iter().map(|r| r[..30].to_vec()).collect();
+        let poly: Vec<Vec<P>> =
+            big.iter().map(|r| r.iter().map(|e| trim(vec![e[0] as i128, e[1] as i128])).collect()).collect();
+        let exact = det_poly(poly).expect("no overflow at this size");
+        assert!(exact.len() > 20, "a non-trivial determinant");
+        assert_eq!(modular_det_poly(&big), exact);
+    }
 }

@@ -219,6 +219,10 @@ impl Reducer {
                             self.insert(a);
                         }
                     }
+                    // Skip c: removing every other vertex per pass keeps triangles about as
+                    // long as the current edges (no long fans), so grid queries stay local.
+                    v = self.next[c as usize];
+                    continue;
                 }
                 v = c;
             }

@@ -111,6 +111,9 @@ const SEED: u64 = 0x6b6e_6f74_666c_6f77;
 const MAX_PROJECTIONS: usize = 32;
 /// Above this many crossings a few more projections are tried, keeping the smallest diagram.
 const RETRY_ABOVE_CROSSINGS: usize = 12;
+/// How many generic projections are compared for such diagrams (each costs O(m²) on the m
+/// vertices left by KMT, small next to the invariants it saves).
+const EXTRA_PROJECTIONS: usize = 10;
 const HULL_DIRECTIONS: usize = 64;
 
 /// Streaming analyser: holds reusable work buffers between conformations. Deterministic: the
@@ -277,7 +280,7 @@ fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
             best = Some(d);
         }
         let n = best.as_ref().unwrap().crossings();
-        if n <= RETRY_ABOVE_CROSSINGS || valid >= 4 {
+        if n <= RETRY_ABOVE_CROSSINGS || valid >= EXTRA_PROJECTIONS {
             break;
         }
     }
@@ -312,4 +315,26 @@ pub fn diagram_invariants(d: &Diagram) -> Option<(Laurent, Laurent)> {
 /// Signature of the knot of a diagram (Gordon–Litherland).
 pub fn diagram_signature(d: &Diagram) -> i32 {
     signature::signature(d)
+}
+
+impl KnotAnalyzer {
+    /// (ring points, KMT-reduced points, crossings of the first projection before and after
+    /// simplification) of an open chain closed with the analyser's closure; for diagnostics.
+    pub fn debug_stats(&mut self, chain: &[[f64; 3]]) -> (usize, usize, usize, usize) {
+        let mut ring = Vec::new();
+        close_chain(chain, self.options.closure, &self.dirs, &mut ring);
+        let mut reduced = Vec::new();
+        self.reducer.reduce(&ring, &mut reduced);
+        let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+        let frame = random_rotation(&mut rng);
+        let d = project(&reduced, &frame).unwrap_or_default();
+        let mut s = d.clone();
+        s.simplify();
+        (ring.len(), reduced.len(), d.crossings(), s.crossings())
+    }
+}
+
+/// Alexander polynomial of a diagram (normalised), `None` on overflow.
+pub fn diagram_alexander(d: &Diagram) -> Option<Laurent> {
+    alexander::alexander(d)
 }
