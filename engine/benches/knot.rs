@@ -13,14 +13,14 @@ use std::time::Duration;
 /// radius scales like the chain's extent in a flow-compacted fiber.
 fn fiber_like(n: usize, seed: u64) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let radius = 1.2 * (n as f64).powf(0.45);
+    let radius = 1.5 * (n as f64).sqrt();
     let mut p = [0.0f64; 3];
     let mut t = [1.0f64, 0.0, 0.0];
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
         out.push(p);
-        for c in 0..3 {
-            t[c] += 0.3 * rng.gen_range(-1.0..1.0);
+        for tc in t.iter_mut() {
+            *tc += 0.3 * rng.gen_range(-1.0..1.0);
         }
         let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
         if r > radius {
@@ -39,12 +39,18 @@ fn fiber_like(n: usize, seed: u64) -> Vec<[f64; 3]> {
 
 /// The first seeded fiber-like chain that is unknotted (`want_knot` false) or knotted.
 fn pick(n: usize, want_knot: bool) -> (Vec<[f64; 3]>, String) {
-    let mut a = KnotAnalyzer::new(KnotOptions { closure: Closure::MinimallyInterfering, locate: false });
+    let mut a = KnotAnalyzer::new(KnotOptions {
+        closure: Closure::MinimallyInterfering,
+        locate: false,
+    });
     for seed in 0..10_000 {
         let c = fiber_like(n, seed);
         let r = a.analyze_open(&c).expect("valid chain");
         if r.is_knotted() == want_knot && (!want_knot || r.candidates.len() == 1) {
-            return (c, format!("seed {seed}: {} ({} crossings)", r.knot, r.crossings));
+            return (
+                c,
+                format!("seed {seed}: {} ({} crossings)", r.knot, r.crossings),
+            );
         }
     }
     panic!("no chain of the wanted kind among 10000 seeds");
@@ -52,17 +58,30 @@ fn pick(n: usize, want_knot: bool) -> (Vec<[f64; 3]>, String) {
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("knot");
-    group.measurement_time(Duration::from_secs(4)).warm_up_time(Duration::from_secs(1)).sample_size(20);
+    group
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_secs(1))
+        .sample_size(20);
     for n in [256usize, 1536] {
         for knotted in [false, true] {
             let (chain, what) = pick(n, knotted);
-            eprintln!("N = {n}, {}: {what}", if knotted { "knotted" } else { "unknotted" });
+            eprintln!(
+                "N = {n}, {}: {what}",
+                if knotted { "knotted" } else { "unknotted" }
+            );
             for locate in [false, true] {
-                let mut a = KnotAnalyzer::new(KnotOptions { closure: Closure::MinimallyInterfering, locate });
+                let mut a = KnotAnalyzer::new(KnotOptions {
+                    closure: Closure::MinimallyInterfering,
+                    locate,
+                });
                 let label = format!(
                     "{}/{}",
                     if knotted { "knotted" } else { "unknotted" },
-                    if locate { "identify+locate" } else { "identify" }
+                    if locate {
+                        "identify+locate"
+                    } else {
+                        "identify"
+                    }
                 );
                 group.bench_with_input(BenchmarkId::new(label, n), &chain, |b, chain| {
                     b.iter(|| a.analyze_open(chain).unwrap())

@@ -6,7 +6,10 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 
 fn analyzer() -> KnotAnalyzer {
-    KnotAnalyzer::new(KnotOptions { closure: Closure::MinimallyInterfering, locate: false })
+    KnotAnalyzer::new(KnotOptions {
+        closure: Closure::MinimallyInterfering,
+        locate: false,
+    })
 }
 
 /// Builds `name` from its braid word (both chiralities) and checks the identification.
@@ -15,11 +18,19 @@ fn check_knot(a: &mut KnotAnalyzer, name: &str, seed: u64) {
     for mirrored in [false, true] {
         let n = 40 * e.crossings as usize + (seed % 97) as usize;
         let curve = knot_curve(&e.braid, mirrored, n, 0.03, seed);
-        let r = a.analyze_ring(&curve).unwrap_or_else(|err| panic!("{name}: {err}"));
+        let r = a
+            .analyze_ring(&curve)
+            .unwrap_or_else(|err| panic!("{name}: {err}"));
         let sign = if mirrored { "-" } else { "+" };
-        let signed = if e.chiral { format!("{sign}{name}") } else { name.to_string() };
+        let signed = if e.chiral {
+            format!("{sign}{name}")
+        } else {
+            name.to_string()
+        };
         assert!(
-            r.candidates.iter().any(|c| c == &signed || (c == name && r.chirality.is_none())),
+            r.candidates
+                .iter()
+                .any(|c| c == &signed || (c == name && r.chirality.is_none())),
             "{signed}: got {} with candidates {:?}",
             r.knot,
             r.candidates
@@ -30,18 +41,29 @@ fn check_knot(a: &mut KnotAnalyzer, name: &str, seed: u64) {
             if sees {
                 let want = if mirrored { -1 } else { 1 };
                 let m = r.candidates.iter().position(|c| c == &signed).unwrap();
-                assert!(m == 0 || r.chirality == Some(want) || r.candidates.len() > 1, "{signed}: {r:?}");
+                assert!(
+                    m == 0 || r.chirality == Some(want) || r.candidates.len() > 1,
+                    "{signed}: {r:?}"
+                );
                 if r.candidates.len() == 1 {
                     assert_eq!(r.chirality, Some(want), "{signed}");
                 }
             } else {
-                assert!(r.chirality.is_none(), "{name}: chirality cannot be seen, got {:?}", r.chirality);
+                assert!(
+                    r.chirality.is_none(),
+                    "{name}: chirality cannot be seen, got {:?}",
+                    r.chirality
+                );
             }
         } else {
             assert_eq!(r.chirality, Some(0), "{name} is amphichiral");
         }
         if r.candidates.len() == 1 {
-            let want = if e.chiral && r.chirality.is_some() { &signed } else { name };
+            let want = if e.chiral && r.chirality.is_some() {
+                &signed
+            } else {
+                name
+            };
             assert_eq!(r.knot, *want);
         }
     }
@@ -51,21 +73,38 @@ fn check_knot(a: &mut KnotAnalyzer, name: &str, seed: u64) {
 fn every_prime_knot_up_to_10_crossings_is_identified_in_both_chiralities() {
     let mut a = analyzer();
     let mut ties = Vec::new();
-    for (k, e) in table().entries.iter().filter(|e| e.is_prime() && e.crossings <= 10).enumerate() {
+    for (k, e) in table()
+        .entries
+        .iter()
+        .filter(|e| e.is_prime() && e.crossings <= 10)
+        .enumerate()
+    {
         check_knot(&mut a, &e.name, 1000 + k as u64);
         let small = table().lookup(&e.alexander, &e.jones, e.signature);
-        if small.iter().filter(|m| table().entries[m.index].crossings <= 10).count() > 1 {
+        if small
+            .iter()
+            .filter(|m| table().entries[m.index].crossings <= 10)
+            .count()
+            > 1
+        {
             ties.push(e.name.as_str());
         }
     }
     // Within 10 crossings only the documented groups tie (9_12 with the composite 4_1#5_2).
-    assert_eq!(ties, ["8_8", "8_16", "9_12", "10_25", "10_40", "10_56", "10_103", "10_129", "10_156"]);
+    assert_eq!(
+        ties,
+        ["8_8", "8_16", "9_12", "10_25", "10_40", "10_56", "10_103", "10_129", "10_156"]
+    );
 }
 
 #[test]
 fn seeded_sample_of_60_knots_with_11_and_12_crossings() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2011);
-    let big: Vec<_> = table().entries.iter().filter(|e| e.is_prime() && e.crossings >= 11).collect();
+    let big: Vec<_> = table()
+        .entries
+        .iter()
+        .filter(|e| e.is_prime() && e.crossings >= 11)
+        .collect();
     let mut a = analyzer();
     for (k, e) in big.choose_multiple(&mut rng, 60).enumerate() {
         check_knot(&mut a, &e.name, 5000 + k as u64);
@@ -110,16 +149,27 @@ fn torus_knot_5_1_and_10_132_are_told_apart() {
     assert_eq!(b.candidates, ["+10_132"]);
 }
 
+/// A map applied to a whole curve.
+type Transform = dyn Fn(&[[f64; 3]]) -> Vec<[f64; 3]>;
+
 fn transform(pts: &[[f64; 3]], rot: [[f64; 3]; 3], scale: f64, shift: [f64; 3]) -> Vec<[f64; 3]> {
     pts.iter()
-        .map(|p| std::array::from_fn(|r| scale * (rot[r][0] * p[0] + rot[r][1] * p[1] + rot[r][2] * p[2]) + shift[r]))
+        .map(|p| {
+            std::array::from_fn(|r| {
+                scale * (rot[r][0] * p[0] + rot[r][1] * p[1] + rot[r][2] * p[2]) + shift[r]
+            })
+        })
         .collect()
 }
 
 #[test]
 fn identification_is_invariant_under_rigid_motions_scaling_and_reversal() {
     let (c, s) = (0.6f64.cos(), 0.6f64.sin());
-    let rot = [[c, -s, 0.0], [s * 0.8, c * 0.8, 0.6], [-s * 0.6, -c * 0.6, 0.8]];
+    let rot = [
+        [c, -s, 0.0],
+        [s * 0.8, c * 0.8, 0.6],
+        [-s * 0.6, -c * 0.6, 0.8],
+    ];
     let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     for name in ["3_1", "5_2", "7_4", "8_19", "9_42", "10_132"] {
         let e = table().get(name).unwrap();
@@ -129,18 +179,38 @@ fn identification_is_invariant_under_rigid_motions_scaling_and_reversal() {
         let base_ring = analyzer().analyze_ring(&ring).unwrap();
         let base_open = analyzer().analyze_open(open).unwrap();
         assert_eq!(base_open.knot, base_ring.knot, "{name}");
-        let variants: Vec<(&str, Box<dyn Fn(&[[f64; 3]]) -> Vec<[f64; 3]>>)> = vec![
-            ("rotated", Box::new(move |p| transform(p, rot, 1.0, [0.0; 3]))),
-            ("translated", Box::new(move |p| transform(p, id, 1.0, [1e3, -2e2, 5.0]))),
-            ("scaled up", Box::new(move |p| transform(p, id, 1e4, [0.0; 3]))),
-            ("scaled down", Box::new(move |p| transform(p, id, 1e-4, [0.0; 3]))),
+        let variants: Vec<(&str, Box<Transform>)> = vec![
+            (
+                "rotated",
+                Box::new(move |p| transform(p, rot, 1.0, [0.0; 3])),
+            ),
+            (
+                "translated",
+                Box::new(move |p| transform(p, id, 1.0, [1e3, -2e2, 5.0])),
+            ),
+            (
+                "scaled up",
+                Box::new(move |p| transform(p, id, 1e4, [0.0; 3])),
+            ),
+            (
+                "scaled down",
+                Box::new(move |p| transform(p, id, 1e-4, [0.0; 3])),
+            ),
             ("reversed", Box::new(|p| p.iter().rev().copied().collect())),
         ];
         for (what, f) in &variants {
             let r = analyzer().analyze_ring(&f(&ring)).unwrap();
-            assert_eq!((&r.knot, &r.candidates), (&base_ring.knot, &base_ring.candidates), "{name} {what} ring");
+            assert_eq!(
+                (&r.knot, &r.candidates),
+                (&base_ring.knot, &base_ring.candidates),
+                "{name} {what} ring"
+            );
             let o = analyzer().analyze_open(&f(open)).unwrap();
-            assert_eq!((&o.knot, &o.candidates), (&base_open.knot, &base_open.candidates), "{name} {what} open");
+            assert_eq!(
+                (&o.knot, &o.candidates),
+                (&base_open.knot, &base_open.candidates),
+                "{name} {what} open"
+            );
         }
     }
 }

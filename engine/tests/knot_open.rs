@@ -42,7 +42,11 @@ fn star_ring(n: usize, seed: u64) -> Vec<[f64; 3]> {
 #[test]
 fn unknotted_random_walks_and_rings_give_the_unknot() {
     for (k, &n) in [4usize, 50, 256, 1000, 2000].iter().enumerate() {
-        for closure in [Closure::MinimallyInterfering, Closure::Direct, Closure::Outside] {
+        for closure in [
+            Closure::MinimallyInterfering,
+            Closure::Direct,
+            Closure::Outside,
+        ] {
             let walk = monotone_walk(n, 7 + k as u64);
             let r = analyzer(closure, true).analyze_open(&walk).unwrap();
             assert_eq!(r.knot, "0_1", "walk of {n} points, {closure:?}");
@@ -50,8 +54,14 @@ fn unknotted_random_walks_and_rings_give_the_unknot() {
         }
         if n >= 50 {
             let ring = star_ring(n, 70 + k as u64);
-            let r = analyzer(Closure::MinimallyInterfering, false).analyze_ring(&ring).unwrap();
-            assert_eq!((r.knot.as_str(), r.alexander.as_slice()), ("0_1", &[1][..]), "ring of {n} points");
+            let r = analyzer(Closure::MinimallyInterfering, false)
+                .analyze_ring(&ring)
+                .unwrap();
+            assert_eq!(
+                (r.knot.as_str(), r.alexander.as_slice()),
+                ("0_1", &[1][..]),
+                "ring of {n} points"
+            );
         }
     }
 }
@@ -66,7 +76,9 @@ fn trefoil_in_straight_chain() -> (Vec<[f64; 3]>, usize, usize) {
         .map(|p| std::array::from_fn(|c| p[c] + rng.gen_range(-0.02..0.02)))
         .collect();
     let r2 = |p: &[f64; 3]| p[0] * p[0] + p[1] * p[1];
-    let cut = (0..knot.len()).max_by(|&a, &b| r2(&knot[a]).total_cmp(&r2(&knot[b]))).unwrap();
+    let cut = (0..knot.len())
+        .max_by(|&a, &b| r2(&knot[a]).total_cmp(&r2(&knot[b])))
+        .unwrap();
     // Rotate about z so that the cut point lies on +x; the curve runs counter-clockwise there.
     let phi = knot[cut][1].atan2(knot[cut][0]);
     let (c, s) = (phi.cos(), phi.sin());
@@ -79,13 +91,21 @@ fn trefoil_in_straight_chain() -> (Vec<[f64; 3]>, usize, usize) {
     let tail_in: Vec<[f64; 3]> = (0..200)
         .map(|k| {
             let f = k as f64 / 200.0;
-            [x0 + f * (first[0] - x0), 60.0 + f * (first[1] - 60.0), f * first[2]]
+            [
+                x0 + f * (first[0] - x0),
+                60.0 + f * (first[1] - 60.0),
+                f * first[2],
+            ]
         })
         .collect();
     let tail_out: Vec<[f64; 3]> = (1..=200)
         .map(|k| {
             let f = k as f64 / 200.0;
-            [last[0] + f * (x0 - last[0]), last[1] + f * (-60.0 - last[1]), last[2] * (1.0 - f)]
+            [
+                last[0] + f * (x0 - last[0]),
+                last[1] + f * (-60.0 - last[1]),
+                last[2] * (1.0 - f),
+            ]
         })
         .collect();
     let start = tail_in.len();
@@ -98,13 +118,23 @@ fn trefoil_in_straight_chain() -> (Vec<[f64; 3]>, usize, usize) {
 fn trefoil_in_a_long_straight_chain_is_localised() {
     let (chain, k_start, k_end) = trefoil_in_straight_chain();
     let knot_len = k_end - k_start;
-    for closure in [Closure::MinimallyInterfering, Closure::Direct, Closure::Outside] {
+    for closure in [
+        Closure::MinimallyInterfering,
+        Closure::Direct,
+        Closure::Outside,
+    ] {
         let r = analyzer(closure, true).analyze_open(&chain).unwrap();
         assert_eq!(r.knot, "+3_1", "{closure:?}");
         let p = r.portion.expect("a knotted chain has a knotted portion");
         // Inside the knot (give or take a few points) and a good part of it.
-        assert!(p.start + 5 >= k_start && p.end <= k_end + 5, "{closure:?}: {p:?} vs knot {k_start}..{k_end}");
-        assert!(p.end - p.start >= knot_len / 3, "{closure:?}: {p:?} is too short to hold a trefoil");
+        assert!(
+            p.start + 5 >= k_start && p.end <= k_end + 5,
+            "{closure:?}: {p:?} vs knot {k_start}..{k_end}"
+        );
+        assert!(
+            p.end - p.start >= knot_len / 3,
+            "{closure:?}: {p:?} is too short to hold a trefoil"
+        );
         eprintln!("{closure:?}: portion {p:?}, knot {k_start}..{k_end}");
         let expected_length = engine::knot::arc_length(&chain, p.start, p.end);
         assert!((p.length - expected_length).abs() < 1e-9);
@@ -113,7 +143,9 @@ fn trefoil_in_a_long_straight_chain_is_localised() {
         let again = analyzer(closure, false).analyze_open(sub).unwrap();
         assert_eq!(again.knot, "+3_1");
     }
-    let ring = analyzer(Closure::MinimallyInterfering, false).analyze_ring(&chain).unwrap();
+    let ring = analyzer(Closure::MinimallyInterfering, false)
+        .analyze_ring(&chain)
+        .unwrap();
     assert_eq!(ring.knot, "+3_1");
 }
 
@@ -139,5 +171,10 @@ fn analysis_is_deterministic_and_history_free() {
     let _ = a.analyze_open(&walk).unwrap();
     let second = a.analyze_open(&chain).unwrap();
     assert_eq!(first, second);
-    assert_eq!(first, analyzer(Closure::MinimallyInterfering, true).analyze_open(&chain).unwrap());
+    assert_eq!(
+        first,
+        analyzer(Closure::MinimallyInterfering, true)
+            .analyze_open(&chain)
+            .unwrap()
+    );
 }

@@ -17,7 +17,11 @@ fn ambiguous_groups(
         if e.crossings == 0 || e.crossings > max_crossings || (!composites && !e.is_prime()) {
             continue;
         }
-        let k = if mirror_aware { key(e, false).min(key(e, true)) } else { key(e, false) };
+        let k = if mirror_aware {
+            key(e, false).min(key(e, true))
+        } else {
+            key(e, false)
+        };
         groups.entry(k).or_default().push(e.name.clone());
     }
     groups.into_values().filter(|g| g.len() > 1).collect()
@@ -54,11 +58,28 @@ fn table_holds_every_prime_knot_with_3_to_12_crossings() {
     assert_eq!(primes.len(), 2977);
     let count = |c: u32| primes.iter().filter(|e| e.crossings == c).count();
     // Rolfsen/Hoste–Thistlethwaite counts.
-    assert_eq!([3, 4, 5, 6, 7, 8, 9, 10, 11, 12].map(count), [1, 1, 2, 3, 7, 21, 49, 165, 552, 2176]);
+    assert_eq!(
+        [3, 4, 5, 6, 7, 8, 9, 10, 11, 12].map(count),
+        [1, 1, 2, 3, 7, 21, 49, 165, 552, 2176]
+    );
     for e in &primes {
-        assert_eq!(e.alexander.eval_minus_one().unsigned_abs() % 2, 1, "{}: knot determinants are odd", e.name);
-        assert_eq!(e.jones.terms().iter().map(|t| t.1).sum::<i64>(), 1, "{}: V(1) = 1", e.name);
-        assert!(!e.braid.is_empty() && !e.unknotting.is_empty(), "{}", e.name);
+        assert_eq!(
+            e.alexander.eval_minus_one().unsigned_abs() % 2,
+            1,
+            "{}: knot determinants are odd",
+            e.name
+        );
+        assert_eq!(
+            e.jones.terms().iter().map(|t| t.1).sum::<i64>(),
+            1,
+            "{}: V(1) = 1",
+            e.name
+        );
+        assert!(
+            !e.braid.is_empty() && !e.unknotting.is_empty(),
+            "{}",
+            e.name
+        );
     }
     let tref = t.get("3_1").unwrap();
     assert_eq!(tref.alexander, Laurent::new(0, vec![1, -1, 1]));
@@ -74,7 +95,11 @@ fn composites_multiply_invariants() {
     let square = t.get("3_1#-3_1").unwrap();
     assert_eq!(granny.jones, tref.jones.mul(&tref.jones));
     assert_eq!(square.jones, tref.jones.mul(&tref.jones.mirror()));
-    assert_eq!(square.jones, square.jones.mirror(), "the square knot is amphichiral");
+    assert_eq!(
+        square.jones,
+        square.jones.mirror(),
+        "the square knot is amphichiral"
+    );
     assert_eq!((granny.signature, square.signature), (-4, 0));
     assert!(granny.chiral && !square.chiral);
     assert_eq!(granny.alexander, square.alexander);
@@ -87,22 +112,43 @@ fn alexander_alone_leaves_36_ambiguous_groups_up_to_10_crossings() {
     let groups = ambiguous_groups(10, false, alexander_key, false);
     assert_eq!(groups.len(), 36);
     let with_composites = ambiguous_groups(10, true, alexander_key, false);
-    let g820 = with_composites.iter().find(|g| g.contains(&"8_20".to_string())).unwrap();
-    assert!(g820.contains(&"10_140".to_string()) && g820.contains(&"3_1#3_1".to_string()), "{g820:?}");
+    let g820 = with_composites
+        .iter()
+        .find(|g| g.contains(&"8_20".to_string()))
+        .unwrap();
+    assert!(
+        g820.contains(&"10_140".to_string()) && g820.contains(&"3_1#3_1".to_string()),
+        "{g820:?}"
+    );
 }
 
 #[test]
 fn alexander_and_jones_ambiguities_up_to_10_crossings() {
     // In KnotInfo's fixed chiralities only three pairs are left, as the issue states...
     let fixed = ambiguous_groups(10, false, alexander_jones_key, false);
-    assert_eq!(names(&fixed), ["10_25/10_56", "10_40/10_103", "8_16/10_156"]);
+    assert_eq!(
+        names(&fixed),
+        ["10_25/10_56", "10_40/10_103", "8_16/10_156"]
+    );
     // ...but a curve of unknown handedness also confuses 5_1 with the mirror of 10_132 and 8_8
     // with the mirror of 10_129.
     let either = ambiguous_groups(10, false, alexander_jones_key, true);
-    assert_eq!(names(&either), ["10_25/10_56", "10_40/10_103", "5_1/10_132", "8_16/10_156", "8_8/10_129"]);
+    assert_eq!(
+        names(&either),
+        [
+            "10_25/10_56",
+            "10_40/10_103",
+            "5_1/10_132",
+            "8_16/10_156",
+            "8_8/10_129"
+        ]
+    );
     // The signature separates 5_1 from 10_132; 8_8/10_129 would need HOMFLY-PT.
     let with_sig = ambiguous_groups(10, false, alexander_jones_signature_key, true);
-    assert_eq!(names(&with_sig), ["10_25/10_56", "10_40/10_103", "8_16/10_156", "8_8/10_129"]);
+    assert_eq!(
+        names(&with_sig),
+        ["10_25/10_56", "10_40/10_103", "8_16/10_156", "8_8/10_129"]
+    );
     let with_composites = ambiguous_groups(10, true, alexander_jones_signature_key, true);
     assert_eq!(with_composites.len(), 5);
     assert!(with_composites.contains(&vec!["9_12".to_string(), "4_1#5_2".to_string()]));
@@ -115,5 +161,7 @@ fn ambiguities_up_to_12_crossings() {
     // 6_2 and 12n_25 share HOMFLY-PT, Alexander and Jones but not the signature.
     assert!(!groups.iter().any(|g| g.contains(&"6_2".to_string())));
     let aj = ambiguous_groups(12, true, alexander_jones_key, true);
-    assert!(aj.iter().any(|g| g.contains(&"6_2".to_string()) && g.contains(&"12n_25".to_string())));
+    assert!(aj
+        .iter()
+        .any(|g| g.contains(&"6_2".to_string()) && g.contains(&"12n_25".to_string())));
 }

@@ -39,7 +39,10 @@ pub struct ChainText {
 
 fn parse_point(fields: &[&str], line: usize) -> Result<[f64; 3], String> {
     if fields.len() != 3 {
-        return Err(format!("line {line}: expected `x y z`, found {} field(s)", fields.len()));
+        return Err(format!(
+            "line {line}: expected `x y z`, found {} field(s)",
+            fields.len()
+        ));
     }
     let mut p = [0.0; 3];
     for (k, f) in fields.iter().enumerate() {
@@ -57,10 +60,19 @@ fn parse_point(fields: &[&str], line: usize) -> Result<[f64; 3], String> {
 /// or the next header. `#` starts a comment line. A malformed chain keeps its first error and
 /// the reader goes on with the next chain.
 pub fn parse_chains(text: &str) -> Vec<ChainText> {
-    let lines: Vec<(usize, &str)> = text.lines().enumerate().map(|(k, l)| (k + 1, l.trim())).collect();
+    let lines: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .map(|(k, l)| (k + 1, l.trim()))
+        .collect();
     let mut chains = Vec::new();
     let mut i = 0;
-    let new_chain = |n: usize| ChainText { chain: n, points: Vec::new(), lines: Vec::new(), error: None };
+    let new_chain = |n: usize| ChainText {
+        chain: n,
+        points: Vec::new(),
+        lines: Vec::new(),
+        error: None,
+    };
     while i < lines.len() {
         let (no, line) = lines[i];
         if line.is_empty() || line.starts_with('#') {
@@ -75,7 +87,9 @@ pub fn parse_chains(text: &str) -> Vec<ChainText> {
             let mut got = 0;
             while got < n {
                 let Some(&(lno, l)) = lines.get(i) else {
-                    c.error.get_or_insert(format!("line {no}: header announces {n} points, the file ends after {got}"));
+                    c.error.get_or_insert(format!(
+                        "line {no}: header announces {n} points, the file ends after {got}"
+                    ));
                     break;
                 };
                 i += 1;
@@ -140,8 +154,16 @@ fn describe(err: &KnotError, lines: &[usize]) -> String {
     match err {
         KnotError::NotFinite(k) => format!("line {}: point {} is not finite", line(*k), k + 1),
         KnotError::CoincidentPoints(k) => {
-            let next = if k + 1 < lines.len() { line(k + 1) } else { line(0) };
-            format!("lines {} and {}: consecutive points coincide", line(*k), next)
+            let next = if k + 1 < lines.len() {
+                line(k + 1)
+            } else {
+                line(0)
+            };
+            format!(
+                "lines {} and {}: consecutive points coincide",
+                line(*k),
+                next
+            )
         }
         other => other.to_string(),
     }
@@ -157,7 +179,8 @@ fn jones_exponent(twice: i32) -> serde_json::Value {
 
 fn jones_text(r: &KnotReport) -> String {
     if r.jones.iter().all(|(e, _)| e % 2 == 0) {
-        Laurent::from_terms(&r.jones.iter().map(|&(e, c)| (e / 2, c)).collect::<Vec<_>>()).to_string()
+        Laurent::from_terms(&r.jones.iter().map(|&(e, c)| (e / 2, c)).collect::<Vec<_>>())
+            .to_string()
     } else {
         format!("{:?} (t^(e/2), c)", r.jones)
     }
@@ -198,7 +221,10 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
         r.signature,
     );
     if let Some(p) = &r.portion {
-        s.push_str(&format!("  knotted portion: points {}..={} (0-based), arc length {:.6}\n", p.start, p.end, p.length));
+        s.push_str(&format!(
+            "  knotted portion: points {}..={} (0-based), arc length {:.6}\n",
+            p.start, p.end, p.length
+        ));
     }
     s
 }
@@ -217,7 +243,11 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
     let text = match std::fs::read_to_string(&args.file) {
         Ok(t) => t,
         Err(e) => {
-            let _ = writeln!(err, "runner knots: cannot read {}: {e}", args.file.display());
+            let _ = writeln!(
+                err,
+                "runner knots: cannot read {}: {e}",
+                args.file.display()
+            );
             return 1;
         }
     };
@@ -226,19 +256,30 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
         let _ = writeln!(err, "runner knots: {} holds no chain", args.file.display());
         return 1;
     }
-    let mut analyzer = KnotAnalyzer::new(KnotOptions { closure, locate: args.locate && !args.ring });
+    let mut analyzer = KnotAnalyzer::new(KnotOptions {
+        closure,
+        locate: args.locate && !args.ring,
+    });
     let mut failed = 0;
     for c in &chains {
         let result = match &c.error {
             Some(e) => Err(e.clone()),
             None => {
-                let r = if args.ring { analyzer.analyze_ring(&c.points) } else { analyzer.analyze_open(&c.points) };
+                let r = if args.ring {
+                    analyzer.analyze_ring(&c.points)
+                } else {
+                    analyzer.analyze_open(&c.points)
+                };
                 r.map_err(|e| describe(&e, &c.lines))
             }
         };
         match result {
             Ok(r) => {
-                let line = if args.json { json_line(c.chain, c.points.len(), &r) + "\n" } else { text_block(c.chain, c.points.len(), &r) };
+                let line = if args.json {
+                    json_line(c.chain, c.points.len(), &r) + "\n"
+                } else {
+                    text_block(c.chain, c.points.len(), &r)
+                };
                 let _ = out.write_all(line.as_bytes());
             }
             Err(e) => {
@@ -277,7 +318,9 @@ mod tests {
 
     fn trefoil_text() -> String {
         let ring = engine::knot::knot_curve(&[1, 1, 1], false, 120, 0.02, 5);
-        ring.iter().map(|p| format!("{} {} {}\n", p[0], p[1], p[2])).collect()
+        ring.iter()
+            .map(|p| format!("{} {} {}\n", p[0], p[1], p[2]))
+            .collect()
     }
 
     #[test]
@@ -293,21 +336,40 @@ mod tests {
         let code = run_to(&args(path.clone(), &["ring", "json"]), &mut out, &mut err);
         assert_eq!(code, 1);
         let out = String::from_utf8(out).unwrap();
-        let rows: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        let rows: Vec<serde_json::Value> = out
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
         assert_eq!(rows.len(), 3);
         assert_eq!(rows[0]["knot"], "+3_1");
         assert_eq!(rows[0]["n_points"], 120);
         assert_eq!(rows[0]["alexander"], serde_json::json!([1, -1, 1]));
-        assert_eq!(rows[0]["jones"], serde_json::json!([[1, 1], [3, 1], [4, -1]]));
+        assert_eq!(
+            rows[0]["jones"],
+            serde_json::json!([[1, 1], [3, 1], [4, -1]])
+        );
         assert_eq!(rows[0]["chirality"], 1);
-        for key in ["chain", "n_points", "knot", "candidates", "chirality", "alexander", "jones", "start", "end"] {
+        for key in [
+            "chain",
+            "n_points",
+            "knot",
+            "candidates",
+            "chirality",
+            "alexander",
+            "jones",
+            "start",
+            "end",
+        ] {
             assert!(rows[0].get(key).is_some(), "missing {key}");
             assert!(rows[2].get(key).is_some(), "missing {key}");
         }
         assert_eq!(rows[1]["chain"], 2);
         assert_eq!(rows[2]["knot"], "0_1");
         let err = String::from_utf8(err).unwrap();
-        assert!(err.contains("chain 2: line 125: `nan` is not a finite number"), "{err}");
+        assert!(
+            err.contains("chain 2: line 125: `nan` is not a finite number"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -318,8 +380,14 @@ mod tests {
         let (mut out, mut err) = (Vec::new(), Vec::new());
         assert_eq!(run_to(&args(path, &[]), &mut out, &mut err), 1);
         let err = String::from_utf8(err).unwrap();
-        assert!(err.contains("chain 1: lines 2 and 3: consecutive points coincide"), "{err}");
-        assert!(err.contains("chain 2: line 8: expected `x y z`, found 2 field(s)"), "{err}");
+        assert!(
+            err.contains("chain 1: lines 2 and 3: consecutive points coincide"),
+            "{err}"
+        );
+        assert!(
+            err.contains("chain 2: line 8: expected `x y z`, found 2 field(s)"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -328,22 +396,35 @@ mod tests {
         let path = dir.path().join("open.txt");
         std::fs::write(&path, trefoil_text()).unwrap();
         let (mut out, mut err) = (Vec::new(), Vec::new());
-        assert_eq!(run_to(&args(path.clone(), &["locate"]), &mut out, &mut err), 0, "{}", String::from_utf8_lossy(&err));
+        assert_eq!(
+            run_to(&args(path.clone(), &["locate"]), &mut out, &mut err),
+            0,
+            "{}",
+            String::from_utf8_lossy(&err)
+        );
         let out = String::from_utf8(out).unwrap();
         assert!(out.starts_with("chain 1 (120 points): +3_1\n"), "{out}");
-        assert!(out.contains("alexander: 1 - t + t^2") && out.contains("jones: t + t^3 - t^4"), "{out}");
+        assert!(
+            out.contains("alexander: 1 - t + t^2") && out.contains("jones: t + t^3 - t^4"),
+            "{out}"
+        );
         assert!(out.contains("knotted portion: points"), "{out}");
         let mut bad = args(path, &[]);
         bad.closure = "nearest".into();
         let mut err = Vec::new();
         assert_eq!(run_to(&bad, &mut Vec::new(), &mut err), 2);
-        assert!(String::from_utf8(err).unwrap().contains("--closure `nearest` is unknown"));
+        assert!(String::from_utf8(err)
+            .unwrap()
+            .contains("--closure `nearest` is unknown"));
     }
 
     #[test]
     fn truncated_kymoknot_chain_is_an_error() {
         let chains = parse_chains("5\n0 0 0\n1 0 0\n");
         assert_eq!(chains.len(), 1);
-        assert_eq!(chains[0].error.as_deref(), Some("line 1: header announces 5 points, the file ends after 2"));
+        assert_eq!(
+            chains[0].error.as_deref(),
+            Some("line 1: header announces 5 points, the file ends after 2")
+        );
     }
 }

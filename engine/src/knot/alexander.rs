@@ -16,11 +16,11 @@ pub(crate) fn alexander_matrix(d: &Diagram) -> Vec<Vec<[i64; 2]>> {
     // Arc of edge p (edge p leaves position p); a new arc starts at each under-passage.
     let mut arc = vec![0usize; l];
     let mut cur = 0usize;
-    for p in 0..l {
-        if !d.seq[p].1 {
+    for (a, &(_, over)) in arc.iter_mut().zip(&d.seq) {
+        if !over {
             cur += 1;
         }
-        arc[p] = if cur == 0 { n - 1 } else { cur - 1 };
+        *a = if cur == 0 { n - 1 } else { cur - 1 };
     }
     let mut m = vec![vec![[0i64; 2]; n]; n];
     for (x, &[pu, po]) in d.positions().iter().enumerate() {
@@ -69,7 +69,11 @@ fn mul(a: &P, b: &P) -> Option<P> {
 fn sub(a: &P, b: &P) -> Option<P> {
     let mut c = vec![0i128; a.len().max(b.len())];
     for (k, v) in c.iter_mut().enumerate() {
-        *v = a.get(k).copied().unwrap_or(0).checked_sub(b.get(k).copied().unwrap_or(0))?;
+        *v = a
+            .get(k)
+            .copied()
+            .unwrap_or(0)
+            .checked_sub(b.get(k).copied().unwrap_or(0))?;
     }
     Some(trim(c))
 }
@@ -113,7 +117,9 @@ fn det_poly(mut m: Vec<Vec<P>>) -> Option<P> {
     let mut negate = false;
     for k in 0..n - 1 {
         if m[k][k].is_empty() {
-            let Some(r) = (k + 1..n).find(|&r| !m[r][k].is_empty()) else { return Some(Vec::new()) };
+            let Some(r) = (k + 1..n).find(|&r| !m[r][k].is_empty()) else {
+                return Some(Vec::new());
+            };
             m.swap(k, r);
             negate = !negate;
         }
@@ -153,7 +159,9 @@ fn det_int(mut m: Vec<Vec<i128>>) -> Option<i128> {
         }
         for i in k + 1..n {
             for j in k + 1..n {
-                let num = m[i][j].checked_mul(m[k][k])?.checked_sub(m[i][k].checked_mul(m[k][j])?)?;
+                let num = m[i][j]
+                    .checked_mul(m[k][k])?
+                    .checked_sub(m[i][k].checked_mul(m[k][j])?)?;
                 m[i][j] = num / prev;
             }
             m[i][k] = 0;
@@ -171,8 +179,10 @@ pub(crate) fn determinant(d: &Diagram) -> Option<u64> {
     if n <= 1 {
         return Some(1);
     }
-    let minor: Vec<Vec<i128>> =
-        m[..n - 1].iter().map(|row| row[..n - 1].iter().map(|e| (e[0] - e[1]) as i128).collect()).collect();
+    let minor: Vec<Vec<i128>> = m[..n - 1]
+        .iter()
+        .map(|row| row[..n - 1].iter().map(|e| (e[0] - e[1]) as i128).collect())
+        .collect();
     det_int(minor).and_then(|v| u64::try_from(v.unsigned_abs()).ok())
 }
 
@@ -233,7 +243,9 @@ fn invmod(a: u64, p: u64) -> u64 {
 fn det_mod(m: &mut [u64], n: usize, p: u64) -> u64 {
     let mut det = 1u64;
     for k in 0..n {
-        let Some(r) = (k..n).find(|&r| m[r * n + k] != 0) else { return 0 };
+        let Some(r) = (k..n).find(|&r| m[r * n + k] != 0) else {
+            return 0;
+        };
         if r != k {
             for j in 0..n {
                 m.swap(k * n + j, r * n + j);
@@ -297,7 +309,8 @@ fn det_poly_mod(m: &[Vec<[i64; 2]>], p: u64) -> Vec<u64> {
         .map(|t| {
             for (i, row) in m.iter().enumerate() {
                 for (j, e) in row.iter().enumerate() {
-                    flat[i * n + j] = (e[0] as i128 + e[1] as i128 * t).rem_euclid(p as i128) as u64;
+                    flat[i * n + j] =
+                        (e[0] as i128 + e[1] as i128 * t).rem_euclid(p as i128) as u64;
                 }
             }
             det_mod(&mut flat, n, p)
@@ -319,7 +332,11 @@ fn modular_det_poly(m: &[Vec<[i64; 2]>]) -> Vec<i128> {
     let c61 = det_poly_mod(m, P61);
     // Hadamard: |coefficients| <= 4^n; one prime is enough while 2·4^n < P61.
     if 2 * m.len() + 1 < 61 {
-        return trim(c61.iter().map(|&x| symmetric(x as u128, P61 as u128)).collect());
+        return trim(
+            c61.iter()
+                .map(|&x| symmetric(x as u128, P61 as u128))
+                .collect(),
+        );
     }
     let c31 = det_poly_mod(m, P31);
     let inv = invmod(P61 % P31, P31);
@@ -344,7 +361,8 @@ pub(crate) fn alexander(d: &Diagram) -> Option<Laurent> {
         return Some(Laurent::one());
     }
     if n <= MODULAR_MAX_CROSSINGS {
-        let minor: Vec<Vec<[i64; 2]>> = m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
+        let minor: Vec<Vec<[i64; 2]>> =
+            m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
         let det = modular_det_poly(&minor);
         let coeffs: Option<Vec<i64>> = det.iter().map(|&c| i64::try_from(c).ok()).collect();
         let p = Laurent::new(0, coeffs?);
@@ -352,7 +370,12 @@ pub(crate) fn alexander(d: &Diagram) -> Option<Laurent> {
     }
     let minor: Vec<Vec<P>> = m[..n - 1]
         .iter()
-        .map(|row| row[..n - 1].iter().map(|e| trim(vec![e[0] as i128, e[1] as i128])).collect())
+        .map(|row| {
+            row[..n - 1]
+                .iter()
+                .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
+                .collect()
+        })
         .collect();
     let det = det_poly(minor)?;
     let coeffs: Option<Vec<i64>> = det.iter().map(|&c| i64::try_from(c).ok()).collect();
@@ -371,10 +394,25 @@ mod tests {
     fn modular_and_bareiss_determinants_agree() {
         // A 5×5 matrix of linear polynomials with mixed signs.
         let m: Vec<Vec<[i64; 2]>> = (0..5)
-            .map(|i| (0..5).map(|j| [((i * 7 + j * 3) % 5) as i64 - 2, ((i + 2 * j) % 3) as i64 - 1]).collect())
+            .map(|i| {
+                (0..5)
+                    .map(|j| {
+                        [
+                            ((i * 7 + j * 3) % 5) as i64 - 2,
+                            ((i + 2 * j) % 3) as i64 - 1,
+                        ]
+                    })
+                    .collect()
+            })
             .collect();
-        let poly: Vec<Vec<P>> =
-            m.iter().map(|r| r.iter().map(|e| trim(vec![e[0] as i128, e[1] as i128])).collect()).collect();
+        let poly: Vec<Vec<P>> = m
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
+                    .collect()
+            })
+            .collect();
         assert_eq!(Some(modular_det_poly(&m)), det_poly(poly));
         // Large enough to need both primes: the Bareiss route must agree.
         // An Alexander-matrix-shaped minor: under-arcs x → x+1, over-arc 7x+3 (mod 31),
@@ -382,7 +420,11 @@ mod tests {
         let mut full = vec![vec![[0i64; 2]; 31]; 31];
         for (x, row) in full.iter_mut().enumerate() {
             let (k, i, j) = ((7 * x + 3) % 31, x, (x + 1) % 31);
-            let (ti, tj) = if x % 3 == 0 { ([-1, 0], [0, 1]) } else { ([0, 1], [-1, 0]) };
+            let (ti, tj) = if x % 3 == 0 {
+                ([-1, 0], [0, 1])
+            } else {
+                ([0, 1], [-1, 0])
+            };
             row[k][0] += 1;
             row[k][1] -= 1;
             row[i][0] += ti[0];
@@ -391,8 +433,14 @@ mod tests {
             row[j][1] += tj[1];
         }
         let big: Vec<Vec<[i64; 2]>> = full[..30].iter().map(|r| r[..30].to_vec()).collect();
-        let poly: Vec<Vec<P>> =
-            big.iter().map(|r| r.iter().map(|e| trim(vec![e[0] as i128, e[1] as i128])).collect()).collect();
+        let poly: Vec<Vec<P>> = big
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
+                    .collect()
+            })
+            .collect();
         let exact = det_poly(poly).expect("no overflow at this size");
         assert!(exact.len() > 20, "a non-trivial determinant");
         assert_eq!(modular_det_poly(&big), exact);

@@ -7,7 +7,12 @@ use super::geometry::Point;
 /// braid by `2π/len`, swapping two neighbouring strands, one passing above the other.
 /// `samples` points per strand per generator. Panics if the closure is not a knot.
 pub fn braid_closure(word: &[i32], samples: usize) -> Vec<Point> {
-    let strands = word.iter().map(|g| g.unsigned_abs() as usize).max().unwrap_or(0) + 1;
+    let strands = word
+        .iter()
+        .map(|g| g.unsigned_abs() as usize)
+        .max()
+        .unwrap_or(0)
+        + 1;
     let len = word.len().max(1);
     let radius0 = 2.0 * strands as f64;
     let dphi = std::f64::consts::TAU / len as f64;
@@ -34,7 +39,11 @@ pub fn braid_closure(word: &[i32], samples: usize) -> Vec<Point> {
             pos = to;
         }
         if pos == 0 {
-            assert_eq!(pts.len(), strands * len * samples, "braid closure has several components");
+            assert_eq!(
+                pts.len(),
+                strands * len * samples,
+                "braid closure has several components"
+            );
             break;
         }
     }
@@ -79,7 +88,8 @@ pub fn knot_curve(word: &[i32], mirror: bool, n: usize, noise: f64, seed: u64) -
     resample_ring(&c, n)
         .into_iter()
         .map(|p| {
-            let q: Point = std::array::from_fn(|r| rot[r][0] * p[0] + rot[r][1] * p[1] + rot[r][2] * p[2]);
+            let q: Point =
+                std::array::from_fn(|r| rot[r][0] * p[0] + rot[r][1] * p[1] + rot[r][2] * p[2]);
             std::array::from_fn(|r| q[r] + noise * (2.0 * rng.gen::<f64>() - 1.0))
         })
         .collect()

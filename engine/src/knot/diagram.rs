@@ -120,14 +120,28 @@ mod tests {
     fn reidemeister_moves_remove_kinks_and_bigons() {
         // A kink (crossing 0) then a bigon (1 over 2 over, later 2 under 1 under) on an unknot.
         let mut d = Diagram {
-            seq: vec![(0, true), (0, false), (1, true), (2, true), (2, false), (1, false)],
+            seq: vec![
+                (0, true),
+                (0, false),
+                (1, true),
+                (2, true),
+                (2, false),
+                (1, false),
+            ],
             sign: vec![1, 1, -1],
         };
         d.simplify();
         assert_eq!(d.crossings(), 0);
         // The trefoil's alternating code is irreducible.
         let mut t = Diagram {
-            seq: vec![(0, true), (1, false), (2, true), (0, false), (1, true), (2, false)],
+            seq: vec![
+                (0, true),
+                (1, false),
+                (2, true),
+                (0, false),
+                (1, true),
+                (2, false),
+            ],
             sign: vec![1, 1, 1],
         };
         t.simplify();

@@ -15,7 +15,11 @@ pub(crate) fn dot(a: Point, b: Point) -> f64 {
 }
 #[inline]
 pub(crate) fn cross(a: Point, b: Point) -> Point {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 #[inline]
 pub(crate) fn norm(a: Point) -> f64 {
@@ -67,7 +71,11 @@ fn push_arc(out: &mut Vec<Point>, c: Point, radius: f64, from: Point, to: Point)
     // Antipodal ends: go round through a perpendicular direction.
     let mut w = sub(v, [u[0] * cosang, u[1] * cosang, u[2] * cosang]);
     if norm(w) < 1e-6 {
-        let helper = if u[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        let helper = if u[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
         w = cross(u, helper);
         ang = std::f64::consts::PI;
         v = [-u[0], -u[1], -u[2]];
@@ -77,14 +85,23 @@ fn push_arc(out: &mut Vec<Point>, c: Point, radius: f64, from: Point, to: Point)
     let steps = (ang / (std::f64::consts::PI / 6.0)).ceil().max(1.0) as usize;
     for k in 0..=steps {
         let a = ang * k as f64 / steps as f64;
-        let d = [u[0] * a.cos() + w[0] * a.sin(), u[1] * a.cos() + w[1] * a.sin(), u[2] * a.cos() + w[2] * a.sin()];
+        let d = [
+            u[0] * a.cos() + w[0] * a.sin(),
+            u[1] * a.cos() + w[1] * a.sin(),
+            u[2] * a.cos() + w[2] * a.sin(),
+        ];
         out.push(axpy(c, radius, d));
     }
 }
 
 /// Closes an open chain into a ring: the chain's points followed by the closing points
 /// (the last closing point joins back to the first chain point).
-pub(crate) fn close_chain(chain: &[Point], closure: super::Closure, dirs: &[Point], out: &mut Vec<Point>) {
+pub(crate) fn close_chain(
+    chain: &[Point],
+    closure: super::Closure,
+    dirs: &[Point],
+    out: &mut Vec<Point>,
+) {
     out.clear();
     out.extend_from_slice(chain);
     let first = chain[0];
@@ -109,8 +126,15 @@ pub(crate) fn close_chain(chain: &[Point], closure: super::Closure, dirs: &[Poin
         super::Closure::MinimallyInterfering => {
             // Distance of an end to the hull, approximated by the polytope with facet normals
             // `dirs` (an outer approximation of the convex hull), and the exit direction.
-            let support: Vec<f64> =
-                dirs.iter().map(|&d| chain.iter().map(|&p| dot(p, d)).fold(f64::NEG_INFINITY, f64::max)).collect();
+            let support: Vec<f64> = dirs
+                .iter()
+                .map(|&d| {
+                    chain
+                        .iter()
+                        .map(|&p| dot(p, d))
+                        .fold(f64::NEG_INFINITY, f64::max)
+                })
+                .collect();
             let exit = |e: Point| {
                 let mut best = (f64::INFINITY, dirs[0]);
                 for (&d, &h) in dirs.iter().zip(&support) {
@@ -163,12 +187,37 @@ pub(crate) struct Reducer {
     grid_built_at: usize,
     stamp: Vec<u32>,
     stamp_id: u32,
+    /// When non-zero, vertices at multiples of this stride (and the last one) are never removed.
+    protect_stride: usize,
+    /// Triangles swept by the removals, `(removed vertex, a, b, c)`, when recording.
+    record: bool,
+    pub(crate) swept: Vec<(u32, [Point; 3])>,
 }
 
 const GRID_MIN: usize = 96;
 const EPS: f64 = 1e-9;
 
 impl Reducer {
+    /// KMT-reduces an open chain (its closing edge counts as an obstacle, which is only
+    /// conservative) keeping every `stride`-th vertex and the last; records the swept triangles.
+    /// Returns the surviving vertex indices in chain order.
+    pub(crate) fn reduce_blocks(&mut self, chain: &[Point], stride: usize) -> Vec<u32> {
+        self.protect_stride = stride;
+        self.record = true;
+        self.swept.clear();
+        let mut out = Vec::new();
+        self.reduce(chain, &mut out);
+        self.protect_stride = 0;
+        self.record = false;
+        let mut survivors = vec![0u32];
+        let mut u = self.next[0];
+        while u != 0 {
+            survivors.push(u);
+            u = self.next[u as usize];
+        }
+        survivors
+    }
+
     pub(crate) fn reduce(&mut self, ring: &[Point], out: &mut Vec<Point>) {
         let n = ring.len();
         out.clear();
@@ -181,7 +230,8 @@ impl Reducer {
         self.next.clear();
         self.next.extend((0..n as u32).map(|i| (i + 1) % n as u32));
         self.prev.clear();
-        self.prev.extend((0..n as u32).map(|i| (i + n as u32 - 1) % n as u32));
+        self.prev
+            .extend((0..n as u32).map(|i| (i + n as u32 - 1) % n as u32));
         self.alive.clear();
         self.alive.resize(n, true);
         self.version.clear();
@@ -197,13 +247,21 @@ impl Reducer {
         let mut v = 0u32;
         loop {
             let mut changed = false;
-            for _ in 0..alive {
+            let pass = alive;
+            for _ in 0..pass {
                 if alive <= 3 {
                     break;
                 }
                 let a = self.prev[v as usize];
                 let c = self.next[v as usize];
-                if self.removable(a, v, c) {
+                let protected = self.protect_stride > 0
+                    && ((v as usize).is_multiple_of(self.protect_stride) || v as usize == n - 1);
+                if !protected && self.removable(a, v, c) {
+                    if self.record {
+                        let p = &self.pts;
+                        self.swept
+                            .push((v, [p[a as usize], p[v as usize], p[c as usize]]));
+                    }
                     self.alive[v as usize] = false;
                     self.next[a as usize] = c;
                     self.prev[c as usize] = a;
@@ -310,7 +368,11 @@ impl Reducer {
     }
 
     fn removable(&mut self, a: u32, b: u32, c: u32) -> bool {
-        let (pa, pb, pc) = (self.pts[a as usize], self.pts[b as usize], self.pts[c as usize]);
+        let (pa, pb, pc) = (
+            self.pts[a as usize],
+            self.pts[b as usize],
+            self.pts[c as usize],
+        );
         let ab = sub(pb, pa);
         let bc = sub(pc, pb);
         if norm(cross(ab, bc)) <= 1e-12 * norm(ab) * norm(bc) {
@@ -344,7 +406,10 @@ impl Reducer {
                     for k in 0..self.cells[idx].len() {
                         let (s, ver) = self.cells[idx][k];
                         let si = s as usize;
-                        if !self.alive[si] || self.version[si] != ver || self.stamp[si] == self.stamp_id {
+                        if !self.alive[si]
+                            || self.version[si] != ver
+                            || self.stamp[si] == self.stamp_id
+                        {
                             continue;
                         }
                         self.stamp[si] = self.stamp_id;
@@ -374,6 +439,18 @@ impl Reducer {
         }
         segment_hits_triangle(p, q, a, b, c)
     }
+}
+
+/// Whether segment pq meets triangle abc (bounding boxes first).
+pub(crate) fn segment_meets_triangle(p: Point, q: Point, t: &[Point; 3]) -> bool {
+    for k in 0..3 {
+        let lo = t[0][k].min(t[1][k]).min(t[2][k]);
+        let hi = t[0][k].max(t[1][k]).max(t[2][k]);
+        if p[k].max(q[k]) < lo || p[k].min(q[k]) > hi {
+            return false;
+        }
+    }
+    segment_hits_triangle(p, q, t[0], t[1], t[2])
 }
 
 /// Möller–Trumbore test of segment pq against triangle abc, erring towards "hit" (a kept vertex
@@ -410,11 +487,28 @@ pub(crate) fn random_rotation<R: Rng>(rng: &mut R) -> [Point; 3] {
     let (u1, u2, u3): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-    let (w, x, y, z) = (a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin(), b * (tau * u3).cos());
+    let (w, x, y, z) = (
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+        b * (tau * u3).cos(),
+    );
     [
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-        [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-        [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - z * w),
+            2.0 * (x * z + y * w),
+        ],
+        [
+            2.0 * (x * y + z * w),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - x * w),
+        ],
+        [
+            2.0 * (x * z - y * w),
+            2.0 * (y * z + x * w),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
     ]
 }
 
@@ -425,7 +519,10 @@ pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
     if m < 4 {
         return Some(Diagram::default());
     }
-    let proj: Vec<Point> = ring.iter().map(|&p| [dot(p, frame[0]), dot(p, frame[1]), dot(p, frame[2])]).collect();
+    let proj: Vec<Point> = ring
+        .iter()
+        .map(|&p| [dot(p, frame[0]), dot(p, frame[1]), dot(p, frame[2])])
+        .collect();
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for p in &proj {
@@ -459,7 +556,12 @@ pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
     let boxes: Vec<[f64; 4]> = (0..m)
         .map(|i| {
             let (a, b, _) = seg(i);
-            [a[0].min(b[0]), a[0].max(b[0]), a[1].min(b[1]), a[1].max(b[1])]
+            [
+                a[0].min(b[0]),
+                a[0].max(b[0]),
+                a[1].min(b[1]),
+                a[1].max(b[1]),
+            ]
         })
         .collect();
     for i in 0..m {
@@ -507,5 +609,8 @@ pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
         }
     }
     occ.sort_by(|x, y| x.0.total_cmp(&y.0));
-    Some(Diagram { seq: occ.iter().map(|&(_, c, o)| (c, o)).collect(), sign })
+    Some(Diagram {
+        seq: occ.iter().map(|&(_, c, o)| (c, o)).collect(),
+        sign,
+    })
 }

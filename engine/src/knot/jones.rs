@@ -20,7 +20,12 @@ fn bracket(pd: &[[u32; 4]]) -> Laurent {
         // Greedy order: most edges shared with the current boundary.
         let next = (0..pd.len())
             .filter(|&k| !done[k])
-            .max_by_key(|&k| (pd[k].iter().filter(|e| boundary.contains(e)).count(), usize::MAX - k))
+            .max_by_key(|&k| {
+                (
+                    pd[k].iter().filter(|e| boundary.contains(e)).count(),
+                    usize::MAX - k,
+                )
+            })
             .unwrap();
         done[next] = true;
         let x = pd[next];
@@ -97,7 +102,10 @@ fn bracket(pd: &[[u32; 4]]) -> Laurent {
                     loop_powers.push(p);
                 }
                 let term = poly.mul(&loop_powers[loops]);
-                new_states.entry(new_key).or_default().add_scaled(&term, *a_exp, 1);
+                new_states
+                    .entry(new_key)
+                    .or_default()
+                    .add_scaled(&term, *a_exp, 1);
             }
         }
         new_states.retain(|_, p| !p.is_zero());
@@ -106,7 +114,9 @@ fn bracket(pd: &[[u32; 4]]) -> Laurent {
     }
     let total = states.remove(&Vec::new()).unwrap_or_default();
     // Every state of the closed diagram counted all its loops: divide one d back out.
-    total.div_exact(&loop_value).expect("bracket of a closed diagram is divisible by d")
+    total
+        .div_exact(&loop_value)
+        .expect("bracket of a closed diagram is divisible by d")
 }
 
 /// Jones polynomial in t from a PD code and the diagram's writhe: V = (−A³)^(−w) <D>, t = A^(−4).

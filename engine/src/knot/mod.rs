@@ -54,7 +54,10 @@ pub struct KnotOptions {
 
 impl Default for KnotOptions {
     fn default() -> Self {
-        Self { closure: Closure::MinimallyInterfering, locate: true }
+        Self {
+            closure: Closure::MinimallyInterfering,
+            locate: true,
+        }
     }
 }
 
@@ -141,7 +144,10 @@ fn validate(points: &[[f64; 3]]) -> Result<(), KnotError> {
 
 /// Arc length of `points[start..=end]`.
 pub fn arc_length(points: &[[f64; 3]], start: usize, end: usize) -> f64 {
-    points[start..=end].windows(2).map(|w| geometry::norm(geometry::sub(w[1], w[0]))).sum()
+    points[start..=end]
+        .windows(2)
+        .map(|w| geometry::norm(geometry::sub(w[1], w[0])))
+        .sum()
 }
 
 /// Invariants of one ring.
@@ -209,40 +215,65 @@ impl KnotAnalyzer {
         let d = self.ring_diagram(ring)?;
         let n = d.crossings();
         if n < 3 {
-            return Ok(Invariants { alexander: Laurent::one(), jones: Laurent::one(), signature: 0, crossings: n });
+            return Ok(Invariants {
+                alexander: Laurent::one(),
+                jones: Laurent::one(),
+                signature: 0,
+                crossings: n,
+            });
         }
         let alexander = alexander::alexander(&d).ok_or(KnotError::Overflow(n))?;
         let jones = jones::jones(&d.pd(), d.writhe()).ok_or(KnotError::Overflow(n))?;
         let signature = signature::signature(&d);
-        Ok(Invariants { alexander, jones, signature, crossings: n })
+        Ok(Invariants {
+            alexander,
+            jones,
+            signature,
+            crossings: n,
+        })
     }
 
     /// Whether `chain[s..=e]`, closed, has the knot's determinant and Alexander polynomial.
-    fn portion_is_knotted(&mut self, chain: &[[f64; 3]], s: usize, e: usize, det: u64, alex: &Laurent) -> bool {
+    fn portion_is_knotted(
+        &mut self,
+        chain: &[[f64; 3]],
+        blocks: &BlockReduction,
+        s: usize,
+        e: usize,
+        target: (u64, &Laurent),
+    ) -> bool {
         if e < s + 3 {
             return false;
         }
         let mut ring = std::mem::take(&mut self.ring);
         close_chain(&chain[s..=e], self.options.closure, &self.dirs, &mut ring);
+        let closing = ring.split_off(e - s + 1);
+        if let Some(reused) = blocks.sub_ring(chain, s, e, &closing) {
+            ring = reused;
+        }
+        ring.extend_from_slice(&closing);
         let d = self.ring_diagram(&ring);
         self.ring = ring;
         let Ok(d) = d else { return false };
-        if d.crossings() < 3 || alexander::determinant(&d) != Some(det) {
+        if d.crossings() < 3 || alexander::determinant(&d) != Some(target.0) {
             return false;
         }
-        alexander::alexander(&d).as_ref() == Some(alex)
+        alexander::alexander(&d).as_ref() == Some(target.1)
     }
 
     /// Top-down search for the shortest knotted portion: bisect the start with the end fixed,
     /// then the end with the start fixed, twice. Each bisection keeps a verified knotted bound.
+    /// Work is shared between the candidate portions through one block-wise KMT reduction of
+    /// the whole chain ([`BlockReduction`]); a candidate is rejected early by its determinant.
     fn locate(&mut self, chain: &[[f64; 3]], alex: &Laurent) -> Option<Portion> {
-        let det = alex.eval_minus_one().unsigned_abs();
+        let target = (alex.eval_minus_one().unsigned_abs(), alex);
+        let blocks = BlockReduction::new(&mut self.reducer, chain);
         let (mut s, mut e) = (0usize, chain.len() - 1);
         for _round in 0..2 {
             let (mut lo, mut hi) = (s, e - 2);
             while hi - lo > 1 {
                 let mid = (lo + hi) / 2;
-                if self.portion_is_knotted(chain, mid, e, det, alex) {
+                if self.portion_is_knotted(chain, &blocks, mid, e, target) {
                     lo = mid;
                 } else {
                     hi = mid;
@@ -252,7 +283,7 @@ impl KnotAnalyzer {
             let (mut lo, mut hi) = (s + 2, e);
             while hi - lo > 1 {
                 let mid = (lo + hi) / 2;
-                if self.portion_is_knotted(chain, s, mid, det, alex) {
+                if self.portion_is_knotted(chain, &blocks, s, mid, target) {
                     hi = mid;
                 } else {
                     lo = mid;
@@ -260,7 +291,102 @@ impl KnotAnalyzer {
             }
             e = hi;
         }
-        Some(Portion { start: s, end: e, length: arc_length(chain, s, e) })
+        Some(Portion {
+            start: s,
+            end: e,
+            length: arc_length(chain, s, e),
+        })
+    }
+}
+
+/// Points kept every this many by the block reduction used in localisation.
+const BLOCK: usize = 16;
+
+/// The open chain KMT-reduced once with every `BLOCK`-th point pinned, and the triangles each
+/// block swept. A candidate portion reuses the reduced blocks lying wholly inside it, keeping
+/// its partial end blocks and closure as they are. That is an isotopy of the portion's ring when
+/// none of those kept-as-is edges meets a swept triangle (the other removals were checked
+/// against a superset of the remaining edges); this is tested, and the portion falls back to its
+/// original points otherwise.
+struct BlockReduction {
+    survivors: Vec<u32>,
+    swept: Vec<Vec<[Point; 3]>>,
+    bounds: Vec<[Point; 2]>,
+}
+
+impl BlockReduction {
+    fn new(reducer: &mut Reducer, chain: &[Point]) -> Self {
+        let survivors = reducer.reduce_blocks(chain, BLOCK);
+        let nblocks = chain.len().div_ceil(BLOCK);
+        let mut swept = vec![Vec::new(); nblocks];
+        for &(v, t) in &reducer.swept {
+            swept[v as usize / BLOCK].push(t);
+        }
+        let bounds = swept
+            .iter()
+            .map(|ts| {
+                let mut b = [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]];
+                for t in ts {
+                    for p in t {
+                        for k in 0..3 {
+                            b[0][k] = b[0][k].min(p[k]);
+                            b[1][k] = b[1][k].max(p[k]);
+                        }
+                    }
+                }
+                b
+            })
+            .collect();
+        Self {
+            survivors,
+            swept,
+            bounds,
+        }
+    }
+
+    /// The portion `s..=e` with its whole blocks reduced, if that is safe with `closing`.
+    fn sub_ring(
+        &self,
+        chain: &[Point],
+        s: usize,
+        e: usize,
+        closing: &[Point],
+    ) -> Option<Vec<Point>> {
+        let last = chain.len() - 1;
+        let ps = s.div_ceil(BLOCK) * BLOCK;
+        let pe = if e == last { last } else { e / BLOCK * BLOCK };
+        if ps >= pe {
+            return None;
+        }
+        // Edges kept as they are: the partial end blocks and the closure.
+        let mut fixed: Vec<(Point, Point)> = Vec::new();
+        fixed.extend(chain[s..=ps].windows(2).map(|w| (w[0], w[1])));
+        fixed.extend(chain[pe..=e].windows(2).map(|w| (w[0], w[1])));
+        let mut prev = chain[e];
+        for &q in closing.iter().chain(std::iter::once(&chain[s])) {
+            fixed.push((prev, q));
+            prev = q;
+        }
+        let (kb, ke) = (ps / BLOCK, pe.div_ceil(BLOCK));
+        for k in kb..ke {
+            let b = &self.bounds[k];
+            for &(p, q) in &fixed {
+                let outside = (0..3).any(|c| p[c].max(q[c]) < b[0][c] || p[c].min(q[c]) > b[1][c]);
+                if !outside
+                    && self.swept[k]
+                        .iter()
+                        .any(|t| geometry::segment_meets_triangle(p, q, t))
+                {
+                    return None;
+                }
+            }
+        }
+        let from = self.survivors.partition_point(|&v| (v as usize) < ps);
+        let to = self.survivors.partition_point(|&v| (v as usize) <= pe);
+        let mut ring: Vec<Point> = chain[s..ps].to_vec();
+        ring.extend(self.survivors[from..to].iter().map(|&v| chain[v as usize]));
+        ring.extend_from_slice(&chain[pe + 1..=e]);
+        Some(ring)
     }
 }
 
@@ -273,10 +399,12 @@ fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
     let mut valid = 0;
     for _ in 0..MAX_PROJECTIONS {
         let frame = random_rotation(&mut rng);
-        let Some(mut d) = project(reduced, &frame) else { continue };
+        let Some(mut d) = project(reduced, &frame) else {
+            continue;
+        };
         d.simplify();
         valid += 1;
-        if best.as_ref().map_or(true, |b| d.crossings() < b.crossings()) {
+        if best.as_ref().is_none_or(|b| d.crossings() < b.crossings()) {
             best = Some(d);
         }
         let n = best.as_ref().unwrap().crossings();
@@ -300,7 +428,12 @@ fn identify(inv: &Invariants) -> KnotReport {
         candidates,
         chirality,
         alexander: inv.alexander.coeffs().to_vec(),
-        jones: inv.jones.terms().into_iter().map(|(e, c)| (2 * e, c)).collect(),
+        jones: inv
+            .jones
+            .terms()
+            .into_iter()
+            .map(|(e, c)| (2 * e, c))
+            .collect(),
         portion: None,
         signature: inv.signature,
         crossings: inv.crossings,
@@ -317,24 +450,12 @@ pub fn diagram_signature(d: &Diagram) -> i32 {
     signature::signature(d)
 }
 
-impl KnotAnalyzer {
-    /// (ring points, KMT-reduced points, crossings of the first projection before and after
-    /// simplification) of an open chain closed with the analyser's closure; for diagnostics.
-    pub fn debug_stats(&mut self, chain: &[[f64; 3]]) -> (usize, usize, usize, usize) {
-        let mut ring = Vec::new();
-        close_chain(chain, self.options.closure, &self.dirs, &mut ring);
-        let mut reduced = Vec::new();
-        self.reducer.reduce(&ring, &mut reduced);
-        let mut rng = ChaCha8Rng::seed_from_u64(SEED);
-        let frame = random_rotation(&mut rng);
-        let d = project(&reduced, &frame).unwrap_or_default();
-        let mut s = d.clone();
-        s.simplify();
-        (ring.len(), reduced.len(), d.crossings(), s.crossings())
-    }
-}
-
 /// Alexander polynomial of a diagram (normalised), `None` on overflow.
 pub fn diagram_alexander(d: &Diagram) -> Option<Laurent> {
     alexander::alexander(d)
+}
+
+/// Jones polynomial of a diagram (exposed for tests and benches).
+pub fn diagram_jones(d: &Diagram) -> Option<Laurent> {
+    jones::jones(&d.pd(), d.writhe())
 }

@@ -92,7 +92,7 @@ impl Laurent {
         let high = self.high().max(olow + other.coeffs.len() as i32 - 1);
         if low < self.low {
             let pad = (self.low - low) as usize;
-            self.coeffs.splice(0..0, std::iter::repeat(0).take(pad));
+            self.coeffs.splice(0..0, std::iter::repeat_n(0, pad));
             self.low = low;
         }
         let len = (high - self.low + 1) as usize;
@@ -182,7 +182,10 @@ impl Laurent {
     }
     /// Sum of coefficients times sign-alternation: value at x = -1.
     pub fn eval_minus_one(&self) -> i64 {
-        self.terms().iter().map(|&(e, c)| if e.rem_euclid(2) == 0 { c } else { -c }).sum()
+        self.terms()
+            .iter()
+            .map(|&(e, c)| if e.rem_euclid(2) == 0 { c } else { -c })
+            .sum()
     }
     /// The Alexander normal form: lowest exponent 0, lowest coefficient positive.
     pub fn alexander_normal(&self) -> Self {

@@ -28,7 +28,10 @@ fn faces(pd: &[[u32; 4]]) -> (Vec<[usize; 4]>, usize) {
                 face[x][k] = count;
                 let slot = (k + 1) % 4;
                 let e = pd[x][slot] as usize;
-                let &(y, m) = occ[e].iter().find(|&&o| o != (x, slot)).expect("edge has two ends");
+                let &(y, m) = occ[e]
+                    .iter()
+                    .find(|&&o| o != (x, slot))
+                    .expect("edge has two ends");
                 x = y;
                 k = m;
             }
@@ -40,10 +43,14 @@ fn faces(pd: &[[u32; 4]]) -> (Vec<[usize; 4]>, usize) {
 
 /// Number of positive minus number of negative eigenvalues (cyclic Jacobi rotations; the Goeritz
 /// matrix of a knot is non-singular, its determinant being ± the knot determinant).
+#[allow(clippy::needless_range_loop)]
 fn inertia(mut a: Vec<Vec<f64>>) -> i32 {
     let n = a.len();
     for _sweep in 0..100 {
-        let off: f64 = (0..n).flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i][j] * a[i][j]).sum();
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[i][j])
+            .sum();
         if off < 1e-22 {
             break;
         }
@@ -70,7 +77,17 @@ fn inertia(mut a: Vec<Vec<f64>>) -> i32 {
             }
         }
     }
-    (0..n).map(|i| if a[i][i] > 0.0 { 1 } else if a[i][i] < 0.0 { -1 } else { 0 }).sum()
+    (0..n)
+        .map(|i| {
+            if a[i][i] > 0.0 {
+                1
+            } else if a[i][i] < 0.0 {
+                -1
+            } else {
+                0
+            }
+        })
+        .sum()
 }
 
 /// Signature of the knot of a diagram (0 for fewer than 3 crossings).
@@ -80,7 +97,11 @@ pub(crate) fn signature(d: &Diagram) -> i32 {
     }
     let pd = d.pd();
     let (face, nf) = faces(&pd);
-    debug_assert_eq!(nf, pd.len() + 2, "a connected planar diagram has n + 2 faces");
+    debug_assert_eq!(
+        nf,
+        pd.len() + 2,
+        "a connected planar diagram has n + 2 faces"
+    );
     // Checkerboard colouring: corners k and k+1 of a crossing lie across an edge.
     let mut colour = vec![u8::MAX; nf];
     colour[face[0][0]] = 0;
@@ -115,7 +136,11 @@ pub(crate) fn signature(d: &Diagram) -> i32 {
         // incidence number η is −1 when they are white (checked against KnotInfo's signatures).
         let a_white = colour[f[1]] == 0;
         let eta: i32 = if a_white { -1 } else { 1 };
-        let (i, j) = if a_white { (white_index[f[1]], white_index[f[3]]) } else { (white_index[f[0]], white_index[f[2]]) };
+        let (i, j) = if a_white {
+            (white_index[f[1]], white_index[f[3]])
+        } else {
+            (white_index[f[0]], white_index[f[2]])
+        };
         if i != j {
             let e = eta as f64;
             g[i][j] -= e;

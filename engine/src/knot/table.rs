@@ -53,7 +53,13 @@ pub struct KnotTable {
 
 fn parse_poly(field: &str) -> Laurent {
     let (low, coeffs) = field.split_once(':').expect("poly field low:coeffs");
-    Laurent::new(low.parse().expect("exponent"), coeffs.split(',').map(|c| c.parse().expect("coefficient")).collect())
+    Laurent::new(
+        low.parse().expect("exponent"),
+        coeffs
+            .split(',')
+            .map(|c| c.parse().expect("coefficient"))
+            .collect(),
+    )
 }
 
 impl KnotTable {
@@ -69,7 +75,10 @@ impl KnotTable {
             signature: 0,
             factors: Vec::new(),
         }];
-        for line in DATA.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+        for line in DATA
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        {
             let f: Vec<&str> = line.split(' ').collect();
             assert_eq!(f.len(), 8, "knot table line: {line}");
             entries.push(TableEntry {
@@ -77,7 +86,10 @@ impl KnotTable {
                 crossings: f[1].parse().expect("crossings"),
                 chiral: f[2] == "c",
                 unknotting: f[3].into(),
-                braid: f[4].split(',').map(|g| g.parse().expect("braid generator")).collect(),
+                braid: f[4]
+                    .split(',')
+                    .map(|g| g.parse().expect("braid generator"))
+                    .collect(),
                 alexander: parse_poly(f[5]).alexander_normal(),
                 jones: parse_poly(f[6]),
                 signature: f[7].parse().expect("signature"),
@@ -92,10 +104,22 @@ impl KnotTable {
                 if a.crossings + b.crossings > MAX_COMPOSITE_CROSSINGS {
                     continue;
                 }
-                let variants: &[bool] = if a.chiral && b.chiral { &[false, true] } else { &[false] };
+                let variants: &[bool] = if a.chiral && b.chiral {
+                    &[false, true]
+                } else {
+                    &[false]
+                };
                 for &mirrored in variants {
-                    let jb = if mirrored { b.jones.mirror() } else { b.jones.clone() };
-                    let chiral = if !a.chiral && !b.chiral { false } else { !(i == j && mirrored) };
+                    let jb = if mirrored {
+                        b.jones.mirror()
+                    } else {
+                        b.jones.clone()
+                    };
+                    let chiral = if !a.chiral && !b.chiral {
+                        false
+                    } else {
+                        !(i == j && mirrored)
+                    };
                     composites.push(TableEntry {
                         name: format!("{}#{}{}", a.name, if mirrored { "-" } else { "" }, b.name),
                         crossings: a.crossings + b.crossings,
@@ -115,10 +139,17 @@ impl KnotTable {
         let mut by_alexander: HashMap<Vec<i64>, Vec<usize>> = HashMap::new();
         let mut by_name = HashMap::new();
         for (k, e) in entries.iter().enumerate() {
-            by_alexander.entry(e.alexander.coeffs().to_vec()).or_default().push(k);
+            by_alexander
+                .entry(e.alexander.coeffs().to_vec())
+                .or_default()
+                .push(k);
             by_name.insert(e.name.clone(), k);
         }
-        Self { entries, by_alexander, by_name }
+        Self {
+            entries,
+            by_alexander,
+            by_name,
+        }
     }
 
     pub fn get(&self, name: &str) -> Option<&TableEntry> {
@@ -127,7 +158,10 @@ impl KnotTable {
 
     /// Entries with this (normalised) Alexander polynomial, table order.
     pub fn with_alexander(&self, alexander: &Laurent) -> &[usize] {
-        self.by_alexander.get(alexander.coeffs()).map(Vec::as_slice).unwrap_or(&[])
+        self.by_alexander
+            .get(alexander.coeffs())
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
     }
 
     /// All entries consistent with the Alexander and Jones polynomials and the signature (each
@@ -147,7 +181,10 @@ impl KnotTable {
                     (true, false) => Some(1),
                     (false, true) => Some(-1),
                 };
-                Some(Match { index: k, chirality })
+                Some(Match {
+                    index: k,
+                    chirality,
+                })
             })
             .collect();
         out.sort_by_key(|m| (self.entries[m.index].crossings, m.index));
