@@ -12,59 +12,37 @@ fn analyzer() -> KnotAnalyzer {
     })
 }
 
-/// Builds `name` from its braid word (both chiralities) and checks the identification.
+/// Builds `name` from its braid word (both chiralities) and checks the identification: the
+/// knot is among the candidates with the right handedness; when it is the only candidate it is
+/// the reported knot, and its chirality is reported exactly when the invariants can see it.
 fn check_knot(a: &mut KnotAnalyzer, name: &str, seed: u64) {
     let e = table().get(name).unwrap();
+    // Jones or signature tell a chiral knot from its mirror.
+    let visible = e.jones != e.jones.mirror() || e.signature != 0;
     for mirrored in [false, true] {
         let n = 40 * e.crossings as usize + (seed % 97) as usize;
         let curve = knot_curve(&e.braid, mirrored, n, 0.03, seed);
         let r = a
             .analyze_ring(&curve)
             .unwrap_or_else(|err| panic!("{name}: {err}"));
-        let sign = if mirrored { "-" } else { "+" };
-        let signed = if e.chiral {
-            format!("{sign}{name}")
-        } else {
-            name.to_string()
+        let want = match (e.chiral, visible) {
+            (true, true) => format!("{}{name}", if mirrored { "-" } else { "+" }),
+            _ => name.to_string(),
         };
         assert!(
-            r.candidates
-                .iter()
-                .any(|c| c == &signed || (c == name && r.chirality.is_none())),
-            "{signed}: got {} with candidates {:?}",
+            r.candidates.contains(&want),
+            "{want}: got {} with candidates {:?}",
             r.knot,
             r.candidates
         );
-        if e.chiral {
-            // Handedness is reported exactly when the invariants can see it.
-            let sees = e.jones != e.jones.mirror() || e.signature != 0;
-            if sees {
-                let want = if mirrored { -1 } else { 1 };
-                let m = r.candidates.iter().position(|c| c == &signed).unwrap();
-                assert!(
-                    m == 0 || r.chirality == Some(want) || r.candidates.len() > 1,
-                    "{signed}: {r:?}"
-                );
-                if r.candidates.len() == 1 {
-                    assert_eq!(r.chirality, Some(want), "{signed}");
-                }
-            } else {
-                assert!(
-                    r.chirality.is_none(),
-                    "{name}: chirality cannot be seen, got {:?}",
-                    r.chirality
-                );
-            }
-        } else {
-            assert_eq!(r.chirality, Some(0), "{name} is amphichiral");
-        }
         if r.candidates.len() == 1 {
-            let want = if e.chiral && r.chirality.is_some() {
-                &signed
-            } else {
-                name
+            assert_eq!(r.knot, want);
+            let chirality = match (e.chiral, visible) {
+                (false, _) => Some(0),
+                (true, false) => None,
+                (true, true) => Some(if mirrored { -1 } else { 1 }),
             };
-            assert_eq!(r.knot, *want);
+            assert_eq!(r.chirality, chirality, "{want}");
         }
     }
 }
@@ -212,5 +190,20 @@ fn identification_is_invariant_under_rigid_motions_scaling_and_reversal() {
                 "{name} {what} open"
             );
         }
+    }
+}
+
+/// Every knot with 11 and 12 crossings (2728 knots, both chiralities), beyond the seeded sample
+/// the issue asks for; about 10 s in release mode.
+#[test]
+fn every_knot_with_11_and_12_crossings() {
+    let mut a = analyzer();
+    for (k, e) in table()
+        .entries
+        .iter()
+        .filter(|e| e.is_prime() && e.crossings >= 11)
+        .enumerate()
+    {
+        check_knot(&mut a, &e.name, 9000 + k as u64);
     }
 }

@@ -1,6 +1,6 @@
 //! The Alexander polynomial: determinant of a minor of the Alexander matrix, computed exactly.
-//! Up to 46 crossings: evaluated at t = 1..n modulo the Mersenne primes 2^61−1 (and 2^31−1 when
-//! needed), interpolated and recombined (CRT); every coefficient is at most 4^(n−1) in size
+//! Up to 61 crossings: evaluated at t = 1..n modulo 2^61−1 (and 2^31−1, 2147483629 when
+//! needed), interpolated and recombined (CRT, Garner); every coefficient is at most 4^(n−1) in size
 //! (Hadamard: each row's coefficients sum to at most 4 in absolute value), below half the
 //! modulus, so the result is exact. Larger diagrams: fraction-free (Bareiss) elimination over Z[t] with
 //! overflow-checked i128 arithmetic.
@@ -189,8 +189,10 @@ pub(crate) fn determinant(d: &Diagram) -> Option<u64> {
 /// Mersenne primes: reduction by shifts, no division.
 const P61: u64 = (1 << 61) - 1;
 const P31: u64 = (1 << 31) - 1;
+/// A third prime (plain reduction) for diagrams of 31–61 crossings.
+const Q31: u64 = 2_147_483_629;
 /// Up to this many crossings the modular route is exact (see the module doc).
-const MODULAR_MAX_CROSSINGS: usize = 46;
+const MODULAR_MAX_CROSSINGS: usize = 61;
 
 #[inline]
 fn mulmod(a: u64, b: u64, p: u64) -> u64 {
@@ -202,6 +204,8 @@ fn mulmod(a: u64, b: u64, p: u64) -> u64 {
         } else {
             r
         }
+    } else if p == Q31 {
+        (a * b) % Q31
     } else {
         let x = a * b; // both < 2^31
         let r = (x & P31) + (x >> 31);
@@ -340,13 +344,25 @@ fn modular_det_poly(m: &[Vec<[i64; 2]>]) -> Vec<i128> {
     }
     let c31 = det_poly_mod(m, P31);
     let inv = invmod(P61 % P31, P31);
-    let modulus = P61 as u128 * P31 as u128;
+    let m2 = P61 as u128 * P31 as u128;
+    // Garner: x = a + P61·k (mod P61·P31), then x + m2·j (mod m2·Q31).
+    let two: Vec<u128> = c61
+        .iter()
+        .zip(&c31)
+        .map(|(&a, &b)| a as u128 + P61 as u128 * mulmod(submod(b, a % P31, P31), inv, P31) as u128)
+        .collect();
+    if 2 * m.len() + 1 < 91 {
+        return trim(two.iter().map(|&x| symmetric(x, m2)).collect());
+    }
+    let cq = det_poly_mod(m, Q31);
+    let inv2 = invmod((m2 % Q31 as u128) as u64, Q31);
+    let m3 = m2 * Q31 as u128;
     trim(
-        c61.iter()
-            .zip(&c31)
-            .map(|(&a, &b)| {
-                let k = mulmod(submod(b, a % P31, P31), inv, P31);
-                symmetric(a as u128 + P61 as u128 * k as u128, modulus)
+        two.iter()
+            .zip(&cq)
+            .map(|(&x, &c)| {
+                let j = mulmod(submod(c, (x % Q31 as u128) as u64, Q31), inv2, Q31);
+                symmetric(x + m2 * j as u128, m3)
             })
             .collect(),
     )
@@ -415,34 +431,39 @@ mod tests {
             .collect();
         assert_eq!(Some(modular_det_poly(&m)), det_poly(poly));
         // Large enough to need both primes: the Bareiss route must agree.
-        // An Alexander-matrix-shaped minor: under-arcs x → x+1, over-arc 7x+3 (mod 31),
-        // mixed signs; last row and column dropped.
-        let mut full = vec![vec![[0i64; 2]; 31]; 31];
-        for (x, row) in full.iter_mut().enumerate() {
-            let (k, i, j) = ((7 * x + 3) % 31, x, (x + 1) % 31);
-            let (ti, tj) = if x % 3 == 0 {
-                ([-1, 0], [0, 1])
-            } else {
-                ([0, 1], [-1, 0])
-            };
-            row[k][0] += 1;
-            row[k][1] -= 1;
-            row[i][0] += ti[0];
-            row[i][1] += ti[1];
-            row[j][0] += tj[0];
-            row[j][1] += tj[1];
+        // Alexander-matrix-shaped minors: under-arcs x → x+1, over-arc 7x+3 (mod size), mixed
+        // signs; last row and column dropped. Sizes that need two and three primes.
+        for size in [31usize, 47] {
+            let mut full = vec![vec![[0i64; 2]; size]; size];
+            for (x, row) in full.iter_mut().enumerate() {
+                let (k, i, j) = ((7 * x + 3) % size, x, (x + 1) % size);
+                let (ti, tj) = if x % 3 == 0 {
+                    ([-1, 0], [0, 1])
+                } else {
+                    ([0, 1], [-1, 0])
+                };
+                row[k][0] += 1;
+                row[k][1] -= 1;
+                row[i][0] += ti[0];
+                row[i][1] += ti[1];
+                row[j][0] += tj[0];
+                row[j][1] += tj[1];
+            }
+            let big: Vec<Vec<[i64; 2]>> = full[..size - 1]
+                .iter()
+                .map(|r| r[..size - 1].to_vec())
+                .collect();
+            let poly: Vec<Vec<P>> = big
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
+                        .collect()
+                })
+                .collect();
+            let exact = det_poly(poly).expect("no overflow at this size");
+            assert!(exact.len() > size / 2, "a non-trivial determinant");
+            assert_eq!(modular_det_poly(&big), exact, "size {size}");
         }
-        let big: Vec<Vec<[i64; 2]>> = full[..30].iter().map(|r| r[..30].to_vec()).collect();
-        let poly: Vec<Vec<P>> = big
-            .iter()
-            .map(|r| {
-                r.iter()
-                    .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
-                    .collect()
-            })
-            .collect();
-        let exact = det_poly(poly).expect("no overflow at this size");
-        assert!(exact.len() > 20, "a non-trivial determinant");
-        assert_eq!(modular_det_poly(&big), exact);
     }
 }
