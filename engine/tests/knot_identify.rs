@@ -207,3 +207,32 @@ fn every_knot_with_11_and_12_crossings() {
         check_knot(&mut a, &e.name, 9000 + k as u64);
     }
 }
+
+#[test]
+fn homfly_of_built_knots_matches_knotinfo_in_both_chiralities() {
+    let mut a = analyzer();
+    for e in table()
+        .entries
+        .iter()
+        .filter(|e| e.is_prime() && e.crossings <= 8)
+    {
+        for mirrored in [false, true] {
+            let curve = knot_curve(&e.braid, mirrored, 300, 0.03, 77);
+            let d = a.ring_diagram(&curve).unwrap();
+            let h = engine::knot::diagram_homfly(&d, 1_000_000).expect("within budget");
+            let want = if mirrored {
+                e.homfly.mirror()
+            } else {
+                e.homfly.clone()
+            };
+            assert_eq!(h, want, "{} mirrored={mirrored}", e.name);
+        }
+    }
+    // The one tie HOMFLY-PT breaks in the table (see knot_table.rs).
+    let e = table().get("12a_654").unwrap();
+    let r = a
+        .analyze_ring(&knot_curve(&e.braid, false, 600, 0.03, 3))
+        .unwrap();
+    assert_eq!(r.candidates, ["+12a_654"], "{r:?}");
+    assert!(r.homfly.is_some());
+}

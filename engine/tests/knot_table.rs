@@ -165,3 +165,65 @@ fn ambiguities_up_to_12_crossings() {
         .iter()
         .any(|g| g.contains(&"6_2".to_string()) && g.contains(&"12n_25".to_string())));
 }
+
+fn homfly_key(e: &TableEntry, m: bool) -> String {
+    let h = if m {
+        e.homfly.mirror()
+    } else {
+        e.homfly.clone()
+    };
+    format!("{:?}", h.0)
+}
+fn all_key(e: &TableEntry, m: bool) -> String {
+    format!(
+        "{}|{}",
+        alexander_jones_signature_key(e, m),
+        homfly_key(e, m)
+    )
+}
+
+#[test]
+fn homfly_ties_up_to_12_crossings() {
+    // The count: 213 groups of prime knots share HOMFLY-PT (KnotInfo's chiralities)...
+    let h = ambiguous_groups(12, false, homfly_key, false);
+    assert_eq!(h.len(), 213);
+    for pair in [["6_2", "12n_25"], ["7_1", "12n_749"]] {
+        assert!(
+            h.iter()
+                .any(|g| pair.iter().all(|k| g.contains(&k.to_string()))),
+            "{pair:?}"
+        );
+    }
+    // ...but the other invariants separate 6_2 from 12n_25 (signature) and 7_1 from 12n_749.
+    let all = ambiguous_groups(12, true, all_key, true);
+    assert!(!all
+        .iter()
+        .any(|g| g.contains(&"6_2".to_string()) || g.contains(&"7_1".to_string())));
+    // With all four invariants and either handedness: 284 groups up to 12 crossings, five
+    // up to 10 (8_8 is the mirror of 10_129 in every one of them).
+    assert_eq!(all.len(), 284);
+    let small = ambiguous_groups(10, true, all_key, true);
+    assert_eq!(
+        names(&small),
+        [
+            "10_25/10_56",
+            "10_40/10_103",
+            "8_16/10_156",
+            "8_8/10_129",
+            "9_12/4_1#5_2"
+        ]
+    );
+}
+#[test]
+fn homfly_adds_little_to_alexander_jones_and_signature() {
+    // Up to 12 crossings (composites included, either handedness) HOMFLY-PT splits exactly one
+    // group that Alexander, Jones and the signature leave: 12a_654 and 3_1#-9_39.
+    let without = ambiguous_groups(12, true, alexander_jones_signature_key, true);
+    let with = ambiguous_groups(12, true, all_key, true);
+    let split: Vec<&Vec<String>> = without.iter().filter(|g| !with.contains(g)).collect();
+    assert_eq!(
+        split,
+        [&vec!["12a_654".to_string(), "3_1#-9_39".to_string()]]
+    );
+    assert_eq!(without.len(), with.len() + 1);
+}

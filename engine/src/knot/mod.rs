@@ -1,12 +1,14 @@
 //! Knot identification on open chains and closed rings (issue 5).
 //!
 //! Pipeline for one ring: KMT triangle elimination in 3D ([`geometry`]), a generic projection
-//! (seeded random rotations, retried when degenerate) read as a signed Gauss code, Reidemeister
-//! I/II simplification ([`diagram`]), then exact invariants: the Alexander polynomial by Bareiss
-//! elimination over Z[t] ([`alexander`]) and the Jones polynomial from the Kauffman bracket by
-//! tangle contraction ([`jones`]), and the signature by Gordon–Litherland ([`signature`]). All
-//! three are looked up in the embedded KnotInfo table
-//! ([`table`]); every consistent entry is a candidate, simplest first, ties kept.
+//! (seeded random rotations, retried when degenerate, the smallest of several kept for large
+//! diagrams) read as a signed Gauss code, Reidemeister I/II simplification ([`diagram`]), then
+//! exact invariants: the Alexander polynomial (modular evaluation/interpolation with CRT, exact
+//! by a Hadamard bound; [`alexander`]), the Jones polynomial from the Kauffman bracket by tangle
+//! contraction ([`jones`]) and the signature by Gordon–Litherland ([`signature`]). All three are
+//! looked up in the embedded KnotInfo table
+//! ([`table`]); every consistent entry is a candidate, simplest first, ties kept. When the
+//! candidates' HOMFLY-PT polynomials differ, it is computed ([`homfly`]) to narrow them.
 //! Open chains are closed first ([`Closure`]); localisation shrinks the chain from each end by
 //! bisection while the closed sub-chain keeps the knot's determinant and Alexander polynomial.
 
@@ -14,6 +16,7 @@ mod alexander;
 pub mod braid;
 pub mod diagram;
 mod geometry;
+pub mod homfly;
 mod jones;
 pub mod poly;
 mod signature;
@@ -86,6 +89,9 @@ pub struct KnotReport {
     pub portion: Option<Portion>,
     /// Knot signature (Gordon–Litherland); changes sign under mirroring.
     pub signature: i32,
+    /// HOMFLY-PT as (v exponent, z exponent, coefficient), KnotInfo's convention
+    /// (v⁻¹P₊ − vP₋ = zP₀); computed only to break ties left by the other invariants.
+    pub homfly: Option<Vec<(i32, i32, i64)>>,
     /// Crossings of the simplified diagram the invariants were computed from.
     pub crossings: usize,
 }
@@ -156,6 +162,8 @@ struct Invariants {
     jones: Laurent,
     signature: i32,
     crossings: usize,
+    /// The simplified diagram, for HOMFLY-PT when the other invariants tie.
+    diagram: Diagram,
 }
 
 impl KnotAnalyzer {
@@ -220,6 +228,7 @@ impl KnotAnalyzer {
                 jones: Laurent::one(),
                 signature: 0,
                 crossings: n,
+                diagram: Diagram::default(),
             });
         }
         let alexander = alexander::alexander(&d).ok_or(KnotError::Overflow(n))?;
@@ -230,6 +239,7 @@ impl KnotAnalyzer {
             jones,
             signature,
             crossings: n,
+            diagram: d,
         })
     }
 
@@ -415,9 +425,66 @@ fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
     best.ok_or(KnotError::Degenerate(MAX_PROJECTIONS))
 }
 
+/// Skein-recursion steps allowed for HOMFLY-PT (up to ~0.2 s; a diagram that needs more keeps
+/// its tie as it stands).
+const HOMFLY_BUDGET: usize = 20_000;
+
+/// Narrows tied (or handedness-blind) matches with HOMFLY-PT; `None` if it was not computed.
+fn refine_with_homfly(d: &Diagram, matches: &mut Vec<table::Match>) -> Option<homfly::Homfly> {
+    let t = table::table();
+    // Only worth computing when the candidates' HOMFLY-PT polynomials differ (in the table up to
+    // 12 crossings that happens for a single pair, 12a_654 and 3_1#-9_39).
+    let expected: Vec<homfly::Homfly> = matches
+        .iter()
+        .flat_map(|m| {
+            let e = &t.entries[m.index];
+            match m.chirality {
+                Some(-1) => vec![e.homfly.mirror()],
+                None => vec![e.homfly.clone(), e.homfly.mirror()],
+                _ => vec![e.homfly.clone()],
+            }
+        })
+        .collect();
+    if expected.iter().all(|h| *h == expected[0]) {
+        return None;
+    }
+    let h = homfly::homfly(d, HOMFLY_BUDGET)?;
+    let refined: Vec<table::Match> = matches
+        .iter()
+        .filter_map(|m| {
+            let e = &t.entries[m.index];
+            let plus = e.homfly == h;
+            let minus = e.homfly.mirror() == h;
+            let chirality = match (m.chirality, plus, minus) {
+                (Some(1), true, _) => Some(1),
+                (Some(-1), _, true) => Some(-1),
+                (Some(0), true, _) => Some(0),
+                (None, true, false) => Some(1),
+                (None, false, true) => Some(-1),
+                (None, true, true) => None,
+                _ => return None,
+            };
+            Some(table::Match {
+                index: m.index,
+                chirality,
+            })
+        })
+        .collect();
+    if !refined.is_empty() {
+        *matches = refined;
+    }
+    Some(h)
+}
+
 fn identify(inv: &Invariants) -> KnotReport {
     let t = table::table();
-    let matches = t.lookup(&inv.alexander, &inv.jones, inv.signature);
+    let mut matches = t.lookup(&inv.alexander, &inv.jones, inv.signature);
+    let needs_homfly = matches.len() > 1 || matches.first().is_some_and(|m| m.chirality.is_none());
+    let homfly = if needs_homfly {
+        refine_with_homfly(&inv.diagram, &mut matches)
+    } else {
+        None
+    };
     let candidates: Vec<String> = matches.iter().map(|m| t.signed_name(m)).collect();
     let (knot, chirality) = match matches.first() {
         Some(m) => (candidates[0].clone(), m.chirality),
@@ -436,6 +503,7 @@ fn identify(inv: &Invariants) -> KnotReport {
             .collect(),
         portion: None,
         signature: inv.signature,
+        homfly: homfly.map(|h| h.0.into_iter().map(|((v, z), c)| (v, z, c)).collect()),
         crossings: inv.crossings,
     }
 }
@@ -458,4 +526,9 @@ pub fn diagram_alexander(d: &Diagram) -> Option<Laurent> {
 /// Jones polynomial of a diagram (exposed for tests and benches).
 pub fn diagram_jones(d: &Diagram) -> Option<Laurent> {
     jones::jones(&d.pd(), d.writhe())
+}
+
+/// HOMFLY-PT polynomial of a diagram within a recursion budget.
+pub fn diagram_homfly(d: &Diagram, budget: usize) -> Option<homfly::Homfly> {
+    homfly::homfly(d, budget)
 }

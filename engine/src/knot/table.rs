@@ -2,6 +2,7 @@
 //! `scripts/gen_knot_table.py` into `engine/data/knot_table.txt`, embedded here), the unknot, and
 //! composites of two prime factors with at most 12 crossings in all.
 
+use super::homfly::Homfly;
 use super::poly::Laurent;
 use std::collections::HashMap;
 use std::sync::OnceLock;
@@ -27,6 +28,8 @@ pub struct TableEntry {
     pub jones: Laurent,
     /// Signature of the table's chirality (KnotInfo's convention: −2 for the "+" trefoil).
     pub signature: i32,
+    /// HOMFLY-PT polynomial of the table's chirality.
+    pub homfly: Homfly,
     /// Prime factors (index into the table, mirrored?); empty for primes and the unknot.
     pub factors: Vec<(usize, bool)>,
 }
@@ -73,6 +76,7 @@ impl KnotTable {
             alexander: Laurent::one(),
             jones: Laurent::one(),
             signature: 0,
+            homfly: Homfly([((0, 0), 1)].into_iter().collect()),
             factors: Vec::new(),
         }];
         for line in DATA
@@ -80,7 +84,7 @@ impl KnotTable {
             .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
         {
             let f: Vec<&str> = line.split(' ').collect();
-            assert_eq!(f.len(), 8, "knot table line: {line}");
+            assert_eq!(f.len(), 9, "knot table line: {line}");
             entries.push(TableEntry {
                 name: f[0].into(),
                 crossings: f[1].parse().expect("crossings"),
@@ -93,6 +97,7 @@ impl KnotTable {
                 alexander: parse_poly(f[5]).alexander_normal(),
                 jones: parse_poly(f[6]),
                 signature: f[7].parse().expect("signature"),
+                homfly: Homfly::from_knotinfo_vector(f[8]).expect("HOMFLY-PT vector"),
                 factors: Vec::new(),
             });
         }
@@ -128,6 +133,11 @@ impl KnotTable {
                         braid: Vec::new(),
                         alexander: a.alexander.mul(&b.alexander).alexander_normal(),
                         jones: a.jones.mul(&jb),
+                        homfly: a.homfly.mul(&if mirrored {
+                            b.homfly.mirror()
+                        } else {
+                            b.homfly.clone()
+                        }),
                         signature: a.signature + if mirrored { -b.signature } else { b.signature },
                         factors: vec![(i, false), (j, mirrored)],
                     });
