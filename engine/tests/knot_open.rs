@@ -178,3 +178,32 @@ fn analysis_is_deterministic_and_history_free() {
             .unwrap()
     );
 }
+
+#[test]
+fn stochastic_closure_votes() {
+    let (chain, k_start, k_end) = trefoil_in_straight_chain();
+    let r = analyzer(Closure::Stochastic, true)
+        .analyze_open(&chain)
+        .unwrap();
+    assert_eq!(r.knot, "+3_1");
+    // Long straight tails: far-point closures rarely thread the knot.
+    let agreement = r
+        .agreement
+        .expect("stochastic closures report their agreement");
+    assert!(agreement >= 0.8 && agreement <= 1.0, "{agreement}");
+    let p = r.portion.unwrap();
+    assert!(p.start + 5 >= k_start && p.end <= k_end + 5, "{p:?}");
+    let walk = monotone_walk(800, 3);
+    let u = analyzer(Closure::Stochastic, false)
+        .analyze_open(&walk)
+        .unwrap();
+    assert_eq!(u.knot, "0_1");
+    assert!(u.agreement.unwrap() > 0.5);
+    assert_eq!(
+        analyzer(Closure::Direct, false)
+            .analyze_open(&walk)
+            .unwrap()
+            .agreement,
+        None
+    );
+}

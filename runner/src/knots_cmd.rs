@@ -19,7 +19,7 @@ pub struct KnotsArgs {
     /// Locate the shortest knotted portion.
     #[arg(long)]
     pub locate: bool,
-    /// Closure of open chains: minimally-interfering (default), direct, outside.
+    /// Closure of open chains: minimally-interfering (default), direct, outside, stochastic.
     #[arg(long, default_value = "minimally-interfering")]
     pub closure: String,
     /// One JSON object per chain per line.
@@ -144,6 +144,7 @@ fn closure_from_name(name: &str) -> Option<Closure> {
         "minimally-interfering" | "mi" => Some(Closure::MinimallyInterfering),
         "direct" => Some(Closure::Direct),
         "outside" => Some(Closure::Outside),
+        "stochastic" => Some(Closure::Stochastic),
         _ => None,
     }
 }
@@ -203,12 +204,14 @@ fn json_line(chain: usize, n: usize, r: &KnotReport) -> String {
         "start": start,
         "end": end,
         "length": r.portion.as_ref().map(|p| p.length),
+        "agreement": r.agreement,
     })
     .to_string()
 }
 
 fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
     let chir = match r.chirality {
+        Some(0) => "0 (amphichiral)".into(),
         Some(s) => format!("{s:+}"),
         None => "undetermined".into(),
     };
@@ -235,7 +238,7 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
     let Some(closure) = closure_from_name(&args.closure) else {
         let _ = writeln!(
             err,
-            "runner knots: --closure `{}` is unknown; use minimally-interfering, direct or outside",
+            "runner knots: --closure `{}` is unknown; use minimally-interfering, direct, outside or stochastic",
             args.closure
         );
         return 2;

@@ -123,7 +123,7 @@ pub(crate) fn close_chain(
             let f_first = axpy(c, far, radial(first));
             push_arc(out, c, far, f_last, f_first);
         }
-        super::Closure::MinimallyInterfering => {
+        super::Closure::MinimallyInterfering | super::Closure::Stochastic => {
             // Distance of an end to the hull, approximated by the polytope with facet normals
             // `dirs` (an outer approximation of the convex hull), and the exit direction.
             let support: Vec<f64> = dirs
@@ -167,6 +167,15 @@ pub(crate) fn close_chain(
             push_arc(out, c, far, f_last, f_first);
         }
     }
+}
+
+/// Closes a chain through one far point: both ends are joined to `c + 3r·u` (c, r the chain's
+/// centroid and radius, u a unit direction).
+pub(crate) fn close_through(chain: &[Point], u: Point, out: &mut Vec<Point>) {
+    let (c, r) = centroid_radius(chain);
+    out.clear();
+    out.extend_from_slice(chain);
+    out.push(axpy(c, 3.0 * r, u));
 }
 
 /// KMT triangle elimination (Koniaris & Muthukumar 1991; Taylor 2000): a vertex is deleted when

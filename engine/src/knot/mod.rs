@@ -45,7 +45,14 @@ pub enum Closure {
     Direct,
     /// Radially out from each end to three times the chain's radius, joined by an arc there.
     Outside,
+    /// Both ends joined to one random point far outside, for `STOCHASTIC_CLOSURES` seeded
+    /// directions; the majority knot is reported with its agreement fraction. Localisation then
+    /// uses the minimally-interfering closure.
+    Stochastic,
 }
+
+/// Closures drawn by [`Closure::Stochastic`].
+pub const STOCHASTIC_CLOSURES: usize = 25;
 
 /// Knot-analysis settings (hashed into cache keys).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -92,6 +99,8 @@ pub struct KnotReport {
     /// HOMFLY-PT as (v exponent, z exponent, coefficient), KnotInfo's convention
     /// (v⁻¹P₊ − vP₋ = zP₀); computed only to break ties left by the other invariants.
     pub homfly: Option<Vec<(i32, i32, i64)>>,
+    /// Fraction of the stochastic closures that gave `knot` (`Closure::Stochastic` only).
+    pub agreement: Option<f64>,
     /// Crossings of the simplified diagram the invariants were computed from.
     pub crossings: usize,
 }
@@ -183,6 +192,9 @@ impl KnotAnalyzer {
     /// Identify (and, if `locate`, localise) the knot of an open chain.
     pub fn analyze_open(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
         validate(points)?;
+        if self.options.closure == Closure::Stochastic {
+            return self.analyze_stochastic(points);
+        }
         let mut ring = std::mem::take(&mut self.ring);
         close_chain(points, self.options.closure, &self.dirs, &mut ring);
         let result = self.ring_invariants(&ring);
@@ -191,6 +203,34 @@ impl KnotAnalyzer {
         let mut report = identify(&inv);
         if self.options.locate && inv.crossings >= 3 && inv.alexander != Laurent::one() {
             report.portion = self.locate(points, &inv.alexander);
+        }
+        Ok(report)
+    }
+
+    /// Majority vote over seeded random far-point closures.
+    fn analyze_stochastic(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(SEED ^ 0x5354_4f43);
+        let mut votes: Vec<(KnotReport, Laurent, usize)> = Vec::new();
+        let mut ring = Vec::new();
+        for _ in 0..STOCHASTIC_CLOSURES {
+            let u = random_rotation(&mut rng)[2];
+            geometry::close_through(points, u, &mut ring);
+            let inv = self.ring_invariants(&ring)?;
+            let report = identify(&inv);
+            match votes.iter_mut().find(|v| v.0.knot == report.knot) {
+                Some(v) => v.2 += 1,
+                None => votes.push((report, inv.alexander, 1)),
+            }
+        }
+        // Most votes; among equals the first drawn (deterministic).
+        let best = (0..votes.len()).fold(0, |b, k| if votes[k].2 > votes[b].2 { k } else { b });
+        let (mut report, alexander, count) = votes.swap_remove(best);
+        report.agreement = Some(count as f64 / STOCHASTIC_CLOSURES as f64);
+        if self.options.locate && report.is_knotted() && alexander != Laurent::one() {
+            let saved = self.options.closure;
+            self.options.closure = Closure::MinimallyInterfering;
+            report.portion = self.locate(points, &alexander);
+            self.options.closure = saved;
         }
         Ok(report)
     }
@@ -503,6 +543,7 @@ fn identify(inv: &Invariants) -> KnotReport {
             .collect(),
         portion: None,
         signature: inv.signature,
+        agreement: None,
         homfly: homfly.map(|h| h.0.into_iter().map(|((v, z), c)| (v, z, c)).collect()),
         crossings: inv.crossings,
     }
