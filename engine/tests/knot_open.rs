@@ -190,7 +190,7 @@ fn stochastic_closure_votes() {
     let agreement = r
         .agreement
         .expect("stochastic closures report their agreement");
-    assert!(agreement >= 0.8 && agreement <= 1.0, "{agreement}");
+    assert!((0.8..=1.0).contains(&agreement), "{agreement}");
     let p = r.portion.unwrap();
     assert!(p.start + 5 >= k_start && p.end <= k_end + 5, "{p:?}");
     let walk = monotone_walk(800, 3);
