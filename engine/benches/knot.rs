@@ -87,6 +87,19 @@ fn bench(c: &mut Criterion) {
                     b.iter(|| a.analyze_open(chain).unwrap())
                 });
             }
+            if knotted {
+                // Localisation without sharing the block reduction, for comparison.
+                let mut a = KnotAnalyzer::new(KnotOptions {
+                    closure: Closure::MinimallyInterfering,
+                    locate: true,
+                });
+                a.set_block_reuse(false);
+                group.bench_with_input(
+                    BenchmarkId::new("knotted/identify+locate-no-reuse", n),
+                    &chain,
+                    |b, chain| b.iter(|| a.analyze_open(chain).unwrap()),
+                );
+            }
         }
     }
     group.finish();

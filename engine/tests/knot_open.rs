@@ -207,3 +207,63 @@ fn stochastic_closure_votes() {
         None
     );
 }
+
+/// A smooth chain of unit steps turning a little at random each step, softly confined to a
+/// sphere (as in the benchmark).
+fn fiber_like(n: usize, seed: u64) -> Vec<[f64; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let radius = 1.5 * (n as f64).sqrt();
+    let (mut p, mut t) = ([0.0f64; 3], [1.0f64, 0.0, 0.0]);
+    (0..n)
+        .map(|_| {
+            let here = p;
+            t.iter_mut()
+                .for_each(|c| *c += 0.3 * rng.gen_range(-1.0..1.0));
+            let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            if r > radius {
+                (0..3).for_each(|c| t[c] -= 0.3 * p[c] / r);
+            }
+            let len = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+            (0..3).for_each(|c| {
+                t[c] /= len;
+                p[c] += t[c];
+            });
+            here
+        })
+        .collect()
+}
+
+#[test]
+fn block_reuse_in_localisation_changes_nothing() {
+    let (chain, _, _) = trefoil_in_straight_chain();
+    let mut chains = vec![chain];
+    let mut knotted = 0;
+    for seed in 0..40 {
+        let c = fiber_like(600, seed);
+        if analyzer(Closure::MinimallyInterfering, false)
+            .analyze_open(&c)
+            .unwrap()
+            .is_knotted()
+        {
+            chains.push(c);
+            knotted += 1;
+        }
+        if knotted == 4 {
+            break;
+        }
+    }
+    assert!(
+        knotted >= 2,
+        "some knotted fiber-like chains among the seeds"
+    );
+    for c in &chains {
+        for closure in [Closure::MinimallyInterfering, Closure::Direct] {
+            let with = analyzer(closure, true).analyze_open(c).unwrap();
+            let mut plain = analyzer(closure, true);
+            plain.set_block_reuse(false);
+            let without = plain.analyze_open(c).unwrap();
+            assert!(with.portion.is_some());
+            assert_eq!(with, without, "{closure:?}");
+        }
+    }
+}

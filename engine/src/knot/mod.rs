@@ -142,6 +142,7 @@ pub struct KnotAnalyzer {
     dirs: Vec<Point>,
     ring: Vec<Point>,
     reduced: Vec<Point>,
+    reuse_blocks: bool,
 }
 
 fn validate(points: &[[f64; 3]]) -> Result<(), KnotError> {
@@ -183,10 +184,16 @@ impl KnotAnalyzer {
             dirs: sphere_directions(HULL_DIRECTIONS),
             ring: Vec::new(),
             reduced: Vec::new(),
+            reuse_blocks: true,
         }
     }
     pub fn options(&self) -> &KnotOptions {
         &self.options
+    }
+    /// Localisation reuses one block-wise reduction of the chain between candidate portions
+    /// (default). Turning it off gives the same portions, slower: for tests and benchmarks.
+    pub fn set_block_reuse(&mut self, on: bool) {
+        self.reuse_blocks = on;
     }
 
     /// Identify (and, if `locate`, localise) the knot of an open chain.
@@ -298,8 +305,10 @@ impl KnotAnalyzer {
         let mut ring = std::mem::take(&mut self.ring);
         close_chain(&chain[s..=e], self.options.closure, &self.dirs, &mut ring);
         let closing = ring.split_off(e - s + 1);
-        if let Some(reused) = blocks.sub_ring(chain, s, e, &closing) {
-            ring = reused;
+        if self.reuse_blocks {
+            if let Some(reused) = blocks.sub_ring(chain, s, e, &closing) {
+                ring = reused;
+            }
         }
         ring.extend_from_slice(&closing);
         let d = self.ring_diagram(&ring);
@@ -425,7 +434,12 @@ impl BlockReduction {
                 if !outside
                     && self.swept[k]
                         .iter()
-                        .any(|t| geometry::segment_meets_triangle(p, q, t))
+                        // An edge hinged at a vertex the move keeps fixed does not block it.
+                        .any(|t| {
+                            !t.contains(&p)
+                                && !t.contains(&q)
+                                && geometry::segment_meets_triangle(p, q, t)
+                        })
                 {
                     return None;
                 }
