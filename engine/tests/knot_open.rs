@@ -39,6 +39,41 @@ fn star_ring(n: usize, seed: u64) -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// A cubic-lattice walk alternating a +x step with a random transverse step: self-avoiding
+/// (one transverse edge per x level), x-monotone hence unknotted, and full of the collinear and
+/// coplanar edges that degenerate projections and KMT triangles come from.
+fn lattice_walk(n: usize, seed: u64) -> Vec<[f64; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut p = [0.0f64; 3];
+    (0..n)
+        .map(|k| {
+            let here = p;
+            if k % 2 == 0 {
+                p[0] += 1.0;
+            } else {
+                let axis = rng.gen_range(1..3);
+                p[axis] += if rng.gen::<bool>() { 1.0 } else { -1.0 };
+            }
+            here
+        })
+        .collect()
+}
+
+#[test]
+fn lattice_walks_give_the_unknot() {
+    for (k, &n) in [20usize, 301, 1500].iter().enumerate() {
+        let walk = lattice_walk(n, 40 + k as u64);
+        for closure in [
+            Closure::MinimallyInterfering,
+            Closure::Direct,
+            Closure::Outside,
+        ] {
+            let r = analyzer(closure, true).analyze_open(&walk).unwrap();
+            assert_eq!(r.knot, "0_1", "lattice walk of {n} points, {closure:?}");
+        }
+    }
+}
+
 #[test]
 fn unknotted_random_walks_and_rings_give_the_unknot() {
     for (k, &n) in [4usize, 50, 256, 1000, 2000].iter().enumerate() {
@@ -265,5 +300,39 @@ fn block_reuse_in_localisation_changes_nothing() {
             assert!(with.portion.is_some());
             assert_eq!(with, without, "{closure:?}");
         }
+    }
+}
+
+/// A braid-closure knot scaled up and traced on the cubic lattice by axis-parallel unit steps.
+fn lattice_knot(word: &[i32]) -> Vec<[f64; 3]> {
+    let smooth = engine::knot::resample_ring(&braid_closure(word, 8), 400);
+    let mut out: Vec<[f64; 3]> = Vec::new();
+    let mut cur = smooth[0].map(|c| (8.0 * c).round());
+    for p in smooth.iter().skip(1).chain(std::iter::once(&smooth[0])) {
+        let target = p.map(|c| (8.0 * c).round());
+        for axis in 0..3 {
+            while cur[axis] != target[axis] {
+                out.push(cur);
+                cur[axis] += (target[axis] - cur[axis]).signum();
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn lattice_knots_are_identified() {
+    for (word, name) in [
+        (&[1, 1, 1][..], "+3_1"),
+        (&[1, -2, 1, -2][..], "4_1"),
+        (&[-1, -1, -1, -2, 1, -2][..], "-5_2"),
+    ] {
+        let ring = lattice_knot(word);
+        let r = analyzer(Closure::MinimallyInterfering, false)
+            .analyze_ring(&ring)
+            .unwrap();
+        assert!(ring.len() > 600, "a fine lattice path");
+        assert_eq!(r.knot, name);
+        assert_eq!(r.candidates.len(), 1);
     }
 }

@@ -32,6 +32,8 @@ pub struct KnotsArgs {
 pub struct ChainText {
     /// 1-based position of the chain in the file.
     pub chain: usize,
+    /// The line the chain starts on (its header in KymoKnot's format).
+    pub start_line: usize,
     pub points: Vec<[f64; 3]>,
     pub lines: Vec<usize>,
     pub error: Option<String>,
@@ -67,8 +69,9 @@ pub fn parse_chains(text: &str) -> Vec<ChainText> {
         .collect();
     let mut chains = Vec::new();
     let mut i = 0;
-    let new_chain = |n: usize| ChainText {
+    let new_chain = |n: usize, start_line: usize| ChainText {
         chain: n,
+        start_line,
         points: Vec::new(),
         lines: Vec::new(),
         error: None,
@@ -80,7 +83,7 @@ pub fn parse_chains(text: &str) -> Vec<ChainText> {
             continue;
         }
         let fields: Vec<&str> = line.split_whitespace().collect();
-        let mut c = new_chain(chains.len() + 1);
+        let mut c = new_chain(chains.len() + 1, no);
         if fields.len() == 1 && fields[0].parse::<usize>().is_ok() {
             let n: usize = fields[0].parse().unwrap();
             i += 1;
@@ -150,9 +153,17 @@ fn closure_from_name(name: &str) -> Option<Closure> {
 }
 
 /// An engine error with point indices turned into file lines.
-fn describe(err: &KnotError, lines: &[usize]) -> String {
-    let line = |k: usize| lines.get(k).copied().unwrap_or(0);
+fn describe(err: &KnotError, c: &ChainText) -> String {
+    let lines = &c.lines;
+    let line = |k: usize| lines.get(k).copied().unwrap_or(c.start_line);
     match err {
+        KnotError::TooFewPoints(_) => {
+            format!(
+                "lines {}-{}: {err}",
+                c.start_line,
+                lines.last().copied().unwrap_or(c.start_line)
+            )
+        }
         KnotError::NotFinite(k) => format!("line {}: point {} is not finite", line(*k), k + 1),
         KnotError::CoincidentPoints(k) => {
             let next = if k + 1 < lines.len() {
@@ -273,7 +284,7 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
                 } else {
                     analyzer.analyze_open(&c.points)
                 };
-                r.map_err(|e| describe(&e, &c.lines))
+                r.map_err(|e| describe(&e, c))
             }
         };
         match result {
@@ -419,6 +430,20 @@ mod tests {
         assert!(String::from_utf8(err)
             .unwrap()
             .contains("--closure `nearest` is unknown"));
+    }
+
+    #[test]
+    fn short_chain_error_names_its_lines() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("short.txt");
+        std::fs::write(&path, "# three points only\n3\n0 0 0\n1 0 0\n1 1 0\n").unwrap();
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        assert_eq!(run_to(&args(path, &["json"]), &mut out, &mut err), 1);
+        let err = String::from_utf8(err).unwrap();
+        assert!(
+            err.contains("chain 1: lines 2-5: chain has 3 points: at least 4 are needed"),
+            "{err}"
+        );
     }
 
     #[test]
