@@ -12,8 +12,11 @@ use std::time::Duration;
 /// (persistence about 20 steps) and is turned inwards when the chain leaves a sphere whose
 /// radius scales like the chain's extent in a flow-compacted fiber.
 fn fiber_like(n: usize, seed: u64) -> Vec<[f64; 3]> {
+    fiber_in_sphere(n, seed, 1.5 * (n as f64).sqrt())
+}
+
+fn fiber_in_sphere(n: usize, seed: u64, radius: f64) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let radius = 1.5 * (n as f64).sqrt();
     let mut p = [0.0f64; 3];
     let mut t = [1.0f64, 0.0, 0.0];
     let mut out = Vec::with_capacity(n);
@@ -102,6 +105,30 @@ fn bench(c: &mut Criterion) {
             }
         }
     }
+    // A hard case: tightly confined, unknotted, but KMT stalls and leaves a large diagram.
+    let n = 1536;
+    let mut a = KnotAnalyzer::new(KnotOptions {
+        closure: Closure::MinimallyInterfering,
+        locate: true,
+    });
+    let (chain, what) = (0..10_000)
+        .find_map(|seed| {
+            let c = fiber_in_sphere(n, seed, 1.2 * (n as f64).powf(0.45));
+            let r = a.analyze_open(&c).unwrap();
+            (!r.is_knotted() && r.crossings >= 15).then(|| {
+                (
+                    c,
+                    format!("seed {seed}: {} ({} crossings)", r.knot, r.crossings),
+                )
+            })
+        })
+        .expect("a stalled unknot among the seeds");
+    eprintln!("N = {n}, compact unknotted: {what}");
+    group.bench_with_input(
+        BenchmarkId::new("compact-unknotted/identify+locate", n),
+        &chain,
+        |b, chain| b.iter(|| a.analyze_open(chain).unwrap()),
+    );
     group.finish();
 }
 
