@@ -236,3 +236,48 @@ fn homfly_of_built_knots_matches_knotinfo_in_both_chiralities() {
     assert_eq!(r.candidates, ["+12a_654"], "{r:?}");
     assert!(r.homfly.is_some());
 }
+
+mod random_motions {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 48,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(2011),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+        /// Any rotation, translation, scale (10^-3..10^3) and direction of travel leaves the
+        /// identification of a ring, and of the same ring cut open, unchanged.
+        #[test]
+        fn identification_ignores_rigid_motions(
+            pick in 0usize..35,
+            angles in (0.0f64..6.3, 0.0f64..3.1, 0.0f64..6.3),
+            log_scale in -3.0f64..3.0,
+            shift in (-1e3f64..1e3, -1e3f64..1e3, -1e3f64..1e3),
+            reverse in any::<bool>(),
+        ) {
+            let e = table().entries.iter().filter(|e| e.is_prime() && e.crossings <= 8).nth(pick).unwrap();
+            let ring = knot_curve(&e.braid, false, 320, 0.03, 5);
+            let (a, b, c) = angles;
+            let rz = |t: f64| [[t.cos(), -t.sin(), 0.0], [t.sin(), t.cos(), 0.0], [0.0, 0.0, 1.0]];
+            let rx = |t: f64| [[1.0, 0.0, 0.0], [0.0, t.cos(), -t.sin()], [0.0, t.sin(), t.cos()]];
+            let mul = |p: [[f64; 3]; 3], q: [[f64; 3]; 3]| {
+                std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| p[i][k] * q[k][j]).sum()))
+            };
+            let rot = mul(mul(rz(a), rx(b)), rz(c));
+            let mut moved = transform(&ring, rot, 10f64.powf(log_scale), [shift.0, shift.1, shift.2]);
+            if reverse {
+                moved.reverse();
+            }
+            let base = analyzer().analyze_ring(&ring).unwrap();
+            let r = analyzer().analyze_ring(&moved).unwrap();
+            prop_assert_eq!(&r.candidates, &base.candidates);
+            prop_assert_eq!(r.chirality, base.chirality);
+            let open_base = analyzer().analyze_open(&ring[..ring.len() - 1]).unwrap();
+            let open = analyzer().analyze_open(&moved[..moved.len() - 1]).unwrap();
+            prop_assert_eq!(&open.knot, &open_base.knot);
+        }
+    }
+}
