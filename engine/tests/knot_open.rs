@@ -105,8 +105,14 @@ fn unknotted_random_walks_and_rings_give_the_unknot() {
 /// outer strand, with straight tails of 200 points each along ±y. Returns the chain and the
 /// index range of the knot.
 fn trefoil_in_straight_chain() -> (Vec<[f64; 3]>, usize, usize) {
+    knot_in_straight_chain(&[1, 1, 1], 200)
+}
+
+/// The closure of `word` resampled to `points` points, cut open on its outer strand, with
+/// straight tails of 200 points each along ±y (see `trefoil_in_straight_chain`).
+fn knot_in_straight_chain(word: &[i32], points: usize) -> (Vec<[f64; 3]>, usize, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    let knot: Vec<[f64; 3]> = resample_ring(&braid_closure(&[1, 1, 1], 8), 200)
+    let knot: Vec<[f64; 3]> = resample_ring(&braid_closure(word, 8), points)
         .into_iter()
         .map(|p| std::array::from_fn(|c| p[c] + rng.gen_range(-0.02..0.02)))
         .collect();
@@ -122,7 +128,7 @@ fn trefoil_in_straight_chain() -> (Vec<[f64; 3]>, usize, usize) {
         .map(|p| [c * p[0] + s * p[1], -s * p[0] + c * p[1], p[2]])
         .collect();
     let (first, last) = (open[0], *open.last().unwrap());
-    let x0 = 8.0;
+    let x0 = first[0].max(last[0]) + 3.0;
     let tail_in: Vec<[f64; 3]> = (0..200)
         .map(|k| {
             let f = k as f64 / 200.0;
@@ -335,4 +341,21 @@ fn lattice_knots_are_identified() {
         assert_eq!(r.knot, name);
         assert_eq!(r.candidates.len(), 1);
     }
+}
+
+#[test]
+fn a_knot_with_trivial_alexander_polynomial_is_localised_by_jones() {
+    // The Conway knot 11n_34: Δ = 1, so the Jones polynomial follows it.
+    let e = engine::knot::table::table().get("11n_34").unwrap();
+    assert_eq!(e.alexander.coeffs(), [1]);
+    let (chain, k_start, k_end) = knot_in_straight_chain(&e.braid, 700);
+    let r = analyzer(Closure::MinimallyInterfering, true)
+        .analyze_open(&chain)
+        .unwrap();
+    assert!(r.candidates.iter().any(|c| c.ends_with("11n_34")), "{r:?}");
+    let p = r.portion.expect("located");
+    assert!(
+        p.start + 5 >= k_start && p.end <= k_end + 5,
+        "{p:?} vs knot {k_start}..{k_end}"
+    );
 }

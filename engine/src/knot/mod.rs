@@ -10,7 +10,8 @@
 //! ([`table`]); every consistent entry is a candidate, simplest first, ties kept. When the
 //! candidates' HOMFLY-PT polynomials differ, it is computed ([`homfly`]) to narrow them.
 //! Open chains are closed first ([`Closure`]); localisation shrinks the chain from each end by
-//! bisection while the closed sub-chain keeps the knot's determinant and Alexander polynomial.
+//! bisection while the closed sub-chain keeps the knot's determinant and Alexander polynomial
+//! (and its Jones polynomial when Δ = 1).
 
 mod alexander;
 pub mod braid;
@@ -208,8 +209,8 @@ impl KnotAnalyzer {
         self.ring = ring;
         let inv = result?;
         let mut report = identify(&inv);
-        if self.options.locate && inv.crossings >= 3 && inv.alexander != Laurent::one() {
-            report.portion = self.locate(points, &inv.alexander);
+        if self.options.locate && inv.crossings >= 3 && report.is_knotted() {
+            report.portion = self.locate(points, &inv.alexander, &inv.jones);
         }
         Ok(report)
     }
@@ -217,7 +218,7 @@ impl KnotAnalyzer {
     /// Majority vote over seeded random far-point closures.
     fn analyze_stochastic(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
         let mut rng = ChaCha8Rng::seed_from_u64(SEED ^ 0x5354_4f43);
-        let mut votes: Vec<(KnotReport, Laurent, usize)> = Vec::new();
+        let mut votes: Vec<(KnotReport, (Laurent, Laurent), usize)> = Vec::new();
         let mut ring = Vec::new();
         for _ in 0..STOCHASTIC_CLOSURES {
             let u = random_rotation(&mut rng)[2];
@@ -226,17 +227,17 @@ impl KnotAnalyzer {
             let report = identify(&inv);
             match votes.iter_mut().find(|v| v.0.knot == report.knot) {
                 Some(v) => v.2 += 1,
-                None => votes.push((report, inv.alexander, 1)),
+                None => votes.push((report, (inv.alexander, inv.jones), 1)),
             }
         }
         // Most votes; among equals the first drawn (deterministic).
         let best = (0..votes.len()).fold(0, |b, k| if votes[k].2 > votes[b].2 { k } else { b });
-        let (mut report, alexander, count) = votes.swap_remove(best);
+        let (mut report, (alexander, jones), count) = votes.swap_remove(best);
         report.agreement = Some(count as f64 / STOCHASTIC_CLOSURES as f64);
-        if self.options.locate && report.is_knotted() && alexander != Laurent::one() {
+        if self.options.locate && report.is_knotted() {
             let saved = self.options.closure;
             self.options.closure = Closure::MinimallyInterfering;
-            report.portion = self.locate(points, &alexander);
+            report.portion = self.locate(points, &alexander, &jones);
             self.options.closure = saved;
         }
         Ok(report)
@@ -297,7 +298,7 @@ impl KnotAnalyzer {
         blocks: &BlockReduction,
         s: usize,
         e: usize,
-        target: (u64, &Laurent),
+        target: (u64, &Laurent, Option<&Laurent>),
     ) -> bool {
         if e < s + 3 {
             return false;
@@ -317,15 +318,27 @@ impl KnotAnalyzer {
         if d.crossings() < 3 || alexander::determinant(&d) != Some(target.0) {
             return false;
         }
-        alexander::alexander(&d).as_ref() == Some(target.1)
+        if alexander::alexander(&d).as_ref() != Some(target.1) {
+            return false;
+        }
+        // A knot the Alexander polynomial cannot see (Δ = 1) is followed by its Jones polynomial.
+        match target.2 {
+            Some(j) => jones::jones(&d.pd(), d.writhe()).as_ref() == Some(j),
+            None => true,
+        }
     }
 
     /// Top-down search for the shortest knotted portion: bisect the start with the end fixed,
     /// then the end with the start fixed, twice. Each bisection keeps a verified knotted bound.
     /// Work is shared between the candidate portions through one block-wise KMT reduction of
     /// the whole chain ([`BlockReduction`]); a candidate is rejected early by its determinant.
-    fn locate(&mut self, chain: &[[f64; 3]], alex: &Laurent) -> Option<Portion> {
-        let target = (alex.eval_minus_one().unsigned_abs(), alex);
+    fn locate(&mut self, chain: &[[f64; 3]], alex: &Laurent, jones: &Laurent) -> Option<Portion> {
+        let trivial_alexander = *alex == Laurent::one();
+        let target = (
+            alex.eval_minus_one().unsigned_abs(),
+            alex,
+            trivial_alexander.then_some(jones),
+        );
         let blocks = BlockReduction::new(&mut self.reducer, chain);
         let (mut s, mut e) = (0usize, chain.len() - 1);
         for _round in 0..2 {
