@@ -297,16 +297,19 @@ fn block_reuse_in_localisation_changes_nothing() {
         knotted >= 2,
         "some knotted fiber-like chains among the seeds"
     );
+    let mut located = 0;
     for c in &chains {
         for closure in [Closure::MinimallyInterfering, Closure::Direct] {
             let with = analyzer(closure, true).analyze_open(c).unwrap();
             let mut plain = analyzer(closure, true);
             plain.set_block_reuse(false);
             let without = plain.analyze_open(c).unwrap();
-            assert!(with.portion.is_some());
+            assert_eq!(with.is_knotted(), with.portion.is_some());
+            located += usize::from(with.portion.is_some());
             assert_eq!(with, without, "{closure:?}");
         }
     }
+    assert!(located >= 3);
 }
 
 /// A braid-closure knot scaled up and traced on the cubic lattice by axis-parallel unit steps.

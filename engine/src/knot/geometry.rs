@@ -124,8 +124,7 @@ pub(crate) fn close_chain(
             push_arc(out, c, far, f_last, f_first);
         }
         super::Closure::MinimallyInterfering | super::Closure::Stochastic => {
-            // Distance of an end to the hull, approximated by the polytope with facet normals
-            // `dirs` (an outer approximation of the convex hull), and the exit direction.
+            // Support function on the starting directions `dirs`.
             let support: Vec<f64> = dirs
                 .iter()
                 .map(|&d| {
@@ -135,6 +134,15 @@ pub(crate) fn close_chain(
                         .fold(f64::NEG_INFINITY, f64::max)
                 })
                 .collect();
+            // dist(e, ∂hull) = min over unit d of h(d) − e·d (h the support function): start
+            // from the best facet normal and refine d by a shrinking pattern search.
+            let gap = |e: Point, d: Point| {
+                chain
+                    .iter()
+                    .map(|&p| dot(p, d))
+                    .fold(f64::NEG_INFINITY, f64::max)
+                    - dot(e, d)
+            };
             let exit = |e: Point| {
                 let mut best = (f64::INFINITY, dirs[0]);
                 for (&d, &h) in dirs.iter().zip(&support) {
@@ -143,7 +151,28 @@ pub(crate) fn close_chain(
                         best = (dist, d);
                     }
                 }
-                (best.0.max(0.0), best.1)
+                let (mut dist, mut d) = best;
+                let mut step = 0.2;
+                while step > 0.01 {
+                    let helper = if d[0].abs() < 0.9 {
+                        [1.0, 0.0, 0.0]
+                    } else {
+                        [0.0, 1.0, 0.0]
+                    };
+                    let u = unit(cross(d, helper));
+                    let w = cross(d, u);
+                    let moved = [u, w, [-u[0], -u[1], -u[2]], [-w[0], -w[1], -w[2]]]
+                        .iter()
+                        .map(|&t| unit(axpy(d, step, t)))
+                        .map(|c| (gap(e, c), c))
+                        .fold((f64::INFINITY, d), |a, b| if b.0 < a.0 { b } else { a });
+                    if moved.0 < dist {
+                        (dist, d) = moved;
+                    } else {
+                        step *= 0.5;
+                    }
+                }
+                (dist.max(0.0), d)
             };
             let (d_first, n_first) = exit(first);
             let (d_last, n_last) = exit(last);
@@ -153,7 +182,9 @@ pub(crate) fn close_chain(
                 return;
             }
             let (c, r) = centroid_radius(chain);
-            let far = 3.0 * r;
+            // Far enough that the exit rays point along their hull normals as seen from the
+            // centroid (tilt below r/far), so the closing arc stays in the outer normal cones.
+            let far = 50.0 * r;
             // Point on the exit ray at distance `far` from the centroid (the ray starts inside
             // the sphere of radius r, so it meets the sphere of radius 3r once).
             let ray_to_far = |e: Point, n: Point| {

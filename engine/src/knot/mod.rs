@@ -37,9 +37,10 @@ pub use diagram::Diagram;
 #[serde(rename_all = "snake_case")]
 pub enum Closure {
     /// Minimally-Interfering closure (Tubiana, Orlandini, Micheletti 2011): the ends are joined
-    /// directly when closer to each other than to the convex hull (approximated by a 64-facet
-    /// circumscribed polytope), otherwise each leaves the hull by its shortest way and the two
-    /// exits are joined by an arc far outside.
+    /// directly when closer to each other than the sum of their distances to the convex hull,
+    /// otherwise each leaves the hull by its shortest way and the two exits are joined by an arc
+    /// far outside. The distance to the hull is min over unit d of h(d) − e·d (h the support
+    /// function), minimised from 64 starting directions by a pattern search (to about 0.5°).
     #[default]
     MinimallyInterfering,
     /// Straight segment from the last point to the first.
