@@ -340,21 +340,42 @@ impl Reducer {
     }
 
     fn build_grid(&mut self, alive: usize) {
+        // The grid spans the bulk of the points: far closure points would otherwise stretch it
+        // until the chain fits in a few cells. Points outside are clamped to the border cells,
+        // consistently for edges and triangles, so nothing is missed.
+        let idx: Vec<usize> = (0..self.pts.len()).filter(|&i| self.alive[i]).collect();
+        let mut centre = [0.0; 3];
+        for &i in &idx {
+            for k in 0..3 {
+                centre[k] += self.pts[i][k] / idx.len() as f64;
+            }
+        }
+        let mut dist: Vec<f64> = idx
+            .iter()
+            .map(|&i| norm(sub(self.pts[i], centre)))
+            .collect();
+        let mid = dist.len() / 2;
+        let median = *dist.select_nth_unstable_by(mid, f64::total_cmp).1;
+        let cutoff = 4.0 * median;
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
         let mut total = 0.0;
-        for i in 0..self.pts.len() {
-            if !self.alive[i] {
-                continue;
-            }
+        let mut counted = 0usize;
+        for &i in &idx {
             let p = self.pts[i];
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
+            if norm(sub(p, centre)) <= cutoff {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+                let q = self.pts[self.next[i] as usize];
+                if norm(sub(q, centre)) <= cutoff {
+                    total += norm(sub(q, p));
+                    counted += 1;
+                }
             }
-            total += norm(sub(self.pts[self.next[i] as usize], p));
         }
-        let mut h = (total / alive as f64).max(1e-300);
+        let mut h = (total / counted.max(1) as f64).max(1e-300);
         let budget = 4 * alive + 64;
         let dims = loop {
             let d: [usize; 3] = std::array::from_fn(|k| ((hi[k] - lo[k]) / h).floor() as usize + 1);
