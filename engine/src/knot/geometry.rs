@@ -346,8 +346,8 @@ impl Reducer {
         let idx: Vec<usize> = (0..self.pts.len()).filter(|&i| self.alive[i]).collect();
         let mut centre = [0.0; 3];
         for &i in &idx {
-            for k in 0..3 {
-                centre[k] += self.pts[i][k] / idx.len() as f64;
+            for (c, x) in centre.iter_mut().zip(self.pts[i]) {
+                *c += x / idx.len() as f64;
             }
         }
         let mut dist: Vec<f64> = idx
