@@ -65,22 +65,27 @@ fn centroid_radius(pts: &[Point]) -> (Point, f64) {
 /// in steps of at most 30°, so that every chord stays outside the sphere of radius `radius/2`.
 fn push_arc(out: &mut Vec<Point>, c: Point, radius: f64, from: Point, to: Point) {
     let u = unit(sub(from, c));
-    let mut v = unit(sub(to, c));
+    let v = unit(sub(to, c));
     let cosang = dot(u, v).clamp(-1.0, 1.0);
-    let mut ang = cosang.acos();
-    // Antipodal ends: go round through a perpendicular direction.
+    let ang = cosang.acos();
     let mut w = sub(v, [u[0] * cosang, u[1] * cosang, u[2] * cosang]);
-    if norm(w) < 1e-6 {
+    if norm(w) < 1e-9 {
+        if cosang > 0.0 {
+            // Same direction: the two far points (nearly) coincide.
+            out.push(from);
+            if norm(sub(to, from)) > 1e-9 * radius {
+                out.push(to);
+            }
+            return;
+        }
+        // Antipodal ends: go round through any perpendicular direction.
         let helper = if u[0].abs() < 0.9 {
             [1.0, 0.0, 0.0]
         } else {
             [0.0, 1.0, 0.0]
         };
         w = cross(u, helper);
-        ang = std::f64::consts::PI;
-        v = [-u[0], -u[1], -u[2]];
     }
-    let _ = v;
     let w = unit(w);
     let steps = (ang / (std::f64::consts::PI / 6.0)).ceil().max(1.0) as usize;
     for k in 0..=steps {
@@ -674,4 +679,56 @@ pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
         seq: occ.iter().map(|&(_, c, o)| (c, o)).collect(),
         sign,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::knot::Closure;
+
+    #[test]
+    fn closures_leave_the_chain_and_never_repeat_a_point() {
+        let dirs = sphere_directions(64);
+        // A U-shaped chain (ends side by side on the hull), a straight one (ends opposite) and
+        // one whose ends are deep inside a coil.
+        let u_shape: Vec<Point> = (0..40)
+            .map(|k| {
+                let t = std::f64::consts::PI * k as f64 / 39.0;
+                [t.cos(), t.sin(), 0.01 * k as f64]
+            })
+            .collect();
+        let straight: Vec<Point> = (0..20).map(|k| [k as f64, 0.0, 0.0]).collect();
+        let coil: Vec<Point> = (0..200)
+            .map(|k| {
+                let t = 0.3 * k as f64;
+                let r = 1.0 + 2.0 * (1.0 - (2.0 * k as f64 / 199.0 - 1.0).abs());
+                [r * t.cos(), r * t.sin(), 0.02 * k as f64]
+            })
+            .collect();
+        for chain in [&u_shape, &straight, &coil] {
+            let (c, r) = centroid_radius(chain);
+            for closure in [
+                Closure::MinimallyInterfering,
+                Closure::Outside,
+                Closure::Direct,
+            ] {
+                let mut ring = Vec::new();
+                close_chain(chain, closure, &dirs, &mut ring);
+                assert_eq!(&ring[..chain.len()], &chain[..]);
+                for k in 0..ring.len() {
+                    assert_ne!(
+                        ring[k],
+                        ring[(k + 1) % ring.len()],
+                        "{closure:?}: repeated point"
+                    );
+                }
+                for p in &ring[chain.len()..] {
+                    assert!(
+                        norm(sub(*p, c)) > 2.0 * r,
+                        "{closure:?}: closing point inside"
+                    );
+                }
+            }
+        }
+    }
 }
