@@ -9,7 +9,7 @@ use runner::execute::{run_tasks, ExecOptions};
 use runner::manifest::{load, LoadOptions};
 use runner::plan::{format_bytes, format_seconds, Plan, Task};
 use runner::record::{Outcome, RealizationRecord};
-use runner::report::{render_report, ReportInput};
+use runner::report::{render_report_with, ReportInput};
 use runner::{knots_cmd, simulate_cmd};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -388,7 +388,12 @@ fn render(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32
         .templates_dir
         .clone()
         .unwrap_or_else(|| find_templates(manifest));
-    match render_report(&input, &templates, &dirs.reports_dir) {
+    match render_report_with(
+        &input,
+        &templates,
+        &dirs.reports_dir,
+        Some(unknotting_number),
+    ) {
         Ok(path) => {
             println!("report: {}", path.display());
             0
@@ -481,4 +486,15 @@ fn cmd_status(a: &StatusArgs) -> i32 {
 
 fn display(p: &Path) -> String {
     p.display().to_string()
+}
+
+/// Unknotting number of a prime knot name as the analyser prints it (`3_1`, `+5_2`, `-7_4`),
+/// from the KnotInfo table; `None` for composites and for knots whose number is only bounded.
+fn unknotting_number(name: &str) -> Option<u32> {
+    let base = name.trim_start_matches(['+', '-']);
+    engine::knot::table::table()
+        .get(base)?
+        .unknotting
+        .parse()
+        .ok()
 }
