@@ -1,6 +1,7 @@
 //! The knotflow runner: manifests, cache, execution, reports. The `runner` binary is a thin
 //! layer over this library.
 
+pub mod bench_cmd;
 pub mod cache;
 pub mod canonical;
 pub mod execute;

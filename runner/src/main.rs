@@ -10,7 +10,7 @@ use runner::manifest::{load, LoadOptions};
 use runner::plan::{format_bytes, format_seconds, Plan, Task};
 use runner::record::{Outcome, RealizationRecord};
 use runner::report::{render_report_with, ReportInput};
-use runner::{knots_cmd, simulate_cmd};
+use runner::{bench_cmd, knots_cmd, simulate_cmd};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -41,6 +41,8 @@ enum Command {
     Simulate(simulate_cmd::SimulateArgs),
     /// Identify knots in chains read from a file.
     Knots(knots_cmd::KnotsArgs),
+    /// Measure the integrator's wall time per turnover time (one core).
+    Bench(bench_cmd::BenchArgs),
 }
 
 #[derive(Args, Clone)]
@@ -150,6 +152,7 @@ fn main() {
         Command::Report(a) => cmd_report(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Knots(a) => knots_cmd::run(a),
+        Command::Bench(a) => bench_cmd::run(a),
     };
     std::process::exit(code);
 }
