@@ -1,5 +1,6 @@
 //! `runner knots FILE [--ring | --open] [--locate] [--closure NAME] [--json]` (issue 5).
 
+use crate::scene::parse_point;
 use clap::Args;
 use engine::knot::poly::Laurent;
 use engine::knot::{Closure, KnotAnalyzer, KnotError, KnotOptions, KnotReport};
@@ -37,24 +38,6 @@ pub struct ChainText {
     pub points: Vec<[f64; 3]>,
     pub lines: Vec<usize>,
     pub error: Option<String>,
-}
-
-fn parse_point(fields: &[&str], line: usize) -> Result<[f64; 3], String> {
-    if fields.len() != 3 {
-        return Err(format!(
-            "line {line}: expected `x y z`, found {} field(s)",
-            fields.len()
-        ));
-    }
-    let mut p = [0.0; 3];
-    for (k, f) in fields.iter().enumerate() {
-        p[k] = f
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("line {line}: `{f}` is not a finite number"))?;
-    }
-    Ok(p)
 }
 
 /// Splits a file into chains. A line holding one integer N starts a chain of the next N lines

@@ -235,6 +235,25 @@ pub fn parse_initial(v: &Value, base_dir: &std::path::Path) -> Result<Initial, K
     })
 }
 
+/// Parses the fields of one `x y z` line (line numbers from 1, for the message).
+pub fn parse_point(fields: &[&str], line: usize) -> Result<[f64; 3], String> {
+    if fields.len() != 3 {
+        return Err(format!(
+            "line {line}: expected `x y z`, found {} field(s)",
+            fields.len()
+        ));
+    }
+    let mut p = [0.0; 3];
+    for (k, f) in fields.iter().enumerate() {
+        p[k] = f
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("line {line}: `{f}` is not a finite number"))?;
+    }
+    Ok(p)
+}
+
 /// Reads a curve: lines of `x y z` (a leading count line, as in KymoKnot's format, is skipped).
 /// Errors name the line.
 pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
@@ -248,21 +267,7 @@ pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
         if fields.len() == 1 && pts.is_empty() && fields[0].parse::<usize>().is_ok() {
             continue;
         }
-        if fields.len() != 3 {
-            return Err(format!(
-                "line {}: expected `x y z`, got {} fields",
-                no + 1,
-                fields.len()
-            ));
-        }
-        let mut p = [0.0; 3];
-        for (k, f) in fields.iter().enumerate() {
-            p[k] = f
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("line {}: `{f}` is not a finite number", no + 1))?;
-        }
+        let p = parse_point(&fields, no + 1)?;
         pts.push(p);
     }
     if pts.len() < 4 {

@@ -58,9 +58,7 @@ impl AbcFlow {
 impl Flow for AbcFlow {
     #[inline]
     fn velocity(&self, x: [f64; 3], _: f64) -> [f64; 3] {
-        let (sx, cx) = sin_cos_2pi(x[0]);
-        let (sy, cy) = sin_cos_2pi(x[1]);
-        let (sz, cz) = sin_cos_2pi(x[2]);
+        let [(sx, cx), (sy, cy), (sz, cz)] = x.map(sin_cos_2pi);
         [
             self.a * sz + self.b * cy,
             self.c * sx + self.a * cz,
@@ -70,9 +68,7 @@ impl Flow for AbcFlow {
 
     #[inline]
     fn velocity_and_gradient(&self, x: [f64; 3], _: f64) -> ([f64; 3], [[f64; 3]; 3]) {
-        let (sx, cx) = sin_cos_2pi(x[0]);
-        let (sy, cy) = sin_cos_2pi(x[1]);
-        let (sz, cz) = sin_cos_2pi(x[2]);
+        let [(sx, cx), (sy, cy), (sz, cz)] = x.map(sin_cos_2pi);
         let k = TWO_PI;
         (
             [
@@ -90,9 +86,7 @@ impl Flow for AbcFlow {
 
     #[inline]
     fn gradient(&self, x: [f64; 3], _: f64) -> [[f64; 3]; 3] {
-        let (sx, cx) = sin_cos_2pi(x[0]);
-        let (sy, cy) = sin_cos_2pi(x[1]);
-        let (sz, cz) = sin_cos_2pi(x[2]);
+        let [(sx, cx), (sy, cy), (sz, cz)] = x.map(sin_cos_2pi);
         let k = TWO_PI;
         [
             [0.0, -k * self.b * sy, k * self.a * cz],
