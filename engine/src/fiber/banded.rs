@@ -14,6 +14,8 @@ pub struct BandedLu {
     /// Last column holding a non-zero of each row of U (i + ku unless pivoting filled it in):
     /// row operations stop there, so a factorisation that never pivots costs N·kl·ku.
     row_end: Vec<usize>,
+    /// 1 / U_kk: multiplications instead of divisions in the factor and the back-substitution.
+    inv_diag: Vec<f64>,
     factored: bool,
 }
 
@@ -32,6 +34,7 @@ impl BandedLu {
             data: vec![0.0; n * stride],
             pivots: vec![0; n],
             row_end: vec![0; n],
+            inv_diag: vec![0.0; n],
             factored: false,
         }
     }
@@ -91,13 +94,14 @@ impl BandedLu {
                 let row_p = &mut tail[kl + k - p..kl + k - p + cols];
                 row_k.swap_with_slice(row_p);
             }
-            let pivot = self.data[k * s + kl];
+            let inv_pivot = 1.0 / self.data[k * s + kl];
+            self.inv_diag[k] = inv_pivot;
             let (head, tail) = self.data.split_at_mut((k + 1) * s);
             let u_row = &head[k * s + kl + 1..k * s + kl + cols];
             for i in k + 1..=last {
                 let base = (i - k - 1) * s;
                 let at = base + k + kl - i;
-                let lik = tail[at] / pivot;
+                let lik = tail[at] * inv_pivot;
                 tail[at] = lik;
                 if lik != 0.0 {
                     let target = &mut tail[at + 1..at + cols];
@@ -139,9 +143,9 @@ impl BandedLu {
                     acc[c] -= u * bj[c];
                 }
             }
-            let d = self.data[k * s + kl];
+            let inv = self.inv_diag[k];
             for c in 0..M {
-                b[k][c] = acc[c] / d;
+                b[k][c] = acc[c] * inv;
             }
         }
     }

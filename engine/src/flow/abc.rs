@@ -11,7 +11,7 @@ const TWO_PI: f64 = 2.0 * PI;
 /// times faster than `f64::sin_cos` in the time step.
 #[inline]
 pub fn sin_cos_2pi(x: f64) -> (f64, f64) {
-    let q = (4.0 * x).round();
+    let q = (4.0 * x).round_ties_even();
     let theta = TWO_PI * (x - 0.25 * q);
     let t2 = theta * theta;
     let s = theta
