@@ -112,6 +112,12 @@ fn print_result(r: &BenchResult, json: bool) {
         s.implicit,
         s.checks
     );
+    if r.contact {
+        println!(
+            "\ncontact list: {} rebuilds in {} steps, {} candidate pairs at the end",
+            r.contact_rebuilds, r.steps, r.contact_candidates
+        );
+    }
     if let Some(e) = &r.error {
         println!("\nstopped early: {e}");
     }

@@ -18,6 +18,9 @@ pub struct BenchResult {
     pub worst_length_error: f64,
     pub steps: u64,
     pub stages: StageTimers,
+    /// Contact neighbour-list rebuilds, and candidate pairs at the end.
+    pub contact_rebuilds: u64,
+    pub contact_candidates: usize,
     /// `None` when the run completed.
     pub error: Option<String>,
 }
@@ -40,6 +43,8 @@ pub fn measure(spec: &SceneSpec, seed: u64, duration: f64) -> Result<BenchResult
         worst_length_error: sim.worst_diagnostics().length_error,
         steps: sim.worst_diagnostics().steps,
         stages: sim.timers().clone(),
+        contact_rebuilds: sim.contact_list_stats().0,
+        contact_candidates: sim.contact_list_stats().1,
         error: outcome.err().map(|e| e.to_string()),
     })
 }

@@ -81,13 +81,22 @@ impl ContactModel {
         }
     }
 
-    /// Contact forces at each point (overwrites `force`).
-    pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) {
+    /// Candidate pairs in the current Verlet list.
+    pub fn candidates(&self) -> usize {
+        self.candidates.len()
+    }
+
+    /// Contact forces at each point, written to `force` only when some pair is in range
+    /// (returns whether one is; otherwise `force` is left untouched and must be read as zero).
+    pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) -> bool {
         if self.needs_rebuild(x) {
             self.rebuild(x, s);
         }
         let raw_force = &mut self.raw;
-        raw_force.iter_mut().for_each(|f| *f = [0.0; 3]);
+        for &(i, j) in &self.pairs {
+            raw_force[i as usize] = [0.0; 3];
+            raw_force[j as usize] = [0.0; 3];
+        }
         self.pairs.clear();
         self.min_distance = f64::INFINITY;
         let r2 = self.range * self.range;
@@ -113,10 +122,10 @@ impl ContactModel {
                 raw_force[j][k] -= mag * d[k];
             }
         }
-        force.iter_mut().for_each(|f| *f = [0.0; 3]);
         if self.pairs.is_empty() {
-            return;
+            return false;
         }
+        force.iter_mut().for_each(|f| *f = [0.0; 3]);
         for (i, f) in raw_force.iter().enumerate() {
             if *f == [0.0; 3] {
                 continue;
@@ -128,6 +137,7 @@ impl ContactModel {
                 }
             }
         }
+        true
     }
 
     /// Verlet criterion: pair distances change by at most |δ_i − c| + |δ_j − c| for the
@@ -164,26 +174,34 @@ impl ContactModel {
         self.keys.sort_unstable();
         self.candidates.clear();
         let r2 = size * size;
+        // Consecutive points mostly share a cell: reuse the nine key runs of the last cell.
+        let mut last_cell: Option<[i64; 3]> = None;
+        let mut runs = [(0usize, 0usize); 9];
         for i in 0..x.len() {
             let c = cell(x[i]);
-            for dx in -1..=1 {
-                for dy in -1..=1 {
+            if last_cell != Some(c) {
+                for (r, (dx, dy)) in (-1..=1)
+                    .flat_map(|dx| (-1..=1).map(move |dy| (dx, dy)))
+                    .enumerate()
+                {
                     // z is the lowest field of the key: the three z-neighbours are one run.
                     let lo = cell_key([c[0] + dx, c[1] + dy, c[2] - 1]);
                     let hi = cell_key([c[0] + dx, c[1] + dy, c[2] + 1]);
                     let from = self.keys.partition_point(|&(k, _)| k < lo);
-                    for &(k, j) in &self.keys[from..] {
-                        if k > hi {
-                            break;
-                        }
-                        let j = j as usize;
-                        if j <= i || s[j] - s[i] < self.exclusion {
-                            continue;
-                        }
-                        let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
-                        if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < r2 {
-                            self.candidates.push((i as u32, j as u32));
-                        }
+                    let to = from + self.keys[from..].partition_point(|&(k, _)| k <= hi);
+                    runs[r] = (from, to);
+                }
+                last_cell = Some(c);
+            }
+            for &(from, to) in &runs {
+                for &(_, j) in &self.keys[from..to] {
+                    let j = j as usize;
+                    if j <= i || s[j] - s[i] < self.exclusion {
+                        continue;
+                    }
+                    let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
+                    if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < r2 {
+                        self.candidates.push((i as u32, j as u32));
                     }
                 }
             }
@@ -295,25 +313,24 @@ mod tests {
 
     #[test]
     fn force_follows_the_quadratic_law_and_excludes_neighbours() {
-        // Two points 0.01 apart in space but far apart along the fiber (grid spacing ≫ σ
-        // keeps the smoothing kernel on one point).
+        // Two points 0.01 apart in space but far apart along the fiber. The pair force is
+        // checked before smoothing (on this coarse grid the kernel spans every point).
         let s = [0.0, 0.5, 1.0];
         let mut c = ContactModel::new(1e3, 0.01, &s);
         let x = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.01, 0.0, 0.0]];
         let mut f = [[0.0; 3]; 3];
-        c.forces(&x, &s, &mut f);
+        assert!(c.forces(&x, &s, &mut f));
         let expected = 1e3 * (1.0 - 0.01 / 0.02_f64).powi(2);
         assert!((c.raw[0][0] + expected).abs() < 1e-9 && (c.raw[2][0] - expected).abs() < 1e-9);
         assert_eq!(c.pairs.len(), 1);
-        // Smoothing along the fiber keeps the total force (zero: action = reaction) and
-        // the force on each side of the pair.
+        // Smoothing along the fiber keeps the total force (zero: action = reaction).
         let total: f64 = f.iter().map(|v| v[0]).sum();
         assert!(total.abs() < 1e-9, "{total}");
         // Within the exclusion length: no force.
         let s = [0.0, 0.5, 0.02];
         let mut c = ContactModel::new(1e3, 0.01, &s);
-        c.forces(&x, &s, &mut f);
-        assert!(c.pairs.is_empty() && f[0] == [0.0; 3]);
+        assert!(!c.forces(&x, &s, &mut f));
+        assert!(c.pairs.is_empty());
     }
 
     #[test]

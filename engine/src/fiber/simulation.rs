@@ -342,6 +342,14 @@ impl Simulation {
     pub fn timers(&self) -> &StageTimers {
         &self.timers
     }
+    /// Contact neighbour-list statistics: (rebuilds so far, current candidate pairs); zeros
+    /// when contact is off.
+    pub fn contact_list_stats(&self) -> (u64, usize) {
+        self.contact
+            .as_ref()
+            .map_or((0, 0), |c| (c.rebuilds, c.candidates()))
+    }
+
     /// Worst diagnostics since the start (max errors, min distance, max contacts).
     pub fn worst_diagnostics(&self) -> &Diagnostics {
         &self.state.worst
@@ -461,10 +469,13 @@ impl Simulation {
 
         // 3. Contact.
         let clock = Instant::now();
-        let contact_on = self.contact.is_some();
+        // Only steps with a pair in range carry contact terms (F_c is then non-zero).
+        let mut contact_on = false;
         if let Some(c) = &mut self.contact {
-            c.forces(self.state.x.newest(), &self.s, &mut sc.fc);
-            self.ops.d[0].apply3(&sc.fc, &mut sc.fcs);
+            contact_on = c.forces(self.state.x.newest(), &self.s, &mut sc.fc);
+            if contact_on {
+                self.ops.d[0].apply3(&sc.fc, &mut sc.fcs);
+            }
         }
         self.timers.contact += clock.elapsed().as_secs_f64();
 
