@@ -482,3 +482,49 @@ fn l7_with_contact_keeps_length_and_topology_for_100_turnovers() {
         eprintln!("seed {seed}: worst length error {worst:.2e}, contact-sample count {contacts}, min distance {:.4}", sim.worst_diagnostics().min_distance);
     }
 }
+
+/// The inertial and overdamped models (each with its own tension equation) agree as St → 0:
+/// in flow L7 the difference of the two trajectories shrinks in proportion to St.
+#[test]
+fn inertial_model_tends_to_the_overdamped_one() {
+    let run = |stokes: f64| {
+        let spec = scene(
+            FlowSpec::from_label("L7").unwrap(),
+            quiet(stokes, 1e-2, 1.0),
+            Numerics {
+                points: 64,
+                dt: 5e-5,
+                bdf_order: 2,
+                ..Numerics::default()
+            },
+            Initial::Mode {
+                mode: 2,
+                amplitude: 0.05,
+            },
+        );
+        let mut sim = Simulation::new(&spec, 0, 10.0).unwrap();
+        sim.run_sampled(0.3, &mut |_| true).unwrap();
+        assert!(
+            sim.worst_diagnostics().length_error < 1e-6,
+            "St={stokes}: {:?}",
+            sim.worst_diagnostics()
+        );
+        sim.positions().to_vec()
+    };
+    let overdamped = run(0.0);
+    let gap = |st: f64| {
+        run(st)
+            .iter()
+            .zip(&overdamped)
+            .map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+    };
+    let (g1, g2) = (gap(2e-3), gap(1e-3));
+    eprintln!("inertial vs overdamped: gap {g1:.3e} at St = 2e-3, {g2:.3e} at St = 1e-3");
+    // First order in St: halving St halves the gap (within 20 %), and the gap is small.
+    assert!(
+        (g1 / g2 - 2.0).abs() < 0.4,
+        "gaps {g1:.3e} (St = 2e-3) and {g2:.3e} (St = 1e-3)"
+    );
+    assert!(g2 < 1e-2, "gap {g2:.3e}");
+}
