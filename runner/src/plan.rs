@@ -65,18 +65,19 @@ pub struct Estimate {
     pub cache_bytes: f64,
 }
 
-/// Assumed cost of one turnover time at N = 256, dt = 1e-3 (seconds); scales as N / dt.
-pub const SECONDS_PER_TURNOVER_N256: f64 = 0.05;
-/// Assumed cost of analysing one conformation of N = 256 points (seconds); scales as N².
-/// About what the knot analysis took on straight chains (quickstart sizes, one core of this
-/// machine); crumpled, knotted chains cost more.
-pub const SECONDS_PER_ANALYSIS_N256: f64 = 0.006;
+/// Cost of one turnover time at N = 256, dt = 1e-3 (seconds); scales as N / dt. Measured with
+/// `runner bench --config 4:256 --duration 100`: 0.046 s at dt = 2e-3 with contact.
+pub const SECONDS_PER_TURNOVER_N256: f64 = 0.092;
+/// Cost of analysing one conformation of N = 256 points (seconds); scales as N. Measured by
+/// the knot benchmark: 0.1 ms to identify at N = 256, 0.7 ms at N = 1536, more when a knot is
+/// located (1.2 ms at N = 256).
+pub const SECONDS_PER_ANALYSIS_N256: f64 = 0.0005;
 /// Bytes of JSON per stored sample (six columns written as text).
 pub const RECORD_BYTES_PER_SAMPLE: f64 = 64.0;
 
 impl Estimate {
-    /// Cost of one realization: duration × 0.05 s × (N/256) × (1e-3/dt) for the integrator plus
-    /// samples × 6 ms × (N/256)² for knot analysis. Memory: the series (40 B per sample) plus
+    /// Cost of one realization: duration × 0.092 s × (N/256) × (1e-3/dt) for the integrator
+    /// plus samples × 0.5 ms × (N/256) for knot analysis. Memory: the series (40 B per sample) plus
     /// the state and history (~16 copies of N points) plus the snapshots.
     pub fn task(
         spec: &SceneSpec,
@@ -87,7 +88,7 @@ impl Estimate {
         let scale = n / 256.0;
         let samples = ((run.duration - run.transient) * run.samples_per_time).max(0.0) + 1.0;
         let seconds = run.duration * SECONDS_PER_TURNOVER_N256 * scale * (1e-3 / spec.numerics.dt)
-            + samples * SECONDS_PER_ANALYSIS_N256 * scale * scale;
+            + samples * SECONDS_PER_ANALYSIS_N256 * scale;
         let bytes = samples * 40.0 + n * 24.0 * (16.0 + analysis.snapshots as f64 + 1.0);
         let cache =
             samples * RECORD_BYTES_PER_SAMPLE + n * 72.0 * (analysis.snapshots as f64 + 1.0);
