@@ -50,37 +50,11 @@ fn axpy_vec(x: [f64; 3], h: f64, k: [f64; 3]) -> [f64; 3] {
     [x[0] + h * k[0], x[1] + h * k[1], x[2] + h * k[2]]
 }
 
-/// Largest eigenvalue of a symmetric 3×3 matrix by cyclic Jacobi rotations.
-fn largest_eigenvalue(mut a: Mat) -> f64 {
-    for _ in 0..50 {
-        let off = a[0][1].powi(2) + a[0][2].powi(2) + a[1][2].powi(2);
-        let scale = (0..3).map(|i| a[i][i].powi(2)).sum::<f64>();
-        if off <= 1e-30 * scale.max(1e-300) {
-            break;
-        }
-        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
-            if a[p][q] == 0.0 {
-                continue;
-            }
-            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-            let t = if theta == 0.0 { 1.0 } else { t };
-            let c = 1.0 / (t * t + 1.0).sqrt();
-            let s = t * c;
-            // a ← Jᵀ a J with J the rotation in the (p, q) plane.
-            for row in a.iter_mut() {
-                let (akp, akq) = (row[p], row[q]);
-                row[p] = c * akp - s * akq;
-                row[q] = s * akp + c * akq;
-            }
-            let (row_p, row_q) = (a[p], a[q]);
-            for k in 0..3 {
-                a[p][k] = c * row_p[k] - s * row_q[k];
-                a[q][k] = s * row_p[k] + c * row_q[k];
-            }
-        }
-    }
-    a[0][0].max(a[1][1]).max(a[2][2])
+/// Largest eigenvalue of a symmetric 3×3 matrix.
+fn largest_eigenvalue(a: Mat) -> f64 {
+    crate::linalg::symmetric_eigenvalues(a.iter().map(|r| r.to_vec()).collect())
+        .into_iter()
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// FTLE of one tracer started at `x0`.

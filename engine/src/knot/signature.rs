@@ -41,47 +41,15 @@ fn faces(pd: &[[u32; 4]]) -> (Vec<[usize; 4]>, usize) {
     (face, count)
 }
 
-/// Number of positive minus number of negative eigenvalues (cyclic Jacobi rotations; the Goeritz
-/// matrix of a knot is non-singular, its determinant being ± the knot determinant).
-#[allow(clippy::needless_range_loop)]
-fn inertia(mut a: Vec<Vec<f64>>) -> i32 {
-    let n = a.len();
-    for _sweep in 0..100 {
-        let off: f64 = (0..n)
-            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
-            .map(|(i, j)| a[i][j] * a[i][j])
-            .sum();
-        if off < 1e-22 {
-            break;
-        }
-        for p in 0..n {
-            for q in p + 1..n {
-                if a[p][q].abs() < 1e-300 {
-                    continue;
-                }
-                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
-            }
-        }
-    }
-    (0..n)
-        .map(|i| {
-            if a[i][i] > 0.0 {
+/// Number of positive minus number of negative eigenvalues (the Goeritz matrix of a knot is
+/// non-singular, its determinant being ± the knot determinant).
+fn inertia(a: Vec<Vec<f64>>) -> i32 {
+    crate::linalg::symmetric_eigenvalues(a)
+        .into_iter()
+        .map(|e| {
+            if e > 0.0 {
                 1
-            } else if a[i][i] < 0.0 {
+            } else if e < 0.0 {
                 -1
             } else {
                 0
