@@ -528,3 +528,25 @@ fn inertial_model_tends_to_the_overdamped_one() {
     );
     assert!(g2 < 1e-2, "gap {g2:.3e}");
 }
+
+/// Strand passage detection in a real run: with a contact force far too weak to keep the
+/// strands apart (F0 = 1 instead of 1e3), the fiber passes through itself and the run stops
+/// with `FiberError::SelfCrossing` — the topology change is reported, not hidden.
+#[test]
+fn weak_contact_crossing_is_reported() {
+    let mut spec = l7_scene(4.0, 256);
+    spec.physics.contact_force = Some(1.0);
+    let mut crossings = 0;
+    for seed in [3, 11] {
+        let mut sim = Simulation::new(&spec, seed, 4.0).unwrap();
+        match sim.run_sampled(40.0, &mut |_| true) {
+            Err(FiberError::SelfCrossing { i, j, .. }) => {
+                assert!(j >= i + 2, "segments {i} and {j} are not distant");
+                crossings += 1;
+            }
+            Ok(()) => {}
+            Err(e) => panic!("seed {seed}: unexpected {e}"),
+        }
+    }
+    assert!(crossings > 0, "no strand passage was detected with F0 = 1");
+}
