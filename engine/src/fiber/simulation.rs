@@ -137,6 +137,7 @@ pub struct Simulation {
     state: Checkpoint,
     scratch: Scratch,
     timers: StageTimers,
+    initial_is_curve: bool,
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -314,6 +315,7 @@ impl Simulation {
             },
             scratch: Scratch::new(n),
             timers: StageTimers::default(),
+            initial_is_curve: matches!(spec.initial, Initial::Curve(_)),
             ops,
             s,
         })
@@ -646,10 +648,16 @@ impl Simulation {
         w.active_contacts = w.active_contacts.max(diag.active_contacts);
         w.steps = diag.steps;
         if diag.length_error > self.numerics.max_length_error || !diag.length_error.is_finite() {
+            // A given curve that breaks the free-end conditions or has kinks fails at once.
+            let hint = if self.initial_is_curve && self.state.step <= 10 {
+                "; the initial curve must be smooth and straight at both ends (free ends need X_ss = X_sss = 0)"
+            } else {
+                ""
+            };
             return Err(FiberError::Unstable {
                 time,
                 cause: format!(
-                    "relative length error {:.3e} exceeds max_length_error {:.1e}",
+                    "relative length error {:.3e} exceeds max_length_error {:.1e}{hint}",
                     diag.length_error, self.numerics.max_length_error
                 ),
                 diagnostics: diag,
