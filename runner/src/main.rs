@@ -255,12 +255,8 @@ fn print_plan(plan: &Plan, cache: &Cache, jobs: usize) {
 }
 
 fn cmd_plan(a: &PlanArgs) -> i32 {
-    let plan = match load_plan(&a.common) {
-        Ok(p) => p,
-        Err(c) => return c,
-    };
-    let jobs = match default_jobs(a.jobs) {
-        Ok(j) => j,
+    let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
+        Ok(pj) => pj,
         Err(c) => return c,
     };
     print_plan(&plan, &Cache::new(&a.common.cache_dir), jobs);
@@ -268,12 +264,8 @@ fn cmd_plan(a: &PlanArgs) -> i32 {
 }
 
 fn cmd_run(a: &RunArgs) -> i32 {
-    let plan = match load_plan(&a.common) {
-        Ok(p) => p,
-        Err(c) => return c,
-    };
-    let jobs = match default_jobs(a.jobs) {
-        Ok(j) => j,
+    let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
+        Ok(pj) => pj,
         Err(c) => return c,
     };
     let cache = Cache::new(&a.common.cache_dir);
