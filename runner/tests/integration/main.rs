@@ -1,0 +1,7 @@
+//! All integration tests of the crate in one binary: one link at opt-level 3 instead of one per file.
+
+mod experiments;
+mod manifest_errors;
+mod report;
+mod report_vtk;
+mod run_cache;

@@ -1,0 +1,3 @@
+//! End-to-end tests through the root package, in one binary.
+
+mod pipeline;
