@@ -303,13 +303,16 @@ fn fitted_beta_of_synthetic_sweep_brackets_the_generating_value() {
         .find(|r| r["curve"] == "flow = L7" && r["parameter"] == "beta")
         .unwrap()
         .clone();
-    let interval = row["interval_95"]
-        .as_str()
+    // Typed numbers, loadable as data (not strings).
+    let interval: Vec<f64> = row["interval_95"]
+        .as_array()
         .unwrap()
-        .trim_matches(['[', ']'])
-        .split(", ")
-        .map(|s| s.parse::<f64>().unwrap())
-        .collect::<Vec<_>>();
+        .iter()
+        .map(|v| v.as_f64().expect("a number"))
+        .collect();
+    assert!(row["value"].is_f64() && row["points"].is_u64(), "{row}");
+    let p = &summary["probability_rows"][0];
+    assert!(p["p"].is_f64() && p["binomial"].is_f64(), "{p}");
     assert!(interval[0] <= 9.6e4 && 9.6e4 <= interval[1], "{row}");
 }
 

@@ -1,0 +1,411 @@
+//! Typed report data: every number of the report's tables as a number (`null` where the data
+//! give none). This is exactly what `summary.json` holds and what the template formats, so a
+//! numpy or pandas user reads the same values as the Markdown shows.
+
+use super::analysis::{self, CurveFit, PointStats};
+use super::figures::Figure;
+use super::ReportInput;
+use crate::record::Outcome;
+use engine::stats::{FitError, FitModel, KnotTypeCounts, TREFOIL_ROPELENGTH};
+use serde::Serialize;
+
+/// The whole report.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReportData {
+    pub name: String,
+    pub title: String,
+    pub description: String,
+    pub profile: String,
+    pub manifest_text: String,
+    pub engine_version: String,
+    pub sweep_keys: Vec<String>,
+    /// Turnover times per realization, transient included.
+    pub duration: f64,
+    pub transient: f64,
+    pub samples_per_time: f64,
+    pub planned: usize,
+    pub found: usize,
+    pub missing: usize,
+    pub failed: usize,
+    pub total_samples: usize,
+    /// Turnover times of samples over all realizations.
+    pub simulated_time: f64,
+    /// Sum of the realizations' wall times: the CPU time of the sweep (one core each).
+    pub cpu_hours: f64,
+    pub cache_keys: Vec<String>,
+    pub failures: Vec<String>,
+    pub probability_rows: Vec<ProbabilityRow>,
+    pub fit_rows: Vec<FitRow>,
+    pub crossing_columns: Vec<String>,
+    pub crossing_rows: Vec<CellsRow>,
+    pub type_rows: Vec<TypeRow>,
+    pub lifetime_rows: Vec<LifetimeRow>,
+    pub size_rows: Vec<SizeRow>,
+    pub scale_note: String,
+    pub figures: Vec<Figure>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbabilityRow {
+    pub point: String,
+    pub flow: String,
+    pub realizations: usize,
+    pub failed: usize,
+    /// Failed realizations over realizations at this point.
+    pub failed_fraction: f64,
+    pub samples: usize,
+    pub knotted: usize,
+    pub events: usize,
+    pub p: f64,
+    pub binomial: f64,
+    pub between: Option<f64>,
+    pub batch: Option<f64>,
+    /// Integrated autocorrelation time in turnover times.
+    pub tau: f64,
+    pub n_eff: f64,
+    pub honest: f64,
+    pub method: String,
+    /// Honest over binomial error; `None` when the binomial error is 0.
+    pub ratio: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FitRow {
+    pub curve: String,
+    pub law: String,
+    /// Empty when fitted; otherwise why not, in one sentence.
+    pub refused: String,
+    pub parameter: String,
+    pub value: Option<f64>,
+    pub std_error: Option<f64>,
+    pub interval_68: Option<[f64; 2]>,
+    pub interval_95: Option<[f64; 2]>,
+    pub paper: Option<f64>,
+    /// The paper's values in words, for refused rows.
+    pub paper_text: String,
+    pub chi2_dof: Option<f64>,
+    pub points: usize,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct CellsRow {
+    pub point: String,
+    pub knotted: usize,
+    pub cells: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct TypeRow {
+    pub name: String,
+    pub crossings: u32,
+    pub count: usize,
+    pub fraction: f64,
+    pub unknotting: Option<u32>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct LifetimeRow {
+    pub point: String,
+    pub events: usize,
+    pub complete: usize,
+    pub censored: usize,
+    pub mean: Option<f64>,
+    pub median: Option<f64>,
+    pub longest_censored: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SizeRow {
+    pub point: String,
+    pub located: usize,
+    pub mean: Option<f64>,
+    pub smallest: Option<f64>,
+    pub trefoil_bound: Option<f64>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+/// Knot types pooled over all points (the types are the same families whatever the point).
+pub fn pooled_types(points: &[PointStats]) -> KnotTypeCounts {
+    let mut pooled = KnotTypeCounts::default();
+    for p in points {
+        pooled.knotted += p.types.knotted;
+        pooled.composite += p.types.composite;
+        pooled.unreadable += p.types.unreadable;
+        for (k, v) in &p.types.primes {
+            *pooled.primes.entry(k.clone()).or_default() += v;
+        }
+        for (k, v) in &p.types.by_crossing {
+            *pooled.by_crossing.entry(*k).or_default() += v;
+        }
+    }
+    pooled
+}
+
+/// The report's tables (figures are added by the caller once drawn).
+pub fn build(
+    input: &ReportInput,
+    points: &[PointStats],
+    fits: &[CurveFit],
+    within: &[engine::stats::knot_types::TypeFraction],
+) -> ReportData {
+    let per_time = input.samples_per_time.max(f64::MIN_POSITIVE);
+    let failures: Vec<String> = input
+        .records
+        .iter()
+        .filter_map(|r| match &r.outcome {
+            Outcome::Failed { error } => Some(format!(
+                "realization {} of `{}`: {error}",
+                r.realization,
+                serde_json::Value::Object(r.point.clone())
+            )),
+            Outcome::Completed => None,
+        })
+        .collect();
+    let total_samples: usize = input.records.iter().map(|r| r.series.len()).sum();
+    let simulated = total_samples as f64 / per_time;
+    let cpu: f64 = input.records.iter().map(|r| r.wall_seconds).sum();
+    let mut cache_keys: Vec<String> = input.records.iter().map(|r| r.key.clone()).collect();
+    cache_keys.sort();
+
+    let probability_rows = points
+        .iter()
+        .map(|p| {
+            let e = &p.estimate;
+            ProbabilityRow {
+                point: p.label.clone(),
+                flow: p.flow.clone(),
+                realizations: e.realizations,
+                failed: p.failed,
+                failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
+                samples: e.samples,
+                knotted: e.knotted,
+                events: p.lifetimes.events(),
+                p: e.p,
+                binomial: e.binomial_error,
+                between: e.between_realizations_error,
+                batch: e.batch_means_error,
+                tau: e.autocorrelation_time / per_time,
+                n_eff: e.effective_samples,
+                honest: e.honest_error(),
+                method: e.honest_error_method().to_string(),
+                ratio: (e.binomial_error > 0.0).then(|| e.honest_error() / e.binomial_error),
+            }
+        })
+        .collect();
+
+    // Knot types by crossing number, per point.
+    let mut crossings: Vec<u32> = points
+        .iter()
+        .flat_map(|p| p.types.by_crossing.keys().copied())
+        .collect();
+    crossings.sort_unstable();
+    crossings.dedup();
+    let mut crossing_columns: Vec<String> = crossings.iter().map(|c| format!("{c}_x")).collect();
+    crossing_columns.push("composite".into());
+    let crossing_rows = points
+        .iter()
+        .map(|p| {
+            let mut cells: Vec<f64> = crossings
+                .iter()
+                .map(|&c| p.types.crossing_fraction(c).0)
+                .collect();
+            cells.push(p.types.composite_fraction().0);
+            CellsRow {
+                point: p.label.clone(),
+                knotted: p.types.knotted,
+                cells,
+            }
+        })
+        .collect();
+
+    let type_rows = within
+        .iter()
+        .map(|t| TypeRow {
+            name: t.name.clone(),
+            crossings: t.crossings,
+            count: t.count,
+            fraction: t.fraction,
+            unknotting: t.unknotting,
+        })
+        .collect();
+
+    let lifetime_rows = points
+        .iter()
+        .map(|p| {
+            let l = &p.lifetimes;
+            let mut complete = l.complete.clone();
+            LifetimeRow {
+                point: p.label.clone(),
+                events: l.events(),
+                complete: l.complete.len(),
+                censored: l.censored.len(),
+                mean: mean(&complete),
+                median: median(&mut complete),
+                longest_censored: finite(l.censored.iter().copied().fold(f64::NAN, f64::max)),
+            }
+        })
+        .collect();
+    let size_rows = points
+        .iter()
+        .map(|p| SizeRow {
+            point: p.label.clone(),
+            located: p.sizes.len(),
+            mean: mean(&p.sizes),
+            smallest: finite(p.sizes.iter().copied().fold(f64::NAN, f64::min)),
+            trefoil_bound: p
+                .scene
+                .as_ref()
+                .map(|s| TREFOIL_ROPELENGTH * s.physics.radius),
+        })
+        .collect();
+
+    ReportData {
+        name: input.name.clone(),
+        title: input.title.clone(),
+        description: input.description.clone(),
+        profile: input.profile.clone(),
+        manifest_text: input.manifest_text.clone(),
+        engine_version: input.engine_version.clone(),
+        sweep_keys: input.sweep_keys.clone(),
+        duration: input.duration,
+        transient: input.transient,
+        samples_per_time: input.samples_per_time,
+        planned: input.planned,
+        found: input.records.len(),
+        missing: input.planned.saturating_sub(input.records.len()),
+        failed: failures.len(),
+        total_samples,
+        simulated_time: simulated,
+        cpu_hours: cpu / 3600.0,
+        cache_keys,
+        failures,
+        probability_rows,
+        fit_rows: fit_table(fits),
+        crossing_columns,
+        crossing_rows,
+        type_rows,
+        lifetime_rows,
+        size_rows,
+        scale_note: scale_note(input, points, fits),
+        figures: Vec::new(),
+    }
+}
+
+pub fn law_text(model: FitModel) -> &'static str {
+    match model {
+        FitModel::GammaExponential => "P = α exp(−β Γ²)",
+        FitModel::LengthPowerLaw => "P = A (λ − λc)^δ",
+    }
+}
+
+fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
+    let mut rows = Vec::new();
+    for f in fits {
+        let paper = analysis::paper_values(f.model, &f.flow, f.contact);
+        match &f.outcome {
+            Ok(fit) => {
+                for (k, name) in f.model.parameter_names().iter().enumerate() {
+                    let paper_value = paper
+                        .as_ref()
+                        .and_then(|p| p.iter().find(|(n, _)| n == name))
+                        .map(|(_, v)| *v);
+                    let (l68, h68) = fit.interval_68[k];
+                    let (l95, h95) = fit.interval_95[k];
+                    rows.push(FitRow {
+                        curve: f.curve.clone(),
+                        law: law_text(f.model).into(),
+                        refused: String::new(),
+                        parameter: name.to_string(),
+                        value: finite(fit.params[k]),
+                        std_error: finite(fit.std_errors[k]),
+                        interval_68: Some([l68, h68]),
+                        interval_95: Some([l95, h95]),
+                        paper: paper_value,
+                        paper_text: String::new(),
+                        chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
+                        points: fit.x_used.len(),
+                    });
+                }
+            }
+            Err(e) => rows.push(FitRow {
+                curve: f.curve.clone(),
+                law: law_text(f.model).into(),
+                refused: match e {
+                    FitError::TooThin(reason) => format!("too thin for a fit: {reason}"),
+                    other => other.to_string(),
+                },
+                parameter: String::new(),
+                value: None,
+                std_error: None,
+                interval_68: None,
+                interval_95: None,
+                paper: None,
+                paper_text: paper
+                    .map(|p| {
+                        p.iter()
+                            .map(|(n, v)| format!("{n} = {}", super::render::sig(*v)))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    })
+                    .unwrap_or_else(|| "—".into()),
+                chi2_dof: None,
+                points: f.members.len(),
+            }),
+        }
+    }
+    rows
+}
+
+fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {
+    use super::render::sig;
+    let per_point: Vec<f64> = points
+        .iter()
+        .map(|p| p.estimate.samples as f64 / input.samples_per_time.max(f64::MIN_POSITIVE))
+        .collect();
+    let least = per_point.iter().copied().fold(f64::INFINITY, f64::min);
+    let events: usize = points.iter().map(|p| p.lifetimes.events()).sum();
+    let refused = fits.iter().filter(|f| f.outcome.is_err()).count();
+    let mut note = format!(
+        "Profile `{}`: {} realization(s) found of {} planned, {} turnover time(s) of samples per realization after a transient of {}; \
+         the thinnest point holds {} turnover time(s) in all, and {} knotting event(s) were seen over the whole sweep. ",
+        input.profile,
+        input.records.len(),
+        input.planned,
+        sig(input.duration - input.transient),
+        sig(input.transient),
+        sig(if least.is_finite() { least } else { 0.0 }),
+        events,
+    );
+    note.push_str(
+        "Favier's probabilities lie between 1e-5 and 1e-2 and come from very long integrations; a probability p estimated from \
+         n_eff effective samples has a relative error of about 1/√(p·n_eff), so points with few knotting events carry \
+         little weight and fits of small runs can differ from the paper's values well beyond their quoted intervals if the \
+         model itself is not yet right (the intervals only account for sampling noise between realizations). ",
+    );
+    if refused > 0 {
+        note.push_str(&format!(
+            "{refused} fit(s) were refused as too thin rather than reported as numbers."
+        ));
+    }
+    note
+}

@@ -1,0 +1,166 @@
+//! Knot types: by crossing number, within a crossing number, by unknotting number (Favier Fig. 3).
+
+use super::{FigureInput, FigureWriter};
+use crate::plots::{self, Bar, Line, Scale};
+use crate::report::analysis;
+use crate::report::ReportError;
+
+pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
+    let FigureInput {
+        input,
+        unknotting,
+        points,
+        pooled,
+        within,
+        ..
+    } = *f;
+    let numeric_keys: Vec<&String> = input
+        .sweep_keys
+        .iter()
+        .filter(|k| k.as_str() != "flow")
+        .filter(|k| {
+            points
+                .iter()
+                .any(|p| p.point.get(*k).is_some_and(|v| v.is_number()))
+        })
+        .collect();
+    // Knot types by crossing number versus the first numeric sweep key (Fig. 4b).
+    let x_key = numeric_keys.first().map(|k| k.as_str());
+    let mut crossings: Vec<u32> = points
+        .iter()
+        .flat_map(|p| p.types.by_crossing.keys().copied())
+        .collect();
+    crossings.sort_unstable();
+    crossings.dedup();
+    // One curve only (the one with most knotted samples), so that lines join comparable points.
+    let chosen: Vec<usize> = match x_key {
+        Some(k) => analysis::curves_along(points, &input.sweep_keys, k)
+            .into_iter()
+            .max_by_key(|(_, m)| m.iter().map(|&i| points[i].types.knotted).sum::<usize>())
+            .map(|(_, m)| m)
+            .unwrap_or_default(),
+        None => (0..points.len()).collect(),
+    };
+    let chosen_label = x_key
+        .and_then(|k| {
+            chosen
+                .first()
+                .map(|&i| analysis::curve_label(&points[i], &input.sweep_keys, k))
+        })
+        .unwrap_or_default();
+    let x_of = |i: usize| {
+        x_key
+            .and_then(|k| points[i].coordinate(k))
+            .unwrap_or(i as f64)
+    };
+    let with_knots: Vec<usize> = chosen
+        .iter()
+        .copied()
+        .filter(|&i| points[i].types.knotted > 0)
+        .collect();
+    let mut lines: Vec<Line> = crossings
+        .iter()
+        .map(|&c| Line {
+            label: format!("{c}_x"),
+            points: with_knots
+                .iter()
+                .map(|&i| (x_of(i), points[i].types.crossing_fraction(c).0))
+                .collect(),
+        })
+        .collect();
+    if with_knots.iter().any(|&i| points[i].types.composite > 0) {
+        lines.push(Line {
+            label: "composite".into(),
+            points: with_knots
+                .iter()
+                .map(|&i| (x_of(i), points[i].types.composite_fraction().0))
+                .collect(),
+        });
+    }
+    let drawn = if lines.is_empty() {
+        Err("no identified knot".to_string())
+    } else {
+        plots::line_plot(
+            &w.path("knot_crossing"),
+            "Knots by crossing number",
+            x_key.unwrap_or("point"),
+            "fraction of knotted samples",
+            (Scale::Linear, Scale::Linear),
+            &lines,
+            None,
+        )?;
+        Ok(())
+    };
+    w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 4b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
+
+    // Types within their crossing number, with unknotting numbers (Fig. 4c).
+    let type_bars: Vec<Bar> = within
+        .iter()
+        .map(|t| Bar {
+            label: t.name.clone(),
+            value: t.fraction,
+            error: t.error,
+            annotation: t.unknotting.map(|u| u.to_string()),
+            group: t.crossings as usize,
+        })
+        .collect();
+    let drawn = if type_bars.is_empty() {
+        Err("no identified prime knot".to_string())
+    } else {
+        plots::bar_chart(
+            &w.path("knot_types"),
+            "Knot types within their crossing number",
+            "fraction within crossing number",
+            &type_bars,
+        )?;
+        Ok(())
+    };
+    let unknot_note = if unknotting.is_some() {
+        "Numbers above the bars: unknotting numbers."
+    } else {
+        "No unknotting-number table was given to the report."
+    };
+    w.add(
+        "knot_types",
+        "Knot types within their crossing number",
+        format!("Favier Fig. 4c, pooled over all points; binomial error bars. {unknot_note}"),
+        drawn,
+    )?;
+
+    let drawn = match unknotting {
+        None => Err("no unknotting-number table was given to the report".to_string()),
+        Some(f) => {
+            let by_u = pooled.by_unknotting(&|n| f(n), 9);
+            if by_u.is_empty() {
+                Err("no prime knot with at most 9 crossings".to_string())
+            } else {
+                let bars: Vec<Bar> = by_u
+                    .iter()
+                    .map(|(u, (fr, er))| Bar {
+                        label: u.map_or_else(|| "unknown".into(), |u| format!("u = {u}")),
+                        value: *fr,
+                        error: *er,
+                        annotation: None,
+                        group: 0,
+                    })
+                    .collect();
+                plots::bar_chart(
+                    &w.path("knot_unknotting"),
+                    "Knots by unknotting number",
+                    "fraction of prime knots (≤ 9 crossings)",
+                    &bars,
+                )?;
+                Ok(())
+            }
+        }
+    };
+    w.add(
+        "knot_unknotting",
+        "Fraction of knots by unknotting number",
+        "Favier Fig. 4c inset: prime knots with at most 9 crossings, pooled over all points."
+            .into(),
+        drawn,
+    )?;
+
+    Ok(())
+}
