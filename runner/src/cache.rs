@@ -102,7 +102,19 @@ impl Cache {
                 message: format!("it holds key {}", rec.key),
             });
         }
-        Ok(Some(rec))
+        // The key must also be that of the settings inside: a file copied or edited by hand
+        // would otherwise be trusted as this realization's result.
+        match rec.settings.key() {
+            Ok(k) if k == key => Ok(Some(rec)),
+            Ok(k) => Err(CacheError::Corrupt {
+                path,
+                message: format!("its settings hash to {k}, not to its name"),
+            }),
+            Err(e) => Err(CacheError::Corrupt {
+                path,
+                message: e.to_string(),
+            }),
+        }
     }
 
     /// Writes a record once. Returns `false` when a record for the key already existed (it is
@@ -234,16 +246,33 @@ mod tests {
     use super::*;
     use crate::record::Outcome;
 
-    fn record(key: &str, wall: f64) -> RealizationRecord {
+    /// A record whose key is that of its settings (realization `r`).
+    fn record(r: usize, wall: f64) -> RealizationRecord {
         let mut series = KnotSeries::new();
         series.push(0.0, "0_1", None);
         series.push(0.25, "3_1", Some((2, 9, 0.1 + 0.2)));
+        let settings = crate::settings::TaskSettings {
+            analysis: Default::default(),
+            engine: engine::NUMERICS_VERSION.into(),
+            realization: r,
+            run: crate::settings::RunIdentity {
+                duration: 1.0,
+                transient: 0.0,
+                samples_per_time: 4.0,
+            },
+            scene: engine::fiber::SceneSpec {
+                flow: engine::flow::FlowSpec::from_label("L7").unwrap(),
+                physics: Default::default(),
+                numerics: Default::default(),
+                initial: engine::fiber::Initial::RandomStraight,
+            },
+        };
         RealizationRecord {
-            key: key.into(),
+            key: settings.key().unwrap(),
             engine_version: engine::NUMERICS_VERSION.into(),
-            settings: serde_json::json!({"a": 1}),
+            settings,
             point: serde_json::Map::new(),
-            realization: 0,
+            realization: r,
             seed: 7,
             outcome: Outcome::Completed,
             wall_seconds: wall,
@@ -261,13 +290,16 @@ mod tests {
     fn records_round_trip_and_are_write_once() {
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::new(dir.path().join("c"));
-        assert!(cache.load_record("k1").unwrap().is_none());
-        let r = record("k1", 1.5);
+        let r = record(0, 1.5);
+        assert!(cache.load_record(&r.key).unwrap().is_none());
         assert!(cache.write_record(&r).unwrap());
-        assert_eq!(cache.load_record("k1").unwrap().unwrap(), r);
+        assert_eq!(cache.load_record(&r.key).unwrap().unwrap(), r);
         // A second write of the same key keeps the first file.
-        assert!(!cache.write_record(&record("k1", 9.0)).unwrap());
-        assert_eq!(cache.load_record("k1").unwrap().unwrap().wall_seconds, 1.5);
+        assert!(!cache.write_record(&record(0, 9.0)).unwrap());
+        assert_eq!(
+            cache.load_record(&r.key).unwrap().unwrap().wall_seconds,
+            1.5
+        );
         // No temporary files are left behind.
         let names: Vec<_> = std::fs::read_dir(cache.dir())
             .unwrap()
@@ -285,12 +317,34 @@ mod tests {
             cache.load_record("bad"),
             Err(CacheError::Corrupt { .. })
         ));
-        cache.write_record(&record("k2", 0.0)).unwrap();
-        std::fs::rename(cache.record_path("k2"), cache.record_path("k3")).unwrap();
+        // A truncated file.
+        let r = record(1, 0.0);
+        let mut text = serde_json::to_vec(&r).unwrap();
+        text.truncate(text.len() / 2);
+        std::fs::write(cache.record_path(&r.key), &text).unwrap();
         assert!(matches!(
-            cache.load_record("k3"),
+            cache.load_record(&r.key),
             Err(CacheError::Corrupt { .. })
         ));
+        // A whole file under another key's name.
+        let (a, b) = (record(2, 0.0), record(3, 0.0));
+        cache.write_record(&a).unwrap();
+        std::fs::rename(cache.record_path(&a.key), cache.record_path(&b.key)).unwrap();
+        assert!(matches!(
+            cache.load_record(&b.key),
+            Err(CacheError::Corrupt { .. })
+        ));
+        // A file whose key field was edited to match its name, but whose settings do not.
+        let mut forged = record(4, 0.0);
+        let name = record(5, 0.0).key;
+        forged.key = name.clone();
+        std::fs::write(
+            cache.record_path(&name),
+            serde_json::to_vec(&forged).unwrap(),
+        )
+        .unwrap();
+        let e = cache.load_record(&name).unwrap_err();
+        assert!(e.to_string().contains("settings hash to"), "{e}");
     }
 
     #[test]
@@ -312,8 +366,8 @@ mod tests {
 
     #[test]
     fn digest_ignores_wall_time_only() {
-        let a = record("k", 1.0);
-        let b = record("k", 2.0);
+        let a = record(0, 1.0);
+        let b = record(0, 2.0);
         assert_eq!(result_digest(&a), result_digest(&b));
         let mut c = a.clone();
         c.series.size[1] += 1e-16;

@@ -397,7 +397,7 @@ fn finish(
     let rec = RealizationRecord {
         key: task.key.clone(),
         engine_version: engine::NUMERICS_VERSION.to_string(),
-        settings: task.settings.clone(),
+        settings: plan.settings(task),
         point: plan.points[task.point].coords.clone(),
         realization: task.realization,
         seed: task.seed,
@@ -467,7 +467,7 @@ mod tests {
         }
         assert_eq!(rec.seed, plan.tasks[1].seed);
         assert_eq!(rec.realization, 1);
-        assert_eq!(rec.settings, plan.tasks[1].settings);
+        assert_eq!(rec.settings, plan.settings(&plan.tasks[1]));
         let last = rec.snapshots.last().unwrap();
         assert!((last.time - 2.0).abs() < 1e-9);
         assert_eq!(last.positions.len(), 32);

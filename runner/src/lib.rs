@@ -14,4 +14,5 @@ pub mod progress;
 pub mod record;
 pub mod report;
 pub mod scene;
+pub mod settings;
 pub mod simulate_cmd;

@@ -2,34 +2,11 @@
 //! estimate. Built by [`crate::manifest::load`]; nothing here touches the file system.
 
 use crate::canonical::{canonical_json, seed_from_key, sha256_hex, CanonicalError};
-use crate::report::ReportSettings;
+pub use crate::settings::{
+    AnalysisSettings, ReportSettings, RunIdentity, RunSettings, TaskSettings,
+};
 use engine::fiber::SceneSpec;
-use engine::knot::KnotOptions;
-use serde::{Deserialize, Serialize};
-
-/// The manifest's `run:` block, validated.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunSettings {
-    /// Simulated time per realization (turnover times).
-    pub duration: f64,
-    /// Samples with time < transient are not analysed.
-    pub transient: f64,
-    /// Conformations sampled (and analysed) per turnover time.
-    pub samples_per_time: f64,
-    /// Realizations per sweep point.
-    pub realizations: usize,
-    /// Checkpoint interval (turnover times). Not part of the key: it does not change results.
-    pub checkpoint_every: f64,
-}
-
-/// The manifest's `analysis:` block, validated.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct AnalysisSettings {
-    pub knot: KnotOptions,
-    /// How many first-of-their-type knotted conformations to keep per realization (the final
-    /// conformation is kept in addition).
-    pub snapshots: usize,
-}
+use serde::Serialize;
 
 /// One parameter point of the sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +14,8 @@ pub struct PlanPoint {
     /// Swept keys and their values, in sweep order (empty without a sweep).
     pub coords: serde_json::Map<String, serde_json::Value>,
     pub spec: SceneSpec,
+    /// Estimated core-seconds of one realization (see [`Estimate::task`]).
+    pub task_seconds: f64,
 }
 
 /// One realization of one point.
@@ -48,8 +27,6 @@ pub struct Task {
     pub point: usize,
     /// Realization index within its point.
     pub realization: usize,
-    /// The canonical identity (what was hashed), as JSON.
-    pub settings: serde_json::Value,
 }
 
 /// Rough cost of a plan (see [`Estimate::of`] for the model).
@@ -114,30 +91,26 @@ pub struct Plan {
     pub estimate: Estimate,
 }
 
-#[derive(Serialize)]
-struct RunIdentity {
-    duration: f64,
-    transient: f64,
-    samples_per_time: f64,
+impl Plan {
+    /// The hashed identity of `task`, as stored in its record. Built on demand rather than
+    /// kept per task: a plan may hold millions of tasks that share a few scenes.
+    pub fn settings(&self, task: &Task) -> TaskSettings {
+        TaskSettings {
+            analysis: self.analysis.clone(),
+            engine: engine::NUMERICS_VERSION.to_string(),
+            realization: task.realization,
+            run: self.run.identity(),
+            scene: self.points[task.point].spec.clone(),
+        }
+    }
 }
 
-/// The cache key (hex SHA-256 of the canonical identity), the seed and the identity as JSON.
-pub fn identity(
-    spec: &SceneSpec,
-    run: &RunSettings,
-    analysis: &AnalysisSettings,
-    realization: usize,
-) -> Result<(String, u64, serde_json::Value), CanonicalError> {
-    Ok(PointIdentity::new(spec, run, analysis)?.realization(realization))
-}
-
-/// The identity of every realization of one point, serialised once: the canonical text is
-/// `{"analysis":…,"engine":…,"realization":N,"run":…,"scene":…}` (keys in sorted order), so
-/// only N changes between realizations.
+/// The identity of every realization of one point, serialised once: the canonical text of
+/// [`TaskSettings`] is `{"analysis":…,"engine":…,"realization":N,"run":…,"scene":…}` (keys in
+/// sorted order), so only N changes between realizations.
 pub struct PointIdentity {
     prefix: String,
     suffix: String,
-    settings: serde_json::Value,
 }
 
 impl PointIdentity {
@@ -146,11 +119,6 @@ impl PointIdentity {
         run: &RunSettings,
         analysis: &AnalysisSettings,
     ) -> Result<Self, CanonicalError> {
-        let run = RunIdentity {
-            duration: run.duration,
-            transient: run.transient,
-            samples_per_time: run.samples_per_time,
-        };
         let prefix = format!(
             "{{\"analysis\":{},\"engine\":{},\"realization\":",
             canonical_json(analysis)?,
@@ -158,24 +126,17 @@ impl PointIdentity {
         );
         let suffix = format!(
             ",\"run\":{},\"scene\":{}}}",
-            canonical_json(&run)?,
+            canonical_json(&run.identity())?,
             canonical_json(spec)?
         );
-        let settings = serde_json::from_str(&format!("{prefix}0{suffix}"))
-            .map_err(|e| CanonicalError::Serialize(e.to_string()))?;
-        Ok(Self {
-            prefix,
-            suffix,
-            settings,
-        })
+        Ok(Self { prefix, suffix })
     }
 
-    /// Key, seed and settings of realization `index`.
-    pub fn realization(&self, index: usize) -> (String, u64, serde_json::Value) {
+    /// Key and seed of realization `index`.
+    pub fn realization(&self, index: usize) -> (String, u64) {
         let key = sha256_hex(&format!("{}{index}{}", self.prefix, self.suffix));
-        let mut settings = self.settings.clone();
-        settings["realization"] = serde_json::Value::from(index);
-        (key.clone(), seed_from_key(&key), settings)
+        let seed = seed_from_key(&key);
+        (key, seed)
     }
 }
 
@@ -207,16 +168,7 @@ pub fn format_bytes(b: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The hashed identity of one realization, as one struct: the reference for the splice.
-    #[derive(Serialize)]
-    struct Identity<'a> {
-        engine: &'a str,
-        scene: &'a SceneSpec,
-        run: RunIdentity,
-        analysis: &'a AnalysisSettings,
-        realization: usize,
-    }
+    use engine::knot::KnotOptions;
 
     #[test]
     fn spliced_identity_is_the_canonical_serialisation() {
@@ -242,25 +194,20 @@ mod tests {
         };
         let point = PointIdentity::new(&spec, &run, &analysis).unwrap();
         for index in [0, 7, 511] {
-            let whole = Identity {
-                engine: engine::NUMERICS_VERSION,
-                scene: &spec,
-                run: RunIdentity {
-                    duration: 12.5,
-                    transient: 1.0,
-                    samples_per_time: 4.0,
-                },
-                analysis: &analysis,
+            let whole = TaskSettings {
+                analysis: analysis.clone(),
+                engine: engine::NUMERICS_VERSION.into(),
                 realization: index,
+                run: run.identity(),
+                scene: spec.clone(),
             };
-            let text = canonical_json(&whole).unwrap();
-            let (key, seed, settings) = point.realization(index);
-            assert_eq!(key, sha256_hex(&text));
+            let (key, seed) = point.realization(index);
+            assert_eq!(key, whole.key().unwrap());
             assert_eq!(seed, seed_from_key(&key));
-            assert_eq!(
-                settings,
-                serde_json::from_str::<serde_json::Value>(&text).unwrap()
-            );
+            // The typed settings survive a JSON round trip (what a record stores).
+            let text = serde_json::to_string(&whole).unwrap();
+            let back: TaskSettings = serde_json::from_str(&text).unwrap();
+            assert_eq!(back.key().unwrap(), key);
         }
     }
 }

@@ -3,6 +3,7 @@
 //! Format (JSON, readable with `json.load` + `numpy.asarray` on the `series` columns):
 //! see README "Cache format".
 
+use crate::settings::TaskSettings;
 use engine::fiber::Diagnostics;
 use engine::stats::KnotSeries;
 use serde::{Deserialize, Serialize};
@@ -33,8 +34,8 @@ pub struct RealizationRecord {
     /// SHA-256 cache key (hex).
     pub key: String,
     pub engine_version: String,
-    /// The resolved settings that were hashed (canonical JSON value).
-    pub settings: serde_json::Value,
+    /// The settings that were hashed: `key` is the SHA-256 of their canonical JSON.
+    pub settings: TaskSettings,
     /// Sweep coordinates of this realization's parameter point, e.g. {"rigidity": 1e-3}.
     pub point: serde_json::Map<String, serde_json::Value>,
     pub realization: usize,

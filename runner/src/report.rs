@@ -8,20 +8,12 @@ use crate::plots::{self, Bar, ConformationPanel, Curve, ErrorPoint, KnottedSpan,
 use crate::record::{Outcome, RealizationRecord};
 use analysis::{CurveFit, PointStats};
 use engine::stats::{log_binned_pdf, FitError, FitGuard, FitModel, TREFOIL_ROPELENGTH};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-/// The manifest's `report:` block.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReportSettings {
-    /// Template file name in `templates/` (default `default.md.tera`).
-    pub template: Option<String>,
-    /// Fits to compute, e.g. `[gamma_exponential, length_power_law]`. Empty: every law whose
-    /// abscissa (rigidity, length) is swept.
-    #[serde(default)]
-    pub fits: Vec<String>,
-}
+/// The manifest's `report:` block (defined with the other settings, so that the manifest
+/// layer need not depend on this one).
+pub use crate::settings::ReportSettings;
 
 /// Unknotting number of a prime knot by name without chirality (`3_1` → 1); `None` if unknown.
 pub type UnknottingLookup = fn(&str) -> Option<u32>;

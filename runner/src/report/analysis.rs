@@ -54,16 +54,10 @@ impl PointStats<'_> {
     }
 }
 
-/// The engine scene of a record: `settings` is the resolved `SceneSpec`, or holds it under
-/// `scene` (the runner's canonical settings: `{engine, scene, run, analysis, …}`) or `spec`.
+/// The engine scene of a record (always present since settings are typed; kept as an
+/// `Option` so that callers need not change).
 pub fn scene_of(record: &RealizationRecord) -> Option<SceneSpec> {
-    serde_json::from_value(record.settings.clone())
-        .ok()
-        .or_else(|| {
-            ["scene", "spec"]
-                .iter()
-                .find_map(|k| serde_json::from_value(record.settings.get(*k)?.clone()).ok())
-        })
+    Some(record.settings.scene.clone())
 }
 
 /// Table I label of a flow (coefficients compared after normalisation), else a description.
@@ -346,11 +340,24 @@ mod tests {
     use crate::record::{Outcome, RealizationRecord};
     use engine::fiber::{Diagnostics, Initial, Numerics, Physics};
 
-    fn record_with(settings: Value) -> RealizationRecord {
+    fn record_with(scene: SceneSpec) -> RealizationRecord {
         RealizationRecord {
             key: "k".into(),
             engine_version: "v".into(),
-            settings,
+            settings: crate::settings::TaskSettings {
+                analysis: crate::settings::AnalysisSettings {
+                    knot: engine::knot::KnotOptions::default(),
+                    snapshots: 6,
+                },
+                engine: "v".into(),
+                realization: 0,
+                run: crate::settings::RunIdentity {
+                    duration: 1.0,
+                    transient: 0.0,
+                    samples_per_time: 4.0,
+                },
+                scene,
+            },
             point: Map::new(),
             realization: 0,
             seed: 0,
@@ -364,22 +371,16 @@ mod tests {
     }
 
     #[test]
-    fn scene_and_flow_label_are_read_from_plain_or_nested_settings() {
+    fn scene_and_flow_label_are_read_from_typed_settings() {
         let spec = SceneSpec {
             flow: FlowSpec::from_label("L11").unwrap().normalised().unwrap(),
             physics: Physics::default(),
             numerics: Numerics::default(),
             initial: Initial::RandomStraight,
         };
-        let plain = serde_json::to_value(&spec).unwrap();
-        let nested =
-            serde_json::json!({"engine": "x", "scene": plain.clone(), "run": {"duration": 1.0}});
-        for settings in [plain, nested] {
-            let scene = scene_of(&record_with(settings)).expect("scene found");
-            assert_eq!(scene, spec);
-            assert_eq!(flow_label(&scene.flow), "L11");
-        }
-        assert!(scene_of(&record_with(serde_json::json!({"scene": 3}))).is_none());
+        let scene = scene_of(&record_with(spec.clone())).expect("scene found");
+        assert_eq!(scene, spec);
+        assert_eq!(flow_label(&scene.flow), "L11");
         // Table I prints four decimals: the unnormalised row still matches its label.
         assert_eq!(flow_label(&FlowSpec::from_label("L7").unwrap()), "L7");
         assert_eq!(

@@ -97,8 +97,20 @@ fn record(
     RealizationRecord {
         key: format!("{:064x}", rng.gen::<u128>()),
         engine_version: engine::NUMERICS_VERSION.into(),
-        // As the runner stores it: the scene nested in the canonical settings.
-        settings: json!({"engine": engine::NUMERICS_VERSION, "scene": spec, "run": {"duration": 10005.0}}),
+        settings: runner::settings::TaskSettings {
+            analysis: runner::settings::AnalysisSettings {
+                knot: engine::knot::KnotOptions::default(),
+                snapshots: 6,
+            },
+            engine: engine::NUMERICS_VERSION.into(),
+            realization,
+            run: runner::settings::RunIdentity {
+                duration: 10005.0,
+                transient: 5.0,
+                samples_per_time: 4.0,
+            },
+            scene: spec.clone(),
+        },
         point,
         realization,
         seed: realization as u64,

@@ -1,0 +1,146 @@
+//! Validation of the scene, run and analysis blocks after merging: each key against its type,
+//! then the run block's own rules.
+
+use super::check::{alone, check_each, clean_serde_message, field_names, Block};
+use super::error::{Ctx, ManifestError};
+use super::profiles::Layered;
+use super::raw::{RawAnalysisExtra, RawRun};
+use crate::scene::SceneConfig;
+use crate::settings::{AnalysisSettings, RunSettings};
+use engine::knot::KnotOptions;
+use serde_yaml::{Mapping, Value};
+
+/// Scene keys a manifest may not set: they belong to `run` or are derived.
+pub(super) const SCENE_FORBIDDEN: [(&str, &str); 3] = [
+    ("duration", "set `run.duration` instead"),
+    ("samples_per_time", "set `run.samples_per_time` instead"),
+    (
+        "seed",
+        "seeds are derived from each realization's cache key",
+    ),
+];
+
+/// The scene keys a manifest may set (and sweep).
+pub(super) fn scene_keys() -> Vec<String> {
+    field_names::<SceneConfig>()
+        .into_iter()
+        .filter(|k| !SCENE_FORBIDDEN.iter().any(|(f, _)| f == k))
+        .collect()
+}
+
+/// Every key of the merged scene block, each value against [`SceneConfig`].
+pub(super) fn check_scene(
+    ctx: &Ctx,
+    scene: &Layered,
+    known: &[String],
+) -> Result<(), ManifestError> {
+    for (k, why) in SCENE_FORBIDDEN {
+        if scene.map.contains_key(k) {
+            let mut e = ctx.err(&scene.origin_of(k, "scene"), "is not a manifest scene key");
+            e.hint = Some(why.to_string());
+            return Err(e);
+        }
+    }
+    let origin = |k: &str| scene.origin_of(k, "scene");
+    let block = Block {
+        name: "scene",
+        unknown: "unknown scene key",
+        known,
+        origin: &origin,
+    };
+    check_each(ctx, &block, &scene.map, &alone::<SceneConfig>)
+}
+
+pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, ManifestError> {
+    let known = field_names::<RawRun>();
+    let origin = |k: &str| l.origin_of(k, "run");
+    let block = Block {
+        name: "run",
+        unknown: "unknown key in `run`",
+        known: &known,
+        origin: &origin,
+    };
+    check_each(ctx, &block, &l.map, &alone::<RawRun>)?;
+    let raw: RawRun = serde_yaml::from_value(Value::Mapping(l.map.clone()))
+        .map_err(|e| ctx.err("run", clean_serde_message(&e)))?;
+    let finite_pos = |k: &str, v: f64| -> Result<f64, ManifestError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(ctx.err(&origin(k), format!("must be a finite number > 0, got {v}")))
+        }
+    };
+    let duration = finite_pos("duration", raw.duration.unwrap_or(100.0))?;
+    let transient = raw.transient.unwrap_or(0.0);
+    if !(transient.is_finite() && transient >= 0.0 && transient < duration) {
+        return Err(ctx.err(
+            &origin("transient"),
+            format!("must be ≥ 0 and below run.duration = {duration}, got {transient}"),
+        ));
+    }
+    let samples_per_time = finite_pos("samples_per_time", raw.samples_per_time.unwrap_or(4.0))?;
+    let realizations = raw.realizations.unwrap_or(1);
+    if realizations == 0 {
+        return Err(ctx.err(&origin("realizations"), "must be at least 1"));
+    }
+    let checkpoint_every = finite_pos("checkpoint_every", raw.checkpoint_every.unwrap_or(100.0))?;
+    Ok(RunSettings {
+        duration,
+        transient,
+        samples_per_time,
+        realizations,
+        checkpoint_every,
+    })
+}
+
+/// The analysis block: the engine's [`KnotOptions`] keys (over its defaults) plus the runner's
+/// own ([`RawAnalysisExtra`]).
+pub(super) fn resolve_analysis(ctx: &Ctx, l: &Layered) -> Result<AnalysisSettings, ManifestError> {
+    let defaults = match serde_yaml::to_value(KnotOptions::default()) {
+        Ok(Value::Mapping(m)) => m,
+        _ => Mapping::new(),
+    };
+    let knot_keys: Vec<String> = defaults
+        .keys()
+        .filter_map(|k| k.as_str().map(String::from))
+        .collect();
+    let mut known = knot_keys.clone();
+    known.extend(field_names::<RawAnalysisExtra>());
+    let is_knot = |k: &Value| knot_keys.iter().any(|n| Some(n.as_str()) == k.as_str());
+    let origin = |k: &str| l.origin_of(k, "analysis");
+    let block = Block {
+        name: "analysis",
+        unknown: "unknown key in `analysis`",
+        known: &known,
+        origin: &origin,
+    };
+    // KnotOptions has no optional fields: a knot key is tried over the defaults.
+    let parse_one = |k: &Value, v: &Value| {
+        if is_knot(k) {
+            let mut trial = defaults.clone();
+            trial.insert(k.clone(), v.clone());
+            serde_yaml::from_value::<KnotOptions>(Value::Mapping(trial)).map(|_| ())
+        } else {
+            alone::<RawAnalysisExtra>(k, v)
+        }
+    };
+    check_each(ctx, &block, &l.map, &parse_one)?;
+    let mut knot = defaults.clone();
+    let mut extra = Mapping::new();
+    for (k, v) in &l.map {
+        let into = if is_knot(k) { &mut knot } else { &mut extra };
+        into.insert(k.clone(), v.clone());
+    }
+    let knot: KnotOptions = serde_yaml::from_value(Value::Mapping(knot))
+        .map_err(|e| ctx.err("analysis", clean_serde_message(&e)))?;
+    let extra: RawAnalysisExtra = serde_yaml::from_value(Value::Mapping(extra))
+        .map_err(|e| ctx.err("analysis", clean_serde_message(&e)))?;
+    let snapshots = extra.snapshots.unwrap_or(6);
+    if snapshots > 1000 {
+        return Err(ctx.err(
+            &origin("snapshots"),
+            format!("{snapshots} snapshots per realization is too many (limit 1000)"),
+        ));
+    }
+    Ok(AnalysisSettings { knot, snapshots })
+}

@@ -1,0 +1,178 @@
+//! Plan building: each sweep point's scene resolved by [`SceneConfig::resolve`] (the engine's
+//! rules), the cost estimate and its limits, then every realization's key and seed.
+
+use super::check::{alone, check_each, clean_serde_message, Block};
+use super::error::{Ctx, ManifestError};
+use super::profiles::Layered;
+use super::yaml_to_json;
+use crate::plan::{format_bytes, format_seconds, Estimate, PlanPoint, PointIdentity, Task};
+use crate::scene::SceneConfig;
+use crate::settings::{AnalysisSettings, RunSettings};
+use serde_yaml::Value;
+use std::path::Path;
+
+/// Absurd-plan limits: beyond these the manifest is refused before any work.
+pub const MAX_TOTAL_CORE_HOURS: f64 = 1e6;
+pub const MAX_TASK_CORE_HOURS: f64 = 1e5;
+pub const MAX_TASK_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
+pub const MAX_CACHE_BYTES: f64 = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+pub const MAX_TASKS: usize = 10_000_000;
+
+/// The merged blocks a plan is built from.
+pub(super) struct Blocks<'a> {
+    pub scene: &'a Layered,
+    pub sweep: &'a Layered,
+    pub run_block: &'a Layered,
+    pub scene_keys: &'a [String],
+    pub run: &'a RunSettings,
+    pub analysis: &'a AnalysisSettings,
+}
+
+/// One resolved point per sweep combination; two combinations giving one scene are refused.
+pub(super) fn points(
+    ctx: &Ctx,
+    b: &Blocks,
+    combos: &[Vec<(String, Value)>],
+    base_dir: &Path,
+) -> Result<Vec<PlanPoint>, ManifestError> {
+    let (scene, sweep) = (b.scene, b.sweep);
+    let mut points: Vec<PlanPoint> = Vec::with_capacity(combos.len());
+    for combo in combos {
+        let mut map = scene.map.clone();
+        let mut coords = serde_json::Map::new();
+        for (k, v) in combo {
+            map.insert(Value::String(k.clone()), v.clone());
+            coords.insert(k.clone(), yaml_to_json(v));
+        }
+        let where_from = |k: &str| -> String {
+            if combo.iter().any(|(c, _)| c == k) {
+                sweep.origin_of(k, "sweep")
+            } else {
+                scene.origin_of(k, "scene")
+            }
+        };
+        let block = Block {
+            name: "scene",
+            unknown: "unknown scene key",
+            known: b.scene_keys,
+            origin: &where_from,
+        };
+        // A swept value is checked here first, so that the error names its sweep key.
+        check_each(ctx, &block, &map, &alone::<SceneConfig>)?;
+        let config: SceneConfig = serde_yaml::from_value(Value::Mapping(map))
+            .map_err(|e| ctx.err("scene", clean_serde_message(&e)))?;
+        let resolved = config.resolve(base_dir).map_err(|e| {
+            let top = e.key.split('.').next().unwrap_or(&e.key).to_string();
+            let mut key = where_from(&top);
+            if let Some(rest) = e.key.strip_prefix(&top).filter(|r| !r.is_empty()) {
+                key.push_str(rest);
+            }
+            let at = if coords.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " (at sweep point {})",
+                    serde_json::Value::Object(coords.clone())
+                )
+            };
+            ctx.err(&key, format!("{}{at}", e.message))
+        })?;
+        if let Some(other) = points.iter().find(|p| p.spec == resolved.spec) {
+            let key = sweep
+                .map
+                .keys()
+                .next()
+                .and_then(Value::as_str)
+                .map(|k| sweep.origin_of(k, "sweep"))
+                .unwrap_or_else(|| "sweep".into());
+            return Err(ctx.err(
+                &key,
+                format!(
+                    "points {} and {} give the same scene: remove the duplicate",
+                    serde_json::Value::Object(other.coords.clone()),
+                    serde_json::Value::Object(coords)
+                ),
+            ));
+        }
+        let (task_seconds, _, _) = Estimate::task(&resolved.spec, b.run, b.analysis);
+        points.push(PlanPoint {
+            coords,
+            spec: resolved.spec,
+            task_seconds,
+        });
+    }
+    Ok(points)
+}
+
+/// The plan's cost, refused beyond the limits before anything is hashed.
+pub(super) fn estimate(
+    ctx: &Ctx,
+    b: &Blocks,
+    points: &[PlanPoint],
+) -> Result<Estimate, ManifestError> {
+    let (run, run_l) = (b.run, b.run_block);
+    let task_count = points.len().saturating_mul(run.realizations);
+    if task_count > MAX_TASKS {
+        return Err(ctx.err(
+            &run_l.origin_of("realizations", "run"),
+            format!("{task_count} realizations in total is beyond {MAX_TASKS}"),
+        ));
+    }
+    let mut estimate = Estimate {
+        core_seconds: 0.0,
+        max_task_seconds: 0.0,
+        max_task_bytes: 0.0,
+        cache_bytes: 0.0,
+    };
+    for p in points {
+        let (s, bytes, c) = Estimate::task(&p.spec, run, b.analysis);
+        let r = run.realizations as f64;
+        estimate.core_seconds += s * r;
+        estimate.max_task_seconds = estimate.max_task_seconds.max(s);
+        estimate.max_task_bytes = estimate.max_task_bytes.max(bytes);
+        estimate.cache_bytes += c * r;
+    }
+    if estimate.max_task_bytes > MAX_TASK_BYTES {
+        return Err(ctx.err(&run_l.origin_of("duration", "run"), format!("one realization would hold about {} in memory (limit {}): shorten run.duration, lower run.samples_per_time or scene.points", format_bytes(estimate.max_task_bytes), format_bytes(MAX_TASK_BYTES))));
+    }
+    if estimate.max_task_seconds > MAX_TASK_CORE_HOURS * 3600.0 {
+        return Err(ctx.err(&run_l.origin_of("duration", "run"), format!("one realization would take about {} of CPU (limit {MAX_TASK_CORE_HOURS} core-hours)", format_seconds(estimate.max_task_seconds))));
+    }
+    if estimate.core_seconds > MAX_TOTAL_CORE_HOURS * 3600.0 {
+        return Err(ctx.err(&run_l.origin_of("realizations", "run"), format!("the plan would take about {} of CPU (limit {MAX_TOTAL_CORE_HOURS} core-hours): fewer realizations, sweep points or a shorter duration", format_seconds(estimate.core_seconds))));
+    }
+    if estimate.cache_bytes > MAX_CACHE_BYTES {
+        return Err(ctx.err(
+            &run_l.origin_of("realizations", "run"),
+            format!(
+                "the cache would grow by about {} (limit {})",
+                format_bytes(estimate.cache_bytes),
+                format_bytes(MAX_CACHE_BYTES)
+            ),
+        ));
+    }
+    Ok(estimate)
+}
+
+/// Every realization of every point, with its key and seed.
+pub(super) fn tasks(
+    ctx: &Ctx,
+    b: &Blocks,
+    points: &[PlanPoint],
+) -> Result<Vec<Task>, ManifestError> {
+    let mut tasks = Vec::with_capacity(points.len() * b.run.realizations);
+    for (pi, p) in points.iter().enumerate() {
+        let point_id = PointIdentity::new(&p.spec, b.run, b.analysis)
+            .map_err(|e| ctx.err("scene", e.to_string()))?;
+        for r in 0..b.run.realizations {
+            let (key, seed) = point_id.realization(r);
+            tasks.push(Task {
+                key,
+                seed,
+                point: pi,
+                realization: r,
+            });
+        }
+    }
+    Ok(tasks)
+}

@@ -1,0 +1,71 @@
+//! The raw manifest blocks: serde types that only parse (`deny_unknown_fields`); their field
+//! names are also the lists of valid keys for suggestions.
+
+use serde::{Deserialize, Serialize};
+use serde_yaml::Mapping;
+
+/// Top-level manifest keys.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawManifest {
+    /// File-name-safe identifier; reports are written as `<name>.md`.
+    pub name: Option<String>,
+    pub title: Option<String>,
+    pub description: Option<String>,
+    /// Profile used when `--profile` is not given (default: none, the base values).
+    pub default_profile: Option<String>,
+    /// Scene keys (see [`SceneConfig`]), except `duration`, `samples_per_time`, `seed`.
+    pub scene: Option<Mapping>,
+    pub run: Option<Mapping>,
+    pub analysis: Option<Mapping>,
+    /// Scene key → list of values, `{log: [a, b], points: n}` or `{linear: [a, b], points: n}`.
+    pub sweep: Option<Mapping>,
+    /// How several swept keys combine: `product` (default) or `zip`.
+    pub combine: Option<Combine>,
+    /// Named overrides of `scene`, `run`, `analysis`, `sweep` and `combine`.
+    pub profiles: Option<Mapping>,
+    pub report: Option<Mapping>,
+}
+
+/// The raw `run:` block.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRun {
+    /// Turnover times per realization. Default 100.
+    pub duration: Option<f64>,
+    /// Initial time not analysed. Default 0.
+    pub transient: Option<f64>,
+    /// Samples per turnover time. Default 4 (the paper's).
+    pub samples_per_time: Option<f64>,
+    /// Realizations per sweep point. Default 1.
+    pub realizations: Option<usize>,
+    /// Checkpoint interval in turnover times. Default 100.
+    pub checkpoint_every: Option<f64>,
+}
+
+/// The raw `analysis:` block: the engine's [`KnotOptions`] keys plus `snapshots`.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAnalysisExtra {
+    /// Knotted conformations kept per realization (first of each knot type). Default 6.
+    pub snapshots: Option<usize>,
+}
+
+/// One profile.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProfile {
+    pub scene: Option<Mapping>,
+    pub run: Option<Mapping>,
+    pub analysis: Option<Mapping>,
+    pub sweep: Option<Mapping>,
+    pub combine: Option<Combine>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Combine {
+    #[default]
+    Product,
+    Zip,
+}

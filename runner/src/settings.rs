@@ -1,0 +1,97 @@
+//! The typed settings of a manifest and of one realization: what the manifest layer produces,
+//! what the cache key hashes, and what a record carries. A neutral layer: the manifest, the
+//! plan, the cache and the reports all depend on it, and it depends on none of them.
+
+use crate::canonical::{canonical_json, sha256_hex, CanonicalError};
+use engine::fiber::SceneSpec;
+use engine::knot::KnotOptions;
+use serde::{Deserialize, Serialize};
+
+/// The manifest's `run:` block, validated.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSettings {
+    /// Simulated time per realization (turnover times).
+    pub duration: f64,
+    /// Samples with time < transient are not analysed.
+    pub transient: f64,
+    /// Conformations sampled (and analysed) per turnover time.
+    pub samples_per_time: f64,
+    /// Realizations per sweep point.
+    pub realizations: usize,
+    /// Checkpoint interval (turnover times). Not part of the key: it does not change results.
+    pub checkpoint_every: f64,
+}
+
+impl RunSettings {
+    /// The part of the run block that changes results (and so is hashed).
+    pub fn identity(&self) -> RunIdentity {
+        RunIdentity {
+            duration: self.duration,
+            transient: self.transient,
+            samples_per_time: self.samples_per_time,
+        }
+    }
+}
+
+/// The manifest's `analysis:` block, validated.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AnalysisSettings {
+    pub knot: KnotOptions,
+    /// How many first-of-their-type knotted conformations to keep per realization (the final
+    /// conformation is kept in addition).
+    pub snapshots: usize,
+}
+
+impl Default for AnalysisSettings {
+    /// The engine's knot options and 6 snapshots (the manifest's defaults).
+    fn default() -> Self {
+        Self {
+            knot: KnotOptions::default(),
+            snapshots: 6,
+        }
+    }
+}
+
+/// The manifest's `report:` block. Parsed with the manifest so that a typo is refused before
+/// any computing; read by the report layer.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSettings {
+    /// Template file name in `templates/` (default `default.md.tera`).
+    pub template: Option<String>,
+    /// Fits to compute, e.g. `[gamma_exponential, length_power_law]`. Empty: every law whose
+    /// abscissa (rigidity, length) is swept.
+    #[serde(default)]
+    pub fits: Vec<String>,
+}
+
+/// The hashed part of [`RunSettings`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunIdentity {
+    pub duration: f64,
+    pub transient: f64,
+    pub samples_per_time: f64,
+}
+
+/// Everything that identifies one realization: its canonical JSON is what the cache key
+/// hashes (see [`crate::plan::PointIdentity`]), and a record stores it as `settings`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSettings {
+    pub analysis: AnalysisSettings,
+    /// [`engine::NUMERICS_VERSION`] at the time of computing.
+    pub engine: String,
+    pub realization: usize,
+    pub run: RunIdentity,
+    pub scene: SceneSpec,
+}
+
+impl TaskSettings {
+    /// The cache key: hex SHA-256 of the canonical JSON. [`crate::plan::PointIdentity`] splices
+    /// the same text for speed; this is the reference, and the check that a cache file's
+    /// settings belong to its name.
+    pub fn key(&self) -> Result<String, CanonicalError> {
+        Ok(sha256_hex(&canonical_json(self)?))
+    }
+}
