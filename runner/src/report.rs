@@ -15,22 +15,13 @@ pub mod render;
 use crate::plots;
 use crate::record::RealizationRecord;
 use engine::stats::FitGuard;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 pub use render::sig;
 
-/// The manifest's `report:` block.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReportSettings {
-    /// Template file name in `templates/` (default `default.md.tera`).
-    pub template: Option<String>,
-    /// Fits to compute, e.g. `[gamma_exponential, length_power_law]`. Empty: every law whose
-    /// abscissa (rigidity, length) is swept.
-    #[serde(default)]
-    pub fits: Vec<String>,
-}
+/// The manifest's `report:` block (defined with the other settings, so that the manifest
+/// layer need not depend on this one).
+pub use crate::settings::ReportSettings;
 
 /// Unknotting number of a prime knot by name without chirality (`3_1` → 1); `None` if unknown.
 pub type UnknottingLookup = fn(&str) -> Option<u32>;
