@@ -44,9 +44,40 @@ impl Scale {
     fn label(self, v: f64) -> String {
         match self {
             Scale::Linear => short_number(v),
-            Scale::Log => short_number(10f64.powf(v)),
+            Scale::Log => decade_label(v),
         }
     }
+    /// Log axes span whole decades, so that their ticks fall on powers of ten; returns the
+    /// range and the number of labels to ask for.
+    fn axis(self, (lo, hi): (f64, f64)) -> (f64, f64, usize) {
+        match self {
+            Scale::Linear => (lo, hi, 8),
+            Scale::Log => {
+                let (a, b) = (lo.floor(), hi.ceil().max(lo.floor() + 1.0));
+                (a, b, ((b - a) as usize + 1).min(12))
+            }
+        }
+    }
+}
+
+/// `10⁻³` at integer exponents; empty between decades (log axes are labelled by decade only).
+pub fn decade_label(exponent: f64) -> String {
+    if (exponent - exponent.round()).abs() > 1e-9 {
+        return String::new();
+    }
+    let k = exponent.round() as i64;
+    if k == 0 {
+        return "1".into();
+    }
+    let digits: String = k
+        .to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'][d as usize - '0' as usize],
+        })
+        .collect();
+    format!("10{digits}")
 }
 
 /// Compact number for tick labels.
@@ -106,18 +137,26 @@ pub struct ErrorPoint {
     pub thin_error: f64,
     /// Drawn thick without caps (e.g. the correlation-aware error).
     pub thick_error: f64,
+    /// Where nothing was seen (y = 0): an upper bound, drawn as a hollow downward triangle.
+    pub upper_bound: Option<f64>,
 }
 
-/// A labelled set of points with an optional smooth curve (a fit).
-#[derive(Clone, Debug, PartialEq)]
+/// A labelled set of points with an optional smooth curve (a fit), dashed, and an optional
+/// reference curve (the paper's law), dotted; each line has its own legend entry.
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct Curve {
     pub label: String,
     pub points: Vec<ErrorPoint>,
     pub fit: Option<Vec<(f64, f64)>>,
+    /// Legend text of the fit line.
+    pub fit_label: String,
+    pub reference: Option<Vec<(f64, f64)>>,
+    pub reference_label: String,
 }
 
 /// Points with two error bars and fit curves. Points that the scale cannot show (y ≤ 0 on a
-/// log axis) are left out; lower error bars that would cross zero on a log axis are clipped.
+/// log axis) are left out; lower error bars that would cross zero on a log axis are clipped at
+/// the axis floor and marked there with a downward triangle (explained in the legend).
 pub fn error_plot(
     path: &Path,
     title: &str,
@@ -142,11 +181,16 @@ fn draw_error_plot(
     curves: &[Curve],
 ) -> DrawResult {
     let visible = |p: &ErrorPoint| xs.map(p.x).is_some() && ys.map(p.y).is_some();
+    let bounded = |p: &ErrorPoint| {
+        p.upper_bound
+            .filter(|_| !visible(p))
+            .and_then(|b| Some((xs.map(p.x)?, ys.map(b)?)))
+    };
     let (x0, x1) = range(
         curves.iter().flat_map(|c| {
             c.points
                 .iter()
-                .filter(|p| visible(p))
+                .filter(|p| visible(p) || bounded(p).is_some())
                 .filter_map(|p| xs.map(p.x))
         }),
         0.06,
@@ -178,25 +222,39 @@ fn draw_error_plot(
                     ]
                 })
                 .flatten()
+                .chain(c.points.iter().filter_map(|p| bounded(p).map(|b| b.1)))
         }),
         0.06,
     );
+    let (x0, x1, nx) = xs.axis((x0, x1));
+    let (y0, y1, ny) = ys.axis((y0, y1));
     let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 20))
         .margin(12)
-        .x_label_area_size(45)
+        .x_label_area_size(50)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
+        .x_labels(nx)
+        .y_labels(ny)
+        .axis_desc_style(("sans-serif", 18))
         .x_label_formatter(&|v| xs.label(*v))
         .y_label_formatter(&|v| ys.label(*v))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
+    let floor = if ys == Scale::Log {
+        ys.map(y_floor)
+    } else {
+        None
+    };
+    let mut clipped_any = false;
+    let mut bound_any = false;
+    let mut bars_any = false;
     for (i, curve) in curves.iter().enumerate() {
         let colour = palette(i);
         let pts: Vec<(f64, f64)> = curve
@@ -213,27 +271,32 @@ fn draw_error_plot(
             .label(curve.label.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
         let cap = (x1 - x0) * 0.006;
+        for b in curve.points.iter().filter_map(bounded) {
+            bound_any = true;
+            chart.draw_series(std::iter::once(
+                EmptyElement::at(b)
+                    + PathElement::new(
+                        vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
+                        colour.stroke_width(2),
+                    ),
+            ))?;
+        }
         for p in curve.points.iter().filter(|p| visible(p)) {
             let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.y + p.thick_error)) else {
                 continue;
             };
-            if let Some(bottom) = ys.map((p.y - p.thick_error).max(if ys == Scale::Log {
-                y_floor
-            } else {
-                f64::NEG_INFINITY
-            })) {
-                chart.draw_series(std::iter::once(PathElement::new(
-                    vec![(x, bottom), (x, top)],
-                    colour.stroke_width(3),
-                )))?;
-            }
-            let top = ys.map(p.y + p.thin_error);
-            let bottom = ys.map((p.y - p.thin_error).max(if ys == Scale::Log {
-                y_floor
-            } else {
-                f64::NEG_INFINITY
-            }));
-            if let (Some(t), Some(b)) = (top, bottom) {
+            bars_any |= p.thin_error > 0.0 || p.thick_error > 0.0;
+            let lowest = p.y - p.thin_error.max(p.thick_error);
+            let clip = |v: f64| match floor {
+                Some(f) => ys.map(v).map_or(f, |m| m.max(f)),
+                None => v,
+            };
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(x, clip(p.y - p.thick_error)), (x, top)],
+                colour.stroke_width(3),
+            )))?;
+            if let Some(t) = ys.map(p.y + p.thin_error) {
+                let b = clip(p.y - p.thin_error);
                 let thin = BLACK.stroke_width(1);
                 chart.draw_series([
                     PathElement::new(vec![(x, b), (x, t)], thin),
@@ -241,15 +304,86 @@ fn draw_error_plot(
                     PathElement::new(vec![(x - cap, b), (x + cap, b)], thin),
                 ])?;
             }
+            if let (Some(f), true) = (floor, lowest <= y_floor) {
+                clipped_any = true;
+                chart.draw_series(std::iter::once(TriangleMarker::new(
+                    (x, f),
+                    5,
+                    BLACK.filled(),
+                )))?;
+            }
         }
-        if let Some(fit) = &curve.fit {
-            let line: Vec<(f64, f64)> = fit
-                .iter()
+        let to_line = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
+            v.iter()
                 .filter_map(|&(x, y)| Some((xs.map(x)?, ys.map(y)?)))
                 .filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1)
-                .collect();
-            chart.draw_series(DashedLineSeries::new(line, 6, 4, colour.stroke_width(2)))?;
+                .collect()
+        };
+        if let Some(fit) = &curve.fit {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    to_line(fit),
+                    6,
+                    4,
+                    colour.stroke_width(2),
+                ))?
+                .label(curve.fit_label.clone())
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (7, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(12, 0), (19, 0)], colour.stroke_width(2))
+                });
         }
+        if let Some(reference) = &curve.reference {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    to_line(reference),
+                    2,
+                    4,
+                    colour.stroke_width(2),
+                ))?
+                .label(curve.reference_label.clone())
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (2, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(6, 0), (8, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(12, 0), (14, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(18, 0), (20, 0)], colour.stroke_width(2))
+                });
+        }
+    }
+    if bars_any {
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label("thin bar with caps: binomial error")
+            .legend(|(x, y)| PathElement::new(vec![(x + 10, y - 6), (x + 10, y + 6)], BLACK));
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label("thick bar: error with sample correlation")
+            .legend(|(x, y)| {
+                PathElement::new(
+                    vec![(x + 10, y - 6), (x + 10, y + 6)],
+                    RGBColor(90, 90, 90).stroke_width(3),
+                )
+            });
+    }
+    if bound_any {
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label("no knotted sample: 95 % upper bound 3/n")
+            .legend(|(x, y)| {
+                EmptyElement::at((x + 10, y))
+                    + PathElement::new(
+                        vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
+                        BLACK.stroke_width(2),
+                    )
+            });
+    }
+    if clipped_any {
+        chart
+            .draw_series(std::iter::empty::<TriangleMarker<(f64, f64), i32>>())?
+            .label("lower bar reaches P = 0, clipped at the axis")
+            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, BLACK.filled()));
     }
     chart
         .configure_series_labels()
@@ -324,8 +458,8 @@ fn draw_line_plot(
         })
         .collect();
     let vx = vertical.and_then(|(v, _)| xs.map(v));
-    let (x0, x1) = range(mapped.iter().flatten().map(|p| p.0).chain(vx), 0.05);
-    let (y0, y1) = range(mapped.iter().flatten().map(|p| p.1), 0.08);
+    let (x0, x1, nx) = xs.axis(range(mapped.iter().flatten().map(|p| p.0).chain(vx), 0.05));
+    let (y0, y1, ny) = ys.axis(range(mapped.iter().flatten().map(|p| p.1), 0.08));
     let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -338,6 +472,9 @@ fn draw_line_plot(
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
+        .x_labels(nx)
+        .y_labels(ny)
+        .axis_desc_style(("sans-serif", 18))
         .x_label_formatter(&|v| xs.label(*v))
         .y_label_formatter(&|v| ys.label(*v))
         .light_line_style(WHITE.mix(0.0))
@@ -459,7 +596,12 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
             chart.draw_series(std::iter::once(Text::new(
                 text.clone(),
                 (SegmentValue::CenterOf(i), y),
-                ("sans-serif", 13).into_font().color(&BLACK),
+                ("sans-serif", 12).into_font().color(&BLACK).pos(
+                    plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Bottom,
+                    ),
+                ),
             )))?;
         }
     }
@@ -483,8 +625,12 @@ pub fn kymograph(
     (t0, t1): (f64, f64),
     length: f64,
     spans: &[KnottedSpan],
+    marks: &[f64],
 ) -> Result<(), PlotError> {
-    finish(path, draw_kymograph(path, title, (t0, t1), length, spans))
+    finish(
+        path,
+        draw_kymograph(path, title, (t0, t1), length, spans, marks),
+    )
 }
 
 fn draw_kymograph(
@@ -493,6 +639,7 @@ fn draw_kymograph(
     (t0, t1): (f64, f64),
     length: f64,
     spans: &[KnottedSpan],
+    marks: &[f64],
 ) -> DrawResult {
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
     let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
@@ -506,8 +653,9 @@ fn draw_kymograph(
             .build_cartesian_2d(t0..t1, 0.0..length)?;
     chart
         .configure_mesh()
-        .x_desc("time (turnover times)")
-        .y_desc("arc length s")
+        .x_desc("t (turnover times)")
+        .y_desc("s (arc length)")
+        .axis_desc_style(("sans-serif", 18))
         .x_label_formatter(&|v| short_number(*v))
         .y_label_formatter(&|v| short_number(*v))
         .light_line_style(WHITE.mix(0.0))
@@ -522,19 +670,30 @@ fn draw_kymograph(
             RGBColor(214, 39, 40).filled(),
         )
     }))?;
+    // Dotted verticals at the times of the conformations shown (as Favier Fig. 1b).
+    for &m in marks.iter().filter(|m| (t0..=t1).contains(*m)) {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(m, 0.0), (m, length)],
+            2,
+            4,
+            BLACK.stroke_width(2),
+        ))?;
+    }
     root.present()?;
     Ok(())
 }
 
-/// One conformation panel: projected points and the knotted index range (inclusive).
+/// One conformation panel: 3D points and the knotted index range (inclusive).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConformationPanel {
     pub title: String,
-    pub points: Vec<(f64, f64)>,
+    pub points: Vec<[f64; 3]>,
     pub knotted: Option<(usize, usize)>,
 }
 
-/// Conformations side by side, fiber in blue, knotted portion in red (Favier Figs. 1a, 4a).
+/// Conformations side by side, each centred on its centre of mass and projected on x–y; the
+/// depth z sets shade and width (darker, thicker: larger z). Blue fiber, red knotted portion
+/// (Favier Figs. 1a, 3a).
 pub fn conformations(
     path: &Path,
     title: &str,
@@ -545,42 +704,61 @@ pub fn conformations(
 
 fn draw_conformations(path: &Path, title: &str, panels: &[ConformationPanel]) -> DrawResult {
     let k = panels.len().max(1);
-    let root = SVGBackend::new(path, (360 * k as u32, 420)).into_drawing_area();
+    let root = SVGBackend::new(path, (380 * k as u32, 440)).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = root.titled(title, ("sans-serif", 20))?;
+    let root = root.titled(title, ("sans-serif", 16))?;
     let areas = root.split_evenly((1, k));
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        let (x0, x1) = range(panel.points.iter().map(|p| p.0), 0.05);
-        let (y0, y1) = range(panel.points.iter().map(|p| p.1), 0.05);
+        let n = panel.points.len().max(1) as f64;
+        let centre: [f64; 3] =
+            std::array::from_fn(|c| panel.points.iter().map(|p| p[c]).sum::<f64>() / n);
+        let pts: Vec<[f64; 3]> = panel
+            .points
+            .iter()
+            .map(|p| std::array::from_fn(|c| p[c] - centre[c]))
+            .collect();
+        let (x0, x1) = range(pts.iter().map(|p| p[0]), 0.05);
+        let (y0, y1) = range(pts.iter().map(|p| p[1]), 0.05);
+        let (z0, z1) = range(pts.iter().map(|p| p[2]), 0.0);
         // Equal aspect: widen the narrower axis.
         let half = 0.5 * (x1 - x0).max(y1 - y0);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 14))
             .margin(8)
-            .x_label_area_size(30)
+            .x_label_area_size(34)
             .y_label_area_size(40)
             .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
         chart
             .configure_mesh()
             .x_labels(4)
             .y_labels(4)
+            .x_desc("x − x̄")
+            .y_desc("y − ȳ")
             .x_label_formatter(&|v| short_number(*v))
             .y_label_formatter(&|v| short_number(*v))
             .light_line_style(WHITE.mix(0.0))
             .draw()?;
-        chart.draw_series(LineSeries::new(
-            panel.points.clone(),
-            RGBColor(31, 119, 180).stroke_width(2),
-        ))?;
-        if let Some((a, b)) = panel.knotted {
-            let b = b.min(panel.points.len().saturating_sub(1));
-            if a <= b {
-                chart.draw_series(LineSeries::new(
-                    panel.points[a..=b].to_vec(),
-                    RGBColor(214, 39, 40).stroke_width(3),
-                ))?;
-            }
+        let knotted = |i: usize| panel.knotted.is_some_and(|(a, b)| a <= i && i <= b);
+        // Far segments first, so that near ones are drawn over them.
+        let mut order: Vec<usize> = (0..pts.len().saturating_sub(1)).collect();
+        order.sort_by(|&a, &b| (pts[a][2] + pts[a + 1][2]).total_cmp(&(pts[b][2] + pts[b + 1][2])));
+        for i in order {
+            let depth = ((0.5 * (pts[i][2] + pts[i + 1][2]) - z0) / (z1 - z0)).clamp(0.0, 1.0);
+            let base = if knotted(i) && knotted(i + 1) {
+                (214.0, 39.0, 40.0)
+            } else {
+                (31.0, 119.0, 180.0)
+            };
+            // Far: mixed towards white; near: full colour.
+            let fade = 0.65 * (1.0 - depth);
+            let mix = |c: f64| (c + (255.0 - c) * fade).round() as u8;
+            let colour = RGBColor(mix(base.0), mix(base.1), mix(base.2));
+            let width = 1 + (3.0 * depth).round() as u32;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(pts[i][0], pts[i][1]), (pts[i + 1][0], pts[i + 1][1])],
+                colour.stroke_width(width),
+            )))?;
         }
     }
     root.present()?;

@@ -1,9 +1,15 @@
 //! Weighted nonlinear least squares (Levenberg–Marquardt) for the paper's two laws,
 //! P(Γ) = α exp(−βΓ²) and P(λ) = A (λ − λc)^δ, with bootstrap intervals over realizations.
 //!
-//! The solver minimises χ² = Σ ((y_i − f(x_i; θ)) / σ_i)² with Marquardt's scaled damping
-//! (JᵀWJ + μ diag JᵀWJ) δθ = JᵀW r; the Jacobian is by central differences.
+//! The solver minimises χ² = Σ ((y_i − f(x_i; θ)) / σ_i)² with Marquardt's scaled damping. Each
+//! step is the least-squares solution of the augmented system [J̃; √μ D] δθ ≈ [r̃; 0], with
+//! J̃ = W^½ J, r̃ = W^½ r and D the column norms of J̃, solved by Householder QR (nalgebra):
+//! this is the damped normal equations (J̃ᵀJ̃ + μ D²) δθ = J̃ᵀ r̃ without forming J̃ᵀJ̃, whose
+//! condition number is the square of J̃'s (Moré 1978, "The Levenberg–Marquardt algorithm:
+//! implementation and theory"). The covariance (J̃ᵀJ̃)⁻¹ = R⁻¹R⁻ᵀ comes from the same QR. The
+//! Jacobian is by central differences (one-sided at a bound).
 
+use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -17,6 +23,41 @@ pub enum FitError {
     NoConvergence(String),
     #[error("invalid fit input: {0}")]
     InvalidInput(String),
+    #[error("ill-conditioned fit: {0}")]
+    IllConditioned(String),
+}
+
+/// How a fitted parameter compares with a published value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The published value lies inside our 95 % interval.
+    Consistent,
+    /// It lies outside an interval that does constrain the parameter.
+    Inconsistent,
+    /// The data do not constrain the parameter: it ended at a bound, or its 95 % interval is
+    /// wider than its value.
+    Unconstrained,
+}
+
+impl Verdict {
+    pub fn of(value: f64, interval_95: (f64, f64), at_bound: bool, published: f64) -> Self {
+        let (lo, hi) = interval_95;
+        if at_bound || !(lo.is_finite() && hi.is_finite()) || hi - lo > value.abs() {
+            Verdict::Unconstrained
+        } else if lo <= published && published <= hi {
+            Verdict::Consistent
+        } else {
+            Verdict::Inconsistent
+        }
+    }
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Consistent => "consistent",
+            Verdict::Inconsistent => "inconsistent",
+            Verdict::Unconstrained => "unconstrained",
+        }
+    }
 }
 
 /// Result of [`levenberg_marquardt`].
@@ -24,8 +65,12 @@ pub enum FitError {
 pub struct LmResult {
     pub params: Vec<f64>,
     pub chi2: f64,
-    /// (JᵀWJ)⁻¹ at the optimum (asymptotic covariance, not rescaled by χ²/dof).
+    /// (JᵀWJ)⁻¹ at the optimum (asymptotic covariance, not rescaled by χ²/dof); NaN when J̃
+    /// is rank-deficient.
     pub covariance: Vec<Vec<f64>>,
+    /// Condition number of the correlation matrix (the covariance scaled to unit diagonal):
+    /// large when parameters are nearly redundant; infinite when J̃ is rank-deficient.
+    pub condition: f64,
     pub iterations: usize,
 }
 
@@ -68,15 +113,14 @@ pub fn levenberg_marquardt(
     let max_iterations = 500;
     loop {
         iterations += 1;
-        let jac = jacobian(model, &theta, x);
-        let (a, g) = normal_equations(&jac, &theta, model, x, y, sigma);
+        let (jw, rw) = weighted_system(model, &theta, x, y, sigma);
+        let scale: Vec<f64> = (0..m).map(|k| jw.column(k).norm().max(1e-150)).collect();
+        // ‖J̃δ − r̃‖² = ‖Rδ − Qᵀr̃‖² + const: one QR of J̃ per iteration, then each damping
+        // trial only factors the small [R; √μ D].
+        let (r, qtr) = reduce(jw, rw);
         let mut improved = false;
         for _ in 0..40 {
-            let mut damped = a.clone();
-            for k in 0..m {
-                damped[k][k] += mu * a[k][k].max(1e-300);
-            }
-            let Some(step) = solve(&damped, &g) else {
+            let Some(step) = damped_step(&r, &qtr, &scale, mu) else {
                 mu *= 10.0;
                 continue;
             };
@@ -120,108 +164,122 @@ fn finish(
     sigma: &[f64],
     iterations: usize,
 ) -> Result<LmResult, FitError> {
-    let jac = jacobian(model, &theta, x);
-    let (a, _) = normal_equations(&jac, &theta, model, x, y, sigma);
-    let covariance = invert(&a).unwrap_or_else(|| vec![vec![f64::NAN; theta.len()]; theta.len()]);
+    let m = theta.len();
+    let (jw, _) = weighted_system(model, &theta, x, y, sigma);
+    let (covariance, condition) = match covariance_of(&jw) {
+        Some((c, k)) => (
+            (0..m)
+                .map(|i| (0..m).map(|j| c[(i, j)]).collect())
+                .collect(),
+            k,
+        ),
+        None => (vec![vec![f64::NAN; m]; m], f64::INFINITY),
+    };
     Ok(LmResult {
         params: theta,
         chi2,
         covariance,
+        condition,
         iterations,
     })
 }
 
-/// Central differences with a step relative to each parameter.
-fn jacobian(model: &dyn Fn(&[f64], f64) -> f64, theta: &[f64], x: &[f64]) -> Vec<Vec<f64>> {
-    x.iter()
-        .map(|&xi| {
-            (0..theta.len())
-                .map(|k| {
-                    let h = 1e-6 * theta[k].abs().max(1e-8);
-                    let mut plus = theta.to_vec();
-                    let mut minus = theta.to_vec();
-                    plus[k] += h;
-                    minus[k] -= h;
-                    let d = (model(&plus, xi) - model(&minus, xi)) / (2.0 * h);
-                    if d.is_finite() {
-                        d
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        })
-        .collect()
-}
-
-fn normal_equations(
-    jac: &[Vec<f64>],
-    theta: &[f64],
+/// Central differences with a step relative to each parameter, rows scaled by 1/σ_i (J̃), and
+/// the scaled residuals r̃_i = (y_i − f(x_i)) / σ_i.
+fn weighted_system(
     model: &dyn Fn(&[f64], f64) -> f64,
+    theta: &[f64],
     x: &[f64],
     y: &[f64],
     sigma: &[f64],
-) -> (Vec<Vec<f64>>, Vec<f64>) {
+) -> (DMatrix<f64>, DVector<f64>) {
     let m = theta.len();
-    let mut a = vec![vec![0.0; m]; m];
-    let mut g = vec![0.0; m];
-    for (i, row) in jac.iter().enumerate() {
-        let w = 1.0 / (sigma[i] * sigma[i]);
-        let r = y[i] - model(theta, x[i]);
-        for p in 0..m {
-            g[p] += w * row[p] * r;
-            for q in 0..m {
-                a[p][q] += w * row[p] * row[q];
-            }
+    let mut jw = DMatrix::zeros(x.len(), m);
+    let mut rw = DVector::zeros(x.len());
+    let mut shifted = theta.to_vec();
+    for (i, &xi) in x.iter().enumerate() {
+        for k in 0..m {
+            let h = 1e-6 * theta[k].abs().max(1e-8);
+            shifted[k] = theta[k] + h;
+            let plus = model(&shifted, xi);
+            shifted[k] = theta[k] - h;
+            let minus = model(&shifted, xi);
+            shifted[k] = theta[k];
+            // One-sided at a bound (the law is NaN beyond it), so that a parameter resting on
+            // its bound keeps a finite derivative.
+            let d = match (plus.is_finite(), minus.is_finite()) {
+                (true, true) => (plus - minus) / (2.0 * h),
+                (false, true) => (model(theta, xi) - minus) / h,
+                (true, false) => (plus - model(theta, xi)) / h,
+                (false, false) => f64::NAN,
+            };
+            jw[(i, k)] = if d.is_finite() { d / sigma[i] } else { 0.0 };
         }
+        rw[i] = (y[i] - model(theta, xi)) / sigma[i];
     }
-    (a, g)
+    (jw, rw)
 }
 
-/// Gaussian elimination with partial pivoting (the systems are 2×2 or 3×3).
-fn solve(a: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
-    let n = b.len();
-    let mut m: Vec<Vec<f64>> = a
+/// R (m×m) and the first m entries of Qᵀr̃ from the QR of J̃ (n×m, padded with zero rows when
+/// n < m so that R is square).
+fn reduce(jw: DMatrix<f64>, rw: DVector<f64>) -> (DMatrix<f64>, DVector<f64>) {
+    let (n, m) = jw.shape();
+    let (jw, mut rw) = if n < m {
+        (jw.resize_vertically(m, 0.0), rw.resize_vertically(m, 0.0))
+    } else {
+        (jw, rw)
+    };
+    let qr = jw.qr();
+    qr.q_tr_mul(&mut rw);
+    (qr.r(), rw.rows(0, m).into_owned())
+}
+
+/// Least-squares solution of [R; √μ diag(scale)] δ ≈ [Qᵀr̃; 0] by QR; `None` if singular.
+fn damped_step(r: &DMatrix<f64>, qtr: &DVector<f64>, scale: &[f64], mu: f64) -> Option<Vec<f64>> {
+    let m = r.ncols();
+    let mut a = DMatrix::zeros(2 * m, m);
+    a.view_mut((0, 0), (m, m)).copy_from(r);
+    for k in 0..m {
+        a[(m + k, k)] = mu.sqrt() * scale[k];
+    }
+    let mut b = DVector::zeros(2 * m);
+    b.rows_mut(0, m).copy_from(qtr);
+    let qr = a.qr();
+    qr.q_tr_mul(&mut b);
+    let r = qr.r();
+    if (0..m).any(|k| r[(k, k)].is_nan() || r[(k, k)].abs() <= 1e-300) {
+        return None;
+    }
+    let step = r.solve_upper_triangular(&b.rows(0, m).into_owned())?;
+    step.iter()
+        .all(|v| v.is_finite())
+        .then(|| step.iter().copied().collect())
+}
+
+/// (J̃ᵀJ̃)⁻¹ = R⁻¹R⁻ᵀ from the QR of J̃, and the condition number of the corresponding
+/// correlation matrix; `None` when J̃ has fewer rows than columns or R is singular.
+fn covariance_of(jw: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
+    let (n, m) = jw.shape();
+    if n < m {
+        return None;
+    }
+    let r = jw.clone().qr().r();
+    let largest = (0..m).map(|k| r[(k, k)].abs()).fold(0.0, f64::max);
+    if (0..m).any(|k| r[(k, k)].is_nan() || r[(k, k)].abs() <= 1e-14 * largest) {
+        return None;
+    }
+    let r_inv = r.solve_upper_triangular(&DMatrix::identity(m, m))?;
+    let cov = &r_inv * r_inv.transpose();
+    let d: Vec<f64> = (0..m).map(|k| cov[(k, k)].sqrt()).collect();
+    let corr = DMatrix::from_fn(m, m, |i, j| cov[(i, j)] / (d[i] * d[j]));
+    let eig = corr.symmetric_eigenvalues();
+    let (lo, hi) = eig
         .iter()
-        .zip(b)
-        .map(|(r, &bi)| r.iter().copied().chain([bi]).collect())
-        .collect();
-    for c in 0..n {
-        let pivot = (c..n).max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))?;
-        if m[pivot][c].abs() < 1e-300 || !m[pivot][c].is_finite() {
-            return None;
-        }
-        m.swap(c, pivot);
-        let pivot_row = m[c].clone();
-        for row in m.iter_mut().skip(c + 1) {
-            let f = row[c] / pivot_row[c];
-            for (x, p) in row.iter_mut().zip(&pivot_row).skip(c) {
-                *x -= f * p;
-            }
-        }
-    }
-    let mut out = vec![0.0; n];
-    for r in (0..n).rev() {
-        let s: f64 = (r + 1..n).map(|k| m[r][k] * out[k]).sum();
-        out[r] = (m[r][n] - s) / m[r][r];
-    }
-    out.iter().all(|v| v.is_finite()).then_some(out)
-}
-
-fn invert(a: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
-    let n = a.len();
-    let columns: Option<Vec<Vec<f64>>> = (0..n)
-        .map(|c| {
-            let e: Vec<f64> = (0..n).map(|r| f64::from(u8::from(r == c))).collect();
-            solve(a, &e)
-        })
-        .collect();
-    let columns = columns?;
-    Some(
-        (0..n)
-            .map(|r| (0..n).map(|c| columns[c][r]).collect())
-            .collect(),
-    )
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+    let condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
+    cov.iter()
+        .all(|v| v.is_finite())
+        .then_some((cov, condition))
 }
 
 /// The two laws of the paper.
@@ -343,7 +401,7 @@ fn fit_reweighted(
     inflation: f64,
 ) -> Result<LmResult, FitError> {
     let mut fit = fit_once(model, x, y, sigma)?;
-    let f = move |theta: &[f64], xi: f64| model.evaluate(theta, xi);
+    let f = bounded(model, lambda_c_bound(model, x, y));
     for _ in 0..4 {
         let weights: Vec<f64> = x
             .iter()
@@ -360,23 +418,59 @@ fn fit_reweighted(
     Ok(fit)
 }
 
-/// When a data set is too thin to fit: the guard reports a reason instead of a number.
+/// Smallest abscissa with P > 0 (infinite when none).
+fn first_knotted(x: &[f64], y: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .filter(|(_, &yi)| yi > 0.0)
+        .map(|(&xi, _)| xi)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The upper bound on λc: knots were seen at the smallest knotted λ, so the threshold lies below
+/// it. `None` for laws without a bounded parameter.
+pub fn lambda_c_bound(model: FitModel, x: &[f64], y: &[f64]) -> Option<f64> {
+    (model == FitModel::LengthPowerLaw).then(|| first_knotted(x, y))
+}
+
+/// The law as the solver sees it: NaN (a rejected step) where λc reaches its bound.
+fn bounded(model: FitModel, bound: Option<f64>) -> impl Fn(&[f64], f64) -> f64 {
+    move |theta: &[f64], xi: f64| match bound {
+        Some(b) if theta[1] >= b => f64::NAN,
+        _ => model.evaluate(theta, xi),
+    }
+}
+
+/// When a data set cannot constrain a fit: the guard gives a reason instead of a number.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FitGuard {
-    /// Points with at least one knotted sample needed (more than the parameters).
+    /// Points with at least one knotted sample needed (default 5: with three parameters,
+    /// fewer leave the fit at the mercy of one point).
     pub min_points_with_knots: usize,
-    /// Knotting events needed over all points.
+    /// Points fitted minus parameters, at least (default 2: with 0 the curve passes through
+    /// every point and χ² says nothing; with 1 it hardly does).
+    pub min_dof: usize,
+    /// Knotting events needed over all points (default 10).
     pub min_events: usize,
-    /// Bootstrap replicates.
+    /// Largest condition number of the parameters' correlation matrix (default 1e10: beyond
+    /// it, parameters are redundant and the asymptotic errors are noise).
+    pub max_condition: f64,
+    /// Bootstrap replicates (default 200).
     pub bootstrap: usize,
+    /// Fraction of the replicates that must converge (default 0.5): fewer, and the
+    /// intervals describe only the replicates the solver could handle.
+    pub min_bootstrap_fraction: f64,
 }
 
 impl Default for FitGuard {
     fn default() -> Self {
         Self {
-            min_points_with_knots: 3,
+            min_points_with_knots: 5,
+            min_dof: 2,
             min_events: 10,
+            max_condition: 1e10,
             bootstrap: 200,
+            min_bootstrap_fraction: 0.5,
         }
     }
 }
@@ -398,6 +492,12 @@ pub struct Fit {
     pub x_used: Vec<f64>,
     /// Bootstrap replicates that converged (out of [`FitGuard::bootstrap`]).
     pub bootstrap_converged: usize,
+    /// Upper bound of each parameter, if any (λc: the smallest λ with knots).
+    pub upper_bounds: Vec<Option<f64>>,
+    /// Parameters that ended at their bound: the data do not constrain them.
+    pub at_bound: Vec<bool>,
+    /// Condition number of the parameters' correlation matrix.
+    pub condition: f64,
 }
 
 /// Fits `model` to the points, with bootstrap over realizations (seeded ChaCha8).
@@ -437,6 +537,15 @@ pub fn fit_points(
             "{with_knots} point(s) with knots, at least {needed} needed"
         )));
     }
+    let m = model.parameter_names().len();
+    if points.len() < m + guard.min_dof {
+        return Err(FitError::TooThin(format!(
+            "{} point(s) leave {} degree(s) of freedom for {m} parameters, at least {} needed",
+            points.len(),
+            points.len().saturating_sub(m),
+            guard.min_dof
+        )));
+    }
     let events: usize = points.iter().map(FitPoint::events).sum();
     if events < guard.min_events {
         return Err(FitError::TooThin(format!(
@@ -450,6 +559,13 @@ pub fn fit_points(
     let n: Vec<f64> = points.iter().map(|p| p.samples() as f64).collect();
     let inflation = variance_inflation(&points);
     let best = fit_reweighted(model, &x, &y, &sigma, &n, inflation)?;
+    if best.condition.is_nan() || best.condition > guard.max_condition {
+        return Err(FitError::IllConditioned(format!(
+            "the parameters' correlation matrix has condition number {:.1e} (above {:.0e}): \
+             the points cannot tell the parameters apart",
+            best.condition, guard.max_condition
+        )));
+    }
 
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut replicates: Vec<Vec<f64>> = Vec::new();
@@ -478,7 +594,21 @@ pub fn fit_points(
             replicates.push(f.params);
         }
     }
-    let m = best.params.len();
+    let wanted = (guard.min_bootstrap_fraction * guard.bootstrap as f64).ceil() as usize;
+    if replicates.len() < wanted {
+        return Err(FitError::NoConvergence(format!(
+            "only {} of {} bootstrap replicates converged, at least {wanted} needed for intervals",
+            replicates.len(),
+            guard.bootstrap
+        )));
+    }
+    let bound = lambda_c_bound(model, &x, &y);
+    let upper_bounds: Vec<Option<f64>> =
+        (0..m).map(|k| if k == 1 { bound } else { None }).collect();
+    // The solver stops short of a bound it pushes against: within 1e-3 of it counts as on it.
+    let at_bound = (0..m)
+        .map(|k| upper_bounds[k].is_some_and(|b| b - best.params[k] < 1e-3 * b.abs().max(1.0)))
+        .collect();
     let interval = |lo: f64, hi: f64| -> Vec<(f64, f64)> {
         (0..m)
             .map(|k| {
@@ -498,6 +628,9 @@ pub fn fit_points(
         dof: x.len().saturating_sub(m),
         x_used: x,
         bootstrap_converged: replicates.len(),
+        upper_bounds,
+        at_bound,
+        condition: best.condition,
     })
 }
 
@@ -517,7 +650,7 @@ pub fn fit_once(
     y: &[f64],
     sigma: &[f64],
 ) -> Result<LmResult, FitError> {
-    let f = move |theta: &[f64], xi: f64| model.evaluate(theta, xi);
+    let f = bounded(model, lambda_c_bound(model, x, y));
     match model {
         FitModel::GammaExponential => {
             // Start: weighted line through ln P against Γ² (points with P > 0).
@@ -536,12 +669,7 @@ pub fn fit_once(
         FitModel::LengthPowerLaw => {
             // Start: scan λc below the first point with knots; for each, a line through
             // ln P against ln(λ − λc); keep the best χ² in P.
-            let first_knotted = x
-                .iter()
-                .zip(y)
-                .filter(|(_, &yi)| yi > 0.0)
-                .map(|(&xi, _)| xi)
-                .fold(f64::INFINITY, f64::min);
+            let first_knotted = first_knotted(x, y);
             let span = x.iter().copied().fold(f64::NEG_INFINITY, f64::max)
                 - x.iter().copied().fold(f64::INFINITY, f64::min);
             let mut best: Option<(f64, [f64; 3])> = None;
@@ -605,4 +733,43 @@ fn weighted_line(x: &[f64], y: &[f64], w: &[f64]) -> Option<(f64, f64)> {
         .sum();
     let slope = sxy / sxx;
     Some((my - slope * mx, slope))
+}
+
+/// The amplitude A of `model` with every other parameter held at `shape` (e.g. the paper's λc
+/// and δ, which it quotes without A): weighted linear least squares, A = Σ w y g / Σ w g² with
+/// g = f(x; 1, shape…), reweighted from the model as [`fit_points`] does. `None` when no point
+/// has g > 0 or no point has knots.
+pub fn fit_amplitude(model: FitModel, points: &[FitPoint], shape: &[f64]) -> Option<f64> {
+    let mut theta = vec![1.0];
+    theta.extend_from_slice(shape);
+    let data: Vec<(f64, f64, f64, f64)> = points
+        .iter()
+        .filter(|p| p.samples() > 0)
+        .map(|p| {
+            (
+                model.evaluate(&theta, p.x),
+                p.probability(),
+                p.sigma,
+                p.samples() as f64,
+            )
+        })
+        .collect();
+    let inflation = variance_inflation(points);
+    let solve = |weights: &dyn Fn(f64, f64, f64) -> f64| -> Option<f64> {
+        let (mut num, mut den) = (0.0, 0.0);
+        for &(g, y, s, n) in &data {
+            let w = weights(g, s, n);
+            num += w * y * g;
+            den += w * g * g;
+        }
+        (den > 0.0 && num > 0.0).then(|| num / den)
+    };
+    let mut a = solve(&|_, s, _| if s > 0.0 { 1.0 / (s * s) } else { 0.0 })?;
+    for _ in 0..4 {
+        a = solve(&|g, _, n| {
+            let f = (a * g).clamp(0.5 / n, 1.0 - 0.5 / n);
+            n / (inflation * f * (1.0 - f))
+        })?;
+    }
+    Some(a)
 }

@@ -12,8 +12,10 @@
 use super::KnotSeries;
 use serde::{Deserialize, Serialize};
 
-/// Minimal length of a trefoil, in units of the fiber radius r0, as marked in Favier Fig. 7a
-/// (quoted there from Denne et al. 2006). The knot-size PDF marks `TREFOIL_ROPELENGTH · r0`.
+/// Ideal ropelength of the trefoil (Denne et al. 2006, quoted in Favier Fig. 6a): its length in
+/// units of the tube *diameter*. The tube here has diameter 2 r0 (contact acts below 2 r0), so
+/// the bound on a knot's arc length is `TREFOIL_ROPELENGTH · 2 r0`; Favier's caption writes
+/// 16.372 r0.
 pub const TREFOIL_ROPELENGTH: f64 = 16.372;
 
 /// Knot runs of one series.

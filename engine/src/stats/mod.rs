@@ -8,7 +8,9 @@ pub mod knot_types;
 pub mod lifetimes;
 pub mod probability;
 
-pub use fit::{fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts};
+pub use fit::{
+    fit_amplitude, fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts, Verdict,
+};
 pub use knot_types::{parse_knot_name, KnotType, KnotTypeCounts};
 pub use lifetimes::{knot_events, knot_sizes, log_binned_pdf, Lifetimes, Pdf, TREFOIL_ROPELENGTH};
 pub use probability::{knot_probability, probability_from_indicators, ProbabilityEstimate};

@@ -454,3 +454,191 @@ fn bootstrap_intervals_cover_the_truth_at_about_their_nominal_rate() {
         "68 % interval covered β in {in68}/{runs}"
     );
 }
+
+/// Not a check: prints LM results and timing on fixed noisy data sets, to compare solver
+/// implementations (`cargo test --release -p knotflow-engine --test integration
+/// lm_numbers_and_timing -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn lm_numbers_and_timing() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let cases: Vec<(FitModel, Vec<f64>, [f64; 3])> = vec![
+        (
+            FitModel::GammaExponential,
+            vec![1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3],
+            [2.6e-3, 9.6e4, 0.0],
+        ),
+        (
+            FitModel::LengthPowerLaw,
+            vec![3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0],
+            [6e-5, 2.1, 2.9],
+        ),
+    ];
+    type Data = (FitModel, Vec<f64>, Vec<f64>, Vec<f64>);
+    let data: Vec<Data> = cases
+        .iter()
+        .map(|(m, x, t)| {
+            let y: Vec<f64> = x
+                .iter()
+                .map(|&xi| m.evaluate(t, xi) * (1.0 + 0.1 * (rng.gen::<f64>() - 0.5)))
+                .collect();
+            let s: Vec<f64> = y.iter().map(|v| 0.05 * v).collect();
+            (*m, x.clone(), y, s)
+        })
+        .collect();
+    for (m, x, y, s) in &data {
+        let r = fit_once(*m, x, y, s).unwrap();
+        println!(
+            "{m:?} params {:?}",
+            r.params
+                .iter()
+                .map(|v| format!("{v:.12e}"))
+                .collect::<Vec<_>>()
+        );
+        println!(
+            "{m:?} covariance {:?}",
+            r.covariance
+                .iter()
+                .flatten()
+                .map(|v| format!("{v:.8e}"))
+                .collect::<Vec<_>>()
+        );
+    }
+    let start = std::time::Instant::now();
+    let repeats: usize = std::env::var("KNOTFLOW_LM_REPEATS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2000);
+    for _ in 0..repeats {
+        for (m, x, y, s) in &data {
+            std::hint::black_box(fit_once(*m, x, y, s).unwrap());
+        }
+    }
+    println!(
+        "{:.1} µs per fit_once",
+        start.elapsed().as_secs_f64() * 1e6 / (2 * repeats) as f64
+    );
+}
+
+fn exact_points(model: FitModel, truth: &[f64], xs: &[f64], samples: usize) -> Vec<FitPoint> {
+    xs.iter()
+        .map(|&x| {
+            let k = (model.evaluate(truth, x) * samples as f64).round() as usize;
+            let p = k as f64 / samples as f64;
+            FitPoint {
+                x,
+                sigma: (p.max(1.0 / samples as f64) / samples as f64).sqrt(),
+                realizations: vec![
+                    RealizationCounts {
+                        samples: samples / 2,
+                        knotted: k / 2,
+                        events: k.div_ceil(20),
+                    },
+                    RealizationCounts {
+                        samples: samples - samples / 2,
+                        knotted: k - k / 2,
+                        events: k.div_ceil(20),
+                    },
+                ],
+            }
+        })
+        .collect()
+}
+
+/// Issue 9: the quickstart fitted three parameters to three points and printed the result.
+#[test]
+fn regression_issue_9_three_points_and_four_knotted_points_are_refused() {
+    let model = FitModel::LengthPowerLaw;
+    let truth = [6e-5, 2.1, 2.9];
+    let three = exact_points(model, &truth, &[4.0, 5.0, 6.0], 400_000);
+    let e = fit_points(model, &three, &FitGuard::default(), 1).unwrap_err();
+    assert!(
+        e.to_string().contains("3 point(s) with knots, at least 5"),
+        "{e}"
+    );
+    // Five knotted points but only five in all, three parameters: 2 dof is the minimum.
+    let guard = FitGuard {
+        min_points_with_knots: 3,
+        ..FitGuard::default()
+    };
+    let four = exact_points(model, &truth, &[4.0, 5.0, 6.0, 7.0], 400_000);
+    let e = fit_points(model, &four, &guard, 1).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("leave 1 degree(s) of freedom for 3 parameters"),
+        "{e}"
+    );
+}
+
+#[test]
+fn lambda_c_stays_below_the_smallest_knotted_length_and_at_the_bound_is_unconstrained() {
+    let model = FitModel::LengthPowerLaw;
+    // A jump at λ = 3, where knots are first seen, then nearly flat: the fit pushes λc up
+    // against the bound (just below 3, with a small δ).
+    let xs = [3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+    let counts = [1000, 8000, 9000, 9500, 9800, 10000];
+    let points: Vec<FitPoint> = xs
+        .iter()
+        .zip(counts)
+        .map(|(&x, k)| FitPoint {
+            x,
+            sigma: 1e-4,
+            realizations: (0..4)
+                .map(|_| RealizationCounts {
+                    samples: 250_000,
+                    knotted: k / 4,
+                    events: 20,
+                })
+                .collect(),
+        })
+        .collect();
+    let fit = fit_points(model, &points, &FitGuard::default(), 3).unwrap();
+    assert_eq!(fit.upper_bounds[1], Some(3.0));
+    assert!(fit.params[1] < 3.0, "λc = {}", fit.params[1]);
+    assert!(
+        fit.at_bound[1],
+        "λc = {} should sit at its bound",
+        fit.params[1]
+    );
+    let (lo, hi) = fit.interval_95[1];
+    assert_eq!(
+        Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 2.1),
+        Verdict::Unconstrained
+    );
+}
+
+#[test]
+fn verdicts_follow_the_interval() {
+    assert_eq!(
+        Verdict::of(2.0, (1.8, 2.3), false, 2.1),
+        Verdict::Consistent
+    );
+    assert_eq!(
+        Verdict::of(2.0, (1.8, 2.05), false, 2.1),
+        Verdict::Inconsistent
+    );
+    // An interval wider than the value constrains nothing.
+    assert_eq!(
+        Verdict::of(2.0, (-1.0, 5.0), false, 9.0),
+        Verdict::Unconstrained
+    );
+    assert_eq!(
+        Verdict::of(2.0, (1.9, 2.0), true, 2.5),
+        Verdict::Unconstrained
+    );
+    assert_eq!(
+        Verdict::of(2.0, (f64::NAN, 2.0), false, 2.0),
+        Verdict::Unconstrained
+    );
+}
+
+#[test]
+fn amplitude_with_the_shape_held_fixed_recovers_the_generating_one() {
+    let model = FitModel::LengthPowerLaw;
+    let truth = [6e-5, 2.1, 2.9];
+    let points = exact_points(model, &truth, &[2.0, 3.0, 4.0, 6.0, 8.0, 10.0], 4_000_000);
+    let a = fit_amplitude(model, &points, &truth[1..]).unwrap();
+    assert!((a / truth[0] - 1.0).abs() < 0.01, "A = {a}");
+    // No point above λc: nothing to fit.
+    assert!(fit_amplitude(model, &points, &[20.0, 2.9]).is_none());
+}

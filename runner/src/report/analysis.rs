@@ -4,8 +4,9 @@ use crate::record::{Outcome, RealizationRecord};
 use engine::fiber::SceneSpec;
 use engine::flow::{FlowSpec, TABLE_I};
 use engine::stats::{
-    fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard, FitModel, FitPoint,
-    KnotSeries, KnotTypeCounts, Lifetimes, ProbabilityEstimate, RealizationCounts,
+    fit_amplitude, fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard,
+    FitModel, FitPoint, KnotSeries, KnotTypeCounts, Lifetimes, ProbabilityEstimate,
+    RealizationCounts,
 };
 use serde_json::{Map, Value};
 use std::cmp::Ordering;
@@ -192,22 +193,94 @@ pub fn abscissa(model: FitModel) -> &'static str {
     }
 }
 
-/// Paper values (Favier Fig. 2 and Fig. 6a) for a law, flow and contact setting.
-pub fn paper_values(
-    model: FitModel,
-    flow: &str,
-    contact: bool,
-) -> Option<Vec<(&'static str, f64)>> {
+/// A value that the paper quotes, as it prints it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PaperValue {
+    pub parameter: &'static str,
+    pub value: f64,
+    /// As printed in the caption that is compared.
+    pub printed: &'static str,
+    /// Where it is printed, and other digits the text gives.
+    pub source: &'static str,
+}
+
+const fn pv(
+    parameter: &'static str,
+    value: f64,
+    printed: &'static str,
+    source: &'static str,
+) -> PaperValue {
+    PaperValue {
+        parameter,
+        value,
+        printed,
+        source,
+    }
+}
+
+/// Values that Favier quotes for a law, flow and contact setting (Fig. 2 and Fig. 5a captions).
+pub fn paper_values(model: FitModel, flow: &str, contact: bool) -> Option<Vec<PaperValue>> {
+    const F2A: &str = "Fig. 2a caption";
+    const F2B: &str = "Fig. 2b caption";
     Some(match (model, flow, contact) {
-        (FitModel::GammaExponential, "L7", true) => vec![("alpha", 2.6e-3), ("beta", 9.6e4)],
-        (FitModel::GammaExponential, "L11", true) => vec![("alpha", 1.4e-3), ("beta", 2.4e4)],
-        (FitModel::GammaExponential, "111", true) => vec![("alpha", 4.2e-4), ("beta", 2.1e4)],
-        (FitModel::LengthPowerLaw, "L7", true) => vec![("lambda_c", 2.1), ("delta", 2.9)],
-        (FitModel::LengthPowerLaw, "L11", true) => vec![("lambda_c", 1.6), ("delta", 4.2)],
-        (FitModel::LengthPowerLaw, "111", true) => vec![("lambda_c", 1.8), ("delta", 2.8)],
-        (FitModel::LengthPowerLaw, "L7", false) => vec![("lambda_c", 2.35), ("delta", 1.98)],
+        (FitModel::GammaExponential, "L7", true) => vec![
+            pv("alpha", 2.6e-3, "2.6×10⁻³", F2A),
+            pv("beta", 9.6e4, "9.6×10⁴", F2A),
+        ],
+        (FitModel::GammaExponential, "L11", true) => vec![
+            pv("alpha", 1.4e-3, "1.4×10⁻³", F2A),
+            pv("beta", 2.4e4, "2.4×10⁴", F2A),
+        ],
+        (FitModel::GammaExponential, "111", true) => vec![
+            pv("alpha", 4.2e-4, "4.2×10⁻⁴", F2A),
+            pv("beta", 2.1e4, "2.1×10⁴", F2A),
+        ],
+        (FitModel::LengthPowerLaw, "L7", true) => vec![
+            pv(
+                "lambda_c",
+                2.1,
+                "2.1",
+                "Fig. 2b and 5a captions (the text of Sec. III C gives 2.07; 2.1 is compared)",
+            ),
+            pv(
+                "delta",
+                2.9,
+                "2.9",
+                "Fig. 2b and 5a captions (the text of Sec. III C gives 2.88; 2.9 is compared)",
+            ),
+        ],
+        (FitModel::LengthPowerLaw, "L11", true) => {
+            vec![
+                pv("lambda_c", 1.6, "1.6", F2B),
+                pv("delta", 4.2, "4.2", F2B),
+            ]
+        }
+        (FitModel::LengthPowerLaw, "111", true) => {
+            vec![
+                pv("lambda_c", 1.8, "1.8", F2B),
+                pv("delta", 2.8, "2.8", F2B),
+            ]
+        }
+        (FitModel::LengthPowerLaw, "L7", false) => vec![
+            pv("lambda_c", 2.35, "2.35", "Fig. 5a caption, without contact"),
+            pv("delta", 1.98, "1.98", "Fig. 5a caption, without contact"),
+        ],
         _ => return None,
     })
+}
+
+/// The paper's law on our axes: its quoted parameters, with the amplitude A (which it does not
+/// quote) fitted to our points with λc and δ held at its values.
+pub fn paper_curve(model: FitModel, paper: &[PaperValue], points: &[FitPoint]) -> Option<Vec<f64>> {
+    let get = |name: &str| paper.iter().find(|v| v.parameter == name).map(|v| v.value);
+    match model {
+        FitModel::GammaExponential => Some(vec![get("alpha")?, get("beta")?]),
+        FitModel::LengthPowerLaw => {
+            let shape = [get("lambda_c")?, get("delta")?];
+            let a = fit_amplitude(model, points, &shape)?;
+            Some(vec![a, shape[0], shape[1]])
+        }
+    }
 }
 
 /// One fitted (or refused) curve.
@@ -221,6 +294,10 @@ pub struct CurveFit {
     /// Indices into the point list.
     pub members: Vec<usize>,
     pub outcome: Result<engine::stats::fit::Fit, FitError>,
+    /// The paper's quoted values for this curve, if any.
+    pub paper: Option<Vec<PaperValue>>,
+    /// Parameters of the paper's law on these points (see [`paper_curve`]).
+    pub paper_params: Option<Vec<f64>>,
 }
 
 /// Curve label of a point: its coordinates except `exclude`, plus contact when off.
@@ -321,6 +398,10 @@ pub fn fit_curves(
                 fit_points(model, &fit_input, guard, 0x5eed + ci as u64)
             };
             let first = &points[members[0]];
+            let paper = paper_values(model, &first.flow, first.contact());
+            let paper_params = paper
+                .as_ref()
+                .and_then(|p| paper_curve(model, p, &fit_input));
             out.push(CurveFit {
                 model,
                 curve,
@@ -328,6 +409,8 @@ pub fn fit_curves(
                 contact: first.contact(),
                 members,
                 outcome,
+                paper,
+                paper_params,
             });
         }
     }

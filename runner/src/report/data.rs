@@ -2,11 +2,11 @@
 //! give none). This is exactly what `summary.json` holds and what the template formats, so a
 //! numpy or pandas user reads the same values as the Markdown shows.
 
-use super::analysis::{self, CurveFit, PointStats};
+use super::analysis::{CurveFit, PointStats};
 use super::figures::Figure;
 use super::ReportInput;
 use crate::record::Outcome;
-use engine::stats::{FitError, FitModel, KnotTypeCounts, TREFOIL_ROPELENGTH};
+use engine::stats::{FitError, FitModel, KnotTypeCounts, Verdict, TREFOIL_ROPELENGTH};
 use serde::Serialize;
 
 /// The whole report.
@@ -36,6 +36,8 @@ pub struct ReportData {
     pub failures: Vec<String>,
     pub probability_rows: Vec<ProbabilityRow>,
     pub fit_rows: Vec<FitRow>,
+    /// Where the paper prints the values compared.
+    pub paper_sources: Vec<String>,
     pub crossing_columns: Vec<String>,
     pub crossing_rows: Vec<CellsRow>,
     pub type_rows: Vec<TypeRow>,
@@ -67,6 +69,9 @@ pub struct ProbabilityRow {
     pub method: String,
     /// Honest over binomial error; `None` when the binomial error is 0.
     pub ratio: Option<f64>,
+    /// Where no sample was knotted: the 95 % upper bound 3/n (rule of three, samples taken as
+    /// independent as the paper's binomial errors do; correlation makes the true bound larger).
+    pub upper_95: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -76,13 +81,24 @@ pub struct FitRow {
     /// Empty when fitted; otherwise why not, in one sentence.
     pub refused: String,
     pub parameter: String,
+    /// The best fit; shown as a result only when `constrained`.
     pub value: Option<f64>,
     pub std_error: Option<f64>,
     pub interval_68: Option<[f64; 2]>,
     pub interval_95: Option<[f64; 2]>,
+    /// Upper bound imposed on the parameter (λc: the smallest λ with knots).
+    pub bound: Option<f64>,
+    pub at_bound: bool,
+    /// False when the parameter ended at its bound or its 95 % interval is wider than its value.
+    pub constrained: bool,
     pub paper: Option<f64>,
-    /// The paper's values in words, for refused rows.
-    pub paper_text: String,
+    /// The paper's value as it prints it (or, for A, which it does not quote, our amplitude
+    /// with its λc and δ held fixed).
+    pub paper_printed: String,
+    pub paper_source: String,
+    /// consistent, inconsistent or unconstrained where the paper quotes the parameter;
+    /// `not compared` when the fit was refused; empty otherwise.
+    pub verdict: String,
     pub chi2_dof: Option<f64>,
     pub points: usize,
 }
@@ -209,6 +225,7 @@ pub fn build(
                 honest: e.honest_error(),
                 method: e.honest_error_method().to_string(),
                 ratio: (e.binomial_error > 0.0).then(|| e.honest_error() / e.binomial_error),
+                upper_95: (e.knotted == 0 && e.samples > 0).then(|| 3.0 / e.samples as f64),
             }
         })
         .collect();
@@ -275,7 +292,7 @@ pub fn build(
             trefoil_bound: p
                 .scene
                 .as_ref()
-                .map(|s| TREFOIL_ROPELENGTH * s.physics.radius),
+                .map(|s| TREFOIL_ROPELENGTH * 2.0 * s.physics.radius),
         })
         .collect();
 
@@ -300,6 +317,16 @@ pub fn build(
         cache_keys,
         failures,
         probability_rows,
+        paper_sources: {
+            let mut s: Vec<String> = fits
+                .iter()
+                .flat_map(|f| f.paper.iter().flatten().map(|v| v.source.to_string()))
+                .collect();
+            s.dedup();
+            s.sort();
+            s.dedup();
+            s
+        },
         fit_rows: fit_table(fits),
         crossing_columns,
         crossing_rows,
@@ -319,18 +346,27 @@ pub fn law_text(model: FitModel) -> &'static str {
 }
 
 fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
+    use super::render::sig;
     let mut rows = Vec::new();
     for f in fits {
-        let paper = analysis::paper_values(f.model, &f.flow, f.contact);
+        let paper = f.paper.clone().unwrap_or_default();
+        let quoted = |name: &str| paper.iter().find(|v| v.parameter == name).copied();
+        let amplitude_note = |k: usize| match (&f.paper_params, f.model) {
+            (Some(p), FitModel::LengthPowerLaw) if k == 0 => format!(
+                "not quoted; {} with λc and δ held at the paper's",
+                sig(p[0])
+            ),
+            _ => "—".into(),
+        };
         match &f.outcome {
             Ok(fit) => {
                 for (k, name) in f.model.parameter_names().iter().enumerate() {
-                    let paper_value = paper
-                        .as_ref()
-                        .and_then(|p| p.iter().find(|(n, _)| n == name))
-                        .map(|(_, v)| *v);
                     let (l68, h68) = fit.interval_68[k];
                     let (l95, h95) = fit.interval_95[k];
+                    let unconstrained =
+                        Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], 0.0)
+                            == Verdict::Unconstrained;
+                    let q = quoted(name);
                     rows.push(FitRow {
                         curve: f.curve.clone(),
                         law: law_text(f.model).into(),
@@ -340,8 +376,17 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                         std_error: finite(fit.std_errors[k]),
                         interval_68: Some([l68, h68]),
                         interval_95: Some([l95, h95]),
-                        paper: paper_value,
-                        paper_text: String::new(),
+                        bound: fit.upper_bounds[k],
+                        at_bound: fit.at_bound[k],
+                        constrained: !unconstrained,
+                        paper: q.map(|v| v.value),
+                        paper_printed: q.map_or_else(|| amplitude_note(k), |v| v.printed.into()),
+                        paper_source: q.map_or_else(String::new, |v| v.source.into()),
+                        verdict: q.map_or_else(String::new, |v| {
+                            Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], v.value)
+                                .as_str()
+                                .into()
+                        }),
                         chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
                         points: fit.x_used.len(),
                     });
@@ -350,30 +395,51 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
             Err(e) => rows.push(FitRow {
                 curve: f.curve.clone(),
                 law: law_text(f.model).into(),
-                refused: match e {
-                    FitError::TooThin(reason) => format!("too thin for a fit: {reason}"),
-                    other => other.to_string(),
-                },
+                refused: refusal_sentence(e),
                 parameter: String::new(),
                 value: None,
                 std_error: None,
                 interval_68: None,
                 interval_95: None,
+                bound: None,
+                at_bound: false,
+                constrained: false,
                 paper: None,
-                paper_text: paper
-                    .map(|p| {
-                        p.iter()
-                            .map(|(n, v)| format!("{n} = {}", super::render::sig(*v)))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    })
-                    .unwrap_or_else(|| "—".into()),
+                paper_printed: if paper.is_empty() {
+                    "—".into()
+                } else {
+                    let mut text: Vec<String> = paper
+                        .iter()
+                        .map(|v| format!("{} = {}", v.parameter, v.printed))
+                        .collect();
+                    if f.paper_params.is_some() && f.model == FitModel::LengthPowerLaw {
+                        text.push(amplitude_note(0).replace("not quoted; ", "A = "));
+                    }
+                    text.join(", ")
+                },
+                paper_source: paper.first().map_or_else(String::new, |v| v.source.into()),
+                verdict: if paper.is_empty() {
+                    String::new()
+                } else {
+                    "not compared".into()
+                },
                 chi2_dof: None,
                 points: f.members.len(),
             }),
         }
     }
     rows
+}
+
+/// One sentence: why a fit was not made.
+pub fn refusal_sentence(e: &FitError) -> String {
+    let reason = match e {
+        FitError::TooThin(r) => format!("Refused, too thin: {r}."),
+        FitError::IllConditioned(r) => format!("Refused, ill-conditioned: {r}."),
+        FitError::NoConvergence(r) => format!("Refused, no convergence: {r}."),
+        FitError::InvalidInput(r) => format!("Refused, invalid input: {r}."),
+    };
+    reason
 }
 
 fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {

@@ -270,7 +270,19 @@ fn gamma_sweep_report_has_every_table_and_figure() {
         md.contains("| flow = L7 | P = α exp(−β Γ²) | beta |"),
         "{md}"
     );
-    assert!(md.contains("96000") && md.contains("24000"));
+    // The paper's values as its caption prints them, each with a verdict.
+    assert!(md.contains("9.6×10⁴") && md.contains("2.4×10⁴"), "{md}");
+    let beta_row = md
+        .lines()
+        .find(|l| l.starts_with("| flow = L7 | P = α exp(−β Γ²) | beta |"))
+        .unwrap();
+    assert!(beta_row.contains("**consistent**"), "{beta_row}");
+    // The synthetic α is ten times the paper's: the verdict must say so.
+    let alpha_row = md
+        .lines()
+        .find(|l| l.starts_with("| flow = L7 | P = α exp(−β Γ²) | alpha |"))
+        .unwrap();
+    assert!(alpha_row.contains("**inconsistent**"), "{alpha_row}");
     assert!(
         !md.contains("too thin"),
         "the synthetic data are rich enough to fit"
@@ -334,8 +346,9 @@ fn length_sweep_report_fits_the_power_law_and_draws_the_inset() {
     let mut records = Vec::new();
     for length in [2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0] {
         let spec = scene("L7", 1e-3, length, true);
+        // Five times the paper's scale of P, so that 6 × 20 000 samples constrain λc.
         let p: f64 = if length > 2.1 {
-            6e-5 * (length - 2.1f64).powf(2.9)
+            3e-4 * (length - 2.1f64).powf(2.9)
         } else {
             0.0
         };
@@ -356,10 +369,25 @@ fn length_sweep_report_fits_the_power_law_and_draws_the_inset() {
         md.contains("| flow = L7 | P = A (λ − λc)^δ | lambda_c |"),
         "{md}"
     );
+    // As the caption prints them (not "2.10"), with the text's digits named.
+    let row = |p: &str| {
+        md.lines()
+            .find(|l| l.starts_with(&format!("| flow = L7 | P = A (λ − λc)^δ | {p} |")))
+            .unwrap_or_else(|| panic!("no {p} row in {md}"))
+            .to_string()
+    };
     assert!(
-        md.contains("| 2.10 |") && md.contains("| 2.90 |"),
-        "paper values next to the fit"
+        row("lambda_c").contains("| 2.1 | **consistent** |"),
+        "{}",
+        row("lambda_c")
     );
+    assert!(
+        row("delta").contains("| 2.9 | **consistent** |"),
+        "{}",
+        row("delta")
+    );
+    assert!(row("A").contains("not quoted;"), "{}", row("A"));
+    assert!(md.contains("the text of Sec. III C gives 2.07; 2.1 is compared"));
     check_figures(
         &md,
         dir.path(),
@@ -409,7 +437,7 @@ fn thin_statistics_say_so_and_every_figure_still_exists() {
         .unwrap(),
     )
     .unwrap();
-    assert!(md.contains("**too thin for a fit:"), "{md}");
+    assert!(md.contains("**Refused, too thin:"), "{md}");
     check_figures(&md, dir.path(), &["probability_rigidity", "knot_lifetimes"]);
 
     // No records at all: still a report, every figure says why it is empty.
@@ -518,4 +546,65 @@ fn without_a_knot_table_unknotting_numbers_are_left_out_and_said_so() {
         "unknown unknotting numbers show as ?"
     );
     check_figures(&md, dir.path(), &["knot_types", "knot_unknotting"]);
+}
+
+/// Issue 9: the quickstart's three lengths were fitted with three parameters and the result
+/// printed beside the paper's numbers.
+#[test]
+fn regression_issue_9_three_lengths_are_refused_and_axes_carry_symbols() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let mut records = Vec::new();
+    for length in [4.0, 5.0, 6.0] {
+        let spec = scene("L7", 1e-3, length, true);
+        let p = 6e-5 * (length - 2.1f64).powf(2.9);
+        for r in 0..4 {
+            let point: Map<String, Value> = [("length".to_string(), json!(length))]
+                .into_iter()
+                .collect();
+            records.push(record(&mut rng, point, &spec, r, 20_000, p));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let input = input("three", &["length"], records, &["length_power_law"]);
+    let md = std::fs::read_to_string(render(&input, &templates(), dir.path()).unwrap()).unwrap();
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| flow = L7 | P = A (λ − λc)^δ |"))
+        .unwrap();
+    assert!(
+        row.contains("**Refused, too thin: 3 point(s) with knots, at least 5 needed.**"),
+        "{row}"
+    );
+    assert!(row.contains("lambda_c = 2.1, delta = 2.9") && row.contains("not compared"));
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("three/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let fit = &summary["fit_rows"][0];
+    assert!(
+        fit["value"].is_null() && fit["constrained"] == false,
+        "{fit}"
+    );
+    // Axis labels are symbols, and log axes are labelled by decade only.
+    let svg = std::fs::read_to_string(dir.path().join("three/probability_length.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    assert!(texts.contains(&"λ") && texts.contains(&"P"), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.starts_with("10⁻")),
+        "decade ticks on the log axis: {texts:?}"
+    );
+    assert!(!texts.iter().any(|t| t.contains("e-")), "{texts:?}");
+    // The paper's law is drawn (A fitted at its λc, δ) and explained in the legend.
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("Favier: λc = 2.1, δ = 2.9, A fitted")),
+        "{texts:?}"
+    );
 }

@@ -6,24 +6,25 @@ use crate::record::RealizationRecord;
 use crate::report::analysis;
 use crate::report::render::{opt, sig};
 use crate::report::ReportError;
-use engine::stats::{log_binned_pdf, TREFOIL_ROPELENGTH};
+use engine::stats::TREFOIL_ROPELENGTH;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let FigureInput { input, points, .. } = *f;
     // Lifetime and size PDFs: the points with the most events (at most 6 curves).
     let mut ranked: Vec<usize> = (0..points.len()).collect();
     ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].lifetimes.complete.len()));
+    // Lifetimes are whole numbers of sample intervals: linear bins that are whole multiples
+    // of the interval, centred on the values (log bins would split the quanta unevenly).
+    let quantum = points
+        .iter()
+        .flat_map(|p| p.records.iter())
+        .map(|r| engine::stats::lifetimes::sample_interval(&r.series))
+        .find(|d| d.is_finite() && *d > 0.0);
     let lifetime_lines: Vec<Line> = ranked
         .iter()
         .take(6)
         .filter_map(|&i| {
-            let pdf = log_binned_pdf(&points[i].lifetimes.complete, 5)?;
-            let pts = pdf
-                .centres(true)
-                .into_iter()
-                .zip(pdf.density)
-                .filter(|(_, d)| *d > 0.0)
-                .collect();
+            let pts = quantised_pdf(&points[i].lifetimes.complete, quantum?, 30)?;
             Some(Line {
                 label: points[i].label.clone(),
                 points: pts,
@@ -37,15 +38,15 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         plots::line_plot(
             &w.path("knot_lifetimes"),
             "Knot lifetime PDF",
-            "lifetime (turnover times)",
+            "lifetime t (turnover times)",
             "PDF",
-            (Scale::Log, Scale::Log),
+            (Scale::Linear, Scale::Log),
             &lifetime_lines,
             None,
         )?;
         Ok(())
     };
-    w.add("knot_lifetimes", "PDF of knot lifetimes", format!("Favier Fig. 6b: log-binned PDF of the time from a knot's appearance to its disappearance. {censored} knot(s) present at the start or end of a realization are censored (their lifetime is unknown) and left out."), drawn)?;
+    w.add("knot_lifetimes", "PDF of knot lifetimes", format!("Favier Fig. 5b: PDF of the time from a knot's appearance to its disappearance, in linear bins that are whole multiples of the sample interval (lifetimes are quantised to it); empty bins are not drawn on the log axis. {censored} knot(s) present at the start or end of a realization are censored (their lifetime is unknown) and left out."), drawn)?;
 
     ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].sizes.len()));
     let size_lines: Vec<Line> = ranked
@@ -63,22 +64,22 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     let radius = points
         .iter()
         .find_map(|p| p.scene.as_ref().map(|s| s.physics.radius));
-    let bound = radius.map(|r| TREFOIL_ROPELENGTH * r);
+    let bound = radius.map(|r| TREFOIL_ROPELENGTH * 2.0 * r);
     let drawn = if size_lines.is_empty() {
         Err("no knotted portion was located".to_string())
     } else {
         plots::line_plot(
             &w.path("knot_sizes"),
             "Knot size PDF",
-            "knot size (arc length)",
+            "knot size ℓ (arc length)",
             "PDF",
             (Scale::Linear, Scale::Linear),
             &size_lines,
-            bound.map(|b| (b, "trefoil bound 16.372 r0")),
+            bound.map(|b| (b, "ideal trefoil: 16.372 × 2r₀")),
         )?;
         Ok(())
     };
-    w.add("knot_sizes", "PDF of knot sizes", format!("Favier Fig. 7a: arc length of the knotted portion; dashed line: the minimal trefoil length 16.372 r0 = {} quoted by Favier.", opt(bound)), drawn)?;
+    w.add("knot_sizes", "PDF of knot sizes", format!("Favier Fig. 6a: arc length of the knotted portion. Dashed line: the ideal trefoil's ropelength, 16.372 tube diameters (Denne et al. 2006), with the tube diameter 2r₀ = contact range here, i.e. {}; the paper's caption writes 16.372 r₀, which would be half of it.", opt(bound)), drawn)?;
 
     let point_label = |r: &RealizationRecord| {
         points
@@ -86,16 +87,45 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             .find(|p| p.records.iter().any(|x| x.key == r.key))
             .map_or_else(String::new, |p| p.label.clone())
     };
-    // Kymograph of the realization with the most knotted samples (Fig. 1b).
-    let best = input.records.iter().max_by_key(|r| {
+    // The example realization (Fig. 1): at the length nearest the paper's λ = 6, the one with
+    // the most located knotted samples; its kymograph and its conformations go together.
+    let located = |r: &RealizationRecord| {
         (0..r.series.len())
-            .filter(|&i| r.series.is_knotted(i))
+            .filter(|&i| r.series.is_knotted(i) && r.series.start[i] >= 0)
             .count()
+    };
+    let distance_to_6 = |r: &RealizationRecord| {
+        let l = analysis::scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
+        ((l - 6.0).abs() * 1e6) as u64
+    };
+    let best = input
+        .records
+        .iter()
+        .filter(|r| located(r) > 0)
+        .min_by_key(|r| (distance_to_6(r), std::cmp::Reverse(located(r))));
+    // Conformations: the example's snapshots (knotted first), else any record's.
+    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = input
+        .records
+        .iter()
+        .flat_map(|r| r.snapshots.iter().map(move |s| (r, s)))
+        .filter(|(_, s)| s.positions.len() >= 2)
+        .collect();
+    snaps.sort_by_key(|(r, s)| {
+        (
+            u8::from(best.is_none_or(|b| b.key != r.key)),
+            u8::from(s.start < 0),
+        )
+    });
+    snaps.truncate(3);
+    // Shown in time order, the example's first.
+    snaps.sort_by(|a, b| {
+        let not_best = |r: &RealizationRecord| u8::from(best.is_none_or(|x| x.key != r.key));
+        (not_best(a.0), a.0.key.as_str())
+            .cmp(&(not_best(b.0), b.0.key.as_str()))
+            .then(a.1.time.total_cmp(&b.1.time))
     });
     let drawn = match best {
-        Some(r)
-            if (0..r.series.len()).any(|i| r.series.is_knotted(i) && r.series.start[i] >= 0) =>
-        {
+        Some(r) => {
             let scene = analysis::scene_of(r);
             let (length, arclength) = match &scene {
                 Some(s) => (
@@ -116,26 +146,36 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             let spans = kymograph_spans(&r.series, dt, &s_of);
             let t0 = r.series.time.first().copied().unwrap_or(0.0);
             let t1 = r.series.time.last().copied().unwrap_or(1.0) + dt;
+            let marks: Vec<f64> = snaps
+                .iter()
+                .filter(|(x, _)| x.key == r.key)
+                .map(|(_, s)| s.time)
+                .collect();
             let label = point_label(r);
             let title = format!("Knotted portion, realization {} ({label})", r.realization);
-            plots::kymograph(&w.path("kymograph"), &title, (t0, t1), length, &spans)?;
+            plots::kymograph(
+                &w.path("kymograph"),
+                &title,
+                (t0, t1),
+                length,
+                &spans,
+                &marks,
+            )?;
             Ok(())
         }
-        _ => Err("no realization has a located knotted portion".to_string()),
+        None => Err("no realization has a located knotted portion".to_string()),
     };
-    w.add("kymograph", "Knotted portion versus time", "Favier Fig. 1b: arc length along the fiber versus time for the realization with the most knotted samples; red: the knotted portion.".into(), drawn)?;
+    let note = match best.and_then(analysis::scene_of) {
+        Some(s) if (s.physics.length - 6.0).abs() > 1e-9 => format!(
+            " No realization at λ = 6 holds a located knot; this one is at λ = {}.",
+            sig(s.physics.length)
+        ),
+        _ => String::new(),
+    };
+    w.add("kymograph", "Knotted portion versus time", format!("Favier Fig. 1b: arc length s along the fiber versus time t for the example realization (at the λ nearest the paper's 6, the one with the most located knotted samples); red: the knotted portion; dotted lines: the times of the conformations below.{note}"), drawn)?;
 
-    // Snapshot conformations, knotted ones first (Figs. 1a, 4a).
-    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = input
-        .records
-        .iter()
-        .flat_map(|r| r.snapshots.iter().map(move |s| (r, s)))
-        .collect();
-    snaps.sort_by_key(|(_, s)| u8::from(s.start < 0));
     let panels: Vec<ConformationPanel> = snaps
         .iter()
-        .filter(|(_, s)| s.positions.len() >= 2)
-        .take(3)
         .map(|(r, s)| ConformationPanel {
             title: format!(
                 "{} at t = {} ({}, #{})",
@@ -144,7 +184,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 point_label(r),
                 r.realization
             ),
-            points: s.positions.iter().map(|p| (p[0], p[1])).collect(),
+            points: s.positions.clone(),
             knotted: (s.start >= 0 && s.end >= s.start)
                 .then_some((s.start as usize, s.end as usize)),
         })
@@ -154,7 +194,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     } else {
         plots::conformations(
             &w.path("conformations"),
-            "Conformations (x-y projection)",
+            "Conformations, centred, projected on x–y (darker and thicker: nearer, larger z)",
             &panels,
         )?;
         Ok(())
@@ -162,7 +202,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     w.add(
         "conformations",
         "Fiber conformations",
-        "Favier Figs. 1a, 4a: projection on the x-y plane; blue: fiber, red: knotted portion."
+        "Favier Figs. 1a, 3a: each conformation centred on its centre of mass (coordinates are \
+         unwrapped, the flow being 2π-periodic) and projected on the x–y plane; the depth z sets the \
+         shade and the line width (darker and thicker: larger z, towards the viewer). Blue: unknotted \
+         part; red: the knotted portion."
             .into(),
         drawn,
     )?;
@@ -211,4 +254,35 @@ fn kymograph_spans(
             })
         })
         .collect()
+}
+
+/// PDF of values quantised to `quantum`, in at most `max_bins` bins whose width is a whole
+/// number of quanta and whose edges fall halfway between quanta; empty bins are left out.
+fn quantised_pdf(values: &[f64], quantum: f64, max_bins: usize) -> Option<Vec<(f64, f64)>> {
+    if values.is_empty() {
+        return None;
+    }
+    let q: Vec<i64> = values
+        .iter()
+        .map(|v| (v / quantum).round() as i64)
+        .collect();
+    let (lo, hi) = (*q.iter().min()?, *q.iter().max()?);
+    let width = ((hi - lo + 1) as usize).div_ceil(max_bins).max(1) as i64;
+    let bins = ((hi - lo) / width + 1) as usize;
+    let mut counts = vec![0usize; bins];
+    for v in &q {
+        counts[((v - lo) / width) as usize] += 1;
+    }
+    let norm = values.len() as f64 * width as f64 * quantum;
+    Some(
+        counts
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c > 0)
+            .map(|(b, &c)| {
+                let centre = (lo + b as i64 * width) as f64 + 0.5 * (width - 1) as f64;
+                (centre * quantum, c as f64 / norm)
+            })
+            .collect(),
+    )
 }

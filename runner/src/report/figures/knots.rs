@@ -83,7 +83,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         plots::line_plot(
             &w.path("knot_crossing"),
             "Knots by crossing number",
-            x_key.unwrap_or("point"),
+            &x_key.map_or_else(|| "point".to_string(), super::probability::axis_symbol),
             "fraction of knotted samples",
             (Scale::Linear, Scale::Linear),
             &lines,
@@ -91,7 +91,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         )?;
         Ok(())
     };
-    w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 4b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
+    w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 3b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
 
     // Types within their crossing number, with unknotting numbers (Fig. 4c).
     let type_bars: Vec<Bar> = within
@@ -100,7 +100,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             label: t.name.clone(),
             value: t.fraction,
             error: t.error,
-            annotation: t.unknotting.map(|u| u.to_string()),
+            annotation: Some(match t.unknotting {
+                Some(u) => format!("u={u} n={}", t.count),
+                None => format!("n={}", t.count),
+            }),
             group: t.crossings as usize,
         })
         .collect();
@@ -116,14 +119,14 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         Ok(())
     };
     let unknot_note = if unknotting.is_some() {
-        "Numbers above the bars: unknotting numbers."
+        "u: unknotting number from the knot table."
     } else {
         "No unknotting-number table was given to the report."
     };
     w.add(
         "knot_types",
         "Knot types within their crossing number",
-        format!("Favier Fig. 4c, pooled over all points; binomial error bars. {unknot_note}"),
+        format!("Favier Fig. 3c, pooled over all points. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}"),
         drawn,
     )?;
 
@@ -157,7 +160,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     w.add(
         "knot_unknotting",
         "Fraction of knots by unknotting number",
-        "Favier Fig. 4c inset: prime knots with at most 9 crossings, pooled over all points."
+        "Favier Fig. 3c inset: prime knots with at most 9 crossings, pooled over all points."
             .into(),
         drawn,
     )?;

@@ -84,11 +84,14 @@ fn error_point(p: &PointStats, x: f64) -> ErrorPoint {
         y: p.estimate.p,
         thin_error: p.estimate.binomial_error,
         thick_error: p.estimate.honest_error(),
+        upper_bound: (p.estimate.knotted == 0 && p.estimate.samples > 0)
+            .then(|| 3.0 / p.estimate.samples as f64),
     }
 }
 
 const BARS: &str = "Thin bars with caps: binomial error √(p(1−p)/n) (the paper's); thick bars: the error that accounts for \
-                correlation between samples (see the table). Points with P = 0 cannot be shown on a log scale.";
+                correlation between samples (see the table). Hollow downward triangles: points without any knotted sample, drawn at their \
+                95 % upper bound 3/n (n samples taken as independent); filled triangles on the axis: lower bars that reach P = 0.";
 
 /// Draws every figure family in the template's order.
 pub fn draw_all(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {

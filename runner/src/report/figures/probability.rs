@@ -15,7 +15,6 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         fits,
         ..
     } = *f;
-    let bars = BARS;
     let numeric_keys: Vec<&String> = input
         .sweep_keys
         .iter()
@@ -40,27 +39,34 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                     .iter()
                     .filter_map(|&i| points[i].coordinate(key))
                     .collect();
-                let fit = fit_model.and_then(|m| fit_line(fits, m, &label, &xs));
+                let curve_fit =
+                    fit_model.and_then(|m| fits.iter().find(|f| f.model == m && f.curve == label));
+                let fit = curve_fit.and_then(|f| fit_line(f, &xs));
+                let reference = curve_fit.and_then(|f| paper_line(f, &xs));
                 Curve {
-                    label,
+                    fit_label: format!("{label}: our fit"),
+                    reference_label: curve_fit.map_or_else(String::new, paper_label),
                     points: members
                         .iter()
                         .map(|&i| {
                             error_point(&points[i], points[i].coordinate(key).unwrap_or(f64::NAN))
                         })
                         .collect(),
+                    label,
                     fit,
+                    reference,
                 }
             })
             .collect();
         let log_x = key.as_str() == "rigidity";
         let figure_key = format!("probability_{key}");
+        let symbol = axis_symbol(key);
         let drawn = if curves.iter().any(|c| c.points.iter().any(|p| p.y > 0.0)) {
             plots::error_plot(
                 &w.path(&figure_key),
-                &format!("Knot probability vs {key}"),
-                key,
-                "knot probability",
+                &format!("Knot probability P versus {symbol}"),
+                &symbol,
+                "P",
                 (if log_x { Scale::Log } else { Scale::Linear }, Scale::Log),
                 &curves,
             )?;
@@ -69,22 +75,27 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             Err("no knotted sample at any point".to_string())
         };
         let fit_text = if fit_model.is_some() {
-            " Dashed: weighted least-squares fit of the law in the fit table."
+            " Dashed: our weighted least-squares fit of the law in the fit table (drawn only where \
+             the fit was made). Dotted: the paper's law with its quoted parameters (for λ, A fitted \
+             to our points with its λc and δ held fixed)."
         } else {
             ""
         };
         w.add(
             &figure_key,
-            &format!("Knot probability vs {key}"),
-            format!("Log scale. {bars}{fit_text}"),
+            &format!("Knot probability vs {symbol}"),
+            format!("Log scale. {BARS}{fit_text}"),
             drawn,
         )?;
 
         if key.as_str() == "rigidity" {
+            let square = |v: &Option<Vec<(f64, f64)>>| {
+                v.as_ref()
+                    .map(|f| f.iter().map(|&(x, y)| (x * x, y)).collect())
+            };
             let squared: Vec<Curve> = curves
                 .iter()
                 .map(|c| Curve {
-                    label: c.label.clone(),
                     points: c
                         .points
                         .iter()
@@ -93,18 +104,17 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                             ..p.clone()
                         })
                         .collect(),
-                    fit: c
-                        .fit
-                        .as_ref()
-                        .map(|f| f.iter().map(|&(x, y)| (x * x, y)).collect()),
+                    fit: square(&c.fit),
+                    reference: square(&c.reference),
+                    ..c.clone()
                 })
                 .collect();
             let drawn = if squared.iter().any(|c| c.points.iter().any(|p| p.y > 0.0)) {
                 plots::error_plot(
                     &w.path("probability_gamma_squared"),
-                    "Knot probability vs rigidity squared",
-                    "rigidity^2",
-                    "knot probability",
+                    "Knot probability P versus Γ²",
+                    "Γ²",
+                    "P",
                     (Scale::Linear, Scale::Log),
                     &squared,
                 )?;
@@ -115,15 +125,28 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             w.add(
                 "probability_gamma_squared",
                 "Knot probability vs Γ² (lin-log)",
-                format!("Favier Fig. 2a inset: an exponential in Γ² is a straight line. {bars}"),
+                format!("Favier Fig. 2a inset: an exponential in Γ² is a straight line. {BARS}"),
                 drawn,
             )?;
         }
         if key.as_str() == "length" {
             let mut curves_lc = Vec::new();
+            let mut paper_threshold = false;
             for f in fits.iter().filter(|f| f.model == FitModel::LengthPowerLaw) {
-                let Ok(fit) = &f.outcome else { continue };
-                let lc = fit.params[1];
+                // Our λc where it is constrained, else the paper's (and then say so).
+                let ours = f.outcome.as_ref().ok().filter(|fit| {
+                    let (lo, hi) = fit.interval_95[1];
+                    engine::stats::Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 0.0)
+                        != engine::stats::Verdict::Unconstrained
+                });
+                let (lc, amplitude, delta, whose) = match (ours, &f.paper_params) {
+                    (Some(fit), _) => (fit.params[1], fit.params[0], fit.params[2], "our"),
+                    (None, Some(p)) => {
+                        paper_threshold = true;
+                        (p[1], p[0], p[2], "the paper's")
+                    }
+                    (None, None) => continue,
+                };
                 let pts: Vec<ErrorPoint> = f
                     .members
                     .iter()
@@ -132,45 +155,56 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                         (x > 0.0).then(|| error_point(&points[i], x))
                     })
                     .collect();
+                if pts.is_empty() {
+                    continue;
+                }
                 let xmax = pts.iter().map(|p| p.x).fold(0.0, f64::max);
                 let xmin = pts.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
                 let line = (0..=60)
                     .map(|k| {
                         let x = xmin * (xmax / xmin).powf(k as f64 / 60.0);
-                        (x, fit.params[0] * x.powf(fit.params[2]))
+                        (x, amplitude * x.powf(delta))
                     })
                     .collect();
                 curves_lc.push(Curve {
-                    label: format!("{} (λc = {})", f.curve, sig(lc)),
+                    label: format!("{} ({whose} λc = {})", f.curve, sig(lc)),
                     points: pts,
                     fit: Some(line),
+                    fit_label: format!("A (λ − λc)^δ, {whose} δ = {}", sig(delta)),
+                    ..Curve::default()
                 });
             }
             let drawn = if curves_lc.iter().any(|c| !c.points.is_empty()) {
                 plots::error_plot(
                     &w.path("probability_lambda_minus_lambda_c"),
-                    "Knot probability vs length above threshold",
-                    "lambda - lambda_c",
-                    "knot probability",
+                    "Knot probability P versus λ − λc",
+                    "λ − λc",
+                    "P",
                     (Scale::Log, Scale::Log),
                     &curves_lc,
                 )?;
                 Ok(())
             } else {
-                Err("no power-law fit succeeded (see the fit table)".to_string())
+                Err("neither a constrained fit nor the paper's λc is available".to_string())
+            };
+            let whose = if paper_threshold {
+                " Where our λc is unconstrained or the fit was refused, the paper's λc and δ are \
+                 used (A fitted), as the legend says."
+            } else {
+                ""
             };
             w.add(
                 "probability_lambda_minus_lambda_c",
                 "Knot probability vs λ − λc (log-log)",
                 format!(
-                    "Favier Fig. 2b inset: the power law is a straight line of slope δ. {bars}"
+                    "Favier Fig. 2b inset: the power law is a straight line of slope δ.{whose} {BARS}"
                 ),
                 drawn,
             )?;
         }
     }
 
-    // Probability versus FTLE when several flows are compared (Favier Fig. 5).
+    // Probability versus FTLE when several flows are compared (Favier Fig. 4).
     let flows: Vec<&PointStats> = points.iter().filter(|p| p.scene.is_some()).collect();
     let mut distinct: Vec<&str> = flows.iter().map(|p| p.flow.as_str()).collect();
     distinct.sort_unstable();
@@ -222,6 +256,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                     label,
                     points: vec![error_point(p, ftle)],
                     fit: None,
+                    ..Curve::default()
                 }),
             }
         }
@@ -230,8 +265,8 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             plots::error_plot(
                 &w.path("probability_ftle"),
                 "Knot probability vs FTLE",
-                "FTLE (1/turnover time)",
-                "knot probability",
+                "FTLE σ (1/turnover time)",
+                "P",
                 (Scale::Linear, Scale::Log),
                 &curves,
             )?;
@@ -239,7 +274,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         } else {
             Err("no knotted sample for any flow".to_string())
         };
-        w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 5. FTLE from Alexakis (2011) where Table I has it ({}); otherwise measured here ({FTLE_TRACERS} tracers, horizon {FTLE_HORIZON} turnover times, largest singular value of the deformation gradient; not Alexakis' definition, so compare trends, not values). {bars}", if referenced.is_empty() { "none here".to_string() } else { referenced.join(", ") }), drawn)?;
+        w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 4. FTLE from Alexakis (2011) where Table I has it ({}); otherwise measured here ({FTLE_TRACERS} tracers, horizon {FTLE_HORIZON} turnover times, largest singular value of the deformation gradient; not Alexakis' definition, so compare trends, not values). {BARS}", if referenced.is_empty() { "none here".to_string() } else { referenced.join(", ") }), drawn)?;
     }
 
     Ok(())
@@ -250,32 +285,78 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
 const FTLE_TRACERS: usize = 32;
 const FTLE_HORIZON: f64 = 50.0;
 
-/// Points of the fitted curve for `label`, spanning the fitted range.
-fn fit_line(
-    fits: &[CurveFit],
-    model: FitModel,
-    label: &str,
-    xs: &[f64],
-) -> Option<Vec<(f64, f64)>> {
-    let f = fits.iter().find(|f| f.model == model && f.curve == label)?;
-    let fit = f.outcome.as_ref().ok()?;
-    let lo = fit
-        .x_used
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min)
-        .min(xs.iter().copied().fold(f64::INFINITY, f64::min));
-    let hi = fit.x_used.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+/// The symbol of a swept parameter for axis labels.
+pub(super) fn axis_symbol(key: &str) -> String {
+    match key {
+        "rigidity" => "Γ".into(),
+        "length" => "λ".into(),
+        "radius" => "r₀".into(),
+        "stokes" => "St".into(),
+        other => other.into(),
+    }
+}
+
+/// Sample abscissae across the curve's range (the fitted points and `xs`), on the law's side
+/// of λc.
+fn law_line(model: FitModel, params: &[f64], lo: f64, hi: f64) -> Vec<(f64, f64)> {
     let lo = match model {
-        FitModel::GammaExponential => fit.x_used.iter().copied().fold(f64::INFINITY, f64::min),
-        FitModel::LengthPowerLaw => lo.max(fit.params[1]),
+        FitModel::GammaExponential => lo,
+        FitModel::LengthPowerLaw => lo.max(params[1] + 1e-3 * (hi - params[1]).abs()),
     };
-    Some(
-        (0..=80)
-            .map(|k| {
-                let x = lo + (hi - lo) * k as f64 / 80.0;
-                (x, model.evaluate(&fit.params, x))
-            })
-            .collect(),
+    (0..=80)
+        .map(|k| {
+            let x = lo + (hi - lo) * k as f64 / 80.0;
+            (x, model.evaluate(params, x))
+        })
+        .collect()
+}
+
+fn span(xs: &[f64]) -> (f64, f64) {
+    (
+        xs.iter().copied().fold(f64::INFINITY, f64::min),
+        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     )
+}
+
+/// Our fitted law over the fitted range; `None` when the fit was refused.
+fn fit_line(f: &CurveFit, xs: &[f64]) -> Option<Vec<(f64, f64)>> {
+    let fit = f.outcome.as_ref().ok()?;
+    let (lo, hi) = span(&fit.x_used);
+    let lo = match f.model {
+        FitModel::GammaExponential => lo,
+        FitModel::LengthPowerLaw => lo.min(span(xs).0),
+    };
+    Some(law_line(f.model, &fit.params, lo, hi))
+}
+
+/// The paper's law over the curve's range.
+fn paper_line(f: &CurveFit, xs: &[f64]) -> Option<Vec<(f64, f64)>> {
+    let params = f.paper_params.as_ref()?;
+    let (lo, hi) = span(xs);
+    Some(law_line(f.model, params, lo, hi))
+}
+
+fn paper_label(f: &CurveFit) -> String {
+    let Some(paper) = &f.paper else {
+        return String::new();
+    };
+    let values: Vec<String> = paper
+        .iter()
+        .map(|v| {
+            let symbol = match v.parameter {
+                "alpha" => "α",
+                "beta" => "β",
+                "lambda_c" => "λc",
+                "delta" => "δ",
+                other => other,
+            };
+            format!("{symbol} = {}", v.printed)
+        })
+        .collect();
+    let a = if f.model == FitModel::LengthPowerLaw {
+        ", A fitted"
+    } else {
+        ""
+    };
+    format!("Favier: {}{a}", values.join(", "))
 }
