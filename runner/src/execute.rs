@@ -2,8 +2,13 @@
 //! transient as it is produced, checkpoints every `checkpoint_every` turnover times, and ends
 //! as one record in the cache. Realizations run in parallel on a rayon pool; each one is
 //! single-threaded and depends only on its key, so results do not depend on `--jobs`.
+//!
+//! With claims on ([`ExecOptions::lease`]), a realization is computed only under a lease (see
+//! [`crate::claim`]): one claimed by another runner is skipped, then looked at again every
+//! heartbeat until it is in the cache or its lease goes stale and this runner takes it over.
 
 use crate::cache::{Cache, CacheError, CheckpointFile, CHECKPOINT_FORMAT};
+use crate::claim::{Claim, Claims, LeaseConfig};
 use crate::plan::{Plan, Task};
 use crate::progress::Progress;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
@@ -11,7 +16,7 @@ use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
 use engine::knot::KnotAnalyzer;
 use engine::stats::KnotSeries;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -29,6 +34,24 @@ pub struct ExecOptions {
     /// Set (by the Ctrl-C handler) to stop: realizations in progress stop at their next sample
     /// and keep their last checkpoint.
     pub stop: Arc<AtomicBool>,
+    /// Claim each realization before computing it (`None`: no leases, for a private cache).
+    pub lease: Option<LeaseConfig>,
+    /// Wait for realizations claimed by other runners (and take over those whose claim goes
+    /// stale), so that the cache is complete when this runner ends.
+    pub wait_for_others: bool,
+}
+
+impl ExecOptions {
+    /// Claims on, waiting for other runners: what `runner run` does.
+    pub fn new(jobs: usize, quiet: bool, stop: Arc<AtomicBool>) -> Self {
+        Self {
+            jobs,
+            quiet,
+            stop,
+            lease: Some(LeaseConfig::default()),
+            wait_for_others: true,
+        }
+    }
 }
 
 /// How one realization ended in this run.
@@ -40,6 +63,8 @@ pub enum TaskEnd {
     /// Stored with `Outcome::Failed`.
     Failed(String),
     Interrupted,
+    /// Another runner holds a live claim on it.
+    ClaimedElsewhere,
     Error(CacheError),
 }
 
@@ -49,6 +74,10 @@ pub struct RunSummary {
     pub failed: usize,
     pub already_cached: usize,
     pub interrupted: usize,
+    /// Claimed by other runners and not in the cache when this one stopped waiting.
+    pub claimed_elsewhere: usize,
+    /// Leases this runner lost to a takeover while computing (its heartbeat stalled).
+    pub leases_lost: usize,
     pub errors: Vec<String>,
 }
 
@@ -68,44 +97,105 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .build();
-    let run = || {
-        tasks
-            .par_iter()
-            .with_max_len(1)
-            .map(|&i| {
-                let task = &plan.tasks[i];
-                let end = run_one(plan, task, cache, &opts.stop, &progress, delay);
-                let label = task_label(plan, task);
-                match &end {
-                    TaskEnd::Completed => progress.task_done(&format!("done {label}")),
-                    TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
-                    TaskEnd::AlreadyCached => progress.task_done(""),
-                    TaskEnd::Interrupted => {}
-                    TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
-                }
-                end
-            })
-            .collect::<Vec<_>>()
+    let claims = opts.lease.clone().map(|c| Claims::new(cache, c));
+    let claims = claims.as_ref();
+    let pass = |todo: &[usize]| {
+        let run = || {
+            todo.par_iter()
+                .with_max_len(1)
+                .map(|&i| {
+                    let task = &plan.tasks[i];
+                    let end = run_one(plan, task, cache, claims, &opts.stop, &progress, delay);
+                    let label = task_label(plan, task);
+                    match &end {
+                        TaskEnd::Completed => progress.task_done(&format!("done {label}")),
+                        TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
+                        TaskEnd::AlreadyCached => progress.task_done(""),
+                        TaskEnd::Interrupted | TaskEnd::ClaimedElsewhere => {}
+                        TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
+                    }
+                    (i, end)
+                })
+                .collect::<Vec<_>>()
+        };
+        match &pool {
+            Ok(p) => p.install(run),
+            Err(_) => run(),
+        }
     };
-    let ends = match pool {
-        Ok(p) => p.install(run),
-        Err(_) => run(),
-    };
-    progress.finish();
     let mut s = RunSummary::default();
-    for e in ends {
-        match e {
-            TaskEnd::AlreadyCached => s.already_cached += 1,
-            TaskEnd::Completed => s.computed += 1,
-            TaskEnd::Failed(_) => {
-                s.computed += 1;
-                s.failed += 1
+    let finished = AtomicBool::new(false);
+    let lost = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        if let Some(c) = claims {
+            let (finished, progress, lost) = (&finished, &progress, &lost);
+            scope.spawn(move || heartbeat_loop(c, finished, progress, lost));
+        }
+        let mut todo = tasks.to_vec();
+        let mut first = true;
+        loop {
+            let mut busy = Vec::new();
+            for (i, e) in pass(&todo) {
+                match e {
+                    TaskEnd::AlreadyCached => s.already_cached += 1,
+                    TaskEnd::Completed => s.computed += 1,
+                    TaskEnd::Failed(_) => {
+                        s.computed += 1;
+                        s.failed += 1
+                    }
+                    TaskEnd::Interrupted => s.interrupted += 1,
+                    TaskEnd::ClaimedElsewhere => busy.push(i),
+                    TaskEnd::Error(e) => s.errors.push(e.to_string()),
+                }
             }
-            TaskEnd::Interrupted => s.interrupted += 1,
-            TaskEnd::Error(e) => s.errors.push(e.to_string()),
+            let stopped = opts.stop.load(Ordering::SeqCst);
+            if busy.is_empty() || !opts.wait_for_others || stopped {
+                s.claimed_elsewhere = busy.len();
+                break;
+            }
+            if first {
+                progress.println(&format!(
+                    "[runner] waiting for {} realizations claimed by other runners",
+                    busy.len()
+                ));
+                first = false;
+            }
+            let poll = claims.map_or(Duration::from_secs(1), |c| c.config.heartbeat);
+            sleep_unless(poll, &opts.stop);
+            todo = busy;
+        }
+        finished.store(true, Ordering::SeqCst);
+    });
+    progress.finish();
+    s.leases_lost = lost.load(Ordering::SeqCst);
+    s
+}
+
+/// Sleeps `d`, waking early when `flag` is set.
+fn sleep_unless(d: Duration, flag: &AtomicBool) {
+    let end = Instant::now() + d;
+    while !flag.load(Ordering::SeqCst) {
+        let now = Instant::now();
+        if now >= end {
+            break;
+        }
+        std::thread::sleep((end - now).min(Duration::from_millis(100)));
+    }
+}
+
+/// Refreshes the leases every heartbeat until the run ends.
+fn heartbeat_loop(claims: &Claims, finished: &AtomicBool, progress: &Progress, lost: &AtomicUsize) {
+    while !finished.load(Ordering::SeqCst) {
+        sleep_unless(claims.config.heartbeat, finished);
+        for key in claims.heartbeat() {
+            lost.fetch_add(1, Ordering::SeqCst);
+            progress.println(&format!(
+                "[runner] warning: the claim on {} was taken over by another runner (this one \
+                 missed its heartbeats); both compute it, the first record is kept",
+                &key[..12.min(key.len())]
+            ));
         }
     }
-    s
 }
 
 /// `point {rigidity: 0.001} #3 (ab12cd34)`.
@@ -162,7 +252,42 @@ fn storable(mut d: Diagnostics) -> Diagnostics {
     d
 }
 
+/// One realization: skipped if cached, claimed (with claims on), computed, stored.
 fn run_one(
+    plan: &Plan,
+    task: &Task,
+    cache: &Cache,
+    claims: Option<&Claims>,
+    stop: &AtomicBool,
+    progress: &Progress,
+    delay: Option<Duration>,
+) -> TaskEnd {
+    let cached = |cache: &Cache| match cache.load_record(&task.key) {
+        Ok(Some(_)) => Some(TaskEnd::AlreadyCached),
+        Ok(None) | Err(CacheError::Corrupt { .. }) => None,
+        Err(e) => Some(TaskEnd::Error(e)),
+    };
+    if let Some(end) = cached(cache) {
+        return end;
+    }
+    let Some(claims) = claims else {
+        return compute(plan, task, cache, stop, progress, delay);
+    };
+    match claims.try_claim(&task.key) {
+        Ok(Claim::Won) => {}
+        Ok(Claim::Busy(_)) => return TaskEnd::ClaimedElsewhere,
+        Err(e) => return TaskEnd::Error(e),
+    }
+    // Another runner may have stored it between the check above and the claim.
+    let end = match cached(cache) {
+        Some(end) => end,
+        None => compute(plan, task, cache, stop, progress, delay),
+    };
+    claims.release(&task.key);
+    end
+}
+
+fn compute(
     plan: &Plan,
     task: &Task,
     cache: &Cache,
@@ -170,15 +295,14 @@ fn run_one(
     progress: &Progress,
     delay: Option<Duration>,
 ) -> TaskEnd {
-    match cache.load_record(&task.key) {
-        Ok(Some(_)) => return TaskEnd::AlreadyCached,
-        Ok(None) => {}
-        Err(CacheError::Corrupt { .. }) => {
-            if let Err(e) = cache.remove_record(&task.key) {
-                return TaskEnd::Error(e);
-            }
+    // A corrupt record (truncated, foreign) is replaced.
+    if matches!(
+        cache.load_record(&task.key),
+        Err(CacheError::Corrupt { .. })
+    ) {
+        if let Err(e) = cache.remove_record(&task.key) {
+            return TaskEnd::Error(e);
         }
-        Err(e) => return TaskEnd::Error(e),
     }
     let started = Instant::now();
     let spec = &plan.points[task.point].spec;
@@ -436,11 +560,7 @@ mod tests {
         let plan = plan();
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::new(dir.path());
-        let opts = ExecOptions {
-            jobs: 1,
-            quiet: true,
-            stop: Arc::new(AtomicBool::new(true)),
-        };
+        let opts = ExecOptions::new(1, true, Arc::new(AtomicBool::new(true)));
         let s = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((s.computed, s.interrupted), (0, 2));
         assert!(!cache.has_record(&plan.tasks[0].key));
@@ -451,11 +571,7 @@ mod tests {
         let plan = plan();
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::new(dir.path());
-        let opts = ExecOptions {
-            jobs: 2,
-            quiet: true,
-            stop: Arc::new(AtomicBool::new(false)),
-        };
+        let opts = ExecOptions::new(2, true, Arc::new(AtomicBool::new(false)));
         let s = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((s.computed, s.errors.len()), (2, 0));
         let rec = cache.load_record(&plan.tasks[1].key).unwrap().unwrap();

@@ -4,6 +4,7 @@
 pub mod bench_cmd;
 pub mod cache;
 pub mod canonical;
+pub mod claim;
 pub mod execute;
 pub mod export;
 pub mod knots_cmd;
@@ -13,6 +14,10 @@ pub mod plots;
 pub mod progress;
 pub mod record;
 pub mod report;
+pub mod scan;
 pub mod scene;
 pub mod settings;
+pub mod shard;
 pub mod simulate_cmd;
+pub mod slurm;
+pub mod status;

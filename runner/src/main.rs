@@ -4,16 +4,20 @@
 //! command line, 130 interrupted by Ctrl-C (finished realizations are kept).
 
 use clap::{Args, Parser, Subcommand};
-use runner::cache::{result_digest, Cache, CacheError};
+use runner::cache::Cache;
+use runner::claim::LeaseConfig;
 use runner::execute::{run_tasks, ExecOptions};
 use runner::manifest::{load, LoadOptions};
-use runner::plan::{format_bytes, format_seconds, Plan, Task};
-use runner::record::{Outcome, RealizationRecord};
-use runner::report::{render_report_with, ReportInput};
+use runner::plan::Plan;
+use runner::scan::{render, report_input, scan};
+use runner::shard::{tasks_of, ShardSpec};
+use runner::slurm::{self, SlurmOptions};
+use runner::status::{plan_summary, status};
 use runner::{bench_cmd, knots_cmd, simulate_cmd};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::time::Duration;
 
 #[derive(Parser)]
 #[command(
@@ -37,6 +41,8 @@ enum Command {
     Status(StatusArgs),
     /// Render a manifest's report from the cache only (nothing is computed).
     Report(ReportArgs),
+    /// Write an sbatch script for a Slurm job array over the manifest's shards.
+    Slurm(SlurmArgs),
     /// Run one scene and write its conformations.
     Simulate(simulate_cmd::SimulateArgs),
     /// Identify knots in chains read from a file.
@@ -73,8 +79,35 @@ struct RunArgs {
     /// No progress output.
     #[arg(long, short)]
     quiet: bool,
+    /// Run only shard I of N (I from 0): a cost-balanced part of the plan. Implies --no-report.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<ShardSpec>,
+    /// Do not wait for realizations that other runners are computing.
+    #[arg(long)]
+    no_wait: bool,
+    #[command(flatten)]
+    lease: LeaseArgs,
     #[command(flatten)]
     out: ReportDirs,
+}
+
+#[derive(Args, Clone)]
+struct LeaseArgs {
+    /// Seconds without a heartbeat after which another runner's claim is stale and taken over
+    /// (claims of dead processes on this host are taken over at once).
+    #[arg(long, default_value_t = 300, value_name = "SECONDS")]
+    lease_timeout: u64,
+    /// Allowance for clock differences between hosts, added to the timeout.
+    #[arg(long, default_value_t = 60, value_name = "SECONDS")]
+    clock_skew: u64,
+}
+
+impl LeaseArgs {
+    fn config(&self) -> LeaseConfig {
+        let mut c = LeaseConfig::with_timeout(Duration::from_secs(self.lease_timeout));
+        c.clock_skew = Duration::from_secs(self.clock_skew);
+        c
+    }
 }
 
 #[derive(Args)]
@@ -84,6 +117,9 @@ struct PlanArgs {
     /// Cores assumed for the wall-time estimate (default: the number of cores).
     #[arg(long, short)]
     jobs: Option<usize>,
+    /// Show only shard I of N.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<ShardSpec>,
 }
 
 #[derive(Args)]
@@ -93,6 +129,37 @@ struct StatusArgs {
     /// List every realization with its key and result digest (wall time excluded).
     #[arg(long)]
     hashes: bool,
+    #[command(flatten)]
+    lease: LeaseArgs,
+}
+
+#[derive(Args)]
+struct SlurmArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Array tasks (default: enough for about 8 hours each).
+    #[arg(long)]
+    shards: Option<usize>,
+    #[arg(long)]
+    partition: Option<String>,
+    /// Time limit per task in a Slurm format (default: from the cost estimate, with a margin).
+    #[arg(long)]
+    time: Option<String>,
+    /// Cores per task: realizations computed at once by each task.
+    #[arg(long, default_value_t = 1)]
+    cpus_per_task: usize,
+    /// At most this many tasks running at once.
+    #[arg(long)]
+    array_limit: Option<usize>,
+    /// Where the script is written (default: results/slurm/NAME-PROFILE.sbatch).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Claim timeout passed to each task's runner.
+    #[arg(long, default_value_t = 300, value_name = "SECONDS")]
+    lease_timeout: u64,
+    /// Submit the script with sbatch and print the job id.
+    #[arg(long)]
+    submit: bool,
 }
 
 #[derive(Args)]
@@ -150,6 +217,7 @@ fn main() {
         Command::Plan(a) => cmd_plan(a),
         Command::Status(a) => cmd_status(a),
         Command::Report(a) => cmd_report(a),
+        Command::Slurm(a) => cmd_slurm(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Knots(a) => knots_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
@@ -181,85 +249,15 @@ fn default_jobs(jobs: Option<usize>) -> Result<usize, i32> {
     }
 }
 
-/// What the cache holds for each task of the plan: `f` of each valid record (records are
-/// parsed one at a time and dropped unless `f` keeps them).
-struct CacheScan<T> {
-    records: Vec<Option<T>>,
-    corrupt: Vec<String>,
-    io_errors: Vec<String>,
-}
-
-fn scan<T>(plan: &Plan, cache: &Cache, f: impl Fn(&Task, RealizationRecord) -> T) -> CacheScan<T> {
-    let mut s = CacheScan {
-        records: Vec::with_capacity(plan.tasks.len()),
-        corrupt: Vec::new(),
-        io_errors: Vec::new(),
-    };
-    for t in &plan.tasks {
-        match cache.load_record(&t.key) {
-            Ok(r) => s.records.push(r.map(|r| f(t, r))),
-            Err(e @ CacheError::Corrupt { .. }) => {
-                s.corrupt.push(e.to_string());
-                s.records.push(None);
-            }
-            Err(e) => {
-                s.io_errors.push(e.to_string());
-                s.records.push(None);
-            }
-        }
-    }
-    s
-}
-
-fn print_plan(plan: &Plan, cache: &Cache, jobs: usize) {
-    let scan = scan(plan, cache, |_, _| ());
-    println!("{} — {} (profile {})", plan.name, plan.title, plan.profile);
-    println!(
-        "run: duration {} (transient {}), {} samples per turnover time, {} realizations per point, checkpoint every {}",
-        plan.run.duration, plan.run.transient, plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
-    );
-    let mut pending_seconds = 0.0;
-    for (pi, p) in plan.points.iter().enumerate() {
-        let (secs, _, _) = runner::plan::Estimate::task(&p.spec, &plan.run, &plan.analysis);
-        let cached = plan
-            .tasks
-            .iter()
-            .zip(&scan.records)
-            .filter(|(t, r)| t.point == pi && r.is_some())
-            .count();
-        let total = plan.run.realizations;
-        pending_seconds += secs * (total - cached) as f64;
-        let coords = if p.coords.is_empty() {
-            "(single point)".to_string()
-        } else {
-            serde_json::Value::Object(p.coords.clone()).to_string()
-        };
-        println!(
-            "  {coords}: N = {}, ~{} per realization, {cached}/{total} cached",
-            p.spec.numerics.points,
-            format_seconds(secs)
-        );
-    }
-    let cached = scan.records.iter().filter(|r| r.is_some()).count();
-    println!(
-        "total: {} realizations, {cached} cached, {} to run; estimated {} of CPU, ~{} wall on {jobs} cores; cache ~{}",
-        plan.tasks.len(),
-        plan.tasks.len() - cached,
-        format_seconds(pending_seconds),
-        format_seconds(pending_seconds / jobs as f64),
-        format_bytes(plan.estimate.cache_bytes)
-    );
-    for c in &scan.corrupt {
-        println!("warning: {c}");
-    }
-}
-
 fn cmd_plan(a: &PlanArgs) -> i32 {
     let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
         Ok(pj) => pj,
         Err(c) => return c,
     };
-    print_plan(&plan, &Cache::new(&a.common.cache_dir), jobs);
+    print!(
+        "{}",
+        plan_summary(&plan, &Cache::new(&a.common.cache_dir), jobs, a.shard)
+    );
     0
 }
 
@@ -270,7 +268,7 @@ fn cmd_run(a: &RunArgs) -> i32 {
     };
     let cache = Cache::new(&a.common.cache_dir);
     if a.dry_run {
-        print_plan(&plan, &cache, jobs);
+        print!("{}", plan_summary(&plan, &cache, jobs, a.shard));
         return 0;
     }
     cache.remove_stale_temp_files();
@@ -282,21 +280,29 @@ fn cmd_run(a: &RunArgs) -> i32 {
         eprintln!("error: {e}");
         return 1;
     }
-    let pending: Vec<usize> = (0..plan.tasks.len())
+    let mine: Vec<usize> = match a.shard {
+        Some(s) => tasks_of(&plan, s),
+        None => (0..plan.tasks.len()).collect(),
+    };
+    let pending: Vec<usize> = mine
+        .iter()
+        .copied()
         .filter(|&i| before.records[i].is_none())
         .collect();
-    let cached = plan.tasks.len() - pending.len();
+    let cached = mine.len() - pending.len();
     // A checkpoint beside a finished record is left by a runner killed after another one
     // finished the same realization: it will never be used.
-    for (t, r) in plan.tasks.iter().zip(&before.records) {
-        if r.is_some() && cache.has_checkpoint(&t.key) {
-            cache.remove_checkpoint(&t.key);
+    for &i in &mine {
+        let key = &plan.tasks[i].key;
+        if before.records[i].is_some() && cache.has_checkpoint(key) {
+            cache.remove_checkpoint(key);
         }
     }
 
-    // Ctrl-C: the first stops cleanly (finished realizations are already in the cache; those in
-    // progress keep their last checkpoint), a second one exits at once. The `ctrlc` crate
-    // installs the handler portably without unsafe signal code here.
+    // Ctrl-C (or Slurm's time-limit SIGINT): the first stops cleanly (finished realizations
+    // are already in the cache; those in progress keep their last checkpoint and release
+    // their claims), a second one exits at once. The `ctrlc` crate installs the handler
+    // portably without unsafe signal code here.
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -307,29 +313,26 @@ fn cmd_run(a: &RunArgs) -> i32 {
             eprintln!("\n[runner] stopping: finished realizations are kept; press Ctrl-C again to quit at once");
         });
     }
-    if !a.quiet {
+    let of_shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
+    if !a.quiet || a.shard.is_some() {
         eprintln!(
-            "[runner] {}: {} realizations, {cached} cached, {} to run on {jobs} threads",
+            "[runner] {}{of_shard}: {} realizations, {cached} cached, {} to run on {jobs} threads",
             plan.name,
-            plan.tasks.len(),
+            mine.len(),
             pending.len()
         );
     }
-    let summary = run_tasks(
-        &plan,
-        &cache,
-        &pending,
-        &ExecOptions {
-            jobs,
-            quiet: a.quiet,
-            stop: stop.clone(),
-        },
-    );
+    let mut opts = ExecOptions::new(jobs, a.quiet, stop.clone());
+    opts.lease = Some(a.lease.config());
+    opts.wait_for_others = !a.no_wait;
+    let summary = run_tasks(&plan, &cache, &pending, &opts);
     eprintln!(
-        "[runner] computed {} ({} failed), cached {}, interrupted {}, errors {}",
+        "[runner] computed {} ({} failed), cached {}, computed by other runners {}, left to other runners {}, interrupted {}, errors {}",
         summary.computed,
         summary.failed,
-        cached + summary.already_cached,
+        cached,
+        summary.already_cached,
+        summary.claimed_elsewhere,
         summary.interrupted,
         summary.errors.len()
     );
@@ -340,57 +343,35 @@ fn cmd_run(a: &RunArgs) -> i32 {
     if stop.load(Ordering::SeqCst) || summary.interrupted > 0 {
         return 130;
     }
-    if !a.no_report {
-        code = code.max(render(&plan, &a.common.manifest, &cache, &a.out));
+    if a.shard.is_some() {
+        eprintln!("[runner] shard done; `runner report` renders the report once every shard is");
+    } else if !a.no_report {
+        code = code.max(render_cmd(&plan, &a.common.manifest, &cache, &a.out));
     }
     code
 }
 
-fn render(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32 {
-    // A record may have been computed by another manifest with the same scene: its sweep
-    // coordinates are those of this plan.
-    let scan = scan(plan, cache, |t, mut r| {
-        r.point = plan.points[t.point].coords.clone();
-        r
-    });
-    for c in &scan.corrupt {
-        eprintln!("warning: {c}");
-    }
-    let records: Vec<RealizationRecord> = scan.records.into_iter().flatten().collect();
-    let input = ReportInput {
-        name: plan.name.clone(),
-        title: plan.title.clone(),
-        description: plan.description.clone(),
-        profile: plan.profile.clone(),
-        manifest_text: plan.manifest_text.clone(),
-        engine_version: engine::NUMERICS_VERSION.to_string(),
-        sweep_keys: plan.sweep_keys.clone(),
-        duration: plan.run.duration,
-        transient: plan.run.transient,
-        samples_per_time: plan.run.samples_per_time,
-        settings: plan.report.clone(),
-        planned: plan.tasks.len(),
-        records,
-    };
-    if input.records.len() < input.planned {
-        eprintln!(
-            "[runner] report: {} of {} realizations are in the cache",
-            input.records.len(),
-            input.planned
-        );
+fn render_cmd(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32 {
+    let (input, warnings) = report_input(plan, cache);
+    for w in &warnings {
+        eprintln!("warning: {w}");
     }
     let templates = dirs
         .templates_dir
         .clone()
         .unwrap_or_else(|| find_templates(manifest));
-    match render_report_with(
-        &input,
-        &templates,
-        &dirs.reports_dir,
-        Some(unknotting_number),
-    ) {
+    match render(&input, &templates, &dirs.reports_dir) {
         Ok(path) => {
-            println!("report: {}", path.display());
+            let (found, planned) = (input.records.len(), input.planned);
+            let complete = if found < planned {
+                format!(
+                    " — partial: {found} of {planned} realizations ({:.0}%) are in the cache",
+                    100.0 * found as f64 / planned.max(1) as f64
+                )
+            } else {
+                String::new()
+            };
+            println!("report: {}{complete}", path.display());
             0
         }
         Err(e) => {
@@ -402,7 +383,7 @@ fn render(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32
 
 fn cmd_report(a: &ReportArgs) -> i32 {
     match load_plan(&a.common) {
-        Ok(plan) => render(
+        Ok(plan) => render_cmd(
             &plan,
             &a.common.manifest,
             &Cache::new(&a.common.cache_dir),
@@ -418,78 +399,96 @@ fn cmd_status(a: &StatusArgs) -> i32 {
         Err(c) => return c,
     };
     let cache = Cache::new(&a.common.cache_dir);
-    let hashes = a.hashes;
-    let scan = scan(&plan, &cache, |_, r| {
-        let digest = hashes.then(|| result_digest(&r));
-        (r.outcome == Outcome::Completed, digest)
-    });
-    println!(
-        "{} (profile {}), cache {}",
-        plan.name,
-        plan.profile,
-        display(cache.dir())
-    );
-    let (mut done, mut failed, mut partial) = (0, 0, 0);
-    for (pi, p) in plan.points.iter().enumerate() {
-        let mut c = [0usize; 4]; // completed, failed, in progress, missing
-        for (t, r) in plan
-            .tasks
-            .iter()
-            .zip(&scan.records)
-            .filter(|(t, _)| t.point == pi)
-        {
-            let slot = match r {
-                Some((true, _)) => 0,
-                Some(_) => 1,
-                None if cache.has_checkpoint(&t.key) => 2,
-                None => 3,
-            };
-            c[slot] += 1;
-        }
-        done += c[0];
-        failed += c[1];
-        partial += c[2];
-        let coords = if p.coords.is_empty() {
-            "(single point)".to_string()
-        } else {
-            serde_json::Value::Object(p.coords.clone()).to_string()
-        };
-        println!(
-            "  {coords}: {} completed, {} failed, {} in progress, {} missing",
-            c[0], c[1], c[2], c[3]
-        );
-    }
-    let total = plan.tasks.len();
-    println!(
-        "total: {done} completed, {failed} failed, {partial} in progress, {} missing of {total}",
-        total - done - failed
-    );
-    for c in &scan.corrupt {
-        println!("warning: {c}");
-    }
-    if a.hashes {
-        for (t, r) in plan.tasks.iter().zip(&scan.records) {
-            let digest = r
-                .as_ref()
-                .and_then(|(_, d)| d.clone())
-                .unwrap_or_else(|| "-".into());
-            println!("{} {digest}", t.key);
-        }
-    }
+    let st = status(&plan, &cache, &a.lease.config(), a.hashes);
+    print!("{}", st.render(&plan, &cache));
     0
 }
 
-fn display(p: &Path) -> String {
-    p.display().to_string()
+/// An absolute path (the compute nodes do not share the caller's working folder).
+fn absolute(p: &Path) -> PathBuf {
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map(|d| d.join(p))
+            .unwrap_or_else(|_| p.to_path_buf())
+    }
 }
 
-/// Unknotting number of a prime knot name as the analyser prints it (`3_1`, `+5_2`, `-7_4`),
-/// from the KnotInfo table; `None` for composites and for knots whose number is only bounded.
-fn unknotting_number(name: &str) -> Option<u32> {
-    let base = name.trim_start_matches(['+', '-']);
-    engine::knot::table::table()
-        .get(base)?
-        .unknotting
-        .parse()
-        .ok()
+fn cmd_slurm(a: &SlurmArgs) -> i32 {
+    let plan = match load_plan(&a.common) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let workdir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    let log_dir = workdir.join("results/slurm/logs");
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "results/slurm/{}-{}.sbatch",
+            plan.name, plan.profile
+        ))
+    });
+    let runner = std::env::current_exe()
+        .and_then(|p| p.canonicalize())
+        .unwrap_or_else(|_| PathBuf::from("runner"));
+    let command_line = std::env::args()
+        .map(|a| {
+            if a.contains(char::is_whitespace) {
+                format!("'{a}'")
+            } else {
+                a
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let opts = SlurmOptions {
+        shards: a.shards,
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+        array_limit: a.array_limit,
+        runner,
+        manifest: absolute(&a.common.manifest),
+        cache_dir: absolute(&a.common.cache_dir),
+        workdir,
+        log_dir: log_dir.clone(),
+        lease_timeout_s: a.lease_timeout,
+        command_line,
+    };
+    let text = match slurm::script(&plan, &opts) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let written = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map_or(Ok(()), std::fs::create_dir_all)
+        .and_then(|_| std::fs::create_dir_all(&log_dir))
+        .and_then(|_| std::fs::write(&out, &text));
+    if let Err(e) = written {
+        eprintln!("error: {}: {e}", out.display());
+        return 1;
+    }
+    println!(
+        "wrote {} ({} array tasks)",
+        out.display(),
+        slurm::shard_count(&plan, &opts)
+    );
+    if !a.submit {
+        println!("submit it with: sbatch {}", out.display());
+        return 0;
+    }
+    match slurm::submit(&out) {
+        Ok(id) => {
+            println!("submitted job {id}");
+            0
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
 }

@@ -5,3 +5,4 @@ mod manifest_errors;
 mod report;
 mod report_vtk;
 mod run_cache;
+mod shards_claims;

@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_runner");
-const TEMPLATES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../templates");
+pub(crate) const BIN: &str = env!("CARGO_BIN_EXE_runner");
+pub(crate) const TEMPLATES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../templates");
 /// Test hook of the runner (see `runner::execute::SAMPLE_DELAY_ENV`).
-const DELAY_ENV: &str = "KNOTFLOW_TEST_SAMPLE_DELAY_MS";
+pub(crate) const DELAY_ENV: &str = "KNOTFLOW_TEST_SAMPLE_DELAY_MS";
 
-fn manifest(title: &str, rigidities: &str, duration: f64) -> String {
+pub(crate) fn manifest(title: &str, rigidities: &str, duration: f64) -> String {
     format!(
         "name: tiny\ntitle: {title}\nscene:\n  flow: L7\n  length: 1\n  points: 32\n  contact_force: off\n\
          run:\n  duration: {duration}\n  transient: 0.5\n  realizations: 2\n  checkpoint_every: 1\n\
@@ -20,25 +20,25 @@ fn manifest(title: &str, rigidities: &str, duration: f64) -> String {
     )
 }
 
-struct Workspace {
+pub(crate) struct Workspace {
     dir: tempfile::TempDir,
 }
 
 impl Workspace {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self {
             dir: tempfile::tempdir().unwrap(),
         }
     }
-    fn path(&self, p: &str) -> PathBuf {
+    pub(crate) fn path(&self, p: &str) -> PathBuf {
         self.dir.path().join(p)
     }
-    fn write(&self, name: &str, text: &str) -> PathBuf {
+    pub(crate) fn write(&self, name: &str, text: &str) -> PathBuf {
         let p = self.path(name);
         std::fs::write(&p, text).unwrap();
         p
     }
-    fn command(&self, manifest: &Path, cache: &str, extra: &[&str]) -> Command {
+    pub(crate) fn command(&self, manifest: &Path, cache: &str, extra: &[&str]) -> Command {
         let mut c = Command::new(BIN);
         c.arg(manifest)
             .arg("--cache-dir")
@@ -51,7 +51,7 @@ impl Workspace {
             .current_dir(self.dir.path());
         c
     }
-    fn run(&self, manifest: &Path, cache: &str, extra: &[&str]) -> Output {
+    pub(crate) fn run(&self, manifest: &Path, cache: &str, extra: &[&str]) -> Output {
         let out = self.command(manifest, cache, extra).output().unwrap();
         assert!(
             out.status.success(),
@@ -61,7 +61,7 @@ impl Workspace {
         out
     }
     /// key → result digest, from `runner status --hashes`.
-    fn hashes(&self, manifest: &Path, cache: &str) -> BTreeMap<String, String> {
+    pub(crate) fn hashes(&self, manifest: &Path, cache: &str) -> BTreeMap<String, String> {
         let out = Command::new(BIN)
             .args(["status", "--hashes", "--cache-dir"])
             .arg(self.path(cache))
@@ -78,7 +78,7 @@ impl Workspace {
             })
             .collect()
     }
-    fn cache_files(&self, cache: &str) -> BTreeMap<String, Vec<u8>> {
+    pub(crate) fn cache_files(&self, cache: &str) -> BTreeMap<String, Vec<u8>> {
         std::fs::read_dir(self.path(cache))
             .unwrap()
             .map(|e| {
@@ -92,7 +92,7 @@ impl Workspace {
     }
 }
 
-fn computed(out: &Output) -> usize {
+pub(crate) fn computed(out: &Output) -> usize {
     let err = String::from_utf8_lossy(&out.stderr);
     let line = err
         .lines()
@@ -108,12 +108,12 @@ fn computed(out: &Output) -> usize {
         .unwrap()
 }
 
-fn all_complete(h: &BTreeMap<String, String>) -> bool {
+pub(crate) fn all_complete(h: &BTreeMap<String, String>) -> bool {
     !h.is_empty() && h.values().all(|d| d.len() == 64)
 }
 
 /// Waits (bounded) until `cond` holds.
-fn wait_for(what: &str, limit: Duration, mut cond: impl FnMut() -> bool) {
+pub(crate) fn wait_for(what: &str, limit: Duration, mut cond: impl FnMut() -> bool) {
     let start = Instant::now();
     while !cond() {
         assert!(start.elapsed() < limit, "timed out waiting for {what}");
@@ -121,7 +121,7 @@ fn wait_for(what: &str, limit: Duration, mut cond: impl FnMut() -> bool) {
     }
 }
 
-fn count_ending(dir: &Path, suffix: &str) -> usize {
+pub(crate) fn count_ending(dir: &Path, suffix: &str) -> usize {
     std::fs::read_dir(dir)
         .map(|d| {
             d.filter(|e| {
@@ -243,7 +243,7 @@ fn jobs_1_and_jobs_2_give_identical_results() {
     );
 }
 
-fn spawn_slow(ws: &Workspace, m: &Path, cache: &str, delay_ms: &str) -> Child {
+pub(crate) fn spawn_slow(ws: &Workspace, m: &Path, cache: &str, delay_ms: &str) -> Child {
     ws.command(m, cache, &["--jobs", "2", "--no-report"])
         .env(DELAY_ENV, delay_ms)
         .stdout(Stdio::null())
@@ -331,6 +331,7 @@ fn two_concurrent_runners_leave_a_valid_identical_cache() {
     ws.run(&m, "serial", &["--jobs", "1", "--no-report"]);
     let a = spawn_slow(&ws, &m, "shared", "2");
     let b = spawn_slow(&ws, &m, "shared", "2");
+    let mut total = 0;
     for c in [a, b] {
         let out = c.wait_with_output().unwrap();
         assert!(
@@ -338,7 +339,10 @@ fn two_concurrent_runners_leave_a_valid_identical_cache() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
+        total += computed(&out);
     }
+    // Claims: each realization computed by one of them only.
+    assert_eq!(total, 4);
     let files = ws.cache_files("shared");
     assert_eq!(
         files.len(),

@@ -1,0 +1,280 @@
+//! `runner slurm`: an sbatch script for a job array, one task per shard, each task running
+//! `runner run --shard $SLURM_ARRAY_TASK_ID/N --jobs $SLURM_CPUS_PER_TASK` on the shared cache.
+//!
+//! The time limit comes from the plan's estimate: the largest shard's core-seconds spread over
+//! the task's cores (Graham's bound for list scheduling, load/c + (1 − 1/c)·largest
+//! realization), times [`TIME_MARGIN`], plus [`TIME_FLOOR_S`] for start-up. Two minutes before
+//! the limit Slurm sends SIGINT (`--signal=B:INT@120`): the runner stops cleanly, keeping its
+//! checkpoints, and a resubmitted task skips what is cached and resumes the rest.
+
+use crate::plan::{format_bytes, format_seconds, Plan};
+use crate::shard::partition;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// Safety factor on the estimated wall time: the cost model was measured on one machine, and
+/// cluster cores differ (and share memory bandwidth).
+pub const TIME_MARGIN: f64 = 1.5;
+/// Added to every limit: start-up, plan building, cache scan.
+pub const TIME_FLOOR_S: f64 = 600.0;
+/// Each core's memory: the estimate times this, plus a base for the process.
+pub const MEMORY_MARGIN: f64 = 2.0;
+pub const MEMORY_BASE_MIB: f64 = 256.0;
+/// Target wall time per task when `--shards` is not given.
+pub const DEFAULT_TASK_HOURS: f64 = 8.0;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SlurmError {
+    #[error("`--time {0}`: expected minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (Slurm's formats)")]
+    BadTime(String),
+    #[error("`--{0}` must be at least 1")]
+    Zero(&'static str),
+    #[error("`--partition {0}`: a Slurm partition name has no spaces or quotes")]
+    BadPartition(String),
+    #[error("{0}: {1}")]
+    Io(PathBuf, std::io::Error),
+    #[error("cannot run sbatch: {0} (is Slurm installed here? The script is written: submit it with `sbatch` on a login node)")]
+    NoSbatch(std::io::Error),
+    #[error("sbatch failed ({status}): {stderr}")]
+    Sbatch { status: String, stderr: String },
+}
+
+/// What the script runs and where.
+#[derive(Clone, Debug)]
+pub struct SlurmOptions {
+    /// `None`: enough shards for about [`DEFAULT_TASK_HOURS`] per task.
+    pub shards: Option<usize>,
+    pub partition: Option<String>,
+    /// A Slurm time limit; `None`: from the estimate.
+    pub time: Option<String>,
+    pub cpus_per_task: usize,
+    /// At most this many tasks at once (`--array=0-N%K`).
+    pub array_limit: Option<usize>,
+    /// Absolute paths, as the compute nodes see them.
+    pub runner: PathBuf,
+    pub manifest: PathBuf,
+    pub cache_dir: PathBuf,
+    pub workdir: PathBuf,
+    pub log_dir: PathBuf,
+    /// Passed on to `runner run --lease-timeout`.
+    pub lease_timeout_s: u64,
+    /// The command line that wrote the script (a comment at its top).
+    pub command_line: String,
+}
+
+/// Seconds → Slurm's `D-HH:MM:SS`, rounded up to whole minutes.
+pub fn format_time(seconds: f64) -> String {
+    let total = (seconds.max(60.0) / 60.0).ceil() as u64 * 60;
+    let (d, h, m) = (total / 86400, total % 86400 / 3600, total % 3600 / 60);
+    format!("{d}-{h:02}:{m:02}:00")
+}
+
+/// Parses Slurm's time formats into seconds (so that a typo fails here, not at sbatch).
+pub fn parse_time(s: &str) -> Result<u64, SlurmError> {
+    let bad = || SlurmError::BadTime(s.to_string());
+    let num = |x: &str| -> Result<u64, SlurmError> {
+        if x.is_empty() || !x.chars().all(|c| c.is_ascii_digit()) {
+            return Err(bad());
+        }
+        x.parse().map_err(|_| bad())
+    };
+    let (days, rest) = match s.split_once('-') {
+        Some((d, r)) => (Some(num(d)?), r),
+        None => (None, s),
+    };
+    let parts: Vec<u64> = rest.split(':').map(num).collect::<Result<_, _>>()?;
+    let secs = match (days, parts.as_slice()) {
+        (None, [m]) => m * 60,
+        (None, [m, s]) => m * 60 + s,
+        (None, [h, m, s]) => h * 3600 + m * 60 + s,
+        (Some(d), [h]) => d * 86400 + h * 3600,
+        (Some(d), [h, m]) => d * 86400 + h * 3600 + m * 60,
+        (Some(d), [h, m, s]) => d * 86400 + h * 3600 + m * 60 + s,
+        _ => return Err(bad()),
+    };
+    if secs == 0 {
+        return Err(bad());
+    }
+    Ok(secs)
+}
+
+/// The number of shards used for `opts` (given, or from [`DEFAULT_TASK_HOURS`]).
+pub fn shard_count(plan: &Plan, opts: &SlurmOptions) -> usize {
+    let per_task = DEFAULT_TASK_HOURS * 3600.0 * opts.cpus_per_task as f64;
+    opts.shards
+        .unwrap_or_else(|| (plan.estimate.core_seconds / per_task).ceil() as usize)
+        .clamp(1, plan.tasks.len().max(1))
+}
+
+/// The estimated wall time of the slowest array task (seconds), before the margin.
+pub fn slowest_task_seconds(plan: &Plan, shards: usize, cpus: usize) -> f64 {
+    let (shard_of, loads) = partition(plan, shards);
+    let c = cpus.max(1) as f64;
+    let mut largest = vec![0.0f64; loads.len()];
+    for (i, &s) in shard_of.iter().enumerate() {
+        largest[s] = largest[s].max(plan.points[plan.tasks[i].point].task_seconds);
+    }
+    loads
+        .iter()
+        .zip(&largest)
+        .map(|(l, p)| l / c + (1.0 - 1.0 / c) * p)
+        .fold(0.0, f64::max)
+}
+
+/// A value quoted for bash.
+fn quote(p: &Path) -> String {
+    let s = p.display().to_string();
+    format!("'{}'", s.replace('\'', "'\\''"))
+}
+
+/// The sbatch script.
+pub fn script(plan: &Plan, opts: &SlurmOptions) -> Result<String, SlurmError> {
+    for (name, v) in [
+        ("cpus-per-task", Some(opts.cpus_per_task)),
+        ("array-limit", opts.array_limit),
+        ("shards", opts.shards),
+    ] {
+        if v == Some(0) {
+            return Err(SlurmError::Zero(name));
+        }
+    }
+    if let Some(p) = &opts.partition {
+        if p.is_empty() || p.contains(|c: char| c.is_whitespace() || c == '\'' || c == '"') {
+            return Err(SlurmError::BadPartition(p.clone()));
+        }
+    }
+    let shards = shard_count(plan, opts);
+    let cpus = opts.cpus_per_task;
+    let slowest = slowest_task_seconds(plan, shards, cpus);
+    let limit = match &opts.time {
+        Some(t) => format_time(parse_time(t)? as f64),
+        None => format_time(slowest * TIME_MARGIN + TIME_FLOOR_S),
+    };
+    let mem_mib =
+        (plan.estimate.max_task_bytes / 1048576.0 * MEMORY_MARGIN + MEMORY_BASE_MIB).ceil();
+    let job = format!("knotflow-{}-{}", plan.name, plan.profile);
+    let mut s = String::new();
+    let _ = writeln!(s, "#!/bin/bash");
+    let _ = writeln!(s, "# Written by: {}", opts.command_line);
+    let _ = writeln!(
+        s,
+        "# Plan: {} realizations, estimated {} of CPU ({} per realization at most).",
+        plan.tasks.len(),
+        format_seconds(plan.estimate.core_seconds),
+        format_seconds(plan.estimate.max_task_seconds)
+    );
+    let _ = writeln!(
+        s,
+        "# {shards} shards balanced by estimated cost; the slowest takes ~{} on {cpus} core(s);",
+        format_seconds(slowest)
+    );
+    match &opts.time {
+        Some(_) => {
+            let _ = writeln!(s, "# time limit as given with --time.");
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "# time limit = {TIME_MARGIN} x that + {} min. Memory: ~{} per realization, x{MEMORY_MARGIN} + {MEMORY_BASE_MIB} MiB.",
+                TIME_FLOOR_S / 60.0,
+                format_bytes(plan.estimate.max_task_bytes)
+            );
+        }
+    }
+    let _ = writeln!(s, "# A task that hits its limit, is preempted or fails can be resubmitted (all: `sbatch THIS`,");
+    let _ = writeln!(s, "# some: `sbatch --array=3,17 THIS`): cached realizations are skipped, interrupted ones resume");
+    let _ = writeln!(
+        s,
+        "# from their checkpoints, and claims of dead tasks are taken over. When all are done:"
+    );
+    let _ = writeln!(
+        s,
+        "#   {} report {} --profile {} --cache-dir {}",
+        quote(&opts.runner),
+        quote(&opts.manifest),
+        plan.profile,
+        quote(&opts.cache_dir)
+    );
+    let _ = writeln!(s, "#SBATCH --job-name={job}");
+    let limit_suffix = opts.array_limit.map_or(String::new(), |k| format!("%{k}"));
+    let _ = writeln!(s, "#SBATCH --array=0-{}{limit_suffix}", shards - 1);
+    let _ = writeln!(s, "#SBATCH --ntasks=1");
+    let _ = writeln!(s, "#SBATCH --cpus-per-task={cpus}");
+    let _ = writeln!(s, "#SBATCH --mem-per-cpu={mem_mib}M");
+    let _ = writeln!(s, "#SBATCH --time={limit}");
+    if let Some(p) = &opts.partition {
+        let _ = writeln!(s, "#SBATCH --partition={p}");
+    }
+    let _ = writeln!(s, "#SBATCH --signal=B:INT@120");
+    let _ = writeln!(s, "#SBATCH --open-mode=append");
+    let log = opts
+        .log_dir
+        .join(format!("{}-{}-%A_%a.out", plan.name, plan.profile));
+    let _ = writeln!(s, "#SBATCH --output={}", log.display());
+    let _ = writeln!(s);
+    let _ = writeln!(s, "set -euo pipefail");
+    let _ = writeln!(s, "cd {}", quote(&opts.workdir));
+    let _ = writeln!(
+        s,
+        "# exec: the runner receives the time-limit signal itself and stops cleanly."
+    );
+    let _ = writeln!(
+        s,
+        "exec {} run {} --profile {} --cache-dir {} \\",
+        quote(&opts.runner),
+        quote(&opts.manifest),
+        plan.profile,
+        quote(&opts.cache_dir)
+    );
+    let _ = writeln!(
+        s,
+        "    --shard \"$SLURM_ARRAY_TASK_ID/{shards}\" --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\" \\"
+    );
+    let _ = writeln!(s, "    --lease-timeout {} --quiet", opts.lease_timeout_s);
+    Ok(s)
+}
+
+/// Submits `script` with `sbatch --parsable` and returns the job id.
+pub fn submit(script: &Path) -> Result<String, SlurmError> {
+    let out = std::process::Command::new("sbatch")
+        .arg("--parsable")
+        .arg(script)
+        .output()
+        .map_err(SlurmError::NoSbatch)?;
+    if !out.status.success() {
+        return Err(SlurmError::Sbatch {
+            status: out.status.to_string(),
+            stderr: String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        });
+    }
+    // `--parsable` prints `id` or `id;cluster`.
+    let text = String::from_utf8_lossy(&out.stdout);
+    Ok(text.trim().split(';').next().unwrap_or("").to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slurm_times_round_trip() {
+        assert_eq!(format_time(1.0), "0-00:01:00");
+        assert_eq!(format_time(3601.0), "0-01:01:00");
+        assert_eq!(format_time(2.0 * 86400.0 + 59.0), "2-00:01:00");
+        for (t, s) in [
+            ("30", 1800),
+            ("1:30", 90),
+            ("2:00:00", 7200),
+            ("1-12", 129600),
+            ("1-00:30", 88200),
+            ("3-01:02:03", 262923),
+        ] {
+            assert_eq!(parse_time(t).unwrap(), s, "{t}");
+        }
+        for bad in ["", "1h", "1-", "-3", "0", "1:2:3:4", "a:00"] {
+            assert!(parse_time(bad).is_err(), "{bad}");
+        }
+        let t = parse_time(&format_time(100_000.0)).unwrap();
+        assert!((100_000..100_060).contains(&t));
+    }
+}

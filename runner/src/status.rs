@@ -1,0 +1,208 @@
+//! `runner plan` and `runner status`: what a manifest would run, and how far the cache is,
+//! per parameter point: completed, failed, running (a live claim), stale claims (their holder
+//! died: the next runner takes them over), paused (a checkpoint and no claim) and missing.
+
+use crate::cache::result_digest;
+use crate::cache::Cache;
+use crate::claim::{host_name, inspect, LeaseConfig, LeaseState};
+use crate::plan::{format_bytes, format_seconds, Plan, PlanPoint};
+use crate::record::Outcome;
+use crate::scan::scan;
+use crate::shard::{partition, ShardSpec};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+fn coords_label(p: &PlanPoint) -> String {
+    if p.coords.is_empty() {
+        "(single point)".to_string()
+    } else {
+        serde_json::Value::Object(p.coords.clone()).to_string()
+    }
+}
+
+/// `runner plan`: the plan, what is cached and the cost of the rest (of one shard, if given).
+pub fn plan_summary(plan: &Plan, cache: &Cache, jobs: usize, shard: Option<ShardSpec>) -> String {
+    let scan = scan(plan, cache, |_, _| ());
+    let in_shard: Vec<bool> = match shard {
+        Some(s) => partition(plan, s.count)
+            .0
+            .iter()
+            .map(|&i| i == s.index)
+            .collect(),
+        None => vec![true; plan.tasks.len()],
+    };
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} — {} (profile {})",
+        plan.name, plan.title, plan.profile
+    );
+    let _ = writeln!(
+        out,
+        "run: duration {} (transient {}), {} samples per turnover time, {} realizations per point, checkpoint every {}",
+        plan.run.duration, plan.run.transient, plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
+    );
+    let mut pending_seconds = 0.0;
+    let (mut planned, mut cached) = (0, 0);
+    for (pi, p) in plan.points.iter().enumerate() {
+        let (mut total, mut here) = (0, 0);
+        for (i, t) in plan.tasks.iter().enumerate() {
+            if t.point == pi && in_shard[i] {
+                total += 1;
+                here += usize::from(scan.records[i].is_some());
+            }
+        }
+        if total == 0 {
+            continue;
+        }
+        planned += total;
+        cached += here;
+        pending_seconds += p.task_seconds * (total - here) as f64;
+        let _ = writeln!(
+            out,
+            "  {}: N = {}, ~{} per realization, {here}/{total} cached",
+            coords_label(p),
+            p.spec.numerics.points,
+            format_seconds(p.task_seconds)
+        );
+    }
+    let of_shard = shard.map_or(String::new(), |s| format!(" in shard {s}"));
+    let _ = writeln!(
+        out,
+        "total: {planned} realizations{of_shard}, {cached} cached, {} to run; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}",
+        planned - cached,
+        format_seconds(pending_seconds),
+        format_seconds(pending_seconds / jobs as f64),
+        format_bytes(plan.estimate.cache_bytes)
+    );
+    for c in &scan.corrupt {
+        let _ = writeln!(out, "warning: {c}");
+    }
+    out
+}
+
+/// Counts of one parameter point (or of the whole plan).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    pub completed: usize,
+    pub failed: usize,
+    /// Live claims: a runner is computing them now.
+    pub running: usize,
+    /// Claims whose holder stopped refreshing them.
+    pub stale: usize,
+    /// A checkpoint and no claim: a stopped run, resumed by the next runner.
+    pub paused: usize,
+    pub missing: usize,
+}
+
+impl Counts {
+    fn add(&mut self, o: &Counts) {
+        self.completed += o.completed;
+        self.failed += o.failed;
+        self.running += o.running;
+        self.stale += o.stale;
+        self.paused += o.paused;
+        self.missing += o.missing;
+    }
+}
+
+impl std::fmt::Display for Counts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} completed, {} failed, {} running, {} stale claims, {} paused, {} missing",
+            self.completed, self.failed, self.running, self.stale, self.paused, self.missing
+        )
+    }
+}
+
+/// The state of a plan in a cache.
+pub struct Status {
+    pub points: Vec<(String, Counts)>,
+    pub total: Counts,
+    /// Live claims per holder (`host pid`).
+    pub holders: BTreeMap<String, usize>,
+    /// `key digest` per task, when asked for (`-` for missing ones).
+    pub hashes: Option<Vec<String>>,
+    pub warnings: Vec<String>,
+}
+
+/// Reads the state of every task of `plan` from `cache` (records, then leases, then
+/// checkpoints). `hashes`: also each record's result digest.
+pub fn status(plan: &Plan, cache: &Cache, lease: &LeaseConfig, hashes: bool) -> Status {
+    let scan = scan(plan, cache, |_, r| {
+        let digest = hashes.then(|| result_digest(&r));
+        (matches!(r.outcome, Outcome::Completed), digest)
+    });
+    let host = host_name();
+    let mut points = vec![Counts::default(); plan.points.len()];
+    let mut holders = BTreeMap::new();
+    for (t, r) in plan.tasks.iter().zip(&scan.records) {
+        let c = &mut points[t.point];
+        match r {
+            Some((true, _)) => c.completed += 1,
+            Some(_) => c.failed += 1,
+            None => match inspect(cache, &t.key, lease, &host) {
+                Some(LeaseState::Live(l)) => {
+                    c.running += 1;
+                    *holders
+                        .entry(format!("{} pid {}", l.host, l.pid))
+                        .or_insert(0) += 1;
+                }
+                Some(LeaseState::Stale(_)) => c.stale += 1,
+                None if cache.has_checkpoint(&t.key) => c.paused += 1,
+                None => c.missing += 1,
+            },
+        }
+    }
+    let mut total = Counts::default();
+    for c in &points {
+        total.add(c);
+    }
+    let hashes = hashes.then(|| {
+        plan.tasks
+            .iter()
+            .zip(&scan.records)
+            .map(|(t, r)| {
+                let d = r.as_ref().and_then(|(_, d)| d.clone());
+                format!("{} {}", t.key, d.unwrap_or_else(|| "-".into()))
+            })
+            .collect()
+    });
+    let mut warnings = scan.corrupt;
+    warnings.extend(scan.io_errors);
+    Status {
+        points: plan.points.iter().map(coords_label).zip(points).collect(),
+        total,
+        holders,
+        hashes,
+        warnings,
+    }
+}
+
+impl Status {
+    pub fn render(&self, plan: &Plan, cache: &Cache) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "{} (profile {}), cache {}",
+            plan.name,
+            plan.profile,
+            cache.dir().display()
+        );
+        for (label, c) in &self.points {
+            let _ = writeln!(out, "  {label}: {c}");
+        }
+        let _ = writeln!(out, "total: {} of {}", self.total, plan.tasks.len());
+        for (holder, n) in &self.holders {
+            let _ = writeln!(out, "running on {holder}: {n}");
+        }
+        for w in &self.warnings {
+            let _ = writeln!(out, "warning: {w}");
+        }
+        for h in self.hashes.iter().flatten() {
+            let _ = writeln!(out, "{h}");
+        }
+        out
+    }
+}
