@@ -83,7 +83,7 @@ mod tests {
 
     fn plan() -> Plan {
         // Three lengths: N grows with the length, so costs differ between points.
-        let text = "name: t\nscene:\n  flow: L7\n  points_per_length: 16\n  contact_force: off\nrun:\n  duration: 2\n  realizations: 7\nsweep:\n  length: [1, 2, 4]\n";
+        let text = "name: t\nscene:\n  flow: L7\n  points_per_length: 32\n  contact_force: off\nrun:\n  duration: 2\n  realizations: 7\nsweep:\n  length: [2, 4, 8]\n";
         parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap()
     }
 
