@@ -236,8 +236,8 @@ mod tests {
 
     fn record(key: &str, wall: f64) -> RealizationRecord {
         let mut series = KnotSeries::new();
-        series.push(0.0, "0_1", None);
-        series.push(0.25, "3_1", Some((2, 9, 0.1 + 0.2)));
+        series.push(0.0, &engine::knot::KnotName::Unknot, None);
+        series.push(0.25, &"3_1".parse().unwrap(), Some((2, 9, 0.1 + 0.2)));
         RealizationRecord {
             key: key.into(),
             engine_version: engine::NUMERICS_VERSION.into(),

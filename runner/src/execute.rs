@@ -9,14 +9,12 @@ use crate::progress::Progress;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
 use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
 use engine::knot::KnotAnalyzer;
-use engine::stats::KnotSeries;
+use engine::knot::KnotName;
+use engine::stats::{KnotSeries, SampleKnot};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-/// Knot name stored for a sample whose analysis failed (e.g. coincident points).
-pub const ANALYSIS_FAILED: &str = "?";
 
 /// Test hook: milliseconds to sleep per sample, read from this variable, so that tests can
 /// interrupt a run at a random point whatever the integrator's speed.
@@ -131,7 +129,7 @@ struct Accumulator {
     worst: Diagnostics,
     last_positions: Vec<[f64; 3]>,
     last_time: f64,
-    last_knot: (String, i64, i64),
+    last_knot: (SampleKnot, i64, i64),
 }
 
 /// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
@@ -195,7 +193,7 @@ fn run_one(
         },
         last_positions: Vec::new(),
         last_time: 0.0,
-        last_knot: ("0_1".into(), -1, -1),
+        last_knot: (SampleKnot::Knot(KnotName::Unknot), -1, -1),
     };
     let mut wall_before = 0.0;
     let mut acc = fresh();
@@ -207,7 +205,7 @@ fn run_one(
             .knot
             .last()
             .map(|&k| cp.series.kinds[k as usize].clone())
-            .unwrap_or_else(|| "0_1".into());
+            .unwrap_or(SampleKnot::Knot(KnotName::Unknot));
         let (s, e) = (
             cp.series.start.last().copied().unwrap_or(-1),
             cp.series.end.last().copied().unwrap_or(-1),
@@ -282,14 +280,15 @@ fn run_one(
                         let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));
                         acc.series.push(s.time, &rep.knot, portion);
                         let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
-                        acc.last_knot = (rep.knot.clone(), ps, pe);
+                        let knot = SampleKnot::Knot(rep.knot.clone());
+                        acc.last_knot = (knot.clone(), ps, pe);
                         if rep.is_knotted()
                             && acc.snapshots.len() < max_snapshots
-                            && !acc.snapshots.iter().any(|sn| sn.knot == rep.knot)
+                            && !acc.snapshots.iter().any(|sn| sn.knot == knot)
                         {
                             acc.snapshots.push(Snapshot {
                                 time: s.time,
-                                knot: rep.knot.clone(),
+                                knot,
                                 start: ps,
                                 end: pe,
                                 positions: s.positions.to_vec(),
@@ -297,8 +296,8 @@ fn run_one(
                         }
                     }
                     Err(_) => {
-                        acc.series.push(s.time, ANALYSIS_FAILED, None);
-                        acc.last_knot = (ANALYSIS_FAILED.into(), -1, -1);
+                        acc.series.push_failed(s.time);
+                        acc.last_knot = (SampleKnot::AnalysisFailed, -1, -1);
                     }
                 }
             }

@@ -1,8 +1,8 @@
 //! `runner knots FILE [--ring | --open] [--locate] [--closure NAME] [--json]` (issue 5).
 
 use crate::scene::parse_point;
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
-use engine::knot::poly::Laurent;
 use engine::knot::{Closure, KnotAnalyzer, KnotError, KnotOptions, KnotReport};
 use std::io::Write;
 use std::path::PathBuf;
@@ -20,9 +20,9 @@ pub struct KnotsArgs {
     /// Locate the shortest knotted portion.
     #[arg(long)]
     pub locate: bool,
-    /// Closure of open chains: minimally-interfering (default), direct, outside, stochastic.
-    #[arg(long, default_value = "minimally-interfering")]
-    pub closure: String,
+    /// Closure of open chains, spelled as in manifests.
+    #[arg(long, default_value_t = Closure::MinimallyInterfering, value_parser = closure_parser())]
+    pub closure: Closure,
     /// One JSON object per chain per line.
     #[arg(long)]
     pub json: bool,
@@ -125,14 +125,10 @@ pub fn parse_chains(text: &str) -> Vec<ChainText> {
     chains
 }
 
-fn closure_from_name(name: &str) -> Option<Closure> {
-    match name {
-        "minimally-interfering" | "mi" => Some(Closure::MinimallyInterfering),
-        "direct" => Some(Closure::Direct),
-        "outside" => Some(Closure::Outside),
-        "stochastic" => Some(Closure::Stochastic),
-        _ => None,
-    }
+/// Parses `--closure` with the engine's names, which clap lists in `--help` and in errors.
+fn closure_parser() -> impl TypedValueParser<Value = Closure> {
+    PossibleValuesParser::new(Closure::ALL.map(Closure::name))
+        .map(|name| name.parse().expect("a listed closure name parses"))
 }
 
 /// An engine error with point indices turned into file lines.
@@ -164,21 +160,13 @@ fn describe(err: &KnotError, c: &ChainText) -> String {
     }
 }
 
-fn jones_exponent(twice: i32) -> serde_json::Value {
-    if twice % 2 == 0 {
-        serde_json::json!(twice / 2)
-    } else {
-        serde_json::json!(twice as f64 / 2.0)
-    }
-}
-
-fn jones_text(r: &KnotReport) -> String {
-    if r.jones.iter().all(|(e, _)| e % 2 == 0) {
-        Laurent::from_terms(&r.jones.iter().map(|&(e, c)| (e / 2, c)).collect::<Vec<_>>())
-            .to_string()
-    } else {
-        format!("{:?} (t^(e/2), c)", r.jones)
-    }
+/// A coefficient as a JSON number (they fit in i64 for any knot the table can name; a larger
+/// one is written as a string rather than rounded).
+fn coefficient(c: i128) -> serde_json::Value {
+    i64::try_from(c).map_or_else(
+        |_| serde_json::json!(c.to_string()),
+        |c| serde_json::json!(c),
+    )
 }
 
 fn json_line(chain: usize, n: usize, r: &KnotReport) -> String {
@@ -192,8 +180,8 @@ fn json_line(chain: usize, n: usize, r: &KnotReport) -> String {
         "knot": r.knot,
         "candidates": r.candidates,
         "chirality": r.chirality,
-        "alexander": r.alexander,
-        "jones": r.jones.iter().map(|&(e, c)| serde_json::json!([jones_exponent(e), c])).collect::<Vec<_>>(),
+        "alexander": r.alexander.coeffs().iter().map(|&c| coefficient(c)).collect::<Vec<_>>(),
+        "jones": r.jones.terms().map(|(e, &c)| serde_json::json!([e, coefficient(c)])).collect::<Vec<_>>(),
         "signature": r.signature,
         "start": start,
         "end": end,
@@ -212,9 +200,13 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
     let mut s = format!(
         "chain {chain} ({n} points): {}\n  candidates: {}\n  chirality: {chir}\n  alexander: {}\n  jones: {}\n  signature: {}\n",
         r.knot,
-        if r.candidates.is_empty() { "none in the table (more than 12 crossings?)".into() } else { r.candidates.join(", ") },
-        Laurent::new(0, r.alexander.clone()),
-        jones_text(r),
+        if r.candidates.is_empty() {
+            "none in the table nor a product of its primes".into()
+        } else {
+            r.candidates.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ")
+        },
+        r.alexander,
+        r.jones,
         r.signature,
     );
     if let Some(p) = &r.portion {
@@ -229,14 +221,7 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
 /// Runs the command writing results to `out` and errors to `err`; returns the exit status
 /// (0 when every chain was analysed, 1 when some chain failed, 2 for bad arguments).
 pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
-    let Some(closure) = closure_from_name(&args.closure) else {
-        let _ = writeln!(
-            err,
-            "runner knots: --closure `{}` is unknown; use minimally-interfering, direct, outside or stochastic",
-            args.closure
-        );
-        return 2;
-    };
+    let closure = args.closure;
     let text = match std::fs::read_to_string(&args.file) {
         Ok(t) => t,
         Err(e) => {
@@ -308,7 +293,7 @@ mod tests {
             ring: extra.contains(&"ring"),
             open: false,
             locate: extra.contains(&"locate"),
-            closure: "minimally-interfering".into(),
+            closure: Closure::MinimallyInterfering,
             json: extra.contains(&"json"),
         }
     }
@@ -406,13 +391,29 @@ mod tests {
             "{out}"
         );
         assert!(out.contains("knotted portion: points"), "{out}");
-        let mut bad = args(path, &[]);
-        bad.closure = "nearest".into();
-        let mut err = Vec::new();
-        assert_eq!(run_to(&bad, &mut Vec::new(), &mut err), 2);
-        assert!(String::from_utf8(err)
+    }
+
+    #[test]
+    fn closure_names_are_the_manifest_spelling() {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Cli {
+            #[command(flatten)]
+            knots: KnotsArgs,
+        }
+        for c in Closure::ALL {
+            let cli = Cli::try_parse_from(["knots", "f.txt", "--closure", c.name()]).unwrap();
+            assert_eq!(cli.knots.closure, c);
+            // The manifest (serde) spelling is the same.
+            assert_eq!(serde_json::to_value(c).unwrap(), c.name());
+        }
+        let cli = Cli::try_parse_from(["knots", "f.txt"]).unwrap();
+        assert_eq!(cli.knots.closure, Closure::MinimallyInterfering);
+        let err = Cli::try_parse_from(["knots", "f.txt", "--closure", "minimally-interfering"])
+            .err()
             .unwrap()
-            .contains("--closure `nearest` is unknown"));
+            .to_string();
+        assert!(err.contains("minimally_interfering"), "{err}");
     }
 
     #[test]

@@ -486,10 +486,6 @@ fn display(p: &Path) -> String {
 /// Unknotting number of a prime knot name as the analyser prints it (`3_1`, `+5_2`, `-7_4`),
 /// from the KnotInfo table; `None` for composites and for knots whose number is only bounded.
 fn unknotting_number(name: &str) -> Option<u32> {
-    let base = name.trim_start_matches(['+', '-']);
-    engine::knot::table::table()
-        .get(base)?
-        .unknotting
-        .parse()
-        .ok()
+    let t = engine::knot::table::table();
+    t.unknotting(&name.parse().ok()?)?.exact()
 }

@@ -4,14 +4,15 @@
 //! see README "Cache format".
 
 use engine::fiber::Diagnostics;
-use engine::stats::KnotSeries;
+use engine::stats::{KnotSeries, SampleKnot};
 use serde::{Deserialize, Serialize};
 
 /// A conformation kept for figures (3D views): positions and its knotted portion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     pub time: f64,
-    pub knot: String,
+    /// Stored as the knot's name (`?` when the analysis failed).
+    pub knot: SampleKnot,
     pub start: i64,
     pub end: i64,
     pub positions: Vec<[f64; 3]>,

@@ -75,7 +75,7 @@ pub fn render_report(
 }
 
 /// [`render_report`] with unknotting numbers from `unknotting` (the knot table's lookup, e.g.
-/// `|name| engine::knot::table::table().get(name)?.unknotting.parse().ok()`).
+/// `|name| table.unknotting(&name.parse().ok()?)?.exact()` with `table` the engine's knot table).
 pub fn render_report_with(
     input: &ReportInput,
     template_dir: &Path,

@@ -65,14 +65,14 @@ fn a_tied_fiber_stays_a_trefoil_and_the_series_says_so() {
     sim.run_sampled(2.0, &mut |s| {
         let report = analyzer.analyze_open(s.positions).expect("finite chain");
         let portion = report.portion.as_ref().map(|p| (p.start, p.end, p.length));
-        series.push(s.time, report.knot.trim_start_matches(['+', '-']), portion);
+        series.push(s.time, &report.knot.unsigned(), portion);
         true
     })
     .expect("the relaxation of a loose knot is stable");
     assert_eq!(series.len(), 9, "samples at t = 0, 0.25, …, 2");
     for i in 0..series.len() {
         assert_eq!(
-            series.knot_name(i),
+            series.knot_at(i).to_string(),
             "3_1",
             "sample {i} at t = {}",
             series.time[i]

@@ -6,7 +6,7 @@
 //! overflow-checked i128 arithmetic.
 
 use super::diagram::Diagram;
-use super::poly::Laurent;
+use super::poly::Poly;
 
 /// Rows of the Alexander matrix: one per crossing, one column per arc; entry `[c0, c1]` is
 /// `c0 + c1 t`. Fox derivatives of the Wirtinger relation at the crossing.
@@ -41,102 +41,39 @@ pub(crate) fn alexander_matrix(d: &Diagram) -> Vec<Vec<[i64; 2]>> {
     m
 }
 
-type P = Vec<i128>;
-
-fn trim(mut p: P) -> P {
-    while p.last() == Some(&0) {
-        p.pop();
-    }
-    p
-}
-
-fn mul(a: &P, b: &P) -> Option<P> {
-    if a.is_empty() || b.is_empty() {
-        return Some(Vec::new());
-    }
-    let mut c = vec![0i128; a.len() + b.len() - 1];
-    for (i, &x) in a.iter().enumerate() {
-        if x == 0 {
-            continue;
-        }
-        for (j, &y) in b.iter().enumerate() {
-            c[i + j] = c[i + j].checked_add(x.checked_mul(y)?)?;
-        }
-    }
-    Some(trim(c))
-}
-
-fn sub(a: &P, b: &P) -> Option<P> {
-    let mut c = vec![0i128; a.len().max(b.len())];
-    for (k, v) in c.iter_mut().enumerate() {
-        *v = a
-            .get(k)
-            .copied()
-            .unwrap_or(0)
-            .checked_sub(b.get(k).copied().unwrap_or(0))?;
-    }
-    Some(trim(c))
-}
-
-fn div_exact(a: &P, b: &P) -> Option<P> {
-    if a.is_empty() {
-        return Some(Vec::new());
-    }
-    let mut rem = a.clone();
-    let dl = b.len();
-    if dl == 0 || rem.len() < dl {
-        return None;
-    }
-    let lead = b[dl - 1];
-    let qlen = rem.len() - dl + 1;
-    let mut q = vec![0i128; qlen];
-    for k in (0..qlen).rev() {
-        let top = rem[k + dl - 1];
-        if top % lead != 0 {
-            return None;
-        }
-        let f = top / lead;
-        q[k] = f;
-        for (j, &d) in b.iter().enumerate() {
-            rem[k + j] = rem[k + j].checked_sub(f.checked_mul(d)?)?;
-        }
-    }
-    if rem.iter().any(|&c| c != 0) {
-        return None;
-    }
-    Some(trim(q))
-}
-
 /// Determinant over Z[t] by Bareiss elimination; `None` on i128 overflow.
-fn det_poly(mut m: Vec<Vec<P>>) -> Option<P> {
+fn det_poly(mut m: Vec<Vec<Poly>>) -> Option<Poly> {
     let n = m.len();
     if n == 0 {
-        return Some(vec![1]);
+        return Some(Poly::one());
     }
-    let mut prev: P = vec![1];
+    let mut prev = Poly::one();
     let mut negate = false;
     for k in 0..n - 1 {
-        if m[k][k].is_empty() {
-            let Some(r) = (k + 1..n).find(|&r| !m[r][k].is_empty()) else {
-                return Some(Vec::new());
+        if m[k][k].is_zero() {
+            let Some(r) = (k + 1..n).find(|&r| !m[r][k].is_zero()) else {
+                return Some(Poly::zero());
             };
             m.swap(k, r);
             negate = !negate;
         }
         for i in k + 1..n {
             for j in k + 1..n {
-                let num = sub(&mul(&m[i][j], &m[k][k])?, &mul(&m[i][k], &m[k][j])?)?;
-                m[i][j] = div_exact(&num, &prev)?;
+                let num = m[i][j]
+                    .checked_mul(&m[k][k])?
+                    .checked_sub(&m[i][k].checked_mul(&m[k][j])?)?;
+                m[i][j] = num.div_exact(&prev)?;
             }
-            m[i][k] = Vec::new();
+            m[i][k] = Poly::zero();
         }
         prev = m[k][k].clone();
     }
-    let mut d = m[n - 1][n - 1].clone();
+    let d = m[n - 1][n - 1].clone();
     if negate {
-        d.iter_mut().for_each(|c| *c = -*c);
+        d.checked_neg()
+    } else {
+        Some(d)
     }
-    Some(d)
 }
 
 /// Integer determinant by Bareiss elimination; `None` on overflow.
@@ -323,6 +260,11 @@ fn det_poly_mod(m: &[Vec<[i64; 2]>], p: u64) -> Vec<u64> {
     interpolate_mod(&ys, p)
 }
 
+/// `e[0] + e[1] t`.
+fn linear(e: &[i64; 2]) -> Poly {
+    Poly::new(0, vec![e[0] as i128, e[1] as i128])
+}
+
 fn symmetric(x: u128, modulus: u128) -> i128 {
     if x > modulus / 2 {
         -((modulus - x) as i128)
@@ -336,11 +278,10 @@ fn modular_det_poly(m: &[Vec<[i64; 2]>]) -> Vec<i128> {
     let c61 = det_poly_mod(m, P61);
     // Hadamard: |coefficients| <= 4^n; one prime is enough while 2·4^n < P61.
     if 2 * m.len() + 1 < 61 {
-        return trim(
-            c61.iter()
-                .map(|&x| symmetric(x as u128, P61 as u128))
-                .collect(),
-        );
+        return c61
+            .iter()
+            .map(|&x| symmetric(x as u128, P61 as u128))
+            .collect();
     }
     let c31 = det_poly_mod(m, P31);
     let inv = invmod(P61 % P31, P31);
@@ -352,50 +293,39 @@ fn modular_det_poly(m: &[Vec<[i64; 2]>]) -> Vec<i128> {
         .map(|(&a, &b)| a as u128 + P61 as u128 * mulmod(submod(b, a % P31, P31), inv, P31) as u128)
         .collect();
     if 2 * m.len() + 1 < 91 {
-        return trim(two.iter().map(|&x| symmetric(x, m2)).collect());
+        return two.iter().map(|&x| symmetric(x, m2)).collect();
     }
     let cq = det_poly_mod(m, Q31);
     let inv2 = invmod((m2 % Q31 as u128) as u64, Q31);
     let m3 = m2 * Q31 as u128;
-    trim(
-        two.iter()
-            .zip(&cq)
-            .map(|(&x, &c)| {
-                let j = mulmod(submod(c, (x % Q31 as u128) as u64, Q31), inv2, Q31);
-                symmetric(x + m2 * j as u128, m3)
-            })
-            .collect(),
-    )
+    two.iter()
+        .zip(&cq)
+        .map(|(&x, &c)| {
+            let j = mulmod(submod(c, (x % Q31 as u128) as u64, Q31), inv2, Q31);
+            symmetric(x + m2 * j as u128, m3)
+        })
+        .collect()
 }
 
 /// Alexander polynomial in normal form (lowest degree 0, lowest coefficient positive);
 /// `None` if intermediate coefficients overflow i128.
-pub(crate) fn alexander(d: &Diagram) -> Option<Laurent> {
+pub(crate) fn alexander(d: &Diagram) -> Option<Poly> {
     let m = alexander_matrix(d);
     let n = m.len();
     if n <= 1 {
-        return Some(Laurent::one());
+        return Some(Poly::one());
     }
     if n <= MODULAR_MAX_CROSSINGS {
         let minor: Vec<Vec<[i64; 2]>> =
             m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
-        let det = modular_det_poly(&minor);
-        let coeffs: Option<Vec<i64>> = det.iter().map(|&c| i64::try_from(c).ok()).collect();
-        let p = Laurent::new(0, coeffs?);
+        let p = Poly::new(0, modular_det_poly(&minor));
         return (!p.is_zero()).then(|| p.alexander_normal());
     }
-    let minor: Vec<Vec<P>> = m[..n - 1]
+    let minor: Vec<Vec<Poly>> = m[..n - 1]
         .iter()
-        .map(|row| {
-            row[..n - 1]
-                .iter()
-                .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
-                .collect()
-        })
+        .map(|row| row[..n - 1].iter().map(linear).collect())
         .collect();
-    let det = det_poly(minor)?;
-    let coeffs: Option<Vec<i64>> = det.iter().map(|&c| i64::try_from(c).ok()).collect();
-    let p = Laurent::new(0, coeffs?);
+    let p = det_poly(minor)?;
     if p.is_zero() {
         return None;
     }
@@ -421,15 +351,8 @@ mod tests {
                     .collect()
             })
             .collect();
-        let poly: Vec<Vec<P>> = m
-            .iter()
-            .map(|r| {
-                r.iter()
-                    .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
-                    .collect()
-            })
-            .collect();
-        assert_eq!(Some(modular_det_poly(&m)), det_poly(poly));
+        let poly: Vec<Vec<Poly>> = m.iter().map(|r| r.iter().map(linear).collect()).collect();
+        assert_eq!(Some(Poly::new(0, modular_det_poly(&m))), det_poly(poly));
         // Large enough to need both primes: the Bareiss route must agree.
         // Alexander-matrix-shaped minors: under-arcs x → x+1, over-arc 7x+3 (mod size), mixed
         // signs; last row and column dropped. Sizes that need two and three primes.
@@ -453,17 +376,10 @@ mod tests {
                 .iter()
                 .map(|r| r[..size - 1].to_vec())
                 .collect();
-            let poly: Vec<Vec<P>> = big
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|e| trim(vec![e[0] as i128, e[1] as i128]))
-                        .collect()
-                })
-                .collect();
+            let poly: Vec<Vec<Poly>> = big.iter().map(|r| r.iter().map(linear).collect()).collect();
             let exact = det_poly(poly).expect("no overflow at this size");
-            assert!(exact.len() > size / 2, "a non-trivial determinant");
-            assert_eq!(modular_det_poly(&big), exact, "size {size}");
+            assert!(exact.coeffs().len() > size / 2, "a non-trivial determinant");
+            assert_eq!(Poly::new(0, modular_det_poly(&big)), exact, "size {size}");
         }
     }
 }

@@ -8,82 +8,75 @@
 //! the worst case, hence a work budget; it only runs when the other invariants tie.
 
 use super::diagram::Diagram;
+use super::poly::{Poly, Poly2};
 use std::collections::BTreeMap;
 
-/// Sparse polynomial in v and z: (v exponent, z exponent) → coefficient.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Homfly(pub BTreeMap<(i32, i32), i64>);
+/// HOMFLY-PT polynomial in KnotInfo's convention: a polynomial in v whose coefficients are
+/// polynomials in z.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Homfly(pub Poly2);
 
-type Poly = BTreeMap<(i32, i32), i128>;
-
-fn add_term(p: &mut Poly, key: (i32, i32), c: i128) {
-    let e = p.entry(key).or_insert(0);
-    *e += c;
-    if *e == 0 {
-        p.remove(&key);
-    }
-}
-
-fn mul(a: &Poly, b: &Poly) -> Option<Poly> {
-    let mut out = Poly::new();
-    for (&(va, za), &ca) in a {
-        for (&(vb, zb), &cb) in b {
-            add_term(&mut out, (va + vb, za + zb), ca.checked_mul(cb)?);
-        }
+/// `c · v^dv z^dz · p`; `None` on overflow.
+fn scaled(p: &Poly2, dv: i32, dz: i32, c: i128) -> Option<Poly2> {
+    let mut out = Poly2::zero();
+    for (v, zp) in p.terms() {
+        let term = zp.shifted(dz).checked_scale(&c)?;
+        out.checked_add_shifted(&Poly2::monomial(0, term), v + dv)?;
     }
     Some(out)
 }
 
-fn scaled(p: &Poly, dv: i32, dz: i32, c: i128) -> Poly {
-    p.iter()
-        .map(|(&(v, z), &x)| ((v + dv, z + dz), x * c))
-        .collect()
-}
-
-fn sum(a: Poly, b: Poly) -> Poly {
-    let mut out = a;
-    for (k, c) in b {
-        add_term(&mut out, k, c);
-    }
-    out
-}
-
 impl Homfly {
+    /// The unknot's polynomial, 1.
+    pub fn one() -> Self {
+        Self(Poly2::one())
+    }
     /// Mirror image: v → −1/v.
     pub fn mirror(&self) -> Self {
-        Self(
-            self.0
-                .iter()
-                .map(|(&(v, z), &c)| ((-v, z), if v.rem_euclid(2) == 0 { c } else { -c }))
-                .collect(),
-        )
+        let flipped = self.0.map_coeffs(|v, zp| {
+            if v.rem_euclid(2) == 0 {
+                zp.clone()
+            } else {
+                -zp
+            }
+        });
+        Self(flipped.mirror())
     }
-    pub fn mul(&self, o: &Self) -> Self {
-        let a: Poly = self.0.iter().map(|(&k, &c)| (k, c as i128)).collect();
-        let b: Poly = o.0.iter().map(|(&k, &c)| (k, c as i128)).collect();
-        let p = mul(&a, &b).expect("table products are small");
-        Self(p.into_iter().map(|(k, c)| (k, c as i64)).collect())
+    /// Non-zero terms as (v exponent, z exponent, coefficient), v then z ascending.
+    pub fn terms(&self) -> Vec<(i32, i32, i128)> {
+        self.0
+            .terms()
+            .flat_map(|(v, zp)| zp.terms().map(move |(z, &c)| (v, z, c)))
+            .collect()
     }
     /// Parses KnotInfo's vector `[kmin,kmax,[jmin,jmax,c...],...]` (powers z^(2k), v^(2j)).
     pub fn from_knotinfo_vector(text: &str) -> Option<Self> {
         let inner = text.strip_prefix('[')?.strip_suffix(']')?;
         let (head, rest) = inner.split_once(",[")?;
         let kmin: i32 = head.split(',').next()?.parse().ok()?;
-        let mut map = BTreeMap::new();
+        let mut p = Poly2::zero();
         for (k, block) in format!("[{rest}").split("],").enumerate() {
-            let nums: Vec<i64> = block
+            let nums: Vec<i128> = block
                 .trim_matches(|c| c == '[' || c == ']')
                 .split(',')
                 .map(|x| x.parse().ok())
                 .collect::<Option<_>>()?;
-            let jmin = nums[0] as i32;
-            for (j, &c) in nums[2..].iter().enumerate() {
-                if c != 0 {
-                    map.insert((2 * (jmin + j as i32), 2 * (kmin + k as i32)), c);
-                }
+            let jmin = i32::try_from(*nums.first()?).ok()?;
+            let z = 2 * (kmin + k as i32);
+            for (j, &c) in nums.get(2..)?.iter().enumerate() {
+                let term = Poly2::monomial(0, Poly::monomial(z, c));
+                p.checked_add_shifted(&term, 2 * (jmin + j as i32))?;
             }
         }
-        Some(Self(map))
+        Some(Self(p))
+    }
+}
+
+impl std::ops::Mul for &Homfly {
+    type Output = Homfly;
+    /// HOMFLY-PT of the connected sum.
+    fn mul(self, o: &Homfly) -> Homfly {
+        Homfly(&self.0 * &o.0)
     }
 }
 
@@ -129,18 +122,20 @@ fn remove_kinks(xs: &mut Vec<Crossing>) -> i32 {
     vanished
 }
 
-fn unlink(components: i32) -> Poly {
+fn unlink(components: i32) -> Option<Poly2> {
     // ((v^-1 - v)/z)^(c-1)
-    let mut p = Poly::new();
-    p.insert((0, 0), 1);
-    let mu: Poly = [((-1, -1), 1i128), ((1, -1), -1)].into_iter().collect();
+    let mu = Poly2::new(
+        -1,
+        vec![Poly::monomial(-1, 1), Poly::zero(), Poly::monomial(-1, -1)],
+    );
+    let mut p = Poly2::one();
     for _ in 1..components {
-        p = mul(&p, &mu).unwrap();
+        p = p.checked_mul(&mu)?;
     }
-    p
+    Some(p)
 }
 
-fn homfly_rec(mut xs: Vec<Crossing>, free_loops: i32, budget: &mut Budget) -> Option<Poly> {
+fn homfly_rec(mut xs: Vec<Crossing>, free_loops: i32, budget: &mut Budget) -> Option<Poly2> {
     if budget.0 == 0 {
         return None;
     }
@@ -179,7 +174,7 @@ fn homfly_rec(mut xs: Vec<Crossing>, free_loops: i32, budget: &mut Budget) -> Op
         }
     }
     let Some(k) = bad else {
-        return Some(unlink(components + free_loops));
+        return unlink(components + free_loops);
     };
     let x = xs[k].clone();
     let mut switched = xs.clone();
@@ -210,14 +205,11 @@ fn homfly_rec(mut xs: Vec<Crossing>, free_loops: i32, budget: &mut Budget) -> Op
     }
     let p_switched = homfly_rec(switched, free_loops, budget)?;
     let p_smoothed = homfly_rec(smoothed, loops, budget)?;
-    Some(if x.positive {
-        sum(scaled(&p_switched, 2, 0, 1), scaled(&p_smoothed, 1, 1, 1))
+    if x.positive {
+        scaled(&p_switched, 2, 0, 1)?.checked_add(&scaled(&p_smoothed, 1, 1, 1)?)
     } else {
-        sum(
-            scaled(&p_switched, -2, 0, 1),
-            scaled(&p_smoothed, -1, 1, -1),
-        )
-    })
+        scaled(&p_switched, -2, 0, 1)?.checked_add(&scaled(&p_smoothed, -1, 1, -1)?)
+    }
 }
 
 /// HOMFLY-PT polynomial of a knot diagram; `None` beyond `budget` recursion steps or on
@@ -237,12 +229,7 @@ pub(crate) fn homfly(d: &Diagram, budget: usize) -> Option<Homfly> {
         })
         .collect();
     if xs.is_empty() {
-        return Some(Homfly([((0, 0), 1)].into_iter().collect()));
+        return Some(Homfly::one());
     }
-    let p = homfly_rec(xs, 0, &mut Budget(budget))?;
-    let out: Option<BTreeMap<(i32, i32), i64>> = p
-        .into_iter()
-        .map(|(k, c)| i64::try_from(c).ok().map(|c| (k, c)))
-        .collect();
-    Some(Homfly(out?))
+    homfly_rec(xs, 0, &mut Budget(budget)).map(Homfly)
 }

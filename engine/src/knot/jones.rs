@@ -5,83 +5,17 @@
 //! next crossing is the one sharing most edges with the boundary, which keeps the boundary short,
 //! so the cost grows with the number of matchings of the boundary instead of 2^crossings.
 
-use super::poly::Laurent;
+use super::poly::Poly;
 use std::collections::HashMap;
 
-/// Laurent polynomial in A with i128 coefficients (intermediate tangle values can exceed i64
-/// long before the bracket does); arithmetic is overflow-checked.
-#[derive(Clone, Debug, Default)]
-struct Lp {
-    low: i32,
-    c: Vec<i128>,
-}
-
-impl Lp {
-    fn one() -> Self {
-        Self { low: 0, c: vec![1] }
-    }
-    fn mul(&self, o: &Self) -> Option<Self> {
-        if self.c.is_empty() || o.c.is_empty() {
-            return Some(Self::default());
-        }
-        let mut c = vec![0i128; self.c.len() + o.c.len() - 1];
-        for (i, &a) in self.c.iter().enumerate() {
-            if a == 0 {
-                continue;
-            }
-            for (j, &b) in o.c.iter().enumerate() {
-                c[i + j] = c[i + j].checked_add(a.checked_mul(b)?)?;
-            }
-        }
-        Some(Self {
-            low: self.low + o.low,
-            c,
-        })
-    }
-    /// self += other · A^shift.
-    fn add_shifted(&mut self, o: &Self, shift: i32) -> Option<()> {
-        if o.c.is_empty() {
-            return Some(());
-        }
-        let olow = o.low + shift;
-        if self.c.is_empty() {
-            self.low = olow;
-            self.c = o.c.clone();
-            return Some(());
-        }
-        if olow < self.low {
-            let pad = (self.low - olow) as usize;
-            self.c.splice(0..0, std::iter::repeat_n(0, pad));
-            self.low = olow;
-        }
-        let off = (olow - self.low) as usize;
-        if self.c.len() < off + o.c.len() {
-            self.c.resize(off + o.c.len(), 0);
-        }
-        for (k, &v) in o.c.iter().enumerate() {
-            self.c[off + k] = self.c[off + k].checked_add(v)?;
-        }
-        Some(())
-    }
-    fn is_zero(&self) -> bool {
-        self.c.iter().all(|&v| v == 0)
-    }
-    fn to_laurent(&self) -> Option<Laurent> {
-        let c: Option<Vec<i64>> = self.c.iter().map(|&v| i64::try_from(v).ok()).collect();
-        Some(Laurent::new(self.low, c?))
-    }
-}
-
 /// Kauffman bracket `<D>` (in A, normalised so that the circle is 1) of a PD code.
-fn bracket(pd: &[[u32; 4]]) -> Option<Laurent> {
-    let loop_value = Lp {
-        low: -2,
-        c: vec![-1, 0, 0, 0, -1],
-    }; // d = -A^2 - A^-2
-    let mut loop_powers = vec![Lp::one()];
+fn bracket(pd: &[[u32; 4]]) -> Option<Poly> {
+    // d = −A² − A⁻²; intermediate tangle values can exceed i64 long before the bracket does.
+    let loop_value = Poly::new(-2, vec![-1, 0, 0, 0, -1]);
+    let mut loop_powers = vec![Poly::one()];
     let mut boundary: Vec<u32> = Vec::new();
-    let mut states: HashMap<Vec<u8>, Lp> = HashMap::new();
-    states.insert(Vec::new(), Lp::one());
+    let mut states: HashMap<Vec<u8>, Poly> = HashMap::new();
+    states.insert(Vec::new(), Poly::one());
     let mut done = vec![false; pd.len()];
     for _ in 0..pd.len() {
         // Greedy order: most edges shared with the current boundary.
@@ -119,7 +53,7 @@ fn bracket(pd: &[[u32; 4]]) -> Option<Laurent> {
         }
         // A-smoothing joins (a,b),(c,d); the A^-1 smoothing joins (a,d),(b,c).
         let smoothings: [([usize; 4], i32); 2] = [([1, 0, 3, 2], 1), ([3, 2, 1, 0], -1)];
-        let mut new_states: HashMap<Vec<u8>, Lp> = HashMap::with_capacity(states.len() * 2);
+        let mut new_states: HashMap<Vec<u8>, Poly> = HashMap::with_capacity(states.len() * 2);
         let mut link = vec![0usize; nb + 4];
         let mut seen = vec![false; nb + 4];
         for (key, poly) in &states {
@@ -165,36 +99,35 @@ fn bracket(pd: &[[u32; 4]]) -> Option<Laurent> {
                     }
                 }
                 while loop_powers.len() <= loops {
-                    let p = loop_powers.last().unwrap().mul(&loop_value)?;
+                    let p = loop_powers.last().unwrap().checked_mul(&loop_value)?;
                     loop_powers.push(p);
                 }
-                let term = poly.mul(&loop_powers[loops])?;
+                let term = poly.checked_mul(&loop_powers[loops])?;
                 new_states
                     .entry(new_key)
                     .or_default()
-                    .add_shifted(&term, *a_exp)?;
+                    .checked_add_shifted(&term, *a_exp)?;
             }
         }
         new_states.retain(|_, p| !p.is_zero());
         states = new_states;
         boundary = new_boundary.iter().map(|&(l, _)| l).collect();
     }
-    let total = states
-        .remove(&Vec::new())
-        .unwrap_or_default()
-        .to_laurent()?;
+    let total = states.remove(&Vec::new()).unwrap_or_default();
     // Every state of the closed diagram counted all its loops: divide one d back out.
-    total.div_exact(&Laurent::new(-2, vec![-1, 0, 0, 0, -1]))
+    total.div_exact(&loop_value)
 }
 
 /// Jones polynomial in t from a PD code and the diagram's writhe: V = (−A³)^(−w) <D>, t = A^(−4).
-pub(crate) fn jones(pd: &[[u32; 4]], writhe: i32) -> Option<Laurent> {
+pub(crate) fn jones(pd: &[[u32; 4]], writhe: i32) -> Option<Poly> {
     if pd.is_empty() {
-        return Some(Laurent::one());
+        return Some(Poly::one());
     }
-    let b = bracket(pd)?;
-    let sign = if writhe.rem_euclid(2) == 0 { 1 } else { -1 };
-    let mut v = Laurent::zero();
-    v.add_scaled(&b, -3 * writhe, sign);
+    let b = bracket(pd)?.shifted(-3 * writhe);
+    let v = if writhe.rem_euclid(2) == 0 {
+        b
+    } else {
+        b.checked_neg()?
+    };
     v.rescale_exponents(-1, 4)
 }

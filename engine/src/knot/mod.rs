@@ -19,18 +19,21 @@ pub mod diagram;
 mod geometry;
 pub mod homfly;
 mod jones;
+pub mod name;
 pub mod poly;
 mod signature;
 pub mod table;
 
 use geometry::{close_chain, project, random_rotation, sphere_directions, Point, Reducer};
-use poly::Laurent;
+use poly::Poly;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 pub use braid::{braid_closure, knot_curve, resample_ring};
 pub use diagram::Diagram;
+pub use homfly::Homfly;
+pub use name::{Chirality, Factor, Family, KnotName, KnotNameError, PrimeKnot};
 
 /// How an open chain is closed into a ring.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -51,6 +54,48 @@ pub enum Closure {
     /// directions; the majority knot is reported with its agreement fraction. Localisation then
     /// uses the minimally-interfering closure.
     Stochastic,
+}
+
+impl Closure {
+    /// Every closure, in declaration order.
+    pub const ALL: [Closure; 4] = [
+        Closure::MinimallyInterfering,
+        Closure::Direct,
+        Closure::Outside,
+        Closure::Stochastic,
+    ];
+
+    /// The one spelling of this closure, shared by manifests (serde) and `runner knots
+    /// --closure`: `minimally_interfering`, `direct`, `outside`, `stochastic`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Closure::MinimallyInterfering => "minimally_interfering",
+            Closure::Direct => "direct",
+            Closure::Outside => "outside",
+            Closure::Stochastic => "stochastic",
+        }
+    }
+}
+
+impl std::fmt::Display for Closure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A closure name that is not one of [`Closure::ALL`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown closure `{0}`: use minimally_interfering, direct, outside or stochastic")]
+pub struct ClosureNameError(pub String);
+
+impl std::str::FromStr for Closure {
+    type Err = ClosureNameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Closure::ALL
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| ClosureNameError(s.to_string()))
+    }
 }
 
 /// Closures drawn by [`Closure::Stochastic`].
@@ -82,25 +127,26 @@ pub struct Portion {
 }
 
 /// What identification found for one chain.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct KnotReport {
-    /// Best name: `0_1`, `3_1`, `+5_2`, `+3_1#4_1` …; `unknown` when no table entry matches.
-    pub knot: String,
-    /// All table entries consistent with the invariants, simplest first.
-    pub candidates: Vec<String>,
+    /// Best name: `0_1`, `3_1`, `+5_2`, `+3_1#4_1` …; [`KnotName::Unknown`] when neither a
+    /// table entry nor a product of its primes matches.
+    pub knot: KnotName,
+    /// All names consistent with the invariants, simplest first (ties kept).
+    pub candidates: Vec<KnotName>,
     /// +1 / −1 for a chiral knot whose handedness was determined, 0 for achiral, None if unknown.
     pub chirality: Option<i8>,
-    /// Alexander polynomial coefficients, normalised (lowest degree first).
-    pub alexander: Vec<i64>,
-    /// Jones polynomial as (exponent, coefficient) pairs in t (exponents may be half-integers ×2:
-    /// stored as 2× exponent).
-    pub jones: Vec<(i32, i64)>,
+    /// Alexander polynomial in t, normalised (lowest exponent 0, first coefficient positive).
+    pub alexander: Poly,
+    /// Jones polynomial in t (integer exponents for a knot).
+    pub jones: Poly,
+    /// The shortest knotted portion, when located (open chains with `locate`).
     pub portion: Option<Portion>,
     /// Knot signature (Gordon–Litherland); changes sign under mirroring.
     pub signature: i32,
     /// HOMFLY-PT as (v exponent, z exponent, coefficient), KnotInfo's convention
     /// (v⁻¹P₊ − vP₋ = zP₀); computed only to break ties left by the other invariants.
-    pub homfly: Option<Vec<(i32, i32, i64)>>,
+    pub homfly: Option<Homfly>,
     /// Fraction of the stochastic closures that gave `knot` (`Closure::Stochastic` only).
     pub agreement: Option<f64>,
     /// Crossings of the simplified diagram the invariants were computed from.
@@ -108,8 +154,9 @@ pub struct KnotReport {
 }
 
 impl KnotReport {
+    /// Whether the chain is knotted (an unknown knot is knotted).
     pub fn is_knotted(&self) -> bool {
-        self.knot != "0_1"
+        self.knot.is_knotted()
     }
 }
 
@@ -170,8 +217,8 @@ pub fn arc_length(points: &[[f64; 3]], start: usize, end: usize) -> f64 {
 
 /// Invariants of one ring.
 struct Invariants {
-    alexander: Laurent,
-    jones: Laurent,
+    alexander: Poly,
+    jones: Poly,
     signature: i32,
     crossings: usize,
     /// The simplified diagram, for HOMFLY-PT when the other invariants tie.
@@ -219,7 +266,7 @@ impl KnotAnalyzer {
     /// Majority vote over seeded random far-point closures.
     fn analyze_stochastic(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
         let mut rng = ChaCha8Rng::seed_from_u64(SEED ^ 0x5354_4f43);
-        let mut votes: Vec<(KnotReport, (Laurent, Laurent), usize)> = Vec::new();
+        let mut votes: Vec<(KnotReport, (Poly, Poly), usize)> = Vec::new();
         let mut ring = Vec::new();
         for _ in 0..STOCHASTIC_CLOSURES {
             let u = random_rotation(&mut rng)[2];
@@ -273,8 +320,8 @@ impl KnotAnalyzer {
         let n = d.crossings();
         if n < 3 {
             return Ok(Invariants {
-                alexander: Laurent::one(),
-                jones: Laurent::one(),
+                alexander: Poly::one(),
+                jones: Poly::one(),
                 signature: 0,
                 crossings: n,
                 diagram: Diagram::default(),
@@ -299,7 +346,7 @@ impl KnotAnalyzer {
         blocks: &BlockReduction,
         s: usize,
         e: usize,
-        target: (u64, &Laurent, Option<&Laurent>),
+        target: (u64, &Poly, Option<&Poly>),
     ) -> bool {
         if e < s + 3 {
             return false;
@@ -333,10 +380,10 @@ impl KnotAnalyzer {
     /// then the end with the start fixed, twice. Each bisection keeps a verified knotted bound.
     /// Work is shared between the candidate portions through one block-wise KMT reduction of
     /// the whole chain ([`BlockReduction`]); a candidate is rejected early by its determinant.
-    fn locate(&mut self, chain: &[[f64; 3]], alex: &Laurent, jones: &Laurent) -> Option<Portion> {
-        let trivial_alexander = *alex == Laurent::one();
+    fn locate(&mut self, chain: &[[f64; 3]], alex: &Poly, jones: &Poly) -> Option<Portion> {
+        let trivial_alexander = *alex == Poly::one();
         let target = (
-            alex.eval_minus_one().unsigned_abs(),
+            u64::try_from(alex.eval_minus_one().unsigned_abs()).ok()?,
             alex,
             trivial_alexander.then_some(jones),
         );
@@ -553,32 +600,27 @@ fn identify(inv: &Invariants) -> KnotReport {
     } else {
         None
     };
-    let candidates: Vec<String> = matches.iter().map(|m| t.signed_name(m)).collect();
+    let candidates: Vec<KnotName> = matches.iter().map(|m| t.signed_name(m)).collect();
     let (knot, chirality) = match matches.first() {
         Some(m) => (candidates[0].clone(), m.chirality),
-        None => ("unknown".to_string(), None),
+        None => (KnotName::Unknown, None),
     };
     KnotReport {
         knot,
         candidates,
         chirality,
-        alexander: inv.alexander.coeffs().to_vec(),
-        jones: inv
-            .jones
-            .terms()
-            .into_iter()
-            .map(|(e, c)| (2 * e, c))
-            .collect(),
+        alexander: inv.alexander.clone(),
+        jones: inv.jones.clone(),
         portion: None,
         signature: inv.signature,
         agreement: None,
-        homfly: homfly.map(|h| h.0.into_iter().map(|((v, z), c)| (v, z, c)).collect()),
+        homfly,
         crossings: inv.crossings,
     }
 }
 
 /// Alexander and Jones polynomials of a diagram (exposed for tests and tools).
-pub fn diagram_invariants(d: &Diagram) -> Option<(Laurent, Laurent)> {
+pub fn diagram_invariants(d: &Diagram) -> Option<(Poly, Poly)> {
     Some((alexander::alexander(d)?, jones::jones(&d.pd(), d.writhe())?))
 }
 
@@ -588,12 +630,12 @@ pub fn diagram_signature(d: &Diagram) -> i32 {
 }
 
 /// Alexander polynomial of a diagram (normalised), `None` on overflow.
-pub fn diagram_alexander(d: &Diagram) -> Option<Laurent> {
+pub fn diagram_alexander(d: &Diagram) -> Option<Poly> {
     alexander::alexander(d)
 }
 
 /// Jones polynomial of a diagram (exposed for tests and benches).
-pub fn diagram_jones(d: &Diagram) -> Option<Laurent> {
+pub fn diagram_jones(d: &Diagram) -> Option<Poly> {
     jones::jones(&d.pd(), d.writhe())
 }
 

@@ -3,29 +3,72 @@
 //! composites of two prime factors with at most 12 crossings in all.
 
 use super::homfly::Homfly;
-use super::poly::Laurent;
+use super::name::{Chirality, Factor, KnotName, PrimeKnot};
+use super::poly::Poly;
 use std::collections::HashMap;
+use std::fmt;
 use std::sync::OnceLock;
 
 const DATA: &str = include_str!("../../data/knot_table.txt");
 const MAX_COMPOSITE_CROSSINGS: u32 = 12;
 
+/// KnotInfo's unknotting number: known exactly, or only bounded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Unknotting {
+    /// The unknotting number.
+    Exact(u32),
+    /// Known to lie in `lower..=upper` (KnotInfo's `[1,2]`).
+    Between(u32, u32),
+}
+
+impl Unknotting {
+    /// The number when it is known exactly.
+    pub fn exact(self) -> Option<u32> {
+        match self {
+            Self::Exact(u) => Some(u),
+            Self::Between(..) => None,
+        }
+    }
+    fn parse(field: &str) -> Option<Self> {
+        match field.strip_prefix('[').and_then(|f| f.strip_suffix(']')) {
+            Some(range) => {
+                let (a, b) = range.split_once(',')?;
+                Some(Self::Between(a.parse().ok()?, b.parse().ok()?))
+            }
+            None => Some(Self::Exact(field.parse().ok()?)),
+        }
+    }
+}
+
+impl fmt::Display for Unknotting {
+    /// `2`, or `[1,2]` for a range (KnotInfo's notation).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Exact(u) => write!(f, "{u}"),
+            Self::Between(a, b) => write!(f, "[{a},{b}]"),
+        }
+    }
+}
+
+/// One knot of the table: a prime from KnotInfo, the unknot, or a composite of two primes.
 #[derive(Clone, Debug)]
 pub struct TableEntry {
     /// `3_1`, `10_132`, `12n_25`; composites `3_1#4_1`, `3_1#-3_1` (second factor mirrored).
     pub name: String,
+    /// The prime as a typed name; `None` for the unknot and composites.
+    pub prime: Option<PrimeKnot>,
     /// Crossing number (sum of the factors' for a composite).
     pub crossings: u32,
     /// Not isotopic to its mirror image.
     pub chiral: bool,
-    /// KnotInfo's unknotting number (`2`, `[1,2]` for a range); empty for composites.
-    pub unknotting: String,
+    /// KnotInfo's unknotting number; `None` for composites.
+    pub unknotting: Option<Unknotting>,
     /// KnotInfo's braid word (generator i as ±i); empty for composites and the unknot.
     pub braid: Vec<i32>,
     /// Normalised Alexander polynomial.
-    pub alexander: Laurent,
+    pub alexander: Poly,
     /// Jones polynomial of the table's chirality ("+").
-    pub jones: Laurent,
+    pub jones: Poly,
     /// Signature of the table's chirality (KnotInfo's convention: −2 for the "+" trefoil).
     pub signature: i32,
     /// HOMFLY-PT polynomial of the table's chirality.
@@ -35,6 +78,7 @@ pub struct TableEntry {
 }
 
 impl TableEntry {
+    /// A prime knot (not the unknot, not a composite).
     pub fn is_prime(&self) -> bool {
         self.factors.is_empty() && self.crossings > 0
     }
@@ -43,20 +87,25 @@ impl TableEntry {
 /// One table entry consistent with the computed invariants.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Match {
+    /// Index into [`KnotTable::entries`].
     pub index: usize,
     /// +1: the table's chirality, −1: its mirror, 0: amphichiral, None: Jones cannot tell.
     pub chirality: Option<i8>,
 }
 
+/// The knot table, parsed; see [`table`].
 pub struct KnotTable {
+    /// Unknot first, then the primes in KnotInfo's order, then the two-factor composites by
+    /// crossing number.
     pub entries: Vec<TableEntry>,
-    by_alexander: HashMap<Vec<i64>, Vec<usize>>,
+    by_alexander: HashMap<Vec<i128>, Vec<usize>>,
     by_name: HashMap<String, usize>,
 }
 
-fn parse_poly(field: &str) -> Laurent {
+/// The data file is generated and embedded: a malformed line is a build defect, not user input.
+fn parse_poly(field: &str) -> Poly {
     let (low, coeffs) = field.split_once(':').expect("poly field low:coeffs");
-    Laurent::new(
+    Poly::new(
         low.parse().expect("exponent"),
         coeffs
             .split(',')
@@ -65,18 +114,26 @@ fn parse_poly(field: &str) -> Laurent {
     )
 }
 
+fn prime_of(name: &str) -> PrimeKnot {
+    match name.parse() {
+        Ok(KnotName::Prime(f)) => f.prime,
+        _ => panic!("knot table name {name}"),
+    }
+}
+
 impl KnotTable {
     fn load() -> Self {
         let mut entries = vec![TableEntry {
             name: "0_1".into(),
+            prime: None,
             crossings: 0,
             chiral: false,
-            unknotting: "0".into(),
+            unknotting: Some(Unknotting::Exact(0)),
             braid: Vec::new(),
-            alexander: Laurent::one(),
-            jones: Laurent::one(),
+            alexander: Poly::one(),
+            jones: Poly::one(),
             signature: 0,
-            homfly: Homfly([((0, 0), 1)].into_iter().collect()),
+            homfly: Homfly::one(),
             factors: Vec::new(),
         }];
         for line in DATA
@@ -87,9 +144,10 @@ impl KnotTable {
             assert_eq!(f.len(), 9, "knot table line: {line}");
             entries.push(TableEntry {
                 name: f[0].into(),
+                prime: Some(prime_of(f[0])),
                 crossings: f[1].parse().expect("crossings"),
                 chiral: f[2] == "c",
-                unknotting: f[3].into(),
+                unknotting: Unknotting::parse(f[3]),
                 braid: f[4]
                     .split(',')
                     .map(|g| g.parse().expect("braid generator"))
@@ -127,17 +185,19 @@ impl KnotTable {
                     };
                     composites.push(TableEntry {
                         name: format!("{}#{}{}", a.name, if mirrored { "-" } else { "" }, b.name),
+                        prime: None,
                         crossings: a.crossings + b.crossings,
                         chiral,
-                        unknotting: String::new(),
+                        unknotting: None,
                         braid: Vec::new(),
-                        alexander: a.alexander.mul(&b.alexander).alexander_normal(),
-                        jones: a.jones.mul(&jb),
-                        homfly: a.homfly.mul(&if mirrored {
-                            b.homfly.mirror()
-                        } else {
-                            b.homfly.clone()
-                        }),
+                        alexander: (&a.alexander * &b.alexander).alexander_normal(),
+                        jones: &a.jones * &jb,
+                        homfly: &a.homfly
+                            * &if mirrored {
+                                b.homfly.mirror()
+                            } else {
+                                b.homfly.clone()
+                            },
                         signature: a.signature + if mirrored { -b.signature } else { b.signature },
                         factors: vec![(i, false), (j, mirrored)],
                     });
@@ -146,7 +206,7 @@ impl KnotTable {
         }
         composites.sort_by_key(|e| e.crossings);
         entries.extend(composites);
-        let mut by_alexander: HashMap<Vec<i64>, Vec<usize>> = HashMap::new();
+        let mut by_alexander: HashMap<Vec<i128>, Vec<usize>> = HashMap::new();
         let mut by_name = HashMap::new();
         for (k, e) in entries.iter().enumerate() {
             by_alexander
@@ -162,12 +222,13 @@ impl KnotTable {
         }
     }
 
+    /// The entry of this name as the table writes it (`3_1`, `3_1#-3_1`; no leading sign).
     pub fn get(&self, name: &str) -> Option<&TableEntry> {
         self.by_name.get(name).map(|&k| &self.entries[k])
     }
 
     /// Entries with this (normalised) Alexander polynomial, table order.
-    pub fn with_alexander(&self, alexander: &Laurent) -> &[usize] {
+    pub fn with_alexander(&self, alexander: &Poly) -> &[usize] {
         self.by_alexander
             .get(alexander.coeffs())
             .map(Vec::as_slice)
@@ -176,7 +237,7 @@ impl KnotTable {
 
     /// All entries consistent with the Alexander and Jones polynomials and the signature (each
     /// compared in the table's chirality and in its mirror), simplest (fewest crossings) first.
-    pub fn lookup(&self, alexander: &Laurent, jones: &Laurent, signature: i32) -> Vec<Match> {
+    pub fn lookup(&self, alexander: &Poly, jones: &Poly, signature: i32) -> Vec<Match> {
         let mirror = jones.mirror();
         let mut out: Vec<Match> = self
             .with_alexander(alexander)
@@ -201,30 +262,55 @@ impl KnotTable {
         out
     }
 
+    /// The factor `k` of the table with chirality `sign` (±1 as in [`Match`]; unsigned when
+    /// amphichiral or undetermined).
+    fn factor(&self, k: usize, sign: Option<i8>) -> Factor {
+        let e = &self.entries[k];
+        let chirality = match sign {
+            Some(1) if e.chiral => Chirality::Positive,
+            Some(-1) if e.chiral => Chirality::Negative,
+            _ => Chirality::Unsigned,
+        };
+        Factor {
+            prime: e.prime.expect("factors are primes"),
+            chirality,
+        }
+    }
+
     /// The entry's name with its chirality: `+5_2`, `-3_1#+3_1`… (unsigned when amphichiral or
     /// undetermined).
-    pub fn signed_name(&self, m: &Match) -> String {
+    pub fn signed_name(&self, m: &Match) -> KnotName {
         let e = &self.entries[m.index];
-        let s = match m.chirality {
-            Some(s) if s != 0 && e.chiral => s,
-            _ => return e.name.clone(),
-        };
-        if e.factors.is_empty() {
-            return format!("{}{}", if s > 0 { "+" } else { "-" }, e.name);
+        if e.crossings == 0 {
+            return KnotName::Unknot;
         }
-        e.factors
-            .iter()
-            .map(|&(k, mirrored)| {
-                let f = &self.entries[k];
-                let fs = if mirrored { -s } else { s };
-                if f.chiral {
-                    format!("{}{}", if fs > 0 { "+" } else { "-" }, f.name)
-                } else {
-                    f.name.clone()
-                }
-            })
-            .collect::<Vec<_>>()
-            .join("#")
+        let s = m.chirality.filter(|&s| s != 0 && e.chiral);
+        if e.factors.is_empty() {
+            return KnotName::Prime(self.factor(m.index, s));
+        }
+        // Without an overall handedness the factors keep the table's relative signs
+        // (`3_1#-3_1`, the square knot; `3_1#-5_2` of unknown handedness).
+        let sign = |mirrored: bool| match (s, mirrored) {
+            (Some(s), false) => Some(s),
+            (Some(s), true) => Some(-s),
+            (None, true) => Some(-1),
+            (None, false) => None,
+        };
+        KnotName::Composite(
+            e.factors
+                .iter()
+                .map(|&(k, mirrored)| self.factor(k, sign(mirrored)))
+                .collect(),
+        )
+    }
+
+    /// Unknotting number of a prime (any chirality); `None` for other names.
+    pub fn unknotting(&self, name: &KnotName) -> Option<Unknotting> {
+        match name {
+            KnotName::Unknot => Some(Unknotting::Exact(0)),
+            KnotName::Prime(f) => self.get(&f.prime.to_string())?.unknotting,
+            _ => None,
+        }
     }
 }
 

@@ -4,85 +4,12 @@
 //! its mirror image count as one type). Composites are counted in their own class, never under
 //! a crossing number.
 
-use super::KnotSeries;
+use super::{KnotSeries, SampleKnot};
+use crate::knot::KnotName;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// One prime factor of a knot name.
-#[derive(Clone, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub struct PrimeKnot {
-    pub crossings: u32,
-    /// `Some('a')` / `Some('n')` for the alternating / non-alternating tables (11 crossings on).
-    pub family: Option<char>,
-    pub index: u32,
-}
-
-impl PrimeKnot {
-    /// Name without chirality, e.g. `5_2`, `11a_45`.
-    pub fn name(&self) -> String {
-        match self.family {
-            Some(f) => format!("{}{}_{}", self.crossings, f, self.index),
-            None => format!("{}_{}", self.crossings, self.index),
-        }
-    }
-}
-
-/// A parsed knot name.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum KnotType {
-    Unknot,
-    Prime(PrimeKnot),
-    Composite(Vec<PrimeKnot>),
-}
-
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("cannot read knot name `{name}`: {reason} (expected e.g. 3_1, -5_2, 11a_45, 3_1#4_1)")]
-pub struct KnotNameError {
-    pub name: String,
-    pub reason: String,
-}
-
-/// Parses a knot name.
-pub fn parse_knot_name(name: &str) -> Result<KnotType, KnotNameError> {
-    let err = |reason: &str| KnotNameError {
-        name: name.to_string(),
-        reason: reason.to_string(),
-    };
-    let parts: Vec<&str> = name.trim().split('#').collect();
-    let mut primes = Vec::with_capacity(parts.len());
-    for part in &parts {
-        let body = part.trim().trim_start_matches(['+', '-']);
-        let (head, index) = body
-            .split_once('_')
-            .ok_or_else(|| err("no `_` between crossings and index"))?;
-        let index: u32 = index.parse().map_err(|_| err("index is not a number"))?;
-        let (digits, family) = match head.chars().last() {
-            Some(c @ ('a' | 'n')) => (&head[..head.len() - 1], Some(c)),
-            _ => (head, None),
-        };
-        let crossings: u32 = digits
-            .parse()
-            .map_err(|_| err("crossing number is not a number"))?;
-        if crossings == 0 {
-            if index != 1 || parts.len() > 1 {
-                return Err(err("0_1 is the only knot with 0 crossings"));
-            }
-            return Ok(KnotType::Unknot);
-        }
-        if index == 0 {
-            return Err(err("indices start at 1"));
-        }
-        primes.push(PrimeKnot {
-            crossings,
-            family,
-            index,
-        });
-    }
-    Ok(match primes.len() {
-        1 => KnotType::Prime(primes.pop().expect("one element")),
-        _ => KnotType::Composite(primes),
-    })
-}
+pub use crate::knot::PrimeKnot;
 
 /// Counts of knotted samples by type at one parameter point.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -104,21 +31,18 @@ impl KnotTypeCounts {
     pub fn from_series(series: &[&KnotSeries]) -> Self {
         let mut out = Self::default();
         for s in series {
-            // Parse each distinct name once.
-            let parsed: Vec<Result<KnotType, KnotNameError>> =
-                s.kinds.iter().map(|k| parse_knot_name(k)).collect();
             for &k in &s.knot {
                 if k == 0 {
                     continue;
                 }
                 out.knotted += 1;
-                match &parsed[k as usize] {
-                    Ok(KnotType::Prime(p)) => {
-                        *out.primes.entry(p.name()).or_default() += 1;
-                        *out.by_crossing.entry(p.crossings).or_default() += 1;
+                match &s.kinds[k as usize] {
+                    SampleKnot::Knot(KnotName::Prime(f)) => {
+                        *out.primes.entry(f.prime.name()).or_default() += 1;
+                        *out.by_crossing.entry(f.prime.crossings).or_default() += 1;
                     }
-                    Ok(KnotType::Composite(_)) => out.composite += 1,
-                    Ok(KnotType::Unknot) | Err(_) => out.unreadable += 1,
+                    SampleKnot::Knot(KnotName::Composite(_)) => out.composite += 1,
+                    _ => out.unreadable += 1,
                 }
             }
         }
@@ -142,10 +66,7 @@ impl KnotTypeCounts {
             .primes
             .iter()
             .map(|(name, &count)| {
-                let p = match parse_knot_name(name) {
-                    Ok(KnotType::Prime(p)) => p,
-                    _ => unreachable!("primes holds prime names only"),
-                };
+                let p = prime_of(name);
                 let total = self.by_crossing[&p.crossings];
                 let (fraction, error) = fraction(count, total);
                 TypeFraction {
@@ -159,7 +80,7 @@ impl KnotTypeCounts {
                 }
             })
             .collect();
-        out.sort_by(|a, b| a.sort_key.cmp(&b.sort_key));
+        out.sort_by_key(|t| t.sort_key);
         out
     }
 
@@ -173,11 +94,9 @@ impl KnotTypeCounts {
         let mut counts: BTreeMap<Option<u32>, usize> = BTreeMap::new();
         let mut total = 0;
         for (name, &count) in &self.primes {
-            if let Ok(KnotType::Prime(p)) = parse_knot_name(name) {
-                if p.crossings <= max_crossings {
-                    *counts.entry(unknotting(name)).or_default() += count;
-                    total += count;
-                }
+            if prime_of(name).crossings <= max_crossings {
+                *counts.entry(unknotting(name)).or_default() += count;
+                total += count;
             }
         }
         counts
@@ -199,6 +118,14 @@ pub struct TypeFraction {
     pub unknotting: Option<u32>,
     #[serde(skip)]
     sort_key: PrimeKnot,
+}
+
+/// `primes` is keyed by names written from [`PrimeKnot`]s, so they parse back.
+fn prime_of(name: &str) -> PrimeKnot {
+    match name.parse() {
+        Ok(KnotName::Prime(f)) => f.prime,
+        _ => unreachable!("primes holds prime names only"),
+    }
 }
 
 fn fraction(count: usize, total: usize) -> (f64, f64) {

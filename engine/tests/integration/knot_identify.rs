@@ -30,13 +30,13 @@ fn check_knot(a: &mut KnotAnalyzer, name: &str, seed: u64) {
             _ => name.to_string(),
         };
         assert!(
-            r.candidates.contains(&want),
+            r.candidates.iter().any(|c| *c == *want),
             "{want}: got {} with candidates {:?}",
             r.knot,
             r.candidates
         );
         if r.candidates.len() == 1 {
-            assert_eq!(r.knot, want);
+            assert_eq!(r.knot, want.as_str());
             let chirality = match (e.chiral, visible) {
                 (false, _) => Some(0),
                 (true, false) => None,
@@ -119,8 +119,7 @@ fn torus_knot_5_1_and_10_132_are_told_apart() {
     let b = identify_braid(&table().get("10_132").unwrap().braid, 7);
     // Same Alexander polynomial and, up to mirror, the same Jones polynomial...
     assert_eq!(a.alexander, b.alexander);
-    let mirrored: Vec<(i32, i64)> = b.jones.iter().rev().map(|&(e, c)| (-e, c)).collect();
-    assert_eq!(a.jones, mirrored);
+    assert_eq!(a.jones, b.jones.mirror());
     // ...but signatures −4 and 0.
     assert_eq!((a.signature, b.signature), (-4, 0));
     assert_eq!(a.candidates, ["+5_1"]);

@@ -93,7 +93,7 @@ fn unknotted_random_walks_and_rings_give_the_unknot() {
                 .analyze_ring(&ring)
                 .unwrap();
             assert_eq!(
-                (r.knot.as_str(), r.alexander.as_slice()),
+                (r.knot.to_string().as_str(), r.alexander.coeffs()),
                 ("0_1", &[1][..]),
                 "ring of {n} points"
             );
@@ -355,7 +355,12 @@ fn a_knot_with_trivial_alexander_polynomial_is_localised_by_jones() {
     let r = analyzer(Closure::MinimallyInterfering, true)
         .analyze_open(&chain)
         .unwrap();
-    assert!(r.candidates.iter().any(|c| c.ends_with("11n_34")), "{r:?}");
+    assert!(
+        r.candidates
+            .iter()
+            .any(|c| c.to_string().ends_with("11n_34")),
+        "{r:?}"
+    );
     let p = r.portion.expect("located");
     assert!(
         p.start + 5 >= k_start && p.end <= k_end + 5,

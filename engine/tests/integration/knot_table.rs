@@ -1,6 +1,7 @@
 //! Facts about the embedded KnotInfo table and how far each invariant separates its knots.
 
-use engine::knot::poly::Laurent;
+use engine::knot::poly::Poly;
+use engine::knot::table::Unknotting;
 use engine::knot::table::{table, TableEntry};
 use std::collections::BTreeMap;
 
@@ -30,7 +31,7 @@ fn ambiguous_groups(
 fn alexander_key(e: &TableEntry, _m: bool) -> String {
     format!("{:?}", e.alexander.coeffs())
 }
-fn jones_of(e: &TableEntry, mirror: bool) -> Laurent {
+fn jones_of(e: &TableEntry, mirror: bool) -> Poly {
     if mirror {
         e.jones.mirror()
     } else {
@@ -38,7 +39,11 @@ fn jones_of(e: &TableEntry, mirror: bool) -> Laurent {
     }
 }
 fn alexander_jones_key(e: &TableEntry, m: bool) -> String {
-    format!("{:?}|{:?}", e.alexander.coeffs(), jones_of(e, m).terms())
+    format!(
+        "{:?}|{:?}",
+        e.alexander.coeffs(),
+        jones_of(e, m).terms().collect::<Vec<_>>()
+    )
 }
 fn alexander_jones_signature_key(e: &TableEntry, m: bool) -> String {
     let s = if m { -e.signature } else { e.signature };
@@ -69,22 +74,25 @@ fn table_holds_every_prime_knot_with_3_to_12_crossings() {
             "{}: knot determinants are odd",
             e.name
         );
-        assert_eq!(
-            e.jones.terms().iter().map(|t| t.1).sum::<i64>(),
-            1,
-            "{}: V(1) = 1",
-            e.name
-        );
-        assert!(
-            !e.braid.is_empty() && !e.unknotting.is_empty(),
-            "{}",
-            e.name
-        );
+        assert_eq!(e.jones.eval_one(), 1, "{}: V(1) = 1", e.name);
+        assert!(!e.braid.is_empty() && e.unknotting.is_some(), "{}", e.name);
     }
     let tref = t.get("3_1").unwrap();
-    assert_eq!(tref.alexander, Laurent::new(0, vec![1, -1, 1]));
-    assert_eq!(tref.jones, Laurent::new(1, vec![1, 0, 1, -1]));
-    assert_eq!((tref.signature, tref.unknotting.as_str()), (-2, "1"));
+    assert_eq!(tref.alexander, Poly::new(0, vec![1, -1, 1]));
+    assert_eq!(tref.jones, Poly::new(1, vec![1, 0, 1, -1]));
+    assert_eq!(
+        (tref.signature, tref.unknotting),
+        (-2, Some(Unknotting::Exact(1)))
+    );
+    let bounded = t
+        .entries
+        .iter()
+        .filter(|e| matches!(e.unknotting, Some(Unknotting::Between(..))));
+    assert_eq!(
+        bounded.count(),
+        247 + 37 + 269 + 13 + 57,
+        "KnotInfo's ranges [a,b]"
+    );
 }
 
 #[test]
@@ -93,8 +101,8 @@ fn composites_multiply_invariants() {
     let tref = t.get("3_1").unwrap();
     let granny = t.get("3_1#3_1").unwrap();
     let square = t.get("3_1#-3_1").unwrap();
-    assert_eq!(granny.jones, tref.jones.mul(&tref.jones));
-    assert_eq!(square.jones, tref.jones.mul(&tref.jones.mirror()));
+    assert_eq!(granny.jones, &tref.jones * &tref.jones);
+    assert_eq!(square.jones, &tref.jones * &tref.jones.mirror());
     assert_eq!(
         square.jones,
         square.jones.mirror(),

@@ -2,7 +2,6 @@
 #![allow(clippy::needless_range_loop)] // parameters are indexed k = 0, 1, 2 in every array
 
 use engine::stats::fit::{fit_once, levenberg_marquardt};
-use engine::stats::knot_types::PrimeKnot;
 use engine::stats::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -27,9 +26,9 @@ fn series_of(indicator: &[bool], dt: f64) -> KnotSeries {
     let mut s = KnotSeries::new();
     for (i, &k) in indicator.iter().enumerate() {
         if k {
-            s.push(i as f64 * dt, "3_1", Some((0, 10, 1.0)));
+            s.push(i as f64 * dt, &"3_1".parse().unwrap(), Some((0, 10, 1.0)));
         } else {
-            s.push(i as f64 * dt, "0_1", None);
+            s.push(i as f64 * dt, &engine::knot::KnotName::Unknot, None);
         }
     }
     s
@@ -299,43 +298,6 @@ fn thin_statistics_are_refused_not_fitted() {
 }
 
 #[test]
-fn knot_names_parse_with_chirality_families_and_composites() {
-    let prime = |c, f, i| {
-        KnotType::Prime(PrimeKnot {
-            crossings: c,
-            family: f,
-            index: i,
-        })
-    };
-    assert_eq!(parse_knot_name("0_1").unwrap(), KnotType::Unknot);
-    assert_eq!(parse_knot_name("3_1").unwrap(), prime(3, None, 1));
-    assert_eq!(parse_knot_name("+5_2").unwrap(), prime(5, None, 2));
-    assert_eq!(parse_knot_name("-7_4").unwrap(), prime(7, None, 4));
-    assert_eq!(parse_knot_name("10_132").unwrap(), prime(10, None, 132));
-    assert_eq!(parse_knot_name("11a_45").unwrap(), prime(11, Some('a'), 45));
-    assert_eq!(parse_knot_name("12n_25").unwrap(), prime(12, Some('n'), 25));
-    assert_eq!(
-        parse_knot_name("3_1#-4_1").unwrap(),
-        KnotType::Composite(vec![
-            PrimeKnot {
-                crossings: 3,
-                family: None,
-                index: 1
-            },
-            PrimeKnot {
-                crossings: 4,
-                family: None,
-                index: 1
-            }
-        ])
-    );
-    for bad in ["", "31", "3_x", "x_1", "0_2", "3_0", "unknown"] {
-        let e = parse_knot_name(bad).unwrap_err();
-        assert!(e.to_string().contains(&format!("`{bad}`")), "{e}");
-    }
-}
-
-#[test]
 fn knot_type_fractions_by_crossing_within_crossing_and_by_unknotting() {
     let mut s = KnotSeries::new();
     // 10 knotted samples: 4× 3_1 (both chiralities), 2× 5_1, 1× 5_2, 2× composite, 1 unreadable.
@@ -345,7 +307,10 @@ fn knot_type_fractions_by_crossing_within_crossing_and_by_unknotting() {
     .iter()
     .enumerate()
     {
-        s.push(i as f64, name, None);
+        match name.parse::<SampleKnot>().unwrap() {
+            SampleKnot::Knot(k) => s.push(i as f64, &k, None),
+            SampleKnot::AnalysisFailed => s.push_failed(i as f64),
+        }
     }
     let c = KnotTypeCounts::from_series(&[&s]);
     assert_eq!(c.knotted, 10);

@@ -77,7 +77,7 @@ fn record(
             let end = start + rng.gen_range(10..n / 2);
             series.push(
                 t,
-                name,
+                &name.parse().unwrap(),
                 Some((
                     start as usize,
                     end as usize,
@@ -85,7 +85,7 @@ fn record(
                 )),
             );
         } else {
-            series.push(t, "0_1", None);
+            series.push(t, &engine::knot::KnotName::Unknot, None);
         }
     }
     let helix: Vec<[f64; 3]> = (0..n)
@@ -116,14 +116,14 @@ fn record(
         snapshots: vec![
             Snapshot {
                 time: 7.0,
-                knot: "3_1".into(),
+                knot: "3_1".parse().unwrap(),
                 start: 10,
                 end: 60,
                 positions: helix.clone(),
             },
             Snapshot {
                 time: 8.0,
-                knot: "0_1".into(),
+                knot: "0_1".parse().unwrap(),
                 start: -1,
                 end: -1,
                 positions: helix,
