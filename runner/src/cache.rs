@@ -249,8 +249,8 @@ mod tests {
     /// A record whose key is that of its settings (realization `r`).
     fn record(r: usize, wall: f64) -> RealizationRecord {
         let mut series = KnotSeries::new();
-        series.push(0.0, "0_1", None);
-        series.push(0.25, "3_1", Some((2, 9, 0.1 + 0.2)));
+        series.push(0.0, &engine::knot::KnotName::Unknot, None);
+        series.push(0.25, &"3_1".parse().unwrap(), Some((2, 9, 0.1 + 0.2)));
         let settings = crate::settings::TaskSettings {
             analysis: Default::default(),
             engine: engine::NUMERICS_VERSION.into(),
