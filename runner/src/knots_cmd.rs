@@ -6,6 +6,7 @@ use clap::Args;
 use engine::knot::{Closure, KnotAnalyzer, KnotError, KnotOptions, KnotReport};
 use std::io::Write;
 use std::path::PathBuf;
+use std::time::Instant;
 
 #[derive(Args, Debug, Clone)]
 pub struct KnotsArgs {
@@ -26,6 +27,9 @@ pub struct KnotsArgs {
     /// One JSON object per chain per line.
     #[arg(long)]
     pub json: bool,
+    /// Print to stderr how long indexing the knot table took and the time per chain.
+    #[arg(long)]
+    pub timing: bool,
 }
 
 /// One chain read from the file: its points and the line each came from, or why it is malformed.
@@ -238,11 +242,15 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
         let _ = writeln!(err, "runner knots: {} holds no chain", args.file.display());
         return 1;
     }
+    let started = Instant::now();
+    let _ = engine::knot::table::table();
+    let table_time = started.elapsed();
     let mut analyzer = KnotAnalyzer::new(KnotOptions {
         closure,
         locate: args.locate && !args.ring,
     });
     let mut failed = 0;
+    let chains_started = Instant::now();
     for c in &chains {
         let result = match &c.error {
             Some(e) => Err(e.clone()),
@@ -273,6 +281,16 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
             }
         }
     }
+    if args.timing {
+        let total = chains_started.elapsed().as_secs_f64() * 1e3;
+        let _ = writeln!(
+            err,
+            "timing: knot table indexed in {:.3} ms; {} chain(s) in {total:.3} ms, {:.3} ms per chain",
+            table_time.as_secs_f64() * 1e3,
+            chains.len(),
+            total / chains.len() as f64
+        );
+    }
     i32::from(failed > 0)
 }
 
@@ -295,6 +313,7 @@ mod tests {
             locate: extra.contains(&"locate"),
             closure: Closure::MinimallyInterfering,
             json: extra.contains(&"json"),
+            timing: extra.contains(&"timing"),
         }
     }
 
@@ -391,6 +410,11 @@ mod tests {
             "{out}"
         );
         assert!(out.contains("knotted portion: points"), "{out}");
+        let mut err = Vec::new();
+        run_to(&args(path, &["timing"]), &mut Vec::new(), &mut err);
+        let err = String::from_utf8(err).unwrap();
+        assert!(err.starts_with("timing: knot table indexed in "), "{err}");
+        assert!(err.contains("1 chain(s) in"), "{err}");
     }
 
     #[test]

@@ -6,15 +6,19 @@ use std::collections::HashMap;
 /// and each crossing's sign (+1 right-handed, −1 left-handed).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Diagram {
+    /// `(crossing, passes over?)` in order along the knot; every crossing appears twice.
     pub seq: Vec<(u32, bool)>,
+    /// Sign of each crossing, indexed by crossing.
     pub sign: Vec<i8>,
 }
 
 impl Diagram {
+    /// Number of crossings.
     pub fn crossings(&self) -> usize {
         self.sign.len()
     }
 
+    /// Sum of the crossing signs.
     pub fn writhe(&self) -> i32 {
         self.sign.iter().map(|&s| s as i32).sum()
     }
@@ -79,6 +83,44 @@ impl Diagram {
             .map(|&(c, o)| (new_id[c as usize], o))
             .collect();
         self.sign = sign;
+    }
+
+    /// The diagram of the closure of a braid word (generator σ_i as `i`, its inverse as `-i`,
+    /// KnotInfo's notation), one crossing per letter: σ_i is a positive crossing where the
+    /// strand at position i passes over the strand at i+1. `None` for an empty word or a
+    /// closure of several components.
+    ///
+    /// ```
+    /// use engine::knot::{diagram_signature, Diagram};
+    /// let trefoil = Diagram::from_braid(&[1, 1, 1]).unwrap();
+    /// assert_eq!((trefoil.crossings(), trefoil.writhe()), (3, 3));
+    /// assert_eq!(diagram_signature(&trefoil), Some(-2)); // KnotInfo's "+" trefoil
+    /// assert!(Diagram::from_braid(&[1, 1]).is_none()); // the Hopf link
+    /// ```
+    pub fn from_braid(word: &[i32]) -> Option<Self> {
+        if word.is_empty() || word.contains(&0) {
+            return None;
+        }
+        let strands = word.iter().map(|g| g.unsigned_abs()).max()? as usize + 1;
+        let mut seq = Vec::with_capacity(2 * word.len());
+        let mut pos = 0usize;
+        for _lap in 0..strands {
+            for (k, &g) in word.iter().enumerate() {
+                let i = g.unsigned_abs() as usize - 1;
+                if pos == i || pos == i + 1 {
+                    // The strand moving from i to i+1 is the over strand of σ_i.
+                    seq.push((k as u32, (pos == i) == (g > 0)));
+                    pos = if pos == i { i + 1 } else { i };
+                }
+            }
+            if pos == 0 {
+                break;
+            }
+        }
+        (pos == 0 && seq.len() == 2 * word.len()).then(|| Self {
+            seq,
+            sign: word.iter().map(|&g| g.signum() as i8).collect(),
+        })
     }
 
     /// For each crossing: `[position where it is passed under, position where passed over]`.

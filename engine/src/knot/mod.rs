@@ -329,7 +329,7 @@ impl KnotAnalyzer {
         }
         let alexander = alexander::alexander(&d).ok_or(KnotError::Overflow(n))?;
         let jones = jones::jones(&d.pd(), d.writhe()).ok_or(KnotError::Overflow(n))?;
-        let signature = signature::signature(&d);
+        let signature = signature::signature(&d).ok_or(KnotError::Overflow(n))?;
         Ok(Invariants {
             alexander,
             jones,
@@ -552,7 +552,7 @@ fn refine_with_homfly(d: &Diagram, matches: &mut Vec<table::Match>) -> Option<ho
     let expected: Vec<homfly::Homfly> = matches
         .iter()
         .flat_map(|m| {
-            let e = &t.entries[m.index];
+            let e = t.entry(m.index);
             match m.chirality {
                 Some(-1) => vec![e.homfly.mirror()],
                 None => vec![e.homfly.clone(), e.homfly.mirror()],
@@ -567,7 +567,7 @@ fn refine_with_homfly(d: &Diagram, matches: &mut Vec<table::Match>) -> Option<ho
     let refined: Vec<table::Match> = matches
         .iter()
         .filter_map(|m| {
-            let e = &t.entries[m.index];
+            let e = t.entry(m.index);
             let plus = e.homfly == h;
             let minus = e.homfly.mirror() == h;
             let chirality = match (m.chirality, plus, minus) {
@@ -591,6 +591,42 @@ fn refine_with_homfly(d: &Diagram, matches: &mut Vec<table::Match>) -> Option<ho
     Some(h)
 }
 
+/// Largest total crossing number of the connected sums found by factorising the invariants.
+pub const MAX_FACTORISED_CROSSINGS: u32 = 16;
+
+/// Chirality of a connected sum as [`KnotReport::chirality`] gives it: 0 when it is its own
+/// mirror image, `None` when a chiral factor's handedness is unknown, otherwise the sign of its
+/// first chiral factor (which is how the table's two-factor composites are signed).
+fn composite_chirality(t: &table::KnotTable, factors: &[Factor]) -> Option<i8> {
+    let chiral = |f: &Factor| t.get(&f.prime.to_string()).is_some_and(|e| e.chiral);
+    if factors
+        .iter()
+        .any(|f| chiral(f) && f.chirality == Chirality::Unsigned)
+    {
+        return None;
+    }
+    let mut sorted = factors.to_vec();
+    let mut mirrored: Vec<Factor> = factors
+        .iter()
+        .map(|f| Factor {
+            prime: f.prime,
+            chirality: f.chirality.mirror(),
+        })
+        .collect();
+    sorted.sort();
+    mirrored.sort();
+    if sorted == mirrored {
+        return Some(0);
+    }
+    factors
+        .iter()
+        .find(|f| chiral(f))
+        .map(|f| match f.chirality {
+            Chirality::Negative => -1,
+            _ => 1,
+        })
+}
+
 fn identify(inv: &Invariants) -> KnotReport {
     let t = table::table();
     let mut matches = t.lookup(&inv.alexander, &inv.jones, inv.signature);
@@ -600,11 +636,30 @@ fn identify(inv: &Invariants) -> KnotReport {
     } else {
         None
     };
-    let candidates: Vec<KnotName> = matches.iter().map(|m| t.signed_name(m)).collect();
-    let (knot, chirality) = match matches.first() {
-        Some(m) => (candidates[0].clone(), m.chirality),
+    // (crossing number, name, chirality), simplest first; ties kept.
+    let mut found: Vec<(u32, KnotName, Option<i8>)> = matches
+        .iter()
+        .map(|m| (t.entry(m.index).crossings, t.signed_name(m), m.chirality))
+        .collect();
+    if inv.crossings >= 9 {
+        // Connected sums the table does not list (three trefoils need 9 crossings).
+        for factors in t.factorise(
+            &inv.alexander,
+            &inv.jones,
+            inv.signature,
+            MAX_FACTORISED_CROSSINGS,
+        ) {
+            let crossings = factors.iter().map(|f| f.prime.crossings).sum();
+            let chirality = composite_chirality(t, &factors);
+            found.push((crossings, KnotName::Composite(factors), chirality));
+        }
+        found.sort_by_key(|f| f.0);
+    }
+    let (knot, chirality) = match found.first() {
+        Some((_, name, chirality)) => (name.clone(), *chirality),
         None => (KnotName::Unknown, None),
     };
+    let candidates: Vec<KnotName> = found.into_iter().map(|f| f.1).collect();
     KnotReport {
         knot,
         candidates,
@@ -624,8 +679,8 @@ pub fn diagram_invariants(d: &Diagram) -> Option<(Poly, Poly)> {
     Some((alexander::alexander(d)?, jones::jones(&d.pd(), d.writhe())?))
 }
 
-/// Signature of the knot of a diagram (Gordon–Litherland).
-pub fn diagram_signature(d: &Diagram) -> i32 {
+/// Signature of the knot of a diagram (Gordon–Litherland, exact); `None` on i128 overflow.
+pub fn diagram_signature(d: &Diagram) -> Option<i32> {
     signature::signature(d)
 }
 

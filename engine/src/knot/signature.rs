@@ -41,27 +41,12 @@ fn faces(pd: &[[u32; 4]]) -> (Vec<[usize; 4]>, usize) {
     (face, count)
 }
 
-/// Number of positive minus number of negative eigenvalues (the Goeritz matrix of a knot is
-/// non-singular, its determinant being ± the knot determinant).
-fn inertia(a: Vec<Vec<f64>>) -> i32 {
-    crate::linalg::symmetric_eigenvalues(a)
-        .into_iter()
-        .map(|e| {
-            if e > 0.0 {
-                1
-            } else if e < 0.0 {
-                -1
-            } else {
-                0
-            }
-        })
-        .sum()
-}
-
-/// Signature of the knot of a diagram (0 for fewer than 3 crossings).
-pub(crate) fn signature(d: &Diagram) -> i32 {
+/// Signature of the knot of a diagram (0 for fewer than 3 crossings), exactly, from the
+/// inertia of the integer Goeritz matrix; `None` if that overflows i128 (see
+/// [`symmetric_signature`](crate::linalg::symmetric_signature)).
+pub(crate) fn signature(d: &Diagram) -> Option<i32> {
     if d.crossings() < 3 {
-        return 0;
+        return Some(0);
     }
     let pd = d.pd();
     let (face, nf) = faces(&pd);
@@ -97,7 +82,7 @@ pub(crate) fn signature(d: &Diagram) -> i32 {
             nw += 1;
         }
     }
-    let mut g = vec![vec![0f64; nw]; nw];
+    let mut g = vec![vec![0i128; nw]; nw];
     let mut mu = 0i32;
     for (x, f) in face.iter().enumerate() {
         // Corners 1 and 3 (slots b–c and d–a) are the regions the A-smoothing joins; the
@@ -110,7 +95,7 @@ pub(crate) fn signature(d: &Diagram) -> i32 {
             (white_index[f[0]], white_index[f[2]])
         };
         if i != j {
-            let e = eta as f64;
+            let e = eta as i128;
             g[i][j] -= e;
             g[j][i] -= e;
             g[i][i] += e;
@@ -122,6 +107,6 @@ pub(crate) fn signature(d: &Diagram) -> i32 {
             mu += eta;
         }
     }
-    let reduced: Vec<Vec<f64>> = g[1..].iter().map(|r| r[1..].to_vec()).collect();
-    inertia(reduced) - mu
+    let reduced: Vec<Vec<i128>> = g[1..].iter().map(|r| r[1..].to_vec()).collect();
+    Some(crate::linalg::symmetric_signature(reduced)? - mu)
 }

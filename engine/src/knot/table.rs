@@ -5,6 +5,7 @@
 use super::homfly::Homfly;
 use super::name::{Chirality, Factor, KnotName, PrimeKnot};
 use super::poly::Poly;
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::fmt;
 use std::sync::OnceLock;
@@ -87,19 +88,88 @@ impl TableEntry {
 /// One table entry consistent with the computed invariants.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Match {
-    /// Index into [`KnotTable::entries`].
+    /// Index of the entry ([`KnotTable::entry`]).
     pub index: usize,
     /// +1: the table's chirality, −1: its mirror, 0: amphichiral, None: Jones cannot tell.
     pub chirality: Option<i8>,
 }
 
-/// The knot table, parsed; see [`table`].
+/// The knot table; see [`table`]. Entries are parsed from the embedded text on first use: the
+/// table itself only indexes the lines by name and Alexander polynomial, which is what keeps
+/// `runner knots` quick to start.
 pub struct KnotTable {
-    /// Unknot first, then the primes in KnotInfo's order, then the two-factor composites by
-    /// crossing number.
-    pub entries: Vec<TableEntry>,
-    by_alexander: HashMap<Vec<i128>, Vec<usize>>,
-    by_name: HashMap<String, usize>,
+    /// Where each entry comes from, in table order: the unknot, the primes in KnotInfo's order,
+    /// then the two-factor composites by crossing number.
+    sources: Vec<Source>,
+    slots: Vec<OnceLock<TableEntry>>,
+    /// Alexander coefficients as the data writes them (`1,-1,1`) → entries.
+    by_alexander: HashMap<Cow<'static, str>, Vec<usize>, Fnv>,
+    by_name: HashMap<Cow<'static, str>, usize, Fnv>,
+}
+
+/// FNV-1a: the keys are short, trusted strings, where SipHash's set-up dominates the index's
+/// build time.
+#[derive(Clone, Copy, Default)]
+struct Fnv;
+
+struct FnvHasher(u64);
+
+impl std::hash::BuildHasher for Fnv {
+    type Hasher = FnvHasher;
+    fn build_hasher(&self) -> FnvHasher {
+        FnvHasher(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl std::hash::Hasher for FnvHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+enum Source {
+    Unknot,
+    /// A line of the data file.
+    Prime(&'static str),
+    /// Entries `i` and `j` (`i ≤ j`), the second mirrored or not.
+    Composite(usize, usize, bool),
+}
+
+/// The comma-separated coefficients of a normalised Alexander polynomial, the index key.
+fn alexander_key(p: &Poly) -> String {
+    let mut key = String::new();
+    for (k, c) in p.coeffs().iter().enumerate() {
+        if k > 0 {
+            key.push(',');
+        }
+        key.push_str(&c.to_string());
+    }
+    key
+}
+
+/// What is left to factorise: the invariants still to be divided out, the crossings the chosen
+/// factors use and the most allowed in all.
+struct Remainder {
+    alexander: Poly,
+    jones: Poly,
+    signature: i32,
+    used: u32,
+    max: u32,
+}
+
+impl Remainder {
+    fn budget(&self) -> u32 {
+        self.max - self.used
+    }
+    /// Whether `factors` primes using `total` crossings are a sum the table does not list.
+    fn is_new(factors: usize, total: u32) -> bool {
+        factors >= 3 || total > MAX_COMPOSITE_CROSSINGS
+    }
 }
 
 /// The data file is generated and embedded: a malformed line is a build defect, not user input.
@@ -122,115 +192,198 @@ fn prime_of(name: &str) -> PrimeKnot {
 }
 
 impl KnotTable {
+    /// Indexes the embedded data: names, crossing numbers and Alexander fields only; the
+    /// composites' Alexander polynomials are products of their factors' (small primes, parsed
+    /// here).
     fn load() -> Self {
-        let mut entries = vec![TableEntry {
-            name: "0_1".into(),
-            prime: None,
-            crossings: 0,
-            chiral: false,
-            unknotting: Some(Unknotting::Exact(0)),
-            braid: Vec::new(),
-            alexander: Poly::one(),
-            jones: Poly::one(),
-            signature: 0,
-            homfly: Homfly::one(),
-            factors: Vec::new(),
-        }];
+        let mut sources = vec![Source::Unknot];
+        let mut crossings = vec![0u32];
+        const CAPACITY: usize = 3400; // 2977 primes, 248 composites, the unknot
+        let mut by_alexander = HashMap::with_capacity_and_hasher(CAPACITY, Fnv);
+        let mut by_name = HashMap::with_capacity_and_hasher(CAPACITY, Fnv);
+        by_alexander
+            .entry(Cow::Borrowed("1"))
+            .or_insert_with(Vec::new)
+            .push(0);
+        by_name.insert(Cow::Borrowed("0_1"), 0);
         for line in DATA
             .lines()
             .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
         {
-            let f: Vec<&str> = line.split(' ').collect();
-            assert_eq!(f.len(), 9, "knot table line: {line}");
-            entries.push(TableEntry {
-                name: f[0].into(),
-                prime: Some(prime_of(f[0])),
-                crossings: f[1].parse().expect("crossings"),
-                chiral: f[2] == "c",
-                unknotting: Unknotting::parse(f[3]),
-                braid: f[4]
-                    .split(',')
-                    .map(|g| g.parse().expect("braid generator"))
-                    .collect(),
-                alexander: parse_poly(f[5]).alexander_normal(),
-                jones: parse_poly(f[6]),
-                signature: f[7].parse().expect("signature"),
-                homfly: Homfly::from_knotinfo_vector(f[8]).expect("HOMFLY-PT vector"),
-                factors: Vec::new(),
-            });
+            let mut f = line.split(' ');
+            let name = f.next().expect("knot table name");
+            let c: u32 = f.next().and_then(|c| c.parse().ok()).expect("crossings");
+            let alexander = f.nth(3).expect("Alexander field");
+            // The generator writes normalised polynomials (`0:` then a positive coefficient).
+            let key = alexander.strip_prefix("0:").expect("normalised Alexander");
+            let k = sources.len();
+            sources.push(Source::Prime(line));
+            crossings.push(c);
+            by_alexander
+                .entry(Cow::Borrowed(key))
+                .or_insert_with(Vec::new)
+                .push(k);
+            by_name.insert(Cow::Borrowed(name), k);
         }
-        let primes = entries.len();
-        let mut composites = Vec::new();
-        for i in 1..primes {
-            for j in i..primes {
-                let (a, b) = (&entries[i], &entries[j]);
+        let primes = sources.len();
+        let mut slots: Vec<OnceLock<TableEntry>> = (0..primes).map(|_| OnceLock::new()).collect();
+        let mut table = Self {
+            sources,
+            slots: Vec::new(),
+            by_alexander: HashMap::default(),
+            by_name: HashMap::default(),
+        };
+        // Composites of two primes: only primes of at most MAX − 3 crossings take part.
+        let small = (1..primes)
+            .take_while(|&k| crossings[k] + 3 <= MAX_COMPOSITE_CROSSINGS)
+            .count();
+        // Name, crossings, chirality and Alexander polynomial of each: all the index needs.
+        struct Small {
+            name: &'static str,
+            crossings: u32,
+            chiral: bool,
+            alexander: Poly,
+        }
+        let parsed: Vec<Small> = (1..=small)
+            .map(|k| {
+                let Source::Prime(line) = table.sources[k] else {
+                    unreachable!("primes follow the unknot")
+                };
+                let f: Vec<&str> = line.splitn(7, ' ').collect();
+                Small {
+                    name: f[0],
+                    crossings: crossings[k],
+                    chiral: f[2] == "c",
+                    alexander: parse_poly(f[5]),
+                }
+            })
+            .collect();
+        let mut composites: Vec<(u32, usize, usize, bool)> = Vec::new();
+        for i in 1..=small {
+            for j in i..=small {
+                let (a, b) = (&parsed[i - 1], &parsed[j - 1]);
                 if a.crossings + b.crossings > MAX_COMPOSITE_CROSSINGS {
                     continue;
                 }
-                let variants: &[bool] = if a.chiral && b.chiral {
+                let mirrors: &[bool] = if a.chiral && b.chiral {
                     &[false, true]
                 } else {
                     &[false]
                 };
-                for &mirrored in variants {
-                    let jb = if mirrored {
-                        b.jones.mirror()
-                    } else {
-                        b.jones.clone()
-                    };
-                    let chiral = if !a.chiral && !b.chiral {
-                        false
-                    } else {
-                        !(i == j && mirrored)
-                    };
-                    composites.push(TableEntry {
-                        name: format!("{}#{}{}", a.name, if mirrored { "-" } else { "" }, b.name),
-                        prime: None,
-                        crossings: a.crossings + b.crossings,
-                        chiral,
-                        unknotting: None,
-                        braid: Vec::new(),
-                        alexander: (&a.alexander * &b.alexander).alexander_normal(),
-                        jones: &a.jones * &jb,
-                        homfly: &a.homfly
-                            * &if mirrored {
-                                b.homfly.mirror()
-                            } else {
-                                b.homfly.clone()
-                            },
-                        signature: a.signature + if mirrored { -b.signature } else { b.signature },
-                        factors: vec![(i, false), (j, mirrored)],
-                    });
+                for &mirrored in mirrors {
+                    composites.push((a.crossings + b.crossings, i, j, mirrored));
                 }
             }
         }
-        composites.sort_by_key(|e| e.crossings);
-        entries.extend(composites);
-        let mut by_alexander: HashMap<Vec<i128>, Vec<usize>> = HashMap::new();
-        let mut by_name = HashMap::new();
-        for (k, e) in entries.iter().enumerate() {
+        composites.sort_by_key(|c| c.0);
+        for &(_, i, j, mirrored) in &composites {
+            let k = table.sources.len();
+            let (a, b) = (&parsed[i - 1], &parsed[j - 1]);
+            let alexander = (&a.alexander * &b.alexander).alexander_normal();
             by_alexander
-                .entry(e.alexander.coeffs().to_vec())
-                .or_default()
+                .entry(Cow::Owned(alexander_key(&alexander)))
+                .or_insert_with(Vec::new)
                 .push(k);
-            by_name.insert(e.name.clone(), k);
+            let name = format!("{}#{}{}", a.name, if mirrored { "-" } else { "" }, b.name);
+            by_name.insert(Cow::Owned(name), k);
+            table.sources.push(Source::Composite(i, j, mirrored));
         }
-        Self {
-            entries,
-            by_alexander,
-            by_name,
+        slots.extend((primes..table.sources.len()).map(|_| OnceLock::new()));
+        table.slots = slots;
+        table.by_alexander = by_alexander;
+        table.by_name = by_name;
+        table
+    }
+
+    /// Parses entry `k` (a composite from its factors' entries).
+    fn build(&self, k: usize) -> TableEntry {
+        match self.sources[k] {
+            Source::Unknot => TableEntry {
+                name: "0_1".into(),
+                prime: None,
+                crossings: 0,
+                chiral: false,
+                unknotting: Some(Unknotting::Exact(0)),
+                braid: Vec::new(),
+                alexander: Poly::one(),
+                jones: Poly::one(),
+                signature: 0,
+                homfly: Homfly::one(),
+                factors: Vec::new(),
+            },
+            Source::Prime(line) => {
+                let f: Vec<&str> = line.split(' ').collect();
+                assert_eq!(f.len(), 9, "knot table line: {line}");
+                TableEntry {
+                    name: f[0].into(),
+                    prime: Some(prime_of(f[0])),
+                    crossings: f[1].parse().expect("crossings"),
+                    chiral: f[2] == "c",
+                    unknotting: Unknotting::parse(f[3]),
+                    braid: f[4]
+                        .split(',')
+                        .map(|g| g.parse().expect("braid generator"))
+                        .collect(),
+                    alexander: parse_poly(f[5]).alexander_normal(),
+                    jones: parse_poly(f[6]),
+                    signature: f[7].parse().expect("signature"),
+                    homfly: Homfly::from_knotinfo_vector(f[8]).expect("HOMFLY-PT vector"),
+                    factors: Vec::new(),
+                }
+            }
+            Source::Composite(i, j, mirrored) => {
+                let (a, b) = (self.entry(i), self.entry(j));
+                let (jb, hb, sb) = if mirrored {
+                    (b.jones.mirror(), b.homfly.mirror(), -b.signature)
+                } else {
+                    (b.jones.clone(), b.homfly.clone(), b.signature)
+                };
+                TableEntry {
+                    name: format!("{}#{}{}", a.name, if mirrored { "-" } else { "" }, b.name),
+                    prime: None,
+                    crossings: a.crossings + b.crossings,
+                    chiral: (a.chiral || b.chiral) && !(i == j && mirrored),
+                    unknotting: None,
+                    braid: Vec::new(),
+                    alexander: (&a.alexander * &b.alexander).alexander_normal(),
+                    jones: &a.jones * &jb,
+                    homfly: &a.homfly * &hb,
+                    signature: a.signature + sb,
+                    factors: vec![(i, false), (j, mirrored)],
+                }
+            }
         }
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.sources.len()
+    }
+
+    /// Never: the table holds at least the unknot.
+    pub fn is_empty(&self) -> bool {
+        self.sources.is_empty()
+    }
+
+    /// Entry `k` (0 the unknot), parsed on first use. Panics if `k >= len()`.
+    pub fn entry(&self, k: usize) -> &TableEntry {
+        self.slots[k].get_or_init(|| self.build(k))
+    }
+
+    /// All entries in table order (each parsed as it is reached).
+    pub fn entries(&self) -> impl Iterator<Item = &TableEntry> + '_ {
+        (0..self.len()).map(|k| self.entry(k))
     }
 
     /// The entry of this name as the table writes it (`3_1`, `3_1#-3_1`; no leading sign).
     pub fn get(&self, name: &str) -> Option<&TableEntry> {
-        self.by_name.get(name).map(|&k| &self.entries[k])
+        self.by_name.get(name).map(|&k| self.entry(k))
     }
 
     /// Entries with this (normalised) Alexander polynomial, table order.
     pub fn with_alexander(&self, alexander: &Poly) -> &[usize] {
         self.by_alexander
-            .get(alexander.coeffs())
+            .get(alexander_key(alexander).as_str())
             .map(Vec::as_slice)
             .unwrap_or(&[])
     }
@@ -243,7 +396,7 @@ impl KnotTable {
             .with_alexander(alexander)
             .iter()
             .filter_map(|&k| {
-                let e = &self.entries[k];
+                let e = self.entry(k);
                 let plus = e.jones == *jones && e.signature == signature;
                 let minus = e.jones == mirror && e.signature == -signature;
                 let chirality = match (plus, minus) {
@@ -258,14 +411,14 @@ impl KnotTable {
                 })
             })
             .collect();
-        out.sort_by_key(|m| (self.entries[m.index].crossings, m.index));
+        out.sort_by_key(|m| (self.entry(m.index).crossings, m.index));
         out
     }
 
     /// The factor `k` of the table with chirality `sign` (±1 as in [`Match`]; unsigned when
     /// amphichiral or undetermined).
     fn factor(&self, k: usize, sign: Option<i8>) -> Factor {
-        let e = &self.entries[k];
+        let e = self.entry(k);
         let chirality = match sign {
             Some(1) if e.chiral => Chirality::Positive,
             Some(-1) if e.chiral => Chirality::Negative,
@@ -280,7 +433,7 @@ impl KnotTable {
     /// The entry's name with its chirality: `+5_2`, `-3_1#+3_1`… (unsigned when amphichiral or
     /// undetermined).
     pub fn signed_name(&self, m: &Match) -> KnotName {
-        let e = &self.entries[m.index];
+        let e = self.entry(m.index);
         if e.crossings == 0 {
             return KnotName::Unknot;
         }
@@ -302,6 +455,118 @@ impl KnotTable {
                 .map(|&(k, mirrored)| self.factor(k, sign(mirrored)))
                 .collect(),
         )
+    }
+
+    /// Every way of writing a knot with these invariants as a connected sum of primes of the
+    /// table that the table itself does not list: three or more factors, or two with more than
+    /// [`MAX_COMPOSITE_CROSSINGS`] crossings in all, at most `max_crossings` in all. Alexander
+    /// and Jones polynomials multiply and signatures add under connected sum, so each factor
+    /// must divide both polynomials (exactly, in Z[t, 1/t]); the search picks factors in table
+    /// order (each at least the previous one) and finds the last one by the index on the
+    /// Alexander polynomial. Factors come with their chiralities (unsigned where the factor
+    /// is amphichiral or its handedness is invisible to Jones and the signature).
+    pub fn factorise(
+        &self,
+        alexander: &Poly,
+        jones: &Poly,
+        signature: i32,
+        max_crossings: u32,
+    ) -> Vec<Vec<Factor>> {
+        let mut out = Vec::new();
+        let target = Remainder {
+            alexander: alexander.alexander_normal(),
+            jones: jones.clone(),
+            signature,
+            used: 0,
+            max: max_crossings,
+        };
+        self.factor_search(&target, (1, 0), &mut Vec::new(), &mut out);
+        out
+    }
+
+    /// The variants of prime `k` worth trying: `(variant, Jones, signature, chirality)` with
+    /// variant 0 the table's chirality and 1 its mirror (only when the invariants see it).
+    fn variants(&self, k: usize) -> Vec<(u8, Poly, i32, Chirality)> {
+        let e = self.entry(k);
+        let mirror = e.jones.mirror();
+        if !e.chiral {
+            return vec![(0, e.jones.clone(), e.signature, Chirality::Unsigned)];
+        }
+        if mirror == e.jones && e.signature == 0 {
+            return vec![(0, mirror, 0, Chirality::Unsigned)];
+        }
+        vec![
+            (0, e.jones.clone(), e.signature, Chirality::Positive),
+            (1, mirror, -e.signature, Chirality::Negative),
+        ]
+    }
+
+    fn factor_search(
+        &self,
+        rest: &Remainder,
+        from: (usize, u8),
+        chosen: &mut Vec<Factor>,
+        out: &mut Vec<Vec<Factor>>,
+    ) {
+        // `rest` as the last factor: a prime at or after `from` with exactly these invariants.
+        if !chosen.is_empty() {
+            for &k in self.with_alexander(&rest.alexander) {
+                let e = self.entry(k);
+                if !e.is_prime()
+                    || k < from.0
+                    || e.crossings > rest.budget()
+                    || !Remainder::is_new(chosen.len() + 1, rest.used + e.crossings)
+                {
+                    continue;
+                }
+                for (v, jones, sig, chirality) in self.variants(k) {
+                    if (k, v) >= from && jones == rest.jones && sig == rest.signature {
+                        let mut f = chosen.clone();
+                        f.push(Factor {
+                            prime: e.prime.expect("a prime"),
+                            chirality,
+                        });
+                        out.push(f);
+                    }
+                }
+            }
+        }
+        // Or a factor followed by at least one more, none smaller (so at most half the rest).
+        let det = rest.alexander.eval_minus_one().unsigned_abs();
+        for k in from.0..self.len() {
+            let e = self.entry(k);
+            if !e.is_prime() || 2 * e.crossings > rest.budget() {
+                break; // primes come first, by crossing number
+            }
+            let d = e.alexander.eval_minus_one().unsigned_abs();
+            if !det.is_multiple_of(d) {
+                continue;
+            }
+            let Some(alexander) = rest.alexander.div_exact(&e.alexander) else {
+                continue;
+            };
+            for (v, jones, sig, chirality) in self.variants(k) {
+                if (k, v) < from {
+                    continue;
+                }
+                let Some(jones) = rest.jones.div_exact(&jones) else {
+                    continue;
+                };
+                let next = Remainder {
+                    alexander: alexander.alexander_normal(),
+                    jones,
+                    signature: rest.signature - sig,
+                    used: rest.used + e.crossings,
+                    max: rest.max,
+                };
+                chosen.push(Factor {
+                    prime: e.prime.expect("a prime"),
+                    chirality,
+                });
+                self.factor_search(&next, (k, v), chosen, out);
+                chosen.pop();
+            }
+        }
     }
 
     /// Unknotting number of a prime (any chirality); `None` for other names.

@@ -52,8 +52,7 @@ fn every_prime_knot_up_to_10_crossings_is_identified_in_both_chiralities() {
     let mut a = analyzer();
     let mut ties = Vec::new();
     for (k, e) in table()
-        .entries
-        .iter()
+        .entries()
         .filter(|e| e.is_prime() && e.crossings <= 10)
         .enumerate()
     {
@@ -61,7 +60,7 @@ fn every_prime_knot_up_to_10_crossings_is_identified_in_both_chiralities() {
         let small = table().lookup(&e.alexander, &e.jones, e.signature);
         if small
             .iter()
-            .filter(|m| table().entries[m.index].crossings <= 10)
+            .filter(|m| table().entry(m.index).crossings <= 10)
             .count()
             > 1
         {
@@ -79,8 +78,7 @@ fn every_prime_knot_up_to_10_crossings_is_identified_in_both_chiralities() {
 fn seeded_sample_of_60_knots_with_11_and_12_crossings() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2011);
     let big: Vec<_> = table()
-        .entries
-        .iter()
+        .entries()
         .filter(|e| e.is_prime() && e.crossings >= 11)
         .collect();
     let mut a = analyzer();
@@ -199,8 +197,7 @@ fn identification_is_invariant_under_rigid_motions_scaling_and_reversal() {
 fn every_knot_with_11_and_12_crossings() {
     let mut a = analyzer();
     for (k, e) in table()
-        .entries
-        .iter()
+        .entries()
         .filter(|e| e.is_prime() && e.crossings >= 11)
         .enumerate()
     {
@@ -212,8 +209,7 @@ fn every_knot_with_11_and_12_crossings() {
 fn homfly_of_built_knots_matches_knotinfo_in_both_chiralities() {
     let mut a = analyzer();
     for e in table()
-        .entries
-        .iter()
+        .entries()
         .filter(|e| e.is_prime() && e.crossings <= 8)
     {
         for mirrored in [false, true] {
@@ -258,7 +254,7 @@ mod random_motions {
             shift in (-1e3f64..1e3, -1e3f64..1e3, -1e3f64..1e3),
             reverse in any::<bool>(),
         ) {
-            let e = table().entries.iter().filter(|e| e.is_prime() && e.crossings <= 8).nth(pick).unwrap();
+            let e = table().entries().filter(|e| e.is_prime() && e.crossings <= 8).nth(pick).unwrap();
             let ring = knot_curve(&e.braid, false, 320, 0.03, 5);
             let (a, b, c) = angles;
             let rz = |t: f64| [[t.cos(), -t.sin(), 0.0], [t.sin(), t.cos(), 0.0], [0.0, 0.0, 1.0]];

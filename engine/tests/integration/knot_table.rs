@@ -14,7 +14,7 @@ fn ambiguous_groups(
     mirror_aware: bool,
 ) -> Vec<Vec<String>> {
     let mut groups: BTreeMap<String, Vec<String>> = BTreeMap::new();
-    for e in &table().entries {
+    for e in table().entries() {
         if e.crossings == 0 || e.crossings > max_crossings || (!composites && !e.is_prime()) {
             continue;
         }
@@ -59,7 +59,7 @@ fn names(groups: &[Vec<String>]) -> Vec<String> {
 #[test]
 fn table_holds_every_prime_knot_with_3_to_12_crossings() {
     let t = table();
-    let primes: Vec<_> = t.entries.iter().filter(|e| e.is_prime()).collect();
+    let primes: Vec<_> = t.entries().filter(|e| e.is_prime()).collect();
     assert_eq!(primes.len(), 2977);
     let count = |c: u32| primes.iter().filter(|e| e.crossings == c).count();
     // Rolfsen/Hoste–Thistlethwaite counts.
@@ -85,8 +85,7 @@ fn table_holds_every_prime_knot_with_3_to_12_crossings() {
         (-2, Some(Unknotting::Exact(1)))
     );
     let bounded = t
-        .entries
-        .iter()
+        .entries()
         .filter(|e| matches!(e.unknotting, Some(Unknotting::Between(..))));
     assert_eq!(
         bounded.count(),
@@ -111,7 +110,7 @@ fn composites_multiply_invariants() {
     assert_eq!((granny.signature, square.signature), (-4, 0));
     assert!(granny.chiral && !square.chiral);
     assert_eq!(granny.alexander, square.alexander);
-    assert!(t.entries.iter().all(|e| e.crossings <= 12));
+    assert!(t.entries().all(|e| e.crossings <= 12));
     assert!(t.get("3_1#9_1").is_some() && t.get("4_1#9_1").is_none());
 }
 
