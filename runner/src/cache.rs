@@ -162,9 +162,10 @@ impl Cache {
         let _ = std::fs::remove_file(self.checkpoint_path(key));
     }
 
-    /// Removes temporary files left by runners that were killed mid-write (their process id,
-    /// part of the name, no longer runs). Only on Linux, where `/proc` tells; elsewhere they
-    /// are harmless leftovers. Returns how many were removed.
+    /// Removes temporary files left by runners of this host that were killed mid-write (their
+    /// process id, part of the name with the host, no longer runs). Files of other hosts
+    /// sharing the cache are never touched: their pids mean nothing here. Only on Linux, where
+    /// `/proc` tells; elsewhere they are harmless leftovers. Returns how many were removed.
     pub fn remove_stale_temp_files(&self) -> usize {
         let Ok(entries) = std::fs::read_dir(&self.dir) else {
             return 0;
@@ -172,6 +173,7 @@ impl Cache {
         if !Path::new("/proc/self").exists() {
             return 0;
         }
+        let host = temp_host();
         let mut removed = 0;
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().to_string();
@@ -179,11 +181,12 @@ impl Cache {
                 continue;
             };
             let mut parts = stem.rsplit('.');
-            let (_counter, pid) = (parts.next(), parts.next());
+            let (_counter, pid, h) = (parts.next(), parts.next(), parts.next());
             let Some(pid) = pid.and_then(|p| p.parse::<u32>().ok()) else {
                 continue;
             };
-            if pid != std::process::id()
+            if h == Some(host.as_str())
+                && pid != std::process::id()
                 && !Path::new(&format!("/proc/{pid}")).exists()
                 && std::fs::remove_file(e.path()).is_ok()
             {
@@ -193,15 +196,22 @@ impl Cache {
         removed
     }
 
+    /// A temporary file name in the cache folder, unique to this host, process and call:
+    /// `.<what>.<host>.<pid>.<n>.tmp`.
+    pub fn temp_path(&self, what: &str) -> PathBuf {
+        self.dir.join(format!(
+            ".{what}.{}.{}.{}.tmp",
+            temp_host(),
+            std::process::id(),
+            TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
+        ))
+    }
+
     /// Temp file in the same folder → fsync → rename (`overwrite`) or hard link (write-once).
     fn atomic_write(&self, path: &Path, bytes: &[u8], overwrite: bool) -> Result<bool, CacheError> {
         std::fs::create_dir_all(&self.dir).map_err(io(&self.dir))?;
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
-        let tmp = self.dir.join(format!(
-            ".{name}.{}.{}.tmp",
-            std::process::id(),
-            TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
+        let tmp = self.temp_path(name);
         let result = (|| {
             let mut f = std::fs::File::create(&tmp).map_err(io(&tmp))?;
             f.write_all(bytes).map_err(io(&tmp))?;
@@ -226,6 +236,30 @@ impl Cache {
         let _ = std::fs::remove_file(&tmp);
         result
     }
+}
+
+/// This machine's host name (`/proc/sys/kernel/hostname`, else `$HOSTNAME`, else `unknown`).
+pub fn host_name() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .or_else(|| std::env::var("HOSTNAME").ok().filter(|s| !s.is_empty()))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// The host name as it appears in temporary file names (no dots, so that names split).
+fn temp_host() -> String {
+    host_name()
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
 }
 
 /// A digest of a record's results: everything except `wall_seconds` and `point` (the sweep
@@ -351,17 +385,23 @@ mod tests {
     fn stale_temp_files_of_dead_processes_are_removed() {
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::new(dir.path());
+        let host = temp_host();
         // u32::MAX is above Linux's pid limit, so no such process runs.
-        let dead = dir.path().join(format!(".k.json.{}.0.tmp", u32::MAX));
-        let mine = dir
+        let dead = dir
             .path()
-            .join(format!(".k.json.{}.0.tmp", std::process::id()));
-        std::fs::write(&dead, b"x").unwrap();
-        std::fs::write(&mine, b"x").unwrap();
+            .join(format!(".k.json.{host}.{}.0.tmp", u32::MAX));
+        let mine = cache.temp_path("k.json");
+        // Another host's file is never judged by this host's pids.
+        let remote = dir
+            .path()
+            .join(format!(".k.json.other-{host}.{}.0.tmp", u32::MAX));
+        for f in [&dead, &mine, &remote] {
+            std::fs::write(f, b"x").unwrap();
+        }
         let expected = usize::from(Path::new("/proc/self").exists());
         assert_eq!(cache.remove_stale_temp_files(), expected);
         assert_eq!(dead.exists(), expected == 0);
-        assert!(mine.exists());
+        assert!(mine.exists() && remote.exists());
     }
 
     #[test]

@@ -90,15 +90,7 @@ pub enum Claim {
     Busy(Lease),
 }
 
-/// This machine's host name (`/proc/sys/kernel/hostname`, else `$HOSTNAME`, else `unknown`).
-pub fn host_name() -> String {
-    std::fs::read_to_string("/proc/sys/kernel/hostname")
-        .ok()
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .or_else(|| std::env::var("HOSTNAME").ok().filter(|s| !s.is_empty()))
-        .unwrap_or_else(|| "unknown".into())
-}
+pub use crate::cache::host_name;
 
 /// Unix time in seconds.
 pub fn unix_now() -> f64 {
@@ -285,7 +277,7 @@ impl Claims {
             if std::fs::read(path).ok().as_deref() != Some(seen) {
                 return Ok(None);
             }
-            let private = dir.join(format!(".{key}.lease.{}.taken", self.unique()));
+            let private = self.cache.temp_path(&format!("{key}.lease.taken"));
             match std::fs::rename(path, &private) {
                 Ok(()) => {}
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -380,10 +372,7 @@ impl Claims {
                 lost.push(key);
                 continue;
             };
-            let tmp = self
-                .cache
-                .dir()
-                .join(format!(".{key}.lease.{}.beat", self.unique()));
+            let tmp = self.cache.temp_path(&format!("{key}.lease.beat"));
             let bytes = self.lease_bytes(&token, lease.started);
             let ok = std::fs::write(&tmp, &bytes).is_ok() && std::fs::rename(&tmp, &path).is_ok();
             if !ok {

@@ -126,8 +126,8 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
     let lost = AtomicUsize::new(0);
     std::thread::scope(|scope| {
         if let Some(c) = claims {
-            let (finished, progress, lost) = (&finished, &progress, &lost);
-            scope.spawn(move || heartbeat_loop(c, finished, progress, lost));
+            let (finished, lost) = (&finished, &lost);
+            scope.spawn(move || heartbeat_loop(c, finished, lost));
         }
         let mut todo = tasks.to_vec();
         let mut first = true;
@@ -182,16 +182,17 @@ fn sleep_unless(d: Duration, flag: &AtomicBool) {
 }
 
 /// Refreshes the leases every heartbeat until the run ends.
-fn heartbeat_loop(claims: &Claims, finished: &AtomicBool, progress: &Progress, lost: &AtomicUsize) {
+fn heartbeat_loop(claims: &Claims, finished: &AtomicBool, lost: &AtomicUsize) {
     while !finished.load(Ordering::SeqCst) {
         sleep_unless(claims.config.heartbeat, finished);
         for key in claims.heartbeat() {
             lost.fetch_add(1, Ordering::SeqCst);
-            progress.println(&format!(
+            // Always printed, quiet or not: it means heartbeats were missed.
+            eprintln!(
                 "[runner] warning: the claim on {} was taken over by another runner (this one \
                  missed its heartbeats); both compute it, the first record is kept",
                 &key[..12.min(key.len())]
-            ));
+            );
         }
     }
 }

@@ -230,7 +230,7 @@ pub fn script(plan: &Plan, opts: &SlurmOptions) -> Result<String, SlurmError> {
         s,
         "    --shard \"$SLURM_ARRAY_TASK_ID/{shards}\" --jobs \"${{SLURM_CPUS_PER_TASK:-1}}\" \\"
     );
-    let _ = writeln!(s, "    --lease-timeout {} --quiet", opts.lease_timeout_s);
+    let _ = writeln!(s, "    --lease-timeout {}", opts.lease_timeout_s);
     Ok(s)
 }
 
