@@ -37,8 +37,17 @@ profiles:
       checkpoint_every: 500
     sweep:
       rigidity: {log: [1.0e-5, 1.0e-1], points: 13}
-  # Under an hour on this 2-core machine by the cost model (the base values).
-  local: {}
+  # Sized by knotting events, not by P: L7's exp(−βΓ²) falls from 1 to 1e-2 between Γ = 0 and
+  # 7e-3 (L11, 111: 1.4e-2), so the grid is linear in the decay region with two plateau points
+  # below. 30 points × 5000 turnover times at λ = 4 (~240 s of CPU each): ~2 h of CPU, ~60 min
+  # on 2 cores. At the quickstart's rate (~5e-3 events per turnover time at Γ = 1e-3 in L7),
+  # L7 points hold ~25 events on the plateau and a few at Γ ≥ 5e-3; 111 (α six times smaller)
+  # fewer, so its fit may be refused at this scale, and the report says so.
+  local:
+    run:
+      duration: 1250
+    sweep:
+      rigidity: [1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 8.0e-3, 1.0e-2]
   quick:
     run:
       duration: 100

@@ -1,17 +1,16 @@
-# Paper Figure 5 (knot probability versus the flow's finite-time Lyapunov exponent): the 14 ABC
-# flows of Table I at λ = 4, Γ = 2e-3.
+# Paper Figure 5: the role of contact forces. (a) knot probability versus λ with and without
+# contact (Γ = 1e-3, flow L7); (b) PDF of knot lifetimes at λ = 12.
 name: fig5
-title: "Knot probability in 14 ABC flows (λ = 4, Γ = 2e-3)"
+title: "Contact forces: knot probability and lifetimes with and without contact"
 description: >
-  Favier, the figure of knot probability versus FTLE: RF, 111 and L1 … L12 of Table I, each
-  flow normalised to A² + B² + C² = 1.
+  Favier, the figure on contact forces. `contact_force: off` is a "ghost" fiber that may cross
+  itself. Lifetimes come from the per-sample knot series of each realization.
 default_profile: local
 scene:
+  flow: L7
   stokes: 1.0e-2
-  rigidity: 2.0e-3
-  length: 4
+  rigidity: 1.0e-3
   radius: 1.0e-2
-  contact_force: 1.0e+3
   penalty: 1.0e+3
   points_per_length: 64
 run:
@@ -24,7 +23,10 @@ analysis:
   closure: minimally_interfering
   locate: true
 sweep:
-  flow: [RF, 111, L1, L2, L3, L4, L5, L6, L7, L8, L9, L10, L11, L12]
+  contact_force: [1.0e+3, off]
+  length: [3, 4, 5, 6, 8, 10, 12]
+report:
+  fits: [length_power_law]
 profiles:
   paper:
     run:
@@ -32,9 +34,17 @@ profiles:
       transient: 0
       realizations: 512
       checkpoint_every: 500
-  local: {}
+    sweep:
+      length: [2.5, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+  # 2 × Σλ = 96 at 800 turnover times × 4: ~61 min of CPU, ~31 min on 2 cores. At least five
+  # lengths hold knots on each curve (λc ≈ 2.1 and 2.35), as the power-law fit needs.
+  local:
+    run:
+      duration: 800
   quick:
     run:
-      duration: 50
+      duration: 100
       realizations: 1
       checkpoint_every: 25
+    sweep:
+      length: [4, 6]

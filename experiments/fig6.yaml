@@ -1,20 +1,24 @@
-# Paper Figure 6: the role of contact forces. (a) knot probability versus λ with and without
-# contact (Γ = 1e-3, flow L7); (b) PDF of knot lifetimes at λ = 12.
+# Paper Figure 6: (a) PDF of the knot size (arc length of the shortest knotted portion) for
+# several λ at Γ = 1e-3, flow L7; (b) a tight-knot transition, three conformations about 10
+# turnover times apart. The ideal trefoil's ropelength, 16.372, is in tube diameters; the tube
+# diameter is 2 r0 here (contact acts below 2 r0), so the bound is 16.372 × 2 r0 (the paper's
+# caption writes 16.372 r0).
 name: fig6
-title: "Contact forces: knot probability and lifetimes with and without contact"
+title: "Knot sizes for several fiber lengths (Γ = 1e-3)"
 description: >
-  Favier, the figure on contact forces. `contact_force: off` is a "ghost" fiber that may cross
-  itself. Lifetimes come from the per-sample knot series of each realization.
+  Favier, the figure on tight knots: knots are located on the open chain (analysis.locate)
+  and their sizes collected over all knotted conformations.
 default_profile: local
 scene:
   flow: L7
   stokes: 1.0e-2
   rigidity: 1.0e-3
   radius: 1.0e-2
+  contact_force: 1.0e+3
   penalty: 1.0e+3
   points_per_length: 64
 run:
-  duration: 1000
+  duration: 2000
   transient: 5
   samples_per_time: 4
   realizations: 4
@@ -22,11 +26,9 @@ run:
 analysis:
   closure: minimally_interfering
   locate: true
+  snapshots: 8
 sweep:
-  contact_force: [1.0e+3, off]
-  length: [3, 4, 6, 8, 10]
-report:
-  fits: [length_power_law]
+  length: [4, 6, 8]
 profiles:
   paper:
     run:
@@ -35,12 +37,13 @@ profiles:
       realizations: 512
       checkpoint_every: 500
     sweep:
-      length: [2.5, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+      length: [4, 6, 8, 10, 12]
+  # Σλ = 18 × 4 × 2000 turnover times: ~29 min of CPU, ~14 min on 2 cores.
   local: {}
   quick:
     run:
       duration: 100
-      realizations: 1
+      realizations: 2
       checkpoint_every: 25
     sweep:
-      length: [4, 6]
+      length: [6]

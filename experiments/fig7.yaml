@@ -1,15 +1,15 @@
-# Paper Figure 7(a): PDF of the knot size (arc length of the shortest knotted portion) for
-# several λ at Γ = 1e-3, flow L7. The tight-knot bound is 16.372 r0 for the trefoil.
+# Paper Figure 7: composite knots (3_1#5_2 in the paper) at λ = 7, Γ = 1e-3, flow L7.
 name: fig7
-title: "Knot sizes for several fiber lengths (Γ = 1e-3)"
+title: "Composite knots at λ = 7 (Γ = 1e-3, flow L7)"
 description: >
-  Favier, the figure on tight knots: knots are located on the open chain (analysis.locate)
-  and their sizes collected over all knotted conformations.
+  Favier, Figure 7. The report counts the composite knots seen and shows an example conformation
+  (knotted portion in red).
 default_profile: local
 scene:
   flow: L7
-  stokes: 1.0e-2
+  length: 7
   rigidity: 1.0e-3
+  stokes: 1.0e-2
   radius: 1.0e-2
   contact_force: 1.0e+3
   penalty: 1.0e+3
@@ -23,9 +23,7 @@ run:
 analysis:
   closure: minimally_interfering
   locate: true
-  snapshots: 8
-sweep:
-  length: [4, 6, 8]
+  snapshots: 12
 profiles:
   paper:
     run:
@@ -33,13 +31,11 @@ profiles:
       transient: 0
       realizations: 512
       checkpoint_every: 500
-    sweep:
-      length: [4, 6, 8, 10, 12]
+  # ~84 s of CPU per realization per 1000 turnover times at N = 448: ~11 min of CPU, ~6 min
+  # on 2 cores.
   local: {}
   quick:
     run:
       duration: 100
-      realizations: 2
+      realizations: 1
       checkpoint_every: 25
-    sweep:
-      length: [6]

@@ -27,6 +27,39 @@ fn finish(path: &Path, result: DrawResult) -> Result<(), PlotError> {
     })
 }
 
+/// Writes the data of a figure as CSV beside its SVG (`<name>.csv`), so that it can be replotted
+/// with numpy or pandas. Strings are always quoted; numbers use Rust's shortest round-trip form.
+fn write_csv(svg: &Path, header: &[&str], rows: &[Vec<Cell>]) -> Result<(), PlotError> {
+    let mut text = header.join(",");
+    text.push('\n');
+    for row in rows {
+        let cells: Vec<String> = row
+            .iter()
+            .map(|c| match c {
+                Cell::Text(s) => format!("\"{}\"", s.replace('"', "\"\"")),
+                Cell::Num(v) if v.is_finite() => format!("{v}"),
+                Cell::Num(_) => String::new(),
+            })
+            .collect();
+        text.push_str(&cells.join(","));
+        text.push('\n');
+    }
+    let path = svg.with_extension("csv");
+    std::fs::write(&path, text).map_err(|e| PlotError {
+        path,
+        message: e.to_string(),
+    })
+}
+
+enum Cell {
+    Text(String),
+    Num(f64),
+}
+
+fn text(s: &str) -> Cell {
+    Cell::Text(s.to_string())
+}
+
 /// Axis scale.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Scale {
@@ -165,6 +198,47 @@ pub fn error_plot(
     (x_scale, y_scale): (Scale, Scale),
     curves: &[Curve],
 ) -> Result<(), PlotError> {
+    let mut rows = Vec::new();
+    for c in curves {
+        for p in &c.points {
+            rows.push(vec![
+                text(&c.label),
+                text("point"),
+                Cell::Num(p.x),
+                Cell::Num(p.y),
+                Cell::Num(p.thin_error),
+                Cell::Num(p.thick_error),
+                Cell::Num(p.upper_bound.unwrap_or(f64::NAN)),
+            ]);
+        }
+        for (kind, line) in [("fit", &c.fit), ("paper", &c.reference)] {
+            for &(x, y) in line.iter().flatten() {
+                let nan = Cell::Num(f64::NAN);
+                rows.push(vec![
+                    text(&c.label),
+                    text(kind),
+                    Cell::Num(x),
+                    Cell::Num(y),
+                    nan,
+                    Cell::Num(f64::NAN),
+                    Cell::Num(f64::NAN),
+                ]);
+            }
+        }
+    }
+    write_csv(
+        path,
+        &[
+            "series",
+            "kind",
+            x_label,
+            y_label,
+            "binomial_error",
+            "honest_error",
+            "upper_bound_95",
+        ],
+        &rows,
+    )?;
     finish(
         path,
         draw_error_plot(path, title, x_label, y_label, x_scale, y_scale, curves),
@@ -429,6 +503,15 @@ pub fn line_plot(
     lines: &[Line],
     vertical: Option<(f64, &str)>,
 ) -> Result<(), PlotError> {
+    let rows: Vec<Vec<Cell>> = lines
+        .iter()
+        .flat_map(|l| {
+            l.points
+                .iter()
+                .map(|&(x, y)| vec![text(&l.label), Cell::Num(x), Cell::Num(y)])
+        })
+        .collect();
+    write_csv(path, &["series", x_label, y_label], &rows)?;
     finish(
         path,
         draw_line_plot(
@@ -524,6 +607,23 @@ pub struct Bar {
 
 /// Vertical bars with error bars and annotations.
 pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Result<(), PlotError> {
+    let rows: Vec<Vec<Cell>> = bars
+        .iter()
+        .map(|b| {
+            vec![
+                text(&b.label),
+                Cell::Num(b.group as f64),
+                Cell::Num(b.value),
+                Cell::Num(b.error),
+                text(b.annotation.as_deref().unwrap_or("")),
+            ]
+        })
+        .collect();
+    write_csv(
+        path,
+        &["label", "group", y_label, "error", "annotation"],
+        &rows,
+    )?;
     finish(path, draw_bar_chart(path, title, y_label, bars))
 }
 
@@ -627,6 +727,28 @@ pub fn kymograph(
     spans: &[KnottedSpan],
     marks: &[f64],
 ) -> Result<(), PlotError> {
+    let mut rows: Vec<Vec<Cell>> = spans
+        .iter()
+        .map(|s| {
+            vec![
+                text("knotted"),
+                Cell::Num(s.time),
+                Cell::Num(s.duration),
+                Cell::Num(s.s_start),
+                Cell::Num(s.s_end),
+            ]
+        })
+        .collect();
+    rows.extend(marks.iter().map(|&m| {
+        vec![
+            text("conformation"),
+            Cell::Num(m),
+            Cell::Num(0.0),
+            Cell::Num(0.0),
+            Cell::Num(length),
+        ]
+    }));
+    write_csv(path, &["kind", "t", "duration", "s_start", "s_end"], &rows)?;
     finish(
         path,
         draw_kymograph(path, title, (t0, t1), length, spans, marks),
@@ -699,6 +821,23 @@ pub fn conformations(
     title: &str,
     panels: &[ConformationPanel],
 ) -> Result<(), PlotError> {
+    let rows: Vec<Vec<Cell>> = panels
+        .iter()
+        .flat_map(|p| {
+            p.points.iter().enumerate().map(move |(i, x)| {
+                let knotted = p.knotted.is_some_and(|(a, b)| a <= i && i <= b);
+                vec![
+                    text(&p.title),
+                    Cell::Num(i as f64),
+                    Cell::Num(x[0]),
+                    Cell::Num(x[1]),
+                    Cell::Num(x[2]),
+                    Cell::Num(f64::from(u8::from(knotted))),
+                ]
+            })
+        })
+        .collect();
+    write_csv(path, &["panel", "index", "x", "y", "z", "knotted"], &rows)?;
     finish(path, draw_conformations(path, title, panels))
 }
 

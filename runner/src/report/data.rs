@@ -32,6 +32,9 @@ pub struct ReportData {
     pub simulated_time: f64,
     /// Sum of the realizations' wall times: the CPU time of the sweep (one core each).
     pub cpu_hours: f64,
+    /// Longest single realization (hours): elapsed time cannot be shorter than this.
+    pub longest_realization_hours: f64,
+    pub provenance: Provenance,
     pub cache_keys: Vec<String>,
     pub failures: Vec<String>,
     pub probability_rows: Vec<ProbabilityRow>,
@@ -47,11 +50,28 @@ pub struct ReportData {
     pub figures: Vec<Figure>,
 }
 
+/// Where the numbers come from, taken from the records (not from the moment of rendering), so
+/// that a report regenerated from the same results is byte-identical.
+#[derive(Clone, Debug, Serialize)]
+pub struct Provenance {
+    /// Renders this report again from the cache, computing nothing.
+    pub report_command: String,
+    /// Computes what is missing from the cache, then renders.
+    pub run_command: String,
+    /// Distinct numerics of the records: `dt = …, BDF order …, FD order …, N = …`.
+    pub numerics: Vec<String>,
+    pub seeds: String,
+    /// What the records do not hold (commit, date, elapsed time), said rather than guessed.
+    pub not_recorded: String,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct ProbabilityRow {
     pub point: String,
     pub flow: String,
     pub realizations: usize,
+    /// Grid points N of this point's fiber.
+    pub grid_points: Option<usize>,
     pub failed: usize,
     /// Failed realizations over realizations at this point.
     pub failed_fraction: f64,
@@ -211,6 +231,7 @@ pub fn build(
                 point: p.label.clone(),
                 flow: p.flow.clone(),
                 realizations: e.realizations,
+                grid_points: p.scene.as_ref().map(|s| s.numerics.points),
                 failed: p.failed,
                 failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
                 samples: e.samples,
@@ -314,6 +335,13 @@ pub fn build(
         total_samples,
         simulated_time: simulated,
         cpu_hours: cpu / 3600.0,
+        longest_realization_hours: input
+            .records
+            .iter()
+            .map(|r| r.wall_seconds)
+            .fold(0.0, f64::max)
+            / 3600.0,
+        provenance: provenance(input, points),
         cache_keys,
         failures,
         probability_rows,
@@ -335,6 +363,43 @@ pub fn build(
         size_rows,
         scale_note: scale_note(input, points, fits),
         figures: Vec::new(),
+    }
+}
+
+fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
+    let profile = format!("--profile {}", input.profile);
+    let manifest = format!("experiments/{}.yaml", input.name);
+    let mut numerics: Vec<String> = points
+        .iter()
+        .filter_map(|p| p.scene.as_ref())
+        .map(|s| {
+            let n = &s.numerics;
+            format!(
+                "dt = {} (requested; the step divides the sample interval), BDF order {}, \
+                 finite differences of order {}, grid clustering {}",
+                super::render::sig(n.dt),
+                n.bdf_order,
+                n.fd_order,
+                super::render::sig(n.grid_clustering)
+            )
+        })
+        .collect();
+    numerics.sort();
+    numerics.dedup();
+    Provenance {
+        report_command: format!("cargo run --release --bin runner -- report {manifest} {profile}"),
+        run_command: format!("cargo run --release --bin runner -- run {manifest} {profile}"),
+        numerics,
+        seeds: "Each realization's seed is the first 8 bytes (big-endian u64) of its cache key, the \
+                SHA-256 of its canonical settings (scene, run, analysis, engine version, realization \
+                index), so a result depends only on its settings, not on --jobs or scheduling. The \
+                fits' bootstrap uses fixed seeds (0x5eed + curve index)."
+            .into(),
+        not_recorded: "The records do not hold the commit, the date at which they were computed or \
+                       the elapsed time of the run, so none is printed; the engine numerics \
+                       version above identifies the numerics, and the CPU time is the sum of the \
+                       realizations' own wall times."
+            .into(),
     }
 }
 

@@ -22,7 +22,18 @@ fn every_experiment_is_valid_in_every_profile() {
         .iter()
         .map(|p| p.file_stem().unwrap().to_string_lossy().to_string())
         .collect();
-    for expected in ["quickstart", "fig2a", "fig2b", "fig5", "fig6", "fig7"] {
+    for expected in [
+        "quickstart",
+        "fig1",
+        "fig2a",
+        "fig2b",
+        "fig3",
+        "fig4",
+        "fig5",
+        "fig6",
+        "fig7",
+        "fig8",
+    ] {
         assert!(
             names.iter().any(|n| n == expected),
             "experiments/{expected}.yaml is missing"
@@ -78,10 +89,10 @@ fn quickstart_fits_in_a_few_minutes_on_two_cores() {
 }
 
 #[test]
-fn fig5_sweeps_the_fourteen_flows_of_table_i() {
+fn fig4_sweeps_the_fourteen_flows_of_table_i() {
     let f = experiments()
         .into_iter()
-        .find(|p| p.ends_with("fig5.yaml"))
+        .find(|p| p.ends_with("fig4.yaml"))
         .unwrap();
     let plan = load(&f, &LoadOptions::default()).unwrap();
     assert_eq!(plan.points.len(), 14);

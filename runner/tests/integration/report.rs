@@ -251,7 +251,7 @@ fn gamma_sweep_report_has_every_table_and_figure() {
         assert!(md.contains(heading), "missing {heading}");
     }
     for header in [
-        "| Point | Flow | Realizations |",
+        "| Point | Flow | N | Realizations |",
         "| Curve | Law | Parameter |",
         "| Point | Knotted samples |",
         "| Knot | Crossings |",
@@ -305,6 +305,35 @@ fn gamma_sweep_report_has_every_table_and_figure() {
         ],
     );
     assert!(!md.contains("Not drawn"), "every figure has data here");
+    // Provenance from the records: the numerics, the seed rule, how to render again.
+    assert!(
+        md.contains("dt = 0.00200 (requested") && md.contains("BDF order"),
+        "{md}"
+    );
+    assert!(md.contains(
+        "`cargo run --release --bin runner -- report experiments/gamma.yaml --profile test`"
+    ));
+    assert!(md.contains("first 8 bytes (big-endian u64) of its cache key"));
+    // Every drawn figure has its data as CSV beside it, with numbers numpy can read.
+    let csv = std::fs::read_to_string(dir.path().join("gamma/probability_rigidity.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "series,kind,Γ,P,binomial_error,honest_error,upper_bound_95"
+    );
+    let first: Vec<&str> = lines
+        .next()
+        .unwrap()
+        .split("\",")
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .collect();
+    assert!(
+        first[1].parse::<f64>().is_ok() && first[2].parse::<f64>().is_ok(),
+        "{first:?}"
+    );
+    assert!(md.contains("Data: [`gamma/knot_types.csv`](gamma/knot_types.csv)"));
     let summary: Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("gamma/summary.json")).unwrap(),
     )

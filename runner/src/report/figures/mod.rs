@@ -22,6 +22,8 @@ pub struct Figure {
     pub caption: String,
     /// Set when the figure could not be drawn from these data (the SVG says so too).
     pub note: String,
+    /// The figure's data as CSV, relative to the Markdown file (empty when not drawn).
+    pub data: String,
 }
 
 /// Everything the figure families read.
@@ -59,11 +61,13 @@ impl<'a> FigureWriter<'a> {
         caption: String,
         drawn: Result<(), String>,
     ) -> Result<(), ReportError> {
-        let note = match drawn {
-            Ok(()) => String::new(),
+        let (note, data) = match drawn {
+            Ok(()) => (String::new(), format!("{}/{key}.csv", self.prefix)),
             Err(reason) => {
                 plots::message_figure(&self.path(key), title, &format!("Not drawn: {reason}"))?;
-                format!("Not drawn: {reason}.")
+                // No data: a CSV left by an earlier report of the same name would mislead.
+                let _ = std::fs::remove_file(self.path(key).with_extension("csv"));
+                (format!("Not drawn: {reason}."), String::new())
             }
         };
         self.figures.push(Figure {
@@ -72,6 +76,7 @@ impl<'a> FigureWriter<'a> {
             file: format!("{}/{key}.svg", self.prefix),
             caption,
             note,
+            data,
         });
         Ok(())
     }

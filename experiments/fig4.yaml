@@ -1,0 +1,41 @@
+# Paper Figure 4 (knot probability versus the flow's finite-time Lyapunov exponent): the 14 ABC
+# flows of Table I at λ = 4, Γ = 2e-3.
+name: fig4
+title: "Knot probability in 14 ABC flows (λ = 4, Γ = 2e-3)"
+description: >
+  Favier, the figure of knot probability versus FTLE: RF, 111 and L1 … L12 of Table I, each
+  flow normalised to A² + B² + C² = 1.
+default_profile: local
+scene:
+  stokes: 1.0e-2
+  rigidity: 2.0e-3
+  length: 4
+  radius: 1.0e-2
+  contact_force: 1.0e+3
+  penalty: 1.0e+3
+  points_per_length: 64
+run:
+  duration: 1000
+  transient: 5
+  samples_per_time: 4
+  realizations: 4
+  checkpoint_every: 100
+analysis:
+  closure: minimally_interfering
+  locate: true
+sweep:
+  flow: [RF, 111, L1, L2, L3, L4, L5, L6, L7, L8, L9, L10, L11, L12]
+profiles:
+  paper:
+    run:
+      duration: 10000
+      transient: 0
+      realizations: 512
+      checkpoint_every: 500
+  # 14 flows × 4 × 1000 turnover times at λ = 4: ~45 min of CPU, ~22 min on 2 cores.
+  local: {}
+  quick:
+    run:
+      duration: 50
+      realizations: 1
+      checkpoint_every: 25
