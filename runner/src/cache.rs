@@ -4,8 +4,10 @@
 //! Every file is written to a temporary name in the same folder, fsync'd, then moved into place
 //! atomically, so a reader sees either nothing or a whole file. Records are write-once: the move
 //! is a hard link that fails when the record already exists (another runner finished first), so
-//! two runners on one cache at worst compute a realization twice and keep the first result.
-//! There is no shared index file: the folder listing is the index. Format: README "Cache format".
+//! even without claims ([`crate::claim`]) two runners on one cache at worst compute a
+//! realization twice and keep the first result. Nothing is ever edited in place and there is
+//! no shared index file (the folder listing is the index), which is what makes the cache safe
+//! on NFS. Format: README "Cache format".
 
 use crate::canonical::{canonical_json, sha256_hex};
 use crate::record::{RealizationRecord, Snapshot};

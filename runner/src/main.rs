@@ -477,6 +477,15 @@ fn cmd_slurm(a: &SlurmArgs) -> i32 {
         out.display(),
         slurm::shard_count(&plan, &opts)
     );
+    let slowest =
+        slurm::slowest_task_seconds(&plan, slurm::shard_count(&plan, &opts), a.cpus_per_task);
+    if a.time.is_none() && slowest * slurm::TIME_MARGIN + slurm::TIME_FLOOR_S > 86400.0 {
+        eprintln!(
+            "note: the estimated limit is over a day, beyond many partitions' maximum: use more \
+             --shards or --cpus-per-task, or give --time and resubmit the tasks that hit it \
+             (they resume from their checkpoints)"
+        );
+    }
     if !a.submit {
         println!("submit it with: sbatch {}", out.display());
         return 0;
