@@ -242,7 +242,7 @@ fn run_one(
                     cache,
                     fresh(),
                     None,
-                    Some(e),
+                    Outcome::new(Some(&e), &[]),
                     wall_before + started.elapsed().as_secs_f64(),
                 )
             }
@@ -353,13 +353,14 @@ fn run_one(
         }
     }
     let steps = sim.diagnostics().steps;
+    let outcome = Outcome::new(error.as_ref(), sim.recoveries());
     finish(
         plan,
         task,
         cache,
         acc,
         Some(steps),
-        error,
+        outcome,
         wall_before + started.elapsed().as_secs_f64(),
     )
 }
@@ -370,7 +371,7 @@ fn finish(
     cache: &Cache,
     mut acc: Accumulator,
     steps: Option<u64>,
-    error: Option<FiberError>,
+    outcome: Outcome,
     wall_seconds: f64,
 ) -> TaskEnd {
     if !acc.last_positions.is_empty() {
@@ -388,12 +389,6 @@ fn finish(
         .retain(|s| s.time.is_finite() && s.positions.iter().flatten().all(|x| x.is_finite()));
     let steps = steps.unwrap_or(0);
     acc.worst.steps = steps;
-    let outcome = match &error {
-        None => Outcome::Completed,
-        Some(e) => Outcome::Failed {
-            error: e.to_string(),
-        },
-    };
     let rec = RealizationRecord {
         key: task.key.clone(),
         engine_version: engine::NUMERICS_VERSION.to_string(),
@@ -401,7 +396,7 @@ fn finish(
         point: plan.points[task.point].coords.clone(),
         realization: task.realization,
         seed: task.seed,
-        outcome,
+        outcome: outcome.clone(),
         wall_seconds,
         steps,
         diagnostics: storable(acc.worst),
@@ -411,9 +406,9 @@ fn finish(
     match cache.write_record(&rec) {
         Ok(_) => {
             cache.remove_checkpoint(&task.key);
-            match error {
-                None => TaskEnd::Completed,
-                Some(e) => TaskEnd::Failed(e.to_string()),
+            match outcome {
+                Outcome::Failed { error, .. } => TaskEnd::Failed(error),
+                _ => TaskEnd::Completed,
             }
         }
         Err(e) => TaskEnd::Error(e),

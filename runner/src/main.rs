@@ -8,7 +8,7 @@ use runner::cache::{result_digest, Cache, CacheError};
 use runner::execute::{run_tasks, ExecOptions};
 use runner::manifest::{load, LoadOptions};
 use runner::plan::{format_bytes, format_seconds, Plan, Task};
-use runner::record::{Outcome, RealizationRecord};
+use runner::record::RealizationRecord;
 use runner::report::{render_report_with, ReportInput};
 use runner::{bench_cmd, knots_cmd, simulate_cmd};
 use std::path::{Path, PathBuf};
@@ -421,7 +421,7 @@ fn cmd_status(a: &StatusArgs) -> i32 {
     let hashes = a.hashes;
     let scan = scan(&plan, &cache, |_, r| {
         let digest = hashes.then(|| result_digest(&r));
-        (r.outcome == Outcome::Completed, digest)
+        (r.outcome.is_complete(), digest)
     });
     println!(
         "{} (profile {}), cache {}",

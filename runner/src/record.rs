@@ -3,7 +3,7 @@
 //! Format (JSON, readable with `json.load` + `numpy.asarray` on the `series` columns):
 //! see README "Cache format".
 
-use engine::fiber::Diagnostics;
+use engine::fiber::{Diagnostics, FiberError, Recovery};
 use engine::stats::KnotSeries;
 use serde::{Deserialize, Serialize};
 
@@ -17,15 +17,49 @@ pub struct Snapshot {
     pub positions: Vec<[f64; 3]>,
 }
 
-/// How the realization ended.
+/// How the realization ended: the one definition that the cache, `runner status` and the
+/// reports use.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "status")]
 pub enum Outcome {
     Completed,
-    /// The engine stopped with a typed error; the series holds the samples before it.
+    /// Completed, after returning to an earlier sample with a smaller step at least once (see
+    /// `Numerics::recovery_levels`); every sample was produced and all of them count.
+    Recovered {
+        recoveries: Vec<Recovery>,
+    },
+    /// The engine stopped with a typed error that recovery could not overcome; the series holds
+    /// the samples before `time`.
     Failed {
         error: String,
+        #[serde(default)]
+        time: Option<f64>,
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        recoveries: Vec<Recovery>,
     },
+}
+
+impl Outcome {
+    /// From the engine's end state: the error that stopped the run (if any) and the
+    /// recoveries made on the way.
+    pub fn new(error: Option<&FiberError>, recoveries: &[Recovery]) -> Self {
+        match error {
+            None if recoveries.is_empty() => Outcome::Completed,
+            None => Outcome::Recovered {
+                recoveries: recoveries.to_vec(),
+            },
+            Some(e) => Outcome::Failed {
+                error: e.to_string(),
+                time: e.time(),
+                recoveries: recoveries.to_vec(),
+            },
+        }
+    }
+
+    /// Whether every sample up to the duration was produced.
+    pub fn is_complete(&self) -> bool {
+        !matches!(self, Outcome::Failed { .. })
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -325,12 +325,12 @@ fn build_context(
         .records
         .iter()
         .filter_map(|r| match &r.outcome {
-            Outcome::Failed { error } => Some(format!(
+            Outcome::Failed { error, .. } => Some(format!(
                 "realization {} of `{}`: {error}",
                 r.realization,
                 serde_json::Value::Object(r.point.clone())
             )),
-            Outcome::Completed => None,
+            Outcome::Completed | Outcome::Recovered { .. } => None,
         })
         .collect();
     let total_samples: usize = input.records.iter().map(|r| r.series.len()).sum();

@@ -55,8 +55,16 @@ pub struct SceneConfig {
     pub dt: Option<f64>,
     /// Grid clustering towards the ends, 0 ≤ c < 1.
     pub grid_clustering: Option<f64>,
-    /// Relative length error that stops a realization.
+    /// Relative length error that fails a step (default 1e-3).
     pub max_length_error: Option<f64>,
+    /// Local stretch error | |X_s| − 1 | that fails a step (default 5e-2).
+    pub max_stretch_error: Option<f64>,
+    /// Halvings of dt tried after a failed step before the realization fails (default 3).
+    pub recovery_levels: Option<u32>,
+    /// Samples at a refined dt before it is doubled again (default 4).
+    pub recovery_samples: Option<u32>,
+    /// Linearly implicit contact (experimental, default false).
+    pub implicit_contact: Option<bool>,
     /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
     pub initial: Option<Value>,
     /// Duration in turnover times (`runner simulate` only; manifests use `run.duration`).
@@ -318,6 +326,13 @@ impl SceneConfig {
                 "max_length_error",
                 self.max_length_error.unwrap_or(dn.max_length_error),
             )?,
+            max_stretch_error: positive(
+                "max_stretch_error",
+                self.max_stretch_error.unwrap_or(dn.max_stretch_error),
+            )?,
+            recovery_levels: self.recovery_levels.unwrap_or(dn.recovery_levels),
+            recovery_samples: self.recovery_samples.unwrap_or(dn.recovery_samples),
+            implicit_contact: self.implicit_contact.unwrap_or(dn.implicit_contact),
         };
         if ![2, 4, 6].contains(&numerics.fd_order) {
             return Err(KeyError::new(
@@ -362,6 +377,22 @@ impl SceneConfig {
             }
         }
         let samples_per_time = positive("samples_per_time", self.samples_per_time.unwrap_or(4.0))?;
+        let spec = SceneSpec {
+            flow,
+            physics,
+            numerics,
+            initial: Initial::RandomStraight,
+        };
+        // The engine's own rules (BDF3 window, radius against length), before any computing.
+        if let Err(engine::fiber::FiberError::InvalidSetting { field, message }) = spec.validate() {
+            return Err(KeyError::new(field, message));
+        }
+        let SceneSpec {
+            flow,
+            physics,
+            numerics,
+            ..
+        } = spec;
         let duration = non_negative("duration", self.duration.unwrap_or(10.0))?;
         let initial = match &self.initial {
             Some(v) => parse_initial(v, base_dir)?,

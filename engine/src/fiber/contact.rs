@@ -9,13 +9,25 @@
 //! would repel merely because they are neighbours on a smoothly bent fiber. It is also at least
 //! one grid spacing (validation keeps spacing ≤ 2 r0), so adjacent points never interact.
 
-/// Pairwise contact forces and the diagnostics that come with them.
+/// Pairwise contact forces, their linearisation, and the diagnostics that come with them.
 ///
-/// Each pair force is spread along the fiber with a Gaussian of arc-length width σ = max(r0,
-/// 2 ds_max) (normalised so that the total force is kept). A force on a single grid point is
-/// not resolved by the high-order derivatives the tension equation takes of it, and near a
-/// free end the unresolved tangential part stretches the fiber faster than the tension can
-/// respond (measured: L7, λ = 4, Γ = 1e-3 failed at t ≈ 11 for every dt tried without it).
+/// Units: Favier's F_c^{ij} is a force per unit length acting at grid point i. A pair p = (i, j)
+/// therefore carries the integrated force P_p = w_p f(d) n̂ with w_p = ½(q_i + q_j) (q: the
+/// trapezoid weights), which is exactly f(d) ds on a uniform grid, and −P_p acts on j.
+///
+/// Spreading: P_p is spread along the fiber around i (and −P_p around j) with a Gaussian of
+/// arc-length width σ = max(r0, 2 ds_max), normalised against the quadrature weights, so the
+/// discrete ∫F_c ds is Σ_p (P_p − P_p) = 0 to rounding. The direction n̂ is that of the spread
+/// (kernel-averaged) positions X̄_i − X̄_j, which makes the discrete ∫X × F_c ds =
+/// Σ_p (X̄_i − X̄_j) × P_p vanish too; the magnitude keeps the paper's law in the node distance.
+/// Why spread at all: a force on a single grid point is not resolved by the high-order
+/// derivatives that the tension equation takes of it (measured: L7, λ = 4, Γ = 1e-3 failed at
+/// t ≈ 11 for every dt tried without it).
+///
+/// Stiffness: k_p = −w_p f'(d) = w_p F0 (1 − d/2r0)/r0 reaches w_p F0/r0 ≈ 1.6e3 per pair at
+/// 64 points per unit length, far beyond what an explicit step of 2e-3 can follow (the
+/// oscillation ω = √(k/St) of a pressed pair gives ω dt ≈ 5). The integrator therefore treats
+/// contact linearly implicitly, with the normal stiffness of every active pair in [`pairs`].
 pub struct ContactModel {
     pub f0: f64,
     pub range: f64,
@@ -27,15 +39,27 @@ pub struct ContactModel {
     reference: Vec<[f64; 3]>,
     /// Number of candidate-list rebuilds (for the benchmark's breakdown).
     pub rebuilds: u64,
-    /// Active pairs (i < j) of the last evaluation.
-    pub pairs: Vec<(u32, u32)>,
+    /// Active pairs of the last evaluation, in candidate order.
+    pub pairs: Vec<ContactPair>,
     pub min_distance: f64,
-    /// Smoothing kernel: for grid point i, weights over points `kernel_start[i]..` (sum to 1
-    /// against the quadrature weights of the receiving points).
+    /// Spreading kernel of source point i: density weights over points
+    /// `kernel_start[i]..` with Σ_l q_l K_li = 1.
     kernel_start: Vec<usize>,
     kernel: Vec<Vec<f64>>,
-    /// Unsmoothed pair forces of the last evaluation.
+    /// The trapezoid weights q of the grid.
+    quad: Vec<f64>,
+    /// Integrated pair forces summed per source point (before spreading).
     pub(crate) raw: Vec<[f64; 3]>,
+}
+
+/// One pair within range: the unit normal n̂ (from j towards i) and its linearised stiffness
+/// k_p = −w_p f'(d) (force per unit displacement along n̂, integrated over the pair's arc).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactPair {
+    pub i: u32,
+    pub j: u32,
+    pub normal: [f64; 3],
+    pub stiffness: f64,
 }
 
 const CELL_BITS: u64 = 21;
@@ -48,7 +72,8 @@ fn cell_key(c: [i64; 3]) -> u64 {
 }
 
 impl ContactModel {
-    pub fn new(f0: f64, radius: f64, s: &[f64]) -> Self {
+    /// `s`: grid arc lengths; `quad`: their trapezoid weights.
+    pub fn new(f0: f64, radius: f64, s: &[f64], quad: &[f64]) -> Self {
         let n = s.len();
         let ds_max = s.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
         let sigma = radius.max(2.0 * ds_max);
@@ -60,13 +85,14 @@ impl ContactModel {
             let w: Vec<f64> = (lo..hi)
                 .map(|k| (-0.5 * ((s[k] - s[i]) / sigma).powi(2)).exp())
                 .collect();
-            let total: f64 = w.iter().sum();
+            let total: f64 = w.iter().zip(&quad[lo..hi]).map(|(w, q)| w * q).sum();
             kernel_start.push(lo);
             kernel.push(w.into_iter().map(|x| x / total).collect());
         }
         Self {
             kernel_start,
             kernel,
+            quad: quad.to_vec(),
             raw: vec![[0.0; 3]; n],
             f0,
             range: 2.0 * radius,
@@ -86,23 +112,41 @@ impl ContactModel {
         self.candidates.len()
     }
 
-    /// Contact forces at each point, written to `force` only when some pair is in range
+    /// Density weights K_li of source point `i` over points `start..start + len`.
+    pub fn kernel(&self, i: usize) -> (usize, &[f64]) {
+        (self.kernel_start[i], &self.kernel[i])
+    }
+
+    /// Kernel-averaged position X̄_i = Σ_l q_l K_li X_l.
+    fn spread_position(&self, x: &[[f64; 3]], i: usize) -> [f64; 3] {
+        let lo = self.kernel_start[i];
+        let mut p = [0.0; 3];
+        for (k, w) in self.kernel[i].iter().enumerate() {
+            let qw = w * self.quad[lo + k];
+            for c in 0..3 {
+                p[c] += qw * x[lo + k][c];
+            }
+        }
+        p
+    }
+
+    /// Contact force density at each point, written to `force` only when some pair is in range
     /// (returns whether one is; otherwise `force` is left untouched and must be read as zero).
     pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) -> bool {
         if self.needs_rebuild(x) {
             self.rebuild(x, s);
         }
-        let raw_force = &mut self.raw;
-        for &(i, j) in &self.pairs {
-            raw_force[i as usize] = [0.0; 3];
-            raw_force[j as usize] = [0.0; 3];
+        for p in &self.pairs {
+            self.raw[p.i as usize] = [0.0; 3];
+            self.raw[p.j as usize] = [0.0; 3];
         }
         self.pairs.clear();
         self.min_distance = f64::INFINITY;
         let r2 = self.range * self.range;
         // Sorted candidate order fixes the summation order, so results do not depend on when
         // the list was last rebuilt (a restored run rebuilds at a different step).
-        for &(i, j) in &self.candidates {
+        for c in 0..self.candidates.len() {
+            let (i, j) = self.candidates[c];
             let (i, j) = (i as usize, j as usize);
             let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
             let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -111,22 +155,33 @@ impl ContactModel {
             }
             let dist = d2.sqrt();
             self.min_distance = self.min_distance.min(dist);
-            self.pairs.push((i as u32, j as u32));
-            if dist == 0.0 {
+            let (xi, xj) = (self.spread_position(x, i), self.spread_position(x, j));
+            let mut normal = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+            let norm =
+                (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
+            if norm == 0.0 {
                 continue; // direction undefined; neighbours will push apart
             }
+            normal.iter_mut().for_each(|v| *v /= norm);
             let gap = 1.0 - dist / self.range;
-            let mag = self.f0 * gap * gap / dist;
+            let weight = 0.5 * (self.quad[i] + self.quad[j]);
+            let mag = weight * self.f0 * gap * gap;
             for k in 0..3 {
-                raw_force[i][k] += mag * d[k];
-                raw_force[j][k] -= mag * d[k];
+                self.raw[i][k] += mag * normal[k];
+                self.raw[j][k] -= mag * normal[k];
             }
+            self.pairs.push(ContactPair {
+                i: i as u32,
+                j: j as u32,
+                normal,
+                stiffness: weight * self.f0 * gap / (0.5 * self.range),
+            });
         }
         if self.pairs.is_empty() {
             return false;
         }
         force.iter_mut().for_each(|f| *f = [0.0; 3]);
-        for (i, f) in raw_force.iter().enumerate() {
+        for (i, f) in self.raw.iter().enumerate() {
             if *f == [0.0; 3] {
                 continue;
             }
@@ -268,11 +323,11 @@ fn closest_parameters(p1: [f64; 3], p2: [f64; 3], q1: [f64; 3], q2: [f64; 3]) ->
 pub fn find_crossing(
     before: &[[f64; 3]],
     after: &[[f64; 3]],
-    candidate_pairs: &[(u32, u32)],
+    candidate_pairs: impl IntoIterator<Item = (u32, u32)>,
 ) -> Option<(usize, usize)> {
     let n = before.len();
     let mut found: Option<(usize, usize)> = None;
-    for &(pi, pj) in candidate_pairs {
+    for (pi, pj) in candidate_pairs {
         let (pi, pj) = (pi as usize, pj as usize);
         for a in pi.saturating_sub(1)..=pi.min(n - 2) {
             for b in pj.saturating_sub(1)..=pj.min(n - 2) {
@@ -316,21 +371,81 @@ mod tests {
         // Two points 0.01 apart in space but far apart along the fiber. The pair force is
         // checked before smoothing (on this coarse grid the kernel spans every point).
         let s = [0.0, 0.5, 1.0];
-        let mut c = ContactModel::new(1e3, 0.01, &s);
+        let q = [0.25, 0.5, 0.25];
+        let mut c = ContactModel::new(1e3, 0.01, &s, &q);
         let x = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.01, 0.0, 0.0]];
         let mut f = [[0.0; 3]; 3];
         assert!(c.forces(&x, &s, &mut f));
-        let expected = 1e3 * (1.0 - 0.01 / 0.02_f64).powi(2);
-        assert!((c.raw[0][0] + expected).abs() < 1e-9 && (c.raw[2][0] - expected).abs() < 1e-9);
+        // Integrated over the pair's arc w = ½(q_0 + q_2) = 0.25.
+        let expected = 0.25 * 1e3 * (1.0 - 0.01 / 0.02_f64).powi(2);
+        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        assert!(
+            (norm(c.raw[0]) - expected).abs() < 1e-9 && (norm(c.raw[2]) - expected).abs() < 1e-9
+        );
+        assert_eq!(c.raw[0].map(|v| -v), c.raw[2]);
         assert_eq!(c.pairs.len(), 1);
-        // Smoothing along the fiber keeps the total force (zero: action = reaction).
-        let total: f64 = f.iter().map(|v| v[0]).sum();
+        // Smoothing along the fiber keeps the integrated force (zero: action = reaction).
+        let total: f64 = f.iter().zip(&q).map(|(v, w)| v[0] * w).sum();
         assert!(total.abs() < 1e-9, "{total}");
         // Within the exclusion length: no force.
         let s = [0.0, 0.5, 0.02];
-        let mut c = ContactModel::new(1e3, 0.01, &s);
+        let mut c = ContactModel::new(1e3, 0.01, &s, &q);
         assert!(!c.forces(&x, &s, &mut f));
         assert!(c.pairs.is_empty());
+    }
+
+    /// Contact is an internal force: on the clustered grid, ∫F_c ds and ∫X × F_c ds vanish to
+    /// rounding (relative to the total pair force), in a dense, arc-close configuration.
+    #[test]
+    fn contact_conserves_momentum_and_angular_momentum_on_a_clustered_grid() {
+        let length = 2.0;
+        let s = crate::fiber::grid_points(length, 192, 0.25);
+        let n = s.len();
+        let mut quad = vec![0.0; n];
+        for i in 0..n - 1 {
+            let h = s[i + 1] - s[i];
+            quad[i] += 0.5 * h;
+            quad[i + 1] += 0.5 * h;
+        }
+        // A tight helix (pitch ~ 1.6 r0) folds the fiber onto itself: many arc-close pairs.
+        let (radius, pitch) = (0.03, 0.016);
+        let turn = 2.0 * std::f64::consts::PI * radius;
+        let x: Vec<[f64; 3]> = s
+            .iter()
+            .map(|&si| {
+                let a = si / turn * 2.0 * std::f64::consts::PI;
+                [radius * a.cos(), radius * a.sin(), pitch * si / turn]
+            })
+            .collect();
+        let mut c = ContactModel::new(1e3, 0.01, &s, &quad);
+        let mut f = vec![[0.0; 3]; n];
+        assert!(c.forces(&x, &s, &mut f));
+        assert!(c.pairs.len() > 50, "{} pairs", c.pairs.len());
+        let scale: f64 = c
+            .raw
+            .iter()
+            .map(|r| (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt())
+            .sum();
+        let (mut net, mut torque) = ([0.0; 3], [0.0; 3]);
+        for l in 0..n {
+            let (p, q) = (x[l], f[l]);
+            let t = [
+                p[1] * q[2] - p[2] * q[1],
+                p[2] * q[0] - p[0] * q[2],
+                p[0] * q[1] - p[1] * q[0],
+            ];
+            for k in 0..3 {
+                net[k] += quad[l] * q[k];
+                torque[k] += quad[l] * t[k];
+            }
+        }
+        for k in 0..3 {
+            assert!(net[k].abs() < 1e-12 * scale, "net force {net:?} vs {scale}");
+            assert!(
+                torque[k].abs() < 1e-12 * scale,
+                "torque {torque:?} vs {scale}"
+            );
+        }
     }
 
     #[test]
@@ -346,7 +461,7 @@ mod tests {
         let mut after = before;
         after[0][2] = -h;
         after[1][2] = -h;
-        assert_eq!(find_crossing(&before, &after, &[(0, 3)]), Some((0, 2)));
+        assert_eq!(find_crossing(&before, &after, [(0, 3)]), Some((0, 2)));
         // Same motion but shifted sideways so the segments pass beside each other.
         let mut b2 = before;
         let mut a2 = after;
@@ -354,6 +469,6 @@ mod tests {
             b2[p][1] += 0.05;
             a2[p][1] += 0.05;
         }
-        assert_eq!(find_crossing(&b2, &a2, &[(0, 3)]), None);
+        assert_eq!(find_crossing(&b2, &a2, [(0, 3)]), None);
     }
 }

@@ -58,8 +58,26 @@ pub struct Numerics {
     /// Grid clustering towards the ends, 0 (uniform) … <1 (strong). Default 0.25:
     /// spacing at the ends is (1 − c), in the middle (1 + c) times the mean spacing.
     pub grid_clustering: f64,
-    /// Stop with an error when the relative length error exceeds this. Default 1e-2.
+    /// A step whose relative length error exceeds this fails. Default 1e-3, the paper's bound.
     pub max_length_error: f64,
+    /// A step whose local stretch error max | |X_s| − 1 | exceeds this fails. Default 5e-2:
+    /// accepted dense-contact states stay below ~1e-2, the failures of issue 8 reached 2 to 54.
+    pub max_stretch_error: f64,
+    /// On a failed step, the run returns to the last sample and retries with dt halved, up to
+    /// this many times in a row (dt / 2^levels). 0 ends the realization at the first failure.
+    /// Default 3.
+    pub recovery_levels: u32,
+    /// Samples run at a refined step before dt is doubled again (one level at a time).
+    /// Default 4 (one turnover time at the default sampling).
+    pub recovery_samples: u32,
+    /// Linearly implicit contact (Woodbury correction, `implicit_contact.rs`). Default false.
+    /// Experimental, measured on L7, Γ = 1e-3, dt = 2e-3: it removes the step-to-step
+    /// chattering of dense contact (pair-count jitter 1.8 % instead of 16 %, mean stretch error
+    /// 5.9e-4 instead of 2.3e-3 at λ = 10), but one event at λ = 6 ends in a strand passage at
+    /// every dt down to 2.5e-4, which the explicit force survives. Off, contact is explicit at
+    /// X^n (not extrapolated: an extrapolated stiff force overshoots).
+    #[serde(default)]
+    pub implicit_contact: bool,
 }
 
 impl Default for Numerics {
@@ -70,7 +88,11 @@ impl Default for Numerics {
             bdf_order: 2,
             dt: 2e-3,
             grid_clustering: 0.25,
-            max_length_error: 1e-2,
+            max_length_error: 1e-3,
+            max_stretch_error: 5e-2,
+            recovery_levels: 3,
+            recovery_samples: 4,
+            implicit_contact: false,
         }
     }
 }
@@ -96,6 +118,42 @@ pub struct SceneSpec {
     pub physics: Physics,
     pub numerics: Numerics,
     pub initial: Initial,
+}
+
+impl SceneSpec {
+    /// The engine's rules on the settings, checked before any computing (the runner calls this
+    /// at plan time, so nothing is refused only after hours of work).
+    pub fn validate(&self) -> Result<(), FiberError> {
+        let (p, num) = (&self.physics, &self.numerics);
+        let invalid = |field: &str, message: String| FiberError::InvalidSetting {
+            field: field.into(),
+            message,
+        };
+        if p.stokes > 0.0 && num.bdf_order == 3 && num.dt < p.stokes / 6.0 {
+            return Err(invalid(
+                "dt",
+                format!(
+                    "BDF3 with St = {} is unstable for dt < St/6 = {:.3e} (its stability region misses the weakly damped bending oscillations): use dt ≥ {:.3e} or bdf_order 2",
+                    p.stokes, p.stokes / 6.0, p.stokes / 6.0
+                ),
+            ));
+        }
+        // Contact ignores points closer than π r0 along the fiber: with π r0 ≥ λ/2 no two
+        // points of the fiber could ever repel.
+        if p.contact_force.is_some() && std::f64::consts::PI * p.radius >= 0.5 * p.length {
+            return Err(invalid(
+                "radius",
+                format!(
+                    "r0 = {} is not small against the length λ = {}: contact excludes points closer than π r0 = {:.3} along the fiber, which is at least half of it; use radius < λ/(2π) = {:.3e} (the paper: 1e-2) or turn contact_force off",
+                    p.radius,
+                    p.length,
+                    std::f64::consts::PI * p.radius,
+                    p.length / (2.0 * std::f64::consts::PI)
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Health of the current state.
@@ -136,6 +194,31 @@ pub enum FiberError {
     CheckpointMismatch(String),
 }
 
+/// One return to an earlier sample with a smaller step (see [`Numerics::recovery_levels`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Recovery {
+    /// When the step failed.
+    pub failed_at: f64,
+    /// The sample time the run returned to.
+    pub restarted_at: f64,
+    /// The step used from there.
+    pub dt: f64,
+    /// The failure, as the error would have reported it.
+    pub cause: String,
+}
+
+impl FiberError {
+    /// Simulated time of the failure, for the errors that happen while stepping.
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            FiberError::Unstable { time, .. } | FiberError::SelfCrossing { time, .. } => {
+                Some(*time)
+            }
+            _ => None,
+        }
+    }
+}
+
 /// One streamed conformation.
 pub struct Sample<'a> {
     pub index: usize,
@@ -152,6 +235,7 @@ pub mod bench;
 mod contact;
 mod fd;
 mod grid;
+mod implicit_contact;
 mod initial;
 mod simulation;
 mod stepper;

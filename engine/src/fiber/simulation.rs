@@ -39,6 +39,7 @@ use super::banded::BandedLu;
 use super::contact::{find_crossing, ContactModel};
 use super::fd::Derivatives;
 use super::grid::grid_points;
+use super::implicit_contact::ContactCoupling;
 use super::initial::initial_positions;
 use super::stepper::{coefficients, combine, combine3, History};
 use super::*;
@@ -72,7 +73,17 @@ pub struct Checkpoint {
     /// Worst diagnostics so far.
     pub worst: Diagnostics,
     pub points: usize,
+    /// The step in use: the scene's dt / 2^refinement.
     pub dt: f64,
+    /// How many times dt is halved now (recovery after a failed step).
+    #[serde(default)]
+    pub refinement: u32,
+    /// Samples left at this refinement before dt is doubled again.
+    #[serde(default)]
+    pub refined_samples_left: u32,
+    /// Every recovery so far.
+    #[serde(default)]
+    pub recoveries: Vec<Recovery>,
 }
 
 struct Scratch {
@@ -93,6 +104,9 @@ struct Scratch {
     t_star: Vec<f64>,
     t_s: Vec<f64>,
     prev_x: Vec<[f64; 3]>,
+    /// Contact force with the model's mobility (F_c, or (I + X_s X_sᵀ) F_c when overdamped).
+    fc_mobile: Vec<[f64; 3]>,
+    coupling: ContactCoupling,
 }
 
 impl Scratch {
@@ -115,7 +129,9 @@ impl Scratch {
             t: vec![[0.0]; n],
             t_star: vec![0.0; n],
             t_s: vec![0.0; n],
+            fc_mobile: z3.clone(),
             prev_x: z3,
+            coupling: ContactCoupling::default(),
         }
     }
 }
@@ -128,8 +144,11 @@ pub struct Simulation {
     /// Trapezoid quadrature weights on the grid.
     quad: Vec<f64>,
     ops: Derivatives,
+    /// The step in use and the scene's (unrefined) step and steps per sample.
     dt: f64,
+    base_dt: f64,
     steps_per_sample: u64,
+    base_steps_per_sample: u64,
     penalty_rate: f64,
     contact: Option<ContactModel>,
     implicit_lu: BandedLu,
@@ -170,10 +189,11 @@ impl Simulation {
         samples_per_time: f64,
     ) -> Result<Self, FiberError> {
         let mut sim = Self::empty(spec, samples_per_time)?;
-        if cp.points != spec.numerics.points || cp.dt != sim.dt {
+        let refined_dt = sim.base_dt / f64::powi(2.0, cp.refinement as i32);
+        if cp.points != spec.numerics.points || cp.dt != refined_dt {
             return Err(FiberError::CheckpointMismatch(format!(
                 "checkpoint has N = {}, dt = {}; scene has N = {}, dt = {}",
-                cp.points, cp.dt, spec.numerics.points, sim.dt
+                cp.points, cp.dt, spec.numerics.points, refined_dt
             )));
         }
         let ok = |len: usize| len == spec.numerics.points;
@@ -192,6 +212,7 @@ impl Simulation {
             ));
         }
         sim.state = cp.clone();
+        sim.apply_refinement();
         Ok(sim)
     }
 
@@ -237,15 +258,7 @@ impl Simulation {
                 format!("{} is too few for fd_order {}", num.points, num.fd_order),
             ));
         }
-        if p.stokes > 0.0 && num.bdf_order == 3 && num.dt < p.stokes / 6.0 {
-            return Err(invalid(
-                "dt",
-                format!(
-                    "BDF3 with St = {} is unstable for dt < St/6 = {:.3e} (its stability region misses the weakly damped bending oscillations): use dt ≥ {:.3e} or bdf_order 2",
-                    p.stokes, p.stokes / 6.0, p.stokes / 6.0
-                ),
-            ));
-        }
+        spec.validate()?;
         let flow = spec
             .flow
             .build()
@@ -290,9 +303,11 @@ impl Simulation {
         let dt = interval / steps_per_sample as f64;
         let contact = p
             .contact_force
-            .map(|f0| ContactModel::new(f0, p.radius, &s));
+            .map(|f0| ContactModel::new(f0, p.radius, &s, &quad));
         Ok(Self {
             penalty_rate: p.penalty.min(0.5 / dt),
+            base_dt: dt,
+            base_steps_per_sample: steps_per_sample,
             physics: p,
             numerics: num,
             flow,
@@ -312,6 +327,9 @@ impl Simulation {
                 worst: Diagnostics::default(),
                 points: n,
                 dt,
+                refinement: 0,
+                refined_samples_left: 0,
+                recoveries: Vec::new(),
             },
             scratch: Scratch::new(n),
             timers: StageTimers::default(),
@@ -394,16 +412,65 @@ impl Simulation {
         )
     }
 
+    /// Every recovery so far (returns to an earlier sample with a smaller step).
+    pub fn recoveries(&self) -> &[Recovery] {
+        &self.state.recoveries
+    }
+
+    /// Sets dt, the steps per sample and the penalty rate from `state.refinement`.
+    fn apply_refinement(&mut self) {
+        let factor = 1u64 << self.state.refinement;
+        self.dt = self.base_dt / factor as f64;
+        self.steps_per_sample = self.base_steps_per_sample * factor;
+        self.penalty_rate = self.physics.penalty.min(0.5 / self.dt);
+        self.state.dt = self.dt;
+    }
+
+    /// Changes the refinement level by ±1 at the current step, keeping the time exact (dt is
+    /// halved or doubled exactly). The BDF restarts at first order from the newest X and V,
+    /// since the history levels are spaced by the old step.
+    fn change_refinement(&mut self, finer: bool) {
+        if finer {
+            self.state.refinement += 1;
+            self.state.step *= 2;
+        } else {
+            debug_assert!(self.state.step.is_multiple_of(2), "coarsening off a sample boundary");
+            self.state.refinement -= 1;
+            self.state.step /= 2;
+        }
+        for h in [&mut self.state.x, &mut self.state.v] {
+            h.levels.truncate(1);
+        }
+        self.state.explicit.levels.clear();
+        self.state.tension.levels.clear();
+        self.state.refined_samples_left = self.numerics.recovery_samples;
+        self.apply_refinement();
+    }
+
     /// Integrates until time `until`, calling `on_sample` at every sample time reached (sample 0
     /// is t = 0). `on_sample` returns `false` to stop early.
+    ///
+    /// A failed step (instability or strand passage) sends the run back to the last sample (or
+    /// to where this call began) with dt halved, up to `recovery_levels` halvings; after
+    /// `recovery_samples` good samples dt is doubled again, one level at a time. Each return is
+    /// recorded in [`Simulation::recoveries`]. The samples already handed out are never
+    /// repeated, and everything depends only on the state, so runs stay deterministic.
     pub fn run_sampled(
         &mut self,
         until: f64,
         on_sample: &mut dyn FnMut(&Sample) -> bool,
     ) -> Result<(), FiberError> {
-        let last_step = (until / self.dt).round() as u64;
+        let mut rollback = self.state.clone();
         loop {
+            let last_step = (until / self.dt).round() as u64;
             if self.state.step == self.state.next_sample as u64 * self.steps_per_sample {
+                if self.state.refinement > 0 {
+                    if self.state.refined_samples_left == 0 {
+                        self.change_refinement(false);
+                    } else {
+                        self.state.refined_samples_left -= 1;
+                    }
+                }
                 let diagnostics = self.diagnostics_now();
                 let sample = Sample {
                     index: self.state.next_sample,
@@ -416,11 +483,31 @@ impl Simulation {
                 if !on_sample(&sample) {
                     return Ok(());
                 }
+                rollback.clone_from(&self.state);
             }
             if self.state.step >= last_step {
                 return Ok(());
             }
-            self.step()?;
+            match self.step() {
+                Ok(()) => {}
+                Err(e @ (FiberError::Unstable { .. } | FiberError::SelfCrossing { .. }))
+                    if rollback.refinement < self.numerics.recovery_levels =>
+                {
+                    let failed_at = self.time();
+                    self.state.clone_from(&rollback);
+                    self.apply_refinement();
+                    self.change_refinement(true);
+                    let record = Recovery {
+                        failed_at,
+                        restarted_at: self.time(),
+                        dt: self.dt,
+                        cause: e.to_string(),
+                    };
+                    self.state.recoveries.push(record);
+                    rollback.clone_from(&self.state);
+                }
+                Err(e) => return Err(e),
+            }
         }
     }
 
@@ -537,18 +624,23 @@ impl Simulation {
 
         // 5. Explicit terms.
         let clock = Instant::now();
+        // Contact is not extrapolated: it enters step 7 linearly implicitly.
         for i in 0..n {
             let t = sc.xs[i];
-            let fc = if contact_on { sc.fc[i] } else { [0.0; 3] };
             sc.e[i] = if inertial {
                 let v = self.state.v.newest()[i];
                 let w = [0, 1, 2].map(|k| sc.u[i][k] - v[k]);
                 let tw = dot(t, w);
-                [0, 1, 2].map(|k| sc.u[i][k] - 0.5 * t[k] * tw + fc[k])
+                [0, 1, 2].map(|k| sc.u[i][k] - 0.5 * t[k] * tw)
             } else {
-                let tang = 3.0 * gamma * dot(sc.xss[i], sc.xsss[i]) + dot(t, fc);
-                [0, 1, 2].map(|k| sc.u[i][k] + fc[k] + t[k] * tang)
+                let tang = 3.0 * gamma * dot(sc.xss[i], sc.xsss[i]);
+                [0, 1, 2].map(|k| sc.u[i][k] + t[k] * tang)
             };
+            if contact_on {
+                let fc = sc.fc[i];
+                let tf = if inertial { 0.0 } else { dot(t, fc) };
+                sc.fc_mobile[i] = [0, 1, 2].map(|k| fc[k] + t[k] * tf);
+            }
         }
         let depth = self.numerics.bdf_order;
         self.state.explicit.push_from(&sc.e, depth);
@@ -590,6 +682,22 @@ impl Simulation {
                 lu.add(i, lo + k, -ts_factor * sc.t_s[i] * wk);
             }
             sc.rhs[i] = [0, 1, 2].map(|k| sc.e[i][k] + cx * sc.sum_x[i][k] + cv * sc.sum_v[i][k]);
+            if contact_on {
+                (0..3).for_each(|k| sc.rhs[i][k] += sc.fc_mobile[i][k]);
+            }
+        }
+        let interior = 2..n - 2;
+        sc.coupling.pairs.clear();
+        if let (true, true, Some(c)) = (contact_on, self.numerics.implicit_contact, &self.contact) {
+            sc.coupling.pairs.extend_from_slice(&c.pairs);
+            ContactCoupling::add_linearisation(
+                &c.pairs,
+                c,
+                self.state.x.newest(),
+                &sc.xs,
+                interior.clone(),
+                &mut sc.rhs,
+            );
         }
         // Free ends: X_ss = 0 and X_sss = 0 replace the equations of the two end points.
         for (row, op, at) in [
@@ -610,6 +718,15 @@ impl Simulation {
             diagnostics: self.state.worst.clone(),
         })?;
         lu.solve(&mut sc.rhs);
+        if let Some(c) = &self.contact {
+            if !sc.coupling.correct(lu, c, &sc.xs, interior, &mut sc.rhs) {
+                return Err(FiberError::Unstable {
+                    time,
+                    cause: "contact capacitance matrix singular".into(),
+                    diagnostics: self.state.worst.clone(),
+                });
+            }
+        }
         let x_new = &sc.rhs;
         sc.prev_x.copy_from_slice(self.state.x.newest());
         for i in 0..n {
@@ -663,8 +780,20 @@ impl Simulation {
                 diagnostics: diag,
             });
         }
+        if diag.max_stretch_error > self.numerics.max_stretch_error {
+            return Err(FiberError::Unstable {
+                time,
+                cause: format!(
+                    "local stretch error {:.3e} exceeds max_stretch_error {:.1e}",
+                    diag.max_stretch_error, self.numerics.max_stretch_error
+                ),
+                diagnostics: diag,
+            });
+        }
         if let Some(c) = &self.contact {
-            if let Some((i, j)) = find_crossing(&self.scratch.prev_x, x, &c.pairs) {
+            if let Some((i, j)) =
+                find_crossing(&self.scratch.prev_x, x, c.pairs.iter().map(|p| (p.i, p.j)))
+            {
                 return Err(FiberError::SelfCrossing {
                     time,
                     i,

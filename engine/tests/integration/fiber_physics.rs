@@ -192,6 +192,9 @@ fn space_convergence_matches_fd_order() {
                     points: n,
                     dt: 2e-4,
                     fd_order: order,
+                    // The coarsest grids (20 points at order 2) carry a discretisation length
+                    // error above the default 1e-3 bound by construction.
+                    max_length_error: 1e-1,
                     ..Numerics::default()
                 },
                 Initial::Mode {

@@ -1,6 +1,7 @@
 //! All integration tests of the crate in one binary: one link at opt-level 3 instead of one per file.
 
 mod fiber_physics;
+mod fiber_recovery;
 mod knot_identify;
 mod knot_open;
 mod knot_table;

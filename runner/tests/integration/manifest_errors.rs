@@ -49,6 +49,16 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["invalid YAML", "m.yaml:"],
         ),
         case(
+            "radius not small against the length (issue 8)",
+            "name: t\nscene:\n  length: 2\n  radius: 5\n  points: 64\nrun:\n  duration: 2\n  realizations: 1\n",
+            &["radius", "not small against the length", "contact_force off"],
+        ),
+        case(
+            "BDF3 inside its unstable window, refused at plan time",
+            g("points: 16", "points: 16\n  bdf_order: 3\n  dt: 1.0e-3"),
+            &["`scene.dt`", "BDF3", "bdf_order 2"],
+        ),
+        case(
             "unknown top-level key",
             GOOD.replace("name: t", "nmae: t"),
             &["`nmae`", "m.yaml:1:", "did you mean `name`"],

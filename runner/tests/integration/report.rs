@@ -105,6 +105,8 @@ fn record(
         outcome: if realization == 5 {
             Outcome::Failed {
                 error: "numerical instability at t = 9: test".into(),
+                time: Some(9.0),
+                recoveries: Vec::new(),
             }
         } else {
             Outcome::Completed
