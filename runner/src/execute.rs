@@ -2,21 +2,24 @@
 //! transient as it is produced, checkpoints every `checkpoint_every` turnover times, and ends
 //! as one record in the cache. Realizations run in parallel on a rayon pool; each one is
 //! single-threaded and depends only on its key, so results do not depend on `--jobs`.
+//!
+//! With claims on ([`ExecOptions::lease`]), a realization is computed only under a lease (see
+//! [`crate::claim`]): one claimed by another runner is skipped, then looked at again every
+//! heartbeat until it is in the cache or its lease goes stale and this runner takes it over.
 
 use crate::cache::{Cache, CacheError, CheckpointFile, CHECKPOINT_FORMAT};
+use crate::claim::{Claim, Claims, LeaseConfig};
 use crate::plan::{Plan, Task};
 use crate::progress::Progress;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
 use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
 use engine::knot::KnotAnalyzer;
-use engine::stats::KnotSeries;
+use engine::knot::KnotName;
+use engine::stats::{KnotSeries, SampleKnot};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-/// Knot name stored for a sample whose analysis failed (e.g. coincident points).
-pub const ANALYSIS_FAILED: &str = "?";
 
 /// Test hook: milliseconds to sleep per sample, read from this variable, so that tests can
 /// interrupt a run at a random point whatever the integrator's speed.
@@ -29,6 +32,24 @@ pub struct ExecOptions {
     /// Set (by the Ctrl-C handler) to stop: realizations in progress stop at their next sample
     /// and keep their last checkpoint.
     pub stop: Arc<AtomicBool>,
+    /// Claim each realization before computing it (`None`: no leases, for a private cache).
+    pub lease: Option<LeaseConfig>,
+    /// Wait for realizations claimed by other runners (and take over those whose claim goes
+    /// stale), so that the cache is complete when this runner ends.
+    pub wait_for_others: bool,
+}
+
+impl ExecOptions {
+    /// Claims on, waiting for other runners: what `runner run` does.
+    pub fn new(jobs: usize, quiet: bool, stop: Arc<AtomicBool>) -> Self {
+        Self {
+            jobs,
+            quiet,
+            stop,
+            lease: Some(LeaseConfig::default()),
+            wait_for_others: true,
+        }
+    }
 }
 
 /// How one realization ended in this run.
@@ -40,6 +61,8 @@ pub enum TaskEnd {
     /// Stored with `Outcome::Failed`.
     Failed(String),
     Interrupted,
+    /// Another runner holds a live claim on it.
+    ClaimedElsewhere,
     Error(CacheError),
 }
 
@@ -49,6 +72,10 @@ pub struct RunSummary {
     pub failed: usize,
     pub already_cached: usize,
     pub interrupted: usize,
+    /// Claimed by other runners and not in the cache when this one stopped waiting.
+    pub claimed_elsewhere: usize,
+    /// Leases this runner lost to a takeover while computing (its heartbeat stalled).
+    pub leases_lost: usize,
     pub errors: Vec<String>,
 }
 
@@ -68,44 +95,105 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .build();
-    let run = || {
-        tasks
-            .par_iter()
-            .with_max_len(1)
-            .map(|&i| {
-                let task = &plan.tasks[i];
-                let end = run_one(plan, task, cache, &opts.stop, &progress, delay);
-                let label = task_label(plan, task);
-                match &end {
-                    TaskEnd::Completed => progress.task_done(&format!("done {label}")),
-                    TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
-                    TaskEnd::AlreadyCached => progress.task_done(""),
-                    TaskEnd::Interrupted => {}
-                    TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
-                }
-                end
-            })
-            .collect::<Vec<_>>()
+    let claims = opts.lease.clone().map(|c| Claims::new(cache, c));
+    let claims = claims.as_ref();
+    let pass = |todo: &[usize]| {
+        let run = || {
+            todo.par_iter()
+                .with_max_len(1)
+                .map(|&i| {
+                    let task = &plan.tasks[i];
+                    let end = run_one(plan, task, cache, claims, &opts.stop, &progress, delay);
+                    let label = task_label(plan, task);
+                    match &end {
+                        TaskEnd::Completed => progress.task_done(&format!("done {label}")),
+                        TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
+                        TaskEnd::AlreadyCached => progress.task_done(""),
+                        TaskEnd::Interrupted | TaskEnd::ClaimedElsewhere => {}
+                        TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
+                    }
+                    (i, end)
+                })
+                .collect::<Vec<_>>()
+        };
+        match &pool {
+            Ok(p) => p.install(run),
+            Err(_) => run(),
+        }
     };
-    let ends = match pool {
-        Ok(p) => p.install(run),
-        Err(_) => run(),
-    };
-    progress.finish();
     let mut s = RunSummary::default();
-    for e in ends {
-        match e {
-            TaskEnd::AlreadyCached => s.already_cached += 1,
-            TaskEnd::Completed => s.computed += 1,
-            TaskEnd::Failed(_) => {
-                s.computed += 1;
-                s.failed += 1
+    let finished = AtomicBool::new(false);
+    let lost = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        if let Some(c) = claims {
+            let (finished, progress, lost) = (&finished, &progress, &lost);
+            scope.spawn(move || heartbeat_loop(c, finished, progress, lost));
+        }
+        let mut todo = tasks.to_vec();
+        let mut first = true;
+        loop {
+            let mut busy = Vec::new();
+            for (i, e) in pass(&todo) {
+                match e {
+                    TaskEnd::AlreadyCached => s.already_cached += 1,
+                    TaskEnd::Completed => s.computed += 1,
+                    TaskEnd::Failed(_) => {
+                        s.computed += 1;
+                        s.failed += 1
+                    }
+                    TaskEnd::Interrupted => s.interrupted += 1,
+                    TaskEnd::ClaimedElsewhere => busy.push(i),
+                    TaskEnd::Error(e) => s.errors.push(e.to_string()),
+                }
             }
-            TaskEnd::Interrupted => s.interrupted += 1,
-            TaskEnd::Error(e) => s.errors.push(e.to_string()),
+            let stopped = opts.stop.load(Ordering::SeqCst);
+            if busy.is_empty() || !opts.wait_for_others || stopped {
+                s.claimed_elsewhere = busy.len();
+                break;
+            }
+            if first {
+                progress.println(&format!(
+                    "[runner] waiting for {} realizations claimed by other runners",
+                    busy.len()
+                ));
+                first = false;
+            }
+            let poll = claims.map_or(Duration::from_secs(1), |c| c.config.heartbeat);
+            sleep_unless(poll, &opts.stop);
+            todo = busy;
+        }
+        finished.store(true, Ordering::SeqCst);
+    });
+    progress.finish();
+    s.leases_lost = lost.load(Ordering::SeqCst);
+    s
+}
+
+/// Sleeps `d`, waking early when `flag` is set.
+fn sleep_unless(d: Duration, flag: &AtomicBool) {
+    let end = Instant::now() + d;
+    while !flag.load(Ordering::SeqCst) {
+        let now = Instant::now();
+        if now >= end {
+            break;
+        }
+        std::thread::sleep((end - now).min(Duration::from_millis(100)));
+    }
+}
+
+/// Refreshes the leases every heartbeat until the run ends.
+fn heartbeat_loop(claims: &Claims, finished: &AtomicBool, progress: &Progress, lost: &AtomicUsize) {
+    while !finished.load(Ordering::SeqCst) {
+        sleep_unless(claims.config.heartbeat, finished);
+        for key in claims.heartbeat() {
+            lost.fetch_add(1, Ordering::SeqCst);
+            progress.println(&format!(
+                "[runner] warning: the claim on {} was taken over by another runner (this one \
+                 missed its heartbeats); both compute it, the first record is kept",
+                &key[..12.min(key.len())]
+            ));
         }
     }
-    s
 }
 
 /// `point {rigidity: 0.001} #3 (ab12cd34)`.
@@ -131,7 +219,7 @@ struct Accumulator {
     worst: Diagnostics,
     last_positions: Vec<[f64; 3]>,
     last_time: f64,
-    last_knot: (String, i64, i64),
+    last_knot: (SampleKnot, i64, i64),
 }
 
 /// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
@@ -162,7 +250,42 @@ fn storable(mut d: Diagnostics) -> Diagnostics {
     d
 }
 
+/// One realization: skipped if cached, claimed (with claims on), computed, stored.
 fn run_one(
+    plan: &Plan,
+    task: &Task,
+    cache: &Cache,
+    claims: Option<&Claims>,
+    stop: &AtomicBool,
+    progress: &Progress,
+    delay: Option<Duration>,
+) -> TaskEnd {
+    let cached = |cache: &Cache| match cache.load_record(&task.key) {
+        Ok(Some(_)) => Some(TaskEnd::AlreadyCached),
+        Ok(None) | Err(CacheError::Corrupt { .. }) => None,
+        Err(e) => Some(TaskEnd::Error(e)),
+    };
+    if let Some(end) = cached(cache) {
+        return end;
+    }
+    let Some(claims) = claims else {
+        return compute(plan, task, cache, stop, progress, delay);
+    };
+    match claims.try_claim(&task.key) {
+        Ok(Claim::Won) => {}
+        Ok(Claim::Busy(_)) => return TaskEnd::ClaimedElsewhere,
+        Err(e) => return TaskEnd::Error(e),
+    }
+    // Another runner may have stored it between the check above and the claim.
+    let end = match cached(cache) {
+        Some(end) => end,
+        None => compute(plan, task, cache, stop, progress, delay),
+    };
+    claims.release(&task.key);
+    end
+}
+
+fn compute(
     plan: &Plan,
     task: &Task,
     cache: &Cache,
@@ -170,15 +293,14 @@ fn run_one(
     progress: &Progress,
     delay: Option<Duration>,
 ) -> TaskEnd {
-    match cache.load_record(&task.key) {
-        Ok(Some(_)) => return TaskEnd::AlreadyCached,
-        Ok(None) => {}
-        Err(CacheError::Corrupt { .. }) => {
-            if let Err(e) = cache.remove_record(&task.key) {
-                return TaskEnd::Error(e);
-            }
+    // A corrupt record (truncated, foreign) is replaced.
+    if matches!(
+        cache.load_record(&task.key),
+        Err(CacheError::Corrupt { .. })
+    ) {
+        if let Err(e) = cache.remove_record(&task.key) {
+            return TaskEnd::Error(e);
         }
-        Err(e) => return TaskEnd::Error(e),
     }
     let started = Instant::now();
     let spec = &plan.points[task.point].spec;
@@ -195,7 +317,7 @@ fn run_one(
         },
         last_positions: Vec::new(),
         last_time: 0.0,
-        last_knot: ("0_1".into(), -1, -1),
+        last_knot: (SampleKnot::Knot(KnotName::Unknot), -1, -1),
     };
     let mut wall_before = 0.0;
     let mut acc = fresh();
@@ -207,7 +329,7 @@ fn run_one(
             .knot
             .last()
             .map(|&k| cp.series.kinds[k as usize].clone())
-            .unwrap_or_else(|| "0_1".into());
+            .unwrap_or(SampleKnot::Knot(KnotName::Unknot));
         let (s, e) = (
             cp.series.start.last().copied().unwrap_or(-1),
             cp.series.end.last().copied().unwrap_or(-1),
@@ -282,14 +404,15 @@ fn run_one(
                         let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));
                         acc.series.push(s.time, &rep.knot, portion);
                         let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
-                        acc.last_knot = (rep.knot.clone(), ps, pe);
+                        let knot = SampleKnot::Knot(rep.knot.clone());
+                        acc.last_knot = (knot.clone(), ps, pe);
                         if rep.is_knotted()
                             && acc.snapshots.len() < max_snapshots
-                            && !acc.snapshots.iter().any(|sn| sn.knot == rep.knot)
+                            && !acc.snapshots.iter().any(|sn| sn.knot == knot)
                         {
                             acc.snapshots.push(Snapshot {
                                 time: s.time,
-                                knot: rep.knot.clone(),
+                                knot,
                                 start: ps,
                                 end: pe,
                                 positions: s.positions.to_vec(),
@@ -297,8 +420,8 @@ fn run_one(
                         }
                     }
                     Err(_) => {
-                        acc.series.push(s.time, ANALYSIS_FAILED, None);
-                        acc.last_knot = (ANALYSIS_FAILED.into(), -1, -1);
+                        acc.series.push_failed(s.time);
+                        acc.last_knot = (SampleKnot::AnalysisFailed, -1, -1);
                     }
                 }
             }
@@ -392,7 +515,7 @@ fn finish(
     let rec = RealizationRecord {
         key: task.key.clone(),
         engine_version: engine::NUMERICS_VERSION.to_string(),
-        settings: task.settings.clone(),
+        settings: plan.settings(task),
         point: plan.points[task.point].coords.clone(),
         realization: task.realization,
         seed: task.seed,
@@ -431,11 +554,7 @@ mod tests {
         let plan = plan();
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::new(dir.path());
-        let opts = ExecOptions {
-            jobs: 1,
-            quiet: true,
-            stop: Arc::new(AtomicBool::new(true)),
-        };
+        let opts = ExecOptions::new(1, true, Arc::new(AtomicBool::new(true)));
         let s = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((s.computed, s.interrupted), (0, 2));
         assert!(!cache.has_record(&plan.tasks[0].key));
@@ -446,11 +565,7 @@ mod tests {
         let plan = plan();
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::new(dir.path());
-        let opts = ExecOptions {
-            jobs: 2,
-            quiet: true,
-            stop: Arc::new(AtomicBool::new(false)),
-        };
+        let opts = ExecOptions::new(2, true, Arc::new(AtomicBool::new(false)));
         let s = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((s.computed, s.errors.len()), (2, 0));
         let rec = cache.load_record(&plan.tasks[1].key).unwrap().unwrap();
@@ -462,7 +577,7 @@ mod tests {
         }
         assert_eq!(rec.seed, plan.tasks[1].seed);
         assert_eq!(rec.realization, 1);
-        assert_eq!(rec.settings, plan.tasks[1].settings);
+        assert_eq!(rec.settings, plan.settings(&plan.tasks[1]));
         let last = rec.snapshots.last().unwrap();
         assert!((last.time - 2.0).abs() < 1e-9);
         assert_eq!(last.positions.len(), 32);

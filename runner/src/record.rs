@@ -3,15 +3,17 @@
 //! Format (JSON, readable with `json.load` + `numpy.asarray` on the `series` columns):
 //! see README "Cache format".
 
+use crate::settings::TaskSettings;
 use engine::fiber::{Diagnostics, FiberError, Recovery};
-use engine::stats::KnotSeries;
+use engine::stats::{KnotSeries, SampleKnot};
 use serde::{Deserialize, Serialize};
 
 /// A conformation kept for figures (3D views): positions and its knotted portion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     pub time: f64,
-    pub knot: String,
+    /// Stored as the knot's name (`?` when the analysis failed).
+    pub knot: SampleKnot,
     pub start: i64,
     pub end: i64,
     pub positions: Vec<[f64; 3]>,
@@ -67,8 +69,8 @@ pub struct RealizationRecord {
     /// SHA-256 cache key (hex).
     pub key: String,
     pub engine_version: String,
-    /// The resolved settings that were hashed (canonical JSON value).
-    pub settings: serde_json::Value,
+    /// The settings that were hashed: `key` is the SHA-256 of their canonical JSON.
+    pub settings: TaskSettings,
     /// Sweep coordinates of this realization's parameter point, e.g. {"rigidity": 1e-3}.
     pub point: serde_json::Map<String, serde_json::Value>,
     pub realization: usize,

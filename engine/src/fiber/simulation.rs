@@ -434,7 +434,10 @@ impl Simulation {
             self.state.refinement += 1;
             self.state.step *= 2;
         } else {
-            debug_assert!(self.state.step.is_multiple_of(2), "coarsening off a sample boundary");
+            debug_assert!(
+                self.state.step.is_multiple_of(2),
+                "coarsening off a sample boundary"
+            );
             self.state.refinement -= 1;
             self.state.step /= 2;
         }

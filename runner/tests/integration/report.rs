@@ -77,7 +77,7 @@ fn record(
             let end = start + rng.gen_range(10..n / 2);
             series.push(
                 t,
-                name,
+                &name.parse().unwrap(),
                 Some((
                     start as usize,
                     end as usize,
@@ -85,7 +85,7 @@ fn record(
                 )),
             );
         } else {
-            series.push(t, "0_1", None);
+            series.push(t, &engine::knot::KnotName::Unknot, None);
         }
     }
     let helix: Vec<[f64; 3]> = (0..n)
@@ -97,8 +97,20 @@ fn record(
     RealizationRecord {
         key: format!("{:064x}", rng.gen::<u128>()),
         engine_version: engine::NUMERICS_VERSION.into(),
-        // As the runner stores it: the scene nested in the canonical settings.
-        settings: json!({"engine": engine::NUMERICS_VERSION, "scene": spec, "run": {"duration": 10005.0}}),
+        settings: runner::settings::TaskSettings {
+            analysis: runner::settings::AnalysisSettings {
+                knot: engine::knot::KnotOptions::default(),
+                snapshots: 6,
+            },
+            engine: engine::NUMERICS_VERSION.into(),
+            realization,
+            run: runner::settings::RunIdentity {
+                duration: 10005.0,
+                transient: 5.0,
+                samples_per_time: 4.0,
+            },
+            scene: spec.clone(),
+        },
         point,
         realization,
         seed: realization as u64,
@@ -118,14 +130,14 @@ fn record(
         snapshots: vec![
             Snapshot {
                 time: 7.0,
-                knot: "3_1".into(),
+                knot: "3_1".parse().unwrap(),
                 start: 10,
                 end: 60,
                 positions: helix.clone(),
             },
             Snapshot {
                 time: 8.0,
-                knot: "0_1".into(),
+                knot: "0_1".parse().unwrap(),
                 start: -1,
                 end: -1,
                 positions: helix,
@@ -305,13 +317,16 @@ fn fitted_beta_of_synthetic_sweep_brackets_the_generating_value() {
         .find(|r| r["curve"] == "flow = L7" && r["parameter"] == "beta")
         .unwrap()
         .clone();
-    let interval = row["interval_95"]
-        .as_str()
+    // Typed numbers, loadable as data (not strings).
+    let interval: Vec<f64> = row["interval_95"]
+        .as_array()
         .unwrap()
-        .trim_matches(['[', ']'])
-        .split(", ")
-        .map(|s| s.parse::<f64>().unwrap())
-        .collect::<Vec<_>>();
+        .iter()
+        .map(|v| v.as_f64().expect("a number"))
+        .collect();
+    assert!(row["value"].is_f64() && row["points"].is_u64(), "{row}");
+    let p = &summary["probability_rows"][0];
+    assert!(p["p"].is_f64() && p["binomial"].is_f64(), "{p}");
     assert!(interval[0] <= 9.6e4 && 9.6e4 <= interval[1], "{row}");
 }
 
