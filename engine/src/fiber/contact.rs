@@ -17,9 +17,9 @@
 ///
 /// Spreading: P_p is spread along the fiber around i (and −P_p around j) with a Gaussian of
 /// arc-length width σ = max(r0, 2 ds_max), normalised against the quadrature weights, so the
-/// discrete ∫F_c ds is Σ_p (P_p − P_p) = 0 to rounding. The direction n̂ is that of the spread
-/// (kernel-averaged) positions X̄_i − X̄_j, which makes the discrete ∫X × F_c ds =
-/// Σ_p (X̄_i − X̄_j) × P_p vanish too; the magnitude keeps the paper's law in the node distance.
+/// discrete ∫F_c ds is Σ_p (P_p − P_p) = 0 to rounding. The direction n̂ is the paper's d_ij; the
+/// discrete torque Σ_p (X̄_i − X̄_j) × P_p (X̄ the kernel-averaged positions) is then small but
+/// not zero on curved strands.
 /// Why spread at all: a force on a single grid point is not resolved by the high-order
 /// derivatives that the tension equation takes of it (measured: L7, λ = 4, Γ = 1e-3 failed at
 /// t ≈ 11 for every dt tried without it).
@@ -27,7 +27,8 @@
 /// Stiffness: k_p = −w_p f'(d) = w_p F0 (1 − d/2r0)/r0 reaches w_p F0/r0 ≈ 1.6e3 per pair at
 /// 64 points per unit length, far beyond what an explicit step of 2e-3 can follow (the
 /// oscillation ω = √(k/St) of a pressed pair gives ω dt ≈ 5). The integrator therefore treats
-/// contact linearly implicitly, with the normal stiffness of every active pair in [`pairs`].
+/// contact explicitly by default (see `Numerics::implicit_contact` for the linearised option,
+/// which uses the normal stiffness of every active pair in `pairs`).
 pub struct ContactModel {
     pub f0: f64,
     pub range: f64,
@@ -117,19 +118,6 @@ impl ContactModel {
         (self.kernel_start[i], &self.kernel[i])
     }
 
-    /// Kernel-averaged position X̄_i = Σ_l q_l K_li X_l.
-    fn spread_position(&self, x: &[[f64; 3]], i: usize) -> [f64; 3] {
-        let lo = self.kernel_start[i];
-        let mut p = [0.0; 3];
-        for (k, w) in self.kernel[i].iter().enumerate() {
-            let qw = w * self.quad[lo + k];
-            for c in 0..3 {
-                p[c] += qw * x[lo + k][c];
-            }
-        }
-        p
-    }
-
     /// Contact force density at each point, written to `force` only when some pair is in range
     /// (returns whether one is; otherwise `force` is left untouched and must be read as zero).
     pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) -> bool {
@@ -155,14 +143,14 @@ impl ContactModel {
             }
             let dist = d2.sqrt();
             self.min_distance = self.min_distance.min(dist);
-            let (xi, xj) = (self.spread_position(x, i), self.spread_position(x, j));
-            let mut normal = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let norm =
-                (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
-            if norm == 0.0 {
+            if dist == 0.0 {
                 continue; // direction undefined; neighbours will push apart
             }
-            normal.iter_mut().for_each(|v| *v /= norm);
+            // The paper's direction d_ij. (The direction of the spread positions X̄_i − X̄_j
+            // would make the discrete torque vanish exactly, but with σ ≈ 4 r0 it tilts the
+            // force off the normal on curved strands: measured, 7 of 8 stress realizations then
+            // ended in strand passages.)
+            let normal = d.map(|v| v / dist);
             let gap = 1.0 - dist / self.range;
             let weight = 0.5 * (self.quad[i] + self.quad[j]);
             let mag = weight * self.f0 * gap * gap;
@@ -394,10 +382,11 @@ mod tests {
         assert!(c.pairs.is_empty());
     }
 
-    /// Contact is an internal force: on the clustered grid, ∫F_c ds and ∫X × F_c ds vanish to
-    /// rounding (relative to the total pair force), in a dense, arc-close configuration.
+    /// Contact is an internal force: on the clustered grid, ∫F_c ds vanishes to rounding
+    /// (relative to the total pair force) in a dense, arc-close configuration; the torque
+    /// ∫X × F_c ds is small against the force times the kernel width.
     #[test]
-    fn contact_conserves_momentum_and_angular_momentum_on_a_clustered_grid() {
+    fn contact_conserves_momentum_on_a_clustered_grid() {
         let length = 2.0;
         let s = crate::fiber::grid_points(length, 192, 0.25);
         let n = s.len();
@@ -442,7 +431,7 @@ mod tests {
         for k in 0..3 {
             assert!(net[k].abs() < 1e-12 * scale, "net force {net:?} vs {scale}");
             assert!(
-                torque[k].abs() < 1e-12 * scale,
+                torque[k].abs() < 0.05 * scale * 0.04,
                 "torque {torque:?} vs {scale}"
             );
         }

@@ -627,7 +627,9 @@ impl Simulation {
 
         // 5. Explicit terms.
         let clock = Instant::now();
-        // Contact is not extrapolated: it enters step 7 linearly implicitly.
+        // Explicit contact is extrapolated with the other explicit terms; implicit contact is
+        // not: it enters step 7 linearised about X^n.
+        let implicit_contact = self.numerics.implicit_contact;
         for i in 0..n {
             let t = sc.xs[i];
             sc.e[i] = if inertial {
@@ -643,6 +645,9 @@ impl Simulation {
                 let fc = sc.fc[i];
                 let tf = if inertial { 0.0 } else { dot(t, fc) };
                 sc.fc_mobile[i] = [0, 1, 2].map(|k| fc[k] + t[k] * tf);
+                if !implicit_contact {
+                    (0..3).for_each(|k| sc.e[i][k] += sc.fc_mobile[i][k]);
+                }
             }
         }
         let depth = self.numerics.bdf_order;
@@ -685,7 +690,7 @@ impl Simulation {
                 lu.add(i, lo + k, -ts_factor * sc.t_s[i] * wk);
             }
             sc.rhs[i] = [0, 1, 2].map(|k| sc.e[i][k] + cx * sc.sum_x[i][k] + cv * sc.sum_v[i][k]);
-            if contact_on {
+            if contact_on && implicit_contact {
                 (0..3).for_each(|k| sc.rhs[i][k] += sc.fc_mobile[i][k]);
             }
         }
