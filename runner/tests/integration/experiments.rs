@@ -37,6 +37,9 @@ fn every_experiment_is_valid_in_every_profile() {
         );
         let profiles: &[&str] = if base.name == "quickstart" {
             &["quick", "local"]
+        } else if base.name == "stress" {
+            // Not a paper figure: the engine's long-run benchmark (issue 8).
+            &["full", "local", "quick"]
         } else {
             &["paper", "local", "quick"]
         };
