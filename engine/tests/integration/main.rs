@@ -2,6 +2,7 @@
 
 mod fiber_physics;
 mod fiber_recovery;
+mod knot_composites;
 mod knot_identify;
 mod knot_open;
 mod knot_table;
