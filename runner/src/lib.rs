@@ -7,6 +7,7 @@ pub mod canonical;
 pub mod claim;
 pub mod execute;
 pub mod export;
+pub mod ftle_cmd;
 pub mod knots_cmd;
 pub mod manifest;
 pub mod plan;

@@ -49,6 +49,8 @@ enum Command {
     Knots(knots_cmd::KnotsArgs),
     /// Measure the integrator's wall time per turnover time (one core).
     Bench(bench_cmd::BenchArgs),
+    /// Finite-time Lyapunov exponents of Table I flows, cached for reports (Favier Fig. 4).
+    Ftle(runner::ftle_cmd::FtleArgs),
 }
 
 #[derive(Args, Clone)]
@@ -221,6 +223,7 @@ fn main() {
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Knots(a) => knots_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Ftle(a) => runner::ftle_cmd::run(a),
     };
     std::process::exit(code);
 }

@@ -46,6 +46,8 @@ pub struct ReportInput {
     pub records: Vec<RealizationRecord>,
     /// Realizations planned in total (to say how many are missing).
     pub planned: usize,
+    /// Cached FTLE of the flows in the records (`runner ftle`); the report integrates nothing.
+    pub ftle: Vec<crate::ftle_cmd::FtleResult>,
 }
 
 #[derive(Debug, thiserror::Error)]

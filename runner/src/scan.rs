@@ -75,6 +75,18 @@ pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
         settings: plan.report.clone(),
         planned: plan.tasks.len(),
         records: scan.records.into_iter().flatten().collect(),
+        ftle: Vec::new(),
+    };
+    let mut flows: Vec<String> = input
+        .records
+        .iter()
+        .map(|r| crate::report::analysis::flow_label(&r.settings.scene.flow))
+        .collect();
+    flows.sort();
+    flows.dedup();
+    let input = ReportInput {
+        ftle: crate::ftle_cmd::cached(cache.dir(), &flows),
+        ..input
     };
     (input, warnings)
 }

@@ -47,7 +47,22 @@ pub struct ReportData {
     pub lifetime_rows: Vec<LifetimeRow>,
     pub size_rows: Vec<SizeRow>,
     pub scale_note: String,
+    /// The cached FTLE of the flows (`runner ftle`), by horizon.
+    pub ftle_rows: Vec<FtleRow>,
+    /// The paper's ranking statements checked against ours.
+    pub ftle_ranking: Vec<String>,
     pub figures: Vec<Figure>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FtleRow {
+    pub flow: String,
+    pub tracers: usize,
+    pub horizon: f64,
+    pub mean: f64,
+    pub std_error: f64,
+    pub chaotic_fraction: f64,
+    pub chaotic_mean: Option<f64>,
 }
 
 /// Where the numbers come from, taken from the records (not from the moment of rendering), so
@@ -362,6 +377,26 @@ pub fn build(
         lifetime_rows,
         size_rows,
         scale_note: scale_note(input, points, fits),
+        ftle_rows: input
+            .ftle
+            .iter()
+            .flat_map(|r| {
+                r.rows.iter().map(|row| FtleRow {
+                    flow: r.settings.flow.clone(),
+                    tracers: r.settings.tracers,
+                    horizon: row.horizon,
+                    mean: row.mean,
+                    std_error: row.std_error,
+                    chaotic_fraction: row.chaotic_fraction,
+                    chaotic_mean: finite(row.chaotic_mean),
+                })
+            })
+            .collect(),
+        ftle_ranking: if input.ftle.len() > 1 {
+            crate::ftle_cmd::ranking_check(&input.ftle)
+        } else {
+            Vec::new()
+        },
         figures: Vec::new(),
     }
 }

@@ -169,7 +169,24 @@ fn input(
         },
         planned: records.len() + 2,
         records,
+        ftle: Vec::new(),
     }
+}
+
+/// FTLE of `flows` from a small computation through a temporary cache.
+fn tiny_ftle(flows: &[&str]) -> Vec<runner::ftle_cmd::FtleResult> {
+    let cache = tempfile::tempdir().unwrap();
+    flows
+        .iter()
+        .map(|f| {
+            let settings = runner::ftle_cmd::FtleSettings {
+                horizons: vec![5.0, 10.0],
+                tracers: 8,
+                ..runner::ftle_cmd::FtleSettings::default_for(f).unwrap()
+            };
+            runner::ftle_cmd::compute(cache.path(), &settings).unwrap()
+        })
+        .collect()
 }
 
 fn gamma_sweep() -> ReportInput {
@@ -190,12 +207,15 @@ fn gamma_sweep() -> ReportInput {
             }
         }
     }
-    input(
-        "gamma",
-        &["flow", "rigidity"],
-        records,
-        &["gamma_exponential"],
-    )
+    ReportInput {
+        ftle: tiny_ftle(&["L7", "L11"]),
+        ..input(
+            "gamma",
+            &["flow", "rigidity"],
+            records,
+            &["gamma_exponential"],
+        )
+    }
 }
 
 /// Every `![..](file)` link of the Markdown.
@@ -530,15 +550,31 @@ fn flow_sweep_compares_flows_by_ftle_and_reads_numeric_labels() {
         }
     }
     let dir = tempfile::tempdir().unwrap();
-    let md = std::fs::read_to_string(
-        render(
-            &input("flows", &["flow"], records, &[]),
-            &templates(),
-            dir.path(),
-        )
-        .unwrap(),
-    )
-    .unwrap();
+    // Without cached FTLE the figure is not drawn, and says which command fills the cache.
+    let mut flows = input("flows", &["flow"], records, &[]);
+    let md = std::fs::read_to_string(render(&flows, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(
+        md.contains("no cached FTLE for these flows: run `runner ftle"),
+        "{md}"
+    );
+    // A small FTLE computation through the cache (the report itself integrates nothing).
+    let cache = tempfile::tempdir().unwrap();
+    for f in ["111", "L7", "RF"] {
+        let settings = runner::ftle_cmd::FtleSettings {
+            horizons: vec![5.0, 10.0],
+            tracers: 8,
+            ..runner::ftle_cmd::FtleSettings::default_for(f).unwrap()
+        };
+        let computed = runner::ftle_cmd::compute(cache.path(), &settings).unwrap();
+        assert_eq!(
+            runner::ftle_cmd::load(cache.path(), &settings),
+            Some(computed.clone())
+        );
+        flows.ftle.push(computed);
+    }
+    let md = std::fs::read_to_string(render(&flows, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(md.contains("## Finite-time Lyapunov exponents") && md.contains("| RF | 8 | 10 |"));
+    assert!(md.contains("RF zero (paper)"), "{md}");
     assert!(!md.contains("probability_flow.svg"));
     assert!(md.contains("| flow = 111 | 111 |"), "{md}");
     assert!(md.contains("No fit was asked for"));

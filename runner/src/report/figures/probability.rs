@@ -210,40 +210,22 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     distinct.sort_unstable();
     distinct.dedup();
     if input.sweep_keys.iter().any(|k| k == "flow") || distinct.len() > 1 {
-        let mut ftle_of: Vec<(String, f64)> = Vec::new();
-        // Flows whose FTLE is Alexakis' (Table I reference) rather than measured here.
-        let mut referenced: Vec<String> = Vec::new();
+        // From the FTLE cache (`runner ftle`): the report integrates nothing.
+        let mut missing: Vec<String> = Vec::new();
         let mut curves: Vec<Curve> = Vec::new();
         for p in &flows {
-            let ftle = match ftle_of.iter().find(|(f, _)| *f == p.flow) {
-                Some((_, v)) => *v,
-                None => {
-                    let reference = engine::flow::TABLE_I
-                        .iter()
-                        .find(|row| row.label == p.flow)
-                        .and_then(|row| row.ftle_reference);
-                    let v = match reference {
-                        Some(v) => {
-                            referenced.push(p.flow.clone());
-                            v
-                        }
-                        None => {
-                            let Ok(flow) = p.scene.as_ref().expect("filtered").flow.build() else {
-                                continue;
-                            };
-                            engine::flow::finite_time_lyapunov(
-                                flow.as_ref(),
-                                FTLE_HORIZON,
-                                FTLE_TRACERS,
-                                1,
-                            )
-                            .mean
-                        }
-                    };
-                    ftle_of.push((p.flow.clone(), v));
-                    v
+            let Some(row) = input
+                .ftle
+                .iter()
+                .find(|r| r.settings.flow == p.flow)
+                .and_then(|r| r.longest())
+            else {
+                if !missing.contains(&p.flow) {
+                    missing.push(p.flow.clone());
                 }
+                continue;
             };
+            let ftle = row.mean;
             let label = analysis::curve_label(p, &input.sweep_keys, "flow");
             let label = if label.is_empty() {
                 "flows".to_string()
@@ -274,16 +256,37 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         } else {
             Err("no knotted sample for any flow".to_string())
         };
-        w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 4. FTLE from Alexakis (2011) where Table I has it ({}); otherwise measured here ({FTLE_TRACERS} tracers, horizon {FTLE_HORIZON} turnover times, largest singular value of the deformation gradient; not Alexakis' definition, so compare trends, not values). {BARS}", if referenced.is_empty() { "none here".to_string() } else { referenced.join(", ") }), drawn)?;
+        let drawn = match drawn {
+            Err(_) if !missing.is_empty() && missing.len() == distinct.len() => Err(format!(
+                "no cached FTLE for these flows: run `runner ftle {}` first",
+                missing.join(" ")
+            )),
+            other => other,
+        };
+        let settings = input.ftle.first().map(|r| &r.settings);
+        let measured = settings.map_or_else(String::new, |s| {
+            format!(
+                " FTLE measured here by `runner ftle`: {} tracers, horizon {} turnover times, largest \
+                 singular value of the deformation gradient (the table below gives the horizon \
+                 dependence and the chaotic fraction).",
+                s.tracers,
+                s.horizons.last().copied().unwrap_or(f64::NAN)
+            )
+        });
+        let missing_text = if missing.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " Left out for want of a cached FTLE: {} (run `runner ftle {}`).",
+                missing.join(", "),
+                missing.join(" ")
+            )
+        };
+        w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 4. The paper took its FTLE values from Alexakis (2011), which is not available here, so values are not compared, only the ranking (see the FTLE table).{measured}{missing_text} {BARS}"), drawn)?;
     }
 
     Ok(())
 }
-
-/// Tracers and horizon for the FTLE of each flow in the report (cheap: well under a second
-/// per flow; the horizon is long enough for regular flows to fall well below chaotic ones).
-const FTLE_TRACERS: usize = 32;
-const FTLE_HORIZON: f64 = 50.0;
 
 /// The symbol of a swept parameter for axis labels.
 pub(super) fn axis_symbol(key: &str) -> String {
