@@ -2,10 +2,52 @@
 //! self-contact; knot identification on open chains; statistics of knotting.
 //!
 //! The engine has no CLI, YAML or file-format code: the `runner` crate owns those.
+//!
+//! - [`flow`]: the [`Flow`](flow::Flow) trait, the ABC family and Table I
+//!   ([`FlowSpec::from_label`](flow::FlowSpec::from_label)), finite-time Lyapunov exponents.
+//! - [`fiber`]: a scene ([`SceneSpec`](fiber::SceneSpec)) and its integrator
+//!   ([`Simulation`](fiber::Simulation)), which streams conformations.
+//! - [`knot`]: [`KnotAnalyzer`](knot::KnotAnalyzer) identifies (and locates) the knot of an open
+//!   chain or a ring; names are typed ([`KnotName`](knot::KnotName)).
+//! - [`stats`]: knotting probabilities with error bars, knot types, lifetimes, fits.
+//!
+//! Cargo features: `knot-table` (default) embeds the KnotInfo table that names knots; without
+//! it the invariants are still computed and only the unknot is named.
+//!
+//! Simulating a fiber in an ABC flow and identifying its knot at every sample:
+//!
+//! ```
+//! use engine::fiber::{Initial, Numerics, Physics, SceneSpec, Simulation};
+//! use engine::flow::FlowSpec;
+//! use engine::knot::{KnotAnalyzer, KnotOptions};
+//!
+//! let spec = SceneSpec {
+//!     flow: FlowSpec::from_label("L7")?,
+//!     physics: Physics { length: 2.0, ..Physics::default() },
+//!     numerics: Numerics { points: 64, ..Numerics::default() },
+//!     initial: Initial::RandomStraight,
+//! };
+//! let mut sim = Simulation::new(&spec, 42, 4.0)?; // seed 42, 4 samples per turnover time
+//! let mut analyzer = KnotAnalyzer::new(KnotOptions::default());
+//! let mut names = Vec::new();
+//! sim.run_sampled(0.5, &mut |sample| {
+//!     names.push(analyzer.analyze_open(sample.positions).map(|r| r.knot));
+//!     true // go on
+//! })?;
+//! assert_eq!(names.len(), 3); // t = 0, 0.25, 0.5
+//! assert!(names.iter().all(|k| k.as_ref().is_ok_and(|k| !k.is_knotted())));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! `engine/examples/` has runnable versions: `simulate`, `identify_file` (a chain read from a
+//! file, identified and located) and `write_vtk`.
 
 // Index loops mirror the stencil and band formulas they implement.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
+// Exempt until the fiber numerics rewrite (issue 8) documents its items.
+#[allow(missing_docs)]
 pub mod fiber;
 pub mod flow;
 pub mod knot;

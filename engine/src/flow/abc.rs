@@ -7,8 +7,13 @@ const TWO_PI: f64 = 2.0 * PI;
 
 /// (sin 2πx, cos 2πx). Reduces x by quarter periods exactly (x − q/4 is exact in binary for
 /// |x| < 2^50), then Taylor series on |θ| ≤ π/4 to degree 17/16 (truncation < 2e-17). Pure
-/// arithmetic, so the flow is bit-reproducible whatever the platform's libm, and about three
-/// times faster than `f64::sin_cos` in the time step.
+/// arithmetic, about three times faster than `f64::sin_cos` in the time step, and the flow's
+/// values do not depend on the platform's libm. Whole runs are not promised bit-identical
+/// across platforms, though: the set-up (the grid, the initial curves, [`FlowSpec::from_angles`]
+/// and the contact kernel) calls the platform's `sin`, `cos` and `exp`. On one platform and
+/// toolchain a run is reproducible bit for bit.
+///
+/// [`FlowSpec::from_angles`]: super::FlowSpec::from_angles
 #[inline]
 pub fn sin_cos_2pi(x: f64) -> (f64, f64) {
     let q = (4.0 * x).round_ties_even();
@@ -44,12 +49,19 @@ pub fn sin_cos_2pi(x: f64) -> (f64, f64) {
 /// u = (A sin 2πz + B cos 2πy, C sin 2πx + A cos 2πz, B sin 2πy + C cos 2πx).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AbcFlow {
+    /// A: amplitude of the sin 2πz / cos 2πz terms.
     pub a: f64,
+    /// B: amplitude of the cos 2πy / sin 2πy terms.
     pub b: f64,
+    /// C: amplitude of the sin 2πx / cos 2πx terms.
     pub c: f64,
 }
 
 impl AbcFlow {
+    /// The flow with these coefficients as given (no normalisation; [`FlowSpec::build`]
+    /// normalises to A² + B² + C² = 1).
+    ///
+    /// [`FlowSpec::build`]: super::FlowSpec::build
     pub fn new(a: f64, b: f64, c: f64) -> Self {
         Self { a, b, c }
     }

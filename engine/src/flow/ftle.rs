@@ -15,9 +15,13 @@ use rand_chacha::ChaCha8Rng;
 /// Mean and spread of the FTLE over tracers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FtleEstimate {
+    /// Mean FTLE over the tracers (per turnover time).
     pub mean: f64,
+    /// Standard deviation over tracers / √tracers (NaN for one tracer).
     pub std_error: f64,
+    /// Number of tracers.
     pub tracers: usize,
+    /// Integration horizon T (turnover times).
     pub horizon: f64,
 }
 
@@ -56,7 +60,21 @@ fn tracer_ftle(flow: &dyn Flow, x0: [f64; 3], horizon: f64) -> f64 {
 
 /// FTLE over `horizon` turnover times, averaged over `tracers` tracers drawn uniformly in the
 /// unit cell [0, 1)³ from a ChaCha8 stream seeded with `seed`. `std_error` is the standard
-/// deviation over tracers divided by √tracers (NaN for a single tracer).
+/// deviation over tracers divided by √tracers (NaN for a single tracer). A horizon that is not
+/// finite and positive, or no tracers, gives NaN.
+///
+/// ```
+/// use engine::flow::{finite_time_lyapunov, FlowSpec, LinearFlow};
+///
+/// // u = (x, −y, 0) stretches at rate 1: the FTLE is 1.
+/// let hyperbolic = LinearFlow([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 0.0]]);
+/// let e = finite_time_lyapunov(&hyperbolic, 2.0, 4, 1);
+/// assert!((e.mean - 1.0).abs() < 1e-9);
+///
+/// // The chaotic L10 flow of Table I keeps a positive exponent.
+/// let l10 = FlowSpec::from_label("L10").unwrap().build().unwrap();
+/// assert!(finite_time_lyapunov(l10.as_ref(), 1.0, 8, 7).mean > 0.0);
+/// ```
 pub fn finite_time_lyapunov(
     flow: &dyn Flow,
     horizon: f64,

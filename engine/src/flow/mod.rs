@@ -39,13 +39,17 @@ pub enum FlowSpec {
     Abc([f64; 3]),
 }
 
+/// A flow description that cannot be built.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum FlowError {
+    /// Not a Table I label.
     #[error("unknown flow label `{0}`: expected one of RF, 111, L1 … L12")]
     UnknownLabel(String),
     #[error("ABC coefficients {0:?} are all zero or not finite: give at least one non-zero finite value")]
+    /// ABC coefficients that cannot be normalised.
     DegenerateAbc([f64; 3]),
     #[error("flow value {0} is not finite")]
+    /// A velocity or gradient entry that is NaN or infinite.
     NotFinite(f64),
 }
 

@@ -1,30 +1,57 @@
 //! Knot identification on open chains and closed rings (issue 5).
 //!
-//! Pipeline for one ring: KMT triangle elimination in 3D ([`geometry`]), a generic projection
+//! Pipeline for one ring: KMT triangle elimination in 3D (`geometry.rs`), a generic projection
 //! (seeded random rotations, retried when degenerate, the smallest of several kept for large
 //! diagrams) read as a signed Gauss code, Reidemeister I/II simplification ([`diagram`]), then
 //! exact invariants: the Alexander polynomial (modular evaluation/interpolation with CRT, exact
-//! by a Hadamard bound; [`alexander`]), the Jones polynomial from the Kauffman bracket by tangle
-//! contraction ([`jones`]) and the signature by Gordon–Litherland ([`signature`]). All three are
-//! looked up in the embedded KnotInfo table
+//! by a Hadamard bound; `alexander.rs`), the Jones polynomial from the Kauffman bracket by tangle
+//! contraction (`jones.rs`) and the signature by Gordon–Litherland, exactly from the integer
+//! Goeritz matrix (`signature.rs`). All three are looked up in the embedded KnotInfo table
 //! ([`table`]); every consistent entry is a candidate, simplest first, ties kept. When the
 //! candidates' HOMFLY-PT polynomials differ, it is computed ([`homfly`]) to narrow them.
+//! Connected sums the table does not list (three or more primes, or two past 12 crossings, up
+//! to [`MAX_FACTORISED_CROSSINGS`] in all) are found by factorising the Alexander and Jones
+//! polynomials over the table's primes ([`table::KnotTable::factorise`]). Names are typed
+//! ([`KnotName`]); polynomials are exact ([`poly`]).
 //! Open chains are closed first ([`Closure`]); localisation shrinks the chain from each end by
 //! bisection while the closed sub-chain keeps the knot's determinant and Alexander polynomial
 //! (and its Jones polynomial when Δ = 1).
+//!
+//! ```
+//! use engine::knot::{knot_curve, KnotAnalyzer, KnotName, KnotOptions};
+//!
+//! // A trefoil as a closed 3D curve (KnotInfo's braid word σ₁³), identified as a ring...
+//! let ring = knot_curve(&[1, 1, 1], false, 120, 0.02, 5);
+//! let mut analyzer = KnotAnalyzer::new(KnotOptions::default());
+//! let report = analyzer.analyze_ring(&ring).unwrap();
+//! assert_eq!(report.knot, "+3_1");
+//! assert_eq!(report.alexander.to_string(), "1 - t + t^2");
+//!
+//! // ...and cut open: the minimally-interfering closure keeps the knot, and localisation
+//! // finds the knotted portion.
+//! let open = analyzer.analyze_open(&ring).unwrap();
+//! assert!(open.is_knotted() && open.portion.is_some());
+//! let KnotName::Prime(factor) = &open.knot else { panic!("{}", open.knot) };
+//! assert_eq!(factor.prime.crossings, 3);
+//! ```
 
 mod alexander;
 pub mod braid;
 pub mod diagram;
 mod geometry;
 pub mod homfly;
+#[cfg(feature = "knot-table")]
+mod identify;
 mod jones;
 pub mod name;
 pub mod poly;
 mod signature;
+#[cfg(feature = "knot-table")]
 pub mod table;
 
 use geometry::{close_chain, project, random_rotation, sphere_directions, Point, Reducer};
+#[cfg(feature = "knot-table")]
+use identify::identify;
 use poly::Poly;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -104,6 +131,7 @@ pub const STOCHASTIC_CLOSURES: usize = 25;
 /// Knot-analysis settings (hashed into cache keys).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct KnotOptions {
+    /// How open chains are closed (rings are analysed as they are).
     pub closure: Closure,
     /// Locate the shortest knotted sub-portion.
     pub locate: bool,
@@ -121,8 +149,11 @@ impl Default for KnotOptions {
 /// The knotted sub-portion of an open chain: points `start..=end`, arc length `length`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Portion {
+    /// First point of the portion (0-based).
     pub start: usize,
+    /// Last point of the portion, inclusive.
     pub end: usize,
+    /// Arc length from `start` to `end`, in the chain's units.
     pub length: f64,
 }
 
@@ -160,16 +191,22 @@ impl KnotReport {
     }
 }
 
+/// Why a chain could not be analysed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum KnotError {
+    /// Fewer than 4 points (the number given).
     #[error("chain has {0} points: at least 4 are needed")]
     TooFewPoints(usize),
+    /// Point `i` (0-based) has a NaN or infinite coordinate.
     #[error("point {0} is not finite")]
     NotFinite(usize),
+    /// Points `i` and `i + 1` are equal.
     #[error("points {0} and {} coincide", .0 + 1)]
     CoincidentPoints(usize),
+    /// No projection without degenerate crossings was found in this many tries.
     #[error("no generic projection found in {0} tries (does the curve intersect itself?)")]
     Degenerate(usize),
+    /// An exact invariant overflowed i128 on a diagram of this many crossings.
     #[error("invariant computation overflowed on a diagram with {0} crossings")]
     Overflow(usize),
 }
@@ -222,10 +259,12 @@ struct Invariants {
     signature: i32,
     crossings: usize,
     /// The simplified diagram, for HOMFLY-PT when the other invariants tie.
+    #[cfg_attr(not(feature = "knot-table"), allow(dead_code))]
     diagram: Diagram,
 }
 
 impl KnotAnalyzer {
+    /// An analyser with these options (and empty work buffers).
     pub fn new(options: KnotOptions) -> Self {
         Self {
             options,
@@ -236,6 +275,7 @@ impl KnotAnalyzer {
             reuse_blocks: true,
         }
     }
+    /// The options it was built with.
     pub fn options(&self) -> &KnotOptions {
         &self.options
     }
@@ -540,136 +580,33 @@ fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
     best.ok_or(KnotError::Degenerate(MAX_PROJECTIONS))
 }
 
-/// Skein-recursion steps allowed for HOMFLY-PT (up to ~0.2 s; a diagram that needs more keeps
-/// its tie as it stands).
-const HOMFLY_BUDGET: usize = 20_000;
-
-/// Narrows tied (or handedness-blind) matches with HOMFLY-PT; `None` if it was not computed.
-fn refine_with_homfly(d: &Diagram, matches: &mut Vec<table::Match>) -> Option<homfly::Homfly> {
-    let t = table::table();
-    // Only worth computing when the candidates' HOMFLY-PT polynomials differ (in the table up to
-    // 12 crossings that happens for a single pair, 12a_654 and 3_1#-9_39).
-    let expected: Vec<homfly::Homfly> = matches
-        .iter()
-        .flat_map(|m| {
-            let e = t.entry(m.index);
-            match m.chirality {
-                Some(-1) => vec![e.homfly.mirror()],
-                None => vec![e.homfly.clone(), e.homfly.mirror()],
-                _ => vec![e.homfly.clone()],
-            }
-        })
-        .collect();
-    if expected.iter().all(|h| *h == expected[0]) {
-        return None;
-    }
-    let h = homfly::homfly(d, HOMFLY_BUDGET)?;
-    let refined: Vec<table::Match> = matches
-        .iter()
-        .filter_map(|m| {
-            let e = t.entry(m.index);
-            let plus = e.homfly == h;
-            let minus = e.homfly.mirror() == h;
-            let chirality = match (m.chirality, plus, minus) {
-                (Some(1), true, _) => Some(1),
-                (Some(-1), _, true) => Some(-1),
-                (Some(0), true, _) => Some(0),
-                (None, true, false) => Some(1),
-                (None, false, true) => Some(-1),
-                (None, true, true) => None,
-                _ => return None,
-            };
-            Some(table::Match {
-                index: m.index,
-                chirality,
-            })
-        })
-        .collect();
-    if !refined.is_empty() {
-        *matches = refined;
-    }
-    Some(h)
-}
-
 /// Largest total crossing number of the connected sums found by factorising the invariants.
 pub const MAX_FACTORISED_CROSSINGS: u32 = 16;
 
-/// Chirality of a connected sum as [`KnotReport::chirality`] gives it: 0 when it is its own
-/// mirror image, `None` when a chiral factor's handedness is unknown, otherwise the sign of its
-/// first chiral factor (which is how the table's two-factor composites are signed).
-fn composite_chirality(t: &table::KnotTable, factors: &[Factor]) -> Option<i8> {
-    let chiral = |f: &Factor| t.get(&f.prime.to_string()).is_some_and(|e| e.chiral);
-    if factors
-        .iter()
-        .any(|f| chiral(f) && f.chirality == Chirality::Unsigned)
-    {
-        return None;
-    }
-    let mut sorted = factors.to_vec();
-    let mut mirrored: Vec<Factor> = factors
-        .iter()
-        .map(|f| Factor {
-            prime: f.prime,
-            chirality: f.chirality.mirror(),
-        })
-        .collect();
-    sorted.sort();
-    mirrored.sort();
-    if sorted == mirrored {
-        return Some(0);
-    }
-    factors
-        .iter()
-        .find(|f| chiral(f))
-        .map(|f| match f.chirality {
-            Chirality::Negative => -1,
-            _ => 1,
-        })
-}
-
+/// Without the table only the unknot has a name: trivial Alexander and Jones polynomials
+/// and signature (the table's own test for `0_1`); anything else is [`KnotName::Unknown`].
+#[cfg(not(feature = "knot-table"))]
 fn identify(inv: &Invariants) -> KnotReport {
-    let t = table::table();
-    let mut matches = t.lookup(&inv.alexander, &inv.jones, inv.signature);
-    let needs_homfly = matches.len() > 1 || matches.first().is_some_and(|m| m.chirality.is_none());
-    let homfly = if needs_homfly {
-        refine_with_homfly(&inv.diagram, &mut matches)
+    let unknot = inv.alexander == Poly::one() && inv.jones == Poly::one() && inv.signature == 0;
+    let knot = if unknot {
+        KnotName::Unknot
     } else {
-        None
+        KnotName::Unknown
     };
-    // (crossing number, name, chirality), simplest first; ties kept.
-    let mut found: Vec<(u32, KnotName, Option<i8>)> = matches
-        .iter()
-        .map(|m| (t.entry(m.index).crossings, t.signed_name(m), m.chirality))
-        .collect();
-    if inv.crossings >= 9 {
-        // Connected sums the table does not list (three trefoils need 9 crossings).
-        for factors in t.factorise(
-            &inv.alexander,
-            &inv.jones,
-            inv.signature,
-            MAX_FACTORISED_CROSSINGS,
-        ) {
-            let crossings = factors.iter().map(|f| f.prime.crossings).sum();
-            let chirality = composite_chirality(t, &factors);
-            found.push((crossings, KnotName::Composite(factors), chirality));
-        }
-        found.sort_by_key(|f| f.0);
-    }
-    let (knot, chirality) = match found.first() {
-        Some((_, name, chirality)) => (name.clone(), *chirality),
-        None => (KnotName::Unknown, None),
-    };
-    let candidates: Vec<KnotName> = found.into_iter().map(|f| f.1).collect();
     KnotReport {
+        candidates: if unknot {
+            vec![KnotName::Unknot]
+        } else {
+            Vec::new()
+        },
+        chirality: unknot.then_some(0),
         knot,
-        candidates,
-        chirality,
         alexander: inv.alexander.clone(),
         jones: inv.jones.clone(),
         portion: None,
         signature: inv.signature,
         agreement: None,
-        homfly,
+        homfly: None,
         crossings: inv.crossings,
     }
 }

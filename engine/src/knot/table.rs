@@ -11,7 +11,8 @@ use std::fmt;
 use std::sync::OnceLock;
 
 const DATA: &str = include_str!("../../data/knot_table.txt");
-const MAX_COMPOSITE_CROSSINGS: u32 = 12;
+/// Largest crossing number of the two-factor composites the table lists.
+pub const MAX_COMPOSITE_CROSSINGS: u32 = 12;
 
 /// KnotInfo's unknotting number: known exactly, or only bounded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

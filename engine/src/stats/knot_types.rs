@@ -109,12 +109,17 @@ impl KnotTypeCounts {
 /// A prime type's share among knots of its crossing number.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TypeFraction {
+    /// Prime name without chirality (`5_2`).
     pub name: String,
+    /// Its crossing number.
     pub crossings: u32,
+    /// Knotted samples of this type.
     pub count: usize,
+    /// `count` over the knotted samples with the same crossing number.
     pub fraction: f64,
     /// Binomial error (samples treated as independent; see the report's note).
     pub error: f64,
+    /// Unknotting number from the lookup given, when known exactly.
     pub unknotting: Option<u32>,
     #[serde(skip)]
     sort_key: PrimeKnot,

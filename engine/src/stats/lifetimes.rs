@@ -26,6 +26,8 @@ pub struct Lifetimes {
 }
 
 impl Lifetimes {
+    /// The knotted runs of one series: a run's lifetime is its number of samples times the
+    /// sample interval; runs touching either end of the series are censored.
     pub fn from_series(series: &KnotSeries) -> Self {
         let mut out = Self::default();
         let n = series.len();
@@ -51,6 +53,7 @@ impl Lifetimes {
         out
     }
 
+    /// Appends another series' runs.
     pub fn extend(&mut self, other: Lifetimes) {
         self.complete.extend(other.complete);
         self.censored.extend(other.censored);
