@@ -365,7 +365,7 @@ fn compute(
                     cache,
                     fresh(),
                     None,
-                    Some(e),
+                    Outcome::new(Some(&e), &[]),
                     wall_before + started.elapsed().as_secs_f64(),
                 )
             }
@@ -477,13 +477,14 @@ fn compute(
         }
     }
     let steps = sim.diagnostics().steps;
+    let outcome = Outcome::new(error.as_ref(), sim.recoveries());
     finish(
         plan,
         task,
         cache,
         acc,
         Some(steps),
-        error,
+        outcome,
         wall_before + started.elapsed().as_secs_f64(),
     )
 }
@@ -494,7 +495,7 @@ fn finish(
     cache: &Cache,
     mut acc: Accumulator,
     steps: Option<u64>,
-    error: Option<FiberError>,
+    outcome: Outcome,
     wall_seconds: f64,
 ) -> TaskEnd {
     if !acc.last_positions.is_empty() {
@@ -512,12 +513,6 @@ fn finish(
         .retain(|s| s.time.is_finite() && s.positions.iter().flatten().all(|x| x.is_finite()));
     let steps = steps.unwrap_or(0);
     acc.worst.steps = steps;
-    let outcome = match &error {
-        None => Outcome::Completed,
-        Some(e) => Outcome::Failed {
-            error: e.to_string(),
-        },
-    };
     let rec = RealizationRecord {
         key: task.key.clone(),
         engine_version: engine::NUMERICS_VERSION.to_string(),
@@ -525,7 +520,7 @@ fn finish(
         point: plan.points[task.point].coords.clone(),
         realization: task.realization,
         seed: task.seed,
-        outcome,
+        outcome: outcome.clone(),
         wall_seconds,
         steps,
         diagnostics: storable(acc.worst),
@@ -535,9 +530,9 @@ fn finish(
     match cache.write_record(&rec) {
         Ok(_) => {
             cache.remove_checkpoint(&task.key);
-            match error {
-                None => TaskEnd::Completed,
-                Some(e) => TaskEnd::Failed(e.to_string()),
+            match outcome {
+                Outcome::Failed { error, .. } => TaskEnd::Failed(error),
+                _ => TaskEnd::Completed,
             }
         }
         Err(e) => TaskEnd::Error(e),
