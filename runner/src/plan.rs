@@ -29,7 +29,7 @@ pub struct Task {
     pub realization: usize,
 }
 
-/// Rough cost of a plan (see [`Estimate::of`] for the model).
+/// Rough cost of a plan (see [`Estimate::task`] for the model).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Estimate {
     /// Core-seconds for all tasks.

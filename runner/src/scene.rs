@@ -49,7 +49,7 @@ pub struct SceneConfig {
     pub points_per_length: Option<f64>,
     /// Finite-difference order 2, 4 or 6. Default 6.
     pub fd_order: Option<usize>,
-    /// BDF order 1, 2 or 3. Default 3.
+    /// BDF order 1, 2 or 3. Default 2 (the engine's `Numerics::default()`).
     pub bdf_order: Option<usize>,
     /// Time step (turnover times). Default from the engine.
     pub dt: Option<f64>,

@@ -14,7 +14,7 @@ pub struct RawManifest {
     pub description: Option<String>,
     /// Profile used when `--profile` is not given (default: none, the base values).
     pub default_profile: Option<String>,
-    /// Scene keys (see [`SceneConfig`]), except `duration`, `samples_per_time`, `seed`.
+    /// Scene keys (see [`SceneConfig`](crate::scene::SceneConfig)), except `duration`, `samples_per_time`, `seed`.
     pub scene: Option<Mapping>,
     pub run: Option<Mapping>,
     pub analysis: Option<Mapping>,
@@ -43,7 +43,7 @@ pub struct RawRun {
     pub checkpoint_every: Option<f64>,
 }
 
-/// The raw `analysis:` block: the engine's [`KnotOptions`] keys plus `snapshots`.
+/// The raw `analysis:` block: the engine's [`KnotOptions`](engine::knot::KnotOptions) keys plus `snapshots`.
 #[derive(Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawAnalysisExtra {
