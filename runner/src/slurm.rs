@@ -255,6 +255,62 @@ pub fn submit(script: &Path) -> Result<String, SlurmError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::manifest::{parse, LoadOptions};
+
+    fn plan() -> Plan {
+        let text = "name: t\nscene:\n  flow: L7\n  points_per_length: 32\n  contact_force: off\nrun:\n  duration: 50\n  realizations: 5\nsweep:\n  length: [2, 4, 8]\n";
+        parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap()
+    }
+
+    fn options() -> SlurmOptions {
+        SlurmOptions {
+            shards: Some(4),
+            partition: None,
+            time: None,
+            cpus_per_task: 1,
+            array_limit: None,
+            runner: "/opt/it's/runner".into(),
+            manifest: "/m.yaml".into(),
+            cache_dir: "/c".into(),
+            workdir: "/w".into(),
+            log_dir: "/w/logs".into(),
+            lease_timeout_s: 300,
+            command_line: "runner slurm".into(),
+        }
+    }
+
+    #[test]
+    fn the_limit_is_the_slowest_shard_with_its_margin() {
+        let plan = plan();
+        let (shard_of, loads) = partition(&plan, 4);
+        let largest = plan
+            .points
+            .iter()
+            .map(|p| p.task_seconds)
+            .fold(0.0, f64::max);
+        // One core: the shard's whole load; two cores: Graham's bound.
+        let max_load = loads.iter().cloned().fold(0.0, f64::max);
+        assert_eq!(slowest_task_seconds(&plan, 4, 1), max_load);
+        let two = slowest_task_seconds(&plan, 4, 2);
+        assert!(
+            two < max_load && two >= max_load / 2.0,
+            "{two} vs {max_load}"
+        );
+        assert!(two <= max_load / 2.0 + largest / 2.0 + 1e-9);
+        assert_eq!(shard_of.len(), plan.tasks.len());
+        let text = script(&plan, &options()).unwrap();
+        let want = format_time(max_load * TIME_MARGIN + TIME_FLOOR_S);
+        assert!(text.contains(&format!("#SBATCH --time={want}\n")), "{text}");
+        // A path with a quote survives bash quoting.
+        assert!(text.contains("exec '/opt/it'\\''s/runner' run"), "{text}");
+        // --time is normalised to D-HH:MM:SS; --shards past the plan size is clamped.
+        let mut o = options();
+        o.time = Some("90".into());
+        o.shards = Some(1000);
+        let text = script(&plan, &o).unwrap();
+        assert!(text.contains("#SBATCH --time=0-01:30:00\n"), "{text}");
+        assert!(text.contains("#SBATCH --array=0-14\n"), "{text}");
+    }
 
     #[test]
     fn slurm_times_round_trip() {
