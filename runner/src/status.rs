@@ -6,7 +6,6 @@ use crate::cache::result_digest;
 use crate::cache::Cache;
 use crate::claim::{host_name, inspect, LeaseConfig, LeaseState};
 use crate::plan::{format_bytes, format_seconds, Plan, PlanPoint};
-use crate::record::Outcome;
 use crate::scan::scan;
 use crate::shard::{partition, ShardSpec};
 use std::collections::BTreeMap;
@@ -132,7 +131,7 @@ pub struct Status {
 pub fn status(plan: &Plan, cache: &Cache, lease: &LeaseConfig, hashes: bool) -> Status {
     let scan = scan(plan, cache, |_, r| {
         let digest = hashes.then(|| result_digest(&r));
-        (matches!(r.outcome, Outcome::Completed), digest)
+        (r.outcome.is_complete(), digest)
     });
     let host = host_name();
     let mut points = vec![Counts::default(); plan.points.len()];
