@@ -1,7 +1,7 @@
 //! Exact inertia of symmetric integer matrices (the knot signature's Goeritz matrix).
 //!
-//! Dense floating-point linear algebra lives elsewhere: nalgebra's fixed-size types for the
-//! FTLE's 3×3 deformation gradient, and the hand-written banded LU of the fiber solves
+//! Floating-point linear algebra lives elsewhere: nalgebra (the FTLE's 3×3 SVD, the fits' QR,
+//! contact's small dense solves) and the hand-written banded LU of the fiber solves
 //! (`fiber/banded.rs`), since neither nalgebra nor faer has a banded solver.
 
 /// Signature (number of positive minus number of negative eigenvalues) of the symmetric integer
