@@ -7,6 +7,7 @@
 //! typed report data (what `summary.json` serialises); [`figures`] draws one family of figures
 //! per module; [`render`] formats numbers and fills the template.
 
+pub mod alexander;
 pub mod analysis;
 pub mod data;
 pub mod figures;

@@ -21,6 +21,8 @@ pub struct PointStats<'a> {
     pub scene: Option<SceneSpec>,
     pub records: Vec<&'a RealizationRecord>,
     pub failed: usize,
+    /// Completed after recovery (every sample produced; they all count).
+    pub recovered: usize,
     pub estimate: ProbabilityEstimate,
     pub types: KnotTypeCounts,
     pub lifetimes: Lifetimes,
@@ -161,6 +163,10 @@ pub fn group_points<'a>(
                 failed: recs
                     .iter()
                     .filter(|r| matches!(r.outcome, Outcome::Failed { .. }))
+                    .count(),
+                recovered: recs
+                    .iter()
+                    .filter(|r| matches!(r.outcome, Outcome::Recovered { .. }))
                     .count(),
                 estimate: knot_probability(&series),
                 types: KnotTypeCounts::from_series(&series),

@@ -47,6 +47,10 @@ pub struct ReportData {
     pub lifetime_rows: Vec<LifetimeRow>,
     pub size_rows: Vec<SizeRow>,
     pub scale_note: String,
+    /// Our names beside the Alexander-only classification the paper used.
+    pub classification_rows: Vec<super::alexander::ClassificationRow>,
+    /// The paper's open question: granny, square or 8_20 among knots with 8_20's polynomial.
+    pub eight_twenty: super::alexander::EightTwenty,
     /// The cached FTLE of the flows (`runner ftle`), by horizon.
     pub ftle_rows: Vec<FtleRow>,
     /// The paper's ranking statements checked against ours.
@@ -90,6 +94,8 @@ pub struct ProbabilityRow {
     pub failed: usize,
     /// Failed realizations over realizations at this point.
     pub failed_fraction: f64,
+    /// Realizations completed after recovery (all their samples count).
+    pub recovered: usize,
     pub samples: usize,
     pub knotted: usize,
     pub events: usize,
@@ -249,6 +255,7 @@ pub fn build(
                 grid_points: p.scene.as_ref().map(|s| s.numerics.points),
                 failed: p.failed,
                 failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
+                recovered: p.recovered,
                 samples: e.samples,
                 knotted: e.knotted,
                 events: p.lifetimes.events(),
@@ -332,6 +339,8 @@ pub fn build(
         })
         .collect();
 
+    let series: Vec<&engine::stats::KnotSeries> = input.records.iter().map(|r| &r.series).collect();
+    let classification = super::alexander::classify(&series);
     ReportData {
         name: input.name.clone(),
         title: input.title.clone(),
@@ -377,6 +386,8 @@ pub fn build(
         lifetime_rows,
         size_rows,
         scale_note: scale_note(input, points, fits),
+        classification_rows: classification.0,
+        eight_twenty: classification.1,
         ftle_rows: input
             .ftle
             .iter()
@@ -510,7 +521,7 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                 } else {
                     let mut text: Vec<String> = paper
                         .iter()
-                        .map(|v| format!("{} = {}", v.parameter, v.printed))
+                        .map(|v| format!("{} = {}", symbol(v.parameter), v.printed))
                         .collect();
                     if f.paper_params.is_some() && f.model == FitModel::LengthPowerLaw {
                         text.push(amplitude_note(0).replace("not quoted; ", "A = "));
@@ -529,6 +540,17 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
         }
     }
     rows
+}
+
+/// The paper's symbol for a parameter name.
+pub fn symbol(parameter: &str) -> &str {
+    match parameter {
+        "alpha" => "α",
+        "beta" => "β",
+        "lambda_c" => "λc",
+        "delta" => "δ",
+        other => other,
+    }
 }
 
 /// One sentence: why a fit was not made.

@@ -642,7 +642,7 @@ fn regression_issue_9_three_lengths_are_refused_and_axes_carry_symbols() {
         row.contains("**Refused, too thin: 3 point(s) with knots, at least 5 needed.**"),
         "{row}"
     );
-    assert!(row.contains("lambda_c = 2.1, delta = 2.9") && row.contains("not compared"));
+    assert!(row.contains("λc = 2.1, δ = 2.9") && row.contains("not compared"));
     let summary: Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("three/summary.json")).unwrap(),
     )
