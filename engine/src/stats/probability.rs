@@ -78,6 +78,23 @@ impl ProbabilityEstimate {
 }
 
 /// Knot probability from the series of all realizations at one parameter point.
+///
+/// ```
+/// use engine::knot::KnotName;
+/// use engine::stats::{knot_probability, KnotSeries};
+///
+/// let trefoil: KnotName = "+3_1".parse().unwrap();
+/// let mut a = KnotSeries::new();
+/// for i in 0..4 {
+///     let knot = if i < 3 { &KnotName::Unknot } else { &trefoil };
+///     a.push(0.25 * i as f64, knot, None);
+/// }
+/// let mut b = KnotSeries::new();
+/// b.push(0.0, &trefoil, Some((10, 60, 1.5))); // knotted portion: points 10..=60
+/// let p = knot_probability(&[&a, &b]);
+/// assert_eq!((p.samples, p.knotted, p.realizations), (5, 2, 2));
+/// assert_eq!(p.p, 0.4);
+/// ```
 pub fn knot_probability(series: &[&KnotSeries]) -> ProbabilityEstimate {
     let indicators: Vec<Vec<bool>> = series
         .iter()
