@@ -154,10 +154,13 @@ wait_job() { # job id, limit in seconds
     done
 }
 hashes() { "$RUNNER" status m.yaml --cache-dir "$1" --hashes | grep -E '^[0-9a-f]{64} '; }
-# The report without wall-clock fields.
+# The report rendered from a copy of the cache whose wall-clock fields are zeroed, so that
+# every other byte of it (figures and summary.json included) can be compared.
 report_of() {
-    "$RUNNER" report m.yaml --cache-dir "$1" --reports-dir "$2" --templates-dir "$TEMPLATES" >/dev/null
-    { cat "$2/slurmci.md"; find "$2/slurmci" -type f | sort | xargs cat; } | grep -viE 'wall|cpu_hours|cpu time'
+    rm -rf "$1.nowall" && cp -r "$1" "$1.nowall"
+    sed -i -E 's/"wall_seconds":[-+0-9.eE]+/"wall_seconds":0.0/' "$1.nowall"/*.json
+    "$RUNNER" report m.yaml --cache-dir "$1.nowall" --reports-dir "$2" --templates-dir "$TEMPLATES" >/dev/null
+    { cat "$2/slurmci.md"; find "$2/slurmci" -type f | sort | xargs cat; }
 }
 
 step "single-process reference run"
