@@ -65,6 +65,8 @@ pub struct SceneConfig {
     pub recovery_samples: Option<u32>,
     /// Linearly implicit contact (experimental, default false).
     pub implicit_contact: Option<bool>,
+    /// Contact kernel width in widest grid spacings (default 2; 1 needs implicit_contact).
+    pub contact_spreading: Option<f64>,
     /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
     pub initial: Option<Value>,
     /// Duration in turnover times (`runner simulate` only; manifests use `run.duration`).
@@ -192,7 +194,12 @@ pub fn parse_contact(v: &Value) -> Result<Option<f64>, KeyError> {
 }
 
 /// Parses `initial`. Relative curve paths are resolved against `base_dir`.
-pub fn parse_initial(v: &Value, base_dir: &std::path::Path) -> Result<Initial, KeyError> {
+/// Parses the `initial` key; a curve file is checked against the fiber it will start.
+pub fn parse_initial(
+    v: &Value,
+    base_dir: &std::path::Path,
+    physics: &Physics,
+) -> Result<Initial, KeyError> {
     let key = "initial";
     if let Some(s) = v.as_str() {
         return match s {
@@ -214,8 +221,16 @@ pub fn parse_initial(v: &Value, base_dir: &std::path::Path) -> Result<Initial, K
                 format!("cannot read {}: {e}", path.display()),
             )
         })?;
-        let curve = read_curve(&text)
+        let (curve, lines) = read_curve_lines(&text)
             .map_err(|e| KeyError::new("initial.file", format!("{}: {e}", path.display())))?;
+        // The engine's checks (kinks, overlaps), reported at the file's line.
+        engine::fiber::check_curve(&curve, physics.length, physics.radius).map_err(|e| {
+            let line = lines.get(e.point.saturating_sub(1)).copied().unwrap_or(0);
+            KeyError::new(
+                "initial.file",
+                format!("{}:{line}: {}", path.display(), e.message),
+            )
+        })?;
         return Ok(Initial::Curve(curve));
     }
     let mode = map
@@ -265,7 +280,13 @@ pub fn parse_point(fields: &[&str], line: usize) -> Result<[f64; 3], String> {
 /// Reads a curve: lines of `x y z` (a leading count line, as in KymoKnot's format, is skipped).
 /// Errors name the line.
 pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
+    read_curve_lines(text).map(|(pts, _)| pts)
+}
+
+/// [`read_curve`], with the file line of each point.
+pub fn read_curve_lines(text: &str) -> Result<(Vec<[f64; 3]>, Vec<usize>), String> {
     let mut pts = Vec::new();
+    let mut lines = Vec::new();
     for (no, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -277,6 +298,7 @@ pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
         }
         let p = parse_point(&fields, no + 1)?;
         pts.push(p);
+        lines.push(no + 1);
     }
     if pts.len() < 4 {
         return Err(format!(
@@ -284,7 +306,7 @@ pub fn read_curve(text: &str) -> Result<Vec<[f64; 3]>, String> {
             pts.len()
         ));
     }
-    Ok(pts)
+    Ok((pts, lines))
 }
 
 impl SceneConfig {
@@ -333,6 +355,10 @@ impl SceneConfig {
             recovery_levels: self.recovery_levels.unwrap_or(dn.recovery_levels),
             recovery_samples: self.recovery_samples.unwrap_or(dn.recovery_samples),
             implicit_contact: self.implicit_contact.unwrap_or(dn.implicit_contact),
+            contact_spreading: positive(
+                "contact_spreading",
+                self.contact_spreading.unwrap_or(dn.contact_spreading),
+            )?,
         };
         if ![2, 4, 6].contains(&numerics.fd_order) {
             return Err(KeyError::new(
@@ -395,7 +421,7 @@ impl SceneConfig {
         } = spec;
         let duration = non_negative("duration", self.duration.unwrap_or(10.0))?;
         let initial = match &self.initial {
-            Some(v) => parse_initial(v, base_dir)?,
+            Some(v) => parse_initial(v, base_dir, &physics)?,
             None => Initial::RandomStraight,
         };
         Ok(ResolvedScene {

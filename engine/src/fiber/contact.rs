@@ -16,7 +16,7 @@
 /// trapezoid weights), which is exactly f(d) ds on a uniform grid, and −P_p acts on j.
 ///
 /// Spreading: P_p is spread along the fiber around i (and −P_p around j) with a Gaussian of
-/// arc-length width σ = max(r0, 2 ds_max), normalised against the quadrature weights, so the
+/// arc-length width σ = max(r0, c ds_max) (c = `Numerics::contact_spreading`, default 2), normalised against the quadrature weights, so the
 /// discrete ∫F_c ds is Σ_p (P_p − P_p) = 0 to rounding. The direction n̂ is the paper's d_ij; the
 /// discrete torque Σ_p (X̄_i − X̄_j) × P_p (X̄ the kernel-averaged positions) is then small but
 /// not zero on curved strands.
@@ -74,10 +74,10 @@ fn cell_key(c: [i64; 3]) -> u64 {
 
 impl ContactModel {
     /// `s`: grid arc lengths; `quad`: their trapezoid weights.
-    pub fn new(f0: f64, radius: f64, s: &[f64], quad: &[f64]) -> Self {
+    pub fn new(f0: f64, radius: f64, spreading: f64, s: &[f64], quad: &[f64]) -> Self {
         let n = s.len();
         let ds_max = s.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
-        let sigma = radius.max(2.0 * ds_max);
+        let sigma = radius.max(spreading * ds_max);
         let mut kernel_start = Vec::with_capacity(n);
         let mut kernel = Vec::with_capacity(n);
         for i in 0..n {
@@ -360,7 +360,7 @@ mod tests {
         // checked before smoothing (on this coarse grid the kernel spans every point).
         let s = [0.0, 0.5, 1.0];
         let q = [0.25, 0.5, 0.25];
-        let mut c = ContactModel::new(1e3, 0.01, &s, &q);
+        let mut c = ContactModel::new(1e3, 0.01, 2.0, &s, &q);
         let x = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.01, 0.0, 0.0]];
         let mut f = [[0.0; 3]; 3];
         assert!(c.forces(&x, &s, &mut f));
@@ -377,7 +377,7 @@ mod tests {
         assert!(total.abs() < 1e-9, "{total}");
         // Within the exclusion length: no force.
         let s = [0.0, 0.5, 0.02];
-        let mut c = ContactModel::new(1e3, 0.01, &s, &q);
+        let mut c = ContactModel::new(1e3, 0.01, 2.0, &s, &q);
         assert!(!c.forces(&x, &s, &mut f));
         assert!(c.pairs.is_empty());
     }
@@ -406,7 +406,7 @@ mod tests {
                 [radius * a.cos(), radius * a.sin(), pitch * si / turn]
             })
             .collect();
-        let mut c = ContactModel::new(1e3, 0.01, &s, &quad);
+        let mut c = ContactModel::new(1e3, 0.01, 2.0, &s, &quad);
         let mut f = vec![[0.0; 3]; n];
         assert!(c.forces(&x, &s, &mut f));
         assert!(c.pairs.len() > 50, "{} pairs", c.pairs.len());

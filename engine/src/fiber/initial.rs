@@ -35,6 +35,7 @@ pub fn initial_positions(
     initial: &Initial,
     s: &[f64],
     length: f64,
+    radius: f64,
     seed: u64,
 ) -> Result<Vec<[f64; 3]>, FiberError> {
     match initial {
@@ -89,36 +90,190 @@ pub fn initial_positions(
             }
             Ok(out)
         }
-        Initial::Curve(curve) => resample_curve(curve, s, length),
+        Initial::Curve(curve) => resample_curve(curve, s, length, radius),
     }
 }
 
-/// Resamples a polyline at arc lengths `s`, rescaled to total length `length`.
-fn resample_curve(curve: &[[f64; 3]], s: &[f64], length: f64) -> Result<Vec<[f64; 3]>, FiberError> {
-    let bad = |m: String| FiberError::InvalidSetting {
-        field: "initial.file".into(),
-        message: m,
+/// Why a given curve cannot start a run; `point` counts the curve's points from 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveError {
+    pub point: usize,
+    pub message: String,
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// Checks a curve given as points, after it is rescaled to `length`: finite, no repeated
+/// points, no kink (the spline through the points bending with a radius of curvature below
+/// `radius`) and no overlap (two segments that are not neighbours closer than `radius`).
+pub fn check_curve(curve: &[[f64; 3]], length: f64, radius: f64) -> Result<(), CurveError> {
+    let err = |point: usize, message: String| Err(CurveError { point, message });
+    if curve.len() < 4 {
+        return err(
+            curve.len(),
+            format!("a curve needs at least 4 points, found {}", curve.len()),
+        );
+    }
+    if let Some(k) = curve.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        return err(k + 1, "the point is not finite".into());
+    }
+    let seg: Vec<f64> = curve.windows(2).map(|w| norm(sub(w[1], w[0]))).collect();
+    if let Some(k) = seg.iter().position(|&d| d == 0.0) {
+        return err(k + 2, format!("the point repeats point {}", k + 1));
+    }
+    // Kinks are judged on the spline that the grid will follow (a coarse polyline's corner
+    // is rounded over a segment, which is not a kink).
+    let per_segment = 8;
+    let (dense, cum) = spline_samples(curve, per_segment);
+    let scale = length / cum[cum.len() - 1];
+    for v in 1..dense.len() - 1 {
+        let (a, b) = (sub(dense[v], dense[v - 1]), sub(dense[v + 1], dense[v]));
+        let (la, lb) = (norm(a), norm(b));
+        let angle = (dot(a, b) / (la * lb)).clamp(-1.0, 1.0).acos();
+        let r = 0.5 * (la + lb) * scale / angle.max(1e-300);
+        if r < radius {
+            let point = (v + per_segment / 2) / per_segment + 1;
+            return err(
+                point,
+                format!("a kink: the curve bends with a radius of curvature {r:.3e}, below the fiber radius {radius}; give a smoother curve"),
+            );
+        }
+    }
+    let scale = length / seg.iter().sum::<f64>();
+    // Overlaps: O(n²) over segment pairs, fine for the curves a user writes by hand or by
+    // script (a cell list is not worth it here).
+    for a in 0..seg.len() {
+        for b in a + 2..seg.len() {
+            let d = segment_distance(curve[a], curve[a + 1], curve[b], curve[b + 1]) * scale;
+            if d < radius {
+                return err(
+                    b + 1,
+                    format!("the segment from point {} comes within {d:.3e} of the segment from point {} (less than the fiber radius {radius}): the curve crosses or overlaps itself", b + 1, a + 1),
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Distance between segments p1p2 and q1q2.
+fn segment_distance(p1: [f64; 3], p2: [f64; 3], q1: [f64; 3], q2: [f64; 3]) -> f64 {
+    let (d1, d2, r) = (sub(p2, p1), sub(q2, q1), sub(p1, q1));
+    let (a, e, f) = (dot(d1, d1), dot(d2, d2), dot(d2, r));
+    let (b, c) = (dot(d1, d2), dot(d1, r));
+    let denom = a * e - b * b;
+    let mut u = if denom > 1e-300 {
+        ((b * f - c * e) / denom).clamp(0.0, 1.0)
+    } else {
+        0.0
     };
-    if curve.len() < 2 {
-        return Err(bad("a curve needs at least 2 points".into()));
+    let mut v = (b * u + f) / e;
+    if v < 0.0 {
+        v = 0.0;
+        u = (-c / a).clamp(0.0, 1.0);
+    } else if v > 1.0 {
+        v = 1.0;
+        u = ((b - c) / a).clamp(0.0, 1.0);
+    }
+    let g = [0, 1, 2].map(|k| p1[k] + u * d1[k] - q1[k] - v * d2[k]);
+    norm(g)
+}
+
+/// Catmull–Rom point of segment k at parameter t ∈ [0, 1] (end tangents by reflection).
+fn catmull_rom(c: &[[f64; 3]], k: usize, t: f64) -> [f64; 3] {
+    let n = c.len();
+    let p1 = c[k];
+    let p2 = c[k + 1];
+    let p0 = if k == 0 {
+        [0, 1, 2].map(|i| 2.0 * p1[i] - p2[i])
+    } else {
+        c[k - 1]
+    };
+    let p3 = if k + 2 >= n {
+        [0, 1, 2].map(|i| 2.0 * p2[i] - p1[i])
+    } else {
+        c[k + 2]
+    };
+    let (t2, t3) = (t * t, t * t * t);
+    [0, 1, 2].map(|i| {
+        0.5 * (2.0 * p1[i]
+            + (p2[i] - p0[i]) * t
+            + (2.0 * p0[i] - 5.0 * p1[i] + 4.0 * p2[i] - p3[i]) * t2
+            + (3.0 * p1[i] - p0[i] - 3.0 * p2[i] + p3[i]) * t3)
+    })
+}
+
+/// Catmull–Rom samples through the points, `per_segment` per segment, and their cumulative
+/// arc length.
+fn spline_samples(curve: &[[f64; 3]], per_segment: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let mut dense = vec![curve[0]];
+    for k in 0..curve.len() - 1 {
+        for m in 1..=per_segment {
+            dense.push(catmull_rom(curve, k, m as f64 / per_segment as f64));
+        }
     }
     let mut cum = vec![0.0];
-    for (i, w) in curve.windows(2).enumerate() {
-        let d = ((w[1][0] - w[0][0]).powi(2)
-            + (w[1][1] - w[0][1]).powi(2)
-            + (w[1][2] - w[0][2]).powi(2))
-        .sqrt();
-        if !d.is_finite() {
-            return Err(bad(format!("point {} is not finite", i + 2)));
-        }
-        if d == 0.0 {
-            return Err(bad(format!("points {} and {} coincide", i + 1, i + 2)));
-        }
-        cum.push(cum[i] + d);
+    for w in dense.windows(2) {
+        cum.push(cum[cum.len() - 1] + norm(sub(w[1], w[0])));
     }
+    (dense, cum)
+}
+
+/// Quintic ramp 10u³ − 15u⁴ + 6u⁵: 0 at u = 0 with two vanishing derivatives, 1 at u = 1.
+fn ramp(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+}
+
+/// Rotates `v` about the unit `axis` by `angle` (Rodrigues).
+fn rotate(v: [f64; 3], axis: [f64; 3], angle: f64) -> [f64; 3] {
+    let (s, c) = angle.sin_cos();
+    let kxv = [
+        axis[1] * v[2] - axis[2] * v[1],
+        axis[2] * v[0] - axis[0] * v[2],
+        axis[0] * v[1] - axis[1] * v[0],
+    ];
+    let kv = dot(axis, v);
+    [0, 1, 2].map(|i| v[i] * c + kxv[i] * s + axis[i] * kv * (1.0 - c))
+}
+
+/// Length of the end layer that [`resample_curve`] straightens: 5 % of the fiber, at least
+/// eight grid spacings at the ends.
+pub fn end_layer(s: &[f64]) -> f64 {
+    let length = s[s.len() - 1] - s[0];
+    (0.05 * length).max(8.0 * (s[1] - s[0]))
+}
+
+/// Puts a given curve on the grid: a Catmull–Rom spline through its points, rescaled to the
+/// fiber length and sampled at arc lengths `s`, rebuilt from unit segment directions so that
+/// every segment has exactly its grid length. The free ends need X_ss = X_sss = 0, which a
+/// curve from a file rarely meets: in an end layer of length [`end_layer`] the turning of the
+/// tangent between segments is scaled by a quintic ramp that vanishes, with its first two
+/// derivatives, at the end. Curvature and its derivative thus go to zero at both ends, and
+/// the rest of the curve is untouched (the ends are bent by at most the layer's total
+/// turning).
+fn resample_curve(
+    curve: &[[f64; 3]],
+    s: &[f64],
+    length: f64,
+    radius: f64,
+) -> Result<Vec<[f64; 3]>, FiberError> {
+    check_curve(curve, length, radius).map_err(|e| FiberError::InvalidSetting {
+        field: "initial.file".into(),
+        message: format!("point {}: {}", e.point, e.message),
+    })?;
+    // Dense spline samples and their cumulative arc length.
+    let (dense, cum) = spline_samples(curve, (4 * s.len() / curve.len()).max(8));
     let scale = length / cum[cum.len() - 1];
-    let centre = curve[0];
-    let mut out = Vec::with_capacity(s.len());
+    let mut on_grid = Vec::with_capacity(s.len());
     let mut seg = 0;
     for &si in s {
         let target = si / scale;
@@ -126,10 +281,75 @@ fn resample_curve(curve: &[[f64; 3]], s: &[f64], length: f64) -> Result<Vec<[f64
             seg += 1;
         }
         let t = ((target - cum[seg]) / (cum[seg + 1] - cum[seg])).clamp(0.0, 1.0);
-        let p = [0, 1, 2].map(|k| curve[seg][k] + t * (curve[seg + 1][k] - curve[seg][k]));
-        out.push([0, 1, 2].map(|k| centre[k] + (p[k] - centre[k]) * scale));
+        on_grid.push(
+            [0, 1, 2].map(|k| (dense[seg][k] + t * (dense[seg + 1][k] - dense[seg][k])) * scale),
+        );
     }
-    Ok(out)
+    let n = s.len();
+    let mut dir: Vec<[f64; 3]> = on_grid
+        .windows(2)
+        .map(|w| {
+            let d = sub(w[1], w[0]);
+            d.map(|v| v / norm(d))
+        })
+        .collect();
+    let layer = end_layer(s);
+    // Forward end: walk from the layer boundary to s = 0, re-applying each original turn
+    // scaled by the ramp at that segment's distance from the end.
+    let relax = |dir: &mut Vec<[f64; 3]>, order: Vec<usize>, dist: &dyn Fn(usize) -> f64| {
+        let original = dir.clone();
+        for w in order.windows(2) {
+            let (inner, outer) = (w[0], w[1]);
+            let (a, b) = (original[inner], original[outer]);
+            let axis = [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ];
+            let sin = norm(axis);
+            let angle = sin.atan2(dot(a, b));
+            dir[outer] = if sin > 0.0 {
+                rotate(
+                    dir[inner],
+                    axis.map(|v| v / sin),
+                    ramp(dist(outer) / layer) * angle,
+                )
+            } else {
+                dir[inner]
+            };
+        }
+    };
+    let mid = |i: usize| 0.5 * (s[i] + s[i + 1]);
+    let first: Vec<usize> = (0..n - 1).filter(|&i| mid(i) < layer).collect();
+    if let Some(&boundary) = first.last() {
+        let order: Vec<usize> = (0..=(boundary + 1).min(n - 2)).rev().collect();
+        relax(&mut dir, order, &|i| mid(i) - s[0]);
+    }
+    let last: Vec<usize> = (0..n - 1).filter(|&i| s[n - 1] - mid(i) < layer).collect();
+    if let Some(&boundary) = last.first() {
+        let order: Vec<usize> = (boundary.saturating_sub(1)..n - 1).collect();
+        relax(&mut dir, order, &|i| s[n - 1] - mid(i));
+    }
+    let mut out = Vec::with_capacity(n);
+    out.push(on_grid[0]);
+    for i in 0..n - 1 {
+        let h = s[i + 1] - s[i];
+        let p = out[i];
+        out.push([0, 1, 2].map(|k| p[k] + h * dir[i][k]));
+    }
+    // Keep the centre of the given curve where it was.
+    let (c0, c1) = (centroid(&on_grid), centroid(&out));
+    Ok(out
+        .into_iter()
+        .map(|p| [0, 1, 2].map(|k| p[k] - c1[k] + c0[k]))
+        .collect())
+}
+
+fn centroid(x: &[[f64; 3]]) -> [f64; 3] {
+    let n = x.len() as f64;
+    x.iter().fold([0.0; 3], |a, p| {
+        [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]
+    })
 }
 
 #[cfg(test)]

@@ -78,6 +78,17 @@ pub struct Numerics {
     /// X^n (not extrapolated: an extrapolated stiff force overshoots).
     #[serde(default)]
     pub implicit_contact: bool,
+    /// Width σ of the contact-force spreading kernel, in widest grid spacings (σ is at least
+    /// r0). Default 2. Measured on L7, Γ = 1e-3, λ = 6 and 10, dt = 2e-3, 150 turnover times:
+    /// 2 runs with explicit or implicit contact; 1 needs `implicit_contact` (explicit failed at
+    /// λ = 10, t = 136); 0.5 fails either way (an unresolved point force stretches the fiber).
+    /// A narrower kernel keeps more of the repulsion of arc-close pairs.
+    #[serde(default = "default_contact_spreading")]
+    pub contact_spreading: f64,
+}
+
+fn default_contact_spreading() -> f64 {
+    2.0
 }
 
 impl Default for Numerics {
@@ -93,6 +104,7 @@ impl Default for Numerics {
             recovery_levels: 3,
             recovery_samples: 4,
             implicit_contact: false,
+            contact_spreading: default_contact_spreading(),
         }
     }
 }
@@ -242,6 +254,6 @@ mod stepper;
 pub use contact::find_crossing;
 pub use fd::{fornberg_weights, Derivatives, Stencil};
 pub use grid::{grid_points, points_for_spacing, widest_spacing};
-pub use initial::{free_free_mode, free_free_wavenumber};
+pub use initial::{check_curve, end_layer, free_free_mode, free_free_wavenumber, CurveError};
 pub use simulation::{Checkpoint, Simulation, StageTimers};
 pub use stepper::History;

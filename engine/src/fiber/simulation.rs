@@ -174,7 +174,13 @@ impl Simulation {
     /// New realization from `spec` and `seed`, sampled `samples_per_time` times per turnover time.
     pub fn new(spec: &SceneSpec, seed: u64, samples_per_time: f64) -> Result<Self, FiberError> {
         let mut sim = Self::empty(spec, samples_per_time)?;
-        let x0 = initial_positions(&spec.initial, &sim.s, spec.physics.length, seed)?;
+        let x0 = initial_positions(
+            &spec.initial,
+            &sim.s,
+            spec.physics.length,
+            spec.physics.radius,
+            seed,
+        )?;
         let n = x0.len();
         sim.state.x.push(x0, spec.numerics.bdf_order);
         sim.state.v.push(vec![[0.0; 3]; n], spec.numerics.bdf_order);
@@ -303,7 +309,7 @@ impl Simulation {
         let dt = interval / steps_per_sample as f64;
         let contact = p
             .contact_force
-            .map(|f0| ContactModel::new(f0, p.radius, &s, &quad));
+            .map(|f0| ContactModel::new(f0, p.radius, num.contact_spreading, &s, &quad));
         Ok(Self {
             penalty_rate: p.penalty.min(0.5 / dt),
             base_dt: dt,
