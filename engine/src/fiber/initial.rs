@@ -113,7 +113,8 @@ fn norm(a: [f64; 3]) -> f64 {
 
 /// Checks a curve given as points, after it is rescaled to `length`: finite, no repeated
 /// points, no kink (the spline through the points bending with a radius of curvature below
-/// `radius`) and no overlap (two segments that are not neighbours closer than `radius`).
+/// `radius`) and no overlap (two segments further apart than π r0 along the arc, as for
+/// contact, but closer than `radius` in space).
 pub fn check_curve(curve: &[[f64; 3]], length: f64, radius: f64) -> Result<(), CurveError> {
     let err = |point: usize, message: String| Err(CurveError { point, message });
     if curve.len() < 4 {
@@ -150,8 +151,16 @@ pub fn check_curve(curve: &[[f64; 3]], length: f64, radius: f64) -> Result<(), C
     let scale = length / seg.iter().sum::<f64>();
     // Overlaps: O(n²) over segment pairs, fine for the curves a user writes by hand or by
     // script (a cell list is not worth it here).
+    // Segments closer than π r0 along the arc are neighbours (as for contact).
+    let mut arc = vec![0.0];
+    for d in &seg {
+        arc.push(arc[arc.len() - 1] + d * scale);
+    }
     for a in 0..seg.len() {
         for b in a + 2..seg.len() {
+            if arc[b] - arc[a + 1] < std::f64::consts::PI * radius {
+                continue;
+            }
             let d = segment_distance(curve[a], curve[a + 1], curve[b], curve[b + 1]) * scale;
             if d < radius {
                 return err(
