@@ -7,6 +7,7 @@
 //! typed report data (what `summary.json` serialises); [`figures`] draws one family of figures
 //! per module; [`render`] formats numbers and fills the template.
 
+pub mod alexander;
 pub mod analysis;
 pub mod data;
 pub mod figures;
@@ -46,6 +47,8 @@ pub struct ReportInput {
     pub records: Vec<RealizationRecord>,
     /// Realizations planned in total (to say how many are missing).
     pub planned: usize,
+    /// Cached FTLE of the flows in the records (`runner ftle`); the report integrates nothing.
+    pub ftle: Vec<crate::ftle_cmd::FtleResult>,
 }
 
 #[derive(Debug, thiserror::Error)]

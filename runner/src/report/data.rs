@@ -47,7 +47,26 @@ pub struct ReportData {
     pub lifetime_rows: Vec<LifetimeRow>,
     pub size_rows: Vec<SizeRow>,
     pub scale_note: String,
+    /// Our names beside the Alexander-only classification the paper used.
+    pub classification_rows: Vec<super::alexander::ClassificationRow>,
+    /// The paper's open question: granny, square or 8_20 among knots with 8_20's polynomial.
+    pub eight_twenty: super::alexander::EightTwenty,
+    /// The cached FTLE of the flows (`runner ftle`), by horizon.
+    pub ftle_rows: Vec<FtleRow>,
+    /// The paper's ranking statements checked against ours.
+    pub ftle_ranking: Vec<String>,
     pub figures: Vec<Figure>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FtleRow {
+    pub flow: String,
+    pub tracers: usize,
+    pub horizon: f64,
+    pub mean: f64,
+    pub std_error: f64,
+    pub chaotic_fraction: f64,
+    pub chaotic_mean: Option<f64>,
 }
 
 /// Where the numbers come from, taken from the records (not from the moment of rendering), so
@@ -75,6 +94,8 @@ pub struct ProbabilityRow {
     pub failed: usize,
     /// Failed realizations over realizations at this point.
     pub failed_fraction: f64,
+    /// Realizations completed after recovery (all their samples count).
+    pub recovered: usize,
     pub samples: usize,
     pub knotted: usize,
     pub events: usize,
@@ -234,6 +255,7 @@ pub fn build(
                 grid_points: p.scene.as_ref().map(|s| s.numerics.points),
                 failed: p.failed,
                 failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
+                recovered: p.recovered,
                 samples: e.samples,
                 knotted: e.knotted,
                 events: p.lifetimes.events(),
@@ -317,6 +339,8 @@ pub fn build(
         })
         .collect();
 
+    let series: Vec<&engine::stats::KnotSeries> = input.records.iter().map(|r| &r.series).collect();
+    let classification = super::alexander::classify(&series);
     ReportData {
         name: input.name.clone(),
         title: input.title.clone(),
@@ -362,6 +386,28 @@ pub fn build(
         lifetime_rows,
         size_rows,
         scale_note: scale_note(input, points, fits),
+        classification_rows: classification.0,
+        eight_twenty: classification.1,
+        ftle_rows: input
+            .ftle
+            .iter()
+            .flat_map(|r| {
+                r.rows.iter().map(|row| FtleRow {
+                    flow: r.settings.flow.clone(),
+                    tracers: r.settings.tracers,
+                    horizon: row.horizon,
+                    mean: row.mean,
+                    std_error: row.std_error,
+                    chaotic_fraction: row.chaotic_fraction,
+                    chaotic_mean: finite(row.chaotic_mean),
+                })
+            })
+            .collect(),
+        ftle_ranking: if input.ftle.len() > 1 {
+            crate::ftle_cmd::ranking_check(&input.ftle)
+        } else {
+            Vec::new()
+        },
         figures: Vec::new(),
     }
 }
@@ -475,7 +521,7 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                 } else {
                     let mut text: Vec<String> = paper
                         .iter()
-                        .map(|v| format!("{} = {}", v.parameter, v.printed))
+                        .map(|v| format!("{} = {}", symbol(v.parameter), v.printed))
                         .collect();
                     if f.paper_params.is_some() && f.model == FitModel::LengthPowerLaw {
                         text.push(amplitude_note(0).replace("not quoted; ", "A = "));
@@ -494,6 +540,17 @@ fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
         }
     }
     rows
+}
+
+/// The paper's symbol for a parameter name.
+pub fn symbol(parameter: &str) -> &str {
+    match parameter {
+        "alpha" => "α",
+        "beta" => "β",
+        "lambda_c" => "λc",
+        "delta" => "δ",
+        other => other,
+    }
 }
 
 /// One sentence: why a fit was not made.
