@@ -190,7 +190,7 @@ fn heartbeat_loop(claims: &Claims, finished: &AtomicBool, lost: &AtomicUsize) {
             // Always printed, quiet or not: it means heartbeats were missed.
             eprintln!(
                 "[runner] warning: the claim on {} was taken over by another runner (this one \
-                 missed its heartbeats); both compute it, the first record is kept",
+                 missed its heartbeats): it stops computing it and waits for that runner",
                 &key[..12.min(key.len())]
             );
         }
@@ -270,7 +270,7 @@ fn run_one(
         return end;
     }
     let Some(claims) = claims else {
-        return compute(plan, task, cache, stop, progress, delay);
+        return compute(plan, task, cache, stop, &|| false, progress, delay);
     };
     match claims.try_claim(&task.key) {
         Ok(Claim::Won) => {}
@@ -280,7 +280,17 @@ fn run_one(
     // Another runner may have stored it between the check above and the claim.
     let end = match cached(cache) {
         Some(end) => end,
-        None => compute(plan, task, cache, stop, progress, delay),
+        // A claim taken over by another runner (this one missed its heartbeats) is abandoned
+        // at the next sample, and looked at again with the others' claims.
+        None => compute(
+            plan,
+            task,
+            cache,
+            stop,
+            &|| !claims.holds(&task.key),
+            progress,
+            delay,
+        ),
     };
     claims.release(&task.key);
     end
@@ -291,6 +301,7 @@ fn compute(
     task: &Task,
     cache: &Cache,
     stop: &AtomicBool,
+    lost: &dyn Fn() -> bool,
     progress: &Progress,
     delay: Option<Duration>,
 ) -> TaskEnd {
@@ -379,6 +390,7 @@ fn compute(
     // carry rounding from summing steps).
     let eps = 1e-6 / spt;
     let mut interrupted = false;
+    let mut abandoned = false;
     let mut error: Option<FiberError> = None;
     while sim.time() < run.duration - eps {
         let t0 = sim.time();
@@ -387,6 +399,10 @@ fn compute(
         let result = sim.run_sampled(until, &mut |s: &Sample| {
             if stop.load(Ordering::Relaxed) {
                 interrupted = true;
+                return false;
+            }
+            if lost() {
+                abandoned = true;
                 return false;
             }
             // Already processed before a restore. By time, not index: the clock is what a
@@ -432,6 +448,9 @@ fn compute(
             }
             true
         });
+        if abandoned {
+            return TaskEnd::ClaimedElsewhere;
+        }
         if interrupted {
             // Keep the last checkpoint: the state mid-chunk is not saved, so a resume replays
             // exactly the steps an uninterrupted run takes.

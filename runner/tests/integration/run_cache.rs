@@ -317,6 +317,21 @@ fn ctrl_c_stops_cleanly_and_keeps_finished_work() {
     let partial = ws.hashes(&m, "cache");
     let finished = partial.values().filter(|d| d.len() == 64).count();
     assert!((1..6).contains(&finished), "{finished} finished");
+    // A clean stop releases its claims: the next runner need not wait for them to go stale.
+    assert_eq!(count_ending(&dir, ".lease"), 0);
+    let st = Command::new(BIN)
+        .args(["status", "--cache-dir"])
+        .arg(&dir)
+        .arg(&m)
+        .output()
+        .unwrap();
+    let st = String::from_utf8_lossy(&st.stdout);
+    assert!(
+        st.contains(&format!(
+            "total: {finished} completed, 0 failed, 0 running, 0 stale claims"
+        )),
+        "{st}"
+    );
 
     let resumed = ws.run(&m, "cache", &["--no-report"]);
     assert_eq!(computed(&resumed), 6 - finished);

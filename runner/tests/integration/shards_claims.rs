@@ -165,3 +165,74 @@ fn slurm_script_runs_each_shard_with_an_estimated_time_limit() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("0 ≤ I < N"));
 }
+
+#[test]
+fn a_runner_whose_claim_is_taken_over_stops_and_resumes_after_the_taker_dies() {
+    let ws = Workspace::new();
+    let m = ws.write(
+        "m.yaml",
+        &manifest("T", "[1e-3]", 6.0).replace("realizations: 2", "realizations: 1"),
+    );
+    ws.run(&m, "reference", &["--no-report"]);
+    let reference = ws.hashes(&m, "reference");
+    // Heartbeats every second; a claim is stale 3 s after its last one (no skew allowance).
+    let child = ws
+        .command(
+            &m,
+            "cache",
+            &[
+                "--jobs",
+                "1",
+                "--no-report",
+                "--lease-timeout",
+                "3",
+                "--clock-skew",
+                "0",
+            ],
+        )
+        .env(crate::run_cache::DELAY_ENV, "200")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let dir = ws.path("cache");
+    wait_for(
+        "its claim and a checkpoint",
+        Duration::from_secs(60),
+        || {
+            crate::run_cache::count_ending(&dir, ".lease") == 1
+                && crate::run_cache::count_ending(&dir, ".ckpt.json") == 1
+        },
+    );
+    // Another host takes the claim over (as after judging it stale), then dies.
+    let lease = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.to_string_lossy().ends_with(".lease"))
+        .unwrap();
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs_f64();
+    let foreign = runner::claim::Lease {
+        host: "elsewhere".into(),
+        pid: 1,
+        token: "taker".into(),
+        started: now,
+        heartbeat: now,
+    };
+    let tmp = dir.join(".taker.tmp");
+    std::fs::write(&tmp, serde_json::to_vec(&foreign).unwrap()).unwrap();
+    std::fs::rename(&tmp, &lease).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("was taken over by another runner"), "{err}");
+    assert!(
+        err.contains("resuming"),
+        "it resumes from its checkpoint: {err}"
+    );
+    assert_eq!(computed(&out), 1, "{err}");
+    assert_eq!(ws.hashes(&m, "cache"), reference);
+    assert_eq!(crate::run_cache::count_ending(&dir, ".lease"), 0);
+}
