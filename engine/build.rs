@@ -153,7 +153,7 @@ fn main() {
     .unwrap();
     writeln!(
         out,
-        "static BY_ALEXANDER: [(&str, &[u16]); {}] = [",
+        "static BY_ALEXANDER: [(&str, &[usize]); {}] = [",
         by_alexander.len()
     )
     .unwrap();

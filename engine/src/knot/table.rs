@@ -272,11 +272,10 @@ impl KnotTable {
     }
 
     /// Entries with this (normalised) Alexander polynomial, table order.
-    pub fn with_alexander(&self, alexander: &Poly) -> impl Iterator<Item = usize> {
+    pub fn with_alexander(&self, alexander: &Poly) -> &'static [usize] {
         let key = alexander_key(alexander);
         let found = BY_ALEXANDER.binary_search_by(|(k, _)| (*k).cmp(key.as_str()));
-        let list: &'static [u16] = found.map_or(&[], |i| BY_ALEXANDER[i].1);
-        list.iter().map(|&k| k as usize)
+        found.map_or(&[], |i| BY_ALEXANDER[i].1)
     }
 
     /// All entries consistent with the Alexander and Jones polynomials and the signature (each
@@ -285,7 +284,8 @@ impl KnotTable {
         let mirror = jones.mirror();
         let mut out: Vec<Match> = self
             .with_alexander(alexander)
-            .filter_map(|k| {
+            .iter()
+            .filter_map(|&k| {
                 let e = self.entry(k);
                 let plus = e.jones == *jones && e.signature == signature;
                 let minus = e.jones == mirror && e.signature == -signature;
@@ -400,7 +400,7 @@ impl KnotTable {
     ) {
         // `rest` as the last factor: a prime at or after `from` with exactly these invariants.
         if !chosen.is_empty() {
-            for k in self.with_alexander(&rest.alexander) {
+            for &k in self.with_alexander(&rest.alexander) {
                 let e = self.entry(k);
                 if !e.is_prime()
                     || k < from.0
@@ -486,7 +486,7 @@ mod tests {
         assert_eq!(t.len(), 1 + 2977 + COMPOSITES.len());
         let mut last_composite = 0;
         for (k, e) in t.entries().enumerate() {
-            assert!(t.with_alexander(&e.alexander).any(|i| i == k), "{}", e.name);
+            assert!(t.with_alexander(&e.alexander).contains(&k), "{}", e.name);
             assert!(std::ptr::eq(t.get(&e.name).unwrap(), e), "{}", e.name);
             if !e.factors.is_empty() {
                 assert!(
