@@ -56,8 +56,8 @@ pub struct HorizonRow {
     /// Tracers whose FTLE exceeds 2 ln(T)/T, the value that linear (shear-like) growth of the
     /// deformation reaches: the rest sit in regular islands.
     pub chaotic_fraction: f64,
-    /// Mean over the chaotic tracers only (NaN when none).
-    pub chaotic_mean: f64,
+    /// Mean over the chaotic tracers only (`None` when none; JSON has no NaN).
+    pub chaotic_mean: Option<f64>,
 }
 
 /// One flow's cached result.
@@ -120,11 +120,8 @@ pub fn compute(cache_dir: &Path, settings: &FtleSettings) -> Result<FtleResult, 
                 mean,
                 std_error: (var / n).sqrt(),
                 chaotic_fraction: chaotic.len() as f64 / n,
-                chaotic_mean: if chaotic.is_empty() {
-                    f64::NAN
-                } else {
-                    chaotic.iter().sum::<f64>() / chaotic.len() as f64
-                },
+                chaotic_mean: (!chaotic.is_empty())
+                    .then(|| chaotic.iter().sum::<f64>() / chaotic.len() as f64),
             }
         })
         .collect();
@@ -247,8 +244,14 @@ pub fn run(a: &FtleArgs) -> i32 {
         );
         for row in &result.rows {
             println!(
-                "  T = {:>5}: FTLE {:.4} ± {:.4}, chaotic fraction {:.2} (mean over chaotic tracers {:.4})",
-                row.horizon, row.mean, row.std_error, row.chaotic_fraction, row.chaotic_mean
+                "  T = {:>5}: FTLE {:.4} ± {:.4}, chaotic fraction {:.2}{}",
+                row.horizon,
+                row.mean,
+                row.std_error,
+                row.chaotic_fraction,
+                row.chaotic_mean.map_or_else(String::new, |m| format!(
+                    " (mean over chaotic tracers {m:.4})"
+                ))
             );
         }
         results.push(result);

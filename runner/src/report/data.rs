@@ -399,7 +399,7 @@ pub fn build(
                     mean: row.mean,
                     std_error: row.std_error,
                     chaotic_fraction: row.chaotic_fraction,
-                    chaotic_mean: finite(row.chaotic_mean),
+                    chaotic_mean: row.chaotic_mean,
                 })
             })
             .collect(),
