@@ -35,6 +35,11 @@ profiles:
       duration: 400
       realizations: 2
       checkpoint_every: 50
+  long:
+    run:
+      duration: 1000
+      realizations: 2
+      checkpoint_every: 100
   quick:
     run:
       duration: 50

@@ -63,9 +63,9 @@ pub struct SceneConfig {
     pub recovery_levels: Option<u32>,
     /// Samples at a refined dt before it is doubled again (default 4).
     pub recovery_samples: Option<u32>,
-    /// Linearly implicit contact (experimental, default false).
+    /// Linearly implicit contact (default true).
     pub implicit_contact: Option<bool>,
-    /// Contact kernel width in widest grid spacings (default 2; 1 needs implicit_contact).
+    /// Contact kernel width in widest grid spacings (default 1; explicit contact needs 2).
     pub contact_spreading: Option<f64>,
     /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
     pub initial: Option<Value>,

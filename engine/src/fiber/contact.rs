@@ -27,8 +27,8 @@
 /// Stiffness: k_p = −w_p f'(d) = w_p F0 (1 − d/2r0)/r0 reaches w_p F0/r0 ≈ 1.6e3 per pair at
 /// 64 points per unit length, far beyond what an explicit step of 2e-3 can follow (the
 /// oscillation ω = √(k/St) of a pressed pair gives ω dt ≈ 5). The integrator therefore treats
-/// contact explicitly by default (see `Numerics::implicit_contact` for the linearised option,
-/// which uses the normal stiffness of every active pair in `pairs`).
+/// contact linearly implicitly by default (`Numerics::implicit_contact`), with the normal
+/// stiffness of every active pair in `pairs`.
 pub struct ContactModel {
     pub f0: f64,
     pub range: f64,

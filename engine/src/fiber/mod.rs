@@ -70,25 +70,21 @@ pub struct Numerics {
     /// Samples run at a refined step before dt is doubled again (one level at a time).
     /// Default 4 (one turnover time at the default sampling).
     pub recovery_samples: u32,
-    /// Linearly implicit contact (Woodbury correction, `implicit_contact.rs`). Default false.
-    /// Experimental, measured on L7, Γ = 1e-3, dt = 2e-3: it removes the step-to-step
-    /// chattering of dense contact (pair-count jitter 1.8 % instead of 16 %, mean stretch error
-    /// 5.9e-4 instead of 2.3e-3 at λ = 10), but one event at λ = 6 ends in a strand passage at
-    /// every dt down to 2.5e-4, which the explicit force survives. Off, contact is explicit at
-    /// X^n (not extrapolated: an extrapolated stiff force overshoots).
-    #[serde(default)]
+    /// Linearly implicit contact (Woodbury correction, `implicit_contact.rs`). Default true.
+    /// The explicit force of a pressed pair oscillates at ω dt ≈ 5 at dt = 2e-3 (the cause of
+    /// the dense-contact failures of issue 8). Measured, stress profile `local` (L7, Γ = 1e-3,
+    /// λ = 6–12, 2 × 400 turnover times each): implicit with `contact_spreading` 1 needed 5
+    /// recoveries and kept the minimum distance ≥ 0.0176; explicit with spreading 2 needed 153
+    /// and let it fall to 0.0148; both ended 0 of 8 realizations failed, implicit at 1.6× the
+    /// CPU time. Off, contact is explicit and extrapolated with the other explicit terms.
     pub implicit_contact: bool,
     /// Width σ of the contact-force spreading kernel, in widest grid spacings (σ is at least
-    /// r0). Default 2. Measured on L7, Γ = 1e-3, λ = 6 and 10, dt = 2e-3, 150 turnover times:
-    /// 2 runs with explicit or implicit contact; 1 needs `implicit_contact` (explicit failed at
-    /// λ = 10, t = 136); 0.5 fails either way (an unresolved point force stretches the fiber).
-    /// A narrower kernel keeps more of the repulsion of arc-close pairs.
-    #[serde(default = "default_contact_spreading")]
+    /// r0). Default 1. Measured on L7, Γ = 1e-3, λ = 6 and 10, dt = 2e-3, 150 turnover times,
+    /// no recovery: 2 runs with explicit or implicit contact; 1 needs `implicit_contact`
+    /// (explicit failed at λ = 10, t = 136); 0.5 fails either way (an unresolved point force
+    /// stretches the fiber faster than the tension responds). A narrower kernel keeps more of
+    /// the repulsion of arc-close pairs (their spread forces overlap and cancel less).
     pub contact_spreading: f64,
-}
-
-fn default_contact_spreading() -> f64 {
-    2.0
 }
 
 impl Default for Numerics {
@@ -103,8 +99,8 @@ impl Default for Numerics {
             max_stretch_error: 5e-2,
             recovery_levels: 3,
             recovery_samples: 4,
-            implicit_contact: false,
-            contact_spreading: default_contact_spreading(),
+            implicit_contact: true,
+            contact_spreading: 1.0,
         }
     }
 }
