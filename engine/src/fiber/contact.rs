@@ -278,7 +278,12 @@ fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
 }
 
 /// Parameters (u, v) of the closest points of segments p(u) = p1 + u(p2−p1), q(v) likewise.
-fn closest_parameters(p1: [f64; 3], p2: [f64; 3], q1: [f64; 3], q2: [f64; 3]) -> (f64, f64, f64) {
+pub(crate) fn closest_parameters(
+    p1: [f64; 3],
+    p2: [f64; 3],
+    q1: [f64; 3],
+    q2: [f64; 3],
+) -> (f64, f64, f64) {
     let d1 = sub(p2, p1);
     let d2 = sub(q2, q1);
     let r = sub(p1, q1);

@@ -175,25 +175,7 @@ pub fn check_curve(curve: &[[f64; 3]], length: f64, radius: f64) -> Result<(), C
 
 /// Distance between segments p1p2 and q1q2.
 fn segment_distance(p1: [f64; 3], p2: [f64; 3], q1: [f64; 3], q2: [f64; 3]) -> f64 {
-    let (d1, d2, r) = (sub(p2, p1), sub(q2, q1), sub(p1, q1));
-    let (a, e, f) = (dot(d1, d1), dot(d2, d2), dot(d2, r));
-    let (b, c) = (dot(d1, d2), dot(d1, r));
-    let denom = a * e - b * b;
-    let mut u = if denom > 1e-300 {
-        ((b * f - c * e) / denom).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let mut v = (b * u + f) / e;
-    if v < 0.0 {
-        v = 0.0;
-        u = (-c / a).clamp(0.0, 1.0);
-    } else if v > 1.0 {
-        v = 1.0;
-        u = ((b - c) / a).clamp(0.0, 1.0);
-    }
-    let g = [0, 1, 2].map(|k| p1[k] + u * d1[k] - q1[k] - v * d2[k]);
-    norm(g)
+    super::contact::closest_parameters(p1, p2, q1, q2).2
 }
 
 /// Catmull–Rom point of segment k at parameter t ∈ [0, 1] (end tangents by reflection).
