@@ -105,12 +105,19 @@ fn simulate(scene: &ResolvedScene, out: &Path, vtk: bool) -> Result<bool, String
     }
     xyz.flush().map_err(io)?;
     times.flush().map_err(io)?;
-    let (status, error) = match &result {
-        Ok(()) => ("completed", serde_json::Value::Null),
-        Err(e) => ("failed", serde_json::to_value(e).unwrap_or_default()),
+    let outcome = crate::record::Outcome::new(result.as_ref().err(), sim.recoveries());
+    let status = match &outcome {
+        crate::record::Outcome::Completed => "completed",
+        crate::record::Outcome::Recovered { .. } => "recovered",
+        crate::record::Outcome::Failed { .. } => "failed",
+    };
+    let error = match &result {
+        Ok(()) => serde_json::Value::Null,
+        Err(e) => serde_json::to_value(e).unwrap_or_default(),
     };
     let summary = serde_json::json!({
         "status": status,
+        "recoveries": sim.recoveries(),
         "error": error,
         "error_message": result.as_ref().err().map(|e| e.to_string()),
         "scene": scene,
