@@ -11,6 +11,7 @@ pub mod alexander;
 pub mod analysis;
 pub mod data;
 pub mod figures;
+pub mod health;
 pub mod render;
 
 use crate::plots;

@@ -442,6 +442,80 @@ mod tests {
         }
     }
 
+    /// The paper's law is per pair of grid points, so the force density on a strand pressed
+    /// against another is Σ_j f(d_ij) ≈ (1/ds) ∫ f(d(u)) du: it grows in proportion to the
+    /// resolution and has no continuum limit (nor has the stiffness that the implicit step
+    /// carries). Two antiparallel straight strands a distance d = r0 apart: the spread density
+    /// equals the paper's nodal sum, and ds times it approaches the integral (Simpson) once a
+    /// few points lie within 2 r0 (at 64 per unit length only three do: 9 % above).
+    #[test]
+    fn nodal_law_stiffens_in_proportion_to_the_resolution() {
+        let (f0, r0, d): (f64, f64, f64) = (1e3, 0.01, 0.01);
+        let half_width = (4.0 * r0 * r0 - d * d).sqrt();
+        // Normal component of the pair force at offset u along the strands.
+        let normal_force = |u: f64| {
+            let dist = (d * d + u * u).sqrt();
+            if dist < 2.0 * r0 {
+                f0 * (1.0 - dist / (2.0 * r0)).powi(2) * d / dist
+            } else {
+                0.0
+            }
+        };
+        let m = 2000;
+        let h = 2.0 * half_width / m as f64;
+        let integral: f64 = (0..=m)
+            .map(|k| {
+                let w = if k == 0 || k == m {
+                    1.0
+                } else if k % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                w * normal_force(-half_width + k as f64 * h)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0;
+        let mut densities = Vec::new();
+        for (per_length, tolerance) in [(64usize, 0.12), (128, 0.01), (192, 0.01)] {
+            let n = per_length + 1;
+            let ds = 1.0 / per_length as f64;
+            let s: Vec<f64> = (0..n).map(|k| k as f64 * ds).collect();
+            let mut quad = vec![ds; n];
+            quad[0] = 0.5 * ds;
+            quad[n - 1] = 0.5 * ds;
+            // A hairpin without its bend: the second half runs back at distance d.
+            let x: Vec<[f64; 3]> = s
+                .iter()
+                .map(|&si| {
+                    if si < 0.5 {
+                        [si, 0.0, 0.0]
+                    } else {
+                        [1.0 - si, d, 0.0]
+                    }
+                })
+                .collect();
+            let mut c = ContactModel::new(f0, r0, 1.0, &s, &quad);
+            let mut f = vec![[0.0; 3]; n];
+            assert!(c.forces(&x, &s, &mut f));
+            // The node at x = 0.25, far from the cut and the ends, is pushed towards −y.
+            let i = per_length / 4;
+            let density = -f[i][1];
+            let nodal: f64 = (-10..=10).map(|k| normal_force(k as f64 * ds)).sum();
+            assert!((density / nodal - 1.0).abs() < 1e-9, "{density} vs {nodal}");
+            assert!(
+                (density * ds / integral - 1.0).abs() < tolerance,
+                "{per_length} per unit length: {density} ds against {integral}"
+            );
+            densities.push(density);
+        }
+        assert!(
+            (densities[2] / densities[1] - 1.5).abs() < 0.015,
+            "{densities:?}"
+        );
+    }
+
     #[test]
     fn detects_a_strand_passage_and_not_a_near_miss() {
         // Segment 0–1 along x at z = +h before and z = −h after; segment 2–3 along y at z = 0.

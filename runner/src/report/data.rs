@@ -38,6 +38,8 @@ pub struct ReportData {
     pub cache_keys: Vec<String>,
     pub failures: Vec<String>,
     pub probability_rows: Vec<ProbabilityRow>,
+    /// Outcomes, recoveries and worst errors per point.
+    pub health_rows: Vec<super::health::HealthRow>,
     pub fit_rows: Vec<FitRow>,
     /// Where the paper prints the values compared.
     pub paper_sources: Vec<String>,
@@ -369,6 +371,12 @@ pub fn build(
         cache_keys,
         failures,
         probability_rows,
+        health_rows: super::health::rows(
+            points,
+            input.duration,
+            input.transient,
+            input.samples_per_time,
+        ),
         paper_sources: {
             let mut s: Vec<String> = fits
                 .iter()
