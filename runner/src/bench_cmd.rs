@@ -1,11 +1,12 @@
 //! `runner bench`: wall seconds per turnover time of the fiber integrator on one core, at the
-//! issue's reference configurations (flow L7, Γ = 1e-3, contact on). Seeded and sized from its
-//! flags; a measurement, never a test.
+//! issue's reference configurations (flow L7, Γ = 1e-3, contact on), with the cost of every
+//! term of a step. Seeded and sized from its flags; a measurement, never a test.
 
 use clap::Args;
 use engine::fiber::bench::{measure, BenchResult};
 use engine::fiber::{Initial, Numerics, Physics, SceneSpec};
 use engine::flow::FlowSpec;
+use engine::knot::KnotOptions;
 
 #[derive(Args, Debug, Clone)]
 pub struct BenchArgs {
@@ -18,67 +19,99 @@ pub struct BenchArgs {
     /// BDF order (default: the engine's).
     #[arg(long)]
     pub bdf_order: Option<usize>,
-    /// Run one configuration `LENGTH:POINTS` instead of the two references (4:256, 12:1536).
+    /// Finite-difference order (default: the engine's).
     #[arg(long)]
-    pub config: Option<String>,
+    pub fd_order: Option<usize>,
+    /// Stokes number (default 1e-2; 0 is the overdamped model).
+    #[arg(long)]
+    pub stokes: Option<f64>,
+    /// `LENGTH:POINTS`, repeatable (default: the two references 4:256 and 12:1536).
+    #[arg(long)]
+    pub config: Vec<String>,
     /// Turn contact off.
     #[arg(long)]
     pub no_contact: bool,
+    /// Explicit contact instead of the default linearly implicit one.
+    #[arg(long)]
+    pub explicit_contact: bool,
+    /// Knot-analyse every sample (4 per turnover time), as a manifest run does by default.
+    #[arg(long)]
+    pub knots: bool,
     /// Seed of the random straight initial state.
     #[arg(long, default_value_t = 3)]
     pub seed: u64,
-    /// Print one JSON object per configuration instead of the table.
+    /// Print one JSON object per configuration instead of the tables.
     #[arg(long)]
     pub json: bool,
 }
 
 fn parse_config(text: &str) -> Option<(f64, usize)> {
     let (l, n) = text.split_once(':')?;
-    Some((l.parse().ok()?, n.parse().ok()?))
+    let (l, n): (f64, usize) = (l.parse().ok()?, n.parse().ok()?);
+    (l.is_finite() && l > 0.0 && n > 0).then_some((l, n))
+}
+
+/// The benchmark's scene for one configuration.
+fn scene(args: &BenchArgs, length: f64, points: usize) -> SceneSpec {
+    let (dp, dn) = (Physics::default(), Numerics::default());
+    SceneSpec {
+        flow: FlowSpec::from_label("L7").expect("L7 is in Table I"),
+        physics: Physics {
+            length,
+            stokes: args.stokes.unwrap_or(dp.stokes),
+            contact_force: if args.no_contact {
+                None
+            } else {
+                dp.contact_force
+            },
+            ..dp
+        },
+        numerics: Numerics {
+            points,
+            dt: args.dt.unwrap_or(dn.dt),
+            bdf_order: args.bdf_order.unwrap_or(dn.bdf_order),
+            fd_order: args.fd_order.unwrap_or(dn.fd_order),
+            implicit_contact: dn.implicit_contact && !args.explicit_contact,
+            ..dn
+        },
+        initial: Initial::RandomStraight,
+    }
 }
 
 /// Runs the command; returns the process exit status.
 pub fn run(args: &BenchArgs) -> i32 {
-    let configs = match &args.config {
-        Some(c) => match parse_config(c) {
-            Some(c) => vec![c],
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        eprintln!(
+            "error: --duration must be a number > 0, got {}",
+            args.duration
+        );
+        return 2;
+    }
+    let texts = if args.config.is_empty() {
+        vec!["4:256".to_string(), "12:1536".to_string()]
+    } else {
+        args.config.clone()
+    };
+    let mut configs = Vec::new();
+    for c in &texts {
+        match parse_config(c) {
+            Some(c) => configs.push(c),
             None => {
-                eprintln!("error: --config expects LENGTH:POINTS, e.g. 4:256, got `{c}`");
+                eprintln!("error: --config expects LENGTH:POINTS with LENGTH > 0 and POINTS > 0, e.g. 4:256, got `{c}`");
                 return 2;
             }
-        },
-        None => vec![(4.0, 256), (12.0, 1536)],
-    };
-    let defaults = Numerics::default();
-    let mut failed = false;
-    if !args.json {
-        println!("| λ | N | dt | BDF | contact | turnover times | s per turnover time | worst length error | stages (s): derivatives / flow / contact / tension / implicit / checks |");
-        println!("|---|---|---|---|---|---|---|---|---|");
+        }
     }
+    let knots = args.knots.then(KnotOptions::default);
+    let mut results = Vec::new();
     for (length, points) in configs {
-        let spec = SceneSpec {
-            flow: FlowSpec::from_label("L7").expect("L7 is in Table I"),
-            physics: Physics {
-                length,
-                contact_force: if args.no_contact {
-                    None
-                } else {
-                    Physics::default().contact_force
-                },
-                ..Physics::default()
-            },
-            numerics: Numerics {
-                points,
-                dt: args.dt.unwrap_or(defaults.dt),
-                bdf_order: args.bdf_order.unwrap_or(defaults.bdf_order),
-                ..defaults.clone()
-            },
-            initial: Initial::RandomStraight,
-        };
-        match measure(&spec, args.seed, args.duration) {
+        let spec = scene(args, length, points);
+        match measure(&spec, args.seed, args.duration, knots.as_ref()) {
             Ok(r) => {
-                failed |= r.error.is_some();
-                print_result(&r, args.json);
+                if args.json {
+                    println!("{}", serde_json::to_string(&r).unwrap_or_default());
+                }
+                results.push(r);
             }
             Err(e) => {
                 eprintln!("error: λ = {length}, N = {points}: {e}");
@@ -86,39 +119,85 @@ pub fn run(args: &BenchArgs) -> i32 {
             }
         }
     }
-    i32::from(failed)
+    if !args.json {
+        print_tables(&results);
+    }
+    i32::from(results.iter().any(|r| r.error.is_some()))
 }
 
-fn print_result(r: &BenchResult, json: bool) {
-    if json {
-        println!("{}", serde_json::to_string(r).unwrap_or_default());
-        return;
-    }
-    let s = &r.stages;
-    println!(
-        "| {} | {} | {:.3e} | {} | {} | {:.1} | {:.4} | {:.2e} | {:.2} / {:.2} / {:.2} / {:.2} / {:.2} / {:.2} |",
-        r.length,
-        r.points,
-        r.dt,
-        r.bdf_order,
-        if r.contact { "on" } else { "off" },
-        r.reached,
-        r.seconds_per_turnover,
-        r.worst_length_error,
-        s.derivatives,
-        s.flow,
-        s.contact,
-        s.tension,
-        s.implicit,
-        s.checks
-    );
-    if r.contact {
+fn print_tables(results: &[BenchResult]) {
+    println!("| λ | N | St | dt | BDF | FD | contact | knots | turnover times | s per turnover time | worst length error | min distance | most pairs in range |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in results {
+        let contact = match (r.contact, r.implicit_contact) {
+            (false, _) => "off",
+            (true, true) => "implicit",
+            (true, false) => "explicit",
+        };
+        let min_distance = if r.contact && r.min_distance.is_finite() {
+            format!("{:.4}", r.min_distance)
+        } else {
+            "–".into()
+        };
         println!(
-            "\ncontact list: {} rebuilds in {} steps, {} candidate pairs at the end",
-            r.contact_rebuilds, r.steps, r.contact_candidates
+            "| {} | {} | {:e} | {:.3e} | {} | {} | {contact} | {} | {:.1} | {:.4} | {:.2e} | {min_distance} | {} |",
+            r.length,
+            r.points,
+            r.stokes,
+            r.dt,
+            r.bdf_order,
+            r.fd_order,
+            if r.knots { "on" } else { "off" },
+            r.reached,
+            r.seconds_per_turnover,
+            r.worst_length_error,
+            r.max_active_pairs,
         );
     }
-    if let Some(e) = &r.error {
-        println!("\nstopped early: {e}");
+    // Cost per term: rows are the terms of a step, columns the configurations.
+    println!("\nCost per term (ms per turnover time; share of the timed total):\n");
+    let head: Vec<String> = results
+        .iter()
+        .map(|r| format!("λ = {}, N = {}", r.length, r.points))
+        .collect();
+    println!("| term | {} |", head.join(" | "));
+    println!("|---|{}", "---|".repeat(results.len()));
+    let names = results
+        .first()
+        .map(|r| r.stages.terms())
+        .unwrap_or_default();
+    for (t, (name, _)) in names.iter().enumerate() {
+        let cells: Vec<String> = results
+            .iter()
+            .map(|r| {
+                let v = r.stages.terms()[t].1;
+                let total = r.stages.total().max(f64::MIN_POSITIVE);
+                let per = 1e3 * v / r.reached.max(f64::MIN_POSITIVE);
+                format!("{per:.1} ({:.0} %)", 100.0 * v / total)
+            })
+            .collect();
+        println!("| {name} | {} |", cells.join(" | "));
+    }
+    let untimed: Vec<String> = results
+        .iter()
+        .map(|r| {
+            let rest = (r.wall_seconds - r.stages.total()).max(0.0);
+            format!("{:.1}", 1e3 * rest / r.reached.max(f64::MIN_POSITIVE))
+        })
+        .collect();
+    println!(
+        "| untimed (sampling, bookkeeping) | {} |",
+        untimed.join(" | ")
+    );
+    for r in results {
+        if r.contact {
+            println!(
+                "\nλ = {}: contact list rebuilt {} times in {} steps, {} candidate pairs at the end",
+                r.length, r.contact_rebuilds, r.steps, r.contact_candidates
+            );
+        }
+        if let Some(e) = &r.error {
+            println!("\nλ = {}: stopped early: {e}", r.length);
+        }
     }
 }

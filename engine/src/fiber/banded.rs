@@ -16,6 +16,11 @@ pub struct BandedLu {
     row_end: Vec<usize>,
     /// 1 / U_kk: multiplications instead of divisions in the factor and the back-substitution.
     inv_diag: Vec<f64>,
+    /// Last structurally non-zero column of each row as assembled (default: i + ku).
+    extent: Vec<usize>,
+    /// Last row holding a non-zero multiplier of each column of L: the forward substitution
+    /// stops there.
+    col_end: Vec<usize>,
     factored: bool,
 }
 
@@ -35,6 +40,8 @@ impl BandedLu {
             pivots: vec![0; n],
             row_end: vec![0; n],
             inv_diag: vec![0.0; n],
+            col_end: vec![0; n],
+            extent: (0..n).map(|i| (i + ku).min(n.saturating_sub(1))).collect(),
             factored: false,
         }
     }
@@ -60,13 +67,40 @@ impl BandedLu {
         self.data[i * s + j + self.kl - i] += v;
     }
 
-    /// Factorises in place.
+    /// Declares the last column that each row's entries can reach (the sparsity pattern of
+    /// what will be assembled). The FD operators' interior rows are narrower than the band,
+    /// which the one-sided end stencils set: bounding each row's operations by its own extent
+    /// skips only operations on exact zeros, so the factors are the same to the bit (up to the
+    /// sign of a zero entry).
+    pub fn set_row_extents(&mut self, last: &[usize]) {
+        assert_eq!(last.len(), self.n);
+        for (i, (e, &l)) in self.extent.iter_mut().zip(last).enumerate() {
+            assert!(
+                l >= i && l <= i + self.ku,
+                "row {i}: extent {l} outside the band"
+            );
+            *e = l;
+        }
+    }
+
+    /// Adds `scale · w[k]` to entries (i, lo + k): one stencil row (the products are those of
+    /// [`BandedLu::add`] with `scale * w[k]`).
+    #[inline]
+    pub fn add_row(&mut self, i: usize, lo: usize, w: &[f64], scale: f64) {
+        debug_assert!(lo + self.kl >= i && lo + w.len() <= i + self.ku + 1);
+        let s = self.stride();
+        let at = i * s + lo + self.kl - i;
+        for (d, wk) in self.data[at..at + w.len()].iter_mut().zip(w) {
+            *d += scale * wk;
+        }
+    }
+
+    /// Factorises in place. Work follows the non-zeros: row operations stop at each row's
+    /// extent (widened by pivoting fill-in), and zero multipliers are skipped.
     pub fn factor(&mut self) -> Result<(), SingularMatrix> {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
-        for i in 0..n {
-            self.row_end[i] = (i + self.ku).min(n - 1);
-        }
+        self.row_end.copy_from_slice(&self.extent);
         for k in 0..n {
             // Pivot search in column k over rows k ..= k+kl; entry (i, k) sits at offset k+kl−i.
             let last = (k + kl).min(n - 1);
@@ -98,12 +132,14 @@ impl BandedLu {
             self.inv_diag[k] = inv_pivot;
             let (head, tail) = self.data.split_at_mut((k + 1) * s);
             let u_row = &head[k * s + kl + 1..k * s + kl + cols];
+            let mut col_end = k;
             for i in k + 1..=last {
                 let base = (i - k - 1) * s;
                 let at = base + k + kl - i;
                 let lik = tail[at] * inv_pivot;
                 tail[at] = lik;
                 if lik != 0.0 {
+                    col_end = i;
                     let target = &mut tail[at + 1..at + cols];
                     for (t, u) in target.iter_mut().zip(u_row) {
                         *t -= lik * u;
@@ -111,6 +147,7 @@ impl BandedLu {
                     self.row_end[i] = self.row_end[i].max(jmax);
                 }
             }
+            self.col_end[k] = col_end;
         }
         self.factored = true;
         Ok(())
@@ -127,7 +164,7 @@ impl BandedLu {
                 b.swap(k, p);
             }
             let bk = b[k];
-            for i in k + 1..=(k + kl).min(n - 1) {
+            for i in k + 1..=self.col_end[k] {
                 let l = self.data[i * s + k + kl - i];
                 for c in 0..M {
                     b[i][c] -= l * bk[c];
@@ -147,6 +184,56 @@ impl BandedLu {
             for c in 0..M {
                 b[k][c] = acc[c] * inv;
             }
+        }
+    }
+}
+
+impl BandedLu {
+    /// Solves A X = B in place for `cols` right-hand sides stored row-major in `b` (row i at
+    /// `b[i*cols..(i+1)*cols]`). Each column sees exactly the operations of [`BandedLu::solve`]
+    /// in the same order, so the results are bit-identical to solving the columns one by one;
+    /// one pass over the factors serves all of them.
+    pub fn solve_rows(&self, b: &mut [f64], cols: usize) {
+        assert!(self.factored, "solve before factor");
+        let (n, kl) = (self.n, self.kl);
+        assert_eq!(
+            b.len(),
+            n * cols,
+            "right-hand sides do not match the matrix"
+        );
+        if cols == 0 {
+            return;
+        }
+        let s = self.stride();
+        for k in 0..n {
+            let p = self.pivots[k];
+            if p != k {
+                let (head, tail) = b.split_at_mut(p * cols);
+                head[k * cols..(k + 1) * cols].swap_with_slice(&mut tail[..cols]);
+            }
+            let (head, tail) = b.split_at_mut((k + 1) * cols);
+            let bk = &head[k * cols..];
+            for i in k + 1..=self.col_end[k] {
+                let l = self.data[i * s + k + kl - i];
+                let row = &mut tail[(i - k - 1) * cols..(i - k) * cols];
+                for (r, v) in row.iter_mut().zip(bk) {
+                    *r -= l * v;
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let jmax = self.row_end[k];
+            let u = &self.data[k * s + kl + 1..k * s + kl + 1 + (jmax - k)];
+            let (head, tail) = b.split_at_mut((k + 1) * cols);
+            let acc = &mut head[k * cols..];
+            for (j, uj) in u.iter().enumerate() {
+                let bj = &tail[j * cols..(j + 1) * cols];
+                for (a, v) in acc.iter_mut().zip(bj) {
+                    *a -= uj * v;
+                }
+            }
+            let inv = self.inv_diag[k];
+            acc.iter_mut().for_each(|a| *a *= inv);
         }
     }
 }
@@ -186,7 +273,12 @@ mod tests {
             })
             .collect();
         lu.factor().unwrap();
+        // Row-major multi-column solve: bit-identical to the per-row-array one.
+        let mut flat: Vec<f64> = b.iter().flat_map(|r| *r).collect();
+        lu.solve_rows(&mut flat, 2);
         lu.solve(&mut b);
+        let again: Vec<f64> = b.iter().flat_map(|r| *r).collect();
+        assert_eq!(flat, again);
         for i in 0..n {
             for c in 0..2 {
                 assert!(

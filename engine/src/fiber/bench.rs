@@ -2,6 +2,7 @@
 //! from its arguments, single-threaded, never asserted in tests.
 
 use super::*;
+use crate::knot::{KnotAnalyzer, KnotOptions};
 use std::time::Instant;
 
 /// Cost and accuracy of one measured run.
@@ -9,42 +10,81 @@ use std::time::Instant;
 pub struct BenchResult {
     pub length: f64,
     pub points: usize,
+    pub stokes: f64,
     pub dt: f64,
     pub bdf_order: usize,
+    pub fd_order: usize,
     pub contact: bool,
+    pub implicit_contact: bool,
+    /// Whether every sample (4 per turnover time) was knot-analysed, as a manifest run does.
+    pub knots: bool,
+    /// Samples found knotted (0 when `knots` is off).
+    pub knotted_samples: usize,
+    pub samples: usize,
     pub reached: f64,
     pub wall_seconds: f64,
     pub seconds_per_turnover: f64,
     pub worst_length_error: f64,
+    pub min_distance: f64,
     pub steps: u64,
     pub stages: StageTimers,
     /// Contact neighbour-list rebuilds, and candidate pairs at the end.
     pub contact_rebuilds: u64,
     pub contact_candidates: usize,
+    /// Most pairs in range at once (the size of the Woodbury correction).
+    pub max_active_pairs: usize,
     /// `None` when the run completed.
     pub error: Option<String>,
 }
 
-/// Runs `spec` with `seed` for `duration` turnover times (no sample consumer).
-pub fn measure(spec: &SceneSpec, seed: u64, duration: f64) -> Result<BenchResult, FiberError> {
+/// Runs `spec` with `seed` for `duration` turnover times at 4 samples per turnover time;
+/// `knots` analyses every sample as a manifest run would.
+pub fn measure(
+    spec: &SceneSpec,
+    seed: u64,
+    duration: f64,
+    knots: Option<&KnotOptions>,
+) -> Result<BenchResult, FiberError> {
     let mut sim = Simulation::new(spec, seed, 4.0)?;
+    let mut analyzer = knots.map(|o| KnotAnalyzer::new(o.clone()));
+    let (mut samples, mut knotted, mut knot_seconds) = (0, 0, 0.0);
     let clock = Instant::now();
-    let outcome = sim.run_sampled(duration, &mut |_| true);
+    let outcome = sim.run_sampled(duration, &mut |s| {
+        samples += 1;
+        if let Some(a) = analyzer.as_mut() {
+            let t = Instant::now();
+            if a.analyze_open(s.positions).is_ok_and(|r| r.is_knotted()) {
+                knotted += 1;
+            }
+            knot_seconds += t.elapsed().as_secs_f64();
+        }
+        true
+    });
     let wall = clock.elapsed().as_secs_f64();
+    sim.add_knot_time(knot_seconds);
+    let worst = sim.worst_diagnostics();
     Ok(BenchResult {
         length: spec.physics.length,
         points: spec.numerics.points,
+        stokes: spec.physics.stokes,
         dt: sim.dt(),
         bdf_order: spec.numerics.bdf_order,
+        fd_order: spec.numerics.fd_order,
         contact: spec.physics.contact_force.is_some(),
+        implicit_contact: spec.numerics.implicit_contact,
+        knots: knots.is_some(),
+        knotted_samples: knotted,
+        samples,
         reached: sim.time(),
         wall_seconds: wall,
         seconds_per_turnover: wall / sim.time().max(f64::MIN_POSITIVE),
-        worst_length_error: sim.worst_diagnostics().length_error,
-        steps: sim.worst_diagnostics().steps,
+        worst_length_error: worst.length_error,
+        min_distance: worst.min_distance,
+        steps: worst.steps,
         stages: sim.timers().clone(),
         contact_rebuilds: sim.contact_list_stats().0,
         contact_candidates: sim.contact_list_stats().1,
+        max_active_pairs: worst.active_contacts,
         error: outcome.err().map(|e| e.to_string()),
     })
 }

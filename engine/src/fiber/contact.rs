@@ -63,6 +63,12 @@ pub struct ContactPair {
     pub stiffness: f64,
 }
 
+/// Verlet skin in radii. Candidates within range + skin = 6 r0. Results do not depend on it
+/// (the in-range pairs are summed in sorted order); measured at λ = 12, N = 1536, 20 turnover
+/// times: 2 r0 rebuilt the list every 4.9 steps (search 69 ms per turnover time), 4 r0 every
+/// 9.4 steps (36 ms, with 7 ms instead of 4 for the larger candidate list).
+const SKIN_RADII: f64 = 4.0;
+
 const CELL_BITS: u64 = 21;
 const CELL_OFFSET: i64 = 1 << (CELL_BITS - 1);
 
@@ -98,7 +104,7 @@ impl ContactModel {
             f0,
             range: 2.0 * radius,
             exclusion: std::f64::consts::PI * radius,
-            skin: 2.0 * radius,
+            skin: SKIN_RADII * radius,
             keys: Vec::new(),
             candidates: Vec::new(),
             reference: Vec::new(),
@@ -118,12 +124,18 @@ impl ContactModel {
         (self.kernel_start[i], &self.kernel[i])
     }
 
-    /// Contact force density at each point, written to `force` only when some pair is in range
-    /// (returns whether one is; otherwise `force` is left untouched and must be read as zero).
-    pub fn forces(&mut self, x: &[[f64; 3]], s: &[f64], force: &mut [[f64; 3]]) -> bool {
+    /// The neighbour search: rebuilds the candidate list when the Verlet criterion asks for it.
+    /// Call before [`ContactModel::forces`] with the same positions.
+    pub fn update_candidates(&mut self, x: &[[f64; 3]], s: &[f64]) {
         if self.needs_rebuild(x) {
             self.rebuild(x, s);
         }
+    }
+
+    /// Contact force density at each point, written to `force` only when some pair is in range
+    /// (returns whether one is; otherwise `force` is left untouched and must be read as zero).
+    /// The candidates must be current ([`ContactModel::update_candidates`]).
+    pub fn forces(&mut self, x: &[[f64; 3]], force: &mut [[f64; 3]]) -> bool {
         for p in &self.pairs {
             self.raw[p.i as usize] = [0.0; 3];
             self.raw[p.j as usize] = [0.0; 3];
@@ -199,7 +211,7 @@ impl ContactModel {
         }
         let limit = 0.25 * self.skin * self.skin;
         x.iter().zip(&self.reference).any(|(p, q)| {
-            let d = [0, 1, 2].map(|k| p[k] - q[k] - mean[k]);
+            let d = map3(|k| p[k] - q[k] - mean[k]);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > limit
         })
     }
@@ -254,6 +266,12 @@ impl ContactModel {
         self.reference.extend_from_slice(x);
         self.rebuilds += 1;
     }
+}
+
+/// `[f(0), f(1), f(2)]`, always inlined (`[0, 1, 2].map` was not, in the step's hot loops).
+#[inline(always)]
+fn map3(f: impl Fn(usize) -> f64) -> [f64; 3] {
+    [f(0), f(1), f(2)]
 }
 
 /// Signed volume of the tetrahedron (p1, p2, q1, q2).
@@ -368,7 +386,8 @@ mod tests {
         let mut c = ContactModel::new(1e3, 0.01, 2.0, &s, &q);
         let x = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.01, 0.0, 0.0]];
         let mut f = [[0.0; 3]; 3];
-        assert!(c.forces(&x, &s, &mut f));
+        c.update_candidates(&x, &s);
+        assert!(c.forces(&x, &mut f));
         // Integrated over the pair's arc w = ½(q_0 + q_2) = 0.25.
         let expected = 0.25 * 1e3 * (1.0 - 0.01 / 0.02_f64).powi(2);
         let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -383,7 +402,8 @@ mod tests {
         // Within the exclusion length: no force.
         let s = [0.0, 0.5, 0.02];
         let mut c = ContactModel::new(1e3, 0.01, 2.0, &s, &q);
-        assert!(!c.forces(&x, &s, &mut f));
+        c.update_candidates(&x, &s);
+        assert!(!c.forces(&x, &mut f));
         assert!(c.pairs.is_empty());
     }
 
@@ -413,7 +433,8 @@ mod tests {
             .collect();
         let mut c = ContactModel::new(1e3, 0.01, 2.0, &s, &quad);
         let mut f = vec![[0.0; 3]; n];
-        assert!(c.forces(&x, &s, &mut f));
+        c.update_candidates(&x, &s);
+        assert!(c.forces(&x, &mut f));
         assert!(c.pairs.len() > 50, "{} pairs", c.pairs.len());
         let scale: f64 = c
             .raw

@@ -77,6 +77,37 @@ impl Stencil {
 
     /// Applies the operator to a vector field.
     pub fn apply3(&self, f: &[[f64; 3]], out: &mut [[f64; 3]]) {
+        // The stencil width as a constant lets the compiler unroll the inner loop; the
+        // summation order is the same for every width, so so are the results.
+        match self.width {
+            3 => self.apply3_fixed::<3>(f, out),
+            4 => self.apply3_fixed::<4>(f, out),
+            5 => self.apply3_fixed::<5>(f, out),
+            6 => self.apply3_fixed::<6>(f, out),
+            7 => self.apply3_fixed::<7>(f, out),
+            8 => self.apply3_fixed::<8>(f, out),
+            9 => self.apply3_fixed::<9>(f, out),
+            10 => self.apply3_fixed::<10>(f, out),
+            _ => self.apply3_any(f, out),
+        }
+    }
+
+    fn apply3_fixed<const W: usize>(&self, f: &[[f64; 3]], out: &mut [[f64; 3]]) {
+        let rows = self.weights.chunks_exact(W).zip(&self.start);
+        for (o, (w, &lo)) in out.iter_mut().zip(rows) {
+            let w: &[f64; W] = w.try_into().expect("chunks of W");
+            let fk: &[[f64; 3]; W] = f[lo..lo + W].try_into().expect("W points");
+            let mut acc = [0.0; 3];
+            for k in 0..W {
+                acc[0] += w[k] * fk[k][0];
+                acc[1] += w[k] * fk[k][1];
+                acc[2] += w[k] * fk[k][2];
+            }
+            *o = acc;
+        }
+    }
+
+    fn apply3_any(&self, f: &[[f64; 3]], out: &mut [[f64; 3]]) {
         for (i, o) in out.iter_mut().enumerate() {
             let (lo, w) = self.row(i);
             let mut acc = [0.0; 3];

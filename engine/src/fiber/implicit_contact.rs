@@ -10,7 +10,7 @@
 //! A is the scalar banded operator shared by x, y and z; the contact part has rank m (the
 //! active pairs), so it is added by the Woodbury identity:
 //!   M⁻¹ r = Ā⁻¹ r − Z (diag(1/k) + Bᵀ Z)⁻¹ Bᵀ Ā⁻¹ r,   Z = Ā⁻¹ U,
-//! with one scalar banded solve per contact node (z_m = A⁻¹ K e_m) and an m × m dense LU.
+//! with one multi-column banded solve (z_q = Ā⁻¹ a_q for all pairs at once) and an m × m dense LU.
 
 use super::banded::BandedLu;
 use super::contact::{ContactModel, ContactPair};
@@ -18,8 +18,8 @@ use super::contact::{ContactModel, ContactPair};
 /// Reusable buffers of the Woodbury correction.
 #[derive(Default)]
 pub struct ContactCoupling {
-    /// z_q = Ā⁻¹ a_q for every pair q, row-major (pairs × N).
-    z: Vec<[f64; 3]>,
+    /// z_q = Ā⁻¹ a_q for every pair q, row-major (N × 3·pairs).
+    z: Vec<f64>,
     /// Pairs whose correction is applied (copied, so the model can move on).
     pub(crate) pairs: Vec<ContactPair>,
 }
@@ -91,17 +91,25 @@ impl ContactCoupling {
             return true;
         }
         let n = y.len();
-        self.z.resize(m * n, [0.0; 3]);
+        // Z row-major: row l holds z_q[l] for every pair q (3m values), so that one banded
+        // solve serves all pairs (the per-column arithmetic is that of m separate solves).
+        let cols = 3 * m;
+        self.z.clear();
+        self.z.resize(n * cols, 0.0);
         for (q, p) in pairs.iter().enumerate() {
-            let col = &mut self.z[q * n..(q + 1) * n];
-            col.iter_mut().for_each(|v| *v = [0.0; 3]);
+            let z = &mut self.z;
             Self::spread_force(p, model, tangents, &interior, |l, a| {
                 for c in 0..3 {
-                    col[l][c] += a[c];
+                    z[l * cols + 3 * q + c] += a[c];
                 }
             });
-            lu.solve(col);
         }
+        lu.solve_rows(&mut self.z, cols);
+        let z = &self.z;
+        let at = |l: usize, q: usize| -> [f64; 3] {
+            let r = l * cols + 3 * q;
+            [z[r], z[r + 1], z[r + 2]]
+        };
         // Capacitance C = diag(1/k) + Bᵀ Z and the reduced right-hand side Bᵀ y.
         let along = |nrm: [f64; 3], a: [f64; 3], b: [f64; 3]| {
             (0..3).map(|k| nrm[k] * (a[k] - b[k])).sum::<f64>()
@@ -111,8 +119,7 @@ impl ContactCoupling {
         for (r, p) in pairs.iter().enumerate() {
             let (i, j) = (p.i as usize, p.j as usize);
             for q in 0..m {
-                let zq = &self.z[q * n..(q + 1) * n];
-                cap[(r, q)] = along(p.normal, zq[i], zq[j]);
+                cap[(r, q)] = along(p.normal, at(i, q), at(j, q));
             }
             cap[(r, r)] += 1.0 / p.stiffness;
             w[r] = along(p.normal, y[i], y[j]);
@@ -120,11 +127,11 @@ impl ContactCoupling {
         let Some(coef) = cap.lu().solve(&w) else {
             return false;
         };
-        for (q, cq) in coef.iter().enumerate() {
-            let zq = &self.z[q * n..(q + 1) * n];
-            for (yl, zl) in y.iter_mut().zip(zq) {
+        for (l, yl) in y.iter_mut().enumerate() {
+            let zl = &z[l * cols..(l + 1) * cols];
+            for (cq, zq) in coef.iter().zip(zl.chunks_exact(3)) {
                 for k in 0..3 {
-                    yl[k] -= cq * zl[k];
+                    yl[k] -= cq * zq[k];
                 }
             }
         }

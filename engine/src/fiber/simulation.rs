@@ -46,15 +46,54 @@ use super::*;
 use crate::flow::Flow;
 use std::time::Instant;
 
-/// Wall time spent per stage of a step (seconds, accumulated).
+/// Wall time spent per term of a step (seconds, accumulated). Reading the clock costs about
+/// 20 ns, ten times a step: below 1e-3 of a step at N = 256, and it never touches the numbers.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTimers {
+    /// Finite-difference derivatives X_s … X_ssss and V_s.
     pub derivatives: f64,
+    /// Flow velocity and gradient at the grid points.
     pub flow: f64,
-    pub contact: f64,
+    /// Contact neighbour search: the Verlet displacement check and cell-list rebuilds.
+    pub contact_search: f64,
+    /// Contact pair forces, their spreading and derivative, and the implicit-contact
+    /// linearisation on the right-hand side.
+    pub contact_forces: f64,
+    /// The implicit-contact Woodbury correction (banded solves per pair, capacitance LU).
+    pub contact_implicit: f64,
+    /// Tension boundary-value problem: assembly, factorisation, solve.
     pub tension: f64,
-    pub implicit: f64,
+    /// Explicit terms, BDF sums, and the bending operator's assembly, factorisation and solve.
+    pub bending: f64,
+    /// Finite values and the length and stretch errors.
     pub checks: f64,
+    /// Strand-passage test between the old and the new state (contact on only).
+    pub crossings: f64,
+    /// Knot analysis of the samples, for callers that analyse them (`runner bench --knots`).
+    pub knots: f64,
+}
+
+impl StageTimers {
+    /// Sum of all terms.
+    pub fn total(&self) -> f64 {
+        self.terms().iter().map(|(_, v)| v).sum()
+    }
+
+    /// (name, seconds) of every term, in the order of a step.
+    pub fn terms(&self) -> [(&'static str, f64); 10] {
+        [
+            ("flow", self.flow),
+            ("derivatives", self.derivatives),
+            ("contact search", self.contact_search),
+            ("contact forces", self.contact_forces),
+            ("implicit contact (Woodbury)", self.contact_implicit),
+            ("tension solve", self.tension),
+            ("bending + implicit solve", self.bending),
+            ("checks (length, finite)", self.checks),
+            ("crossing checks", self.crossings),
+            ("knot analysis", self.knots),
+        ]
+    }
 }
 
 /// Full integrator state: restoring it continues bit-identically.
@@ -157,6 +196,12 @@ pub struct Simulation {
     scratch: Scratch,
     timers: StageTimers,
     initial_is_curve: bool,
+}
+
+/// `[f(0), f(1), f(2)]`, always inlined (`[0, 1, 2].map` was not, in the step's hot loops).
+#[inline(always)]
+fn map3(f: impl Fn(usize) -> f64) -> [f64; 3] {
+    [f(0), f(1), f(2)]
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -304,6 +349,19 @@ impl Simulation {
         }
         let (ikl, iku) = bands(&implicit_rows);
         let (tkl, tku) = bands(&tension_rows);
+        // Each row's last column, so that the factorisation skips the band's structural zeros.
+        let extents = |rows: &[(usize, &super::fd::Stencil, usize)]| {
+            let mut last: Vec<usize> = (0..n).collect();
+            for &(row, op, at) in rows {
+                let (lo, _) = op.row(at);
+                last[row] = last[row].max(lo + op.width - 1);
+            }
+            last
+        };
+        let mut implicit_lu = BandedLu::new(n, ikl, iku);
+        implicit_lu.set_row_extents(&extents(&implicit_rows));
+        let mut tension_lu = BandedLu::new(n, tkl, tku);
+        tension_lu.set_row_extents(&extents(&tension_rows));
         let interval = 1.0 / samples_per_time;
         let steps_per_sample = (interval / num.dt * (1.0 - 1e-12)).ceil().max(1.0) as u64;
         let dt = interval / steps_per_sample as f64;
@@ -321,8 +379,8 @@ impl Simulation {
             dt,
             steps_per_sample,
             contact,
-            implicit_lu: BandedLu::new(n, ikl, iku),
-            tension_lu: BandedLu::new(n, tkl, tku),
+            implicit_lu,
+            tension_lu,
             state: Checkpoint {
                 step: 0,
                 next_sample: 0,
@@ -367,6 +425,10 @@ impl Simulation {
     }
     pub fn timers(&self) -> &StageTimers {
         &self.timers
+    }
+    /// Adds time spent outside the integrator on this realization's samples (knot analysis).
+    pub fn add_knot_time(&mut self, seconds: f64) {
+        self.timers.knots += seconds;
     }
     /// Contact neighbour-list statistics: (rebuilds so far, current candidate pairs); zeros
     /// when contact is off.
@@ -559,23 +621,26 @@ impl Simulation {
                 let (u, g) = self.flow.velocity_and_gradient(x[i], time);
                 sc.u[i] = u;
                 let t = sc.xs[i];
-                sc.us[i] = [0, 1, 2].map(|r| g[r][0] * t[0] + g[r][1] * t[1] + g[r][2] * t[2]);
+                sc.us[i] = map3(|r| g[r][0] * t[0] + g[r][1] * t[1] + g[r][2] * t[2]);
             }
         }
         lap = clock.elapsed().as_secs_f64();
         self.timers.flow += lap;
 
         // 3. Contact.
-        let clock = Instant::now();
         // Only steps with a pair in range carry contact terms (F_c is then non-zero).
         let mut contact_on = false;
         if let Some(c) = &mut self.contact {
-            contact_on = c.forces(self.state.x.newest(), &self.s, &mut sc.fc);
+            let clock = Instant::now();
+            c.update_candidates(self.state.x.newest(), &self.s);
+            let mid = Instant::now();
+            self.timers.contact_search += (mid - clock).as_secs_f64();
+            contact_on = c.forces(self.state.x.newest(), &mut sc.fc);
             if contact_on {
                 self.ops.d[0].apply3(&sc.fc, &mut sc.fcs);
             }
+            self.timers.contact_forces += mid.elapsed().as_secs_f64();
         }
-        self.timers.contact += clock.elapsed().as_secs_f64();
 
         // 4. Tension.
         let clock = Instant::now();
@@ -586,9 +651,7 @@ impl Simulation {
         let tension_scale = if inertial { 1.0 } else { 2.0 };
         for i in 1..n - 1 {
             let (lo, w) = d2.row(i);
-            for (k, wk) in w.iter().enumerate() {
-                self.tension_lu.add(i, lo + k, tension_scale * wk);
-            }
+            self.tension_lu.add_row(i, lo, w, tension_scale);
             let (xs, xss, xsss, xssss) = (sc.xs[i], sc.xss[i], sc.xsss[i], sc.xssss[i]);
             self.tension_lu.add(i, i, -dot(xss, xss));
             let bend = |c3: f64, c4: f64| gamma * (c3 * dot(xsss, xsss) + c4 * dot(xss, xssss));
@@ -604,7 +667,7 @@ impl Simulation {
                 let e = 0.5 * (dot(xs, xs) - 1.0);
                 let edot = dot(xs, vs);
                 let eddot = -2.0 * kappa * edot - kappa * kappa * e;
-                let w = [0, 1, 2].map(|k| sc.u[i][k] - v[k]);
+                let w = map3(|k| sc.u[i][k] - v[k]);
                 st * (eddot - dot(vs, vs)) - bend(3.0, 4.0) - 0.5 * (dot(xs, sc.us[i]) - edot)
                     + 0.5 * dot(xss, w)
                     - dot(xs, fcs)
@@ -640,17 +703,17 @@ impl Simulation {
             let t = sc.xs[i];
             sc.e[i] = if inertial {
                 let v = self.state.v.newest()[i];
-                let w = [0, 1, 2].map(|k| sc.u[i][k] - v[k]);
+                let w = map3(|k| sc.u[i][k] - v[k]);
                 let tw = dot(t, w);
-                [0, 1, 2].map(|k| sc.u[i][k] - 0.5 * t[k] * tw)
+                map3(|k| sc.u[i][k] - 0.5 * t[k] * tw)
             } else {
                 let tang = 3.0 * gamma * dot(sc.xss[i], sc.xsss[i]);
-                [0, 1, 2].map(|k| sc.u[i][k] + t[k] * tang)
+                map3(|k| sc.u[i][k] + t[k] * tang)
             };
             if contact_on {
                 let fc = sc.fc[i];
                 let tf = if inertial { 0.0 } else { dot(t, fc) };
-                sc.fc_mobile[i] = [0, 1, 2].map(|k| fc[k] + t[k] * tf);
+                sc.fc_mobile[i] = map3(|k| fc[k] + t[k] * tf);
                 if !implicit_contact {
                     (0..3).for_each(|k| sc.e[i][k] += sc.fc_mobile[i][k]);
                 }
@@ -684,18 +747,12 @@ impl Simulation {
         for i in 2..n - 2 {
             lu.add(i, i, c0);
             let (lo, w) = d4.row(i);
-            for (k, wk) in w.iter().enumerate() {
-                lu.add(i, lo + k, gamma * wk);
-            }
+            lu.add_row(i, lo, w, gamma);
             let (lo, w) = d2.row(i);
-            for (k, wk) in w.iter().enumerate() {
-                lu.add(i, lo + k, -sc.t_star[i] * wk);
-            }
+            lu.add_row(i, lo, w, -sc.t_star[i]);
             let (lo, w) = d1.row(i);
-            for (k, wk) in w.iter().enumerate() {
-                lu.add(i, lo + k, -ts_factor * sc.t_s[i] * wk);
-            }
-            sc.rhs[i] = [0, 1, 2].map(|k| sc.e[i][k] + cx * sc.sum_x[i][k] + cv * sc.sum_v[i][k]);
+            lu.add_row(i, lo, w, -ts_factor * sc.t_s[i]);
+            sc.rhs[i] = map3(|k| sc.e[i][k] + cx * sc.sum_x[i][k] + cv * sc.sum_v[i][k]);
             if contact_on && implicit_contact {
                 (0..3).for_each(|k| sc.rhs[i][k] += sc.fc_mobile[i][k]);
             }
@@ -703,6 +760,7 @@ impl Simulation {
         let interior = 2..n - 2;
         sc.coupling.pairs.clear();
         if let (true, true, Some(c)) = (contact_on, self.numerics.implicit_contact, &self.contact) {
+            let lin_clock = Instant::now();
             sc.coupling.pairs.extend_from_slice(&c.pairs);
             ContactCoupling::add_linearisation(
                 &c.pairs,
@@ -712,6 +770,9 @@ impl Simulation {
                 interior.clone(),
                 &mut sc.rhs,
             );
+            let lin = lin_clock.elapsed().as_secs_f64();
+            self.timers.contact_forces += lin;
+            self.timers.bending -= lin; // counted once, under contact forces
         }
         // Free ends: X_ss = 0 and X_sss = 0 replace the equations of the two end points.
         for (row, op, at) in [
@@ -732,8 +793,13 @@ impl Simulation {
             diagnostics: self.state.worst.clone(),
         })?;
         lu.solve(&mut sc.rhs);
-        if let Some(c) = &self.contact {
-            if !sc.coupling.correct(lu, c, &sc.xs, interior, &mut sc.rhs) {
+        if let (Some(c), false) = (&self.contact, sc.coupling.pairs.is_empty()) {
+            let wb_clock = Instant::now();
+            let ok = sc.coupling.correct(lu, c, &sc.xs, interior, &mut sc.rhs);
+            let wb = wb_clock.elapsed().as_secs_f64();
+            self.timers.contact_implicit += wb;
+            self.timers.bending -= wb; // counted once, under the Woodbury term
+            if !ok {
                 return Err(FiberError::Unstable {
                     time,
                     cause: "contact capacitance matrix singular".into(),
@@ -744,12 +810,12 @@ impl Simulation {
         let x_new = &sc.rhs;
         sc.prev_x.copy_from_slice(self.state.x.newest());
         for i in 0..n {
-            sc.sum_v[i] = [0, 1, 2].map(|k| (a0 * x_new[i][k] - sc.sum_x[i][k]) / dt);
+            sc.sum_v[i] = map3(|k| (a0 * x_new[i][k] - sc.sum_x[i][k]) / dt);
         }
         self.state.x.push_from(x_new, depth);
         self.state.v.push_from(&sc.sum_v, depth);
         self.state.step += 1;
-        self.timers.implicit += clock.elapsed().as_secs_f64();
+        self.timers.bending += clock.elapsed().as_secs_f64();
 
         // 8. Checks.
         let clock = Instant::now();
@@ -805,9 +871,13 @@ impl Simulation {
             });
         }
         if let Some(c) = &self.contact {
-            if let Some((i, j)) =
-                find_crossing(&self.scratch.prev_x, x, c.pairs.iter().map(|p| (p.i, p.j)))
-            {
+            let clock = Instant::now();
+            let crossing =
+                find_crossing(&self.scratch.prev_x, x, c.pairs.iter().map(|p| (p.i, p.j)));
+            let lap = clock.elapsed().as_secs_f64();
+            self.timers.crossings += lap;
+            self.timers.checks -= lap; // counted once, under crossings
+            if let Some((i, j)) = crossing {
                 return Err(FiberError::SelfCrossing {
                     time,
                     i,
