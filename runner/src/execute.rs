@@ -386,6 +386,7 @@ fn compute(
     let mut analyzer = KnotAnalyzer::new(plan.analysis.knot.clone());
     let transient = run.transient - 1e-9 * run.transient.max(1.0);
     let max_snapshots = plan.analysis.snapshots;
+    let analyse = plan.analysis.knots;
     // Times within a millionth of a sample interval are the same time (the engine's clock may
     // carry rounding from summing steps).
     let eps = 1e-6 / spt;
@@ -415,7 +416,7 @@ fn compute(
             acc.last_positions.clear();
             acc.last_positions.extend_from_slice(s.positions);
             acc.last_time = s.time;
-            if s.time >= transient {
+            if analyse && s.time >= transient {
                 match analyzer.analyze_open(s.positions) {
                     Ok(rep) => {
                         let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));

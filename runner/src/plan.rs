@@ -54,7 +54,7 @@ pub const RECORD_BYTES_PER_SAMPLE: f64 = 64.0;
 
 impl Estimate {
     /// Cost of one realization: duration × 0.092 s × (N/256) × (1e-3/dt) for the integrator
-    /// plus samples × 0.5 ms × (N/256) for knot analysis. Memory: the series (40 B per sample) plus
+    /// plus samples × 0.5 ms × (N/256) for knot analysis (when on). Memory: the series (40 B per sample) plus
     /// the state and history (~16 copies of N points) plus the snapshots.
     pub fn task(
         spec: &SceneSpec,
@@ -65,7 +65,11 @@ impl Estimate {
         let scale = n / 256.0;
         let samples = ((run.duration - run.transient) * run.samples_per_time).max(0.0) + 1.0;
         let seconds = run.duration * SECONDS_PER_TURNOVER_N256 * scale * (1e-3 / spec.numerics.dt)
-            + samples * SECONDS_PER_ANALYSIS_N256 * scale;
+            + if analysis.knots {
+                samples * SECONDS_PER_ANALYSIS_N256 * scale
+            } else {
+                0.0
+            };
         let bytes = samples * 40.0 + n * 24.0 * (16.0 + analysis.snapshots as f64 + 1.0);
         let cache =
             samples * RECORD_BYTES_PER_SAMPLE + n * 72.0 * (analysis.snapshots as f64 + 1.0);
@@ -191,6 +195,7 @@ mod tests {
         let analysis = AnalysisSettings {
             knot: KnotOptions::default(),
             snapshots: 6,
+            knots: true,
         };
         let point = PointIdentity::new(&spec, &run, &analysis).unwrap();
         for index in [0, 7, 511] {

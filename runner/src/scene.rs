@@ -2,7 +2,7 @@
 //! Defined once here; [`SceneConfig::resolve`] validates ranges and builds the engine's
 //! [`SceneSpec`].
 
-use engine::fiber::{Initial, Numerics, Physics, SceneSpec};
+use engine::fiber::{Accuracy, Initial, Numerics, Physics, SceneSpec};
 use engine::flow::FlowSpec;
 use serde::{Deserialize, Serialize};
 use serde_yaml::Value;
@@ -43,6 +43,10 @@ pub struct SceneConfig {
     pub contact_force: Option<Value>,
     /// Length penalty K ≥ 0. Default 1e3.
     pub penalty: Option<f64>,
+    /// Accuracy preset `draft`, `standard` (the defaults) or `fine`: points per length, dt,
+    /// FD and BDF orders (engine::fiber::Accuracy). Explicit `points`, `points_per_length`,
+    /// `dt`, `fd_order` or `bdf_order` override it; only the resolved settings are hashed.
+    pub accuracy: Option<String>,
     /// Grid points N (default: `points_per_length` × λ, at least 64).
     pub points: Option<usize>,
     /// Grid points per unit length, used when `points` is absent. Default 64.
@@ -331,18 +335,28 @@ impl SceneConfig {
             penalty: non_negative("penalty", self.penalty.unwrap_or(d.penalty))?,
         };
         let dn = Numerics::default();
+        let preset = match &self.accuracy {
+            None => Accuracy::Standard,
+            Some(name) => Accuracy::from_name(name).ok_or_else(|| {
+                KeyError::new(
+                    "accuracy",
+                    format!("unknown preset `{name}`: expected draft, standard or fine"),
+                )
+            })?,
+        }
+        .settings();
         let points = match (self.points, self.points_per_length) {
             (Some(n), _) => n,
             (None, ppl) => {
-                let ppl = positive("points_per_length", ppl.unwrap_or(64.0))?;
+                let ppl = positive("points_per_length", ppl.unwrap_or(preset.points_per_length))?;
                 ((ppl * length).ceil() as usize).max(64)
             }
         };
         let numerics = Numerics {
             points,
-            fd_order: self.fd_order.unwrap_or(dn.fd_order),
-            bdf_order: self.bdf_order.unwrap_or(dn.bdf_order),
-            dt: positive("dt", self.dt.unwrap_or(dn.dt))?,
+            fd_order: self.fd_order.unwrap_or(preset.fd_order),
+            bdf_order: self.bdf_order.unwrap_or(preset.bdf_order),
+            dt: positive("dt", self.dt.unwrap_or(preset.dt))?,
             grid_clustering: self.grid_clustering.unwrap_or(dn.grid_clustering),
             max_length_error: positive(
                 "max_length_error",

@@ -40,6 +40,19 @@ pub struct AnalysisSettings {
     /// How many first-of-their-type knotted conformations to keep per realization (the final
     /// conformation is kept in addition).
     pub snapshots: usize,
+    /// Knot-analyse the samples (default true). Off, for scenes that need only the dynamics,
+    /// no sample is analysed and the records hold no knot series. Left out of the hashed text
+    /// when true, so that the keys of every analysed run stay what they were.
+    #[serde(default = "analysed", skip_serializing_if = "is_analysed")]
+    pub knots: bool,
+}
+
+fn analysed() -> bool {
+    true
+}
+
+fn is_analysed(knots: &bool) -> bool {
+    *knots
 }
 
 impl Default for AnalysisSettings {
@@ -48,6 +61,7 @@ impl Default for AnalysisSettings {
         Self {
             knot: KnotOptions::default(),
             snapshots: 6,
+            knots: true,
         }
     }
 }

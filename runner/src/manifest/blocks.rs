@@ -142,5 +142,13 @@ pub(super) fn resolve_analysis(ctx: &Ctx, l: &Layered) -> Result<AnalysisSetting
             format!("{snapshots} snapshots per realization is too many (limit 1000)"),
         ));
     }
-    Ok(AnalysisSettings { knot, snapshots })
+    let knots = extra.knots.unwrap_or(true);
+    // Without analysis the knot options change nothing: keep them out of the key.
+    let knot = if knots { knot } else { KnotOptions::default() };
+    let snapshots = if knots { snapshots } else { 0 };
+    Ok(AnalysisSettings {
+        knot,
+        snapshots,
+        knots,
+    })
 }

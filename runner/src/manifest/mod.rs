@@ -280,6 +280,63 @@ mod tests {
         assert_eq!(a.tasks, f.tasks);
     }
 
+    /// Issue 10: a preset is hashed only through what it resolves to, and `standard` resolves
+    /// to the defaults, so existing keys stay put.
+    #[test]
+    fn accuracy_presets_hash_as_their_settings() {
+        let base = BASE.replace("points: 16\n", "length: 2\n");
+        let plain = plan(&base).unwrap();
+        let standard = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: standard")).unwrap();
+        let explicit = plan(&base.replace(
+            "flow: L7",
+            "flow: L7\n  points_per_length: 64\n  dt: 2.0e-3\n  fd_order: 6\n  bdf_order: 2",
+        ))
+        .unwrap();
+        assert_eq!(plain.tasks, standard.tasks);
+        assert_eq!(plain.tasks, explicit.tasks);
+        let draft = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: draft")).unwrap();
+        assert_ne!(plain.tasks[0].key, draft.tasks[0].key);
+        assert_eq!(draft.points[0].spec.numerics.dt, 4e-3);
+        assert_eq!(draft.points[0].spec.numerics.fd_order, 4);
+        let fine = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: fine")).unwrap();
+        assert_eq!(fine.points[0].spec.numerics.points, 256);
+        // An explicit key overrides the preset: fine with dt 2e-3 differs from fine only in dt.
+        let fine_dt =
+            plan(&base.replace("flow: L7", "flow: L7\n  accuracy: fine\n  dt: 2.0e-3")).unwrap();
+        assert_eq!(fine_dt.points[0].spec.numerics.dt, 2e-3);
+        assert_eq!(fine_dt.points[0].spec.numerics.points, 256);
+        let e = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: rough")).unwrap_err();
+        assert_eq!((e.key.as_str(), e.line), ("scene.accuracy", Some(4)));
+        assert!(
+            e.message.contains("draft, standard or fine"),
+            "{}",
+            e.message
+        );
+    }
+
+    /// `analysis: {knots: false}` is a different key; with knots on (the default) the hashed
+    /// text is what it was before the option existed.
+    #[test]
+    fn knot_analysis_can_be_turned_off() {
+        let on = plan(BASE).unwrap();
+        let off = plan(&format!("{BASE}analysis:\n  knots: false\n")).unwrap();
+        assert!(on.analysis.knots && !off.analysis.knots);
+        assert_ne!(on.tasks[0].key, off.tasks[0].key);
+        let text = crate::canonical::canonical_json(&on.analysis).unwrap();
+        assert_eq!(
+            text,
+            r#"{"knot":{"closure":"minimally_interfering","locate":true},"snapshots":6}"#
+        );
+        // Without analysis the knot options are not part of the key.
+        let off_direct = plan(&format!(
+            "{BASE}analysis:\n  knots: false\n  closure: direct\n  snapshots: 3\n"
+        ))
+        .unwrap();
+        assert_eq!(off.tasks, off_direct.tasks);
+        let e = plan(&format!("{BASE}analysis:\n  knots: maybe\n")).unwrap_err();
+        assert_eq!(e.key, "analysis.knots");
+    }
+
     #[test]
     fn profiles_override_and_are_named_in_errors() {
         let text = format!("{BASE}default_profile: quick\nprofiles:\n  quick:\n    run:\n      duration: 1\n  paper:\n    run:\n      duration: -5\n");

@@ -49,6 +49,10 @@ pub struct RawRun {
 pub struct RawAnalysisExtra {
     /// Knotted conformations kept per realization (first of each knot type). Default 6.
     pub snapshots: Option<usize>,
+    /// Knot-analyse every sample after the transient. Default true; `false` for scenes that
+    /// need only the dynamics (no knot series, no snapshots; the knot options are then not
+    /// part of the cache key).
+    pub knots: Option<bool>,
 }
 
 /// One profile.

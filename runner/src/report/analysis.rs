@@ -437,6 +437,7 @@ mod tests {
                 analysis: crate::settings::AnalysisSettings {
                     knot: engine::knot::KnotOptions::default(),
                     snapshots: 6,
+                    knots: true,
                 },
                 engine: "v".into(),
                 realization: 0,

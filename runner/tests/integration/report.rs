@@ -101,6 +101,7 @@ fn record(
             analysis: runner::settings::AnalysisSettings {
                 knot: engine::knot::KnotOptions::default(),
                 snapshots: 6,
+                knots: true,
             },
             engine: engine::NUMERICS_VERSION.into(),
             realization,

@@ -1,0 +1,99 @@
+//! Accuracy presets: named points on the measured speed–accuracy trade (issue 10). A preset
+//! fixes the resolution (points per unit length), the step and the orders; every other setting
+//! keeps its default, and a scene's explicit keys override the preset's. A preset is never
+//! hashed itself: the cache key sees only the [`Numerics`] it resolves to, so `standard` and
+//! the defaults written out give the same key.
+//!
+//! The figures behind each choice are those of `experiments/convergence_orders.yaml` (see the
+//! README's table): trajectory error against a fine reference over a short horizon, and cost
+//! per turnover time.
+
+use serde::{Deserialize, Serialize};
+
+/// A named accuracy preset.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Accuracy {
+    /// Half the cost of `standard` (twice the step, fourth-order differences): exploration and
+    /// dynamics-only scenes.
+    Draft,
+    /// Today's defaults (64 points per unit length, dt = 2e-3, FD order 6, BDF2).
+    Standard,
+    /// Twice the resolution and half the step of `standard`, for checking a result.
+    Fine,
+}
+
+/// What a preset sets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PresetSettings {
+    pub points_per_length: f64,
+    pub dt: f64,
+    pub fd_order: usize,
+    pub bdf_order: usize,
+}
+
+impl Accuracy {
+    pub const ALL: [Accuracy; 3] = [Accuracy::Draft, Accuracy::Standard, Accuracy::Fine];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Accuracy::Draft => "draft",
+            Accuracy::Standard => "standard",
+            Accuracy::Fine => "fine",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| a.name() == name)
+    }
+
+    /// The settings the preset resolves to. `Standard` is exactly the defaults
+    /// ([`super::Numerics::default`] and 64 points per unit length).
+    pub fn settings(self) -> PresetSettings {
+        let d = super::Numerics::default();
+        match self {
+            Accuracy::Draft => PresetSettings {
+                points_per_length: DEFAULT_POINTS_PER_LENGTH,
+                dt: 2.0 * d.dt,
+                fd_order: 4,
+                bdf_order: d.bdf_order,
+            },
+            Accuracy::Standard => PresetSettings {
+                points_per_length: DEFAULT_POINTS_PER_LENGTH,
+                dt: d.dt,
+                fd_order: d.fd_order,
+                bdf_order: d.bdf_order,
+            },
+            Accuracy::Fine => PresetSettings {
+                points_per_length: 2.0 * DEFAULT_POINTS_PER_LENGTH,
+                dt: 0.5 * d.dt,
+                fd_order: d.fd_order,
+                bdf_order: d.bdf_order,
+            },
+        }
+    }
+}
+
+/// Default grid resolution: points per unit length of fiber (N = 64 λ, at least 64 points).
+/// With the default clustering 0.25 it is the least that the contact resolution rule (widest
+/// spacing ≤ 2 r0) accepts at r0 = 1e-2, so no preset goes coarser.
+pub const DEFAULT_POINTS_PER_LENGTH: f64 = 64.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn standard_is_the_defaults_and_names_round_trip() {
+        let d = crate::fiber::Numerics::default();
+        let s = Accuracy::Standard.settings();
+        assert_eq!(
+            (s.dt, s.fd_order, s.bdf_order),
+            (d.dt, d.fd_order, d.bdf_order)
+        );
+        for a in Accuracy::ALL {
+            assert_eq!(Accuracy::from_name(a.name()), Some(a));
+        }
+        assert_eq!(Accuracy::from_name("Fine"), None);
+    }
+}

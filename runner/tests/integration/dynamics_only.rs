@@ -1,0 +1,72 @@
+//! Issue 10: a scene that needs only the dynamics turns knot analysis off
+//! (`analysis: {knots: false}`); the run completes, its records hold no knot series, and no
+//! NaN reaches a cache file or the report.
+
+use super::run_cache::Workspace;
+use std::path::Path;
+
+fn files_under(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            files_under(&p, out);
+        } else {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn knots_off_runs_the_dynamics_and_writes_no_series() {
+    let w = Workspace::new();
+    let m = w.write(
+        "dyn.yaml",
+        "name: dyn\nscene:\n  flow: L7\n  length: 1\n  points: 32\n  contact_force: off\n\
+         run:\n  duration: 2\n  transient: 0.5\n  realizations: 2\n  checkpoint_every: 1\n\
+         analysis:\n  knots: false\n",
+    );
+    w.run(&m, "cache", &["--quiet"]);
+    let mut files = Vec::new();
+    files_under(&w.path("cache"), &mut files);
+    files_under(&w.path("reports"), &mut files);
+    let mut records = 0;
+    for f in &files {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
+        assert!(
+            !text.contains("NaN") && !text.contains("nan,"),
+            "{} holds a NaN",
+            f.display()
+        );
+        if f.extension().is_some_and(|e| e == "json") {
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+            if let Some(series) = v.get("series") {
+                records += 1;
+                assert_eq!(series["time"].as_array().map(Vec::len), Some(0));
+                assert_eq!(v["outcome"]["status"], "completed", "{v}");
+            }
+        }
+    }
+    assert_eq!(records, 2, "two records expected in {files:?}");
+    // The same scene with analysis on is another key: both records are computed anew.
+    let text = std::fs::read_to_string(&m).unwrap();
+    let on = w.write(
+        "on.yaml",
+        &text.replace("  knots: false\n", "  locate: false\n"),
+    );
+    w.run(&on, "cache", &["--quiet"]);
+    let mut after = Vec::new();
+    files_under(&w.path("cache"), &mut after);
+    let analysed: Vec<_> = after
+        .iter()
+        .filter_map(|f| std::fs::read_to_string(f).ok())
+        .filter_map(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .filter(|v| {
+            v["series"]["time"]
+                .as_array()
+                .is_some_and(|a| !a.is_empty())
+        })
+        .collect();
+    assert_eq!(analysed.len(), 2);
+}
