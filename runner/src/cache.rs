@@ -57,6 +57,9 @@ pub struct CheckpointFile {
     pub last_time: f64,
     /// Wall time spent before this checkpoint (not part of the result's identity).
     pub wall_seconds: f64,
+    /// When the first attempt began (UTC), carried into the record's provenance.
+    #[serde(default)]
+    pub started: Option<String>,
 }
 
 #[derive(Clone, Debug)]
@@ -264,12 +267,14 @@ fn temp_host() -> String {
         .collect()
 }
 
-/// A digest of a record's results: everything except `wall_seconds` and `point` (the sweep
-/// coordinates of whichever manifest computed it), canonical JSON, SHA-256. Two runs of one
-/// realization give the same digest whatever the scheduling or interruptions.
+/// A digest of a record's results: everything except `wall_seconds`, `computed` (which build
+/// ran it, and when) and `point` (the sweep coordinates of whichever manifest computed it),
+/// canonical JSON, SHA-256. Two runs of one realization give the same digest whatever the
+/// scheduling or interruptions.
 pub fn result_digest(rec: &RealizationRecord) -> String {
     let mut r = rec.clone();
     r.wall_seconds = 0.0;
+    r.computed = None;
     r.point = serde_json::Map::new();
     match canonical_json(&r) {
         Ok(text) => sha256_hex(&text),
@@ -311,6 +316,7 @@ mod tests {
             realization: r,
             seed: 7,
             outcome: Outcome::Completed,
+            computed: None,
             wall_seconds: wall,
             steps: 10,
             diagnostics: Diagnostics {
@@ -409,7 +415,10 @@ mod tests {
     #[test]
     fn digest_ignores_wall_time_only() {
         let a = record(0, 1.0);
-        let b = record(0, 2.0);
+        let mut b = record(0, 2.0);
+        b.computed = Some(crate::provenance::Computed::by_this_build(
+            "2026-01-01T00:00:00Z".into(),
+        ));
         assert_eq!(result_digest(&a), result_digest(&b));
         let mut c = a.clone();
         c.series.size[1] += 1e-16;

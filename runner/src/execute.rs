@@ -221,6 +221,8 @@ struct Accumulator {
     last_positions: Vec<[f64; 3]>,
     last_time: f64,
     last_knot: (SampleKnot, i64, i64),
+    /// When the first attempt began (UTC).
+    started: String,
 }
 
 /// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
@@ -330,6 +332,7 @@ fn compute(
         last_positions: Vec::new(),
         last_time: 0.0,
         last_knot: (SampleKnot::Knot(KnotName::Unknot), -1, -1),
+        started: crate::provenance::utc_now(),
     };
     let mut wall_before = 0.0;
     let mut acc = fresh();
@@ -354,6 +357,8 @@ fn compute(
             last_positions: cp.last_positions,
             last_time: cp.last_time,
             last_knot: (knot, s, e),
+            // A checkpoint written before starts were recorded: this attempt's start.
+            started: cp.started.unwrap_or_else(crate::provenance::utc_now),
         };
         progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
         Some(sim)
@@ -489,6 +494,7 @@ fn compute(
                 last_positions: acc.last_positions.clone(),
                 last_time: acc.last_time,
                 wall_seconds: wall_before + started.elapsed().as_secs_f64(),
+                started: Some(acc.started.clone()),
             };
             if let Err(e) = cache.write_checkpoint(&cp) {
                 return TaskEnd::Error(e);
@@ -540,6 +546,7 @@ fn finish(
         realization: task.realization,
         seed: task.seed,
         outcome: outcome.clone(),
+        computed: Some(crate::provenance::Computed::by_this_build(acc.started)),
         wall_seconds,
         steps,
         diagnostics: storable(acc.worst),

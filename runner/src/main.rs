@@ -9,7 +9,8 @@ use runner::claim::LeaseConfig;
 use runner::execute::{run_tasks, ExecOptions};
 use runner::manifest::{load, LoadOptions};
 use runner::plan::Plan;
-use runner::scan::{render, report_input, scan};
+use runner::results::{self, ResultsFile};
+use runner::scan::{compact_results, render, report_input_with, scan};
 use runner::shard::{tasks_of, ShardSpec};
 use runner::slurm::{self, SlurmOptions};
 use runner::status::{plan_summary, status};
@@ -39,8 +40,11 @@ enum Command {
     Plan(PlanArgs),
     /// Show how much of a manifest is cached, failed or in progress.
     Status(StatusArgs),
-    /// Render a manifest's report from the cache only (nothing is computed).
+    /// Render a manifest's report from the cache only (nothing is computed), taking what the
+    /// cache lacks from the committed compact results.
     Report(ReportArgs),
+    /// Write a manifest's compact results (what its report needs, meant to be committed).
+    ExportResults(ExportArgs),
     /// Write an sbatch script for a Slurm job array over the manifest's shards.
     Slurm(SlurmArgs),
     /// Run one scene and write its conformations.
@@ -172,8 +176,21 @@ struct ReportArgs {
     out: ReportDirs,
 }
 
+#[derive(Args)]
+struct ExportArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Where to write them (default: results/NAME/PROFILE.jsonl).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
 #[derive(Args, Clone)]
 struct ReportDirs {
+    /// Compact results to read for the realizations that the cache lacks (default:
+    /// results/NAME/PROFILE.jsonl, when it exists).
+    #[arg(long, value_name = "FILE")]
+    results: Option<PathBuf>,
     /// Where reports are written.
     #[arg(long, default_value = "results/reports")]
     reports_dir: PathBuf,
@@ -219,6 +236,7 @@ fn main() {
         Command::Plan(a) => cmd_plan(a),
         Command::Status(a) => cmd_status(a),
         Command::Report(a) => cmd_report(a),
+        Command::ExportResults(a) => cmd_export(a),
         Command::Slurm(a) => cmd_slurm(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Knots(a) => knots_cmd::run(a),
@@ -354,10 +372,34 @@ fn cmd_run(a: &RunArgs) -> i32 {
     code
 }
 
+/// The compact results file of `plan`: `given`, else the default path when it exists.
+/// `Err` when a file that should be read cannot be.
+fn compact_file(plan: &Plan, given: Option<&Path>) -> Result<Option<ResultsFile>, i32> {
+    let default = results::default_path(Path::new("results"), &plan.name, &plan.profile);
+    let path = match given {
+        Some(p) => p.to_path_buf(),
+        None if default.is_file() => default,
+        None => return Ok(None),
+    };
+    ResultsFile::read(&path).map(Some).map_err(|e| {
+        eprintln!("error: {e}");
+        1
+    })
+}
+
 fn render_cmd(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32 {
-    let (input, warnings) = report_input(plan, cache);
+    let compact = match compact_file(plan, dirs.results.as_deref()) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    let (input, warnings, from_results) = report_input_with(plan, cache, compact.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
+    }
+    if from_results > 0 {
+        eprintln!(
+            "[runner] {from_results} realization(s) read from the compact results, the others from the cache"
+        );
     }
     let templates = dirs
         .templates_dir
@@ -368,7 +410,7 @@ fn render_cmd(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) ->
             let (found, planned) = (input.records.len(), input.planned);
             let complete = if found < planned {
                 format!(
-                    " — partial: {found} of {planned} realizations ({:.0}%) are in the cache",
+                    " — partial: {found} of {planned} realizations ({:.0}%) are in the cache or the compact results",
                     100.0 * found as f64 / planned.max(1) as f64
                 )
             } else {
@@ -394,6 +436,61 @@ fn cmd_report(a: &ReportArgs) -> i32 {
         ),
         Err(c) => c,
     }
+}
+
+fn cmd_export(a: &ExportArgs) -> i32 {
+    let plan = match load_plan(&a.common) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| results::default_path(Path::new("results"), &plan.name, &plan.profile));
+    // Realizations already exported that the cache no longer holds are kept.
+    let previous = if out.is_file() {
+        match ResultsFile::read(&out) {
+            Ok(f) => Some(f),
+            Err(e) => {
+                eprintln!("error: {e} (move it away to export from the cache alone)");
+                return 1;
+            }
+        }
+    } else {
+        None
+    };
+    let (file, warnings) =
+        compact_results(&plan, &Cache::new(&a.common.cache_dir), previous.as_ref());
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let found = file.realizations.len();
+    if found == 0 {
+        eprintln!(
+            "error: nothing to export: no realization of `{}` profile `{}` is in {}",
+            plan.name,
+            plan.profile,
+            a.common.cache_dir.display()
+        );
+        return 1;
+    }
+    if let Err(e) = file.write(&out) {
+        eprintln!("error: {e}");
+        return 1;
+    }
+    let size = std::fs::metadata(&out).map_or(0, |m| m.len());
+    let partial = if found < plan.tasks.len() {
+        " — partial"
+    } else {
+        ""
+    };
+    println!(
+        "wrote {}: {found} of {} realizations, {:.2} MB{partial}",
+        out.display(),
+        plan.tasks.len(),
+        size as f64 / 1e6
+    );
+    0
 }
 
 fn cmd_status(a: &StatusArgs) -> i32 {

@@ -245,6 +245,13 @@ pub fn error_plot(
     )
 }
 
+/// A filled downward triangle whose tip is at `$at` (a lower bar clipped at the axis).
+macro_rules! floor_marker {
+    ($at:expr) => {
+        EmptyElement::at($at) + Polygon::new(vec![(-5, -10), (5, -10), (0, 0)], BLACK.filled())
+    };
+}
+
 fn draw_error_plot(
     path: &Path,
     title: &str,
@@ -321,11 +328,10 @@ fn draw_error_plot(
         .y_label_formatter(&|v| ys.label(*v))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
-    let floor = if ys == Scale::Log {
-        ys.map(y_floor)
-    } else {
-        None
-    };
+    // Lower bars that reach P ≤ 0 on a log axis end at the axis itself (its bottom, y0, after
+    // rounding to a decade), where their marker is drawn: not at the smallest P / 3, which
+    // can lie a decade above the axis.
+    let floor = (ys == Scale::Log).then_some(y0);
     let mut clipped_any = false;
     let mut bound_any = false;
     let mut bars_any = false;
@@ -378,13 +384,9 @@ fn draw_error_plot(
                     PathElement::new(vec![(x - cap, b), (x + cap, b)], thin),
                 ])?;
             }
-            if let (Some(f), true) = (floor, lowest <= y_floor) {
+            if let (Some(f), true) = (floor, lowest <= 0.0) {
                 clipped_any = true;
-                chart.draw_series(std::iter::once(TriangleMarker::new(
-                    (x, f),
-                    5,
-                    BLACK.filled(),
-                )))?;
+                chart.draw_series(std::iter::once(floor_marker!((x, f))))?;
             }
         }
         let to_line = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
@@ -455,9 +457,9 @@ fn draw_error_plot(
     }
     if clipped_any {
         chart
-            .draw_series(std::iter::empty::<TriangleMarker<(f64, f64), i32>>())?
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
             .label("lower bar reaches P = 0, clipped at the axis")
-            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, BLACK.filled()));
+            .legend(|(x, y)| floor_marker!((x + 10, y + 5)));
     }
     chart
         .configure_series_labels()
@@ -924,4 +926,93 @@ pub fn message_figure(path: &Path, title: &str, message: &str) -> Result<(), Plo
         Ok(())
     };
     finish(path, draw())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points of every `tag` element of an SVG with `attr` equal to `value`.
+    fn shapes(svg: &str, tag: &str, attr: &str, value: &str) -> Vec<Vec<(f64, f64)>> {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name(tag) && n.attribute(attr) == Some(value))
+            .map(|n| {
+                n.attribute("points")
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .filter_map(|p| {
+                        let (x, y) = p.split_once(',')?;
+                        Some((x.parse().ok()?, y.parse().ok()?))
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn regression_issue_9_clipped_bar_marker_sits_on_the_axis_floor() {
+        // The smallest P is 3e-3, but a 95 % bound at 2e-4 takes the axis down to 1e-4: the
+        // marker of the bar that reaches P = 0 was drawn at P = 1e-3 (smallest P / 3).
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("p.svg");
+        let point = |x: f64, y: f64, e: f64, bound: Option<f64>| ErrorPoint {
+            x,
+            y,
+            thin_error: e,
+            thick_error: e,
+            upper_bound: bound,
+        };
+        let curve = Curve {
+            label: "c".into(),
+            points: vec![
+                point(1.0, 3e-3, 4e-3, None),
+                point(2.0, 1e-2, 1e-3, None),
+                point(3.0, 0.0, 0.0, Some(2e-4)),
+            ],
+            fit: None,
+            fit_label: String::new(),
+            reference: None,
+            reference_label: String::new(),
+        };
+        error_plot(&path, "t", "λ", "P", (Scale::Linear, Scale::Log), &[curve]).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let markers = shapes(&svg, "polygon", "fill", "#000000");
+        // One on the plot, one in the legend.
+        assert_eq!(markers.len(), 2, "{markers:?}");
+        let tip = markers[0].iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        // The bound's hollow triangle (at 2e-4, above the floor) lies above the tip.
+        let bound_low = shapes(&svg, "polyline", "fill", "none")
+            .into_iter()
+            .filter(|s| s.len() == 4 && s[0] == s[3])
+            .map(|s| s.iter().map(|p| p.1).fold(f64::MIN, f64::max))
+            .next()
+            .expect("bound marker");
+        assert!(tip > bound_low + 5.0, "tip {tip}, bound {bound_low}");
+        // The tip is where the clipped thin bar (at the tip's x) ends, and where the y axis
+        // ends: on the axis floor.
+        let tip_x = markers[0].iter().map(|p| p.0).sum::<f64>() / 3.0;
+        let vertical = |s: &Vec<(f64, f64)>| s.len() == 2 && s[0].0 == s[1].0;
+        let lowest_bar = shapes(&svg, "polyline", "stroke", "#000000")
+            .into_iter()
+            .filter(|s| {
+                vertical(s) && (s[0].0 - tip_x).abs() < 0.5 && (s[0].1 - s[1].1).abs() > 6.0
+            })
+            .map(|s| s[0].1.max(s[1].1))
+            .fold(f64::MIN, f64::max);
+        // The y axis is the first vertical line drawn.
+        let axis_bottom = shapes(&svg, "polyline", "stroke", "#000000")
+            .into_iter()
+            .find(vertical)
+            .map(|s| s[0].1.max(s[1].1))
+            .expect("y axis");
+        assert!(
+            (tip - axis_bottom).abs() < 1.0,
+            "tip {tip}, axis {axis_bottom}"
+        );
+        assert!(
+            (tip - lowest_bar).abs() < 1.0,
+            "tip {tip}, bar end {lowest_bar}"
+        );
+    }
 }

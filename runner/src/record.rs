@@ -3,6 +3,7 @@
 //! Format (JSON, readable with `json.load` + `numpy.asarray` on the `series` columns):
 //! see README "Cache format".
 
+use crate::provenance::Computed;
 use crate::settings::TaskSettings;
 use engine::fiber::{Diagnostics, FiberError, Recovery};
 use engine::stats::{KnotSeries, SampleKnot};
@@ -76,6 +77,10 @@ pub struct RealizationRecord {
     pub realization: usize,
     pub seed: u64,
     pub outcome: Outcome,
+    /// Which code computed it and when (absent in records written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub computed: Option<Computed>,
+    /// Seconds of computing (one core), summed over resumed attempts.
     pub wall_seconds: f64,
     pub steps: u64,
     /// Worst diagnostics over the run (max length error, min distance …).

@@ -85,6 +85,11 @@ pub fn render_report_with(
     out_dir: &Path,
     unknotting: Option<UnknottingLookup>,
 ) -> Result<PathBuf, ReportError> {
+    // Only the conformations that compact results keep, so that a report from the cache and
+    // one from the committed compact results are the same bytes.
+    let mut retained = input.clone();
+    analysis::retain_snapshots(&mut retained.records);
+    let input = &retained;
     let template_name = input
         .settings
         .template

@@ -5,6 +5,8 @@ use crate::cache::{Cache, CacheError};
 use crate::plan::{Plan, Task};
 use crate::record::RealizationRecord;
 use crate::report::{render_report_with, ReportError, ReportInput};
+use crate::results::{Header, ResultsFile};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// What the cache holds for each task of a plan: `f` of each valid record (records are parsed
@@ -53,6 +55,17 @@ pub fn scan<T>(
 /// The report's input: the plan's records found in the cache (a partial cache gives a partial
 /// report that says how many realizations it holds), and the warnings met reading them.
 pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
+    let (input, warnings, _) = report_input_with(plan, cache, None);
+    (input, warnings)
+}
+
+/// [`report_input`], taking the realizations (and FTLE results) that the cache lacks from
+/// compact results when given. Also returns how many came from them.
+pub fn report_input_with(
+    plan: &Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+) -> (ReportInput, Vec<String>, usize) {
     // A record may have been computed by another manifest with the same scene: its sweep
     // coordinates are those of this plan.
     let scan = scan(plan, cache, |t, mut r| {
@@ -61,6 +74,58 @@ pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
     });
     let mut warnings = scan.corrupt.clone();
     warnings.extend(scan.io_errors.iter().cloned());
+    let compact: HashMap<&str, &RealizationRecord> = results
+        .map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)).collect())
+        .unwrap_or_default();
+    if let Some(f) = results {
+        let h = &f.header;
+        if h.engine_version != engine::NUMERICS_VERSION {
+            warnings.push(format!(
+                "the compact results were computed with engine numerics `{}`, this runner's are                  `{}`: none of them belong to this plan (recompute them, or check out the                  commit that computed them)",
+                h.engine_version,
+                engine::NUMERICS_VERSION
+            ));
+        } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
+            warnings.push(format!(
+                "the compact results are those of `{}` profile `{}`, not of `{}` profile `{}`;                  only realizations with the same settings are used",
+                h.name, h.profile, plan.name, plan.profile
+            ));
+        }
+    }
+    let mut from_results = 0;
+    let records: Vec<RealizationRecord> = scan
+        .records
+        .into_iter()
+        .zip(&plan.tasks)
+        .filter_map(|(cached, t)| {
+            cached.or_else(|| {
+                let mut r = (*compact.get(t.key.as_str())?).clone();
+                r.point = plan.points[t.point].coords.clone();
+                from_results += 1;
+                Some(r)
+            })
+        })
+        .collect();
+    let mut flows: Vec<String> = records
+        .iter()
+        .map(|r| crate::report::analysis::flow_label(&r.settings.scene.flow))
+        .collect();
+    flows.sort();
+    flows.dedup();
+    let ftle = flows
+        .iter()
+        .filter_map(|f| {
+            let settings = crate::ftle_cmd::FtleSettings::default_for(f)?;
+            crate::ftle_cmd::load(cache.dir(), &settings).or_else(|| {
+                results?
+                    .header
+                    .ftle
+                    .iter()
+                    .find(|r| r.settings == settings)
+                    .cloned()
+            })
+        })
+        .collect();
     let input = ReportInput {
         name: plan.name.clone(),
         title: plan.title.clone(),
@@ -74,21 +139,38 @@ pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
         samples_per_time: plan.run.samples_per_time,
         settings: plan.report.clone(),
         planned: plan.tasks.len(),
-        records: scan.records.into_iter().flatten().collect(),
-        ftle: Vec::new(),
+        records,
+        ftle,
     };
-    let mut flows: Vec<String> = input
-        .records
-        .iter()
-        .map(|r| crate::report::analysis::flow_label(&r.settings.scene.flow))
-        .collect();
-    flows.sort();
-    flows.dedup();
-    let input = ReportInput {
-        ftle: crate::ftle_cmd::cached(cache.dir(), &flows),
-        ..input
+    (input, warnings, from_results)
+}
+
+/// The compact results of `plan`: its realizations from the cache, else from `previous` (so
+/// that exporting again never loses committed realizations), with the conformations the
+/// report keeps. Returns them with the warnings met and the number of realizations found.
+pub fn compact_results(
+    plan: &Plan,
+    cache: &Cache,
+    previous: Option<&ResultsFile>,
+) -> (ResultsFile, Vec<String>) {
+    let (mut input, warnings, _) = report_input_with(plan, cache, previous);
+    crate::report::analysis::retain_snapshots(&mut input.records);
+    let header = Header {
+        format: crate::results::FORMAT.into(),
+        version: crate::results::VERSION,
+        name: plan.name.clone(),
+        profile: plan.profile.clone(),
+        engine_version: engine::NUMERICS_VERSION.into(),
+        realizations: input.records.len(),
+        ftle: input.ftle,
     };
-    (input, warnings)
+    (
+        ResultsFile {
+            header,
+            realizations: input.records,
+        },
+        warnings,
+    )
 }
 
 /// Renders `plan`'s report from the cache alone into `reports_dir`.

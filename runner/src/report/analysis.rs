@@ -63,6 +63,58 @@ pub fn scene_of(record: &RealizationRecord) -> Option<SceneSpec> {
     Some(record.settings.scene.clone())
 }
 
+/// The example realization (Favier Fig. 1): at the length nearest the paper's λ = 6, the one
+/// with the most located knotted samples (the first of equals, in the order given); its
+/// kymograph and its conformations go together. `None` when no knotted portion was located.
+pub fn example_realization(records: &[RealizationRecord]) -> Option<usize> {
+    let located = |r: &RealizationRecord| {
+        (0..r.series.len())
+            .filter(|&i| r.series.is_knotted(i) && r.series.start[i] >= 0)
+            .count()
+    };
+    let distance_to_6 = |r: &RealizationRecord| {
+        let l = scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
+        ((l - 6.0).abs() * 1e6) as u64
+    };
+    (0..records.len())
+        .filter(|&i| located(&records[i]) > 0)
+        .min_by_key(|&i| {
+            (
+                distance_to_6(&records[i]),
+                std::cmp::Reverse(located(&records[i])),
+            )
+        })
+}
+
+/// Keeps the conformations that a report may draw: every snapshot of the
+/// [`example_realization`] and, over the other records in order, the first snapshot of each
+/// knot type not kept yet. Reports apply it to records from the cache and the compact results
+/// hold only what it keeps; it is idempotent, so both routes draw the same figures.
+pub fn retain_snapshots(records: &mut [RealizationRecord]) {
+    let example = example_realization(records);
+    let mut seen: Vec<engine::stats::SampleKnot> = example
+        .map(|i| {
+            records[i]
+                .snapshots
+                .iter()
+                .map(|s| s.knot.clone())
+                .collect()
+        })
+        .unwrap_or_default();
+    for (i, r) in records.iter_mut().enumerate() {
+        if Some(i) == example {
+            continue;
+        }
+        r.snapshots.retain(|s| {
+            let new = !seen.contains(&s.knot);
+            if new {
+                seen.push(s.knot.clone());
+            }
+            new
+        });
+    }
+}
+
 /// Table I label of a flow (coefficients compared after normalisation), else a description.
 pub fn flow_label(flow: &FlowSpec) -> String {
     match flow.normalised() {
@@ -451,6 +503,7 @@ mod tests {
             realization: 0,
             seed: 0,
             outcome: Outcome::Completed,
+            computed: None,
             wall_seconds: 0.0,
             steps: 0,
             diagnostics: Diagnostics::default(),

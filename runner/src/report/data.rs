@@ -80,8 +80,25 @@ pub struct Provenance {
     /// Distinct numerics of the records: `dt = …, BDF order …, FD order …, N = …`.
     pub numerics: Vec<String>,
     pub seeds: String,
-    /// What the records do not hold (commit, date, elapsed time), said rather than guessed.
-    pub not_recorded: String,
+    /// The commits that computed the records, with their tree state and how many each.
+    pub commits: Vec<CommitRow>,
+    /// Records written before provenance was recorded (no commit, no dates).
+    pub unrecorded: usize,
+    /// Earliest start of a realization's computation (UTC).
+    pub first_started: Option<String>,
+    /// Latest end of one (UTC).
+    pub last_finished: Option<String>,
+    /// From the first start to the last end, hours: the elapsed time of the sweep, including
+    /// any pause between interrupted and resumed runs.
+    pub elapsed_hours: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct CommitRow {
+    pub commit: String,
+    /// `clean`, `dirty` (the engine or runner code had uncommitted changes) or `unknown`.
+    pub tree: crate::provenance::Tree,
+    pub realizations: usize,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -432,6 +449,37 @@ fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
         .collect();
     numerics.sort();
     numerics.dedup();
+    let recorded: Vec<&crate::provenance::Computed> = input
+        .records
+        .iter()
+        .filter_map(|r| r.computed.as_ref())
+        .collect();
+    let mut commits: Vec<CommitRow> = Vec::new();
+    for c in &recorded {
+        match commits
+            .iter_mut()
+            .find(|row| row.commit == c.commit && row.tree == c.tree)
+        {
+            Some(row) => row.realizations += 1,
+            None => commits.push(CommitRow {
+                commit: c.commit.clone(),
+                tree: c.tree,
+                realizations: 1,
+            }),
+        }
+    }
+    commits.sort_by(|a, b| {
+        b.realizations
+            .cmp(&a.realizations)
+            .then(a.commit.cmp(&b.commit))
+    });
+    let parsed = |f: fn(&crate::provenance::Computed) -> &str| {
+        recorded
+            .iter()
+            .filter_map(move |c| crate::provenance::parse_utc(f(c)))
+    };
+    let first = parsed(|c| &c.started).min();
+    let last = parsed(|c| &c.finished).max();
     Provenance {
         report_command: format!("cargo run --release --bin runner -- report {manifest} {profile}"),
         run_command: format!("cargo run --release --bin runner -- run {manifest} {profile}"),
@@ -441,11 +489,11 @@ fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
                 index), so a result depends only on its settings, not on --jobs or scheduling. The \
                 fits' bootstrap uses fixed seeds (0x5eed + curve index)."
             .into(),
-        not_recorded: "The records do not hold the commit, the date at which they were computed or \
-                       the elapsed time of the run, so none is printed; the engine numerics \
-                       version above identifies the numerics, and the CPU time is the sum of the \
-                       realizations' own wall times."
-            .into(),
+        commits,
+        unrecorded: input.records.len() - recorded.len(),
+        first_started: first.map(crate::provenance::format_utc),
+        last_finished: last.map(crate::provenance::format_utc),
+        elapsed_hours: first.zip(last).map(|(a, b)| (b - a) as f64 / 3600.0),
     }
 }
 

@@ -4,5 +4,6 @@ mod experiments;
 mod manifest_errors;
 mod report;
 mod report_vtk;
+mod results;
 mod run_cache;
 mod shards_claims;

@@ -13,7 +13,7 @@ use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
 /// Renders with the test's unknotting table.
-fn render(
+pub(crate) fn render(
     input: &ReportInput,
     templates: &Path,
     out: &Path,
@@ -21,7 +21,7 @@ fn render(
     render_report_with(input, templates, out, Some(unknotting))
 }
 
-fn templates() -> PathBuf {
+pub(crate) fn templates() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../templates")
 }
 
@@ -123,6 +123,12 @@ fn record(
         } else {
             Outcome::Completed
         },
+        computed: Some(runner::provenance::Computed {
+            commit: "0123456789abcdef0123456789abcdef01234567".into(),
+            tree: runner::provenance::Tree::Clean,
+            started: runner::provenance::format_utc(1_797_000_000 + 60 * realization as i64),
+            finished: runner::provenance::format_utc(1_797_000_100 + 60 * realization as i64),
+        }),
         wall_seconds: 12.5,
         steps: 1000,
         diagnostics: Diagnostics::default(),
@@ -189,7 +195,7 @@ fn tiny_ftle(flows: &[&str]) -> Vec<runner::ftle_cmd::FtleResult> {
         .collect()
 }
 
-fn gamma_sweep() -> ReportInput {
+pub(crate) fn gamma_sweep() -> ReportInput {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let mut records = Vec::new();
     for (flow, alpha, beta) in [("L7", 2.6e-2, 9.6e4), ("L11", 1.4e-2, 2.4e4)] {

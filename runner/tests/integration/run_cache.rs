@@ -226,13 +226,17 @@ fn jobs_1_and_jobs_2_give_identical_results() {
     let b = ws.hashes(&m, "parallel");
     assert!(all_complete(&a) && a.len() == 6);
     assert_eq!(a, b);
-    // Whole files agree except for the measured wall time.
+    // Whole files agree except for the measured wall time and the dates (same commit).
     let strip = |files: BTreeMap<String, Vec<u8>>| -> BTreeMap<String, serde_json::Value> {
         files
             .into_iter()
             .map(|(k, v)| {
                 let mut j: serde_json::Value = serde_json::from_slice(&v).unwrap();
                 j["wall_seconds"] = serde_json::Value::Null;
+                let computed = j["computed"].as_object_mut().expect("provenance recorded");
+                assert_eq!(computed["commit"], runner::provenance::build_commit());
+                computed.remove("started");
+                computed.remove("finished");
                 (k, j)
             })
             .collect()

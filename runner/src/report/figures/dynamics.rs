@@ -87,22 +87,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             .find(|p| p.records.iter().any(|x| x.key == r.key))
             .map_or_else(String::new, |p| p.label.clone())
     };
-    // The example realization (Fig. 1): at the length nearest the paper's λ = 6, the one with
-    // the most located knotted samples; its kymograph and its conformations go together.
-    let located = |r: &RealizationRecord| {
-        (0..r.series.len())
-            .filter(|&i| r.series.is_knotted(i) && r.series.start[i] >= 0)
-            .count()
-    };
-    let distance_to_6 = |r: &RealizationRecord| {
-        let l = analysis::scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
-        ((l - 6.0).abs() * 1e6) as u64
-    };
-    let best = input
-        .records
-        .iter()
-        .filter(|r| located(r) > 0)
-        .min_by_key(|r| (distance_to_6(r), std::cmp::Reverse(located(r))));
+    let best = analysis::example_realization(&input.records).map(|i| &input.records[i]);
     // Conformations: the example's snapshots (knotted first), else any record's.
     let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = input
         .records

@@ -1,0 +1,252 @@
+//! Compact results (issue 9): a report rendered from them, with no cache, is byte-identical to
+//! the report rendered from the cache, and a damaged file is refused with the line named.
+
+use super::report::{gamma_sweep, render, templates};
+use super::run_cache::{manifest, Workspace, BIN, TEMPLATES};
+use runner::results::{Header, ResultsFile};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Every file under `dir` (relative path → bytes).
+fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p.strip_prefix(dir).unwrap().display().to_string();
+                out.insert(rel, std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn runner(ws: &Workspace, args: &[&str], manifest: &Path) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .arg("--templates-dir")
+        .arg(TEMPLATES)
+        .arg(manifest)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn report_from_compact_results_without_the_cache_is_byte_identical() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &manifest("Compact", "[1e-3, 1e-2]", 3.0));
+    ws.run(&m, "results/cache", &["--jobs", "2"]);
+    let from_cache = tree(&ws.path("reports"));
+    assert!(from_cache.contains_key("tiny.md") && from_cache.len() > 5);
+
+    let export = Command::new(BIN)
+        .args(["export-results", "--cache-dir"])
+        .arg(ws.path("results/cache"))
+        .arg(&m)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&export.stdout);
+    assert!(
+        export.status.success(),
+        "{said}{}",
+        String::from_utf8_lossy(&export.stderr)
+    );
+    assert!(said.contains("4 of 4 realizations"), "{said}");
+    let file = ws.path("results/tiny/base.jsonl");
+    let bytes = std::fs::read(&file).unwrap();
+    assert_eq!(
+        bytes.iter().filter(|&&b| b == b'\n').count(),
+        5,
+        "header + 4 lines"
+    );
+
+    // The records carry the build's commit and their dates, and the report prints them.
+    let compact = ResultsFile::read(&file).unwrap();
+    let computed = compact.realizations[0]
+        .computed
+        .clone()
+        .expect("provenance recorded");
+    assert_eq!(computed.commit, runner::provenance::build_commit());
+    let md = String::from_utf8_lossy(&from_cache["tiny.md"]).to_string();
+    assert!(
+        md.contains(&computed.commit),
+        "commit missing from the report"
+    );
+    assert!(
+        md.contains(&computed.started[..10]),
+        "date missing from the report"
+    );
+
+    // Exporting again gives the same bytes.
+    let again = Command::new(BIN)
+        .args(["export-results", "--cache-dir"])
+        .arg(ws.path("results/cache"))
+        .arg(&m)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert_eq!(std::fs::read(&file).unwrap(), bytes);
+
+    std::fs::remove_dir_all(ws.path("results/cache")).unwrap();
+    std::fs::remove_dir_all(ws.path("reports")).unwrap();
+    let out = runner(
+        &ws,
+        &[
+            "report",
+            "--cache-dir",
+            "results/cache",
+            "--reports-dir",
+            "reports",
+        ],
+        &m,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("4 realization(s) read from the compact results"),
+        "{err}"
+    );
+    let from_compact = tree(&ws.path("reports"));
+    assert_eq!(
+        from_compact.keys().collect::<Vec<_>>(),
+        from_cache.keys().collect::<Vec<_>>()
+    );
+    for (name, bytes) in &from_cache {
+        assert!(from_compact[name] == *bytes, "{name} differs");
+    }
+    assert!(
+        !ws.path("results/cache").exists(),
+        "report must compute nothing"
+    );
+}
+
+/// The synthetic sweep with the keys that its settings hash to (as the cache's are).
+fn keyed_sweep() -> runner::report::ReportInput {
+    let mut input = gamma_sweep();
+    for r in &mut input.records {
+        r.key = r.settings.key().unwrap();
+    }
+    input
+}
+
+#[test]
+fn synthetic_records_survive_the_file_and_render_the_same_report() {
+    let input = keyed_sweep();
+    let file = ResultsFile {
+        header: Header {
+            format: runner::results::FORMAT.into(),
+            version: runner::results::VERSION,
+            name: input.name.clone(),
+            profile: input.profile.clone(),
+            engine_version: engine::NUMERICS_VERSION.into(),
+            realizations: 0,
+            ftle: input.ftle.clone(),
+        },
+        realizations: input.records.clone(),
+    };
+    // A record whose key is not its settings' is refused.
+    let mut forged = file.clone();
+    forged.realizations[0].key = "0".repeat(64);
+    let e = forged.to_bytes().unwrap_err().to_string();
+    assert!(e.contains("is not that of its settings"), "{e}");
+    let bytes = file.to_bytes().unwrap();
+    let back =
+        ResultsFile::parse(Path::new("x.jsonl"), std::str::from_utf8(&bytes).unwrap()).unwrap();
+    assert_eq!(
+        back.realizations, input.records,
+        "records come back exactly"
+    );
+    // Knotted series with located portions compress well: runs, not one entry per sample.
+    let json_size: usize = input
+        .records
+        .iter()
+        .map(|r| serde_json::to_vec(r).unwrap().len())
+        .sum();
+    assert!(
+        bytes.len() * 3 < json_size,
+        "{} vs {json_size}",
+        bytes.len()
+    );
+
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    render(&input, &templates(), a.path()).unwrap();
+    let decoded = runner::report::ReportInput {
+        records: back.realizations,
+        ftle: back.header.ftle,
+        ..input.clone()
+    };
+    render(&decoded, &templates(), b.path()).unwrap();
+    let (ta, tb) = (tree(a.path()), tree(b.path()));
+    assert_eq!(ta.len(), tb.len());
+    for (name, bytes) in &ta {
+        assert!(tb[name] == *bytes, "{name} differs");
+    }
+}
+
+#[test]
+fn damaged_results_files_are_refused_with_the_line_named() {
+    let input = keyed_sweep();
+    let file = ResultsFile {
+        header: Header {
+            format: runner::results::FORMAT.into(),
+            version: runner::results::VERSION,
+            name: "gamma".into(),
+            profile: "test".into(),
+            engine_version: engine::NUMERICS_VERSION.into(),
+            realizations: 0,
+            ftle: Vec::new(),
+        },
+        realizations: input.records[..3].to_vec(),
+    };
+    let text = String::from_utf8(file.to_bytes().unwrap()).unwrap();
+    let parse = |t: &str| {
+        ResultsFile::parse(Path::new("r.jsonl"), t)
+            .unwrap_err()
+            .to_string()
+    };
+    let lines: Vec<&str> = text.lines().collect();
+
+    let truncated = lines[..3].join("\n");
+    assert!(
+        parse(&truncated).contains("line 1: header field `realizations` is 3, but 2 lines follow")
+    );
+    let cut = format!(
+        "{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        &lines[2][..lines[2].len() / 2]
+    );
+    assert!(parse(&cut).contains("r.jsonl, line 3:"), "{}", parse(&cut));
+    let newer = text.replacen("\"version\":1", "\"version\":2", 1);
+    assert!(parse(&newer).contains("`version` is 2, this runner reads version 1"));
+    assert!(parse("{\"a\": 1}").contains("`format` is missing"));
+    // A result edited by hand: its settings no longer hash to its key.
+    let edited = text.replacen("\"realization\":0", "\"realization\":7", 2);
+    assert!(
+        parse(&edited).contains("is not that of its settings"),
+        "{}",
+        parse(&edited)
+    );
+    let unknown = text.replacen("\"seed\":", "\"sed\":1,\"seed\":", 1);
+    assert!(
+        parse(&unknown).contains("line 2: unknown field `sed`"),
+        "{}",
+        parse(&unknown)
+    );
+
+    // Through the binary: exit ≠ 0 and the message, no panic.
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &manifest("Damaged", "[1e-3]", 1.0));
+    std::fs::write(ws.path("bad.jsonl"), &cut).unwrap();
+    let out = runner(&ws, &["report", "--results", "bad.jsonl"], &m);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("bad.jsonl, line 3:"));
+}
