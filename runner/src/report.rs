@@ -9,6 +9,7 @@
 
 pub mod alexander;
 pub mod analysis;
+pub mod claims;
 pub mod data;
 pub mod figures;
 pub mod render;

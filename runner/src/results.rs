@@ -453,7 +453,7 @@ mod tests {
                 runs: vec![(40, 20)]
             }
         );
-        assert_eq!(c.knots.len(), 6, "{:?}", c.knots);
+        assert_eq!(c.knots.len(), 7, "{:?}", c.knots);
         assert_eq!(c.portions.len(), 5);
         assert_eq!(c.kinds, ["0_1", "-3_1", "?"]);
     }

@@ -41,6 +41,8 @@ pub struct ReportData {
     pub fit_rows: Vec<FitRow>,
     /// Where the paper prints the values compared.
     pub paper_sources: Vec<String>,
+    /// The paper's other statements (onsets, absences, rankings, bounds) against ours.
+    pub claims: Vec<super::claims::ClaimRow>,
     pub crossing_columns: Vec<String>,
     pub crossing_rows: Vec<CellsRow>,
     pub type_rows: Vec<TypeRow>,
@@ -397,6 +399,7 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
+        claims: super::claims::claims(points, &input.sweep_keys),
         crossing_columns,
         crossing_rows,
         type_rows,

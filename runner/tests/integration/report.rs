@@ -681,3 +681,141 @@ fn regression_issue_9_three_lengths_are_refused_and_axes_carry_symbols() {
         "{texts:?}"
     );
 }
+
+/// The verdicts of the paper's statements in `summary.json`: statement prefix → verdicts.
+fn claim_verdicts(input: &ReportInput) -> Vec<(String, String, String)> {
+    let dir = tempfile::tempdir().unwrap();
+    render(input, &templates(), dir.path()).unwrap();
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join(&input.name).join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    summary["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            (
+                c["claim"].as_str().unwrap().to_string(),
+                c["ours"].as_str().unwrap().to_string(),
+                c["verdict"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+fn verdict_of(claims: &[(String, String, String)], prefix: &str) -> String {
+    let found: Vec<_> = claims.iter().filter(|c| c.0.starts_with(prefix)).collect();
+    assert_eq!(found.len(), 1, "{prefix}: {claims:?}");
+    found[0].2.clone()
+}
+
+#[test]
+fn the_papers_statements_get_verdicts_that_follow_the_data() {
+    // Flows: L7 first is consistent; another flow far above L7 is inconsistent.
+    let flows = |l7: f64, l10: f64| {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut records = Vec::new();
+        for (flow, p) in [("L7", l7), ("L10", l10), ("RF", 0.002)] {
+            let spec = scene(flow, 2e-3, 4.0, true);
+            for r in 0..4 {
+                let point: Map<String, Value> =
+                    [("flow".to_string(), json!(flow))].into_iter().collect();
+                records.push(record(&mut rng, point, &spec, r, 20_000, p));
+            }
+        }
+        claim_verdicts(&input("flows", &["flow"], records, &[]))
+    };
+    let claims = flows(0.03, 0.005);
+    assert_eq!(
+        verdict_of(&claims, "L7 is the most knot-prone"),
+        "consistent"
+    );
+    // The synthetic types: 3_1 in either chirality is 3 of 7 names, so trefoils lead.
+    assert_eq!(verdict_of(&claims, "The trefoil 3_1"), "consistent");
+    // The synthetic sizes start at 10 grid spacings, close to 16.372 × 2r₀: the verdict
+    // follows the printed ratio.
+    let tight = claims
+        .iter()
+        .find(|c| c.0.starts_with("Knots stay"))
+        .unwrap();
+    let ratio: f64 = tight
+        .1
+        .split(") = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let expected = if ratio > 1.0 {
+        "consistent"
+    } else {
+        "inconsistent"
+    };
+    assert_eq!(tight.2, expected, "{tight:?}");
+    let claims = flows(0.005, 0.05);
+    assert_eq!(
+        verdict_of(&claims, "L7 is the most knot-prone"),
+        "inconsistent"
+    );
+    assert!(claims.iter().any(|c| c.1.contains("the highest, L10")));
+
+    // λ ≤ 1.5: no knots is consistent, with its bound; knots there are inconsistent.
+    let lengths = |p_short: f64| {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut records = Vec::new();
+        for (length, p) in [(1.5, p_short), (4.0, 0.01), (6.0, 0.03)] {
+            let spec = scene("L7", 1e-3, length, true);
+            for r in 0..4 {
+                let point: Map<String, Value> = [("length".to_string(), json!(length))]
+                    .into_iter()
+                    .collect();
+                records.push(record(&mut rng, point, &spec, r, 5_000, p));
+            }
+        }
+        claim_verdicts(&input("lengths", &["length"], records, &[]))
+    };
+    let claims = lengths(0.0);
+    assert_eq!(verdict_of(&claims, "No knot for λ < 1.5"), "consistent");
+    assert!(
+        claims
+            .iter()
+            .any(|c| c.1.contains("P < 1.50e-4 at λ = 1.50")),
+        "{claims:?}"
+    );
+    assert_eq!(
+        verdict_of(&lengths(0.02), "No knot for λ < 1.5"),
+        "inconsistent"
+    );
+
+    // Γ onset: knots up to 5e-3 are within half a decade of 1e-2; a sweep that stops at
+    // 2e-3 cannot tell.
+    let gammas = |top: f64| {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let mut records = Vec::new();
+        for rigidity in [5e-4, 1e-3, top] {
+            let spec = scene("L7", rigidity, 4.0, true);
+            for r in 0..3 {
+                let point: Map<String, Value> = [("rigidity".to_string(), json!(rigidity))]
+                    .into_iter()
+                    .collect();
+                records.push(record(&mut rng, point, &spec, r, 5_000, 0.02));
+            }
+        }
+        claim_verdicts(&input("gammas", &["rigidity"], records, &[]))
+    };
+    assert_eq!(
+        verdict_of(&gammas(5e-3), "The first knots appear"),
+        "consistent"
+    );
+    assert_eq!(
+        verdict_of(&gammas(2e-3), "The first knots appear"),
+        "not constrained at this scale"
+    );
+    assert_eq!(
+        verdict_of(&gammas(0.1), "The first knots appear"),
+        "inconsistent"
+    );
+}
