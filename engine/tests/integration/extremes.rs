@@ -4,6 +4,7 @@
 //!   contact on, a passage would have stopped it with `SelfCrossing`);
 //! - `Stops`: ends with the typed error (`Unstable` or `SelfCrossing`) naming a time within the
 //!   run and a cause.
+//!
 //! In both, no sample handed out holds a non-finite value, so no NaN can reach a cache file or
 //! a report. Sizes: a few seconds each in release on 2 cores.
 
