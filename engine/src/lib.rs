@@ -46,8 +46,6 @@
 #![allow(clippy::needless_range_loop)]
 #![warn(missing_docs)]
 
-// Exempt until the fiber numerics rewrite (issue 8) documents its items.
-#[allow(missing_docs)]
 pub mod fiber;
 pub mod flow;
 pub mod knot;

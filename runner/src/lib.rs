@@ -11,6 +11,7 @@ pub mod ftle_cmd;
 pub mod knots_cmd;
 pub mod manifest;
 pub mod plan;
+#[cfg(feature = "reports")]
 pub mod plots;
 pub mod progress;
 pub mod provenance;

@@ -10,7 +10,9 @@ use runner::execute::{run_tasks, ExecOptions};
 use runner::manifest::{load, LoadOptions};
 use runner::plan::Plan;
 use runner::results::{self, ResultsFile};
-use runner::scan::{compact_results, render, report_input_with, scan};
+use runner::scan::{compact_results, scan};
+#[cfg(feature = "reports")]
+use runner::scan::{render, report_input_with};
 use runner::shard::{tasks_of, ShardSpec};
 use runner::slurm::{self, SlurmOptions};
 use runner::status::{plan_summary, status};
@@ -202,6 +204,7 @@ struct ReportDirs {
 
 /// The `templates/` folder to use when none is given: so that `runner path/to/repo/experiments/
 /// x.yaml` works from any folder.
+#[cfg(feature = "reports")]
 fn find_templates(manifest: &Path) -> PathBuf {
     let local = PathBuf::from("templates");
     if local.is_dir() {
@@ -366,6 +369,8 @@ fn cmd_run(a: &RunArgs) -> i32 {
     }
     if a.shard.is_some() {
         eprintln!("[runner] shard done; `runner report` renders the report once every shard is");
+    } else if !a.no_report && !cfg!(feature = "reports") {
+        eprintln!("[runner] built without the `reports` feature: no report rendered");
     } else if !a.no_report {
         code = code.max(render_cmd(&plan, &a.common.manifest, &cache, &a.out));
     }
@@ -374,6 +379,7 @@ fn cmd_run(a: &RunArgs) -> i32 {
 
 /// The compact results file of `plan`: `given`, else the default path when it exists.
 /// `Err` when a file that should be read cannot be.
+#[cfg(feature = "reports")]
 fn compact_file(plan: &Plan, given: Option<&Path>) -> Result<Option<ResultsFile>, i32> {
     let default = results::default_path(Path::new("results"), &plan.name, &plan.profile);
     let path = match given {
@@ -387,6 +393,16 @@ fn compact_file(plan: &Plan, given: Option<&Path>) -> Result<Option<ResultsFile>
     })
 }
 
+#[cfg(not(feature = "reports"))]
+fn render_cmd(_: &Plan, _: &Path, _: &Cache, _: &ReportDirs) -> i32 {
+    eprintln!(
+        "error: this runner was built without the `reports` feature, so it renders no \
+         report: build it with the default features (`runner export-results` works without)"
+    );
+    2
+}
+
+#[cfg(feature = "reports")]
 fn render_cmd(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32 {
     let compact = match compact_file(plan, dirs.results.as_deref()) {
         Ok(c) => c,

@@ -113,21 +113,7 @@ pub fn decade_label(exponent: f64) -> String {
     format!("10{digits}")
 }
 
-/// Compact number for tick labels.
-pub fn short_number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-2..1e4).contains(&a) {
-        let s = format!("{v:.3}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        let s = format!("{v:.1e}");
-        s.replace(".0e", "e")
-    }
-}
+pub use crate::report::format::short_number;
 
 /// Padded range of the mapped values (never empty).
 fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {

@@ -11,15 +11,20 @@ pub mod alexander;
 pub mod analysis;
 pub mod claims;
 pub mod data;
+#[cfg(feature = "reports")]
 pub mod figures;
+pub mod format;
+#[cfg(feature = "reports")]
 pub mod render;
 
-use crate::plots;
 use crate::record::RealizationRecord;
+#[cfg(feature = "reports")]
 use engine::stats::FitGuard;
-use std::path::{Path, PathBuf};
+#[cfg(feature = "reports")]
+use std::path::Path;
+use std::path::PathBuf;
 
-pub use render::sig;
+pub use format::sig;
 
 /// The manifest's `report:` block (defined with the other settings, so that the manifest
 /// layer need not depend on this one).
@@ -58,8 +63,9 @@ pub enum ReportError {
     Template(String, String),
     #[error("{0}: {1}")]
     Io(PathBuf, std::io::Error),
+    #[cfg(feature = "reports")]
     #[error(transparent)]
-    Plot(#[from] plots::PlotError),
+    Plot(#[from] crate::plots::PlotError),
     #[error("report.fits: unknown fit `{0}`: expected gamma_exponential or length_power_law")]
     UnknownFit(String),
 }
@@ -67,6 +73,7 @@ pub enum ReportError {
 /// Default template name.
 pub const DEFAULT_TEMPLATE: &str = "default.md.tera";
 
+#[cfg(feature = "reports")]
 /// Renders `<out_dir>/<name>.md` and its SVG figures (in `<out_dir>/<name>/`); returns the
 /// Markdown path. Without a knot table: unknotting numbers are left out (see
 /// [`render_report_with`]).
@@ -78,6 +85,7 @@ pub fn render_report(
     render_report_with(input, template_dir, out_dir, None)
 }
 
+#[cfg(feature = "reports")]
 /// [`render_report`] with unknotting numbers from `unknotting` (the knot table's lookup, e.g.
 /// `|name| table.unknotting(&name.parse().ok()?)?.exact()` with `table` the engine's knot table).
 pub fn render_report_with(

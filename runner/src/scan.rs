@@ -4,9 +4,12 @@
 use crate::cache::{Cache, CacheError};
 use crate::plan::{Plan, Task};
 use crate::record::RealizationRecord;
-use crate::report::{render_report_with, ReportError, ReportInput};
+use crate::report::ReportInput;
+#[cfg(feature = "reports")]
+use crate::report::{render_report_with, ReportError};
 use crate::results::{Header, ResultsFile};
 use std::collections::HashMap;
+#[cfg(feature = "reports")]
 use std::path::{Path, PathBuf};
 
 /// What the cache holds for each task of a plan: `f` of each valid record (records are parsed
@@ -173,6 +176,7 @@ pub fn compact_results(
     )
 }
 
+#[cfg(feature = "reports")]
 /// Renders `plan`'s report from the cache alone into `reports_dir`.
 pub fn render(
     input: &ReportInput,

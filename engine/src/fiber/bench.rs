@@ -7,19 +7,31 @@ use std::time::Instant;
 /// Cost and accuracy of one measured run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchResult {
+    /// Fiber length λ (units of the flow's length scale).
     pub length: f64,
+    /// Grid points N.
     pub points: usize,
+    /// Time step requested (turnover times).
     pub dt: f64,
+    /// Order of the BDF/IMEX stepper.
     pub bdf_order: usize,
+    /// Whether contact forces were on.
     pub contact: bool,
+    /// Simulated time reached (the duration, unless the run failed).
     pub reached: f64,
+    /// Wall time of the run (one core).
     pub wall_seconds: f64,
+    /// Wall time per turnover time of simulated time.
     pub seconds_per_turnover: f64,
+    /// Largest relative length error |L − λ|/λ over the run.
     pub worst_length_error: f64,
+    /// Steps taken.
     pub steps: u64,
+    /// Where the wall time went, per stage of a step.
     pub stages: StageTimers,
     /// Contact neighbour-list rebuilds, and candidate pairs at the end.
     pub contact_rebuilds: u64,
+    /// Candidate contact pairs in the last neighbour list.
     pub contact_candidates: usize,
     /// `None` when the run completed.
     pub error: Option<String>,

@@ -42,8 +42,11 @@ pub fn fornberg_weights(z: f64, x: &[f64], max_derivative: usize) -> Vec<Vec<f64
 /// `start[i]..start[i]+width`.
 #[derive(Clone, Debug)]
 pub struct Stencil {
+    /// Points per row of the stencil.
     pub width: usize,
+    /// First point that row i acts on.
     pub start: Vec<usize>,
+    /// Row-major weights, `width` per point.
     pub weights: Vec<f64>,
 }
 
@@ -68,6 +71,7 @@ impl Stencil {
     }
 
     #[inline]
+    /// Row i: its first point and its weights.
     pub fn row(&self, i: usize) -> (usize, &[f64]) {
         (
             self.start[i],
@@ -105,10 +109,12 @@ impl Stencil {
 /// First to fourth derivatives on one grid.
 #[derive(Clone, Debug)]
 pub struct Derivatives {
+    /// `d[k]` is the (k + 1)-th derivative.
     pub d: [Stencil; 4],
 }
 
 impl Derivatives {
+    /// Fornberg weights of accuracy `order` for the first four derivatives on the grid `s`.
     pub fn new(s: &[f64], order: usize) -> Self {
         Self {
             d: [1, 2, 3, 4].map(|k| Stencil::new(s, k, order)),

@@ -97,7 +97,9 @@ pub fn initial_positions(
 /// Why a given curve cannot start a run; `point` counts the curve's points from 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveError {
+    /// The offending point, counted from 1.
     pub point: usize,
+    /// What is wrong with it.
     pub message: String,
 }
 
@@ -236,7 +238,7 @@ fn rotate(v: [f64; 3], axis: [f64; 3], angle: f64) -> [f64; 3] {
     [0, 1, 2].map(|i| v[i] * c + kxv[i] * s + axis[i] * kv * (1.0 - c))
 }
 
-/// Length of the end layer that [`resample_curve`] straightens: 5 % of the fiber, at least
+/// Length of the end layer that `resample_curve` straightens: 5 % of the fiber, at least
 /// eight grid spacings at the ends.
 pub fn end_layer(s: &[f64]) -> f64 {
     let length = s[s.len() - 1] - s[0];

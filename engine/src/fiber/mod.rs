@@ -114,7 +114,12 @@ pub enum Initial {
     RandomStraight,
     /// Straight fiber along x deformed by free–free beam mode `mode` (1, 2, 3 …) of amplitude
     /// `amplitude` in y, at rest.
-    Mode { mode: usize, amplitude: f64 },
+    Mode {
+        /// Mode number, from 1.
+        mode: usize,
+        /// Largest displacement in y.
+        amplitude: f64,
+    },
     /// A given curve (resampled to the grid by arc length, rescaled to length λ), at rest.
     Curve(Vec<[f64; 3]>),
 }
@@ -122,9 +127,13 @@ pub enum Initial {
 /// Everything that defines one realization except its seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SceneSpec {
+    /// The carrier flow.
     pub flow: FlowSpec,
+    /// Physical parameters (λ, Γ, St, contact).
     pub physics: Physics,
+    /// Discretisation and solver settings.
     pub numerics: Numerics,
+    /// Initial conformation.
     pub initial: Initial,
 }
 
@@ -181,23 +190,40 @@ pub struct Diagnostics {
 }
 
 /// Why a realization stopped.
+/// Why a realization could not start or stopped.
 #[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
 pub enum FiberError {
+    /// A setting outside its valid range, refused before any step.
     #[error("invalid setting `{field}`: {message}")]
-    InvalidSetting { field: String, message: String },
+    InvalidSetting {
+        /// The setting, as the scene names it.
+        field: String,
+        /// What is wrong and the valid range.
+        message: String,
+    },
+    /// A step produced a non-finite state or broke a tolerance, and recovery could not help.
     #[error("numerical instability at t = {time}: {cause}")]
     Unstable {
+        /// Simulated time of the failure.
         time: f64,
+        /// Which check failed.
         cause: String,
+        /// The state's health when it failed.
         diagnostics: Diagnostics,
     },
+    /// With contact on, two segments passed through each other between samples (the topology changed).
     #[error("self-crossing with contact on between samples at t = {time} (segments {i} and {j})")]
     SelfCrossing {
+        /// Simulated time of the sample after the crossing.
         time: f64,
+        /// First segment of the crossing pair.
         i: usize,
+        /// Second segment.
         j: usize,
+        /// The state's health at that sample.
         diagnostics: Diagnostics,
     },
+    /// A checkpoint restored into a scene it was not written by.
     #[error("checkpoint does not match this scene: {0}")]
     CheckpointMismatch(String),
 }
@@ -229,12 +255,15 @@ impl FiberError {
 
 /// One streamed conformation.
 pub struct Sample<'a> {
+    /// Sample number, from 0 at t = 0.
     pub index: usize,
+    /// Simulated time (turnover times).
     pub time: f64,
     /// Grid-point positions (N of them).
     pub positions: &'a [[f64; 3]],
     /// Arc-length coordinate of each grid point (non-uniform grid).
     pub arclength: &'a [f64],
+    /// Health of the state at this sample.
     pub diagnostics: Diagnostics,
 }
 

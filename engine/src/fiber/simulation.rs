@@ -49,18 +49,26 @@ use std::time::Instant;
 /// Wall time spent per stage of a step (seconds, accumulated).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTimers {
+    /// Finite-difference derivatives of positions.
     pub derivatives: f64,
+    /// Flow velocity and its gradient at the grid points.
     pub flow: f64,
+    /// Neighbour search and contact forces.
     pub contact: f64,
+    /// The tension solve.
     pub tension: f64,
+    /// The implicit (banded) solve of the step.
     pub implicit: f64,
+    /// Diagnostics and self-crossing checks.
     pub checks: f64,
 }
 
 /// Full integrator state: restoring it continues bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
+    /// Steps taken at the current dt.
     pub step: u64,
+    /// Index of the next sample to emit.
     pub next_sample: usize,
     /// Positions, newest first (up to bdf_order levels).
     pub x: History<[f64; 3]>,
@@ -72,6 +80,7 @@ pub struct Checkpoint {
     pub tension: History<f64>,
     /// Worst diagnostics so far.
     pub worst: Diagnostics,
+    /// Grid points N (checked against the scene on restore).
     pub points: usize,
     /// The step in use: the scene's dt / 2^refinement.
     pub dt: f64,
@@ -136,6 +145,7 @@ impl Scratch {
     }
 }
 
+/// One realization's integrator: the fiber state, its flow and its step history. Single-threaded and deterministic for a given scene and seed.
 pub struct Simulation {
     physics: Physics,
     numerics: Numerics,
@@ -345,6 +355,7 @@ impl Simulation {
         })
     }
 
+    /// Simulated time (turnover times).
     pub fn time(&self) -> f64 {
         self.state.step as f64 * self.dt
     }
@@ -356,15 +367,19 @@ impl Simulation {
     pub fn penalty_rate(&self) -> f64 {
         self.penalty_rate
     }
+    /// Grid-point positions now (unwrapped, not folded into the periodic cell).
     pub fn positions(&self) -> &[[f64; 3]] {
         self.state.x.newest()
     }
+    /// Grid-point velocities now.
     pub fn velocities(&self) -> &[[f64; 3]] {
         self.state.v.newest()
     }
+    /// Arc-length coordinate of each grid point (the non-uniform grid).
     pub fn arclength(&self) -> &[f64] {
         &self.s
     }
+    /// Wall time spent per stage so far.
     pub fn timers(&self) -> &StageTimers {
         &self.timers
     }
@@ -819,6 +834,7 @@ impl Simulation {
         Ok(())
     }
 
+    /// The full state, from which [`Simulation::restore`] continues bit-identically.
     pub fn checkpoint(&self) -> Checkpoint {
         self.state.clone()
     }

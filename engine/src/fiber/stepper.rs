@@ -15,10 +15,12 @@ pub fn coefficients(order: usize) -> (f64, &'static [f64], &'static [f64]) {
 /// History of one field, newest level first.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct History<T> {
+    /// Levels, newest first.
     pub levels: Vec<Vec<T>>,
 }
 
 impl<T: Copy> History<T> {
+    /// An empty history.
     pub fn new() -> Self {
         Self { levels: Vec::new() }
     }
@@ -40,6 +42,7 @@ impl<T: Copy> History<T> {
         }
     }
 
+    /// The newest level (panics when empty).
     pub fn newest(&self) -> &[T] {
         &self.levels[0]
     }

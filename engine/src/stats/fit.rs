@@ -17,12 +17,16 @@ use serde::{Deserialize, Serialize};
 /// Why a fit could not be made.
 #[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
 pub enum FitError {
+    /// Too few points with knots or degrees of freedom for the law.
     #[error("too thin for a fit: {0}")]
     TooThin(String),
+    /// Levenberg–Marquardt, or too many bootstrap replicates, did not converge.
     #[error("fit did not converge: {0}")]
     NoConvergence(String),
+    /// Non-finite or non-positive input (an abscissa, an error bar).
     #[error("invalid fit input: {0}")]
     InvalidInput(String),
+    /// The parameters' correlation matrix is singular or too ill-conditioned to trust.
     #[error("ill-conditioned fit: {0}")]
     IllConditioned(String),
 }
@@ -41,6 +45,7 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// The verdict on `published` for a parameter fitted to `value` with 95 % interval `interval_95`; `at_bound` when the fit ended at the parameter's bound.
     pub fn of(value: f64, interval_95: (f64, f64), at_bound: bool, published: f64) -> Self {
         let (lo, hi) = interval_95;
         if at_bound || !(lo.is_finite() && hi.is_finite()) || hi - lo > value.abs() {
@@ -51,6 +56,7 @@ impl Verdict {
             Verdict::Inconsistent
         }
     }
+    /// `consistent`, `inconsistent` or `unconstrained`.
     pub fn as_str(self) -> &'static str {
         match self {
             Verdict::Consistent => "consistent",
@@ -63,7 +69,9 @@ impl Verdict {
 /// Result of [`levenberg_marquardt`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct LmResult {
+    /// Parameters at the minimum.
     pub params: Vec<f64>,
+    /// χ² at the minimum.
     pub chi2: f64,
     /// (JᵀWJ)⁻¹ at the optimum (asymptotic covariance, not rescaled by χ²/dof); NaN when J̃
     /// is rank-deficient.
@@ -71,6 +79,7 @@ pub struct LmResult {
     /// Condition number of the correlation matrix (the covariance scaled to unit diagonal):
     /// large when parameters are nearly redundant; infinite when J̃ is rank-deficient.
     pub condition: f64,
+    /// Iterations taken.
     pub iterations: usize,
 }
 
@@ -293,6 +302,7 @@ pub enum FitModel {
 }
 
 impl FitModel {
+    /// Parameter names in order, as `summary.json` and the paper's values use them.
     pub fn parameter_names(self) -> &'static [&'static str] {
         match self {
             FitModel::GammaExponential => &["alpha", "beta"],
@@ -300,6 +310,7 @@ impl FitModel {
         }
     }
 
+    /// The law at `x` (Γ or λ) for `params`.
     pub fn evaluate(self, params: &[f64], x: f64) -> f64 {
         match self {
             FitModel::GammaExponential => params[0] * (-params[1] * x * x).exp(),
@@ -322,6 +333,7 @@ impl FitModel {
         }
     }
 
+    /// The manifest name (inverse of [`FitModel::from_name`]).
     pub fn name(self) -> &'static str {
         match self {
             FitModel::GammaExponential => "gamma_exponential",
@@ -333,7 +345,9 @@ impl FitModel {
 /// Counts of one realization at one parameter point: what the bootstrap resamples.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RealizationCounts {
+    /// Samples after the transient.
     pub samples: usize,
+    /// Knotted samples among them.
     pub knotted: usize,
     /// Distinct knotting events (runs of knotted samples).
     pub events: usize,
@@ -344,13 +358,16 @@ pub struct RealizationCounts {
 /// model (see [`fit_points`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FitPoint {
+    /// Abscissa: Γ or λ.
     pub x: f64,
     /// Error bar used as the weight (kept fixed across bootstrap replicates).
     pub sigma: f64,
+    /// Counts of each realization at this point.
     pub realizations: Vec<RealizationCounts>,
 }
 
 impl FitPoint {
+    /// Knotted fraction of all samples (NaN without samples).
     pub fn probability(&self) -> f64 {
         let n: usize = self.realizations.iter().map(|r| r.samples).sum();
         let k: usize = self.realizations.iter().map(|r| r.knotted).sum();
@@ -360,9 +377,11 @@ impl FitPoint {
             k as f64 / n as f64
         }
     }
+    /// Knotting events over all realizations.
     pub fn events(&self) -> usize {
         self.realizations.iter().map(|r| r.events).sum()
     }
+    /// Samples over all realizations.
     pub fn samples(&self) -> usize {
         self.realizations.iter().map(|r| r.samples).sum()
     }
@@ -478,7 +497,9 @@ impl Default for FitGuard {
 /// A fitted law with its intervals.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Fit {
+    /// The law fitted.
     pub model: FitModel,
+    /// Best-fit parameters, in [`FitModel::parameter_names`] order.
     pub params: Vec<f64>,
     /// √diag of the asymptotic covariance (JᵀWJ)⁻¹.
     pub std_errors: Vec<f64>,
@@ -486,7 +507,9 @@ pub struct Fit {
     pub interval_68: Vec<(f64, f64)>,
     /// Central 95 % bootstrap interval (2.5th–97.5th percentile) per parameter.
     pub interval_95: Vec<(f64, f64)>,
+    /// χ² of the best fit with the model weights.
     pub chi2: f64,
+    /// Degrees of freedom: points fitted minus parameters.
     pub dof: usize,
     /// Abscissae of the points fitted.
     pub x_used: Vec<f64>,

@@ -6,8 +6,6 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
-// Exempt until the least-squares rework (issue 9) documents its items.
-#[allow(missing_docs)]
 pub mod fit;
 pub mod knot_types;
 pub mod lifetimes;

@@ -145,7 +145,7 @@ pub fn format_value(v: &Value) -> String {
         Value::String(s) => s.clone(),
         Value::Number(n) => n
             .as_f64()
-            .map_or_else(|| n.to_string(), crate::plots::short_number),
+            .map_or_else(|| n.to_string(), super::format::short_number),
         other => other.to_string(),
     }
 }

@@ -8,7 +8,7 @@
 //! 95 % bound 3/n (samples taken as independent, as the paper's binomial errors do).
 
 use super::analysis::{curve_label, curves_along, PointStats};
-use super::render::sig;
+use super::format::sig;
 use engine::stats::{SampleKnot, TREFOIL_ROPELENGTH};
 use serde::Serialize;
 use std::collections::BTreeMap;

@@ -3,11 +3,24 @@
 //! numpy or pandas user reads the same values as the Markdown shows.
 
 use super::analysis::{CurveFit, PointStats};
-use super::figures::Figure;
 use super::ReportInput;
 use crate::record::Outcome;
 use engine::stats::{FitError, FitModel, KnotTypeCounts, Verdict, TREFOIL_ROPELENGTH};
 use serde::Serialize;
+
+/// One figure as the template lists it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Figure {
+    pub key: String,
+    pub title: String,
+    /// Path relative to the Markdown file.
+    pub file: String,
+    pub caption: String,
+    /// Set when the figure could not be drawn from these data (the SVG says so too).
+    pub note: String,
+    /// The figure's data as CSV, relative to the Markdown file (empty when not drawn).
+    pub data: String,
+}
 
 /// The whole report.
 #[derive(Clone, Debug, Serialize)]
@@ -443,10 +456,10 @@ fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
             format!(
                 "dt = {} (requested; the step divides the sample interval), BDF order {}, \
                  finite differences of order {}, grid clustering {}",
-                super::render::sig(n.dt),
+                super::format::sig(n.dt),
                 n.bdf_order,
                 n.fd_order,
-                super::render::sig(n.grid_clustering)
+                super::format::sig(n.grid_clustering)
             )
         })
         .collect();
@@ -508,7 +521,7 @@ pub fn law_text(model: FitModel) -> &'static str {
 }
 
 fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
-    use super::render::sig;
+    use super::format::sig;
     let mut rows = Vec::new();
     for f in fits {
         let paper = f.paper.clone().unwrap_or_default();
@@ -616,7 +629,7 @@ pub fn refusal_sentence(e: &FitError) -> String {
 }
 
 fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {
-    use super::render::sig;
+    use super::format::sig;
     let per_point: Vec<f64> = points
         .iter()
         .map(|p| p.estimate.samples as f64 / input.samples_per_time.max(f64::MIN_POSITIVE))

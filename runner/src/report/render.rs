@@ -5,26 +5,7 @@ use super::ReportError;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// Significant-figure formatting for tables (`—` for missing values).
-pub fn sig(v: f64) -> String {
-    if !v.is_finite() {
-        return "—".into();
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-3..1e5).contains(&a) {
-        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.2e}")
-    }
-}
-
-pub fn opt(v: Option<f64>) -> String {
-    v.map_or_else(|| "—".into(), sig)
-}
+pub use super::format::{opt, sig};
 
 /// Tera filter `sig`: a number (or null, for a missing value) with [`sig`]'s formatting.
 fn sig_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::Result<tera::Value> {

@@ -9,22 +9,9 @@ mod probability;
 use super::analysis::{CurveFit, PointStats};
 use super::{ReportError, ReportInput, UnknottingLookup};
 use crate::plots::{self, ErrorPoint};
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-/// One figure as the template lists it.
-#[derive(Clone, Debug, Serialize)]
-pub struct Figure {
-    pub key: String,
-    pub title: String,
-    /// Path relative to the Markdown file.
-    pub file: String,
-    pub caption: String,
-    /// Set when the figure could not be drawn from these data (the SVG says so too).
-    pub note: String,
-    /// The figure's data as CSV, relative to the Markdown file (empty when not drawn).
-    pub data: String,
-}
+pub use super::data::Figure;
 
 /// Everything the figure families read.
 pub struct FigureInput<'a> {
