@@ -8,28 +8,45 @@ use std::time::Instant;
 /// Cost and accuracy of one measured run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BenchResult {
+    /// Fiber length λ (units of the flow's length scale).
     pub length: f64,
+    /// Grid points N.
     pub points: usize,
+    /// Stokes number St (0: the overdamped model).
     pub stokes: f64,
+    /// Time step used (turnover times).
     pub dt: f64,
+    /// Order of the BDF/IMEX stepper.
     pub bdf_order: usize,
+    /// Finite-difference order.
     pub fd_order: usize,
+    /// Whether contact forces were on.
     pub contact: bool,
+    /// Whether contact was linearly implicit (Woodbury correction).
     pub implicit_contact: bool,
     /// Whether every sample (4 per turnover time) was knot-analysed, as a manifest run does.
     pub knots: bool,
     /// Samples found knotted (0 when `knots` is off).
     pub knotted_samples: usize,
+    /// Samples handed out (4 per turnover time, t = 0 included).
     pub samples: usize,
+    /// Simulated time reached (the duration, unless the run failed).
     pub reached: f64,
+    /// Wall time of the run (one core).
     pub wall_seconds: f64,
+    /// Wall time per turnover time of simulated time.
     pub seconds_per_turnover: f64,
+    /// Largest relative length error |L − λ|/λ over the run.
     pub worst_length_error: f64,
+    /// Smallest contact distance over the run (the range 2 r0 when no pair came closer).
     pub min_distance: f64,
+    /// Steps taken.
     pub steps: u64,
+    /// Where the wall time went, per stage of a step.
     pub stages: StageTimers,
-    /// Contact neighbour-list rebuilds, and candidate pairs at the end.
+    /// Contact neighbour-list rebuilds.
     pub contact_rebuilds: u64,
+    /// Candidate contact pairs in the last neighbour list.
     pub contact_candidates: usize,
     /// Most pairs in range at once (the size of the Woodbury correction).
     pub max_active_pairs: usize,

@@ -26,15 +26,21 @@ pub enum Accuracy {
 /// What a preset sets.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PresetSettings {
+    /// Grid points per unit length (N = this × λ, at least 64).
     pub points_per_length: f64,
+    /// Requested time step (turnover times).
     pub dt: f64,
+    /// Finite-difference order.
     pub fd_order: usize,
+    /// BDF order.
     pub bdf_order: usize,
 }
 
 impl Accuracy {
+    /// Every preset, coarsest first.
     pub const ALL: [Accuracy; 3] = [Accuracy::Draft, Accuracy::Standard, Accuracy::Fine];
 
+    /// The manifest spelling.
     pub fn name(self) -> &'static str {
         match self {
             Accuracy::Draft => "draft",
@@ -43,6 +49,7 @@ impl Accuracy {
         }
     }
 
+    /// The preset spelled `name` (exact, lower case).
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|a| a.name() == name)
     }
