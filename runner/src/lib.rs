@@ -11,10 +11,13 @@ pub mod ftle_cmd;
 pub mod knots_cmd;
 pub mod manifest;
 pub mod plan;
+#[cfg(feature = "reports")]
 pub mod plots;
 pub mod progress;
+pub mod provenance;
 pub mod record;
 pub mod report;
+pub mod results;
 pub mod scan;
 pub mod scene;
 pub mod settings;

@@ -3,11 +3,24 @@
 //! numpy or pandas user reads the same values as the Markdown shows.
 
 use super::analysis::{CurveFit, PointStats};
-use super::figures::Figure;
 use super::ReportInput;
 use crate::record::Outcome;
 use engine::stats::{FitError, FitModel, KnotTypeCounts, Verdict, TREFOIL_ROPELENGTH};
 use serde::Serialize;
+
+/// One figure as the template lists it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Figure {
+    pub key: String,
+    pub title: String,
+    /// Path relative to the Markdown file.
+    pub file: String,
+    pub caption: String,
+    /// Set when the figure could not be drawn from these data (the SVG says so too).
+    pub note: String,
+    /// The figure's data as CSV, relative to the Markdown file (empty when not drawn).
+    pub data: String,
+}
 
 /// The whole report.
 #[derive(Clone, Debug, Serialize)]
@@ -43,6 +56,8 @@ pub struct ReportData {
     pub fit_rows: Vec<FitRow>,
     /// Where the paper prints the values compared.
     pub paper_sources: Vec<String>,
+    /// The paper's other statements (onsets, absences, rankings, bounds) against ours.
+    pub claims: Vec<super::claims::ClaimRow>,
     pub crossing_columns: Vec<String>,
     pub crossing_rows: Vec<CellsRow>,
     pub type_rows: Vec<TypeRow>,
@@ -82,8 +97,25 @@ pub struct Provenance {
     /// Distinct numerics of the records: `dt = …, BDF order …, FD order …, N = …`.
     pub numerics: Vec<String>,
     pub seeds: String,
-    /// What the records do not hold (commit, date, elapsed time), said rather than guessed.
-    pub not_recorded: String,
+    /// The commits that computed the records, with their tree state and how many each.
+    pub commits: Vec<CommitRow>,
+    /// Records written before provenance was recorded (no commit, no dates).
+    pub unrecorded: usize,
+    /// Earliest start of a realization's computation (UTC).
+    pub first_started: Option<String>,
+    /// Latest end of one (UTC).
+    pub last_finished: Option<String>,
+    /// From the first start to the last end, hours: the elapsed time of the sweep, including
+    /// any pause between interrupted and resumed runs.
+    pub elapsed_hours: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct CommitRow {
+    pub commit: String,
+    /// `clean`, `dirty` (the engine or runner code had uncommitted changes) or `unknown`.
+    pub tree: crate::provenance::Tree,
+    pub realizations: usize,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -388,6 +420,7 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
+        claims: super::claims::claims(points, &input.sweep_keys),
         crossing_columns,
         crossing_rows,
         type_rows,
@@ -431,15 +464,46 @@ fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
             format!(
                 "dt = {} (requested; the step divides the sample interval), BDF order {}, \
                  finite differences of order {}, grid clustering {}",
-                super::render::sig(n.dt),
+                super::format::sig(n.dt),
                 n.bdf_order,
                 n.fd_order,
-                super::render::sig(n.grid_clustering)
+                super::format::sig(n.grid_clustering)
             )
         })
         .collect();
     numerics.sort();
     numerics.dedup();
+    let recorded: Vec<&crate::provenance::Computed> = input
+        .records
+        .iter()
+        .filter_map(|r| r.computed.as_ref())
+        .collect();
+    let mut commits: Vec<CommitRow> = Vec::new();
+    for c in &recorded {
+        match commits
+            .iter_mut()
+            .find(|row| row.commit == c.commit && row.tree == c.tree)
+        {
+            Some(row) => row.realizations += 1,
+            None => commits.push(CommitRow {
+                commit: c.commit.clone(),
+                tree: c.tree,
+                realizations: 1,
+            }),
+        }
+    }
+    commits.sort_by(|a, b| {
+        b.realizations
+            .cmp(&a.realizations)
+            .then(a.commit.cmp(&b.commit))
+    });
+    let parsed = |f: fn(&crate::provenance::Computed) -> &str| {
+        recorded
+            .iter()
+            .filter_map(move |c| crate::provenance::parse_utc(f(c)))
+    };
+    let first = parsed(|c| &c.started).min();
+    let last = parsed(|c| &c.finished).max();
     Provenance {
         report_command: format!("cargo run --release --bin runner -- report {manifest} {profile}"),
         run_command: format!("cargo run --release --bin runner -- run {manifest} {profile}"),
@@ -449,11 +513,11 @@ fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
                 index), so a result depends only on its settings, not on --jobs or scheduling. The \
                 fits' bootstrap uses fixed seeds (0x5eed + curve index)."
             .into(),
-        not_recorded: "The records do not hold the commit, the date at which they were computed or \
-                       the elapsed time of the run, so none is printed; the engine numerics \
-                       version above identifies the numerics, and the CPU time is the sum of the \
-                       realizations' own wall times."
-            .into(),
+        commits,
+        unrecorded: input.records.len() - recorded.len(),
+        first_started: first.map(crate::provenance::format_utc),
+        last_finished: last.map(crate::provenance::format_utc),
+        elapsed_hours: first.zip(last).map(|(a, b)| (b - a) as f64 / 3600.0),
     }
 }
 
@@ -465,7 +529,7 @@ pub fn law_text(model: FitModel) -> &'static str {
 }
 
 fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
-    use super::render::sig;
+    use super::format::sig;
     let mut rows = Vec::new();
     for f in fits {
         let paper = f.paper.clone().unwrap_or_default();
@@ -573,7 +637,7 @@ pub fn refusal_sentence(e: &FitError) -> String {
 }
 
 fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {
-    use super::render::sig;
+    use super::format::sig;
     let per_point: Vec<f64> = points
         .iter()
         .map(|p| p.estimate.samples as f64 / input.samples_per_time.max(f64::MIN_POSITIVE))

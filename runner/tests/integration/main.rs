@@ -1,8 +1,10 @@
 //! All integration tests of the crate in one binary: one link at opt-level 3 instead of one per file.
 
+mod dynamics_only;
 mod experiments;
 mod manifest_errors;
 mod report;
 mod report_vtk;
+mod results;
 mod run_cache;
 mod shards_claims;
