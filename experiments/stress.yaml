@@ -1,6 +1,6 @@
 # Long-run stress benchmark (issue 8): the paper's Fig. 2b physics in dense contact at the
 # default numerics. `runner status experiments/stress.yaml` lists completed, recovered and failed
-# realizations; the report's health table gives the worst length and stretch errors, the minimum
+# realizations; the report's numerical-health table gives the worst length and stretch errors, the minimum
 # contact distance and the cost per turnover time.
 name: stress
 title: "Long runs in dense contact: failures, recoveries and errors at the default numerics"
