@@ -55,6 +55,9 @@ enum Command {
     Knots(knots_cmd::KnotsArgs),
     /// Measure the integrator's wall time per turnover time (one core).
     Bench(bench_cmd::BenchArgs),
+    /// Convergence study: trajectory error, observed orders and cost of numerical settings,
+    /// and the knot probability's equivalence across them.
+    Converge(runner::converge_cmd::ConvergeArgs),
     /// Finite-time Lyapunov exponents of Table I flows, cached for reports (Favier Fig. 4).
     Ftle(runner::ftle_cmd::FtleArgs),
 }
@@ -244,6 +247,7 @@ fn main() {
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Knots(a) => knots_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Converge(a) => runner::converge_cmd::run(a),
         Command::Ftle(a) => runner::ftle_cmd::run(a),
     };
     std::process::exit(code);
