@@ -42,8 +42,8 @@ enum Command {
     Plan(PlanArgs),
     /// Show how much of a manifest is cached, failed or in progress.
     Status(StatusArgs),
-    /// Render a manifest's report from the cache only (nothing is computed), taking what the
-    /// cache lacks from the committed compact results.
+    /// Render a manifest's report from its compact results and the cache (nothing is
+    /// computed).
     Report(ReportArgs),
     /// Write a manifest's compact results (what its report needs, meant to be committed).
     ExportResults(ExportArgs),
@@ -182,15 +182,16 @@ struct ReportArgs {
 struct ExportArgs {
     #[command(flatten)]
     common: Common,
-    /// Where to write them (default: results/NAME/PROFILE.jsonl).
+    /// Where to write them (default: results/NAME/PROFILE.jsonl; `runner run` writes them there
+    /// too, beside its report).
     #[arg(long)]
     out: Option<PathBuf>,
 }
 
 #[derive(Args, Clone)]
 struct ReportDirs {
-    /// Compact results to read for the realizations that the cache lacks (default:
-    /// results/NAME/PROFILE.jsonl, when it exists).
+    /// Compact results: the report takes every realization they hold from them, the others
+    /// from the cache; `run` writes them (default: results/NAME/PROFILE.jsonl).
     #[arg(long, value_name = "FILE")]
     results: Option<PathBuf>,
     /// Where reports are written.
@@ -372,7 +373,19 @@ fn cmd_run(a: &RunArgs) -> i32 {
     } else if !a.no_report && !cfg!(feature = "reports") {
         eprintln!("[runner] built without the `reports` feature: no report rendered");
     } else if !a.no_report {
-        code = code.max(render_cmd(&plan, &a.common.manifest, &cache, &a.out));
+        let rendered = render_cmd(&plan, &a.common.manifest, &cache, &a.out);
+        // The compact results beside the report, so that the two on disk always agree (and a
+        // committed report regenerates from the committed results).
+        let exported = if rendered == 0 {
+            export_to(
+                &plan,
+                &cache,
+                &results_path(&plan, a.out.results.as_deref()),
+            )
+        } else {
+            0
+        };
+        code = code.max(rendered).max(exported);
     }
     code
 }
@@ -454,18 +467,30 @@ fn cmd_report(a: &ReportArgs) -> i32 {
     }
 }
 
+/// `--results FILE`, else `results/NAME/PROFILE.jsonl`.
+fn results_path(plan: &Plan, given: Option<&Path>) -> PathBuf {
+    given.map_or_else(
+        || results::default_path(Path::new("results"), &plan.name, &plan.profile),
+        Path::to_path_buf,
+    )
+}
+
 fn cmd_export(a: &ExportArgs) -> i32 {
-    let plan = match load_plan(&a.common) {
-        Ok(p) => p,
-        Err(c) => return c,
-    };
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| results::default_path(Path::new("results"), &plan.name, &plan.profile));
-    // Realizations already exported that the cache no longer holds are kept.
+    match load_plan(&a.common) {
+        Ok(plan) => export_to(
+            &plan,
+            &Cache::new(&a.common.cache_dir),
+            &results_path(&plan, a.out.as_deref()),
+        ),
+        Err(c) => c,
+    }
+}
+
+/// Writes `plan`'s compact results to `out`, keeping the realizations of an existing file that
+/// the cache no longer holds.
+fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
     let previous = if out.is_file() {
-        match ResultsFile::read(&out) {
+        match ResultsFile::read(out) {
             Ok(f) => Some(f),
             Err(e) => {
                 eprintln!("error: {e} (move it away to export from the cache alone)");
@@ -475,8 +500,7 @@ fn cmd_export(a: &ExportArgs) -> i32 {
     } else {
         None
     };
-    let (file, warnings) =
-        compact_results(&plan, &Cache::new(&a.common.cache_dir), previous.as_ref());
+    let (file, warnings) = compact_results(plan, cache, previous.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -486,22 +510,22 @@ fn cmd_export(a: &ExportArgs) -> i32 {
             "error: nothing to export: no realization of `{}` profile `{}` is in {}",
             plan.name,
             plan.profile,
-            a.common.cache_dir.display()
+            cache.dir().display()
         );
         return 1;
     }
-    if let Err(e) = file.write(&out) {
+    if let Err(e) = file.write(out) {
         eprintln!("error: {e}");
         return 1;
     }
-    let size = std::fs::metadata(&out).map_or(0, |m| m.len());
+    let size = std::fs::metadata(out).map_or(0, |m| m.len());
     let partial = if found < plan.tasks.len() {
         " — partial"
     } else {
         ""
     };
     println!(
-        "wrote {}: {found} of {} realizations, {:.2} MB{partial}",
+        "compact results: {}: {found} of {} realizations, {:.2} MB{partial}",
         out.display(),
         plan.tasks.len(),
         size as f64 / 1e6

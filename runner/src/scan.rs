@@ -62,8 +62,10 @@ pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
     (input, warnings)
 }
 
-/// [`report_input`], taking the realizations (and FTLE results) that the cache lacks from
-/// compact results when given. Also returns how many came from them.
+/// [`report_input`] with compact results: every realization they hold is taken from them (so
+/// that a committed report regenerates from its committed results whatever the cache holds),
+/// the others from the cache; FTLE results from the cache, else from them. Also returns how
+/// many realizations came from them.
 pub fn report_input_with(
     plan: &Plan,
     cache: &Cache,
@@ -100,13 +102,16 @@ pub fn report_input_with(
         .records
         .into_iter()
         .zip(&plan.tasks)
-        .filter_map(|(cached, t)| {
-            cached.or_else(|| {
-                let mut r = (*compact.get(t.key.as_str())?).clone();
+        .filter_map(|(cached, t)| match compact.get(t.key.as_str()) {
+            // The committed record first: the cache's has the same results bit for bit (the
+            // key fixes them) but its own provenance and timings, which would change the report.
+            Some(&r) => {
+                let mut r = r.clone();
                 r.point = plan.points[t.point].coords.clone();
                 from_results += 1;
                 Some(r)
-            })
+            }
+            None => cached,
         })
         .collect();
     let mut flows: Vec<String> = records
@@ -148,9 +153,9 @@ pub fn report_input_with(
     (input, warnings, from_results)
 }
 
-/// The compact results of `plan`: its realizations from the cache, else from `previous` (so
-/// that exporting again never loses committed realizations), with the conformations the
-/// report keeps. Returns them with the warnings met and the number of realizations found.
+/// The compact results of `plan`: its realizations from `previous` where it holds them (so
+/// that exporting again never changes or loses committed realizations), else from the cache,
+/// with the conformations the report keeps. Returns them with the warnings met and the number of realizations found.
 pub fn compact_results(
     plan: &Plan,
     cache: &Cache,

@@ -111,3 +111,91 @@ fn fig4_sweeps_the_fourteen_flows_of_table_i() {
         .iter()
         .all(|p| p.spec.physics.length == 4.0 && p.spec.physics.rigidity == 2e-3));
 }
+
+/// Issue 9: every committed report whose compact results are committed regenerates from them
+/// alone (an empty cache, nothing simulated), byte for byte. A failure means the committed
+/// report is stale: render it again with `runner report experiments/NAME.yaml --profile P`
+/// (cheap: it reads `results/NAME/P.jsonl`) and commit it.
+#[test]
+fn committed_reports_regenerate_byte_identically_from_committed_compact_results() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut checked = Vec::new();
+    for manifest in experiments() {
+        let name = manifest.file_stem().unwrap().to_string_lossy().to_string();
+        let Ok(entries) = std::fs::read_dir(root.join("results").join(&name)) else {
+            continue;
+        };
+        let report = root.join("results/reports").join(format!("{name}.md"));
+        let committed_md = std::fs::read_to_string(&report).unwrap_or_default();
+        for file in entries.map(|e| e.unwrap().path()) {
+            if file.extension().is_none_or(|e| e != "jsonl") {
+                continue;
+            }
+            let profile = file.file_stem().unwrap().to_string_lossy().to_string();
+            // The committed report is of one profile; others' results are checked for parsing.
+            let results =
+                runner::results::ResultsFile::read(&file).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(results.header.name, name, "{}", file.display());
+            if !committed_md.contains(&format!("| Profile | `{profile}` |")) {
+                continue;
+            }
+            let out = tempfile::tempdir().unwrap();
+            let run = std::process::Command::new(super::run_cache::BIN)
+                .args(["report", "--profile", &profile, "--cache-dir"])
+                .arg(out.path().join("no-cache"))
+                .arg("--reports-dir")
+                .arg(out.path().join("reports"))
+                .arg("--results")
+                .arg(&file)
+                .arg(&manifest)
+                .current_dir(&root)
+                .output()
+                .unwrap();
+            assert!(
+                run.status.success(),
+                "{}",
+                String::from_utf8_lossy(&run.stderr)
+            );
+            assert!(
+                !out.path().join("no-cache").exists(),
+                "the report computed something"
+            );
+            let fresh = out.path().join("reports");
+            let stale = |what: &str| {
+                format!(
+                    "{what}: results/reports/{name} is stale; run `runner report experiments/{name}.yaml --profile {profile}` and commit it"
+                )
+            };
+            assert!(
+                std::fs::read_to_string(fresh.join(format!("{name}.md"))).unwrap() == committed_md,
+                "{}",
+                stale(&format!("{name}.md"))
+            );
+            let dir = root.join("results/reports").join(&name);
+            let mut files: Vec<_> = std::fs::read_dir(fresh.join(&name))
+                .unwrap()
+                .map(|e| e.unwrap().file_name())
+                .collect();
+            files.sort();
+            let mut committed: Vec<_> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name())
+                .collect();
+            committed.sort();
+            assert_eq!(files, committed, "{}", stale("the list of figure files"));
+            for f in &files {
+                assert!(
+                    std::fs::read(fresh.join(&name).join(f)).unwrap()
+                        == std::fs::read(dir.join(f)).unwrap(),
+                    "{}",
+                    stale(&f.to_string_lossy())
+                );
+            }
+            checked.push(format!("{name}/{profile}"));
+        }
+    }
+    assert!(
+        checked.iter().any(|c| c == "quickstart/base"),
+        "the quickstart's compact results are committed: {checked:?}"
+    );
+}

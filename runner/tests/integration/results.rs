@@ -42,6 +42,8 @@ fn report_from_compact_results_without_the_cache_is_byte_identical() {
     let ws = Workspace::new();
     let m = ws.write("m.yaml", &manifest("Compact", "[1e-3, 1e-2]", 3.0));
     ws.run(&m, "results/cache", &["--jobs", "2"]);
+    let written_by_run = std::fs::read(ws.path("results/tiny/base.jsonl"))
+        .expect("runner run writes the compact results beside its report");
     let from_cache = tree(&ws.path("reports"));
     assert!(from_cache.contains_key("tiny.md") && from_cache.len() > 5);
 
@@ -59,8 +61,13 @@ fn report_from_compact_results_without_the_cache_is_byte_identical() {
         String::from_utf8_lossy(&export.stderr)
     );
     assert!(said.contains("4 of 4 realizations"), "{said}");
+    assert!(
+        said.contains("compact results: results/tiny/base.jsonl"),
+        "{said}"
+    );
     let file = ws.path("results/tiny/base.jsonl");
     let bytes = std::fs::read(&file).unwrap();
+    assert_eq!(bytes, written_by_run);
     assert_eq!(
         bytes.iter().filter(|&&b| b == b'\n').count(),
         5,
@@ -94,6 +101,33 @@ fn report_from_compact_results_without_the_cache_is_byte_identical() {
         .unwrap();
     assert!(again.status.success());
     assert_eq!(std::fs::read(&file).unwrap(), bytes);
+
+    // Where both hold a realization, the compact results win: their provenance is the report's.
+    let fake = "f".repeat(40);
+    let edited = String::from_utf8(bytes.clone())
+        .unwrap()
+        .replace(&computed.commit, &fake);
+    std::fs::write(ws.path("edited.jsonl"), edited).unwrap();
+    let out = runner(
+        &ws,
+        &[
+            "report",
+            "--cache-dir",
+            "results/cache",
+            "--reports-dir",
+            "edited",
+            "--results",
+            "edited.jsonl",
+        ],
+        &m,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(ws.path("edited/tiny.md")).unwrap();
+    assert!(md.contains(&fake) && !md.contains(&computed.commit), "{md}");
 
     std::fs::remove_dir_all(ws.path("results/cache")).unwrap();
     std::fs::remove_dir_all(ws.path("reports")).unwrap();
