@@ -12,7 +12,8 @@
 //! - [`stats`]: knotting probabilities with error bars, knot types, lifetimes, fits.
 //!
 //! Cargo features: `knot-table` (default) embeds the KnotInfo table that names knots; without
-//! it the invariants are still computed and only the unknot is named.
+//! it the invariants are still computed and only the unknot is named. `serde` (default) derives
+//! `Serialize` and `Deserialize` for the settings, results and statistics types.
 //!
 //! Simulating a fiber in an ABC flow and identifying its knot at every sample:
 //!

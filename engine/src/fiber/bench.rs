@@ -5,7 +5,8 @@ use super::*;
 use std::time::Instant;
 
 /// Cost and accuracy of one measured run.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BenchResult {
     /// Fiber length λ (units of the flow's length scale).
     pub length: f64,

@@ -7,10 +7,10 @@
 //! - [`Checkpoint`]: full integrator state, restore-and-continue is bit-identical.
 
 use crate::flow::FlowSpec;
-use serde::{Deserialize, Serialize};
 
 /// Physical parameters of one scene (dimensionless, as in the paper).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Physics {
     /// Stokes number St (inertia / viscous drag). 0 selects the overdamped model. Paper: 1e-2.
     pub stokes: f64,
@@ -40,7 +40,8 @@ impl Default for Physics {
 }
 
 /// Numerical settings: every field changes the result, so all of them are hashed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Numerics {
     /// Grid points N. Cost O(N) per step; accuracy ~ (λ/N)^fd_order.
     pub points: usize,
@@ -106,8 +107,9 @@ impl Default for Numerics {
 }
 
 /// Initial conformation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Initial {
     /// Straight, at rest, orientation uniform on the sphere and centre uniform in the unit cell
     /// (drawn from the realization seed with ChaCha).
@@ -125,7 +127,8 @@ pub enum Initial {
 }
 
 /// Everything that defines one realization except its seed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SceneSpec {
     /// The carrier flow.
     pub flow: FlowSpec,
@@ -174,7 +177,8 @@ impl SceneSpec {
 }
 
 /// Health of the current state.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Diagnostics {
     /// |L(t) − λ| / λ with L the polygonal length of the grid points.
     pub length_error: f64,
@@ -191,7 +195,8 @@ pub struct Diagnostics {
 
 /// Why a realization stopped.
 /// Why a realization could not start or stopped.
-#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FiberError {
     /// A setting outside its valid range, refused before any step.
     #[error("invalid setting `{field}`: {message}")]
@@ -229,7 +234,8 @@ pub enum FiberError {
 }
 
 /// One return to an earlier sample with a smaller step (see [`Numerics::recovery_levels`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Recovery {
     /// When the step failed.
     pub failed_at: f64,

@@ -47,7 +47,8 @@ use crate::flow::Flow;
 use std::time::Instant;
 
 /// Wall time spent per stage of a step (seconds, accumulated).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StageTimers {
     /// Finite-difference derivatives of positions.
     pub derivatives: f64,
@@ -64,7 +65,8 @@ pub struct StageTimers {
 }
 
 /// Full integrator state: restoring it continues bit-identically.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Checkpoint {
     /// Steps taken at the current dt.
     pub step: u64,
@@ -85,13 +87,13 @@ pub struct Checkpoint {
     /// The step in use: the scene's dt / 2^refinement.
     pub dt: f64,
     /// How many times dt is halved now (recovery after a failed step).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub refinement: u32,
     /// Samples left at this refinement before dt is doubled again.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub refined_samples_left: u32,
     /// Every recovery so far.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub recoveries: Vec<Recovery>,
 }
 

@@ -13,7 +13,8 @@ pub fn coefficients(order: usize) -> (f64, &'static [f64], &'static [f64]) {
 }
 
 /// History of one field, newest level first.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct History<T> {
     /// Levels, newest first.
     pub levels: Vec<Vec<T>>,

@@ -7,8 +7,6 @@ mod ftle;
 pub use abc::{AbcFlow, TABLE_I};
 pub use ftle::{finite_time_lyapunov, FtleEstimate};
 
-use serde::{Deserialize, Serialize};
-
 /// A velocity field u(x, t). Steady flows ignore `t`.
 pub trait Flow: Send + Sync {
     /// Velocity at `x` and time `t`.
@@ -26,8 +24,9 @@ pub trait Flow: Send + Sync {
 }
 
 /// Serializable description of a flow; [`FlowSpec::build`] turns it into a [`Flow`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum FlowSpec {
     /// Quiescent fluid.
     None,

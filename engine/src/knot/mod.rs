@@ -55,7 +55,6 @@ use identify::identify;
 use poly::Poly;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
 pub use braid::{braid_closure, knot_curve, resample_ring};
 pub use diagram::Diagram;
@@ -63,8 +62,9 @@ pub use homfly::Homfly;
 pub use name::{Chirality, Factor, Family, KnotName, KnotNameError, PrimeKnot};
 
 /// How an open chain is closed into a ring.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Closure {
     /// Minimally-Interfering closure (Tubiana, Orlandini, Micheletti 2011): the ends are joined
     /// directly when closer to each other than the sum of their distances to the convex hull,
@@ -129,7 +129,8 @@ impl std::str::FromStr for Closure {
 pub const STOCHASTIC_CLOSURES: usize = 25;
 
 /// Knot-analysis settings (hashed into cache keys).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct KnotOptions {
     /// How open chains are closed (rings are analysed as they are).
     pub closure: Closure,
@@ -147,7 +148,8 @@ impl Default for KnotOptions {
 }
 
 /// The knotted sub-portion of an open chain: points `start..=end`, arc length `length`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Portion {
     /// First point of the portion (0-based).
     pub start: usize,

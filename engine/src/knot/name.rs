@@ -261,12 +261,14 @@ impl FromStr for KnotName {
 }
 
 /// Serialised as its name (`"+5_2"`), so that files stay readable.
+#[cfg(feature = "serde")]
 impl serde::Serialize for KnotName {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_str(self)
     }
 }
 
+#[cfg(feature = "serde")]
 impl<'de> serde::Deserialize<'de> for KnotName {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let s = <std::borrow::Cow<'de, str>>::deserialize(d)?;

@@ -12,10 +12,10 @@
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 
 /// Why a fit could not be made.
-#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FitError {
     /// Too few points with knots or degrees of freedom for the law.
     #[error("too thin for a fit: {0}")]
@@ -32,8 +32,9 @@ pub enum FitError {
 }
 
 /// How a fitted parameter compares with a published value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Verdict {
     /// The published value lies inside our 95 % interval.
     Consistent,
@@ -292,8 +293,9 @@ fn covariance_of(jw: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
 }
 
 /// The two laws of the paper.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum FitModel {
     /// P(Γ) = α exp(−βΓ²); parameters [α, β].
     GammaExponential,
@@ -343,7 +345,8 @@ impl FitModel {
 }
 
 /// Counts of one realization at one parameter point: what the bootstrap resamples.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RealizationCounts {
     /// Samples after the transient.
     pub samples: usize,
@@ -356,7 +359,8 @@ pub struct RealizationCounts {
 /// One parameter point of a fit: its abscissa, error bar, and per-realization counts. The error
 /// bars start the fit and set the pooled variance inflation; the final weights come from the
 /// model (see [`fit_points`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FitPoint {
     /// Abscissa: Γ or λ.
     pub x: f64,
@@ -461,7 +465,8 @@ fn bounded(model: FitModel, bound: Option<f64>) -> impl Fn(&[f64], f64) -> f64 {
 }
 
 /// When a data set cannot constrain a fit: the guard gives a reason instead of a number.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FitGuard {
     /// Points with at least one knotted sample needed (default 5: with three parameters,
     /// fewer leave the fit at the mercy of one point).
@@ -495,7 +500,8 @@ impl Default for FitGuard {
 }
 
 /// A fitted law with its intervals.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Fit {
     /// The law fitted.
     pub model: FitModel,

@@ -6,13 +6,13 @@
 
 use super::{KnotSeries, SampleKnot};
 use crate::knot::KnotName;
-use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 pub use crate::knot::PrimeKnot;
 
 /// Counts of knotted samples by type at one parameter point.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct KnotTypeCounts {
     /// Knotted samples in total (primes + composites + unreadable names).
     pub knotted: usize,
@@ -107,7 +107,8 @@ impl KnotTypeCounts {
 }
 
 /// A prime type's share among knots of its crossing number.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TypeFraction {
     /// Prime name without chirality (`5_2`).
     pub name: String,
@@ -121,7 +122,7 @@ pub struct TypeFraction {
     pub error: f64,
     /// Unknotting number from the lookup given, when known exactly.
     pub unknotting: Option<u32>,
-    #[serde(skip)]
+    #[cfg_attr(feature = "serde", serde(skip))]
     sort_key: PrimeKnot,
 }
 

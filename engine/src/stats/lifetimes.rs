@@ -10,7 +10,6 @@
 //! left-censored and treated the same way.
 
 use super::KnotSeries;
-use serde::{Deserialize, Serialize};
 
 /// Ideal ropelength of the trefoil (Denne et al. 2006, quoted in Favier Fig. 6a): its length in
 /// units of the tube *diameter*. The tube here has diameter 2 r0 (contact acts below 2 r0), so
@@ -19,7 +18,8 @@ use serde::{Deserialize, Serialize};
 pub const TREFOIL_ROPELENGTH: f64 = 16.372;
 
 /// Knot runs of one series.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Lifetimes {
     /// Lifetimes of knots seen to appear and disappear.
     pub complete: Vec<f64>,
@@ -97,7 +97,8 @@ pub fn knot_sizes(series: &[&KnotSeries]) -> Vec<f64> {
 }
 
 /// A probability density on bins.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Pdf {
     /// Bin edges (bins + 1 of them).
     pub edges: Vec<f64>,

@@ -2,7 +2,6 @@
 //! lifetimes and sizes. Independent of the runner: it works on [`KnotSeries`].
 
 use crate::knot::{KnotName, KnotNameError};
-use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
@@ -57,13 +56,15 @@ impl FromStr for SampleKnot {
     }
 }
 
-impl Serialize for SampleKnot {
+#[cfg(feature = "serde")]
+impl serde::Serialize for SampleKnot {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_str(self)
     }
 }
 
-impl<'de> Deserialize<'de> for SampleKnot {
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for SampleKnot {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let s = <std::borrow::Cow<'de, str>>::deserialize(d)?;
         s.parse().map_err(serde::de::Error::custom)
@@ -72,7 +73,8 @@ impl<'de> Deserialize<'de> for SampleKnot {
 
 /// Per-sample knot state of one realization, stored column-wise so that numpy users can load
 /// each column as an array. `kinds[knot[i]]` is the knot at sample i (`kinds[0]` is `0_1`).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct KnotSeries {
     /// Sample times (turnover times).
     pub time: Vec<f64>,

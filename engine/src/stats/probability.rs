@@ -11,10 +11,10 @@
 //! effective sample size n_eff = n / τ.
 
 use super::KnotSeries;
-use serde::{Deserialize, Serialize};
 
 /// Knot probability of one parameter point and its error bars.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ProbabilityEstimate {
     /// Fraction of knotted samples over all realizations.
     pub p: f64,
