@@ -489,6 +489,7 @@ mod tests {
                 analysis: crate::settings::AnalysisSettings {
                     knot: engine::knot::KnotOptions::default(),
                     snapshots: 6,
+                    knots: true,
                 },
                 engine: "v".into(),
                 realization: 0,
