@@ -1,6 +1,6 @@
 # Issue 10, knot-probability part: P at λ = 6, Γ = 1e-3, L7 (P ≈ 1e-2 there) for each accuracy
 # preset (the overdamped model at a larger step: experiments/convergence_overdamped.yaml). `runner converge
-# experiments/convergence_orders.yaml` reads these realizations from the cache and tests each
+# experiments/studies/convergence_orders.yaml` reads these realizations from the cache and tests each
 # point's P for equivalence with `fine` (±20 %, two one-sided tests at 5 %).
 # Arithmetic: with P ≈ 1e-2 and an autocorrelation time of a few samples, an honest error of
 # 5 % of P (what a ±20 % equivalence needs with both points' errors) takes ~10⁵–10⁶ effectively

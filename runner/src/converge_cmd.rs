@@ -27,7 +27,7 @@ use std::time::Instant;
 
 #[derive(Args, Debug, Clone)]
 pub struct ConvergeArgs {
-    /// The study file (YAML, see experiments/convergence_orders.yaml).
+    /// The study file (YAML, see experiments/studies/convergence_orders.yaml).
     pub study: PathBuf,
     /// Where the report goes (`<name>.md` and `<name>/`).
     #[arg(long, default_value = "results/reports")]

@@ -1,10 +1,11 @@
-# Issue 10, trajectory part: `runner converge experiments/convergence_orders.yaml` (a few
+# Issue 10, trajectory part: `runner converge experiments/studies/convergence_orders.yaml` (a few
 # minutes on one core). Every setting integrates the same random straight start (seed 3) in
 # L7 for `horizon` turnover times and is compared with its study's reference at the two free
 # ends. Contact is off in the order studies (their refinements are then not limited by the
 # contact resolution rule, and a contact event would mix a non-smooth force into the orders);
 # the presets study has contact on, at the paper's r0 = 1e-2 and F0 = 1e3.
-# The knot probability part reads the realizations of experiments/convergence.yaml from the
+# Not a manifest (it lives outside experiments/*.yaml for that reason). The knot probability
+# part reads the realizations of experiments/convergence.yaml and convergence_overdamped.yaml from the
 # cache (`runner run experiments/convergence.yaml --profile quick|local|paper` first).
 name: convergence_orders
 title: "Convergence study: trajectory error, observed orders and cost of the numerical settings"
@@ -66,7 +67,7 @@ studies:
     values: [draft, standard, fine]
     reference_scene: {accuracy: fine, points_per_length: 192, dt: 2.5e-4}
 probability:
-  manifests: [convergence.yaml, convergence_overdamped.yaml]
+  manifests: [../convergence.yaml, ../convergence_overdamped.yaml]
   profile: quick
   reference: {accuracy: fine}
   margin: 0.2
