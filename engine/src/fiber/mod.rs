@@ -49,7 +49,9 @@ pub struct Numerics {
     pub fd_order: usize,
     /// BDF/extrapolation order: 1, 2 or 3. Default 2, measured: BDF2 is A-stable and runs L7,
     /// λ = 4, Γ = 1e-3 with contact at dt = 2e-3 for 100 turnover times (length error 1.4e-5);
-    /// BDF3 (order 3 in the convergence tests) is only A(α)-stable: with St > 0 it needs
+    /// BDF3 (order 3 from an exact history, as in the convergence test; from a cold start, one
+    /// BDF1 and one BDF2 step, its global order is 2, with an error 11× below BDF2's:
+    /// `experiments/studies/convergence_orders.yaml`) is only A(α)-stable: with St > 0 it needs
     /// dt ≥ St/6 for the bending oscillations, and above that the explicit contact force
     /// destabilises it (failed at t ≈ 10 in the same run). Use 3 for smooth, contact-free work.
     pub bdf_order: usize,
