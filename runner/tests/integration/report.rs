@@ -681,6 +681,17 @@ fn regression_issue_9_three_lengths_are_refused_and_axes_carry_symbols() {
             .any(|t| t.contains("Favier: λc = 2.1, δ = 2.9, A fitted")),
         "{texts:?}"
     );
+    // The λ − λc panel uses the paper's λc and δ (ours are unconstrained) as it prints them.
+    let svg = std::fs::read_to_string(
+        dir.path()
+            .join("three/probability_lambda_minus_lambda_c.svg"),
+    )
+    .unwrap();
+    assert!(
+        svg.contains("the paper&apos;s λc = 2.1)") && svg.contains("the paper&apos;s δ = 2.9"),
+        "{svg}"
+    );
+    assert!(!svg.contains("2.10") && !svg.contains("2.90"));
 }
 
 /// The verdicts of the paper's statements in `summary.json`: statement prefix → verdicts.

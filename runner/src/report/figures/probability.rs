@@ -139,14 +139,27 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                     engine::stats::Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 0.0)
                         != engine::stats::Verdict::Unconstrained
                 });
-                let (lc, amplitude, delta, whose) = match (ours, &f.paper_params) {
-                    (Some(fit), _) => (fit.params[1], fit.params[0], fit.params[2], "our"),
-                    (None, Some(p)) => {
-                        paper_threshold = true;
-                        (p[1], p[0], p[2], "the paper's")
-                    }
-                    (None, None) => continue,
+                // The paper's values as it prints them (2.1, not 2.10).
+                let printed = |name: &str, v: f64| {
+                    f.paper
+                        .iter()
+                        .flatten()
+                        .find(|q| q.parameter == name)
+                        .map_or_else(|| sig(v), |q| q.printed.to_string())
                 };
+                let (lc, amplitude, delta, whose, lc_text, delta_text) =
+                    match (ours, &f.paper_params) {
+                        (Some(fit), _) => {
+                            let p = &fit.params;
+                            (p[1], p[0], p[2], "our", sig(p[1]), sig(p[2]))
+                        }
+                        (None, Some(p)) => {
+                            paper_threshold = true;
+                            let (lc, d) = (printed("lambda_c", p[1]), printed("delta", p[2]));
+                            (p[1], p[0], p[2], "the paper's", lc, d)
+                        }
+                        (None, None) => continue,
+                    };
                 let pts: Vec<ErrorPoint> = f
                     .members
                     .iter()
@@ -167,10 +180,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                     })
                     .collect();
                 curves_lc.push(Curve {
-                    label: format!("{} ({whose} λc = {})", f.curve, sig(lc)),
+                    label: format!("{} ({whose} λc = {lc_text})", f.curve),
                     points: pts,
                     fit: Some(line),
-                    fit_label: format!("A (λ − λc)^δ, {whose} δ = {}", sig(delta)),
+                    fit_label: format!("A (λ − λc)^δ, {whose} δ = {delta_text}"),
                     ..Curve::default()
                 });
             }
