@@ -15,6 +15,7 @@
 
 use crate::cache::Cache;
 use crate::manifest::{self, LoadOptions};
+#[cfg(feature = "reports")]
 use crate::plots::{line_plot, Line, Scale};
 use crate::scene::SceneConfig;
 use clap::Args;
@@ -370,7 +371,7 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
         study.description.trim(),
         args.study.display()
     );
-    let mut lines = Vec::new();
+    let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for s in &study.studies {
         let rs: Vec<&RunResult> = results.iter().filter(|r| r.study == s.name).collect();
         md.push_str(&format!(
@@ -414,27 +415,10 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
             .filter_map(|r| Some((r.seconds_per_turnover, r.error?)))
             .collect();
         if !points.is_empty() {
-            lines.push(Line {
-                label: s.name.clone(),
-                points,
-            });
+            lines.push((s.name.clone(), points));
         }
     }
-    let svg = out_dir.join("pareto.svg");
-    line_plot(
-        &svg,
-        "Error against cost (every setting of every study)",
-        "wall seconds per turnover time",
-        "end-point error at the horizon",
-        (Scale::Log, Scale::Log),
-        &lines,
-        None,
-    )
-    .map_err(|e| e.to_string())?;
-    md.push_str(&format!(
-        "## Error against cost\n\n![Pareto plot]({}/pareto.svg)\n\nData: `{}/pareto.csv`.\n\n",
-        study.name, study.name
-    ));
+    md.push_str(&pareto(&out_dir, &study.name, lines)?);
     if let Some(p) = &study.probability {
         let cache = Cache::new(&args.cache_dir);
         md.push_str(&probability_section(p, dir, &cache)?);
@@ -444,4 +428,36 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
     let path = args.reports_dir.join(format!("{}.md", study.name));
     std::fs::write(&path, md).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
+}
+
+/// The error-against-cost figure (SVG and its CSV), and the report's paragraph on it.
+#[cfg(feature = "reports")]
+fn pareto(
+    out_dir: &Path,
+    name: &str,
+    lines: Vec<(String, Vec<(f64, f64)>)>,
+) -> Result<String, String> {
+    let lines: Vec<Line> = lines
+        .into_iter()
+        .map(|(label, points)| Line { label, points })
+        .collect();
+    line_plot(
+        &out_dir.join("pareto.svg"),
+        "Error against cost (every setting of every study)",
+        "wall seconds per turnover time",
+        "end-point error at the horizon",
+        (Scale::Log, Scale::Log),
+        &lines,
+        None,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(format!(
+        "## Error against cost\n\n![Pareto plot]({name}/pareto.svg)\n\nData: `{name}/pareto.csv`.\n\n"
+    ))
+}
+
+/// Without the `reports` feature there is no plotting library: the tables stand alone.
+#[cfg(not(feature = "reports"))]
+fn pareto(_: &Path, _: &str, _: Vec<(String, Vec<(f64, f64)>)>) -> Result<String, String> {
+    Ok("## Error against cost\n\n(no figure: this runner was built without the `reports` feature)\n\n".into())
 }

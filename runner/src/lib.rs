@@ -5,7 +5,6 @@ pub mod bench_cmd;
 pub mod cache;
 pub mod canonical;
 pub mod claim;
-#[cfg(feature = "reports")]
 pub mod converge_cmd;
 pub mod execute;
 pub mod export;
