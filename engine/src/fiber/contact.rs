@@ -162,7 +162,7 @@ impl ContactModel {
             // would make the discrete torque vanish exactly, but with σ ≈ 4 r0 it tilts the
             // force off the normal on curved strands: measured, 7 of 8 stress realizations then
             // ended in strand passages.)
-            let normal = d.map(|v| v / dist);
+            let normal = [d[0] / dist, d[1] / dist, d[2] / dist];
             let gap = 1.0 - dist / self.range;
             let weight = 0.5 * (self.quad[i] + self.quad[j]);
             let mag = weight * self.f0 * gap * gap;
@@ -219,7 +219,10 @@ impl ContactModel {
     /// Candidate pairs within range + skin, from a sorted cell list (cells of that size).
     fn rebuild(&mut self, x: &[[f64; 3]], s: &[f64]) {
         let size = self.range + self.skin;
-        let cell = |p: [f64; 3]| p.map(|v| (v / size).floor() as i64);
+        let cell = |p: [f64; 3]| {
+            let c = |v: f64| (v / size).floor() as i64;
+            [c(p[0]), c(p[1]), c(p[2])]
+        };
         self.keys.clear();
         self.keys.extend(
             x.iter()

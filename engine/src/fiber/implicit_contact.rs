@@ -48,7 +48,7 @@ impl ContactCoupling {
                 let l = lo + k;
                 if interior.contains(&l) {
                     let d = receiving_direction(p.normal, tangents[l]);
-                    visit(l, d.map(|v| sign * wk * v));
+                    visit(l, [sign * wk * d[0], sign * wk * d[1], sign * wk * d[2]]);
                 }
             }
         }

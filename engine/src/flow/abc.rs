@@ -70,7 +70,8 @@ impl AbcFlow {
 impl Flow for AbcFlow {
     #[inline]
     fn velocity(&self, x: [f64; 3], _: f64) -> [f64; 3] {
-        let [(sx, cx), (sy, cy), (sz, cz)] = x.map(sin_cos_2pi);
+        let [(sx, cx), (sy, cy), (sz, cz)] =
+            [sin_cos_2pi(x[0]), sin_cos_2pi(x[1]), sin_cos_2pi(x[2])];
         [
             self.a * sz + self.b * cy,
             self.c * sx + self.a * cz,
@@ -80,7 +81,8 @@ impl Flow for AbcFlow {
 
     #[inline]
     fn velocity_and_gradient(&self, x: [f64; 3], _: f64) -> ([f64; 3], [[f64; 3]; 3]) {
-        let [(sx, cx), (sy, cy), (sz, cz)] = x.map(sin_cos_2pi);
+        let [(sx, cx), (sy, cy), (sz, cz)] =
+            [sin_cos_2pi(x[0]), sin_cos_2pi(x[1]), sin_cos_2pi(x[2])];
         let k = TWO_PI;
         (
             [
@@ -98,7 +100,8 @@ impl Flow for AbcFlow {
 
     #[inline]
     fn gradient(&self, x: [f64; 3], _: f64) -> [[f64; 3]; 3] {
-        let [(sx, cx), (sy, cy), (sz, cz)] = x.map(sin_cos_2pi);
+        let [(sx, cx), (sy, cy), (sz, cz)] =
+            [sin_cos_2pi(x[0]), sin_cos_2pi(x[1]), sin_cos_2pi(x[2])];
         let k = TWO_PI;
         [
             [0.0, -k * self.b * sy, k * self.a * cz],
