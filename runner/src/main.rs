@@ -287,7 +287,34 @@ fn cmd_plan(a: &PlanArgs) -> i32 {
         "{}",
         plan_summary(&plan, &Cache::new(&a.common.cache_dir), jobs, a.shard)
     );
+    print!("{}", compact_note(&plan));
     0
+}
+
+/// How much of the plan the default compact results hold (empty when there are none).
+fn compact_note(plan: &Plan) -> String {
+    let path = results::default_path(Path::new("results"), &plan.name, &plan.profile);
+    if !path.is_file() {
+        return String::new();
+    }
+    match ResultsFile::read(&path) {
+        Ok(file) => {
+            let keys: std::collections::HashSet<&str> =
+                file.realizations.iter().map(|r| r.key.as_str()).collect();
+            let held = plan
+                .tasks
+                .iter()
+                .filter(|t| keys.contains(t.key.as_str()))
+                .count();
+            format!(
+                "compact results {}: {held} of {} realizations (reports take them from there; \
+                 `run` computes what the cache lacks)\n",
+                path.display(),
+                plan.tasks.len()
+            )
+        }
+        Err(e) => format!("warning: {e}\n"),
+    }
 }
 
 fn cmd_run(a: &RunArgs) -> i32 {
@@ -545,6 +572,7 @@ fn cmd_status(a: &StatusArgs) -> i32 {
     let cache = Cache::new(&a.common.cache_dir);
     let st = status(&plan, &cache, &a.lease.config(), a.hashes);
     print!("{}", st.render(&plan, &cache));
+    print!("{}", compact_note(&plan));
     0
 }
 

@@ -91,6 +91,22 @@ fn report_from_compact_results_without_the_cache_is_byte_identical() {
         "date missing from the report"
     );
 
+    // `plan` and `status` say how much of the plan the compact results hold.
+    for cmd in ["plan", "status"] {
+        let out = Command::new(BIN)
+            .args([cmd, "--cache-dir"])
+            .arg(ws.path("results/cache"))
+            .arg(&m)
+            .current_dir(ws.path(""))
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            said.contains("compact results results/tiny/base.jsonl: 4 of 4 realizations"),
+            "{cmd}: {said}"
+        );
+    }
+
     // Exporting again gives the same bytes.
     let again = Command::new(BIN)
         .args(["export-results", "--cache-dir"])
