@@ -42,8 +42,8 @@ enum Command {
     Plan(PlanArgs),
     /// Show how much of a manifest is cached, failed or in progress.
     Status(StatusArgs),
-    /// Render a manifest's report from the cache only (nothing is computed), taking what the
-    /// cache lacks from the committed compact results.
+    /// Render a manifest's report from its compact results and the cache (nothing is
+    /// computed).
     Report(ReportArgs),
     /// Write a manifest's compact results (what its report needs, meant to be committed).
     ExportResults(ExportArgs),
@@ -55,6 +55,9 @@ enum Command {
     Knots(knots_cmd::KnotsArgs),
     /// Measure the integrator's wall time per turnover time (one core).
     Bench(bench_cmd::BenchArgs),
+    /// Convergence study: trajectory error, observed orders and cost of numerical settings,
+    /// and the knot probability's equivalence across them.
+    Converge(runner::converge_cmd::ConvergeArgs),
     /// Finite-time Lyapunov exponents of Table I flows, cached for reports (Favier Fig. 4).
     Ftle(runner::ftle_cmd::FtleArgs),
 }
@@ -182,15 +185,16 @@ struct ReportArgs {
 struct ExportArgs {
     #[command(flatten)]
     common: Common,
-    /// Where to write them (default: results/NAME/PROFILE.jsonl).
+    /// Where to write them (default: results/NAME/PROFILE.jsonl; `runner run` writes them there
+    /// too, beside its report).
     #[arg(long)]
     out: Option<PathBuf>,
 }
 
 #[derive(Args, Clone)]
 struct ReportDirs {
-    /// Compact results to read for the realizations that the cache lacks (default:
-    /// results/NAME/PROFILE.jsonl, when it exists).
+    /// Compact results: the report takes every realization they hold from them, the others
+    /// from the cache; `run` writes them (default: results/NAME/PROFILE.jsonl).
     #[arg(long, value_name = "FILE")]
     results: Option<PathBuf>,
     /// Where reports are written.
@@ -244,6 +248,7 @@ fn main() {
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Knots(a) => knots_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Converge(a) => runner::converge_cmd::run(a),
         Command::Ftle(a) => runner::ftle_cmd::run(a),
     };
     std::process::exit(code);
@@ -282,7 +287,34 @@ fn cmd_plan(a: &PlanArgs) -> i32 {
         "{}",
         plan_summary(&plan, &Cache::new(&a.common.cache_dir), jobs, a.shard)
     );
+    print!("{}", compact_note(&plan));
     0
+}
+
+/// How much of the plan the default compact results hold (empty when there are none).
+fn compact_note(plan: &Plan) -> String {
+    let path = results::default_path(Path::new("results"), &plan.name, &plan.profile);
+    if !path.is_file() {
+        return String::new();
+    }
+    match ResultsFile::read(&path) {
+        Ok(file) => {
+            let keys: std::collections::HashSet<&str> =
+                file.realizations.iter().map(|r| r.key.as_str()).collect();
+            let held = plan
+                .tasks
+                .iter()
+                .filter(|t| keys.contains(t.key.as_str()))
+                .count();
+            format!(
+                "compact results {}: {held} of {} realizations (reports take them from there; \
+                 `run` computes what the cache lacks)\n",
+                path.display(),
+                plan.tasks.len()
+            )
+        }
+        Err(e) => format!("warning: {e}\n"),
+    }
 }
 
 fn cmd_run(a: &RunArgs) -> i32 {
@@ -372,7 +404,19 @@ fn cmd_run(a: &RunArgs) -> i32 {
     } else if !a.no_report && !cfg!(feature = "reports") {
         eprintln!("[runner] built without the `reports` feature: no report rendered");
     } else if !a.no_report {
-        code = code.max(render_cmd(&plan, &a.common.manifest, &cache, &a.out));
+        let rendered = render_cmd(&plan, &a.common.manifest, &cache, &a.out);
+        // The compact results beside the report, so that the two on disk always agree (and a
+        // committed report regenerates from the committed results).
+        let exported = if rendered == 0 {
+            export_to(
+                &plan,
+                &cache,
+                &results_path(&plan, a.out.results.as_deref()),
+            )
+        } else {
+            0
+        };
+        code = code.max(rendered).max(exported);
     }
     code
 }
@@ -454,18 +498,30 @@ fn cmd_report(a: &ReportArgs) -> i32 {
     }
 }
 
+/// `--results FILE`, else `results/NAME/PROFILE.jsonl`.
+fn results_path(plan: &Plan, given: Option<&Path>) -> PathBuf {
+    given.map_or_else(
+        || results::default_path(Path::new("results"), &plan.name, &plan.profile),
+        Path::to_path_buf,
+    )
+}
+
 fn cmd_export(a: &ExportArgs) -> i32 {
-    let plan = match load_plan(&a.common) {
-        Ok(p) => p,
-        Err(c) => return c,
-    };
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| results::default_path(Path::new("results"), &plan.name, &plan.profile));
-    // Realizations already exported that the cache no longer holds are kept.
+    match load_plan(&a.common) {
+        Ok(plan) => export_to(
+            &plan,
+            &Cache::new(&a.common.cache_dir),
+            &results_path(&plan, a.out.as_deref()),
+        ),
+        Err(c) => c,
+    }
+}
+
+/// Writes `plan`'s compact results to `out`, keeping the realizations of an existing file that
+/// the cache no longer holds.
+fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
     let previous = if out.is_file() {
-        match ResultsFile::read(&out) {
+        match ResultsFile::read(out) {
             Ok(f) => Some(f),
             Err(e) => {
                 eprintln!("error: {e} (move it away to export from the cache alone)");
@@ -475,8 +531,7 @@ fn cmd_export(a: &ExportArgs) -> i32 {
     } else {
         None
     };
-    let (file, warnings) =
-        compact_results(&plan, &Cache::new(&a.common.cache_dir), previous.as_ref());
+    let (file, warnings) = compact_results(plan, cache, previous.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -486,22 +541,22 @@ fn cmd_export(a: &ExportArgs) -> i32 {
             "error: nothing to export: no realization of `{}` profile `{}` is in {}",
             plan.name,
             plan.profile,
-            a.common.cache_dir.display()
+            cache.dir().display()
         );
         return 1;
     }
-    if let Err(e) = file.write(&out) {
+    if let Err(e) = file.write(out) {
         eprintln!("error: {e}");
         return 1;
     }
-    let size = std::fs::metadata(&out).map_or(0, |m| m.len());
+    let size = std::fs::metadata(out).map_or(0, |m| m.len());
     let partial = if found < plan.tasks.len() {
         " — partial"
     } else {
         ""
     };
     println!(
-        "wrote {}: {found} of {} realizations, {:.2} MB{partial}",
+        "compact results: {}: {found} of {} realizations, {:.2} MB{partial}",
         out.display(),
         plan.tasks.len(),
         size as f64 / 1e6
@@ -517,6 +572,7 @@ fn cmd_status(a: &StatusArgs) -> i32 {
     let cache = Cache::new(&a.common.cache_dir);
     let st = status(&plan, &cache, &a.lease.config(), a.hashes);
     print!("{}", st.render(&plan, &cache));
+    print!("{}", compact_note(&plan));
     0
 }
 

@@ -6,7 +6,8 @@ use crate::knot::{KnotAnalyzer, KnotOptions};
 use std::time::Instant;
 
 /// Cost and accuracy of one measured run.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BenchResult {
     /// Fiber length λ (units of the flow's length scale).
     pub length: f64,

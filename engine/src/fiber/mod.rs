@@ -7,10 +7,10 @@
 //! - [`Checkpoint`]: full integrator state, restore-and-continue is bit-identical.
 
 use crate::flow::FlowSpec;
-use serde::{Deserialize, Serialize};
 
 /// Physical parameters of one scene (dimensionless, as in the paper).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Physics {
     /// Stokes number St (inertia / viscous drag). 0 selects the overdamped model. Paper: 1e-2.
     pub stokes: f64,
@@ -40,7 +40,8 @@ impl Default for Physics {
 }
 
 /// Numerical settings: every field changes the result, so all of them are hashed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Numerics {
     /// Grid points N. Cost O(N) per step; accuracy ~ (λ/N)^fd_order.
     pub points: usize,
@@ -48,7 +49,9 @@ pub struct Numerics {
     pub fd_order: usize,
     /// BDF/extrapolation order: 1, 2 or 3. Default 2, measured: BDF2 is A-stable and runs L7,
     /// λ = 4, Γ = 1e-3 with contact at dt = 2e-3 for 100 turnover times (length error 1.4e-5);
-    /// BDF3 (order 3 in the convergence tests) is only A(α)-stable: with St > 0 it needs
+    /// BDF3 (order 3 from an exact history, as in the convergence test; from a cold start, one
+    /// BDF1 and one BDF2 step, its global order is 2, with an error 11× below BDF2's:
+    /// `experiments/studies/convergence_orders.yaml`) is only A(α)-stable: with St > 0 it needs
     /// dt ≥ St/6 for the bending oscillations, and above that the explicit contact force
     /// destabilises it (failed at t ≈ 10 in the same run). Use 3 for smooth, contact-free work.
     pub bdf_order: usize,
@@ -106,8 +109,9 @@ impl Default for Numerics {
 }
 
 /// Initial conformation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Initial {
     /// Straight, at rest, orientation uniform on the sphere and centre uniform in the unit cell
     /// (drawn from the realization seed with ChaCha).
@@ -125,7 +129,8 @@ pub enum Initial {
 }
 
 /// Everything that defines one realization except its seed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SceneSpec {
     /// The carrier flow.
     pub flow: FlowSpec,
@@ -174,7 +179,8 @@ impl SceneSpec {
 }
 
 /// Health of the current state.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Diagnostics {
     /// |L(t) − λ| / λ with L the polygonal length of the grid points.
     pub length_error: f64,
@@ -191,7 +197,8 @@ pub struct Diagnostics {
 
 /// Why a realization stopped.
 /// Why a realization could not start or stopped.
-#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FiberError {
     /// A setting outside its valid range, refused before any step.
     #[error("invalid setting `{field}`: {message}")]
@@ -229,7 +236,8 @@ pub enum FiberError {
 }
 
 /// One return to an earlier sample with a smaller step (see [`Numerics::recovery_levels`]).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Recovery {
     /// When the step failed.
     pub failed_at: f64,

@@ -8,11 +8,10 @@
 //! README's table): trajectory error against a fine reference over a short horizon, and cost
 //! per turnover time.
 
-use serde::{Deserialize, Serialize};
-
 /// A named accuracy preset.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Accuracy {
     /// Half the cost of `standard` (twice the step, fourth-order differences): exploration and
     /// dynamics-only scenes.

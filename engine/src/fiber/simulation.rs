@@ -48,7 +48,8 @@ use std::time::Instant;
 
 /// Wall time spent per term of a step (seconds, accumulated). Reading the clock costs about
 /// 20 ns, ten times a step: below 1e-3 of a step at N = 256, and it never touches the numbers.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StageTimers {
     /// Finite-difference derivatives X_s … X_ssss and V_s.
     pub derivatives: f64,
@@ -97,7 +98,8 @@ impl StageTimers {
 }
 
 /// Full integrator state: restoring it continues bit-identically.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Checkpoint {
     /// Steps taken at the current dt.
     pub step: u64,
@@ -118,13 +120,13 @@ pub struct Checkpoint {
     /// The step in use: the scene's dt / 2^refinement.
     pub dt: f64,
     /// How many times dt is halved now (recovery after a failed step).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub refinement: u32,
     /// Samples left at this refinement before dt is doubled again.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub refined_samples_left: u32,
     /// Every recovery so far.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub recoveries: Vec<Recovery>,
 }
 
