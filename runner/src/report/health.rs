@@ -20,7 +20,7 @@ pub struct HealthRow {
     pub recoveries: usize,
     /// Recoveries per 1000 turnover times simulated.
     pub recovery_rate: Option<f64>,
-    /// Recoveries by cause, `cause: count`, most frequent first.
+    /// Recoveries by cause, `cause: count`, most frequent first (— when none).
     pub causes: String,
     /// Worst over the accepted trajectories (a rolled-back attempt does not count).
     pub length_error: Option<f64>,
@@ -135,6 +135,9 @@ pub fn rows(
                 .map(|(c, n)| format!("{c}: {n}"))
                 .collect::<Vec<_>>()
                 .join(", ");
+            if row.causes.is_empty() {
+                row.causes = "—".into();
+            }
             row
         })
         .collect()
