@@ -522,6 +522,7 @@ mod tests {
                 .collect();
             let mut c = ContactModel::new(f0, r0, 1.0, &s, &quad);
             let mut f = vec![[0.0; 3]; n];
+            c.update_candidates(&x, &s);
             assert!(c.forces(&x, &mut f));
             // The node at x = 0.25, far from the cut and the ends, is pushed towards −y.
             let i = per_length / 4;
