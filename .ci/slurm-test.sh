@@ -154,11 +154,13 @@ wait_job() { # job id, limit in seconds
     done
 }
 hashes() { "$RUNNER" status m.yaml --cache-dir "$1" --hashes | grep -E '^[0-9a-f]{64} '; }
-# The report rendered from a copy of the cache whose wall-clock fields are zeroed, so that
-# every other byte of it (figures and summary.json included) can be compared.
+# The report rendered from a copy of the cache whose wall-clock fields (wall seconds and the
+# dates at which each realization started and finished) are fixed, so that every other byte of
+# it (figures and summary.json included) can be compared.
 report_of() {
     rm -rf "$1.nowall" && cp -r "$1" "$1.nowall"
-    sed -i -E 's/"wall_seconds":[-+0-9.eE]+/"wall_seconds":0.0/' "$1.nowall"/*.json
+    sed -i -E -e 's/"wall_seconds":[-+0-9.eE]+/"wall_seconds":0.0/' \
+        -e 's/"(started|finished)":"[^"]*"/"\1":"2000-01-01T00:00:00Z"/g' "$1.nowall"/*.json
     "$RUNNER" report m.yaml --cache-dir "$1.nowall" --reports-dir "$2" --templates-dir "$TEMPLATES" >/dev/null
     { cat "$2/slurmci.md"; find "$2/slurmci" -type f | sort | xargs cat; }
 }
