@@ -42,27 +42,33 @@ pub struct ProbabilityEstimate {
 pub const MIN_REALIZATIONS_FOR_SPREAD: usize = 4;
 
 impl ProbabilityEstimate {
-    /// The error bar that accounts for correlation: between realizations when there are at
-    /// least [`MIN_REALIZATIONS_FOR_SPREAD`] of them, otherwise batch means, otherwise the
-    /// binomial error inflated by √τ.
+    /// The error bar that accounts for correlation. With at least
+    /// [`MIN_REALIZATIONS_FOR_SPREAD`] realizations and batch means as well, the larger of the
+    /// two: either alone can come out low (the spread of a few realizations has few degrees of
+    /// freedom; batch means miss correlations longer than a batch). Otherwise batch means, else
+    /// the spread between realizations, else the binomial error inflated by √τ.
     pub fn honest_error(&self) -> f64 {
-        match (self.between_realizations_error, self.batch_means_error) {
-            (Some(e), _) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => e,
-            (_, Some(e)) => e,
-            (Some(e), None) => e,
-            (None, None) => self.binomial_error * self.autocorrelation_time.max(1.0).sqrt(),
+        match self.honest_choice() {
+            Some((e, _)) => e,
+            None => self.binomial_error * self.autocorrelation_time.max(1.0).sqrt(),
         }
     }
 
     /// Which estimate [`Self::honest_error`] used, for reports.
     pub fn honest_error_method(&self) -> &'static str {
+        self.honest_choice().map_or("binomial × √τ", |(_, m)| m)
+    }
+
+    fn honest_choice(&self) -> Option<(f64, &'static str)> {
+        const BETWEEN: &str = "between realizations";
+        const BATCH: &str = "batch means";
         match (self.between_realizations_error, self.batch_means_error) {
-            (Some(_), _) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => {
-                "between realizations"
+            (Some(a), Some(b)) if self.realizations >= MIN_REALIZATIONS_FOR_SPREAD => {
+                Some(if a >= b { (a, BETWEEN) } else { (b, BATCH) })
             }
-            (_, Some(_)) => "batch means",
-            (Some(_), None) => "between realizations",
-            (None, None) => "binomial × √τ",
+            (_, Some(b)) => Some((b, BATCH)),
+            (Some(a), None) => Some((a, BETWEEN)),
+            (None, None) => None,
         }
     }
 

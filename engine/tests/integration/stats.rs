@@ -75,7 +75,20 @@ fn honest_error_exceeds_binomial_on_correlated_series_and_matches_the_true_sprea
     assert!(estimates
         .iter()
         .all(|e| e.honest_error() > 3.0 * e.binomial_error));
-    assert_eq!(estimates[0].honest_error_method(), "between realizations");
+    // With 12 realizations and batch means both available, the larger of the two is used.
+    for e in &estimates {
+        let (a, b) = (
+            e.between_realizations_error.unwrap(),
+            e.batch_means_error.unwrap(),
+        );
+        assert_eq!(e.honest_error(), a.max(b));
+        let expected = if a >= b {
+            "between realizations"
+        } else {
+            "batch means"
+        };
+        assert_eq!(e.honest_error_method(), expected);
+    }
 }
 
 #[test]
