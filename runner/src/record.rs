@@ -59,6 +59,15 @@ impl Outcome {
         }
     }
 
+    /// The returns to an earlier sample with a smaller step, in order (none when completed
+    /// without one).
+    pub fn recoveries(&self) -> &[Recovery] {
+        match self {
+            Outcome::Completed => &[],
+            Outcome::Recovered { recoveries } | Outcome::Failed { recoveries, .. } => recoveries,
+        }
+    }
+
     /// Whether every sample up to the duration was produced.
     pub fn is_complete(&self) -> bool {
         !matches!(self, Outcome::Failed { .. })

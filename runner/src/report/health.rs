@@ -5,7 +5,6 @@
 
 use super::analysis::PointStats;
 use crate::record::Outcome;
-use engine::fiber::Recovery;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -48,13 +47,6 @@ pub fn cause_class(cause: &str) -> &'static str {
         "singular solve"
     } else {
         "other"
-    }
-}
-
-fn recoveries(outcome: &Outcome) -> &[Recovery] {
-    match outcome {
-        Outcome::Completed => &[],
-        Outcome::Recovered { recoveries } | Outcome::Failed { recoveries, .. } => recoveries,
     }
 }
 
@@ -102,7 +94,7 @@ pub fn rows(
                     Outcome::Recovered { .. } => row.recovered += 1,
                     Outcome::Failed { .. } => row.failed += 1,
                 }
-                for rec in recoveries(&r.outcome) {
+                for rec in r.outcome.recoveries() {
                     row.recoveries += 1;
                     *causes.entry(cause_class(&rec.cause)).or_default() += 1;
                 }
