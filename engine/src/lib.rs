@@ -55,4 +55,4 @@ pub mod stats;
 
 /// Version of the engine's numerics. Bump it whenever a change would alter any result for the
 /// same settings: it is part of every cache key.
-pub const NUMERICS_VERSION: &str = "knotflow-numerics-2";
+pub const NUMERICS_VERSION: &str = "knotflow-numerics-3";

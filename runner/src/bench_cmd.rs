@@ -4,7 +4,7 @@
 
 use clap::Args;
 use engine::fiber::bench::{measure, BenchResult};
-use engine::fiber::{Initial, Numerics, Physics, SceneSpec};
+use engine::fiber::{packed_helix, Initial, Numerics, Physics, SceneSpec};
 use engine::flow::FlowSpec;
 use engine::knot::KnotOptions;
 
@@ -37,6 +37,10 @@ pub struct BenchArgs {
     /// Knot-analyse every sample (4 per turnover time), as a manifest run does by default.
     #[arg(long)]
     pub knots: bool,
+    /// Start from a packed helix (radius 0.15, pitch 0.017 < 2 r0: every turn presses on the
+    /// next) instead of a random straight fiber: the cost in dense contact.
+    #[arg(long)]
+    pub packed: bool,
     /// Seed of the random straight initial state.
     #[arg(long, default_value_t = 3)]
     pub seed: u64,
@@ -74,7 +78,11 @@ fn scene(args: &BenchArgs, length: f64, points: usize) -> SceneSpec {
             implicit_contact: dn.implicit_contact && !args.explicit_contact,
             ..dn
         },
-        initial: Initial::RandomStraight,
+        initial: if args.packed {
+            Initial::Curve(packed_helix(length, 0.15, 0.017))
+        } else {
+            Initial::RandomStraight
+        },
     }
 }
 
@@ -192,8 +200,8 @@ fn print_tables(results: &[BenchResult]) {
     for r in results {
         if r.contact {
             println!(
-                "\nλ = {}: contact list rebuilt {} times in {} steps, {} candidate pairs at the end",
-                r.length, r.contact_rebuilds, r.steps, r.contact_candidates
+                "\nλ = {}: contact list rebuilt {} times in {} steps, {} candidate pairs at the end; {:.1} GMRES iterations per implicit-contact solve",
+                r.length, r.contact_rebuilds, r.steps, r.contact_candidates, r.mean_contact_iterations
             );
         }
         if let Some(e) = &r.error {

@@ -86,13 +86,13 @@ pub fn report_input_with(
         let h = &f.header;
         if h.engine_version != engine::NUMERICS_VERSION {
             warnings.push(format!(
-                "the compact results were computed with engine numerics `{}`, this runner's are                  `{}`: none of them belong to this plan (recompute them, or check out the                  commit that computed them)",
+                "the compact results were computed with engine numerics `{}`, this runner's are `{}`: none of them belong to this plan (recompute them, or check out the commit that computed them)",
                 h.engine_version,
                 engine::NUMERICS_VERSION
             ));
         } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
             warnings.push(format!(
-                "the compact results are those of `{}` profile `{}`, not of `{}` profile `{}`;                  only realizations with the same settings are used",
+                "the compact results are those of `{}` profile `{}`, not of `{}` profile `{}`; only realizations with the same settings are used",
                 h.name, h.profile, plan.name, plan.profile
             ));
         }

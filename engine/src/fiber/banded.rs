@@ -188,56 +188,6 @@ impl BandedLu {
     }
 }
 
-impl BandedLu {
-    /// Solves A X = B in place for `cols` right-hand sides stored row-major in `b` (row i at
-    /// `b[i*cols..(i+1)*cols]`). Each column sees exactly the operations of [`BandedLu::solve`]
-    /// in the same order, so the results are bit-identical to solving the columns one by one;
-    /// one pass over the factors serves all of them.
-    pub fn solve_rows(&self, b: &mut [f64], cols: usize) {
-        assert!(self.factored, "solve before factor");
-        let (n, kl) = (self.n, self.kl);
-        assert_eq!(
-            b.len(),
-            n * cols,
-            "right-hand sides do not match the matrix"
-        );
-        if cols == 0 {
-            return;
-        }
-        let s = self.stride();
-        for k in 0..n {
-            let p = self.pivots[k];
-            if p != k {
-                let (head, tail) = b.split_at_mut(p * cols);
-                head[k * cols..(k + 1) * cols].swap_with_slice(&mut tail[..cols]);
-            }
-            let (head, tail) = b.split_at_mut((k + 1) * cols);
-            let bk = &head[k * cols..];
-            for i in k + 1..=self.col_end[k] {
-                let l = self.data[i * s + k + kl - i];
-                let row = &mut tail[(i - k - 1) * cols..(i - k) * cols];
-                for (r, v) in row.iter_mut().zip(bk) {
-                    *r -= l * v;
-                }
-            }
-        }
-        for k in (0..n).rev() {
-            let jmax = self.row_end[k];
-            let u = &self.data[k * s + kl + 1..k * s + kl + 1 + (jmax - k)];
-            let (head, tail) = b.split_at_mut((k + 1) * cols);
-            let acc = &mut head[k * cols..];
-            for (j, uj) in u.iter().enumerate() {
-                let bj = &tail[j * cols..(j + 1) * cols];
-                for (a, v) in acc.iter_mut().zip(bj) {
-                    *a -= uj * v;
-                }
-            }
-            let inv = self.inv_diag[k];
-            acc.iter_mut().for_each(|a| *a *= inv);
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -273,12 +223,7 @@ mod tests {
             })
             .collect();
         lu.factor().unwrap();
-        // Row-major multi-column solve: bit-identical to the per-row-array one.
-        let mut flat: Vec<f64> = b.iter().flat_map(|r| *r).collect();
-        lu.solve_rows(&mut flat, 2);
         lu.solve(&mut b);
-        let again: Vec<f64> = b.iter().flat_map(|r| *r).collect();
-        assert_eq!(flat, again);
         for i in 0..n {
             for c in 0..2 {
                 assert!(

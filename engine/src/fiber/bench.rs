@@ -51,6 +51,8 @@ pub struct BenchResult {
     pub contact_candidates: usize,
     /// Most pairs in range at once (the size of the Woodbury correction).
     pub max_active_pairs: usize,
+    /// Mean GMRES iterations per implicit-contact correction (0 when none was needed).
+    pub mean_contact_iterations: f64,
     /// `None` when the run completed.
     pub error: Option<String>,
 }
@@ -103,6 +105,10 @@ pub fn measure(
         contact_rebuilds: sim.contact_list_stats().0,
         contact_candidates: sim.contact_list_stats().1,
         max_active_pairs: worst.active_contacts,
+        mean_contact_iterations: {
+            let (solves, iterations) = sim.contact_solve_stats();
+            iterations as f64 / solves.max(1) as f64
+        },
         error: outcome.err().map(|e| e.to_string()),
     })
 }

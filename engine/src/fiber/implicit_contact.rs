@@ -9,19 +9,42 @@
 //!
 //! A is the scalar banded operator shared by x, y and z; the contact part has rank m (the
 //! active pairs), so it is added by the Woodbury identity:
-//!   M⁻¹ r = Ā⁻¹ r − Z (diag(1/k) + Bᵀ Z)⁻¹ Bᵀ Ā⁻¹ r,   Z = Ā⁻¹ U,
-//! with one multi-column banded solve (z_q = Ā⁻¹ a_q for all pairs at once) and an m × m dense LU.
+//!   M⁻¹ r = y − Ā⁻¹ U c,   y = Ā⁻¹ r,   (diag(1/k) + Bᵀ Ā⁻¹ U) c = Bᵀ y.
+//! The m × m capacitance system is solved by GMRES, never formed: a product with it costs one
+//! three-column banded solve and O(m) kernel work. Scaled by √k on both sides it reads
+//! (I + √K Bᵀ Ā⁻¹ U √K) ĉ = √K Bᵀ y, identity plus the pairs' compliance coupling, which
+//! converges in a few tens of iterations where the direct solve (multi-column banded solve for
+//! Z = Ā⁻¹ U and a dense LU) cost O(N m + m³) per step: 93 % of a λ = 12 run at m ≈ 300 pairs.
+//! GMRES without restart is exact after m iterations, so it is also the fallback.
 
 use super::banded::BandedLu;
 use super::contact::{ContactModel, ContactPair};
 
+/// GMRES stops when the scaled residual falls below this fraction of the scaled right side:
+/// far below the step's truncation error, and near enough to rounding that the result does not
+/// depend on the iteration path.
+const RELATIVE_TOLERANCE: f64 = 1e-13;
+
 /// Reusable buffers of the Woodbury correction.
 #[derive(Default)]
 pub struct ContactCoupling {
-    /// z_q = Ā⁻¹ a_q for every pair q, row-major (N × 3·pairs).
-    z: Vec<f64>,
     /// Pairs whose correction is applied (copied, so the model can move on).
     pub(crate) pairs: Vec<ContactPair>,
+    /// Spread force rows of every pair: pair q owns `spread[offsets[q]..offsets[q + 1]]`.
+    spread: Vec<(u32, [f64; 3])>,
+    offsets: Vec<usize>,
+    /// √k of every pair.
+    root_k: Vec<f64>,
+    /// A field on the grid (U v, then Ā⁻¹ U v).
+    field: Vec<[f64; 3]>,
+    /// Krylov basis, column-major (m values per vector), and the Hessenberg matrix.
+    basis: Vec<f64>,
+    hessenberg: Vec<f64>,
+    /// GMRES iterations of the last correction.
+    pub(crate) last_iterations: usize,
+    /// Corrections applied and GMRES iterations summed over them (for the benchmark).
+    pub(crate) solves: u64,
+    pub(crate) total_iterations: u64,
 }
 
 /// The spread force direction of pair `p` at grid point `l`: n̂ without its component along the
@@ -31,6 +54,10 @@ fn receiving_direction(n: [f64; 3], t: [f64; 3]) -> [f64; 3] {
     let tt = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
     let tn = (t[0] * n[0] + t[1] * n[1] + t[2] * n[2]) / tt;
     [n[0] - tn * t[0], n[1] - tn * t[1], n[2] - tn * t[2]]
+}
+
+fn along(n: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    n[0] * (a[0] - b[0]) + n[1] * (a[1] - b[1]) + n[2] * (a[2] - b[2])
 }
 
 impl ContactCoupling {
@@ -65,8 +92,7 @@ impl ContactCoupling {
     ) {
         for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
-            let n = p.normal;
-            let sep = (0..3).map(|c| n[c] * (x[i][c] - x[j][c])).sum::<f64>();
+            let sep = along(p.normal, x[i], x[j]);
             Self::spread_force(p, model, tangents, &interior, |l, a| {
                 for c in 0..3 {
                     rhs[l][c] += p.stiffness * sep * a[c];
@@ -75,8 +101,28 @@ impl ContactCoupling {
         }
     }
 
+    /// out ← (I + √K Bᵀ Ā⁻¹ U √K) v.
+    fn apply_capacitance(&mut self, lu: &BandedLu, v: &[f64], out: &mut [f64]) {
+        self.field.iter_mut().for_each(|f| *f = [0.0; 3]);
+        for (q, &vq) in v.iter().enumerate() {
+            let c = vq * self.root_k[q];
+            for &(l, a) in &self.spread[self.offsets[q]..self.offsets[q + 1]] {
+                let f = &mut self.field[l as usize];
+                for k in 0..3 {
+                    f[k] += c * a[k];
+                }
+            }
+        }
+        lu.solve(&mut self.field);
+        for (r, p) in self.pairs.iter().enumerate() {
+            let z = along(p.normal, self.field[p.i as usize], self.field[p.j as usize]);
+            out[r] = v[r] + self.root_k[r] * z;
+        }
+    }
+
     /// Turns y = Ā⁻¹ r' (already solved, in place) into M⁻¹ r'. `lu` is the factored A.
-    /// Returns false when the capacitance matrix is singular.
+    /// Returns false when GMRES does not reach its tolerance within m iterations (the
+    /// capacitance matrix is singular to working precision).
     pub fn correct(
         &mut self,
         lu: &BandedLu,
@@ -85,56 +131,234 @@ impl ContactCoupling {
         interior: std::ops::Range<usize>,
         y: &mut [[f64; 3]],
     ) -> bool {
-        let pairs = &self.pairs;
-        let m = pairs.len();
+        let m = self.pairs.len();
+        self.last_iterations = 0;
         if m == 0 {
             return true;
         }
-        let n = y.len();
-        // Z row-major: row l holds z_q[l] for every pair q (3m values), so that one banded
-        // solve serves all pairs (the per-column arithmetic is that of m separate solves).
-        let cols = 3 * m;
-        self.z.clear();
-        self.z.resize(n * cols, 0.0);
-        for (q, p) in pairs.iter().enumerate() {
-            let z = &mut self.z;
+        self.spread.clear();
+        self.offsets.clear();
+        self.offsets.push(0);
+        for p in &self.pairs {
+            let spread = &mut self.spread;
             Self::spread_force(p, model, tangents, &interior, |l, a| {
-                for c in 0..3 {
-                    z[l * cols + 3 * q + c] += a[c];
-                }
+                spread.push((l as u32, a))
             });
+            self.offsets.push(self.spread.len());
         }
-        lu.solve_rows(&mut self.z, cols);
-        let z = &self.z;
-        let at = |l: usize, q: usize| -> [f64; 3] {
-            let r = l * cols + 3 * q;
-            [z[r], z[r + 1], z[r + 2]]
-        };
-        // Capacitance C = diag(1/k) + Bᵀ Z and the reduced right-hand side Bᵀ y.
-        let along = |nrm: [f64; 3], a: [f64; 3], b: [f64; 3]| {
-            (0..3).map(|k| nrm[k] * (a[k] - b[k])).sum::<f64>()
-        };
-        let mut cap = nalgebra::DMatrix::<f64>::zeros(m, m);
-        let mut w = nalgebra::DVector::<f64>::zeros(m);
-        for (r, p) in pairs.iter().enumerate() {
-            let (i, j) = (p.i as usize, p.j as usize);
-            for q in 0..m {
-                cap[(r, q)] = along(p.normal, at(i, q), at(j, q));
-            }
-            cap[(r, r)] += 1.0 / p.stiffness;
-            w[r] = along(p.normal, y[i], y[j]);
+        self.root_k.clear();
+        self.root_k
+            .extend(self.pairs.iter().map(|p| p.stiffness.sqrt()));
+        self.field.resize(y.len(), [0.0; 3]);
+
+        // GMRES from ĉ = 0 on Ĉ ĉ = g, g = √K Bᵀ y: Arnoldi with modified Gram–Schmidt,
+        // Givens rotations for the least-squares problem.
+        let g: Vec<f64> = self
+            .pairs
+            .iter()
+            .zip(&self.root_k)
+            .map(|(p, rk)| rk * along(p.normal, y[p.i as usize], y[p.j as usize]))
+            .collect();
+        let beta = g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut coef = vec![0.0; m];
+        if beta > 0.0 {
+            let Some(iterations) = self.gmres(lu, &g, beta, &mut coef) else {
+                return false;
+            };
+            self.last_iterations = iterations;
+            self.solves += 1;
+            self.total_iterations += iterations as u64;
         }
-        let Some(coef) = cap.lu().solve(&w) else {
-            return false;
-        };
-        for (l, yl) in y.iter_mut().enumerate() {
-            let zl = &z[l * cols..(l + 1) * cols];
-            for (cq, zq) in coef.iter().zip(zl.chunks_exact(3)) {
+
+        // y ← y − Ā⁻¹ U √K ĉ.
+        self.field.iter_mut().for_each(|f| *f = [0.0; 3]);
+        for (q, &cq) in coef.iter().enumerate() {
+            let c = cq * self.root_k[q];
+            for &(l, a) in &self.spread[self.offsets[q]..self.offsets[q + 1]] {
+                let f = &mut self.field[l as usize];
                 for k in 0..3 {
-                    yl[k] -= cq * zq[k];
+                    f[k] += c * a[k];
                 }
+            }
+        }
+        lu.solve(&mut self.field);
+        for (yl, fl) in y.iter_mut().zip(&self.field) {
+            for k in 0..3 {
+                yl[k] -= fl[k];
             }
         }
         true
+    }
+
+    /// Solves Ĉ x = g (‖g‖ = beta) into `x`; returns the iterations, or None without
+    /// convergence.
+    fn gmres(&mut self, lu: &BandedLu, g: &[f64], beta: f64, x: &mut [f64]) -> Option<usize> {
+        let m = g.len();
+        let cap = m + 1;
+        self.basis.clear();
+        self.basis.extend(g.iter().map(|v| v / beta));
+        self.hessenberg.clear();
+        self.hessenberg.resize(cap * m, 0.0); // column k holds h[0..=k+1][k]
+        let (mut cs, mut sn): (Vec<f64>, Vec<f64>) = (Vec::with_capacity(m), Vec::with_capacity(m));
+        let mut residual = vec![0.0; cap];
+        residual[0] = beta;
+        let mut w = vec![0.0; m];
+        let mut done = 0;
+        for k in 0..m {
+            let v = self.basis[k * m..(k + 1) * m].to_vec();
+            self.apply_capacitance(lu, &v, &mut w);
+            let h = &mut self.hessenberg[k * cap..(k + 1) * cap];
+            for (j, hj) in h.iter_mut().enumerate().take(k + 1) {
+                let vj = &self.basis[j * m..(j + 1) * m];
+                *hj = vj.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
+                for (wi, vi) in w.iter_mut().zip(vj) {
+                    *wi -= *hj * vi;
+                }
+            }
+            let norm = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+            h[k + 1] = norm;
+            for j in 0..k {
+                let (a, b) = (h[j], h[j + 1]);
+                h[j] = cs[j] * a + sn[j] * b;
+                h[j + 1] = -sn[j] * a + cs[j] * b;
+            }
+            let r = h[k].hypot(h[k + 1]);
+            if r == 0.0 || !r.is_finite() {
+                return None;
+            }
+            cs.push(h[k] / r);
+            sn.push(h[k + 1] / r);
+            h[k] = r;
+            h[k + 1] = 0.0;
+            residual[k + 1] = -sn[k] * residual[k];
+            residual[k] *= cs[k];
+            done = k + 1;
+            if residual[k + 1].abs() <= RELATIVE_TOLERANCE * beta || norm == 0.0 {
+                break;
+            }
+            self.basis.extend(w.iter().map(|v| v / norm));
+        }
+        if residual[done].abs() > RELATIVE_TOLERANCE * beta {
+            return None;
+        }
+        // Back substitution for the Krylov coefficients, then x = V c.
+        let mut c = residual[..done].to_vec();
+        for i in (0..done).rev() {
+            for j in i + 1..done {
+                c[i] -= self.hessenberg[j * cap + i] * c[j];
+            }
+            c[i] /= self.hessenberg[i * cap + i];
+        }
+        x.iter_mut().for_each(|v| *v = 0.0);
+        for (j, cj) in c.iter().enumerate() {
+            for (xi, vi) in x.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
+                *xi += cj * vi;
+            }
+        }
+        Some(done)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The GMRES correction solves the full coupled system (A ⊗ I₃ + Σ k a bᵀ) x = r: checked
+    /// by its residual against a dense product, with pairs dense enough that their spread
+    /// forces overlap and stiff enough that the contact part dominates A.
+    #[test]
+    fn correction_solves_the_coupled_system() {
+        let n = 120;
+        let s: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+        let ds = s[1];
+        let quad: Vec<f64> = (0..n)
+            .map(|i| if i == 0 || i == n - 1 { ds / 2.0 } else { ds })
+            .collect();
+        let model = ContactModel::new(1e3, 0.01, 1.0, &s, &quad);
+        // A non-symmetric banded operator like the step's: c0 I + Γ D4-like band + advection.
+        let (kl, ku) = (3, 3);
+        let mut dense = vec![vec![0.0; n]; n];
+        let mut lu = BandedLu::new(n, kl, ku);
+        let mut rng = 1u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((rng >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for i in 0..n {
+            for j in i.saturating_sub(kl)..(i + ku + 1).min(n) {
+                let v = if i == j { 40.0 } else { 3.0 * next() };
+                dense[i][j] = v;
+                lu.add(i, j, v);
+            }
+        }
+        lu.factor().unwrap();
+        let tangents: Vec<[f64; 3]> = (0..n).map(|i| [1.0, 0.1 * (i as f64).sin(), 0.0]).collect();
+        let mut pairs = Vec::new();
+        for q in 0..40 {
+            let (i, j) = (10 + q, 109 - q / 2);
+            let a = 0.3 * q as f64;
+            let nrm = [0.0, a.cos(), a.sin()];
+            pairs.push(ContactPair {
+                i: i as u32,
+                j: j as u32,
+                normal: nrm,
+                stiffness: 50.0 + 400.0 * (next() + 0.5),
+            });
+        }
+        let interior = 2..n - 2;
+        let r: Vec<[f64; 3]> = (0..n).map(|_| [next(), next(), next()]).collect();
+        let mut x = r.clone();
+        lu.solve(&mut x);
+        let mut coupling = ContactCoupling {
+            pairs: pairs.clone(),
+            ..Default::default()
+        };
+        assert!(coupling.correct(&lu, &model, &tangents, interior.clone(), &mut x));
+        assert!(coupling.last_iterations > 1 && coupling.last_iterations <= pairs.len());
+
+        // Residual of the full system, dense.
+        let mut res: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let mut v = [0.0; 3];
+                for (j, aij) in dense[i].iter().enumerate() {
+                    for c in 0..3 {
+                        v[c] += aij * x[j][c];
+                    }
+                }
+                v
+            })
+            .collect();
+        for p in &pairs {
+            let sep = along(p.normal, x[p.i as usize], x[p.j as usize]);
+            ContactCoupling::spread_force(p, &model, &tangents, &interior, |l, a| {
+                for c in 0..3 {
+                    res[l][c] += p.stiffness * sep * a[c];
+                }
+            });
+        }
+        let norm = |f: &[[f64; 3]]| f.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+        for (rl, bl) in res.iter_mut().zip(&r) {
+            for c in 0..3 {
+                rl[c] -= bl[c];
+            }
+        }
+        let rel = norm(&res) / norm(&r);
+        assert!(rel < 1e-11, "relative residual {rel}");
+        // The contact part matters: without it the residual would be large.
+        let mut plain = r.clone();
+        lu.solve(&mut plain);
+        let moved = norm(
+            &plain
+                .iter()
+                .zip(&x)
+                .map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
+                .collect::<Vec<_>>(),
+        );
+        assert!(
+            moved > 1e-2 * norm(&plain),
+            "contact changed x by only {moved}"
+        );
     }
 }

@@ -5,6 +5,22 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use std::f64::consts::PI;
 
+/// A helix along z of radius `radius` and pitch `pitch` with arc length `length`, sampled at
+/// 4000 points: a long fiber packed into a 2r × 2r × (length · pitch / 2π r) box. With a pitch
+/// below 2 r0 every turn presses on the next from the start (the dense-contact benchmark and
+/// the tangled-start tests).
+pub fn packed_helix(length: f64, radius: f64, pitch: f64) -> Vec<[f64; 3]> {
+    let c = pitch / (2.0 * PI);
+    let turns = length / (radius * radius + c * c).sqrt();
+    let n = 4000;
+    (0..n)
+        .map(|k| {
+            let t = turns * k as f64 / (n - 1) as f64;
+            [radius * t.cos(), radius * t.sin(), c * t]
+        })
+        .collect()
+}
+
 /// kλ of free–free beam mode `n` (n ≥ 1): the n-th positive root of cos β cosh β = 1.
 pub fn free_free_wavenumber(n: usize) -> f64 {
     let mut b = (n as f64 + 0.5) * PI;

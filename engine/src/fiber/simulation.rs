@@ -60,7 +60,7 @@ pub struct StageTimers {
     /// Contact pair forces, their spreading and derivative, and the implicit-contact
     /// linearisation on the right-hand side.
     pub contact_forces: f64,
-    /// The implicit-contact Woodbury correction (banded solves per pair, capacitance LU).
+    /// The implicit-contact Woodbury correction (GMRES on the pairs' capacitance system).
     pub contact_implicit: f64,
     /// Tension boundary-value problem: assembly, factorisation, solve.
     pub tension: f64,
@@ -441,6 +441,12 @@ impl Simulation {
     pub fn add_knot_time(&mut self, seconds: f64) {
         self.timers.knots += seconds;
     }
+    /// Implicit-contact corrections solved and their GMRES iterations in all.
+    pub fn contact_solve_stats(&self) -> (u64, u64) {
+        let c = &self.scratch.coupling;
+        (c.solves, c.total_iterations)
+    }
+
     /// Contact neighbour-list statistics: (rebuilds so far, current candidate pairs); zeros
     /// when contact is off.
     pub fn contact_list_stats(&self) -> (u64, usize) {
@@ -544,7 +550,6 @@ impl Simulation {
     ) -> Result<(), FiberError> {
         let mut rollback = self.state.clone();
         loop {
-            let last_step = (until / self.dt).round() as u64;
             if self.state.step == self.state.next_sample as u64 * self.steps_per_sample {
                 if self.state.refinement > 0 {
                     if self.state.refined_samples_left == 0 {
@@ -567,6 +572,8 @@ impl Simulation {
                 }
                 rollback.clone_from(&self.state);
             }
+            // After the sample: returning to the coarse step there changes dt.
+            let last_step = (until / self.dt).round() as u64;
             if self.state.step >= last_step {
                 return Ok(());
             }

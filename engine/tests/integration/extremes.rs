@@ -92,21 +92,6 @@ fn check(name: &str, spec: &SceneSpec, duration: f64, expect: Expect) -> Simulat
     sim
 }
 
-/// A helix of radius `r` and pitch `pitch` along z, of arc length `length`: a long fiber
-/// packed into a box of 2r × 2r × (length · pitch / 2πr).
-fn compressed_helix(length: f64, r: f64, pitch: f64) -> Vec<[f64; 3]> {
-    let c = pitch / (2.0 * std::f64::consts::PI);
-    let speed = (r * r + c * c).sqrt();
-    let turns = length / speed;
-    let n = 4000;
-    (0..n)
-        .map(|k| {
-            let t = turns * k as f64 / (n - 1) as f64;
-            [r * t.cos(), r * t.sin(), c * t]
-        })
-        .collect()
-}
-
 /// Settings the engine refuses before computing, naming the field.
 fn refused(name: &str, spec: &SceneSpec, field: &str) {
     match Simulation::new(spec, 7, 4.0) {
@@ -170,7 +155,7 @@ fn packed(f0: f64, flow: FlowSpec) -> SceneSpec {
     with(6.0, 384, |s| {
         s.physics.contact_force = Some(f0);
         s.flow = flow;
-        s.initial = Initial::Curve(compressed_helix(6.0, 0.15, 0.019));
+        s.initial = Initial::Curve(packed_helix(6.0, 0.15, 0.019));
     })
 }
 
@@ -211,7 +196,7 @@ fn a_helix_too_tight_for_the_grid_stops_at_once_naming_the_curve() {
     // Radius 0.06 at 64 points per unit length: the grid cannot follow the curvature, the
     // length error exceeds 1e-3 in the first step, every recovery level fails too.
     let s = with(6.0, 384, |s| {
-        s.initial = Initial::Curve(compressed_helix(6.0, 0.06, 0.021))
+        s.initial = Initial::Curve(packed_helix(6.0, 0.06, 0.021))
     });
     let mut sim = Simulation::new(&s, 7, 4.0).unwrap();
     let e = sim.run_sampled(1.0, &mut |_| true).unwrap_err();

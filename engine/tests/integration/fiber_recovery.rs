@@ -95,3 +95,34 @@ fn a_failed_step_is_retried_at_half_the_step_and_the_run_completes() {
     assert_eq!(b.positions(), sim.positions());
     assert_eq!(b.recoveries(), sim.recoveries());
 }
+
+#[test]
+fn a_run_ends_exactly_at_its_horizon_when_the_step_is_coarsened_on_the_last_sample() {
+    let (coarse, fine) = (worst_stretch(1e-2), worst_stretch(5e-3));
+    let bound = (coarse * fine).sqrt();
+    let mut s = spec(bound, 3);
+    // Coarsen after every refined sample, so some horizon lands on a coarsening.
+    s.numerics.recovery_samples = 0;
+    let mut coarsened_at_end = 0;
+    for k in 2..=12 {
+        let until = 0.25 * k as f64;
+        let mut sim = Simulation::new(&s, 1, 4.0).unwrap();
+        let mut last = f64::NAN;
+        sim.run_sampled(until, &mut |x| {
+            last = x.time;
+            true
+        })
+        .unwrap();
+        assert!(
+            (sim.time() - until).abs() < 1e-9,
+            "horizon {until}: stopped at {}",
+            sim.time()
+        );
+        assert!((last - until).abs() < 1e-9, "last sample at {last}");
+        let cp = sim.checkpoint();
+        if cp.refinement == 0 && !sim.recoveries().is_empty() {
+            coarsened_at_end += 1;
+        }
+    }
+    assert!(coarsened_at_end > 0, "no horizon exercised the coarsening");
+}
