@@ -587,15 +587,29 @@ pub struct Bar {
     pub label: String,
     pub value: f64,
     pub error: f64,
-    /// Text drawn above the bar (e.g. an unknotting number).
+    /// Samples behind the bar (the CSV's `samples` column; empty when not given).
+    pub samples: Option<usize>,
+    /// Text drawn above the bar, one line per word (e.g. an unknotting number and n).
     pub annotation: Option<String>,
     /// Bars with the same group share a colour (e.g. a crossing number).
     pub group: usize,
+    /// False: listed in the CSV and summed into its `others` row, but not drawn (more bars
+    /// than can be labelled legibly).
+    pub drawn: bool,
 }
 
-/// Vertical bars with error bars and annotations.
+/// Vertical bars with error bars and annotations; only the `drawn` bars appear in the SVG.
+/// The CSV lists every bar in the order given, with a `status` column, and, when some are
+/// left out, a last row `others` that sums their samples.
 pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Result<(), PlotError> {
-    let rows: Vec<Vec<Cell>> = bars
+    let status = |b: &Bar| {
+        if b.drawn {
+            "drawn"
+        } else {
+            "pooled into others"
+        }
+    };
+    let mut rows: Vec<Vec<Cell>> = bars
         .iter()
         .map(|b| {
             vec![
@@ -603,32 +617,63 @@ pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Resul
                 Cell::Num(b.group as f64),
                 Cell::Num(b.value),
                 Cell::Num(b.error),
+                Cell::Num(b.samples.map_or(f64::NAN, |n| n as f64)),
                 text(b.annotation.as_deref().unwrap_or("")),
+                text(status(b)),
             ]
         })
         .collect();
+    let pooled: Vec<&Bar> = bars.iter().filter(|b| !b.drawn).collect();
+    if !pooled.is_empty() {
+        let samples: Option<usize> = pooled.iter().map(|b| b.samples).sum();
+        rows.push(vec![
+            text("others"),
+            Cell::Num(f64::NAN),
+            Cell::Num(f64::NAN),
+            Cell::Num(f64::NAN),
+            Cell::Num(samples.map_or(f64::NAN, |n| n as f64)),
+            text(&format!("{} rows pooled, not drawn", pooled.len())),
+            text("others: sum of the pooled rows"),
+        ]);
+    }
     write_csv(
         path,
-        &["label", "group", y_label, "error", "annotation"],
+        &[
+            "label",
+            "group",
+            y_label,
+            "error",
+            "samples",
+            "annotation",
+            "status",
+        ],
         &rows,
     )?;
-    finish(path, draw_bar_chart(path, title, y_label, bars))
+    let drawn: Vec<Bar> = bars.iter().filter(|b| b.drawn).cloned().collect();
+    finish(path, draw_bar_chart(path, title, y_label, &drawn))
 }
 
 fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> DrawResult {
     let n = bars.len().max(1);
+    let lines = bars
+        .iter()
+        .map(|b| b.annotation.as_deref().map_or(0, |a| a.split(' ').count()))
+        .max()
+        .unwrap_or(0);
+    // Room above the tallest bar for its annotation lines (about 4 % of the axis each).
     let top = bars
         .iter()
         .map(|b| b.value + if b.error.is_finite() { b.error } else { 0.0 })
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max)
         .max(1e-12)
-        * 1.15;
-    let width = (60 + 28 * n as u32).clamp(600, 1600);
+        * (1.1 + 0.05 * lines as f64);
+    // About 52 px a bar: a label such as `10_132` or `n=12345` in 12 px type is ~45 px wide.
+    let width = (100 + 52 * n as u32).clamp(600, 1800);
     let root = SVGBackend::new(path, (width, 520)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
+        .caption(title, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(60)
         .y_label_area_size(70)
@@ -674,23 +719,26 @@ fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Draw
             )))?;
         }
         if let Some(text) = &bar.annotation {
-            let y = value
+            let base = value
                 + if bar.error.is_finite() {
                     bar.error
                 } else {
                     0.0
                 }
-                + top * 0.02;
-            chart.draw_series(std::iter::once(Text::new(
-                text.clone(),
-                (SegmentValue::CenterOf(i), y),
-                ("sans-serif", 12).into_font().color(&BLACK).pos(
-                    plotters::style::text_anchor::Pos::new(
-                        plotters::style::text_anchor::HPos::Center,
-                        plotters::style::text_anchor::VPos::Bottom,
+                + top * 0.01;
+            // One word a line, the last word lowest, so that narrow bars do not overlap.
+            for (k, word) in text.split(' ').rev().enumerate() {
+                chart.draw_series(std::iter::once(Text::new(
+                    word.to_string(),
+                    (SegmentValue::CenterOf(i), base + top * 0.045 * k as f64),
+                    ("sans-serif", 12).into_font().color(&BLACK).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Bottom,
+                        ),
                     ),
-                ),
-            )))?;
+                )))?;
+            }
         }
     }
     root.present()?;

@@ -61,6 +61,8 @@ pub struct ReportData {
     pub crossing_columns: Vec<String>,
     pub crossing_rows: Vec<CellsRow>,
     pub type_rows: Vec<TypeRow>,
+    /// The types that the knot-type figure pools as "others".
+    pub type_cut: TypeCut,
     pub lifetime_rows: Vec<LifetimeRow>,
     pub size_rows: Vec<SizeRow>,
     pub scale_note: String,
@@ -192,6 +194,39 @@ pub struct TypeRow {
     pub count: usize,
     pub fraction: f64,
     pub unknotting: Option<u32>,
+    /// Drawn in the knot-type figure; false: pooled there as "others" (see [`drawn_types`]).
+    pub drawn: bool,
+}
+
+/// What the knot-type figure leaves out: the types pooled as "others".
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct TypeCut {
+    pub drawn: usize,
+    pub pooled: usize,
+    pub pooled_samples: usize,
+}
+
+/// Most bars the knot-type figure labels legibly (about 52 px each: 1350 px for 24).
+pub const MAX_TYPE_BARS: usize = 24;
+/// Types of at most this many crossings are drawn whatever their count: Favier's Fig. 3c
+/// shows every one of them.
+pub const ALWAYS_DRAWN_CROSSINGS: u32 = 6;
+
+/// Which of `within` (kept in its order) the knot-type figure draws: every type of at most
+/// [`ALWAYS_DRAWN_CROSSINGS`] crossings, then the most frequent others (ties: the earlier in
+/// knot order) until [`MAX_TYPE_BARS`] bars.
+pub fn drawn_types(within: &[engine::stats::knot_types::TypeFraction]) -> Vec<bool> {
+    let mut drawn: Vec<bool> = within
+        .iter()
+        .map(|t| t.crossings <= ALWAYS_DRAWN_CROSSINGS)
+        .collect();
+    let mut rest: Vec<usize> = (0..within.len()).filter(|&i| !drawn[i]).collect();
+    rest.sort_by_key(|&i| (std::cmp::Reverse(within[i].count), i));
+    let room = MAX_TYPE_BARS.saturating_sub(drawn.iter().filter(|&&d| d).count());
+    for &i in rest.iter().take(room) {
+        drawn[i] = true;
+    }
+    drawn
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -332,16 +367,24 @@ pub fn build(
         })
         .collect();
 
-    let type_rows = within
+    let drawn = drawn_types(within);
+    let type_rows: Vec<TypeRow> = within
         .iter()
-        .map(|t| TypeRow {
+        .zip(&drawn)
+        .map(|(t, &drawn)| TypeRow {
             name: t.name.clone(),
             crossings: t.crossings,
             count: t.count,
             fraction: t.fraction,
             unknotting: t.unknotting,
+            drawn,
         })
         .collect();
+    let type_cut = TypeCut {
+        drawn: type_rows.iter().filter(|t| t.drawn).count(),
+        pooled: type_rows.iter().filter(|t| !t.drawn).count(),
+        pooled_samples: type_rows.iter().filter(|t| !t.drawn).map(|t| t.count).sum(),
+    };
 
     let lifetime_rows = points
         .iter()
@@ -424,6 +467,7 @@ pub fn build(
         crossing_columns,
         crossing_rows,
         type_rows,
+        type_cut,
         lifetime_rows,
         size_rows,
         scale_note: scale_note(input, points, fits),

@@ -831,3 +831,108 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
         "inconsistent"
     );
 }
+
+/// Issue 9: with some 80 knot types (λ = 10 in the paper's Fig. 3c) the type chart's labels
+/// overlapped. The chart keeps every type of at most 6 crossings and the most frequent others,
+/// 24 bars at most, and says what it pooled; the CSV still holds every type.
+#[test]
+fn regression_issue_9_many_knot_types_are_cut_to_a_legible_chart() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let spec = scene("L7", 1e-3, 10.0, true);
+    let point: Map<String, Value> = [("length".to_string(), json!(10.0))].into_iter().collect();
+    let mut rec = record(&mut rng, point, &spec, 0, 10, 0.0);
+    let mut names: Vec<String> = ["3_1", "4_1", "5_1", "5_2", "6_1", "6_2", "6_3"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    names.extend((1..=7).map(|i| format!("7_{i}")));
+    names.extend((1..=21).map(|i| format!("8_{i}")));
+    names.extend((1..=45).map(|i| format!("9_{i}")));
+    assert_eq!(names.len(), 80);
+    // Types of ≤ 6 crossings are the rarest here (1 sample each): kept by the rule, not by
+    // their counts; the others fall with their index, so 7_1 … 8_10 are the 17 most frequent.
+    let count = |i: usize| if i < 7 { 1 } else { 200 - 2 * i };
+    let mut series = KnotSeries::new();
+    let mut t = 5.0;
+    for (i, name) in names.iter().enumerate() {
+        for _ in 0..count(i) {
+            series.push(t, &name.parse().unwrap(), None);
+            t += 0.25;
+        }
+        series.push(t, &engine::knot::KnotName::Unknot, None);
+        t += 0.25;
+    }
+    rec.series = series;
+    let expected: Vec<&String> = names[..7 + 7 + 10].iter().collect();
+    let pooled_samples: usize = (24..80).map(count).sum();
+
+    let dir = tempfile::tempdir().unwrap();
+    let input = input("many", &["length"], vec![rec], &[]);
+    if let Ok(keep) = std::env::var("KNOTFLOW_KEEP_REPORT") {
+        render(&input, &templates(), Path::new(&keep)).unwrap();
+    }
+    let md = std::fs::read_to_string(render(&input, &templates(), dir.path()).unwrap()).unwrap();
+    let svg = std::fs::read_to_string(dir.path().join("many/knot_types.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    let bar_labels: Vec<&str> = texts
+        .iter()
+        .copied()
+        .filter(|t| names.iter().any(|n| n == t))
+        .collect();
+    assert_eq!(bar_labels, expected, "the bars drawn, in knot order");
+    assert!(
+        texts.iter().any(|t| t.contains(&format!(
+            "24 of 80 types drawn, 56 pooled as others (n = {pooled_samples})"
+        ))),
+        "{texts:?}"
+    );
+    let caption = md
+        .split("### Knot types within their crossing number")
+        .nth(1)
+        .unwrap();
+    assert!(
+        caption.contains(&format!(
+            "Not drawn: the other 56 types, {pooled_samples} samples"
+        )),
+        "{caption}"
+    );
+    assert!(md.contains(&format!(
+        "draws 24 of these 80 types; the other 56 ({pooled_samples} samples) are pooled"
+    )));
+    // The CSV: every type, its status, and the pooled remainder summed in an `others` row.
+    let csv = std::fs::read_to_string(dir.path().join("many/knot_types.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 81, "80 types and the others row");
+    for name in &names {
+        assert!(
+            rows.iter().any(|r| r.starts_with(&format!("\"{name}\","))),
+            "{name} missing from the CSV"
+        );
+    }
+    assert_eq!(
+        rows.iter().filter(|r| r.ends_with(",\"drawn\"")).count(),
+        24
+    );
+    assert_eq!(
+        rows.iter()
+            .filter(|r| r.ends_with(",\"pooled into others\""))
+            .count(),
+        56
+    );
+    let others: Vec<&str> = rows[80].split(',').collect();
+    assert_eq!(others[0], "\"others\"");
+    assert_eq!(others[4], pooled_samples.to_string(), "{}", rows[80]);
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("many/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["type_cut"]["pooled"], 56);
+    assert_eq!(summary["type_cut"]["pooled_samples"], pooled_samples);
+    assert_eq!(summary["type_rows"].as_array().unwrap().len(), 80);
+}

@@ -3,6 +3,8 @@
 use super::{FigureInput, FigureWriter};
 use crate::plots::{self, Bar, Line, Scale};
 use crate::report::analysis;
+use crate::report::data::{self, ALWAYS_DRAWN_CROSSINGS, MAX_TYPE_BARS};
+use crate::report::format::sig;
 use crate::report::ReportError;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
@@ -93,26 +95,44 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     };
     w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 3b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
 
-    // Types within their crossing number, with unknotting numbers (Fig. 4c).
+    // Types within their crossing number, with unknotting numbers (Fig. 3c). Beyond ~24 bars
+    // the labels overlap: the rarest types of more than 6 crossings are pooled (CSV only).
+    let shown = data::drawn_types(within);
     let type_bars: Vec<Bar> = within
         .iter()
-        .map(|t| Bar {
+        .zip(&shown)
+        .map(|(t, &drawn)| Bar {
             label: t.name.clone(),
             value: t.fraction,
             error: t.error,
+            samples: Some(t.count),
             annotation: Some(match t.unknotting {
                 Some(u) => format!("u={u} n={}", t.count),
                 None => format!("n={}", t.count),
             }),
             group: t.crossings as usize,
+            drawn,
         })
         .collect();
+    let left_out: Vec<&Bar> = type_bars.iter().filter(|b| !b.drawn).collect();
+    let pooled_samples: usize = left_out.iter().filter_map(|b| b.samples).sum();
+    let prime_samples: usize = within.iter().map(|t| t.count).sum();
     let drawn = if type_bars.is_empty() {
         Err("no identified prime knot".to_string())
     } else {
+        let title = if left_out.is_empty() {
+            "Knot types within their crossing number".to_string()
+        } else {
+            format!(
+                "Knot types within their crossing number: {} of {} types drawn, {} pooled as others (n = {pooled_samples})",
+                type_bars.len() - left_out.len(),
+                type_bars.len(),
+                left_out.len()
+            )
+        };
         plots::bar_chart(
             &w.path("knot_types"),
-            "Knot types within their crossing number",
+            &title,
             "fraction within crossing number",
             &type_bars,
         )?;
@@ -123,10 +143,19 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     } else {
         "No unknotting-number table was given to the report."
     };
+    let cut_note = if left_out.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " Drawn: every type of at most {ALWAYS_DRAWN_CROSSINGS} crossings that occurred and the most frequent others, {MAX_TYPE_BARS} bars at most (more cannot be labelled legibly). Not drawn: the other {} types, {pooled_samples} samples ({} % of the prime knotted samples), pooled as \"others\"; a fraction within a crossing number cannot be pooled across crossing numbers, so they have no bar. Every type is in the table above and in the CSV (column status; its last row, others, sums the pooled ones).",
+            left_out.len(),
+            sig(100.0 * pooled_samples as f64 / prime_samples.max(1) as f64),
+        )
+    };
     w.add(
         "knot_types",
         "Knot types within their crossing number",
-        format!("Favier Fig. 3c, pooled over all points. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}"),
+        format!("Favier Fig. 3c, pooled over all points. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}{cut_note}"),
         drawn,
     )?;
 
@@ -143,8 +172,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                         label: u.map_or_else(|| "unknown".into(), |u| format!("u = {u}")),
                         value: *fr,
                         error: *er,
+                        samples: None,
                         annotation: None,
                         group: 0,
+                        drawn: true,
                     })
                     .collect();
                 plots::bar_chart(
