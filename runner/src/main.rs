@@ -17,6 +17,7 @@ use runner::shard::{tasks_of, ShardSpec};
 use runner::slurm::{self, SlurmOptions};
 use runner::status::{plan_summary, status};
 use runner::{bench_cmd, knots_cmd, simulate_cmd};
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -125,6 +126,9 @@ impl LeaseArgs {
 struct PlanArgs {
     #[command(flatten)]
     common: Common,
+    /// Compact results whose realizations count as done (default: results/NAME/PROFILE.jsonl).
+    #[arg(long, value_name = "FILE")]
+    results: Option<PathBuf>,
     /// Cores assumed for the wall-time estimate (default: the number of cores).
     #[arg(long, short)]
     jobs: Option<usize>,
@@ -194,7 +198,8 @@ struct ExportArgs {
 #[derive(Args, Clone)]
 struct ReportDirs {
     /// Compact results: the report takes every realization they hold from them, the others
-    /// from the cache; `run` writes them (default: results/NAME/PROFILE.jsonl).
+    /// from the cache; `run` computes none of them again (move the file away to recompute
+    /// them) and writes it (default: results/NAME/PROFILE.jsonl).
     #[arg(long, value_name = "FILE")]
     results: Option<PathBuf>,
     /// Where reports are written.
@@ -283,17 +288,49 @@ fn cmd_plan(a: &PlanArgs) -> i32 {
         Ok(pj) => pj,
         Err(c) => return c,
     };
+    let held = match compact_keys(&plan, a.results.as_deref()) {
+        Ok(h) => h,
+        Err(c) => return c,
+    };
     print!(
         "{}",
-        plan_summary(&plan, &Cache::new(&a.common.cache_dir), jobs, a.shard)
+        plan_summary(
+            &plan,
+            &Cache::new(&a.common.cache_dir),
+            &held,
+            jobs,
+            a.shard
+        )
     );
-    print!("{}", compact_note(&plan));
+    print!("{}", compact_note(&plan, a.results.as_deref()));
     0
 }
 
-/// How much of the plan the default compact results hold (empty when there are none).
-fn compact_note(plan: &Plan) -> String {
-    let path = results::default_path(Path::new("results"), &plan.name, &plan.profile);
+/// The keys of `plan`'s realizations that its compact results hold (`given`, else the default
+/// file; none when the file does not exist yet): `run` and `plan` count them as done, since the
+/// report takes them from there. An unreadable file is an error: computing beside it would
+/// end in a report that cannot be rendered.
+fn compact_keys(plan: &Plan, given: Option<&Path>) -> Result<HashSet<String>, i32> {
+    let path = results_path(plan, given);
+    if !path.is_file() {
+        return Ok(HashSet::new());
+    }
+    let file = ResultsFile::read(&path).map_err(|e| {
+        eprintln!("error: {e} (move it away to compute from the cache alone)");
+        1
+    })?;
+    let keys: HashSet<&str> = file.realizations.iter().map(|r| r.key.as_str()).collect();
+    Ok(plan
+        .tasks
+        .iter()
+        .filter(|t| keys.contains(t.key.as_str()))
+        .map(|t| t.key.clone())
+        .collect())
+}
+
+/// How much of the plan the compact results hold (empty when there are none).
+fn compact_note(plan: &Plan, given: Option<&Path>) -> String {
+    let path = results_path(plan, given);
     if !path.is_file() {
         return String::new();
     }
@@ -308,7 +345,7 @@ fn compact_note(plan: &Plan) -> String {
                 .count();
             format!(
                 "compact results {}: {held} of {} realizations (reports take them from there; \
-                 `run` computes what the cache lacks)\n",
+                 `run` computes only what neither they nor the cache hold)\n",
                 path.display(),
                 plan.tasks.len()
             )
@@ -323,8 +360,12 @@ fn cmd_run(a: &RunArgs) -> i32 {
         Err(c) => return c,
     };
     let cache = Cache::new(&a.common.cache_dir);
+    let held = match compact_keys(&plan, a.out.results.as_deref()) {
+        Ok(h) => h,
+        Err(c) => return c,
+    };
     if a.dry_run {
-        print!("{}", plan_summary(&plan, &cache, jobs, a.shard));
+        print!("{}", plan_summary(&plan, &cache, &held, jobs, a.shard));
         return 0;
     }
     cache.remove_stale_temp_files();
@@ -340,12 +381,21 @@ fn cmd_run(a: &RunArgs) -> i32 {
         Some(s) => tasks_of(&plan, s),
         None => (0..plan.tasks.len()).collect(),
     };
+    // A realization in the compact results is done: the report takes it from there, so a
+    // fresh clone does not recompute committed work.
+    let in_compact = |i: usize| before.records[i].is_none() && held.contains(&plan.tasks[i].key);
     let pending: Vec<usize> = mine
         .iter()
         .copied()
-        .filter(|&i| before.records[i].is_none())
+        .filter(|&i| before.records[i].is_none() && !in_compact(i))
         .collect();
     let cached = mine.len() - pending.len();
+    let compact_only = mine.iter().filter(|&&i| in_compact(i)).count();
+    let of_compact = if compact_only > 0 {
+        format!(" ({compact_only} of them only in the compact results)")
+    } else {
+        String::new()
+    };
     // A checkpoint beside a finished record is left by a runner killed after another one
     // finished the same realization: it will never be used.
     for &i in &mine {
@@ -372,7 +422,7 @@ fn cmd_run(a: &RunArgs) -> i32 {
     let of_shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
     if !a.quiet || a.shard.is_some() {
         eprintln!(
-            "[runner] {}{of_shard}: {} realizations, {cached} cached, {} to run on {jobs} threads",
+            "[runner] {}{of_shard}: {} realizations, {cached} cached{of_compact}, {} to run on {jobs} threads",
             plan.name,
             mine.len(),
             pending.len()
@@ -383,10 +433,9 @@ fn cmd_run(a: &RunArgs) -> i32 {
     opts.wait_for_others = !a.no_wait;
     let summary = run_tasks(&plan, &cache, &pending, &opts);
     eprintln!(
-        "[runner] computed {} ({} failed), cached {}, computed by other runners {}, left to other runners {}, interrupted {}, errors {}",
+        "[runner] computed {} ({} failed), cached {cached}{of_compact}, computed by other runners {}, left to other runners {}, interrupted {}, errors {}",
         summary.computed,
         summary.failed,
-        cached,
         summary.already_cached,
         summary.claimed_elsewhere,
         summary.interrupted,
@@ -572,7 +621,7 @@ fn cmd_status(a: &StatusArgs) -> i32 {
     let cache = Cache::new(&a.common.cache_dir);
     let st = status(&plan, &cache, &a.lease.config(), a.hashes);
     print!("{}", st.render(&plan, &cache));
-    print!("{}", compact_note(&plan));
+    print!("{}", compact_note(&plan, None));
     0
 }
 

@@ -8,7 +8,7 @@ use crate::claim::{host_name, inspect, LeaseConfig, LeaseState};
 use crate::plan::{format_bytes, format_seconds, Plan, PlanPoint};
 use crate::scan::scan;
 use crate::shard::{partition, ShardSpec};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write;
 
 fn coords_label(p: &PlanPoint) -> String {
@@ -20,7 +20,15 @@ fn coords_label(p: &PlanPoint) -> String {
 }
 
 /// `runner plan`: the plan, what is cached and the cost of the rest (of one shard, if given).
-pub fn plan_summary(plan: &Plan, cache: &Cache, jobs: usize, shard: Option<ShardSpec>) -> String {
+/// A realization whose key is in `held` (the compact results' keys) counts as cached: `run`
+/// does not compute it again.
+pub fn plan_summary(
+    plan: &Plan,
+    cache: &Cache,
+    held: &HashSet<String>,
+    jobs: usize,
+    shard: Option<ShardSpec>,
+) -> String {
     let scan = scan(plan, cache, |_, _| ());
     let in_shard: Vec<bool> = match shard {
         Some(s) => partition(plan, s.count)
@@ -42,13 +50,15 @@ pub fn plan_summary(plan: &Plan, cache: &Cache, jobs: usize, shard: Option<Shard
         plan.run.duration, plan.run.transient, plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
     );
     let mut pending_seconds = 0.0;
-    let (mut planned, mut cached) = (0, 0);
+    let (mut planned, mut cached, mut compact) = (0, 0, 0);
     for (pi, p) in plan.points.iter().enumerate() {
         let (mut total, mut here) = (0, 0);
         for (i, t) in plan.tasks.iter().enumerate() {
             if t.point == pi && in_shard[i] {
                 total += 1;
-                here += usize::from(scan.records[i].is_some());
+                let only_compact = scan.records[i].is_none() && held.contains(&t.key);
+                here += usize::from(scan.records[i].is_some() || only_compact);
+                compact += usize::from(only_compact);
             }
         }
         if total == 0 {
@@ -66,9 +76,14 @@ pub fn plan_summary(plan: &Plan, cache: &Cache, jobs: usize, shard: Option<Shard
         );
     }
     let of_shard = shard.map_or(String::new(), |s| format!(" in shard {s}"));
+    let in_compact = if compact > 0 {
+        format!(" ({compact} of them only in the compact results)")
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         out,
-        "total: {planned} realizations{of_shard}, {cached} cached, {} to run; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}",
+        "total: {planned} realizations{of_shard}, {cached} cached{in_compact}, {} to run; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}",
         planned - cached,
         format_seconds(pending_seconds),
         format_seconds(pending_seconds / jobs as f64),

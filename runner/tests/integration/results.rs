@@ -300,3 +300,75 @@ fn damaged_results_files_are_refused_with_the_line_named() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("bad.jsonl, line 3:"));
 }
+
+/// Issue 9: `runner run` recomputed every realization that only the committed compact results
+/// held (a fresh clone has no cache). They count as done, for `run` and for `plan`; moving the
+/// file away computes them again.
+#[test]
+fn regression_issue_9_run_does_not_recompute_what_the_compact_results_hold() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &manifest("Committed", "[1e-3, 1e-2]", 3.0));
+    let first = ws.run(&m, "results/cache", &["--jobs", "2"]);
+    assert_eq!(super::run_cache::computed(&first), 4);
+    let report = tree(&ws.path("reports"));
+    assert!(ws.path("results/tiny/base.jsonl").is_file());
+
+    // A fresh clone: the committed compact results and no cache.
+    std::fs::remove_dir_all(ws.path("results/cache")).unwrap();
+    let plan = Command::new(BIN)
+        .args(["plan", "--cache-dir", "results/cache"])
+        .arg(&m)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&plan.stdout);
+    assert!(
+        said.contains("4 realizations, 4 cached (4 of them only in the compact results), 0 to run"),
+        "{said}"
+    );
+    assert!(said.contains("2/2 cached"), "{said}");
+    let again = ws.run(&m, "results/cache", &["--jobs", "2"]);
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(super::run_cache::computed(&again), 0, "{err}");
+    assert!(
+        err.contains("cached 4 (4 of them only in the compact results)"),
+        "{err}"
+    );
+    assert_eq!(
+        super::run_cache::count_ending(&ws.path("results/cache"), ".json"),
+        0,
+        "nothing was written to the cache"
+    );
+    let rerendered = tree(&ws.path("reports"));
+    assert_eq!(
+        rerendered.keys().collect::<Vec<_>>(),
+        report.keys().collect::<Vec<_>>()
+    );
+    for (name, bytes) in &report {
+        assert!(rerendered[name] == *bytes, "{name} differs");
+    }
+
+    // Moving the file away forces a fresh run.
+    std::fs::rename(ws.path("results/tiny/base.jsonl"), ws.path("moved.jsonl")).unwrap();
+    let fresh = ws.run(&m, "results/cache", &["--jobs", "2"]);
+    assert_eq!(super::run_cache::computed(&fresh), 4);
+
+    // A damaged file is refused before anything is computed, with the fix named.
+    std::fs::remove_dir_all(ws.path("results/cache")).unwrap();
+    std::fs::write(ws.path("results/tiny/base.jsonl"), "not json\n").unwrap();
+    let out = ws
+        .command(&m, "results/cache", &["--jobs", "2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("base.jsonl") && err.contains("move it away"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(
+        super::run_cache::count_ending(&ws.path("results/cache"), ".json"),
+        0
+    );
+}
