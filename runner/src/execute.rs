@@ -431,11 +431,14 @@ fn compute(
                         acc.last_knot = (knot.clone(), ps, pe);
                         if rep.is_knotted()
                             && acc.snapshots.len() < max_snapshots
-                            && !acc.snapshots.iter().any(|sn| sn.knot == knot)
+                            && !acc
+                                .snapshots
+                                .iter()
+                                .any(|sn| sn.knot.as_ref() == Some(&knot))
                         {
                             acc.snapshots.push(Snapshot {
                                 time: s.time,
-                                knot,
+                                knot: Some(knot),
                                 start: ps,
                                 end: pe,
                                 positions: s.positions.to_vec(),
@@ -528,7 +531,8 @@ fn finish(
         let (knot, start, end) = acc.last_knot.clone();
         acc.snapshots.push(Snapshot {
             time: acc.last_time,
-            knot,
+            // Not analysed: no knot type (the accumulator's initial unknot is no finding).
+            knot: plan.analysis.knots.then_some(knot),
             start,
             end,
             positions: std::mem::take(&mut acc.last_positions),

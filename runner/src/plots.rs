@@ -847,6 +847,9 @@ pub struct ConformationPanel {
     pub title: String,
     pub points: Vec<[f64; 3]>,
     pub knotted: Option<(usize, usize)>,
+    /// False when the knots were not analysed: the CSV's `knotted` column is left empty
+    /// rather than claiming 0.
+    pub analysed: bool,
 }
 
 /// Conformations side by side, each centred on its centre of mass and projected on x–y; the
@@ -868,7 +871,11 @@ pub fn conformations(
                     Cell::Num(x[0]),
                     Cell::Num(x[1]),
                     Cell::Num(x[2]),
-                    Cell::Num(f64::from(u8::from(knotted))),
+                    Cell::Num(if p.analysed {
+                        f64::from(u8::from(knotted))
+                    } else {
+                        f64::NAN
+                    }),
                 ]
             })
         })
@@ -879,7 +886,8 @@ pub fn conformations(
 
 fn draw_conformations(path: &Path, title: &str, panels: &[ConformationPanel]) -> DrawResult {
     let k = panels.len().max(1);
-    let root = SVGBackend::new(path, (380 * k as u32, 440)).into_drawing_area();
+    // At least 640 px, so that a single panel still shows the whole figure title.
+    let root = SVGBackend::new(path, ((380 * k as u32).max(640), 440)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 16))?;
     let areas = root.split_evenly((1, k));

@@ -13,8 +13,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     pub time: f64,
-    /// Stored as the knot's name (`?` when the analysis failed).
-    pub knot: SampleKnot,
+    /// Stored as the knot's name (`?` when the analysis failed); `null` when the samples were
+    /// not knot-analysed (`analysis: {knots: false}`).
+    #[serde(default)]
+    pub knot: Option<SampleKnot>,
     pub start: i64,
     pub end: i64,
     pub positions: Vec<[f64; 3]>,

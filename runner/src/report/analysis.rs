@@ -92,7 +92,7 @@ pub fn example_realization(records: &[RealizationRecord]) -> Option<usize> {
 /// hold only what it keeps; it is idempotent, so both routes draw the same figures.
 pub fn retain_snapshots(records: &mut [RealizationRecord]) {
     let example = example_realization(records);
-    let mut seen: Vec<engine::stats::SampleKnot> = example
+    let mut seen: Vec<Option<engine::stats::SampleKnot>> = example
         .map(|i| {
             records[i]
                 .snapshots
@@ -113,6 +113,19 @@ pub fn retain_snapshots(records: &mut [RealizationRecord]) {
             new
         });
     }
+}
+
+/// A snapshot's knot as the report names it: `None` when its realization's samples were not
+/// knot-analysed (`analysis: {knots: false}`), whatever the record stores (records written
+/// before the knot could be left out stored the unknot there).
+pub fn snapshot_knot<'a>(
+    record: &RealizationRecord,
+    snapshot: &'a crate::record::Snapshot,
+) -> Option<&'a engine::stats::SampleKnot> {
+    snapshot
+        .knot
+        .as_ref()
+        .filter(|_| record.settings.analysis.knots)
 }
 
 /// Table I label of a flow (coefficients compared after normalisation), else a description.

@@ -40,6 +40,8 @@ pub struct ReportData {
     pub found: usize,
     pub missing: usize,
     pub failed: usize,
+    /// Realizations whose samples were not knot-analysed (`analysis: {knots: false}`).
+    pub knots_off: usize,
     pub total_samples: usize,
     /// Turnover times of samples over all realizations.
     pub simulated_time: f64,
@@ -433,6 +435,11 @@ pub fn build(
         found: input.records.len(),
         missing: input.planned.saturating_sub(input.records.len()),
         failed: failures.len(),
+        knots_off: input
+            .records
+            .iter()
+            .filter(|r| !r.settings.analysis.knots)
+            .count(),
         total_samples,
         simulated_time: simulated,
         cpu_hours: cpu / 3600.0,

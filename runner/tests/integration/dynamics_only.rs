@@ -49,6 +49,39 @@ fn knots_off_runs_the_dynamics_and_writes_no_series() {
         }
     }
     assert_eq!(records, 2, "two records expected in {files:?}");
+    // Issue 9: the final conformation was labelled the unknot 0_1 although no knot was
+    // analysed. The record stores no knot, and the report says the knots were not analysed.
+    let record = files
+        .iter()
+        .find(|f| f.starts_with(w.path("cache")) && f.extension().is_some_and(|e| e == "json"))
+        .unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(record).unwrap()).unwrap();
+    let last = v["snapshots"].as_array().unwrap().last().unwrap().clone();
+    assert!(last["knot"].is_null(), "{last}");
+    let md = std::fs::read_to_string(w.path("reports/dyn.md")).unwrap();
+    assert!(
+        md.contains("| Knot analysis | **off** for 2 realization(s)"),
+        "{md}"
+    );
+    for f in ["conformations.svg", "conformations.csv", "summary.json"] {
+        let text = std::fs::read_to_string(w.path("reports/dyn").join(f)).unwrap();
+        assert!(!text.contains("0_1"), "{f} claims the unknot");
+    }
+    assert!(!md.contains("0_1"), "the report claims the unknot: {md}");
+    let svg = std::fs::read_to_string(w.path("reports/dyn/conformations.svg")).unwrap();
+    assert!(svg.contains("knots not analysed at t = 2"), "{svg}");
+    let caption = md.split("### Fiber conformations").nth(1).unwrap();
+    assert!(
+        caption.contains("Knots were not analysed") && !caption.contains("Blue: unknotted part"),
+        "{caption}"
+    );
+    let csv = std::fs::read_to_string(w.path("reports/dyn/conformations.csv")).unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(
+        row.ends_with(','),
+        "no knotted flag without analysis: {row}"
+    );
     // The same scene with analysis on is another key: both records are computed anew.
     let text = std::fs::read_to_string(&m).unwrap();
     let on = w.write(

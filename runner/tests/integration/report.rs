@@ -137,14 +137,14 @@ fn record(
         snapshots: vec![
             Snapshot {
                 time: 7.0,
-                knot: "3_1".parse().unwrap(),
+                knot: Some("3_1".parse().unwrap()),
                 start: 10,
                 end: 60,
                 positions: helix.clone(),
             },
             Snapshot {
                 time: 8.0,
-                knot: "0_1".parse().unwrap(),
+                knot: Some("0_1".parse().unwrap()),
                 start: -1,
                 end: -1,
                 positions: helix,

@@ -2,7 +2,7 @@
 
 use super::{FigureInput, FigureWriter};
 use crate::plots::{self, ConformationPanel, KnottedSpan, Line, Scale};
-use crate::record::RealizationRecord;
+use crate::record::{RealizationRecord, Snapshot};
 use crate::report::analysis;
 use crate::report::render::{opt, sig};
 use crate::report::ReportError;
@@ -161,18 +161,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
 
     let panels: Vec<ConformationPanel> = snaps
         .iter()
-        .map(|(r, s)| ConformationPanel {
-            title: format!(
-                "{} at t = {} ({}, #{})",
-                s.knot,
-                sig(s.time),
-                point_label(r),
-                r.realization
-            ),
-            points: s.positions.clone(),
-            knotted: (s.start >= 0 && s.end >= s.start)
-                .then_some((s.start as usize, s.end as usize)),
-        })
+        .map(|(r, s)| panel(r, s, &point_label(r)))
         .collect();
     let drawn = if panels.is_empty() {
         Err("no snapshot in the records".to_string())
@@ -184,17 +173,43 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         )?;
         Ok(())
     };
+    let colours = if !panels.is_empty() && panels.iter().all(|p| !p.analysed) {
+        format!(" {NOT_ANALYSED}: the fiber is drawn in blue throughout, with no knot type and no knotted portion.")
+    } else {
+        " Blue: unknotted part; red: the knotted portion.".to_string()
+    };
     w.add(
         "conformations",
         "Fiber conformations",
-        "Favier Figs. 1a, 3a: each conformation centred on its centre of mass (coordinates are \
-         unwrapped, the flow being 2π-periodic) and projected on the x–y plane; the depth z sets the \
-         shade and the line width (darker and thicker: larger z, towards the viewer). Blue: unknotted \
-         part; red: the knotted portion."
-            .into(),
+        format!(
+            "Favier Figs. 1a, 3a: each conformation centred on its centre of mass (coordinates are \
+             unwrapped, the flow being 2π-periodic) and projected on the x–y plane; the depth z sets the \
+             shade and the line width (darker and thicker: larger z, towards the viewer).{colours}"
+        ),
         drawn,
     )?;
     Ok(())
+}
+
+/// How a conformation of a run without knot analysis is described.
+pub(super) const NOT_ANALYSED: &str = "Knots were not analysed (`analysis: {knots: false}`)";
+
+/// A conformation panel titled with its knot (or that knots were not analysed), time, point
+/// and realization.
+pub(super) fn panel(r: &RealizationRecord, s: &Snapshot, point: &str) -> ConformationPanel {
+    let knot = analysis::snapshot_knot(r, s);
+    let name = knot.map_or_else(|| "knots not analysed".to_string(), |k| k.to_string());
+    ConformationPanel {
+        title: format!(
+            "{name} at t = {} ({point}, #{})",
+            sig(s.time),
+            r.realization
+        ),
+        points: s.positions.clone(),
+        knotted: (knot.is_some() && s.start >= 0 && s.end >= s.start)
+            .then_some((s.start as usize, s.end as usize)),
+        analysed: knot.is_some(),
+    }
 }
 
 /// Knotted spans for the kymograph, merged into at most ~2000 time bins so that long runs do
