@@ -4,10 +4,12 @@
 # diameter is 2 r0 here (contact acts below 2 r0), so the bound is 16.372 × 2 r0 (the paper's
 # caption writes 16.372 r0).
 name: fig6
-title: "Knot sizes for several fiber lengths (Γ = 1e-3)"
+title: "Knot sizes for several fiber lengths, and a tight-knot transition (Γ = 1e-3)"
 description: >
   Favier, the figure on tight knots: knots are located on the open chain (analysis.locate)
-  and their sizes collected over all knotted conformations.
+  and their sizes collected over all knotted conformations (6a); each realization keeps three
+  frames 10 turnover times apart that end at its smallest framed knot, and the report draws
+  the tightest of them at λ = 6 (6b).
 default_profile: local
 scene:
   flow: L7
@@ -27,6 +29,11 @@ analysis:
   closure: minimally_interfering
   locate: true
   snapshots: 8
+  # Fig. 6b: a frame every 10 turnover times; each record keeps the three successive frames
+  # that end at its smallest located knot.
+  transition_interval: 10
+report:
+  panels: [tight_transition]
 sweep:
   length: [4, 6, 8]
 profiles:

@@ -24,6 +24,8 @@ analysis:
   closure: minimally_interfering
   locate: true
   snapshots: 12
+report:
+  panels: [composite_knots]
 profiles:
   paper:
     run:

@@ -60,6 +60,9 @@ pub struct CheckpointFile {
     /// When the first attempt began (UTC), carried into the record's provenance.
     #[serde(default)]
     pub started: Option<String>,
+    /// The tight-knot transition kept so far (`analysis.transition_interval`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition: Option<crate::transition::TransitionCapture>,
 }
 
 #[derive(Clone, Debug)]
@@ -325,6 +328,7 @@ mod tests {
             },
             series,
             snapshots: vec![],
+            transition: vec![],
         }
     }
 

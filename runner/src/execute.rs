@@ -12,6 +12,7 @@ use crate::claim::{Claim, Claims, LeaseConfig};
 use crate::plan::{Plan, Task};
 use crate::progress::Progress;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
+use crate::transition::TransitionCapture;
 use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
 use engine::knot::KnotAnalyzer;
 use engine::knot::KnotName;
@@ -223,6 +224,8 @@ struct Accumulator {
     last_knot: (SampleKnot, i64, i64),
     /// When the first attempt began (UTC).
     started: String,
+    /// Frames of a tight-knot transition, when the analysis asks for them.
+    transition: Option<TransitionCapture>,
 }
 
 /// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
@@ -333,6 +336,10 @@ fn compute(
         last_time: 0.0,
         last_knot: (SampleKnot::Knot(KnotName::Unknot), -1, -1),
         started: crate::provenance::utc_now(),
+        transition: plan
+            .analysis
+            .transition_interval
+            .map(TransitionCapture::new),
     };
     let mut wall_before = 0.0;
     let mut acc = fresh();
@@ -359,6 +366,11 @@ fn compute(
             last_knot: (knot, s, e),
             // A checkpoint written before starts were recorded: this attempt's start.
             started: cp.started.unwrap_or_else(crate::provenance::utc_now),
+            transition: cp.transition.or_else(|| {
+                plan.analysis
+                    .transition_interval
+                    .map(TransitionCapture::new)
+            }),
         };
         progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
         Some(sim)
@@ -428,6 +440,9 @@ fn compute(
                         acc.series.push(s.time, &rep.knot, portion);
                         let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
                         let knot = SampleKnot::Knot(rep.knot.clone());
+                        if let Some(c) = acc.transition.as_mut() {
+                            c.offer(s.time, s.positions, &knot, portion, eps);
+                        }
                         acc.last_knot = (knot.clone(), ps, pe);
                         if rep.is_knotted()
                             && acc.snapshots.len() < max_snapshots
@@ -447,6 +462,9 @@ fn compute(
                     }
                     Err(_) => {
                         acc.series.push_failed(s.time);
+                        if let Some(c) = acc.transition.as_mut() {
+                            c.offer(s.time, s.positions, &SampleKnot::AnalysisFailed, None, eps);
+                        }
                         acc.last_knot = (SampleKnot::AnalysisFailed, -1, -1);
                     }
                 }
@@ -499,6 +517,7 @@ fn compute(
                 last_time: acc.last_time,
                 wall_seconds: wall_before + started.elapsed().as_secs_f64(),
                 started: Some(acc.started.clone()),
+                transition: acc.transition.clone(),
             };
             if let Err(e) = cache.write_checkpoint(&cp) {
                 return TaskEnd::Error(e);
@@ -539,8 +558,17 @@ fn finish(
         });
     }
     // A record must stay readable JSON: drop any conformation with a non-finite coordinate.
-    acc.snapshots
-        .retain(|s| s.time.is_finite() && s.positions.iter().flatten().all(|x| x.is_finite()));
+    let finite =
+        |s: &Snapshot| s.time.is_finite() && s.positions.iter().flatten().all(|x| x.is_finite());
+    acc.snapshots.retain(finite);
+    let mut transition = acc
+        .transition
+        .take()
+        .map_or_else(Vec::new, TransitionCapture::into_frames);
+    // All three frames or none: a transition with a hole is not one.
+    if !transition.iter().all(finite) {
+        transition.clear();
+    }
     let steps = steps.unwrap_or(0);
     acc.worst.steps = steps;
     let rec = RealizationRecord {
@@ -557,6 +585,7 @@ fn finish(
         diagnostics: storable(acc.worst),
         series: acc.series,
         snapshots: acc.snapshots,
+        transition,
     };
     match cache.write_record(&rec) {
         Ok(_) => {

@@ -26,3 +26,4 @@ pub mod shard;
 pub mod simulate_cmd;
 pub mod slurm;
 pub mod status;
+pub mod transition;

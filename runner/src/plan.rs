@@ -196,6 +196,7 @@ mod tests {
             knot: KnotOptions::default(),
             snapshots: 6,
             knots: true,
+            transition_interval: None,
         };
         let point = PointIdentity::new(&spec, &run, &analysis).unwrap();
         for index in [0, 7, 511] {

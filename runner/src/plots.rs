@@ -886,11 +886,15 @@ pub fn conformations(
 
 fn draw_conformations(path: &Path, title: &str, panels: &[ConformationPanel]) -> DrawResult {
     let k = panels.len().max(1);
-    // At least 640 px, so that a single panel still shows the whole figure title.
-    let root = SVGBackend::new(path, ((380 * k as u32).max(640), 440)).into_drawing_area();
+    // At least 640 px, so that a single panel still shows the whole figure title; the panels
+    // keep their 380 px, centred, so that x and y keep the same scale.
+    let panels_width = 380 * k as u32;
+    let width = panels_width.max(640);
+    let root = SVGBackend::new(path, (width, 440)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 16))?;
-    let areas = root.split_evenly((1, k));
+    let side = (width - panels_width) / 2;
+    let areas = root.margin(0, 0, side, side).split_evenly((1, k));
     for (panel, area) in panels.iter().zip(areas.iter()) {
         let n = panel.points.len().max(1) as f64;
         let centre: [f64; 3] =

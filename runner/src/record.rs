@@ -100,4 +100,8 @@ pub struct RealizationRecord {
     pub series: KnotSeries,
     /// A few conformations for figures.
     pub snapshots: Vec<Snapshot>,
+    /// The three frames of a tight-knot transition (`analysis.transition_interval`; Favier
+    /// Fig. 6b), in time order; absent when not asked for or no located knot was framed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub transition: Vec<Snapshot>,
 }

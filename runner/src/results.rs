@@ -119,6 +119,9 @@ pub struct CompactRealization {
     pub diagnostics: Diagnostics,
     pub series: CompactSeries,
     pub snapshots: Vec<Snapshot>,
+    /// The record's tight-knot transition frames (kept for one realization only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub transition: Vec<Snapshot>,
 }
 
 impl CompactSeries {
@@ -239,6 +242,7 @@ impl CompactRealization {
             diagnostics: r.diagnostics.clone(),
             series: CompactSeries::encode(&r.series, r.settings.run.samples_per_time),
             snapshots: r.snapshots.clone(),
+            transition: r.transition.clone(),
         }
     }
 
@@ -269,6 +273,7 @@ impl CompactRealization {
             diagnostics: self.diagnostics.clone(),
             series: self.series.decode()?,
             snapshots: self.snapshots.clone(),
+            transition: self.transition.clone(),
         })
     }
 }

@@ -45,6 +45,13 @@ pub struct AnalysisSettings {
     /// when true, so that the keys of every analysed run stay what they were.
     #[serde(default = "analysed", skip_serializing_if = "is_analysed")]
     pub knots: bool,
+    /// Turnover times between the three conformations kept of a tight-knot transition (Favier
+    /// Fig. 6b): every so often a frame is taken, and the record keeps the three successive
+    /// frames that end at the smallest located knot seen at a frame. Absent (the default):
+    /// none kept, and left out of the hashed text so that other keys stay what they were.
+    /// Costs three conformations of memory and of record size.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition_interval: Option<f64>,
 }
 
 fn analysed() -> bool {
@@ -62,6 +69,7 @@ impl Default for AnalysisSettings {
             knot: KnotOptions::default(),
             snapshots: 6,
             knots: true,
+            transition_interval: None,
         }
     }
 }
@@ -77,6 +85,20 @@ pub struct ReportSettings {
     /// abscissa (rigidity, length) is swept.
     #[serde(default)]
     pub fits: Vec<String>,
+    /// Figures drawn only when asked for, e.g. `[tight_transition, composite_knots]`.
+    #[serde(default)]
+    pub panels: Vec<Panel>,
+}
+
+/// A figure of one of the paper's experiments that other reports leave out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Panel {
+    /// Favier Fig. 6b: three successive conformations of a tight-knot transition (needs
+    /// `analysis.transition_interval`).
+    TightTransition,
+    /// Favier Fig. 7: how many composite knots appeared, and an example conformation.
+    CompositeKnots,
 }
 
 /// The hashed part of [`RunSettings`].

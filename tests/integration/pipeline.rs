@@ -88,3 +88,58 @@ fn a_tied_fiber_stays_a_trefoil_and_the_series_says_so() {
     let p = knotflow::engine::stats::knot_probability(&[&series]);
     assert_eq!(p.p, 1.0);
 }
+
+/// Favier Fig. 6b through the runner: with `analysis.transition_interval` a run keeps three
+/// frames that far apart, ending at the smallest located knot seen at a frame, and the record
+/// carries them with their knot and portion.
+#[test]
+fn a_tied_fiber_run_keeps_its_tight_knot_transition_frames() {
+    use knotflow::runner::cache::Cache;
+    use knotflow::runner::execute::{run_tasks, ExecOptions};
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let dir = tempfile::tempdir().unwrap();
+    let curve: String = open_trefoil()
+        .iter()
+        .map(|p| format!("{} {} {}\n", p[0], p[1], p[2]))
+        .collect();
+    std::fs::write(dir.path().join("trefoil.xyz"), curve).unwrap();
+    let text =
+        "name: tied\nscene:\n  flow: none\n  rigidity: 1.0e-2\n  length: 6\n  points: 400\n  \
+                initial: {file: trefoil.xyz}\nrun:\n  duration: 2\n  transient: 0\n  \
+                realizations: 1\n  checkpoint_every: 0.75\nanalysis:\n  transition_interval: 0.5\n";
+    let plan = knotflow::runner::manifest::parse(
+        text,
+        "tied.yaml",
+        dir.path(),
+        &knotflow::runner::manifest::LoadOptions::default(),
+    )
+    .unwrap();
+    let cache = Cache::new(dir.path().join("cache"));
+    let opts = ExecOptions::new(1, true, Arc::new(AtomicBool::new(false)));
+    let summary = run_tasks(&plan, &cache, &[0], &opts);
+    assert_eq!(summary.computed, 1, "{:?}", summary.errors);
+    let rec = cache.load_record(&plan.tasks[0].key).unwrap().unwrap();
+    let s = &rec.series;
+    let size_at = |t: f64| s.size[s.time.iter().position(|&x| x == t).unwrap()];
+    // Frames at t = 0, 0.5, …, 2: the kept three end at the smallest knot of t = 1, 1.5, 2.
+    let end = [1.0, 1.5, 2.0]
+        .into_iter()
+        .min_by(|a, b| size_at(*a).total_cmp(&size_at(*b)))
+        .unwrap();
+    let times: Vec<f64> = rec.transition.iter().map(|f| f.time).collect();
+    assert_eq!(times, [end - 1.0, end - 0.5, end], "{times:?}");
+    for f in &rec.transition {
+        assert_eq!(
+            f.knot
+                .as_ref()
+                .unwrap()
+                .to_string()
+                .trim_start_matches(['+', '-']),
+            "3_1"
+        );
+        let i = s.time.iter().position(|&x| x == f.time).unwrap();
+        assert_eq!((f.start, f.end), (s.start[i], s.end[i]));
+        assert_eq!(f.positions.len(), 400);
+    }
+}

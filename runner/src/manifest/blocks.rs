@@ -143,6 +143,21 @@ pub(super) fn resolve_analysis(ctx: &Ctx, l: &Layered) -> Result<AnalysisSetting
         ));
     }
     let knots = extra.knots.unwrap_or(true);
+    if let Some(t) = extra.transition_interval {
+        let key = origin("transition_interval");
+        if !(t.is_finite() && t > 0.0) {
+            return Err(ctx.err(&key, format!("must be a finite number > 0, got {t}")));
+        }
+        // The frames are chosen by knot size: a knot must be analysed and located.
+        if !knots || !knot.locate {
+            let mut e = ctx.err(
+                &key,
+                "needs the knots analysed and located (their size chooses the frames)",
+            );
+            e.hint = Some("set `analysis.locate: true` (and leave `knots` on)".into());
+            return Err(e);
+        }
+    }
     // Without analysis the knot options change nothing: keep them out of the key.
     let knot = if knots { knot } else { KnotOptions::default() };
     let snapshots = if knots { snapshots } else { 0 };
@@ -150,5 +165,6 @@ pub(super) fn resolve_analysis(ctx: &Ctx, l: &Layered) -> Result<AnalysisSetting
         knot,
         snapshots,
         knots,
+        transition_interval: extra.transition_interval,
     })
 }

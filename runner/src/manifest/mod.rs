@@ -134,6 +134,7 @@ pub fn parse(
         Some(m) => parse_block(&ctx, "report", m)?,
         None => ReportSettings::default(),
     };
+    check_transition(&ctx, &analysis_block, &run, &analysis, &report)?;
 
     let sweep = sel.layer("sweep", raw.sweep.as_ref(), |p| p.sweep.as_ref());
     let combine = sel
@@ -173,6 +174,41 @@ pub fn parse(
         tasks,
         estimate,
     })
+}
+
+/// The tight-knot transition: frames at least a sample interval apart, and its report panel
+/// only where the frames are kept (else the figure could never be drawn).
+fn check_transition(
+    ctx: &Ctx,
+    analysis_block: &profiles::Layered,
+    run: &crate::settings::RunSettings,
+    analysis: &crate::settings::AnalysisSettings,
+    report: &ReportSettings,
+) -> Result<(), ManifestError> {
+    let interval = 1.0 / run.samples_per_time;
+    if let Some(t) = analysis.transition_interval {
+        if t < interval * (1.0 - 1e-9) {
+            return Err(ctx.err(
+                &analysis_block.origin_of("transition_interval", "analysis"),
+                format!(
+                    "{t} is shorter than the sample interval 1/run.samples_per_time = {interval}: frames are taken from the samples"
+                ),
+            ));
+        }
+    }
+    if report
+        .panels
+        .contains(&crate::settings::Panel::TightTransition)
+        && analysis.transition_interval.is_none()
+    {
+        let mut e = ctx.err(
+            "report.panels",
+            "`tight_transition` draws the frames that `analysis.transition_interval` keeps, and it is not set",
+        );
+        e.hint = Some("set `analysis.transition_interval: 10` (turnover times between frames, as in Favier Fig. 6b)".into());
+        return Err(e);
+    }
+    Ok(())
 }
 
 /// YAML scalar/list → JSON (for sweep coordinates in records).
@@ -335,6 +371,28 @@ mod tests {
         assert_eq!(off.tasks, off_direct.tasks);
         let e = plan(&format!("{BASE}analysis:\n  knots: maybe\n")).unwrap_err();
         assert_eq!(e.key, "analysis.knots");
+    }
+
+    /// Transition frames change what a record holds, so they are part of the key; absent,
+    /// the key is what it was before the option existed (checked above).
+    #[test]
+    fn transition_frames_are_part_of_the_key_only_when_asked_for() {
+        let on = plan(&format!("{BASE}analysis:\n  transition_interval: 10\n")).unwrap();
+        assert_eq!(on.analysis.transition_interval, Some(10.0));
+        assert_ne!(on.tasks[0].key, plan(BASE).unwrap().tasks[0].key);
+        let text = crate::canonical::canonical_json(&on.analysis).unwrap();
+        assert!(text.contains(r#""transition_interval":1e1"#), "{text}");
+        let with_panel = format!(
+            "{BASE}analysis:\n  transition_interval: 10\nreport:\n  panels: [tight_transition, composite_knots]\n"
+        );
+        let p = plan(&with_panel).unwrap();
+        assert_eq!(
+            p.report.panels,
+            [
+                crate::settings::Panel::TightTransition,
+                crate::settings::Panel::CompositeKnots
+            ]
+        );
     }
 
     #[test]

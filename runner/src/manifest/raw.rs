@@ -53,6 +53,9 @@ pub struct RawAnalysisExtra {
     /// need only the dynamics (no knot series, no snapshots; the knot options are then not
     /// part of the cache key).
     pub knots: Option<bool>,
+    /// Turnover times between the three conformations kept of a tight-knot transition
+    /// (Favier Fig. 6b; needs `locate: true`). Default: none kept.
+    pub transition_interval: Option<f64>,
 }
 
 /// One profile.

@@ -86,11 +86,51 @@ pub fn example_realization(records: &[RealizationRecord]) -> Option<usize> {
         })
 }
 
+/// Size of the knot at a transition's last frame (from the series, as Fig. 6a's sizes are);
+/// `None` unless the record holds a whole transition ending at a located knot.
+pub fn transition_size(record: &RealizationRecord) -> Option<f64> {
+    let [.., last] = record.transition.as_slice() else {
+        return None;
+    };
+    if record.transition.len() != crate::transition::FRAMES || last.start < 0 {
+        return None;
+    }
+    let s = &record.series;
+    let i = s.time.iter().position(|&t| t == last.time)?;
+    (s.start[i] >= 0).then_some(s.size[i])
+}
+
+/// The tight-knot transition a report draws (Favier Fig. 6b): at the length nearest the
+/// paper's λ = 6, the record whose transition ends at the smallest knot (the first of equals,
+/// in the order given). `None` when no record holds one.
+pub fn transition_example(records: &[RealizationRecord]) -> Option<usize> {
+    let distance_to_6 = |r: &RealizationRecord| {
+        let l = scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
+        ((l - 6.0).abs() * 1e6) as u64
+    };
+    (0..records.len())
+        .filter_map(|i| Some((i, transition_size(&records[i])?)))
+        .min_by(|a, b| {
+            distance_to_6(&records[a.0])
+                .cmp(&distance_to_6(&records[b.0]))
+                .then(a.1.total_cmp(&b.1))
+                .then(a.0.cmp(&b.0))
+        })
+        .map(|(i, _)| i)
+}
+
 /// Keeps the conformations that a report may draw: every snapshot of the
 /// [`example_realization`] and, over the other records in order, the first snapshot of each
-/// knot type not kept yet. Reports apply it to records from the cache and the compact results
-/// hold only what it keeps; it is idempotent, so both routes draw the same figures.
+/// knot type not kept yet; and the transition frames of the [`transition_example`] only.
+/// Reports apply it to records from the cache and the compact results hold only what it keeps;
+/// it is idempotent, so both routes draw the same figures.
 pub fn retain_snapshots(records: &mut [RealizationRecord]) {
+    let tight = transition_example(records);
+    for (i, r) in records.iter_mut().enumerate() {
+        if Some(i) != tight {
+            r.transition.clear();
+        }
+    }
     let example = example_realization(records);
     let mut seen: Vec<Option<engine::stats::SampleKnot>> = example
         .map(|i| {
@@ -503,6 +543,7 @@ mod tests {
                     knot: engine::knot::KnotOptions::default(),
                     snapshots: 6,
                     knots: true,
+                    transition_interval: None,
                 },
                 engine: "v".into(),
                 realization: 0,
@@ -523,6 +564,7 @@ mod tests {
             diagnostics: Diagnostics::default(),
             series: KnotSeries::new(),
             snapshots: Vec::new(),
+            transition: Vec::new(),
         }
     }
 

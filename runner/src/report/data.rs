@@ -70,6 +70,8 @@ pub struct ReportData {
     pub scale_note: String,
     /// Our names beside the Alexander-only classification the paper used.
     pub classification_rows: Vec<super::alexander::ClassificationRow>,
+    /// Composite knots (Favier Fig. 7), when the manifest asks for that panel.
+    pub composites: Option<Composites>,
     /// The paper's open question: granny, square or 8_20 among knots with 8_20's polynomial.
     pub eight_twenty: super::alexander::EightTwenty,
     /// The cached FTLE of the flows (`runner ftle`), by horizon.
@@ -249,6 +251,83 @@ pub struct SizeRow {
     pub mean: Option<f64>,
     pub smallest: Option<f64>,
     pub trefoil_bound: Option<f64>,
+}
+
+/// One composite knot type, as identified (with chirality: a granny knot is not a square one).
+#[derive(Clone, Debug, Serialize)]
+pub struct CompositeRow {
+    pub name: String,
+    pub samples: usize,
+    /// Runs of consecutive samples with this knot: how many times it appeared.
+    pub appearances: usize,
+    pub realizations: usize,
+}
+
+/// The composite knots of all records (Favier Fig. 7 reports how many appeared).
+#[derive(Clone, Debug, Serialize)]
+pub struct Composites {
+    /// Most samples first (ties: by name).
+    pub rows: Vec<CompositeRow>,
+    pub samples: usize,
+    pub appearances: usize,
+    /// Realizations in which a composite knot appeared, of `total_realizations`.
+    pub realizations: usize,
+    pub total_realizations: usize,
+    /// Knotted samples of any kind, for the composites' share.
+    pub knotted_samples: usize,
+}
+
+fn is_composite(k: &engine::stats::SampleKnot) -> bool {
+    matches!(
+        k,
+        engine::stats::SampleKnot::Knot(engine::knot::KnotName::Composite(_))
+    )
+}
+
+pub fn composites(records: &[crate::record::RealizationRecord]) -> Composites {
+    let mut rows: Vec<CompositeRow> = Vec::new();
+    let mut with_any = 0;
+    let mut knotted = 0;
+    for r in records {
+        let s = &r.series;
+        let mut seen_here: Vec<String> = Vec::new();
+        for i in 0..s.len() {
+            knotted += usize::from(s.is_knotted(i));
+            let kind = s.knot_at(i);
+            if !is_composite(kind) {
+                continue;
+            }
+            let name = kind.to_string();
+            let row = match rows.iter_mut().position(|row| row.name == name) {
+                Some(k) => &mut rows[k],
+                None => {
+                    rows.push(CompositeRow {
+                        name: name.clone(),
+                        samples: 0,
+                        appearances: 0,
+                        realizations: 0,
+                    });
+                    rows.last_mut().expect("just pushed")
+                }
+            };
+            row.samples += 1;
+            row.appearances += usize::from(i == 0 || s.knot[i - 1] != s.knot[i]);
+            if !seen_here.contains(&name) {
+                row.realizations += 1;
+                seen_here.push(name);
+            }
+        }
+        with_any += usize::from(!seen_here.is_empty());
+    }
+    rows.sort_by(|a, b| b.samples.cmp(&a.samples).then(a.name.cmp(&b.name)));
+    Composites {
+        samples: rows.iter().map(|r| r.samples).sum(),
+        appearances: rows.iter().map(|r| r.appearances).sum(),
+        realizations: with_any,
+        total_realizations: records.len(),
+        knotted_samples: knotted,
+        rows,
+    }
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -479,6 +558,11 @@ pub fn build(
         size_rows,
         scale_note: scale_note(input, points, fits),
         classification_rows: classification.0,
+        composites: input
+            .settings
+            .panels
+            .contains(&crate::settings::Panel::CompositeKnots)
+            .then(|| composites(&input.records)),
         eight_twenty: classification.1,
         ftle_rows: input
             .ftle

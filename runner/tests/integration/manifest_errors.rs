@@ -197,6 +197,35 @@ fn malformed_manifests_exit_2_naming_the_key() {
             expect: &["`--profile`", "did you mean `paper`"],
         },
         case("empty file", "", &["`manifest`", "empty"]),
+        case(
+            "transition frames without a located knot",
+            format!("{GOOD}analysis:\n  locate: false\n  transition_interval: 10\n"),
+            &[
+                "`analysis.transition_interval`",
+                "m.yaml:11:",
+                "analysis.locate: true",
+            ],
+        ),
+        case(
+            "transition interval ≤ 0",
+            format!("{GOOD}analysis:\n  locate: true\n  transition_interval: 0\n"),
+            &["`analysis.transition_interval`", "> 0"],
+        ),
+        case(
+            "transition frames closer than the samples",
+            format!("{GOOD}analysis:\n  locate: true\n  transition_interval: 0.1\n"),
+            &["`analysis.transition_interval`", "sample interval"],
+        ),
+        case(
+            "tight-transition panel without its frames",
+            format!("{GOOD}report:\n  panels: [tight_transition]\n"),
+            &["`report.panels`", "analysis.transition_interval: 10"],
+        ),
+        case(
+            "unknown panel",
+            format!("{GOOD}report:\n  panels: [composites]\n"),
+            &["`report.panels`", "composite_knots"],
+        ),
     ];
     assert!(cases.len() >= 15);
     let dir = tempfile::tempdir().unwrap();

@@ -102,6 +102,7 @@ fn record(
                 knot: engine::knot::KnotOptions::default(),
                 snapshots: 6,
                 knots: true,
+                transition_interval: None,
             },
             engine: engine::NUMERICS_VERSION.into(),
             realization,
@@ -150,6 +151,7 @@ fn record(
                 positions: helix,
             },
         ],
+        transition: Vec::new(),
     }
 }
 
@@ -173,6 +175,7 @@ fn input(
         settings: ReportSettings {
             template: None,
             fits: fits.iter().map(|s| s.to_string()).collect(),
+            panels: Vec::new(),
         },
         planned: records.len() + 2,
         records,
@@ -935,4 +938,175 @@ fn regression_issue_9_many_knot_types_are_cut_to_a_legible_chart() {
     assert_eq!(summary["type_cut"]["pooled"], 56);
     assert_eq!(summary["type_cut"]["pooled_samples"], pooled_samples);
     assert_eq!(summary["type_rows"].as_array().unwrap().len(), 80);
+}
+
+/// `rec` with a located trefoil at three frames 10 turnover times apart, of sizes `sizes`, kept
+/// as its tight-knot transition (the series holds the same samples, as a run's would).
+fn with_transition(mut rec: RealizationRecord, sizes: [f64; 3]) -> RealizationRecord {
+    rec.settings.analysis.transition_interval = Some(10.0);
+    let positions = rec.snapshots[0].positions.clone();
+    let mut series = KnotSeries::new();
+    rec.transition.clear();
+    for (k, size) in sizes.into_iter().enumerate() {
+        let t = 5.0 + 10.0 * k as f64;
+        series.push(t, &"3_1".parse().unwrap(), Some((10, 60, size)));
+        rec.transition.push(Snapshot {
+            time: t,
+            knot: Some("3_1".parse().unwrap()),
+            start: 10,
+            end: 60,
+            positions: positions.clone(),
+        });
+    }
+    rec.series = series;
+    rec
+}
+
+/// Appends `n` samples of `name` after the series' last sample, followed by an unknot.
+fn push_knot(rec: &mut RealizationRecord, name: &str, n: usize) {
+    let mut t = rec.series.time.last().copied().unwrap_or(5.0);
+    for _ in 0..n {
+        t += 0.25;
+        rec.series.push(t, &name.parse().unwrap(), None);
+    }
+    rec.series
+        .push(t + 0.25, &engine::knot::KnotName::Unknot, None);
+}
+
+/// Issue 9: Favier's Fig. 6b (a tight-knot transition) and Fig. 7 (composite knots) had no
+/// panels. Asked for in `report.panels`, they are drawn from the records, the choice said in
+/// the caption, or say why not.
+#[test]
+fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() {
+    use runner::settings::Panel;
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let at = |rng: &mut ChaCha8Rng, length: f64, realization: usize, sizes: [f64; 3]| {
+        let point: Map<String, Value> = [("length".to_string(), json!(length))]
+            .into_iter()
+            .collect();
+        let spec = scene("L7", 1e-3, length, true);
+        with_transition(record(rng, point, &spec, realization, 10, 0.0), sizes)
+    };
+    // The smallest knot of all is at λ = 8; of those at λ = 6, realizations 1 and 2 tie.
+    let mut records = vec![
+        at(&mut rng, 8.0, 0, [1.0, 0.7, 0.5]),
+        at(&mut rng, 6.0, 0, [3.0, 2.0, 1.5]),
+        at(&mut rng, 6.0, 1, [3.0, 2.0, 1.0]),
+        at(&mut rng, 6.0, 2, [2.5, 1.8, 1.0]),
+    ];
+    push_knot(&mut records[2], "3_1#5_2", 3);
+    push_knot(&mut records[3], "3_1#5_2", 1);
+    push_knot(&mut records[3], "3_1#5_2", 1);
+    push_knot(&mut records[3], "3_1#4_1", 1);
+    let composite_at = records[3].series.time[records[3].series.len() - 4];
+    let mut snap = records[3].snapshots[0].clone();
+    snap.time = composite_at;
+    snap.knot = Some("3_1#5_2".parse().unwrap());
+    records[3].snapshots.push(snap);
+
+    // The compact results keep the drawn transition only.
+    let mut kept = records.clone();
+    runner::report::analysis::retain_snapshots(&mut kept);
+    let with: Vec<usize> = (0..4).filter(|&i| !kept[i].transition.is_empty()).collect();
+    assert_eq!(with, [2]);
+
+    let mut asked = input("panels", &["length"], records.clone(), &[]);
+    asked.settings.panels = vec![Panel::TightTransition, Panel::CompositeKnots];
+    let dir = tempfile::tempdir().unwrap();
+    if let Ok(keep) = std::env::var("KNOTFLOW_KEEP_REPORT") {
+        render(&asked, &templates(), Path::new(&keep)).unwrap();
+    }
+    let md = std::fs::read_to_string(render(&asked, &templates(), dir.path()).unwrap()).unwrap();
+    check_figures(&md, dir.path(), &["tight_transition", "composite_knots"]);
+    let section = |title: &str| {
+        md.split(&format!("### {title}\n"))
+            .nth(1)
+            .unwrap_or_else(|| panic!("no {title} in {md}"))
+            .split("###")
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    let tight = section("Tight-knot transition");
+    assert!(!tight.contains("Not drawn"), "{tight}");
+    assert!(
+        tight.contains("realization #1 at length = 6")
+            && tight.contains("goes 3.00 → 2.00 → 1.00")
+            && tight.contains("10 turnover times apart"),
+        "{tight}"
+    );
+    let svg = std::fs::read_to_string(dir.path().join("panels/tight_transition.svg")).unwrap();
+    for t in ["t = 5.00", "t = 15.0", "t = 25.0", "ℓ = 1.00"] {
+        assert!(svg.contains(t), "{t} missing from the transition's panels");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("panels/tight_transition.csv")).unwrap();
+    let knotted = csv.lines().filter(|l| l.ends_with(",1")).count();
+    assert_eq!(
+        knotted,
+        3 * 51,
+        "the red portion, points 10..=60 of each frame"
+    );
+
+    let composite = section("Composite knots");
+    assert!(!composite.contains("Not drawn"), "{composite}");
+    assert!(
+        composite.contains("4 appearance(s) (runs of consecutive samples) in 6 knotted samples")
+            && composite.contains("in 2 of 4 realizations")
+            && composite.contains(
+                "3_1#5_2: 3 appearance(s), 5 samples; 3_1#4_1: 1 appearance(s), 1 samples"
+            )
+            && composite.contains("3_1#5_2, in plan order: realization #2 at length = 6"),
+        "{composite}"
+    );
+    assert!(md.contains("| 3_1#5_2 | 5 | 3 | 2 |"), "{md}");
+    let svg = std::fs::read_to_string(dir.path().join("panels/composite_knots.svg")).unwrap();
+    assert!(svg.contains("3_1#5_2 at t = "), "{svg}");
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("panels/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["composites"]["appearances"], 4);
+
+    // Not asked for: neither panel.
+    let plain = input("plain", &["length"], records, &[]);
+    let md = std::fs::read_to_string(render(&plain, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(!md.contains("### Tight-knot transition") && !md.contains("### Composite knots"));
+    assert!(!md.contains("**Composite knots**"));
+
+    // Asked for, but the data hold none: each says why.
+    let mut rng = ChaCha8Rng::seed_from_u64(32);
+    let point: Map<String, Value> = [("length".to_string(), json!(6.0))].into_iter().collect();
+    let spec = scene("L7", 1e-3, 6.0, true);
+    let bare: Vec<RealizationRecord> = (0..2)
+        .map(|r| record(&mut rng, point.clone(), &spec, r, 400, 0.0))
+        .collect();
+    let mut none = input("none", &["length"], bare.clone(), &[]);
+    none.settings.panels = vec![Panel::TightTransition, Panel::CompositeKnots];
+    let md = std::fs::read_to_string(render(&none, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(
+        md.contains("**Not drawn: these records kept no frames: they were computed without analysis.transition_interval.**"),
+        "{md}"
+    );
+    assert!(
+        md.contains("**Not drawn: no composite knot was seen in these records.**"),
+        "{md}"
+    );
+    check_figures(&md, dir.path(), &["tight_transition", "composite_knots"]);
+    // Frames asked for but no knot framed; a composite seen but none of its conformations kept.
+    let mut framed = bare;
+    for r in &mut framed {
+        r.settings.analysis.transition_interval = Some(10.0);
+    }
+    push_knot(&mut framed[1], "3_1#5_2", 2);
+    let mut none = input("none", &["length"], framed, &[]);
+    none.settings.panels = vec![Panel::TightTransition, Panel::CompositeKnots];
+    let md = std::fs::read_to_string(render(&none, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(
+        md.contains("**Not drawn: no realization had a located knot at a frame with two frames before it (frames every 10 turnover times).**"),
+        "{md}"
+    );
+    assert!(
+        md.contains("**Not drawn: composite knots were seen, but no conformation of one was kept"),
+        "{md}"
+    );
 }

@@ -4,6 +4,7 @@
 
 mod dynamics;
 mod knots;
+mod panels;
 mod probability;
 
 use super::analysis::{CurveFit, PointStats};
@@ -89,5 +90,6 @@ const BARS: &str = "Thin bars with caps: binomial error √(p(1−p)/n) (the pap
 pub fn draw_all(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     probability::draw(w, f)?;
     knots::draw(w, f)?;
-    dynamics::draw(w, f)
+    dynamics::draw(w, f)?;
+    panels::draw(w, f)
 }
