@@ -55,7 +55,7 @@ pub const RECORD_BYTES_PER_SAMPLE: f64 = 64.0;
 impl Estimate {
     /// Cost of one realization: duration × 0.092 s × (N/256) × (1e-3/dt) for the integrator
     /// plus samples × 0.5 ms × (N/256) for knot analysis (when on). Memory: the series (40 B per sample) plus
-    /// the state and history (~16 copies of N points) plus the snapshots.
+    /// the state and history (~16 copies of N points) plus the snapshots and transition frames.
     pub fn task(
         spec: &SceneSpec,
         run: &RunSettings,
@@ -70,9 +70,16 @@ impl Estimate {
             } else {
                 0.0
             };
-        let bytes = samples * 40.0 + n * 24.0 * (16.0 + analysis.snapshots as f64 + 1.0);
-        let cache =
-            samples * RECORD_BYTES_PER_SAMPLE + n * 72.0 * (analysis.snapshots as f64 + 1.0);
+        // Transition frames: three latest and three best in memory, three in the record.
+        let frames = if analysis.transition_interval.is_some() {
+            crate::transition::FRAMES as f64
+        } else {
+            0.0
+        };
+        let bytes =
+            samples * 40.0 + n * 24.0 * (16.0 + analysis.snapshots as f64 + 1.0 + 2.0 * frames);
+        let cache = samples * RECORD_BYTES_PER_SAMPLE
+            + n * 72.0 * (analysis.snapshots as f64 + 1.0 + frames);
         (seconds, bytes, cache)
     }
 }
