@@ -5,6 +5,121 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use std::f64::consts::PI;
 
+/// An open trefoil tied in the middle of a fiber of arc length `length`: the classic
+/// trefoil (sin t + 2 sin 2t, cos t − 2 cos 2t, −sin 3t), scaled so that its strands come no
+/// closer than `strand_gap`, opened at its outermost point, and continued at both cut ends by
+/// an arc of radius `bend` turning outwards (+x) into straight parallel tails. The curve is then
+/// smoothed with a Gaussian of width `bend / 2` in arc length, so that its curvature is
+/// continuous (a jump in X_ss is an unbounded bending force), and sampled every `bend / 40`.
+/// The knotted part is about 23.7 strand gaps long (the ideal trefoil: 16.4 tube diameters).
+pub fn open_trefoil(length: f64, strand_gap: f64, bend: f64) -> Vec<[f64; 3]> {
+    let curve = |t: f64| {
+        [
+            t.sin() + 2.0 * (2.0 * t).sin(),
+            t.cos() - 2.0 * (2.0 * t).cos(),
+            -(3.0 * t).sin(),
+        ]
+    };
+    let tangent = |t: f64| {
+        let d = [
+            t.cos() + 4.0 * (2.0 * t).cos(),
+            -t.sin() + 4.0 * (2.0 * t).sin(),
+            -3.0 * (3.0 * t).cos(),
+        ];
+        let n = norm(d);
+        d.map(|v| v / n)
+    };
+    // The unit trefoil's closest strands are 1.2143 apart; it moves 4.1 per unit t at its
+    // outermost point (t = 0.86677, x maximal, tangent ⟂ x).
+    let scale = strand_gap / 1.2143;
+    let tip = 0.86677;
+    let half_gap = 0.5 * (strand_gap + 2.0 * bend) / (4.1 * scale);
+    let (t0, t1) = (tip + half_gap, tip + 2.0 * PI - half_gap);
+    let mut knot: Vec<[f64; 3]> = (0..=4000)
+        .map(|k| curve(t0 + (t1 - t0) * k as f64 / 4000.0).map(|v| v * scale))
+        .collect();
+    // From a cut end at p with outward direction d: the arc that turns d into +x.
+    let ex = [1.0, 0.0, 0.0];
+    let turn = |p: [f64; 3], d: [f64; 3]| -> Vec<[f64; 3]> {
+        let c = d[0].clamp(-1.0, 1.0);
+        let u = sub(ex, d.map(|v| v * c));
+        let u = u.map(|v| v / norm(u));
+        let phi = c.acos();
+        (1..=200)
+            .map(|k| {
+                let f = phi * k as f64 / 200.0;
+                [0, 1, 2].map(|i| p[i] + bend * (f.sin() * d[i] + (1.0 - f.cos()) * u[i]))
+            })
+            .collect()
+    };
+    let back = turn(knot[0], tangent(t0).map(|v| -v));
+    let front = turn(knot[knot.len() - 1], tangent(t1));
+    let mut path: Vec<[f64; 3]> = back.into_iter().rev().collect();
+    path.append(&mut knot);
+    path.extend(front);
+    let core: f64 = path.windows(2).map(|w| norm(sub(w[1], w[0]))).sum();
+    let tail = 0.5 * (length - core);
+    let (first, last) = (path[0], path[path.len() - 1]);
+    path.insert(0, [first[0] + tail, first[1], first[2]]);
+    path.push([last[0] + tail, last[1], last[2]]);
+
+    // Uniform resampling, then Gaussian smoothing; the straight tails are extended linearly
+    // beyond the ends so that the ends stay straight.
+    let h = bend / 40.0;
+    let uniform = resample_by_arclength(&path, h);
+    let sigma = 0.5 * bend;
+    let w = (4.0 * sigma / h).ceil() as isize;
+    let weights: Vec<f64> = (-w..=w)
+        .map(|k| (-0.5 * (k as f64 * h / sigma).powi(2)).exp())
+        .collect();
+    let total: f64 = weights.iter().sum();
+    let n = uniform.len() as isize;
+    let at = |k: isize| -> [f64; 3] {
+        let (i, o, dir) = if k < 0 {
+            (0, -k, sub(uniform[0], uniform[1]))
+        } else if k >= n {
+            (
+                n - 1,
+                k - n + 1,
+                sub(uniform[(n - 1) as usize], uniform[(n - 2) as usize]),
+            )
+        } else {
+            (k, 0, [0.0; 3])
+        };
+        [0, 1, 2].map(|c| uniform[i as usize][c] + o as f64 * dir[c])
+    };
+    (0..n)
+        .map(|k| {
+            let mut p = [0.0; 3];
+            for (j, wj) in (-w..=w).zip(&weights) {
+                let q = at(k + j);
+                (0..3).for_each(|c| p[c] += wj * q[c] / total);
+            }
+            p
+        })
+        .collect()
+}
+
+/// Points every `h` of arc length along the polyline `path` (its end included).
+fn resample_by_arclength(path: &[[f64; 3]], h: f64) -> Vec<[f64; 3]> {
+    let mut out = vec![path[0]];
+    let (mut seg, mut along, mut next) = (0, 0.0, h);
+    let total: f64 = path.windows(2).map(|w| norm(sub(w[1], w[0]))).sum();
+    while next < total && seg + 1 < path.len() {
+        let len = norm(sub(path[seg + 1], path[seg]));
+        if along + len >= next {
+            let f = (next - along) / len;
+            out.push([0, 1, 2].map(|c| path[seg][c] + f * (path[seg + 1][c] - path[seg][c])));
+            next += h;
+        } else {
+            along += len;
+            seg += 1;
+        }
+    }
+    out.push(path[path.len() - 1]);
+    out
+}
+
 /// A helix along z of radius `radius` and pitch `pitch` with arc length `length`, sampled at
 /// 4000 points: a long fiber packed into a 2r × 2r × (length · pitch / 2π r) box. With a pitch
 /// below 2 r0 every turn presses on the next from the start (the dense-contact benchmark and

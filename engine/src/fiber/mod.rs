@@ -289,7 +289,8 @@ pub use contact::find_crossing;
 pub use fd::{fornberg_weights, Derivatives, Stencil};
 pub use grid::{grid_points, points_for_spacing, widest_spacing};
 pub use initial::{
-    check_curve, end_layer, free_free_mode, free_free_wavenumber, packed_helix, CurveError,
+    check_curve, end_layer, free_free_mode, free_free_wavenumber, open_trefoil, packed_helix,
+    CurveError,
 };
 pub use presets::{Accuracy, PresetSettings, DEFAULT_POINTS_PER_LENGTH};
 pub use simulation::{Checkpoint, Simulation, StageTimers};

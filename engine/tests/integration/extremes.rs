@@ -204,3 +204,50 @@ fn a_helix_too_tight_for_the_grid_stops_at_once_naming_the_curve() {
     assert!(e.to_string().contains("initial curve"), "{e}");
     check("tight helix", &s, 1.0, Expect::Stops);
 }
+
+/// A trefoil tied with its strands 3 r0 apart (knotted part ≈ 0.68, 2.1 times the ideal
+/// trefoil's 16.372 × 2r0 = 0.327), at λ = 6 in L7: its tightest bends have a radius of
+/// curvature ≈ 0.03. At 128 points per unit length (spacing 0.008) the engine carries it: the
+/// knot stays a trefoil, no strand passes, the length error stays below 1e-3, and over these
+/// 4 turnover times at Γ = 1e-3 the located knotted portion stays between the ideal bound and
+/// its initial size (measured over 20: 0.46 to 2.6, the knot swells; at Γ = 1e-4 the flow pulls
+/// it to 0.27, below the bound, which a soft contact allows). At the default 64 per unit length
+/// (spacing 0.016, two spacings per bend radius) the grid cannot follow it and the run stops at
+/// once with the typed error naming the initial curve.
+#[test]
+fn a_tight_trefoil_needs_the_fine_grid_and_then_stays_tied() {
+    let tied = |points: usize| {
+        with(6.0, points, |s| {
+            s.initial = Initial::Curve(open_trefoil(6.0, 0.03, 0.02));
+        })
+    };
+    let coarse = tied(384);
+    let mut sim = Simulation::new(&coarse, 7, 4.0).unwrap();
+    let e = sim.run_sampled(1.0, &mut |_| true).unwrap_err();
+    assert!(e.time().is_some_and(|t| t < 0.01), "{e}");
+    assert!(e.to_string().contains("initial curve"), "{e}");
+
+    let fine = tied(768);
+    let mut analyzer = engine::knot::KnotAnalyzer::new(engine::knot::KnotOptions {
+        locate: true,
+        ..Default::default()
+    });
+    let mut sizes = Vec::new();
+    let mut sim = Simulation::new(&fine, 7, 4.0).unwrap();
+    sim.run_sampled(4.0, &mut |s| {
+        let r = analyzer.analyze_open(s.positions).unwrap();
+        let name = r.knot.to_string();
+        assert!(name.ends_with("3_1"), "t = {}: {name}", s.time);
+        sizes.push(r.portion.map_or(f64::NAN, |p| p.length));
+        true
+    })
+    .unwrap();
+    let worst = sim.worst_diagnostics();
+    assert!(worst.length_error < 1e-3, "{}", worst.length_error);
+    let bound = 16.372 * 2.0 * 1e-2;
+    let smallest = sizes.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(
+        smallest > bound && smallest < 0.7,
+        "smallest knotted portion {smallest} (bound {bound}), sizes {sizes:?}"
+    );
+}
