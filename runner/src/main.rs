@@ -453,7 +453,7 @@ fn cmd_run(a: &RunArgs) -> i32 {
     } else if !a.no_report && !cfg!(feature = "reports") {
         eprintln!("[runner] built without the `reports` feature: no report rendered");
     } else if !a.no_report {
-        let rendered = render_cmd(&plan, &a.common.manifest, &cache, &a.out);
+        let rendered = render_cmd(&plan, &a.common.manifest, &cache, &a.out, true);
         // The compact results beside the report, so that the two on disk always agree (and a
         // committed report regenerates from the committed results).
         let exported = if rendered == 0 {
@@ -471,11 +471,17 @@ fn cmd_run(a: &RunArgs) -> i32 {
 }
 
 /// The compact results file of `plan`: `given`, else the default path when it exists.
-/// `Err` when a file that should be read cannot be.
+/// `Err` when a file that should be read cannot be. `missing_ok`: a given file that does not
+/// exist yet is none (for `run`, which writes it after the report).
 #[cfg(feature = "reports")]
-fn compact_file(plan: &Plan, given: Option<&Path>) -> Result<Option<ResultsFile>, i32> {
+fn compact_file(
+    plan: &Plan,
+    given: Option<&Path>,
+    missing_ok: bool,
+) -> Result<Option<ResultsFile>, i32> {
     let default = results::default_path(Path::new("results"), &plan.name, &plan.profile);
     let path = match given {
+        Some(p) if missing_ok && !p.exists() => return Ok(None),
         Some(p) => p.to_path_buf(),
         None if default.is_file() => default,
         None => return Ok(None),
@@ -487,7 +493,7 @@ fn compact_file(plan: &Plan, given: Option<&Path>) -> Result<Option<ResultsFile>
 }
 
 #[cfg(not(feature = "reports"))]
-fn render_cmd(_: &Plan, _: &Path, _: &Cache, _: &ReportDirs) -> i32 {
+fn render_cmd(_: &Plan, _: &Path, _: &Cache, _: &ReportDirs, _: bool) -> i32 {
     eprintln!(
         "error: this runner was built without the `reports` feature, so it renders no \
          report: build it with the default features (`runner export-results` works without)"
@@ -496,8 +502,14 @@ fn render_cmd(_: &Plan, _: &Path, _: &Cache, _: &ReportDirs) -> i32 {
 }
 
 #[cfg(feature = "reports")]
-fn render_cmd(plan: &Plan, manifest: &Path, cache: &Cache, dirs: &ReportDirs) -> i32 {
-    let compact = match compact_file(plan, dirs.results.as_deref()) {
+fn render_cmd(
+    plan: &Plan,
+    manifest: &Path,
+    cache: &Cache,
+    dirs: &ReportDirs,
+    missing_ok: bool,
+) -> i32 {
+    let compact = match compact_file(plan, dirs.results.as_deref(), missing_ok) {
         Ok(c) => c,
         Err(code) => return code,
     };
@@ -542,6 +554,7 @@ fn cmd_report(a: &ReportArgs) -> i32 {
             &a.common.manifest,
             &Cache::new(&a.common.cache_dir),
             &a.out,
+            false,
         ),
         Err(c) => c,
     }

@@ -221,7 +221,13 @@ fn jobs_1_and_jobs_2_give_identical_results() {
     let ws = Workspace::new();
     let m = ws.write("m.yaml", &manifest("T", "[1e-3, 1e-2, 1e-1]", 3.0));
     ws.run(&m, "serial", &["--jobs", "1"]);
-    ws.run(&m, "parallel", &["--jobs", "2"]);
+    // Its own compact results: those of the serial run would count as done (issue 9).
+    ws.run(
+        &m,
+        "parallel",
+        &["--jobs", "2", "--results", "parallel.jsonl"],
+    );
+    assert!(ws.path("parallel.jsonl").is_file());
     let a = ws.hashes(&m, "serial");
     let b = ws.hashes(&m, "parallel");
     assert!(all_complete(&a) && a.len() == 6);
