@@ -42,9 +42,17 @@ pub struct Estimate {
     pub cache_bytes: f64,
 }
 
-/// Cost of one turnover time at N = 256, dt = 1e-3 (seconds); scales as N / dt. Measured with
-/// `runner bench --config 4:256 --duration 100`: 0.046 s at dt = 2e-3 with contact.
-pub const SECONDS_PER_TURNOVER_N256: f64 = 0.092;
+/// Integrator cost of one turnover time at N = 256 and dt = 2e-3 without contact (seconds);
+/// scales as N / dt. Contact adds `CONTACT_SECONDS_PER_LENGTH` × λ on top (see below).
+pub const SECONDS_PER_TURNOVER_N256: f64 = 0.03;
+/// Extra cost per unit of fiber length with contact on (seconds per turnover time at N = 256,
+/// dt = 2e-3): long fibers spend more of their time in dense contact (more pairs, recoveries at
+/// half the step). Fitted to the realizations' own wall times, two at a time on this 2-core
+/// machine (the way `-j 2` runs them): quickstart (λ = 4–6, 200 turnover times) 0.055 per
+/// N = 256; stress benchmark (3000 turnover times) 0.072, 0.112, 0.118 and 0.13 at λ = 6, 8, 10
+/// and 12. The earlier single constant (0.046 at dt = 2e-3, a straight-fiber bench) predicted
+/// half of what long dense-contact runs took.
+pub const CONTACT_SECONDS_PER_LENGTH: f64 = 0.009;
 /// Cost of analysing one conformation of N = 256 points (seconds); scales as N. Measured by
 /// the knot benchmark: 0.1 ms to identify at N = 256, 0.7 ms at N = 1536, more when a knot is
 /// located (1.2 ms at N = 256).
@@ -53,8 +61,9 @@ pub const SECONDS_PER_ANALYSIS_N256: f64 = 0.0005;
 pub const RECORD_BYTES_PER_SAMPLE: f64 = 64.0;
 
 impl Estimate {
-    /// Cost of one realization: duration × 0.092 s × (N/256) × (1e-3/dt) for the integrator
-    /// plus samples × 0.5 ms × (N/256) for knot analysis (when on). Memory: the series (40 B per sample) plus
+    /// Cost of one realization: duration × (0.03 s + 0.009 s × λ with contact) × (N/256) ×
+    /// (2e-3/dt) for the integrator plus samples × 0.5 ms × (N/256) for knot analysis (when
+    /// on). Memory: the series (40 B per sample) plus
     /// the state and history (~16 copies of N points) plus the snapshots and transition frames.
     pub fn task(
         spec: &SceneSpec,
@@ -64,7 +73,14 @@ impl Estimate {
         let n = spec.numerics.points as f64;
         let scale = n / 256.0;
         let samples = ((run.duration - run.transient) * run.samples_per_time).max(0.0) + 1.0;
-        let seconds = run.duration * SECONDS_PER_TURNOVER_N256 * scale * (1e-3 / spec.numerics.dt)
+        let contact = if spec.physics.contact_force.is_some() {
+            CONTACT_SECONDS_PER_LENGTH * spec.physics.length
+        } else {
+            0.0
+        };
+        let per_turnover =
+            (SECONDS_PER_TURNOVER_N256 + contact) * scale * (2e-3 / spec.numerics.dt);
+        let seconds = run.duration * per_turnover
             + if analysis.knots {
                 samples * SECONDS_PER_ANALYSIS_N256 * scale
             } else {
