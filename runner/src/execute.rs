@@ -82,6 +82,18 @@ pub struct RunSummary {
 
 /// Runs `tasks` (indices into `plan.tasks`) on a pool of `opts.jobs` threads.
 pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions) -> RunSummary {
+    // A plan keyed at another runner's numerics only finds that runner's results: computing
+    // it here would store this engine's results under those keys.
+    if !plan.is_this_runners_numerics() && !tasks.is_empty() {
+        return RunSummary {
+            errors: vec![format!(
+                "the plan is keyed at engine numerics `{}`, this runner computes `{}`: nothing computed",
+                plan.engine_version,
+                engine::NUMERICS_VERSION
+            )],
+            ..RunSummary::default()
+        };
+    }
     let samples_per_task = (plan.run.duration * plan.run.samples_per_time).floor() as u64 + 1;
     let progress = Progress::new(
         tasks.len() as u64,
@@ -573,7 +585,7 @@ fn finish(
     acc.worst.steps = steps;
     let rec = RealizationRecord {
         key: task.key.clone(),
-        engine_version: engine::NUMERICS_VERSION.to_string(),
+        engine_version: plan.engine_version.clone(),
         settings: plan.settings(task),
         point: plan.points[task.point].coords.clone(),
         realization: task.realization,
@@ -618,6 +630,25 @@ mod tests {
         let opts = ExecOptions::new(1, true, Arc::new(AtomicBool::new(true)));
         let s = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((s.computed, s.interrupted), (0, 2));
+        assert!(!cache.has_record(&plan.tasks[0].key));
+    }
+
+    /// A plan rekeyed at another version finds that version's results; computing it would
+    /// store this engine's results under them, so nothing is computed.
+    #[test]
+    fn a_plan_keyed_at_other_numerics_computes_nothing() {
+        let plan = plan().with_engine_version("knotflow-numerics-0").unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let opts = ExecOptions::new(1, true, Arc::new(AtomicBool::new(false)));
+        let s = run_tasks(&plan, &cache, &[0, 1], &opts);
+        assert_eq!(s.computed, 0);
+        assert_eq!(s.errors.len(), 1);
+        assert!(
+            s.errors[0].contains("keyed at engine numerics `knotflow-numerics-0`"),
+            "{:?}",
+            s.errors
+        );
         assert!(!cache.has_record(&plan.tasks[0].key));
     }
 

@@ -100,6 +100,10 @@ pub struct Plan {
     pub points: Vec<PlanPoint>,
     pub tasks: Vec<Task>,
     pub estimate: Estimate,
+    /// The engine numerics version hashed into every key (the one place a plan's keys take
+    /// it from): [`engine::NUMERICS_VERSION`] from the manifest; an earlier one only to find
+    /// the results an earlier runner computed ([`Plan::with_engine_version`]).
+    pub engine_version: String,
 }
 
 impl Plan {
@@ -108,12 +112,52 @@ impl Plan {
     pub fn settings(&self, task: &Task) -> TaskSettings {
         TaskSettings {
             analysis: self.analysis.clone(),
-            engine: engine::NUMERICS_VERSION.to_string(),
+            engine: self.engine_version.clone(),
             realization: task.realization,
             run: self.run.identity(),
             scene: self.points[task.point].spec.clone(),
         }
     }
+
+    /// Whether this runner computes the plan's numerics: only then may its realizations be
+    /// computed (a record under an earlier version's key would claim numerics it was not
+    /// computed with).
+    pub fn is_this_runners_numerics(&self) -> bool {
+        self.engine_version == engine::NUMERICS_VERSION
+    }
+
+    /// The same plan keyed at engine numerics `engine`: the keys under which a runner of that
+    /// version stored these realizations (reports render them; nothing is computed with it).
+    pub fn with_engine_version(&self, engine: &str) -> Result<Plan, CanonicalError> {
+        Ok(Plan {
+            tasks: keyed_tasks(&self.points, &self.run, &self.analysis, engine)?,
+            engine_version: engine.to_string(),
+            ..self.clone()
+        })
+    }
+}
+
+/// Every realization of every point, keyed at engine numerics `engine`.
+pub fn keyed_tasks(
+    points: &[PlanPoint],
+    run: &RunSettings,
+    analysis: &AnalysisSettings,
+    engine: &str,
+) -> Result<Vec<Task>, CanonicalError> {
+    let mut tasks = Vec::with_capacity(points.len() * run.realizations);
+    for (pi, p) in points.iter().enumerate() {
+        let point_id = PointIdentity::new(&p.spec, run, analysis, engine)?;
+        tasks.extend((0..run.realizations).map(|r| {
+            let (key, seed) = point_id.realization(r);
+            Task {
+                key,
+                seed,
+                point: pi,
+                realization: r,
+            }
+        }));
+    }
+    Ok(tasks)
 }
 
 /// The identity of every realization of one point, serialised once: the canonical text of
@@ -129,11 +173,12 @@ impl PointIdentity {
         spec: &SceneSpec,
         run: &RunSettings,
         analysis: &AnalysisSettings,
+        engine: &str,
     ) -> Result<Self, CanonicalError> {
         let prefix = format!(
             "{{\"analysis\":{},\"engine\":{},\"realization\":",
             canonical_json(analysis)?,
-            canonical_json(&engine::NUMERICS_VERSION)?
+            canonical_json(&engine)?
         );
         let suffix = format!(
             ",\"run\":{},\"scene\":{}}}",
@@ -205,11 +250,11 @@ mod tests {
             knots: true,
             transition_interval: None,
         };
-        let point = PointIdentity::new(&spec, &run, &analysis).unwrap();
+        let point = PointIdentity::new(&spec, &run, &analysis, "knotflow-numerics-test").unwrap();
         for index in [0, 7, 511] {
             let whole = TaskSettings {
                 analysis: analysis.clone(),
-                engine: engine::NUMERICS_VERSION.into(),
+                engine: "knotflow-numerics-test".into(),
                 realization: index,
                 run: run.identity(),
                 scene: spec.clone(),

@@ -5,7 +5,7 @@ use super::check::{alone, check_each, clean_serde_message, Block};
 use super::error::{Ctx, ManifestError};
 use super::profiles::Layered;
 use super::yaml_to_json;
-use crate::plan::{format_bytes, format_seconds, Estimate, PlanPoint, PointIdentity, Task};
+use crate::plan::{format_bytes, format_seconds, keyed_tasks, Estimate, PlanPoint, Task};
 use crate::scene::SceneConfig;
 use crate::settings::{AnalysisSettings, RunSettings};
 use serde_yaml::Value;
@@ -154,25 +154,12 @@ pub(super) fn estimate(
     Ok(estimate)
 }
 
-/// Every realization of every point, with its key and seed.
+/// Every realization of every point, with its key and seed at engine numerics `engine`.
 pub(super) fn tasks(
     ctx: &Ctx,
     b: &Blocks,
     points: &[PlanPoint],
+    engine: &str,
 ) -> Result<Vec<Task>, ManifestError> {
-    let mut tasks = Vec::with_capacity(points.len() * b.run.realizations);
-    for (pi, p) in points.iter().enumerate() {
-        let point_id = PointIdentity::new(&p.spec, b.run, b.analysis)
-            .map_err(|e| ctx.err("scene", e.to_string()))?;
-        for r in 0..b.run.realizations {
-            let (key, seed) = point_id.realization(r);
-            tasks.push(Task {
-                key,
-                seed,
-                point: pi,
-                realization: r,
-            });
-        }
-    }
-    Ok(tasks)
+    keyed_tasks(points, b.run, b.analysis, engine).map_err(|e| ctx.err("scene", e.to_string()))
 }

@@ -158,7 +158,9 @@ pub fn parse(
     let points = build::points(&ctx, &blocks, &combos, base_dir)?;
     // Estimate before hashing, so that an absurd plan is refused cheaply.
     let estimate = build::estimate(&ctx, &blocks, &points)?;
-    let tasks = build::tasks(&ctx, &blocks, &points)?;
+    // A manifest's plan is keyed at this runner's numerics: the one it can compute.
+    let engine_version = engine::NUMERICS_VERSION;
+    let tasks = build::tasks(&ctx, &blocks, &points, engine_version)?;
 
     Ok(Plan {
         name: name.clone(),
@@ -173,6 +175,7 @@ pub fn parse(
         points,
         tasks,
         estimate,
+        engine_version: engine_version.into(),
     })
 }
 
@@ -314,6 +317,30 @@ mod tests {
         ))
         .unwrap();
         assert_eq!(a.tasks, f.tasks);
+    }
+
+    /// The numerics version is part of every key, through the plan's one field: rekeying
+    /// changes every key and seed, each key is that of the task's settings, and rekeying back
+    /// gives the manifest's plan.
+    #[test]
+    fn keys_follow_the_plans_engine_version() {
+        let a = plan(BASE).unwrap();
+        assert_eq!(a.engine_version, engine::NUMERICS_VERSION);
+        assert!(a.is_this_runners_numerics());
+        let old = a.with_engine_version("knotflow-numerics-0").unwrap();
+        assert!(!old.is_this_runners_numerics());
+        assert_eq!(old.tasks.len(), a.tasks.len());
+        for (t, o) in a.tasks.iter().zip(&old.tasks) {
+            assert_ne!(t.key, o.key);
+            assert_ne!(t.seed, o.seed);
+            assert_eq!((t.point, t.realization), (o.point, o.realization));
+            let s = old.settings(o);
+            assert_eq!(s.engine, "knotflow-numerics-0");
+            assert_eq!(s.key().unwrap(), o.key);
+            assert_eq!(a.settings(t).key().unwrap(), t.key);
+        }
+        let back = old.with_engine_version(engine::NUMERICS_VERSION).unwrap();
+        assert_eq!(back.tasks, a.tasks);
     }
 
     /// Issue 10: a preset is hashed only through what it resolves to, and `standard` resolves
