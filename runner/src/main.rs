@@ -12,12 +12,12 @@ use runner::plan::Plan;
 use runner::results::{self, ResultsFile};
 use runner::scan::{compact_results, scan};
 #[cfg(feature = "reports")]
-use runner::scan::{render, report_input_with};
+use runner::scan::{render, report_input_with, report_plan};
 use runner::shard::{tasks_of, ShardSpec};
 use runner::slurm::{self, SlurmOptions};
 use runner::status::{plan_summary, status};
 use runner::{bench_cmd, knots_cmd, simulate_cmd};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -288,7 +288,7 @@ fn cmd_plan(a: &PlanArgs) -> i32 {
         Ok(pj) => pj,
         Err(c) => return c,
     };
-    let held = match compact_keys(&plan, a.results.as_deref()) {
+    let (held, _) = match compact_keys(&plan, a.results.as_deref()) {
         Ok(h) => h,
         Err(c) => return c,
     };
@@ -310,48 +310,82 @@ fn cmd_plan(a: &PlanArgs) -> i32 {
 /// file; none when the file does not exist yet): `run` and `plan` count them as done, since the
 /// report takes them from there. An unreadable file is an error: computing beside it would
 /// end in a report that cannot be rendered.
-fn compact_keys(plan: &Plan, given: Option<&Path>) -> Result<HashSet<String>, i32> {
-    let path = results_path(plan, given);
-    if !path.is_file() {
-        return Ok(HashSet::new());
+/// Also returns the file's engine numerics version (none without a file).
+fn compact_keys(
+    plan: &Plan,
+    given: Option<&Path>,
+) -> Result<(HashSet<String>, Option<String>), i32> {
+    match compact_held(plan, given) {
+        Ok((held, version)) => Ok((held.into_keys().collect(), version)),
+        Err(e) => {
+            eprintln!("error: {e} (move it away to compute from the cache alone)");
+            Err(1)
+        }
     }
-    let file = ResultsFile::read(&path).map_err(|e| {
-        eprintln!("error: {e} (move it away to compute from the cache alone)");
-        1
-    })?;
-    let keys: HashSet<&str> = file.realizations.iter().map(|r| r.key.as_str()).collect();
-    Ok(plan
-        .tasks
-        .iter()
-        .filter(|t| keys.contains(t.key.as_str()))
-        .map(|t| t.key.clone())
-        .collect())
 }
 
-/// How much of the plan the compact results hold (empty when there are none).
+/// `plan`'s realizations in its compact results (see [`compact_keys`]), each with whether it
+/// completed, and the file's engine numerics version (none without a file). Only same keys
+/// count: results of another numerics version are not this plan's (`run` computes them
+/// again), whatever `report` shows.
+fn compact_held(
+    plan: &Plan,
+    given: Option<&Path>,
+) -> Result<(HashMap<String, bool>, Option<String>), results::ResultsError> {
+    let path = results_path(plan, given);
+    if !path.is_file() {
+        return Ok((HashMap::new(), None));
+    }
+    let file = ResultsFile::read(&path)?;
+    let complete: HashMap<&str, bool> = file
+        .realizations
+        .iter()
+        .map(|r| (r.key.as_str(), r.outcome.is_complete()))
+        .collect();
+    let held = plan
+        .tasks
+        .iter()
+        .filter_map(|t| Some((t.key.clone(), *complete.get(t.key.as_str())?)))
+        .collect();
+    Ok((held, Some(file.header.engine_version)))
+}
+
+/// How much of the plan the compact results hold (empty when there are none), and, for results
+/// of another numerics version, that `run` computes them again while `report` shows them.
 fn compact_note(plan: &Plan, given: Option<&Path>) -> String {
     let path = results_path(plan, given);
     if !path.is_file() {
         return String::new();
     }
-    match ResultsFile::read(&path) {
-        Ok(file) => {
-            let keys: std::collections::HashSet<&str> =
-                file.realizations.iter().map(|r| r.key.as_str()).collect();
-            let held = plan
-                .tasks
-                .iter()
-                .filter(|t| keys.contains(t.key.as_str()))
-                .count();
-            format!(
-                "compact results {}: {held} of {} realizations (reports take them from there; \
-                 `run` computes only what neither they nor the cache hold)\n",
-                path.display(),
-                plan.tasks.len()
-            )
-        }
-        Err(e) => format!("warning: {e}\n"),
+    let file = match ResultsFile::read(&path) {
+        Ok(f) => f,
+        Err(e) => return format!("warning: {e}\n"),
+    };
+    let keys: HashSet<&str> = file.realizations.iter().map(|r| r.key.as_str()).collect();
+    let held = |p: &Plan| {
+        p.tasks
+            .iter()
+            .filter(|t| keys.contains(t.key.as_str()))
+            .count()
+    };
+    let mut note = format!(
+        "compact results {}: {} of {} realizations (reports take them from there; \
+         `run` computes only what neither they nor the cache hold)\n",
+        path.display(),
+        held(plan),
+        plan.tasks.len()
+    );
+    let theirs = &file.header.engine_version;
+    if *theirs != plan.engine_version {
+        let at_theirs = plan.with_engine_version(theirs).map_or(0, |p| held(&p));
+        note.push_str(&format!(
+            "note: they were computed with engine numerics `{theirs}`, this runner's are `{}`: \
+             `run` computes them again; `report` shows the {at_theirs} of them that belong to \
+             this plan at `{theirs}` while the cache holds none at `{}`\n",
+            plan.engine_version, plan.engine_version
+        ));
     }
+    note
 }
 
 fn cmd_run(a: &RunArgs) -> i32 {
@@ -360,10 +394,17 @@ fn cmd_run(a: &RunArgs) -> i32 {
         Err(c) => return c,
     };
     let cache = Cache::new(&a.common.cache_dir);
-    let held = match compact_keys(&plan, a.out.results.as_deref()) {
+    let (held, version) = match compact_keys(&plan, a.out.results.as_deref()) {
         Ok(h) => h,
         Err(c) => return c,
     };
+    // A version bump exists to recompute: another version's results are not done here.
+    if let Some(v) = version.filter(|v| *v != plan.engine_version && !a.quiet) {
+        eprintln!(
+            "[runner] the compact results were computed with engine numerics `{v}`, this runner's are `{}`: none of them counts as done",
+            plan.engine_version
+        );
+    }
     if a.dry_run {
         print!("{}", plan_summary(&plan, &cache, &held, jobs, a.shard));
         return 0;
@@ -455,17 +496,22 @@ fn cmd_run(a: &RunArgs) -> i32 {
     } else if !a.no_report {
         let rendered = render_cmd(&plan, &a.common.manifest, &cache, &a.out, true);
         // The compact results beside the report, so that the two on disk always agree (and a
-        // committed report regenerates from the committed results).
-        let exported = if rendered == 0 {
-            export_to(
-                &plan,
-                &cache,
-                &results_path(&plan, a.out.results.as_deref()),
-            )
-        } else {
-            0
+        // committed report regenerates from the committed results). A report of another
+        // version's compact results (nothing of this one computed) leaves them as they are.
+        let out = results_path(&plan, a.out.results.as_deref());
+        let exported = match (rendered.code, &rendered.other_numerics) {
+            (0, None) => export_to(&plan, &cache, &out),
+            (0, Some(v)) => {
+                eprintln!(
+                    "[runner] {} left as it is (the report shows it at `{v}`): nothing of the plan is computed at `{}` yet",
+                    out.display(),
+                    plan.engine_version
+                );
+                0
+            }
+            _ => 0,
         };
-        code = code.max(rendered).max(exported);
+        code = code.max(rendered.code).max(exported);
     }
     code
 }
@@ -492,13 +538,23 @@ fn compact_file(
     })
 }
 
+/// What [`render_cmd`] did: its exit status, and the numerics version the report shows when
+/// not the plan's (the compact results of another version, which `run` must not overwrite).
+struct Rendered {
+    code: i32,
+    other_numerics: Option<String>,
+}
+
 #[cfg(not(feature = "reports"))]
-fn render_cmd(_: &Plan, _: &Path, _: &Cache, _: &ReportDirs, _: bool) -> i32 {
+fn render_cmd(_: &Plan, _: &Path, _: &Cache, _: &ReportDirs, _: bool) -> Rendered {
     eprintln!(
         "error: this runner was built without the `reports` feature, so it renders no \
          report: build it with the default features (`runner export-results` works without)"
     );
-    2
+    Rendered {
+        code: 2,
+        other_numerics: None,
+    }
 }
 
 #[cfg(feature = "reports")]
@@ -508,12 +564,31 @@ fn render_cmd(
     cache: &Cache,
     dirs: &ReportDirs,
     missing_ok: bool,
-) -> i32 {
+) -> Rendered {
+    let fail = |code| Rendered {
+        code,
+        other_numerics: None,
+    };
     let compact = match compact_file(plan, dirs.results.as_deref(), missing_ok) {
         Ok(c) => c,
-        Err(code) => return code,
+        Err(code) => return fail(code),
     };
-    let (input, warnings, from_results) = report_input_with(plan, cache, compact.as_ref());
+    let shown = match report_plan(plan, cache, compact.as_ref()) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return fail(1);
+        }
+    };
+    if !shown.is_this_runners_numerics() {
+        eprintln!(
+            "[runner] the compact results were computed with engine numerics `{}`, this runner's are `{}`: the report shows them at `{}` (`runner run` would recompute them)",
+            shown.engine_version,
+            engine::NUMERICS_VERSION,
+            shown.engine_version
+        );
+    }
+    let (input, warnings, from_results) = report_input_with(&shown, cache, compact.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -526,7 +601,7 @@ fn render_cmd(
         .templates_dir
         .clone()
         .unwrap_or_else(|| find_templates(manifest));
-    match render(&input, &templates, &dirs.reports_dir) {
+    let code = match render(&input, &templates, &dirs.reports_dir) {
         Ok(path) => {
             let (found, planned) = (input.records.len(), input.planned);
             let complete = if found < planned {
@@ -544,18 +619,26 @@ fn render_cmd(
             eprintln!("error: report: {e}");
             1
         }
+    };
+    Rendered {
+        code,
+        other_numerics: (shown.engine_version != plan.engine_version)
+            .then(|| shown.engine_version.clone()),
     }
 }
 
 fn cmd_report(a: &ReportArgs) -> i32 {
     match load_plan(&a.common) {
-        Ok(plan) => render_cmd(
-            &plan,
-            &a.common.manifest,
-            &Cache::new(&a.common.cache_dir),
-            &a.out,
-            false,
-        ),
+        Ok(plan) => {
+            render_cmd(
+                &plan,
+                &a.common.manifest,
+                &Cache::new(&a.common.cache_dir),
+                &a.out,
+                false,
+            )
+            .code
+        }
         Err(c) => c,
     }
 }

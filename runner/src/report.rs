@@ -43,7 +43,11 @@ pub struct ReportInput {
     pub profile: String,
     /// The manifest as written (YAML text).
     pub manifest_text: String,
+    /// The realizations' engine numerics version (that of the plan's keys).
     pub engine_version: String,
+    /// This runner's, when it differs from `engine_version` (a report of results computed by
+    /// an earlier runner): the report says so, and that `runner run` would recompute them.
+    pub runner_engine_version: Option<String>,
     /// Names of the swept parameters, in manifest order.
     pub sweep_keys: Vec<String>,
     pub duration: f64,

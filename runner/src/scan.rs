@@ -2,12 +2,14 @@
 //! to do) and `report`. The folder is the index: one record file per key, read one at a time.
 
 use crate::cache::{Cache, CacheError};
+use crate::canonical::CanonicalError;
 use crate::plan::{Plan, Task};
 use crate::record::RealizationRecord;
 use crate::report::ReportInput;
 #[cfg(feature = "reports")]
 use crate::report::{render_report_with, ReportError};
 use crate::results::{Header, ResultsFile};
+use std::borrow::Cow;
 use std::collections::HashMap;
 #[cfg(feature = "reports")]
 use std::path::{Path, PathBuf};
@@ -55,6 +57,26 @@ pub fn scan<T>(
     s
 }
 
+/// The plan whose realizations a report shows. Compact results computed by an earlier (or
+/// other) numerics version are shown at theirs, `plan` rekeyed to find them, so that a version
+/// bump does not leave every committed report unrenderable until it is recomputed; unless
+/// the cache already holds some of `plan`'s realizations: they are the newer results, and one
+/// report shows one version. Nothing is ever computed with the rekeyed plan.
+pub fn report_plan<'a>(
+    plan: &'a Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+) -> Result<Cow<'a, Plan>, CanonicalError> {
+    match results.map(|f| f.header.engine_version.as_str()) {
+        Some(v)
+            if v != plan.engine_version && !plan.tasks.iter().any(|t| cache.has_record(&t.key)) =>
+        {
+            plan.with_engine_version(v).map(Cow::Owned)
+        }
+        _ => Ok(Cow::Borrowed(plan)),
+    }
+}
+
 /// The report's input: the plan's records found in the cache (a partial cache gives a partial
 /// report that says how many realizations it holds), and the warnings met reading them.
 pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
@@ -84,11 +106,13 @@ pub fn report_input_with(
         .unwrap_or_default();
     if let Some(f) = results {
         let h = &f.header;
-        if h.engine_version != engine::NUMERICS_VERSION {
+        if h.engine_version != plan.engine_version {
             warnings.push(format!(
-                "the compact results were computed with engine numerics `{}`, this runner's are `{}`: none of them belong to this plan (recompute them, or check out the commit that computed them)",
+                "the compact results were computed with engine numerics `{}`, this plan is keyed at `{}`: none of them belong to it, only the {} realization(s) the cache holds at `{}` are used",
                 h.engine_version,
-                engine::NUMERICS_VERSION
+                plan.engine_version,
+                scan.found(),
+                plan.engine_version
             ));
         } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
             warnings.push(format!(
@@ -123,7 +147,11 @@ pub fn report_input_with(
     let ftle = flows
         .iter()
         .filter_map(|f| {
-            let settings = crate::ftle_cmd::FtleSettings::default_for(f)?;
+            // Keyed like the realizations: an earlier version's results carry its FTLE.
+            let settings = crate::ftle_cmd::FtleSettings {
+                engine: plan.engine_version.clone(),
+                ..crate::ftle_cmd::FtleSettings::default_for(f)?
+            };
             crate::ftle_cmd::load(cache.dir(), &settings).or_else(|| {
                 results?
                     .header
@@ -140,7 +168,9 @@ pub fn report_input_with(
         description: plan.description.clone(),
         profile: plan.profile.clone(),
         manifest_text: plan.manifest_text.clone(),
-        engine_version: engine::NUMERICS_VERSION.to_string(),
+        engine_version: plan.engine_version.clone(),
+        runner_engine_version: (!plan.is_this_runners_numerics())
+            .then(|| engine::NUMERICS_VERSION.to_string()),
         sweep_keys: plan.sweep_keys.clone(),
         duration: plan.run.duration,
         transient: plan.run.transient,
@@ -168,7 +198,7 @@ pub fn compact_results(
         version: crate::results::VERSION,
         name: plan.name.clone(),
         profile: plan.profile.clone(),
-        engine_version: engine::NUMERICS_VERSION.into(),
+        engine_version: plan.engine_version.clone(),
         realizations: input.records.len(),
         ftle: input.ftle,
     };

@@ -31,6 +31,10 @@ pub struct ReportData {
     pub profile: String,
     pub manifest_text: String,
     pub engine_version: String,
+    /// This runner's numerics version, only where it differs from `engine_version` (absent,
+    /// not null, otherwise: the same-version report is what it was before the field existed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub runner_engine_version: Option<String>,
     pub sweep_keys: Vec<String>,
     /// Turnover times per realization, transient included.
     pub duration: f64,
@@ -506,6 +510,7 @@ pub fn build(
         profile: input.profile.clone(),
         manifest_text: input.manifest_text.clone(),
         engine_version: input.engine_version.clone(),
+        runner_engine_version: input.runner_engine_version.clone(),
         sweep_keys: input.sweep_keys.clone(),
         duration: input.duration,
         transient: input.transient,

@@ -199,3 +199,102 @@ fn committed_reports_regenerate_byte_identically_from_committed_compact_results(
         "the quickstart's compact results are committed: {checked:?}"
     );
 }
+
+/// Issue 9: a numerics bump changes every key, and the committed reports could no longer be
+/// rendered until every figure was recomputed. The committed quickstart results relabelled as
+/// an earlier version's (keys, seeds and settings of the plan keyed at it) render the committed
+/// report again, byte for byte but for the engine-version row and the keys; the figures exactly.
+#[test]
+fn committed_quickstart_report_renders_after_a_numerics_bump() {
+    use super::results::{relabelled, OLDER};
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let manifest = root.join("experiments/quickstart.yaml");
+    let plan = load(&manifest, &LoadOptions::default()).unwrap();
+    let committed =
+        runner::results::ResultsFile::read(&root.join("results/quickstart/base.jsonl")).unwrap();
+    let older = relabelled(&committed, &plan, OLDER, None);
+    let out = tempfile::tempdir().unwrap();
+    older.write(&out.path().join("older.jsonl")).unwrap();
+    let run = std::process::Command::new(super::run_cache::BIN)
+        .args(["report", "--cache-dir"])
+        .arg(out.path().join("no-cache"))
+        .arg("--reports-dir")
+        .arg(out.path().join("reports"))
+        .arg("--results")
+        .arg(out.path().join("older.jsonl"))
+        .arg(&manifest)
+        .current_dir(&root)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    // Back to this runner's names: the older keys, and the row that names both versions.
+    let this = engine::NUMERICS_VERSION;
+    let back = |text: &str| {
+        let mut text = text
+            .replace(
+                &format!("`{OLDER}` (this runner: `{this}`; `runner run` would recompute)"),
+                &format!("`{this}`"),
+            )
+            .replace(OLDER, this);
+        for (o, c) in older.realizations.iter().zip(&committed.realizations) {
+            assert_ne!(o.key, c.key);
+            text = text.replace(&o.key, &c.key);
+        }
+        text
+    };
+    // The report lists keys sorted: other keys, another order.
+    let sorted_keys = |text: &str| {
+        let is_key = |l: &str| l.len() == 64 && l.bytes().all(|b| b.is_ascii_hexdigit());
+        let mut lines: Vec<&str> = text.split('\n').collect();
+        let mut i = 0;
+        while i < lines.len() {
+            let run = lines[i..].iter().take_while(|l| is_key(l)).count();
+            lines[i..i + run].sort();
+            i += run.max(1);
+        }
+        lines.join("\n")
+    };
+    let fresh = out.path().join("reports");
+    let md = std::fs::read_to_string(fresh.join("quickstart.md")).unwrap();
+    assert!(md.contains(&format!(
+        "| Engine version | `{OLDER}` (this runner: `{this}`; `runner run` would recompute) |"
+    )));
+    let committed_md = std::fs::read_to_string(root.join("results/reports/quickstart.md")).unwrap();
+    assert!(
+        sorted_keys(&back(&md)) == committed_md,
+        "the report of the relabelled results differs from the committed one beyond the version and keys"
+    );
+    let dir = root.join("results/reports/quickstart");
+    let mut files = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let name = e.unwrap().file_name();
+        let (a, b) = (
+            std::fs::read(fresh.join("quickstart").join(&name)).unwrap(),
+            std::fs::read(dir.join(&name)).unwrap(),
+        );
+        if name == "summary.json" {
+            let mut a: serde_json::Value =
+                serde_json::from_str(&back(std::str::from_utf8(&a).unwrap())).unwrap();
+            let b: serde_json::Value = serde_json::from_slice(&b).unwrap();
+            assert_eq!(a["runner_engine_version"], this);
+            let a = a.as_object_mut().unwrap();
+            a.remove("runner_engine_version");
+            a["cache_keys"]
+                .as_array_mut()
+                .unwrap()
+                .sort_by(|x, y| x.as_str().cmp(&y.as_str()));
+            assert!(
+                serde_json::Value::Object(a.clone()) == b,
+                "summary.json differs"
+            );
+        } else {
+            assert!(a == b, "{name:?} differs");
+        }
+        files += 1;
+    }
+    assert!(files > 10, "{files} files");
+}

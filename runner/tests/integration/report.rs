@@ -168,6 +168,7 @@ fn input(
         profile: "test".into(),
         manifest_text: "name: test\nsweep: {rigidity: [1e-3, 2e-3]}\n".into(),
         engine_version: engine::NUMERICS_VERSION.into(),
+        runner_engine_version: None,
         sweep_keys: sweep_keys.iter().map(|s| s.to_string()).collect(),
         duration: 10005.0,
         transient: 5.0,

@@ -372,3 +372,242 @@ fn regression_issue_9_run_does_not_recompute_what_the_compact_results_hold() {
         0
     );
 }
+
+/// A numerics version no runner has: the synthetic earlier version of these tests.
+pub(crate) const OLDER: &str = "knotflow-numerics-test-0";
+
+/// `file`'s realizations as a runner of numerics `version` would have stored them: each keyed,
+/// seeded and set by `plan` rekeyed at `version` (the library's own route), its provenance
+/// marked with `commit` (when given) so that a report shows whose realizations it drew.
+pub(crate) fn relabelled(
+    file: &ResultsFile,
+    plan: &runner::plan::Plan,
+    version: &str,
+    commit: Option<&str>,
+) -> ResultsFile {
+    let older = plan.with_engine_version(version).unwrap();
+    let mut out = file.clone();
+    out.header.engine_version = version.into();
+    for r in &mut out.realizations {
+        let i = plan.tasks.iter().position(|t| t.key == r.key).unwrap();
+        let t = &older.tasks[i];
+        (r.key, r.seed, r.settings) = (t.key.clone(), t.seed, older.settings(t));
+        r.engine_version = version.into();
+        if let Some(c) = commit {
+            r.computed.as_mut().unwrap().commit = c.into();
+        }
+    }
+    out
+}
+
+/// Issue 9: a numerics bump changes every key, so committed compact results of the earlier
+/// version matched nothing and the committed report could not be rendered until recomputed.
+/// `report` renders them at their version and says so; `run`, `plan` and `status` do not count
+/// them as done, and `run` recomputes them and exports the new ones. Once the cache holds the
+/// new version's realizations the report shows those.
+#[test]
+fn compact_results_of_an_earlier_numerics_version_render_but_are_not_done() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &manifest("Older", "[1e-3, 1e-2]", 3.0));
+    ws.run(&m, "results/cache", &["--jobs", "2"]);
+    let current = tree(&ws.path("reports"));
+    let plan = runner::manifest::load(&m, &Default::default()).unwrap();
+    let file = ws.path("results/tiny/base.jsonl");
+    let fake = "e".repeat(40);
+    let mut older = relabelled(
+        &ResultsFile::read(&file).unwrap(),
+        &plan,
+        OLDER,
+        Some(&fake),
+    );
+    // Their FTLE too is keyed by the numerics version: the report finds it at theirs.
+    older.header.ftle = vec![runner::ftle_cmd::FtleResult {
+        settings: runner::ftle_cmd::FtleSettings {
+            engine: OLDER.into(),
+            ..runner::ftle_cmd::FtleSettings::default_for("L7").unwrap()
+        },
+        rows: vec![runner::ftle_cmd::HorizonRow {
+            horizon: 100.0,
+            mean: 0.0123,
+            std_error: 0.0004,
+            chaotic_fraction: 0.5,
+            chaotic_mean: Some(0.0246),
+        }],
+    }];
+    older.write(&file).unwrap();
+    let older_bytes = std::fs::read(&file).unwrap();
+    std::fs::remove_dir_all(ws.path("results/cache")).unwrap();
+
+    let out = runner(
+        &ws,
+        &[
+            "report",
+            "--cache-dir",
+            "results/cache",
+            "--reports-dir",
+            "older",
+        ],
+        &m,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains(&format!("the report shows them at `{OLDER}`"))
+            && err.contains("4 realization(s) read from the compact results"),
+        "{err}"
+    );
+    let md = std::fs::read_to_string(ws.path("older/tiny.md")).unwrap();
+    let row = format!(
+        "| Engine version | `{OLDER}` (this runner: `{}`; `runner run` would recompute) |",
+        engine::NUMERICS_VERSION
+    );
+    assert!(md.contains(&row), "{md}");
+    assert!(
+        md.contains("| Realizations found / planned | 4 / 4 |"),
+        "{md}"
+    );
+    assert!(md.contains(&fake), "the older realizations' provenance");
+    assert!(
+        md.contains("## Finite-time Lyapunov exponents") && md.contains("| 0.0123 |"),
+        "{md}"
+    );
+    assert!(md.contains(&older.realizations[0].key) && !md.contains(&plan.tasks[0].key));
+    let summary = std::fs::read_to_string(ws.path("older/tiny/summary.json")).unwrap();
+    assert!(
+        summary.contains(&format!(
+            "\"runner_engine_version\": \"{}\"",
+            engine::NUMERICS_VERSION
+        )),
+        "{summary}"
+    );
+    // Same series, same statistics: every figure and its data are those of the current report.
+    let shown = tree(&ws.path("older"));
+    let figures: Vec<&String> = current
+        .keys()
+        .filter(|k| k.ends_with(".csv") || k.ends_with(".svg"))
+        .collect();
+    assert!(figures.len() > 5, "{figures:?}");
+    for k in figures {
+        assert!(shown[k] == current[k], "{k} differs");
+    }
+
+    // Not done for this runner: `plan` and `status` say so, and why.
+    for cmd in ["plan", "status"] {
+        let out = runner_plain(&ws, &[cmd, "--cache-dir", "results/cache"], &m);
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{cmd}: {said}");
+        assert!(
+            said.contains("base.jsonl: 0 of 4 realizations")
+                && said.contains(&format!("computed with engine numerics `{OLDER}`"))
+                && said.contains("`report` shows the 4 of them"),
+            "{cmd}: {said}"
+        );
+    }
+    let said = String::from_utf8_lossy(
+        &runner_plain(&ws, &["plan", "--cache-dir", "results/cache"], &m).stdout,
+    )
+    .to_string();
+    assert!(
+        said.contains("4 realizations, 0 cached, 4 to run"),
+        "{said}"
+    );
+    let said = String::from_utf8_lossy(
+        &runner_plain(&ws, &["status", "--cache-dir", "results/cache"], &m).stdout,
+    )
+    .to_string();
+    assert!(
+        said.contains(
+            "total: 0 completed, 0 failed, 0 running, 0 stale claims, 0 paused, 4 missing of 4"
+        ),
+        "{said}"
+    );
+
+    // While other runners hold every realization, `run --no-wait` computes nothing: its report
+    // shows the older results, and it leaves their file as it is (the two on disk agree).
+    std::fs::create_dir_all(ws.path("results/cache")).unwrap();
+    let now = runner::claim::unix_now();
+    for t in &plan.tasks {
+        let lease = runner::claim::Lease {
+            host: "another-host".into(),
+            pid: 1,
+            token: "t".into(),
+            started: now,
+            heartbeat: now + 3600.0,
+        };
+        std::fs::write(
+            ws.path(&format!("results/cache/{}.lease", t.key)),
+            serde_json::to_vec(&lease).unwrap(),
+        )
+        .unwrap();
+    }
+    let busy = ws.run(&m, "results/cache", &["--jobs", "2", "--no-wait"]);
+    let err = String::from_utf8_lossy(&busy.stderr);
+    assert_eq!(super::run_cache::computed(&busy), 0, "{err}");
+    assert!(err.contains("none of them counts as done"), "{err}");
+    assert!(
+        err.contains("left to other runners 4") && err.contains("base.jsonl left as it is"),
+        "{err}"
+    );
+    let md = std::fs::read_to_string(ws.path("reports/tiny.md")).unwrap();
+    assert!(md.contains(&row), "{md}");
+    assert_eq!(std::fs::read(&file).unwrap(), older_bytes);
+    for t in &plan.tasks {
+        std::fs::remove_file(ws.path(&format!("results/cache/{}.lease", t.key))).unwrap();
+    }
+
+    // `run` recomputes them all, renders this runner's and exports them over the older file.
+    let again = ws.run(&m, "results/cache", &["--jobs", "2"]);
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(super::run_cache::computed(&again), 4, "{err}");
+    assert!(
+        err.contains(&format!(
+            "none of them belong to it, only the 4 realization(s) the cache holds at `{}` are used",
+            engine::NUMERICS_VERSION
+        )),
+        "{err}"
+    );
+    let md = std::fs::read_to_string(ws.path("reports/tiny.md")).unwrap();
+    let plain = format!("| Engine version | `{}` |", engine::NUMERICS_VERSION);
+    assert!(md.contains(&plain) && !md.contains(&fake), "{md}");
+    let exported = ResultsFile::read(&file).unwrap();
+    assert_eq!(exported.header.engine_version, engine::NUMERICS_VERSION);
+    assert_eq!(exported.realizations.len(), 4);
+    assert!(
+        !std::fs::read_to_string(ws.path("reports/tiny/summary.json"))
+            .unwrap()
+            .contains("runner_engine_version")
+    );
+
+    // The cache now holds this version's realizations: they win over older compact results.
+    std::fs::write(ws.path("older.jsonl"), &older_bytes).unwrap();
+    let out = runner(
+        &ws,
+        &[
+            "report",
+            "--cache-dir",
+            "results/cache",
+            "--reports-dir",
+            "newer",
+            "--results",
+            "older.jsonl",
+        ],
+        &m,
+    );
+    assert!(out.status.success());
+    let md = std::fs::read_to_string(ws.path("newer/tiny.md")).unwrap();
+    assert!(md.contains(&plain) && !md.contains(&fake), "{md}");
+    assert!(
+        md.contains("| Realizations found / planned | 4 / 4 |"),
+        "{md}"
+    );
+}
+
+/// `runner CMD ARGS MANIFEST` in the workspace, without report flags.
+fn runner_plain(ws: &Workspace, args: &[&str], manifest: &Path) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .arg(manifest)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap()
+}
