@@ -141,7 +141,11 @@ struct PlanArgs {
 struct StatusArgs {
     #[command(flatten)]
     common: Common,
-    /// List every realization with its key and result digest (wall time excluded).
+    /// Compact results whose realizations count as done (default: results/NAME/PROFILE.jsonl).
+    #[arg(long, value_name = "FILE")]
+    results: Option<PathBuf>,
+    /// List every realization with its key and the result digest of its cache record (wall
+    /// time excluded; `-` when the cache holds none).
     #[arg(long)]
     hashes: bool,
     #[command(flatten)]
@@ -715,9 +719,11 @@ fn cmd_status(a: &StatusArgs) -> i32 {
         Err(c) => return c,
     };
     let cache = Cache::new(&a.common.cache_dir);
-    let st = status(&plan, &cache, &a.lease.config(), a.hashes);
+    // Status only reports: an unreadable compact file is said (by the note) and counts nothing.
+    let (held, _) = compact_held(&plan, a.results.as_deref()).unwrap_or_default();
+    let st = status(&plan, &cache, &held, &a.lease.config(), a.hashes);
     print!("{}", st.render(&plan, &cache));
-    print!("{}", compact_note(&plan, None));
+    print!("{}", compact_note(&plan, a.results.as_deref()));
     0
 }
 

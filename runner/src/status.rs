@@ -8,7 +8,7 @@ use crate::claim::{host_name, inspect, LeaseConfig, LeaseState};
 use crate::plan::{format_bytes, format_seconds, Plan, PlanPoint};
 use crate::scan::scan;
 use crate::shard::{partition, ShardSpec};
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt::Write;
 
 fn coords_label(p: &PlanPoint) -> String {
@@ -107,6 +107,8 @@ pub struct Counts {
     /// A checkpoint and no claim: a stopped run, resumed by the next runner.
     pub paused: usize,
     pub missing: usize,
+    /// Of `completed` and `failed`: held only in the compact results (as `run` counts them).
+    pub compact: usize,
 }
 
 impl Counts {
@@ -117,6 +119,7 @@ impl Counts {
         self.stale += o.stale;
         self.paused += o.paused;
         self.missing += o.missing;
+        self.compact += o.compact;
     }
 }
 
@@ -126,7 +129,15 @@ impl std::fmt::Display for Counts {
             f,
             "{} completed, {} failed, {} running, {} stale claims, {} paused, {} missing",
             self.completed, self.failed, self.running, self.stale, self.paused, self.missing
-        )
+        )?;
+        if self.compact > 0 {
+            write!(
+                f,
+                " ({} of the completed and failed only in the compact results)",
+                self.compact
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -141,9 +152,17 @@ pub struct Status {
     pub warnings: Vec<String>,
 }
 
-/// Reads the state of every task of `plan` from `cache` (records, then leases, then
-/// checkpoints). `hashes`: also each record's result digest.
-pub fn status(plan: &Plan, cache: &Cache, lease: &LeaseConfig, hashes: bool) -> Status {
+/// Reads the state of every task of `plan` from `cache` (records, then the compact results'
+/// realizations in `held`, key → completed, then leases, then checkpoints): a realization held
+/// only in the compact results is done, as `run` and `plan` count it. `hashes`: also each
+/// cache record's result digest.
+pub fn status(
+    plan: &Plan,
+    cache: &Cache,
+    held: &HashMap<String, bool>,
+    lease: &LeaseConfig,
+    hashes: bool,
+) -> Status {
     let scan = scan(plan, cache, |_, r| {
         let digest = hashes.then(|| result_digest(&r));
         (r.outcome.is_complete(), digest)
@@ -156,6 +175,14 @@ pub fn status(plan: &Plan, cache: &Cache, lease: &LeaseConfig, hashes: bool) -> 
         match r {
             Some((true, _)) => c.completed += 1,
             Some(_) => c.failed += 1,
+            None if held.contains_key(&t.key) => {
+                c.compact += 1;
+                if held[&t.key] {
+                    c.completed += 1
+                } else {
+                    c.failed += 1
+                }
+            }
             None => match inspect(cache, &t.key, lease, &host) {
                 Some(LeaseState::Live(l)) => {
                     c.running += 1;

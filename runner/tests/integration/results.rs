@@ -611,3 +611,69 @@ fn runner_plain(ws: &Workspace, args: &[&str], manifest: &Path) -> Output {
         .output()
         .unwrap()
 }
+
+/// Issue 9: `status` listed realizations held only in the compact results as missing, while
+/// `run` and `plan` count them as done. It counts them as `run` does (a failed one as failed)
+/// and says how many came from there.
+#[test]
+fn regression_issue_9_status_counts_compact_results_as_done() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &manifest("Status", "[1e-3, 1e-2]", 3.0));
+    ws.run(&m, "results/cache", &["--jobs", "2"]);
+    let plan = runner::manifest::load(&m, &Default::default()).unwrap();
+    // One realization stays in the cache; the others are held only in the compact results.
+    for t in &plan.tasks[1..] {
+        std::fs::remove_file(ws.path(&format!("results/cache/{}.json", t.key))).unwrap();
+    }
+    let status = |extra: &[&str]| {
+        let mut args = vec!["status", "--cache-dir", "results/cache"];
+        args.extend_from_slice(extra);
+        let out = runner_plain(&ws, &args, &m);
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let said = status(&[]);
+    assert!(
+        said.contains("total: 4 completed, 0 failed, 0 running, 0 stale claims, 0 paused, 0 missing (3 of the completed and failed only in the compact results) of 4"),
+        "{said}"
+    );
+    // Point 0 keeps its cached realization 0: one of its two is from the compact results.
+    assert!(
+        said.contains("0 missing (1 of the completed and failed only in the compact results)")
+            && said
+                .contains("0 missing (2 of the completed and failed only in the compact results)"),
+        "{said}"
+    );
+
+    // A failed realization in the compact results counts as failed, not completed.
+    let mut file = ResultsFile::read(&ws.path("results/tiny/base.jsonl")).unwrap();
+    let last = file.realizations.last_mut().unwrap();
+    assert_eq!(last.key, plan.tasks[3].key);
+    last.outcome = runner::record::Outcome::Failed {
+        error: "test".into(),
+        time: Some(1.0),
+        recoveries: Vec::new(),
+    };
+    file.write(&ws.path("failed.jsonl")).unwrap();
+    let said = status(&["--results", "failed.jsonl"]);
+    assert!(
+        said.contains(
+            "total: 3 completed, 1 failed, 0 running, 0 stale claims, 0 paused, 0 missing (3 of"
+        ),
+        "{said}"
+    );
+
+    // Without the file, they are missing again; an unreadable one is said, not a panic.
+    std::fs::write(ws.path("bad.jsonl"), "not json\n").unwrap();
+    let said = status(&["--results", "bad.jsonl"]);
+    assert!(
+        said.contains(
+            "total: 1 completed, 0 failed, 0 running, 0 stale claims, 0 paused, 3 missing of 4"
+        ),
+        "{said}"
+    );
+    assert!(
+        said.contains("warning: ") && said.contains("bad.jsonl, line 1"),
+        "{said}"
+    );
+}
