@@ -137,7 +137,11 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 .map(|(_, s)| s.time)
                 .collect();
             let label = point_label(r);
-            let title = format!("Knotted portion, realization {} ({label})", r.realization);
+            let title = format!(
+                "Knotted portion, realization {} {}",
+                r.realization,
+                parenthesised(&label)
+            );
             plots::kymograph(
                 &w.path("kymograph"),
                 &title,
@@ -194,6 +198,16 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
 /// How a conformation of a run without knot analysis is described.
 pub(super) const NOT_ANALYSED: &str = "Knots were not analysed (`analysis: {knots: false}`)";
 
+/// `label` in parentheses, once: the point label of a manifest without a sweep is already
+/// "(single point)".
+fn parenthesised(label: &str) -> String {
+    if label.starts_with('(') && label.ends_with(')') {
+        label.to_string()
+    } else {
+        format!("({label})")
+    }
+}
+
 /// A conformation panel titled with its knot (or that knots were not analysed), time, point
 /// and realization.
 pub(super) fn panel(r: &RealizationRecord, s: &Snapshot, point: &str) -> ConformationPanel {
@@ -201,8 +215,9 @@ pub(super) fn panel(r: &RealizationRecord, s: &Snapshot, point: &str) -> Conform
     let name = knot.map_or_else(|| "knots not analysed".to_string(), |k| k.to_string());
     ConformationPanel {
         title: format!(
-            "{name} at t = {} ({point}, #{})",
+            "{name} at t = {} ({}, #{})",
             sig(s.time),
+            point.trim_start_matches('(').trim_end_matches(')'),
             r.realization
         ),
         points: s.positions.clone(),
