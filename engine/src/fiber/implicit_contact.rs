@@ -101,8 +101,8 @@ impl ContactCoupling {
         }
     }
 
-    /// out ← (I + √K Bᵀ Ā⁻¹ U √K) v.
-    fn apply_capacitance(&mut self, lu: &BandedLu, v: &[f64], out: &mut [f64]) {
+    /// field ← Ā⁻¹ U √K v: the displacement that pair coefficients v cause.
+    fn solve_spread(&mut self, lu: &BandedLu, v: &[f64]) {
         self.field.iter_mut().for_each(|f| *f = [0.0; 3]);
         for (q, &vq) in v.iter().enumerate() {
             let c = vq * self.root_k[q];
@@ -114,6 +114,11 @@ impl ContactCoupling {
             }
         }
         lu.solve(&mut self.field);
+    }
+
+    /// out ← (I + √K Bᵀ Ā⁻¹ U √K) v.
+    fn apply_capacitance(&mut self, lu: &BandedLu, v: &[f64], out: &mut [f64]) {
+        self.solve_spread(lu, v);
         for (r, p) in self.pairs.iter().enumerate() {
             let z = along(p.normal, self.field[p.i as usize], self.field[p.j as usize]);
             out[r] = v[r] + self.root_k[r] * z;
@@ -171,17 +176,7 @@ impl ContactCoupling {
         }
 
         // y ← y − Ā⁻¹ U √K ĉ.
-        self.field.iter_mut().for_each(|f| *f = [0.0; 3]);
-        for (q, &cq) in coef.iter().enumerate() {
-            let c = cq * self.root_k[q];
-            for &(l, a) in &self.spread[self.offsets[q]..self.offsets[q + 1]] {
-                let f = &mut self.field[l as usize];
-                for k in 0..3 {
-                    f[k] += c * a[k];
-                }
-            }
-        }
-        lu.solve(&mut self.field);
+        self.solve_spread(lu, &coef);
         for (yl, fl) in y.iter_mut().zip(&self.field) {
             for k in 0..3 {
                 yl[k] -= fl[k];
