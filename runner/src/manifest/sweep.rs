@@ -44,11 +44,6 @@ pub(super) fn expand_sweep(
             Value::Mapping(m) => range_values(ctx, &key, m)?,
             other => return Err(ctx.err(&key, format!("expected a list of values, {{log: [a, b], points: n}} or {{linear: [a, b], points: n}}, found {}", describe(other)))),
         };
-        for (i, a) in values.iter().enumerate() {
-            if values[..i].contains(a) {
-                return Err(ctx.err(&key, format!("value {} appears twice", describe(a))));
-            }
-        }
         axes.push((name.to_string(), values));
     }
     Ok(axes)
@@ -147,15 +142,36 @@ pub(super) fn combine_axes(
                     ));
                 }
             }
-            Ok((0..n)
+            let points: Vec<Vec<(String, Value)>> = (0..n)
                 .map(|i| {
                     axes.iter()
                         .map(|(k, v)| (k.clone(), v[i].clone()))
                         .collect()
                 })
-                .collect())
+                .collect();
+            // Zipped lists may repeat a value (r0 changes while N per length stays); the
+            // points they make may not.
+            for (i, p) in points.iter().enumerate() {
+                if let Some(j) = points[..i].iter().position(|q| q == p) {
+                    return Err(ctx.err(
+                        "sweep",
+                        format!("zipped point {} repeats point {}: `combine: zip` needs distinct tuples", i + 1, j + 1),
+                    ));
+                }
+            }
+            Ok(points)
         }
         Combine::Product => {
+            for (k, values) in axes {
+                for (i, a) in values.iter().enumerate() {
+                    if values[..i].contains(a) {
+                        return Err(ctx.err(
+                            &sweep.origin_of(k, "sweep"),
+                            format!("value {} appears twice", describe(a)),
+                        ));
+                    }
+                }
+            }
             let total = axes
                 .iter()
                 .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len()));

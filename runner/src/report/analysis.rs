@@ -12,7 +12,7 @@ use serde_json::{Map, Value};
 use std::cmp::Ordering;
 
 /// All realizations of one sweep point and their statistics.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct PointStats<'a> {
     pub point: Map<String, Value>,
     /// `key = value, …` in manifest order (`(single point)` without a sweep).

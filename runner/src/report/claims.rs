@@ -51,8 +51,20 @@ fn significantly_above(a: &PointStats, b: &PointStats) -> bool {
     a.estimate.p - b.estimate.p > 2.0 * err(a).hypot(err(b))
 }
 
-/// Every statement the sweep bears on.
-pub fn claims(points: &[PointStats], sweep_keys: &[String]) -> Vec<ClaimRow> {
+/// Whether a point may support a statement: when half or more of its realizations failed, its
+/// samples stop early, in the tangled states that caused the failures, and its P is biased.
+pub fn supports_claims(p: &PointStats) -> bool {
+    2 * p.failed < p.records.len()
+}
+
+/// Every statement the sweep bears on, from the points that [`supports_claims`] admits.
+pub fn claims(all_points: &[PointStats], sweep_keys: &[String]) -> Vec<ClaimRow> {
+    let admitted: Vec<PointStats> = all_points
+        .iter()
+        .filter(|p| supports_claims(p))
+        .cloned()
+        .collect();
+    let points = &admitted[..];
     let swept = |k: &str| sweep_keys.iter().any(|s| s == k);
     let mut rows = Vec::new();
     if swept("rigidity") {

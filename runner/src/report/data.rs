@@ -64,6 +64,8 @@ pub struct ReportData {
     pub paper_sources: Vec<String>,
     /// The paper's other statements (onsets, absences, rankings, bounds) against ours.
     pub claims: Vec<super::claims::ClaimRow>,
+    /// Points that support no statement (see `claims::supports_claims`).
+    pub claims_left_out: Vec<String>,
     pub crossing_columns: Vec<String>,
     pub crossing_rows: Vec<CellsRow>,
     pub type_rows: Vec<TypeRow>,
@@ -555,6 +557,11 @@ pub fn build(
         },
         fit_rows: fit_table(fits),
         claims: super::claims::claims(points, &input.sweep_keys),
+        claims_left_out: points
+            .iter()
+            .filter(|p| !super::claims::supports_claims(p))
+            .map(|p| format!("{} ({} of {} failed)", p.label, p.failed, p.records.len()))
+            .collect(),
         crossing_columns,
         crossing_rows,
         type_rows,

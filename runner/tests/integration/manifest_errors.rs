@@ -159,6 +159,16 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`sweep.length`"],
         ),
         case(
+            "a value repeated in a product sweep",
+            format!("{GOOD}sweep:\n  rigidity: [1e-3, 2e-3, 1e-3]\n"),
+            &["`sweep.rigidity`", "appears twice"],
+        ),
+        case(
+            "a repeated point of a zipped sweep (a repeated value alone is fine there)",
+            format!("{GOOD}combine: zip\nsweep:\n  rigidity: [1e-3, 2e-3, 1e-3]\n  length: [3, 4, 3]\n"),
+            &["`sweep`", "zipped point 3 repeats point 1"],
+        ),
+        case(
             "unknown closure",
             format!("{GOOD}analysis:\n  closure: magic\n"),
             &["`analysis.closure`", "m.yaml:10:"],

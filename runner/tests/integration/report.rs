@@ -1111,3 +1111,50 @@ fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() 
         "{md}"
     );
 }
+
+/// Issue 9 (fig8 at numerics-3): a point where every realization failed early holds a few
+/// samples of tangled states and P = 0; it carried "P falls as r₀ grows" alone. Such a point
+/// supports no statement, and the report names it.
+#[test]
+fn a_point_whose_realizations_mostly_failed_supports_no_statement() {
+    let radii = |largest_fails: bool| {
+        let mut rng = ChaCha8Rng::seed_from_u64(14);
+        let mut records = Vec::new();
+        for (radius, p, samples) in [(5e-3, 0.02, 20_000), (1e-2, 0.02, 20_000), (4e-2, 0.0, 50)] {
+            let mut spec = scene("L7", 1e-3, 4.0, true);
+            spec.physics.radius = radius;
+            for r in 0..4 {
+                let point: Map<String, Value> = [("radius".to_string(), json!(radius))]
+                    .into_iter()
+                    .collect();
+                let mut rec = record(&mut rng, point, &spec, r, samples, p);
+                if radius == 4e-2 && (largest_fails || r == 5) {
+                    rec.outcome = Outcome::Failed {
+                        error: "numerical instability at t = 12: stretch".into(),
+                        time: Some(12.0),
+                        recoveries: Vec::new(),
+                    };
+                }
+                records.push(rec);
+            }
+        }
+        input("radii", &["radius"], records, &[])
+    };
+    // Taken at face value, the all-failed point makes the trend significant.
+    let claims = claim_verdicts(&radii(false));
+    assert_eq!(verdict_of(&claims, "P falls rapidly"), "consistent");
+    let failing = radii(true);
+    let claims = claim_verdicts(&failing);
+    assert_eq!(
+        verdict_of(&claims, "P falls rapidly"),
+        "not constrained at this scale",
+        "{claims:?}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let md = std::fs::read_to_string(render(&failing, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(
+        md.contains("half or more of their realizations failed")
+            && md.contains("radius = 0.04 (4 of 4 failed)"),
+        "{md}"
+    );
+}
