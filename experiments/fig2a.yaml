@@ -37,17 +37,19 @@ profiles:
       checkpoint_every: 500
     sweep:
       rigidity: {log: [1.0e-5, 1.0e-1], points: 13}
-  # Sized by knotting events, not by P: L7's exp(−βΓ²) falls from 1 to 1e-2 between Γ = 0 and
-  # 7e-3 (L11, 111: 1.4e-2), so the grid is linear in the decay region with two plateau points
-  # below. 30 points × 5000 turnover times at λ = 4 (~240 s of CPU each): ~2 h of CPU, ~60 min
-  # on 2 cores. At the quickstart's rate (~5e-3 events per turnover time at Γ = 1e-3 in L7),
-  # L7 points hold ~25 events on the plateau and a few at Γ ≥ 5e-3; 111 (α six times smaller)
-  # fewer, so its fit may be refused at this scale, and the report says so.
+  # L7's exp(−βΓ²) falls from 1 to 1e-2 between Γ = 0 and 7e-3 (L11, 111: 1.4e-2), so the grid
+  # is linear in the decay region with two plateau points below. 27 points × 4 realizations ×
+  # 950 turnover times at λ = 4 (~68 s of CPU per 1000, `runner plan`, numerics-3): ~2 h of CPU,
+  # ~58 min on 2 cores, the issue's budget. That is short of the ~20 knotting events per point
+  # that the fit wants: at Γ = 1e-3 in L7 the rate is ~1.8e-3 events per turnover time (fig8's
+  # r0 = 0.01 point, 7 events in 4000), so each L7 plateau point holds ~7 events and the decay
+  # points fewer; 111 (α six times smaller) fewer still, so its fit may be refused at this
+  # scale, and the report says so. Twenty events per point would take ~7 h of CPU.
   local:
     run:
-      duration: 1250
+      duration: 950
     sweep:
-      rigidity: [1.0e-4, 3.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 8.0e-3, 1.0e-2]
+      rigidity: [1.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 8.0e-3, 1.0e-2]
   quick:
     run:
       duration: 100

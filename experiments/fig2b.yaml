@@ -35,15 +35,16 @@ profiles:
       checkpoint_every: 500
     sweep:
       length: [1, 1.5, 2, 2.5, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
-  # Ten lengths per flow with at least five above the paper's λc (1.6–2.1), so the three-
-  # parameter law keeps ≥ 2 degrees of freedom; points without knots stay in the fit as upper
-  # bounds. Σλ = 54 × 3 flows × 3600 turnover times (~12 s of CPU per unit λ per 1000): ~2 h of
-  # CPU, ~60 min on 2 cores.
+  # Eight lengths per flow, at least five above the paper's λc (1.6–2.1), so the three-parameter
+  # law keeps ≥ 2 degrees of freedom; points without knots stay in the fit as upper bounds.
+  # λ = 12 (a third of the cost alone) is left for the paper profile. At (λ/4)(0.03 + 0.009 λ)
+  # × 1000 s of CPU per 1000 turnover times (`runner plan`, numerics-3), 3 flows × 4
+  # realizations × 650 turnover times: ~1.9 h of CPU, ~58 min on 2 cores.
   local:
     run:
-      duration: 900
+      duration: 650
     sweep:
-      length: [1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
+      length: [1.5, 2, 3, 4, 5, 6, 8, 10]
   quick:
     run:
       duration: 100

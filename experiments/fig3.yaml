@@ -37,9 +37,12 @@ profiles:
       checkpoint_every: 500
     sweep:
       length: [3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
-  # Σλ = 40 at ~12 s of CPU per unit λ per 1000 turnover times: ~32 min of CPU, ~16 min on 2
-  # cores. Knots are frequent at λ ≥ 6, so types are counted in the hundreds of samples.
-  local: {}
+  # Costed by `runner plan` (numerics-3): ~(68 + 126 + 210 + 306 + 420) s of CPU per realization
+  # per 1000 turnover times; at 800 and 4 realizations, ~60 min of CPU, ~30 min on 2 cores.
+  # Knots are frequent at λ ≥ 6, so types are counted in the hundreds of samples.
+  local:
+    run:
+      duration: 800
   quick:
     run:
       duration: 100

@@ -32,8 +32,13 @@ profiles:
       transient: 0
       realizations: 512
       checkpoint_every: 500
-  # 14 flows × 4 × 1000 turnover times at λ = 4: ~45 min of CPU, ~22 min on 2 cores.
-  local: {}
+  # 14 flows × 4 realizations × 900 turnover times at λ = 4, ~68 s of CPU per 1000 (`runner
+  # plan`, numerics-3): ~57 min of CPU, ~29 min on 2 cores. P at λ = 4, Γ = 2e-3 is of order
+  # 1e-3 in L7, so the local profile catches a few knotting events per flow at most: it can
+  # rank flows only where they differ by much more than that.
+  local:
+    run:
+      duration: 900
   quick:
     run:
       duration: 50

@@ -36,11 +36,16 @@ profiles:
       checkpoint_every: 500
     sweep:
       length: [2.5, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
-  # 2 × Σλ = 96 at 800 turnover times × 4: ~61 min of CPU, ~31 min on 2 cores. At least five
-  # lengths hold knots on each curve (λc ≈ 2.1 and 2.35), as the power-law fit needs.
+  # Costed by `runner plan` (numerics-3): contact on ~(35 + 54 + 77 + 103 + 168 + 336) s and
+  # off ~(19 + 26 + 32 + 38 + 51 + 77) s per realization per 800 turnover times; at 700 and 4
+  # realizations, ~59 min of CPU, ~30 min on 2 cores. λ = 10 is left out for the budget; six
+  # lengths stay on each curve, at least five with knots (λc ≈ 2.1 and 2.35), as the power-law
+  # fit needs, and λ = 12 stays for the lifetime PDF.
   local:
     run:
-      duration: 800
+      duration: 700
+    sweep:
+      length: [3, 4, 5, 6, 8, 12]
   quick:
     run:
       duration: 100

@@ -91,6 +91,28 @@ fn quickstart_fits_in_a_few_minutes_on_two_cores() {
     assert!(wall > 30.0 && wall < 300.0, "estimated {wall} s");
 }
 
+/// Issue 9: each figure's local profile fits the issue's budget on this 2-core machine under
+/// the plan's cost model: 60 min for the Γ and λ sweeps (fig2a, fig2b), 30 min for the others.
+#[test]
+fn every_local_profile_fits_its_budget_on_two_cores() {
+    for f in experiments() {
+        let name = f.file_stem().unwrap().to_string_lossy().to_string();
+        if !name.starts_with("fig") {
+            continue;
+        }
+        let opts = LoadOptions {
+            profile: Some("local".into()),
+        };
+        let plan = load(&f, &opts).unwrap();
+        let wall_minutes = plan.estimate.core_seconds / 2.0 / 60.0;
+        let budget = if name.starts_with("fig2") { 60.0 } else { 30.0 };
+        assert!(
+            wall_minutes <= budget * 1.02,
+            "{name}: {wall_minutes:.1} min on 2 cores, budget {budget} min"
+        );
+    }
+}
+
 #[test]
 fn fig4_sweeps_the_fourteen_flows_of_table_i() {
     let f = experiments()
