@@ -822,21 +822,23 @@ fn draw_kymograph(
         [(t0, 0.0), (t1, length)],
         RGBColor(198, 219, 239).filled(),
     )))?;
+    // Dotted verticals at the times of the conformations shown (as Favier Fig. 1b), drawn under
+    // the knotted portions: the conformations are chosen at knotted times, and a line on top
+    // hid the episode it marks.
+    for &m in marks.iter().filter(|m| (t0..=t1).contains(*m)) {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(m, 0.0), (m, length)],
+            2,
+            4,
+            RGBColor(60, 60, 60).stroke_width(1),
+        ))?;
+    }
     chart.draw_series(spans.iter().map(|s| {
         Rectangle::new(
             [(s.time, s.s_start), (s.time + s.duration, s.s_end)],
             RGBColor(214, 39, 40).filled(),
         )
     }))?;
-    // Dotted verticals at the times of the conformations shown (as Favier Fig. 1b).
-    for &m in marks.iter().filter(|m| (t0..=t1).contains(*m)) {
-        chart.draw_series(DashedLineSeries::new(
-            vec![(m, 0.0), (m, length)],
-            2,
-            4,
-            BLACK.stroke_width(2),
-        ))?;
-    }
     root.present()?;
     Ok(())
 }

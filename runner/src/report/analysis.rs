@@ -100,20 +100,25 @@ pub fn transition_size(record: &RealizationRecord) -> Option<f64> {
     (s.start[i] >= 0).then_some(s.size[i])
 }
 
-/// The tight-knot transition a report draws (Favier Fig. 6b): at the length nearest the
-/// paper's λ = 6, the record whose transition ends at the smallest knot (the first of equals,
-/// in the order given). `None` when no record holds one.
+/// The tight-knot transition a report draws (Favier Fig. 6b): the record whose transition
+/// ends at the tightest knot, in ropelength ℓ/(2r₀), over every point; of equals, the one at
+/// the length nearest the paper's λ = 6, then the first in the order given. Tightest rather
+/// than at λ = 6: a run whose λ = 6 knots all stay loose would otherwise draw a loose knot
+/// under the title of a tight one. `None` when no record holds one.
 pub fn transition_example(records: &[RealizationRecord]) -> Option<usize> {
     let distance_to_6 = |r: &RealizationRecord| {
         let l = scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
-        ((l - 6.0).abs() * 1e6) as u64
+        (l - 6.0).abs()
+    };
+    let ropelength = |r: &RealizationRecord, size: f64| {
+        let diameter = scene_of(r).map_or(1.0, |s| 2.0 * s.physics.radius);
+        size / diameter
     };
     (0..records.len())
-        .filter_map(|i| Some((i, transition_size(&records[i])?)))
+        .filter_map(|i| Some((i, ropelength(&records[i], transition_size(&records[i])?))))
         .min_by(|a, b| {
-            distance_to_6(&records[a.0])
-                .cmp(&distance_to_6(&records[b.0]))
-                .then(a.1.total_cmp(&b.1))
+            a.1.total_cmp(&b.1)
+                .then(distance_to_6(&records[a.0]).total_cmp(&distance_to_6(&records[b.0])))
                 .then(a.0.cmp(&b.0))
         })
         .map(|(i, _)| i)

@@ -1005,11 +1005,15 @@ fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() 
     snap.knot = Some("3_1#5_2".parse().unwrap());
     records[3].snapshots.push(snap);
 
+    // The tightest of all is drawn, whatever its λ; of equals, the first in plan order.
+    use runner::report::analysis::transition_example;
+    assert_eq!(transition_example(&records), Some(0));
+    assert_eq!(transition_example(&records[1..]), Some(1));
     // The compact results keep the drawn transition only.
     let mut kept = records.clone();
     runner::report::analysis::retain_snapshots(&mut kept);
     let with: Vec<usize> = (0..4).filter(|&i| !kept[i].transition.is_empty()).collect();
-    assert_eq!(with, [2]);
+    assert_eq!(with, [0]);
 
     let mut asked = input("panels", &["length"], records.clone(), &[]);
     asked.settings.panels = vec![Panel::TightTransition, Panel::CompositeKnots];
@@ -1030,9 +1034,11 @@ fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() 
     };
     let tight = section("Tight-knot transition");
     assert!(!tight.contains("Not drawn"), "{tight}");
+    // r0 = 0.01: the bound is 16.372 × 0.02 = 0.327, and 0.5 is 1.53 times it.
     assert!(
-        tight.contains("realization #1 at length = 6")
-            && tight.contains("goes 3.00 → 2.00 → 1.00")
+        tight.contains("realization #0 at length = 8")
+            && tight.contains("goes 1.00 → 0.700 → 0.500")
+            && tight.contains("1.53 × the ideal")
             && tight.contains("10 turnover times apart"),
         "{tight}"
     );

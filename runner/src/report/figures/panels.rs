@@ -77,14 +77,19 @@ fn tight_transition(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportE
             let bound = analysis::scene_of(r).map(|s| TREFOIL_ROPELENGTH * 2.0 * s.physics.radius);
             let path: Vec<String> = sizes.iter().map(|s| opt(*s)).collect();
             caption.push_str(&format!(
-                " Shown: of the records at the λ nearest the paper's 6, the one whose transition ends \
-                 at the smallest knot (the first in plan order of equals): realization #{} at {label}. \
-                 The knot's size ℓ (arc length of the knotted portion; — where none was located) goes \
-                 {}; the ideal trefoil's 16.372 × 2r₀ is {}. Time runs from left to right; red: the \
-                 knotted portion; shade and width by depth as in the conformations.",
+                " Shown: of all records, the one whose transition ends at the tightest knot (ℓ/2r₀; of \
+                 equals, the one nearest the paper's λ = 6, then the first in plan order): realization \
+                 #{} at {label}; the paper's example is at λ = 6. The knot's size ℓ (arc length of the \
+                 knotted portion; — where none was located) goes {}; the ideal trefoil's 16.372 × 2r₀ \
+                 is {}{}. Time runs from left to right; red: the knotted portion; shade and width by \
+                 depth as in the conformations.",
                 r.realization,
                 path.join(" → "),
-                opt(bound)
+                opt(bound),
+                match (sizes.last().copied().flatten(), bound) {
+                    (Some(l), Some(b)) => format!(", so the last frame's knot is {} × the ideal", sig(l / b)),
+                    _ => String::new(),
+                }
             ));
             plots::conformations(
                 &w.path("tight_transition"),
