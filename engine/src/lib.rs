@@ -54,5 +54,6 @@ pub mod linalg;
 pub mod stats;
 
 /// Version of the engine's numerics. Bump it whenever a change would alter any result for the
-/// same settings: it is part of every cache key.
-pub const NUMERICS_VERSION: &str = "knotflow-numerics-3";
+/// same settings: it is part of every cache key. 4: BDF3 starts with substeps (third order from
+/// t = 0); BDF1 and BDF2 results are bit-identical to 3's.
+pub const NUMERICS_VERSION: &str = "knotflow-numerics-4";

@@ -602,8 +602,73 @@ impl Simulation {
 
     /// Advances one step.
     pub fn step(&mut self) -> Result<(), FiberError> {
+        let order = self.numerics.bdf_order;
+        if order >= 3 && self.state.x.levels.len() < order {
+            self.start_step()
+        } else {
+            self.advance(order)
+        }
+    }
+
+    /// One step of a BDF of order ≥ 3 whose history is still short (at t = 0, and after every
+    /// change of dt). Its own ramp, one BDF1 step then one BDF2 step, leaves an error O(dt²)
+    /// that would cap the global order at 2. So the step is taken as m = ⌈dt^(−1/2)⌉ BDF2
+    /// substeps, whose ramp error O((dt/m)²) = O(dt³) keeps the global order at 3 for about 2m
+    /// steps' work per start. BDF2 substeps, because BDF3 at dt/m could fall in its unstable
+    /// window (dt < St/6). The penalty rate stays that of dt: substeps solve the same model.
+    fn start_step(&mut self) -> Result<(), FiberError> {
+        let (dt, step, order) = (self.dt, self.state.step, self.numerics.bdf_order);
+        let substeps = (1.0 / dt).sqrt().ceil().max(2.0) as u64;
+        let mut history = (
+            self.state.x.clone(),
+            self.state.v.clone(),
+            std::mem::take(&mut self.state.explicit),
+            std::mem::take(&mut self.state.tension),
+        );
+        for h in [&mut self.state.x, &mut self.state.v] {
+            h.levels.truncate(1);
+        }
+        self.dt = dt / substeps as f64;
+        // time() = step · dt stays the same instant.
+        self.state.step = step * substeps;
+        let mut at_start = None;
+        let mut result = Ok(());
+        for j in 0..substeps {
+            result = self.advance(2);
+            if result.is_err() {
+                break;
+            }
+            if j == 0 {
+                // The explicit terms and tension of the start level, for the coarse history.
+                at_start = Some((
+                    self.state.explicit.newest().to_vec(),
+                    self.state.tension.newest().to_vec(),
+                ));
+            }
+        }
+        self.dt = dt;
+        self.state.step = step + 1;
+        self.state.worst.steps = self.state.step;
+        let (mut x, mut v, mut explicit, mut tension) = {
+            history.0.push_from(self.state.x.newest(), order);
+            history.1.push_from(self.state.v.newest(), order);
+            history
+        };
+        if let Some((e, t)) = at_start.filter(|_| result.is_ok()) {
+            explicit.push(e, order);
+            tension.push(t, order);
+        }
+        std::mem::swap(&mut self.state.x, &mut x);
+        std::mem::swap(&mut self.state.v, &mut v);
+        std::mem::swap(&mut self.state.explicit, &mut explicit);
+        std::mem::swap(&mut self.state.tension, &mut tension);
+        result
+    }
+
+    /// One step of the BDF of order `max_order` (lower while the history is shorter).
+    fn advance(&mut self, max_order: usize) -> Result<(), FiberError> {
         let n = self.numerics.points;
-        let order = self.numerics.bdf_order.min(self.state.x.levels.len());
+        let order = max_order.min(self.state.x.levels.len());
         let (a0, a, b) = coefficients(order);
         let st = self.physics.stokes;
         let gamma = self.physics.rigidity;
@@ -737,7 +802,7 @@ impl Simulation {
                 }
             }
         }
-        let depth = self.numerics.bdf_order;
+        let depth = max_order;
         self.state.explicit.push_from(&sc.e, depth);
         self.state.tension.push_from(&sc.t_s, depth);
 

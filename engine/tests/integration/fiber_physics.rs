@@ -301,6 +301,48 @@ fn time_convergence_matches_bdf_order() {
     }
 }
 
+/// The same relaxation started the way runs start, from one level: BDF2's own ramp keeps its
+/// order, and BDF3's substepped start keeps order 3 (its plain ramp, one BDF1 and one BDF2
+/// step, gave 1.97–2.01 in the convergence study).
+#[test]
+fn time_order_holds_from_a_cold_start() {
+    let (gamma, length, n) = (1e-3, 1.0, 48);
+    let beta = free_free_wavenumber(3);
+    for order in [2, 3] {
+        let run = |dt: f64| {
+            let spec = scene(
+                FlowSpec::None,
+                quiet(0.0, gamma, length),
+                Numerics {
+                    points: n,
+                    dt,
+                    bdf_order: order,
+                    ..Numerics::default()
+                },
+                Initial::Mode {
+                    mode: 3,
+                    amplitude: 1e-3,
+                },
+            );
+            let mut sim = Simulation::new(&spec, 0, 1.0 / dt).unwrap();
+            sim.run_sampled(0.2, &mut |_| true).unwrap();
+            modal_amplitude(sim.arclength(), sim.positions(), beta, length)
+        };
+        let reference = run(0.2 / 1600.0);
+        let dts = [0.2 / 25.0, 0.2 / 50.0, 0.2 / 100.0];
+        let errs: Vec<f64> = dts.iter().map(|&dt| (run(dt) - reference).abs()).collect();
+        let slope = fit_slope(
+            &dts.map(f64::ln),
+            &errs.iter().map(|e| e.ln()).collect::<Vec<_>>(),
+        );
+        eprintln!("BDF{order} from a cold start: observed order {slope:.2} ({errs:?})");
+        assert!(
+            (slope - order as f64).abs() < 0.4,
+            "BDF{order} from a cold start: observed {slope:.2} ({errs:?})"
+        );
+    }
+}
+
 fn l7_scene(length: f64, points: usize) -> SceneSpec {
     scene(
         FlowSpec::from_label("L7").unwrap(),
