@@ -449,7 +449,11 @@ fn draw_error_plot(
     }
     chart
         .configure_series_labels()
-        .position(legend_position(curves))
+        .position(legend_position(
+            curves,
+            |x, y| Some((xs.map(x)?, ys.map(y)?)),
+            (x0, x1, y0, y1),
+        ))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
@@ -457,21 +461,37 @@ fn draw_error_plot(
     Ok(())
 }
 
-/// Keeps the legend off the data: lower right for rising data, upper right otherwise.
-fn legend_position(curves: &[Curve]) -> SeriesLabelPosition {
-    let rising = curves
+/// Keeps the legend off the data: the corner (a box of 45 % of the width and 40 % of the
+/// height) that the fewest points and error-bar ends fall in; of equals, upper right, lower
+/// right, upper left, lower left. `at` maps a data point to the axes' coordinates.
+fn legend_position(
+    curves: &[Curve],
+    at: impl Fn(f64, f64) -> Option<(f64, f64)>,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> SeriesLabelPosition {
+    let marks: Vec<(f64, f64)> = curves
         .iter()
-        .find(|c| c.points.len() >= 2)
-        .is_some_and(|c| {
-            let mut pts: Vec<&ErrorPoint> = c.points.iter().filter(|p| p.y > 0.0).collect();
-            pts.sort_by(|a, b| a.x.total_cmp(&b.x));
-            pts.len() >= 2 && pts[pts.len() - 1].y > pts[0].y
-        });
-    if rising {
-        SeriesLabelPosition::LowerRight
-    } else {
-        SeriesLabelPosition::UpperRight
-    }
+        .flat_map(|c| &c.points)
+        .flat_map(|p| {
+            let e = p.thin_error.max(p.thick_error);
+            [p.y, p.y + e, p.y - e].map(|y| at(p.x, y))
+        })
+        .flatten()
+        .map(|(x, y)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)))
+        .collect();
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let inside = |&(x, y): &(f64, f64), right: bool, top: bool| {
+        (if right { x > 0.55 } else { x < 0.45 }) && (if top { y > 0.6 } else { y < 0.4 })
+    };
+    corners
+        .into_iter()
+        .min_by_key(|&(_, right, top)| marks.iter().filter(|m| inside(m, right, top)).count())
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
 }
 
 /// A labelled polyline.

@@ -432,18 +432,52 @@ pub fn curve_label(p: &PointStats, sweep_keys: &[String], exclude: &str) -> Stri
     parts.join(", ")
 }
 
-/// Curves of points along `key`: groups of points sharing every other coordinate.
+/// Whether swept key `a` determines `b` over the points (equal values of `a` come with equal
+/// values of `b`) while `b` takes at least two values. The keys of a zipped sweep determine
+/// one another (fig8: r₀ sets the points per unit length); in a product sweep none does.
+fn determines(points: &[PointStats], a: &str, b: &str) -> bool {
+    let value = |p: &PointStats, k: &str| p.point.get(k).cloned();
+    let varies = points
+        .iter()
+        .any(|p| value(p, b) != points.first().and_then(|q| value(q, b)));
+    varies
+        && points.iter().all(|p| {
+            points
+                .iter()
+                .all(|q| value(p, a) != value(q, a) || value(p, b) == value(q, b))
+        })
+}
+
+/// Whether P is drawn against swept key `key`: not when it follows another key (is determined
+/// by one that it does not determine), and of keys that determine each other only the first in
+/// the manifest's order. A zipped sweep has one abscissa, its first key.
+pub fn is_abscissa(points: &[PointStats], sweep_keys: &[String], key: &str) -> bool {
+    let at = sweep_keys.iter().position(|k| k == key);
+    !sweep_keys.iter().enumerate().any(|(j, other)| {
+        other != key
+            && determines(points, other, key)
+            && (!determines(points, key, other) || at.is_some_and(|i| j < i))
+    })
+}
+
+/// Curves of points along `key`: groups of points sharing every other coordinate, except the
+/// keys that `key` determines (they move along the abscissa with it).
 pub fn curves_along(
     points: &[PointStats],
     sweep_keys: &[String],
     key: &str,
 ) -> Vec<(String, Vec<usize>)> {
+    let label_keys: Vec<String> = sweep_keys
+        .iter()
+        .filter(|k| k.as_str() == key || !determines(points, key, k))
+        .cloned()
+        .collect();
     let mut curves: Vec<(String, Vec<usize>)> = Vec::new();
     for (i, p) in points.iter().enumerate() {
         if p.coordinate(key).is_none() {
             continue;
         }
-        let label = curve_label(p, sweep_keys, key);
+        let label = curve_label(p, &label_keys, key);
         match curves.iter_mut().find(|(l, _)| *l == label) {
             Some((_, v)) => v.push(i),
             None => curves.push((label, vec![i])),

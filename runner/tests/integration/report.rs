@@ -1164,3 +1164,38 @@ fn a_point_whose_realizations_mostly_failed_supports_no_statement() {
         "{md}"
     );
 }
+
+/// Issue 9 (fig8): in a zipped sweep r₀ sets the points per unit length, so P is drawn against
+/// r₀ alone, as one curve (log r₀), and not against the points per unit length.
+#[test]
+fn a_zipped_sweep_draws_one_curve_against_its_first_key() {
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    let mut records = Vec::new();
+    for (radius, per_length) in [(5e-3, 128), (1e-2, 64), (2e-2, 64), (4e-2, 64)] {
+        let mut spec = scene("L7", 1e-3, 4.0, true);
+        spec.physics.radius = radius;
+        for r in 0..4 {
+            let point: Map<String, Value> = [
+                ("radius".to_string(), json!(radius)),
+                ("points_per_length".to_string(), json!(per_length)),
+            ]
+            .into_iter()
+            .collect();
+            records.push(record(&mut rng, point, &spec, r, 4_000, 0.01));
+        }
+    }
+    let zipped = input("zipped", &["radius", "points_per_length"], records, &[]);
+    let dir = tempfile::tempdir().unwrap();
+    render(&zipped, &templates(), dir.path()).unwrap();
+    let figures = dir.path().join("zipped");
+    assert!(!figures.join("probability_points_per_length.svg").exists());
+    let csv = std::fs::read_to_string(figures.join("probability_radius.csv")).unwrap();
+    let series: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.contains("\"point\""))
+        .map(|l| l.split("\",").next().unwrap())
+        .collect();
+    assert_eq!(series.len(), 1, "one curve along r₀: {series:?}");
+    assert_eq!(csv.lines().filter(|l| l.contains("\"point\"")).count(), 4);
+}

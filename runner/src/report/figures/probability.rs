@@ -25,6 +25,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 .iter()
                 .any(|p| p.point.get(*k).is_some_and(|v| v.is_number()))
         })
+        .filter(|k| analysis::is_abscissa(points, &input.sweep_keys, k))
         .collect();
 
     // Probability versus each numeric sweep key, with the fits along it.
@@ -58,7 +59,8 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 }
             })
             .collect();
-        let log_x = key.as_str() == "rigidity";
+        // Γ and r₀ are swept over decades (Favier Figs. 2a and 8).
+        let log_x = matches!(key.as_str(), "rigidity" | "radius");
         let figure_key = format!("probability_{key}");
         let symbol = axis_symbol(key);
         let drawn = if curves.iter().any(|c| c.points.iter().any(|p| p.y > 0.0)) {
