@@ -234,6 +234,9 @@ fn committed_quickstart_report_renders_after_a_numerics_bump() {
     let plan = load(&manifest, &LoadOptions::default()).unwrap();
     let committed =
         runner::results::ResultsFile::read(&root.join("results/quickstart/base.jsonl")).unwrap();
+    // The committed results may themselves be of an earlier version than this runner's.
+    let stored = committed.header.engine_version.clone();
+    let plan = plan.with_engine_version(&stored).unwrap();
     let older = relabelled(&committed, &plan, OLDER, None);
     let out = tempfile::tempdir().unwrap();
     older.write(&out.path().join("older.jsonl")).unwrap();
@@ -255,13 +258,18 @@ fn committed_quickstart_report_renders_after_a_numerics_bump() {
     );
     // Back to this runner's names: the older keys, and the row that names both versions.
     let this = engine::NUMERICS_VERSION;
+    let stored_row = if stored == this {
+        format!("`{this}`")
+    } else {
+        format!("`{stored}` (this runner: `{this}`; `runner run` would recompute)")
+    };
     let back = |text: &str| {
         let mut text = text
             .replace(
                 &format!("`{OLDER}` (this runner: `{this}`; `runner run` would recompute)"),
-                &format!("`{this}`"),
+                &stored_row,
             )
-            .replace(OLDER, this);
+            .replace(OLDER, &stored);
         for (o, c) in older.realizations.iter().zip(&committed.realizations) {
             assert_ne!(o.key, c.key);
             text = text.replace(&o.key, &c.key);
@@ -301,8 +309,10 @@ fn committed_quickstart_report_renders_after_a_numerics_bump() {
         if name == "summary.json" {
             let mut a: serde_json::Value =
                 serde_json::from_str(&back(std::str::from_utf8(&a).unwrap())).unwrap();
-            let b: serde_json::Value = serde_json::from_slice(&b).unwrap();
+            let mut b: serde_json::Value = serde_json::from_slice(&b).unwrap();
             assert_eq!(a["runner_engine_version"], this);
+            // Set in the committed one too when its results are older than this runner.
+            b.as_object_mut().unwrap().remove("runner_engine_version");
             let a = a.as_object_mut().unwrap();
             a.remove("runner_engine_version");
             a["cache_keys"]
