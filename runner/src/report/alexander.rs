@@ -40,7 +40,8 @@ pub struct ClassificationRow {
     pub samples: usize,
 }
 
-/// The open question of Favier's Sec. III B, counted in knotted samples.
+/// The open question of Favier's Sec. III B, counted in knotted samples and in appearances
+/// (runs of consecutive samples with the same name, which are far from independent samples).
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct EightTwenty {
     /// Samples whose knot has 8_20's Alexander polynomial.
@@ -50,20 +51,58 @@ pub struct EightTwenty {
     pub granny: usize,
     /// 3_1#3_1 with opposite chiralities.
     pub square: usize,
-    /// 3_1#3_1 whose chiralities the invariants could not tell.
-    pub undetermined: usize,
     /// Other knots with that polynomial.
     pub other: usize,
+    /// Appearances of each, in the same order.
+    pub appearances: usize,
+    pub named_8_20_appearances: usize,
+    pub granny_appearances: usize,
+    pub square_appearances: usize,
+    pub other_appearances: usize,
 }
 
-/// Both tables over every sample of `series`.
+/// Which of 8_20's polynomial's knots `name` is.
+enum EightTwentyKind {
+    EightTwenty,
+    Granny,
+    Square,
+    Other,
+}
+
+fn eight_twenty_kind(name: &KnotName) -> EightTwentyKind {
+    if let KnotName::Prime(f) = name {
+        if f.prime.to_string() == "8_20" {
+            return EightTwentyKind::EightTwenty;
+        }
+    }
+    let fs = name.factors();
+    if fs.len() != 2 || fs.iter().any(|f| f.prime.to_string() != "3_1") {
+        return EightTwentyKind::Other;
+    }
+    // Jones tells granny from square, so the table's two-trefoil entries always fix the
+    // factors' relative handedness; without an overall handedness the name keeps the table's
+    // relative signs, an unsigned factor standing for the table's (+): `3_1#-3_1` is the square
+    // knot, as are `+3_1#-3_1` and `-3_1#+3_1` (table.rs, `signed_name`).
+    let negative = |c: Chirality| c == Chirality::Negative;
+    if negative(fs[0].chirality) == negative(fs[1].chirality) {
+        EightTwentyKind::Granny
+    } else {
+        EightTwentyKind::Square
+    }
+}
+
+/// Our classification beside the Alexander polynomial's alone, and the 8_20 question.
 pub fn classify(series: &[&KnotSeries]) -> (Vec<ClassificationRow>, EightTwenty) {
     let mut rows: Vec<ClassificationRow> = Vec::new();
     let mut q = EightTwenty::default();
     let target = alexander_only(&"8_20".parse().expect("a table name"));
     for s in series {
+        let mut previous: Option<&KnotName> = None;
         for i in 0..s.len() {
-            let Some(name) = s.knot_at(i).name() else {
+            let name = s.knot_at(i).name();
+            let new_appearance = previous != name;
+            previous = name;
+            let Some(name) = name else {
                 continue;
             };
             if !name.is_knotted() {
@@ -72,22 +111,19 @@ pub fn classify(series: &[&KnotSeries]) -> (Vec<ClassificationRow>, EightTwenty)
             let ours = name.to_string();
             let alex = alexander_only(name).unwrap_or_else(|| "?".into());
             if target.as_deref() == Some(alex.as_str()) {
-                q.samples += 1;
-                let fs = name.factors();
-                let trefoils = fs.len() == 2 && fs.iter().all(|f| f.prime.to_string() == "3_1");
-                match (name, trefoils) {
-                    (KnotName::Prime(f), _) if f.prime.to_string() == "8_20" => q.named_8_20 += 1,
-                    (_, true) => {
-                        let (a, b) = (fs[0].chirality, fs[1].chirality);
-                        if a == Chirality::Unsigned || b == Chirality::Unsigned {
-                            q.undetermined += 1;
-                        } else if a == b {
-                            q.granny += 1;
-                        } else {
-                            q.square += 1;
-                        }
+                let (count, appearances) = match eight_twenty_kind(name) {
+                    EightTwentyKind::EightTwenty => {
+                        (&mut q.named_8_20, &mut q.named_8_20_appearances)
                     }
-                    _ => q.other += 1,
+                    EightTwentyKind::Granny => (&mut q.granny, &mut q.granny_appearances),
+                    EightTwentyKind::Square => (&mut q.square, &mut q.square_appearances),
+                    EightTwentyKind::Other => (&mut q.other, &mut q.other_appearances),
+                };
+                *count += 1;
+                q.samples += 1;
+                if new_appearance {
+                    *appearances += 1;
+                    q.appearances += 1;
                 }
             }
             match rows.iter_mut().find(|r| r.ours == ours) {
@@ -116,15 +152,39 @@ mod tests {
             assert_eq!(alexander_only(&name(k)).unwrap(), eight20, "{k}");
         }
         assert_eq!(alexander_only(&name("-3_1")).unwrap(), "3_1");
+        // `3_1#-3_1` is how identification names the square knot (amphichiral, so no overall
+        // sign): it was counted as "undetermined" (fig6 at numerics-3: 46 samples).
         let mut s = KnotSeries::new();
-        for (t, k) in ["+3_1#+3_1", "+3_1#-3_1", "8_20", "4_1", "0_1"]
-            .iter()
-            .enumerate()
-        {
+        let sequence = [
+            "+3_1#+3_1",
+            "+3_1#-3_1",
+            "3_1#-3_1",
+            "3_1#-3_1",
+            "0_1",
+            "3_1#-3_1",
+            "-3_1#-3_1",
+            "8_20",
+            "4_1",
+            "0_1",
+        ];
+        for (t, k) in sequence.iter().enumerate() {
             s.push(t as f64, &name(k), None);
         }
         let (rows, q) = classify(&[&s]);
-        assert_eq!((q.samples, q.named_8_20, q.granny, q.square), (3, 1, 1, 1));
-        assert_eq!(rows.len(), 4, "{rows:?}");
+        assert_eq!(
+            (q.samples, q.named_8_20, q.granny, q.square, q.other),
+            (7, 1, 2, 4, 0)
+        );
+        // Appearances: +3_1#-3_1 and 3_1#-3_1 are written differently, so they count apart.
+        assert_eq!(
+            (
+                q.appearances,
+                q.named_8_20_appearances,
+                q.granny_appearances,
+                q.square_appearances
+            ),
+            (6, 1, 2, 3)
+        );
+        assert_eq!(rows.len(), 6, "{rows:?}");
     }
 }
