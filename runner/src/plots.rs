@@ -158,6 +158,8 @@ pub struct ErrorPoint {
     pub thick_error: f64,
     /// Where nothing was seen (y = 0): an upper bound, drawn as a hollow downward triangle.
     pub upper_bound: Option<f64>,
+    /// Written beside the marker (a flow's name in Favier Fig. 4); empty for none.
+    pub tag: String,
 }
 
 /// A labelled set of points with an optional smooth curve (a fit), dashed, and an optional
@@ -336,6 +338,20 @@ fn draw_error_plot(
             )?
             .label(curve.label.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        // Tags to the right of their markers, at the point or, without one, its bound.
+        chart.draw_series(
+            curve
+                .points
+                .iter()
+                .filter(|p| !p.tag.is_empty())
+                .filter_map(|p| {
+                    let y = if p.y > 0.0 { p.y } else { p.upper_bound? };
+                    Some(
+                        EmptyElement::at((xs.map(p.x)?, ys.map(y)?))
+                            + Text::new(p.tag.clone(), (7, -13), ("sans-serif", 12).into_font()),
+                    )
+                }),
+        )?;
         let cap = (x1 - x0) * 0.006;
         for b in curve.points.iter().filter_map(bounded) {
             bound_any = true;
@@ -1030,6 +1046,7 @@ mod tests {
             thin_error: e,
             thick_error: e,
             upper_bound: bound,
+            tag: String::new(),
         };
         let curve = Curve {
             label: "c".into(),

@@ -79,6 +79,7 @@ fn error_point(p: &PointStats, x: f64) -> ErrorPoint {
         thick_error: p.estimate.honest_error(),
         upper_bound: (p.estimate.knotted == 0 && p.estimate.samples > 0)
             .then(|| 3.0 / p.estimate.samples as f64),
+        tag: String::new(),
     }
 }
 

@@ -247,11 +247,16 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             } else {
                 label
             };
+            // Each point named by its flow, as in Favier Fig. 4.
+            let point = ErrorPoint {
+                tag: p.flow.clone(),
+                ..error_point(p, ftle)
+            };
             match curves.iter_mut().find(|c| c.label == label) {
-                Some(c) => c.points.push(error_point(p, ftle)),
+                Some(c) => c.points.push(point),
                 None => curves.push(Curve {
                     label,
-                    points: vec![error_point(p, ftle)],
+                    points: vec![point],
                     fit: None,
                     ..Curve::default()
                 }),
