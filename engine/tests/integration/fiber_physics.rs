@@ -237,6 +237,24 @@ fn fit_slope(x: &[f64], y: &[f64]) -> f64 {
     sxy / sxx
 }
 
+/// Overdamped relaxation of free-free mode 3 in a quiescent fluid, amplitude 1e-3.
+fn mode3_relaxation(gamma: f64, length: f64, n: usize, dt: f64, order: usize) -> SceneSpec {
+    scene(
+        FlowSpec::None,
+        quiet(0.0, gamma, length),
+        Numerics {
+            points: n,
+            dt,
+            bdf_order: order,
+            ..Numerics::default()
+        },
+        Initial::Mode {
+            mode: 3,
+            amplitude: 1e-3,
+        },
+    )
+}
+
 /// Time convergence: overdamped relaxation of mode 3 started from an exact (smooth) history,
 /// so that the start-up does not pollute the observed order; versus a fine-dt reference.
 #[test]
@@ -246,20 +264,7 @@ fn time_convergence_matches_bdf_order() {
     let r = -gamma * (beta / length).powi(4);
     for order in 1..=3 {
         let run = |dt: f64| {
-            let spec = scene(
-                FlowSpec::None,
-                quiet(0.0, gamma, length),
-                Numerics {
-                    points: n,
-                    dt,
-                    bdf_order: order,
-                    ..Numerics::default()
-                },
-                Initial::Mode {
-                    mode: 3,
-                    amplitude: 1e-3,
-                },
-            );
+            let spec = mode3_relaxation(gamma, length, n, dt, order);
             let sim = Simulation::new(&spec, 0, 1.0 / dt).unwrap();
             let shape: Vec<[f64; 3]> = sim.positions().to_vec();
             let mut cp = sim.checkpoint();
@@ -310,20 +315,7 @@ fn time_order_holds_from_a_cold_start() {
     let beta = free_free_wavenumber(3);
     for order in [2, 3] {
         let run = |dt: f64| {
-            let spec = scene(
-                FlowSpec::None,
-                quiet(0.0, gamma, length),
-                Numerics {
-                    points: n,
-                    dt,
-                    bdf_order: order,
-                    ..Numerics::default()
-                },
-                Initial::Mode {
-                    mode: 3,
-                    amplitude: 1e-3,
-                },
-            );
+            let spec = mode3_relaxation(gamma, length, n, dt, order);
             let mut sim = Simulation::new(&spec, 0, 1.0 / dt).unwrap();
             sim.run_sampled(0.2, &mut |_| true).unwrap();
             modal_amplitude(sim.arclength(), sim.positions(), beta, length)
