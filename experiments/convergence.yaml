@@ -5,8 +5,9 @@
 # Arithmetic: with P ≈ 1e-2 and an autocorrelation time of a few samples, an honest error of
 # 5 % of P (what a ±20 % equivalence needs with both points' errors) takes ~10⁵–10⁶ effectively
 # independent samples per point: the `paper` profile (512 × 10⁴ turnover times). `local` (4 ×
-# 2000 turnover times per point, about 3 CPU hours in all at 0.17 s per turnover time for λ = 6)
-# and `quick` (2 × 100, a few minutes) exercise the machinery and give an unconstrained answer.
+# 1000 turnover times per point, ~47 min of CPU by `runner plan`, `fine` two thirds of it; about
+# 40 knotting events per point, as fig1) and `quick` (2 × 100, a few minutes) give P per preset
+# with its honest error, far from the ±20 % that equivalence needs.
 name: convergence
 title: "Knot probability across accuracy presets (λ = 6, Γ = 1e-3, L7)"
 description: >
@@ -36,7 +37,9 @@ profiles:
     run:
       duration: 10000
       realizations: 512
-  local: {}
+  local:
+    run:
+      duration: 1000
   quick:
     run:
       duration: 100
