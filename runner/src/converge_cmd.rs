@@ -439,7 +439,11 @@ fn pareto(
 ) -> Result<String, String> {
     let lines: Vec<Line> = lines
         .into_iter()
-        .map(|(label, points)| Line { label, points })
+        .map(|(label, points)| Line {
+            label,
+            points,
+            errors: Vec::new(),
+        })
         .collect();
     line_plot(
         &out_dir.join("pareto.svg"),

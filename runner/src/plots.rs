@@ -133,8 +133,10 @@ fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
     (lo - w, hi + w)
 }
 
+const PALETTE_SIZE: usize = 9;
+
 fn palette(i: usize) -> RGBColor {
-    const COLOURS: [RGBColor; 8] = [
+    const COLOURS: [RGBColor; PALETTE_SIZE] = [
         RGBColor(31, 119, 180),
         RGBColor(255, 127, 14),
         RGBColor(44, 160, 44),
@@ -143,6 +145,7 @@ fn palette(i: usize) -> RGBColor {
         RGBColor(227, 119, 194),
         RGBColor(127, 127, 127),
         RGBColor(23, 190, 207),
+        RGBColor(188, 189, 34),
     ];
     COLOURS[i % COLOURS.len()]
 }
@@ -465,9 +468,8 @@ fn draw_error_plot(
     }
     chart
         .configure_series_labels()
-        .position(legend_position(
-            curves,
-            |x, y| Some((xs.map(x)?, ys.map(y)?)),
+        .position(emptiest_corner(
+            &curve_marks(curves, |x, y| Some((xs.map(x)?, ys.map(y)?))),
             (x0, x1, y0, y1),
         ))
         .background_style(WHITE.mix(0.85))
@@ -478,23 +480,12 @@ fn draw_error_plot(
 }
 
 /// Keeps the legend off the data: the corner (a box of 45 % of the width and 40 % of the
-/// height) that the fewest points and error-bar ends fall in; of equals, upper right, lower
-/// right, upper left, lower left. `at` maps a data point to the axes' coordinates.
-fn legend_position(
-    curves: &[Curve],
-    at: impl Fn(f64, f64) -> Option<(f64, f64)>,
+/// height) that the fewest of `marks` (points and error-bar ends, in the axes' coordinates)
+/// fall in; of equals, upper right, lower right, upper left, lower left.
+fn emptiest_corner(
+    marks: &[(f64, f64)],
     (x0, x1, y0, y1): (f64, f64, f64, f64),
 ) -> SeriesLabelPosition {
-    let marks: Vec<(f64, f64)> = curves
-        .iter()
-        .flat_map(|c| &c.points)
-        .flat_map(|p| {
-            let e = p.thin_error.max(p.thick_error);
-            [p.y, p.y + e, p.y - e].map(|y| at(p.x, y))
-        })
-        .flatten()
-        .map(|(x, y)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)))
-        .collect();
     let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
         (SeriesLabelPosition::LowerRight, true, false),
@@ -502,7 +493,8 @@ fn legend_position(
         (SeriesLabelPosition::LowerLeft, false, false),
     ];
     let inside = |&(x, y): &(f64, f64), right: bool, top: bool| {
-        (if right { x > 0.55 } else { x < 0.45 }) && (if top { y > 0.6 } else { y < 0.4 })
+        let (fx, fy) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+        (if right { fx > 0.55 } else { fx < 0.45 }) && (if top { fy > 0.6 } else { fy < 0.4 })
     };
     corners
         .into_iter()
@@ -510,11 +502,26 @@ fn legend_position(
         .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
 }
 
+/// The marks of error-plot curves that a legend should not cover, mapped by `at`.
+fn curve_marks(curves: &[Curve], at: impl Fn(f64, f64) -> Option<(f64, f64)>) -> Vec<(f64, f64)> {
+    curves
+        .iter()
+        .flat_map(|c| &c.points)
+        .flat_map(|p| {
+            let e = p.thin_error.max(p.thick_error);
+            [p.y, p.y + e, p.y - e].map(|y| at(p.x, y))
+        })
+        .flatten()
+        .collect()
+}
+
 /// A labelled polyline.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Line {
     pub label: String,
     pub points: Vec<(f64, f64)>,
+    /// Binomial error bars, one per point; empty for none.
+    pub errors: Vec<f64>,
 }
 
 /// Lines with markers, and an optional labelled vertical marker line (e.g. a bound).
@@ -527,15 +534,24 @@ pub fn line_plot(
     lines: &[Line],
     vertical: Option<(f64, &str)>,
 ) -> Result<(), PlotError> {
+    let with_errors = lines.iter().any(|l| !l.errors.is_empty());
     let rows: Vec<Vec<Cell>> = lines
         .iter()
         .flat_map(|l| {
-            l.points
-                .iter()
-                .map(|&(x, y)| vec![text(&l.label), Cell::Num(x), Cell::Num(y)])
+            l.points.iter().enumerate().map(move |(i, &(x, y))| {
+                let mut row = vec![text(&l.label), Cell::Num(x), Cell::Num(y)];
+                if with_errors {
+                    row.push(l.errors.get(i).map_or_else(|| text(""), |&e| Cell::Num(e)));
+                }
+                row
+            })
         })
         .collect();
-    write_csv(path, &["series", x_label, y_label], &rows)?;
+    let mut header = vec!["series", x_label, y_label];
+    if with_errors {
+        header.push("binomial_error");
+    }
+    write_csv(path, &header, &rows)?;
     finish(
         path,
         draw_line_plot(
@@ -567,9 +583,13 @@ fn draw_line_plot(
     let vx = vertical.and_then(|(v, _)| xs.map(v));
     let (x0, x1, nx) = xs.axis(range(mapped.iter().flatten().map(|p| p.0).chain(vx), 0.05));
     let (y0, y1, ny) = ys.axis(range(mapped.iter().flatten().map(|p| p.1), 0.08));
-    let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
+    // A long legend (Fig. 3b has a line per crossing number) goes in a column of its own, to
+    // the right of the axes, where it covers nothing.
+    let outside = lines.len() + usize::from(vertical.is_some()) > 6;
+    let root = SVGBackend::new(path, (if outside { 1050 } else { 820 }, 560)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
+    let (plot_area, legend_area) = root.split_horizontally(if outside { 800 } else { 820 });
+    let mut chart = ChartBuilder::on(&plot_area)
         .caption(title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(45)
@@ -586,15 +606,52 @@ fn draw_line_plot(
         .y_label_formatter(&|v| ys.label(*v))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
+    let cap = (x1 - x0) * 0.006;
     for (i, (line, pts)) in lines.iter().zip(&mapped).enumerate() {
         let colour = palette(i);
-        chart
-            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
-            .label(line.label.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+        // Past the palette's colours, lines are dashed, so that no two look alike.
+        if i < PALETTE_SIZE {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+                .label(line.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+        } else {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    pts.clone(),
+                    6,
+                    4,
+                    colour.stroke_width(2),
+                ))?
+                .label(line.label.clone())
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (7, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(12, 0), (19, 0)], colour.stroke_width(2))
+                });
+        }
         chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
+        for (&(x, y), &e) in line.points.iter().zip(&line.errors) {
+            let (Some(mx), Some(lo), Some(hi)) =
+                (xs.map(x), ys.map((y - e).max(0.0)), ys.map(y + e))
+            else {
+                continue;
+            };
+            let thin = colour.stroke_width(1);
+            chart.draw_series([
+                PathElement::new(vec![(mx, lo), (mx, hi)], thin),
+                PathElement::new(vec![(mx - cap, hi), (mx + cap, hi)], thin),
+                PathElement::new(vec![(mx - cap, lo), (mx + cap, lo)], thin),
+            ])?;
+        }
+    }
+    if lines.iter().any(|l| !l.errors.is_empty()) {
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label("bars with caps: binomial error (as the paper's)")
+            .legend(|(x, y)| PathElement::new(vec![(x + 10, y - 6), (x + 10, y + 6)], BLACK));
     }
     if let (Some(x), Some((_, label))) = (vx, vertical) {
         chart
@@ -607,13 +664,84 @@ fn draw_line_plot(
             .label(label.to_string())
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
     }
+    if outside {
+        draw_side_legend(&legend_area, lines, vertical.map(|(_, l)| l))?;
+        root.present()?;
+        return Ok(());
+    }
+    // Lines run between their markers: sample them too, so that the legend avoids the lines.
+    let marks: Vec<(f64, f64)> = mapped
+        .iter()
+        .flat_map(|pts| {
+            pts.windows(2)
+                .flat_map(|w| {
+                    (0..=8).map(move |k| {
+                        let t = k as f64 / 8.0;
+                        (
+                            w[0].0 + t * (w[1].0 - w[0].0),
+                            w[0].1 + t * (w[1].1 - w[0].1),
+                        )
+                    })
+                })
+                .chain(pts.iter().copied())
+                .collect::<Vec<_>>()
+        })
+        .collect();
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(emptiest_corner(&marks, (x0, x1, y0, y1)))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
     root.present()?;
+    Ok(())
+}
+
+/// The legend of [`draw_line_plot`] in its own column: one row per line (solid for the
+/// palette's first cycle, dashed after it), then the error bars and the vertical marker.
+fn draw_side_legend(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    lines: &[Line],
+    vertical: Option<&str>,
+) -> DrawResult {
+    let font = ("sans-serif", 13).into_font();
+    let row = |k: usize| 70 + 20 * k as i32;
+    for (k, line) in lines.iter().enumerate() {
+        let colour = palette(k);
+        let y = row(k);
+        if k < PALETTE_SIZE {
+            area.draw(&PathElement::new(
+                vec![(8, y), (32, y)],
+                colour.stroke_width(2),
+            ))?;
+            area.draw(&Circle::new((20, y), 3, colour.filled()))?;
+        } else {
+            // Dashes only: a marker would hide the gaps that tell this line from solid ones.
+            for (a, b) in [(6, 11), (16, 22), (27, 32)] {
+                area.draw(&PathElement::new(
+                    vec![(a, y), (b, y)],
+                    colour.stroke_width(2),
+                ))?;
+            }
+        }
+        area.draw(&Text::new(line.label.clone(), (40, y - 7), font.clone()))?;
+    }
+    let mut k = lines.len();
+    if lines.iter().any(|l| !l.errors.is_empty()) {
+        let y = row(k);
+        area.draw(&PathElement::new(vec![(20, y - 6), (20, y + 6)], BLACK))?;
+        area.draw(&Text::new(
+            "binomial error (as the paper's)",
+            (40, y - 7),
+            font.clone(),
+        ))?;
+        k += 1;
+    }
+    if let Some(label) = vertical {
+        let y = row(k);
+        area.draw(&PathElement::new(vec![(8, y), (32, y)], BLACK))?;
+        area.draw(&Text::new(label.to_string(), (40, y - 7), font))?;
+    }
     Ok(())
 }
 

@@ -28,6 +28,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             Some(Line {
                 label: points[i].label.clone(),
                 points: pts,
+                errors: Vec::new(),
             })
         })
         .collect();
@@ -58,6 +59,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             Some(Line {
                 label: points[i].label.clone(),
                 points: pts,
+                errors: Vec::new(),
             })
         })
         .collect();

@@ -68,6 +68,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 .iter()
                 .map(|&i| (x_of(i), points[i].types.crossing_fraction(c).0))
                 .collect(),
+            errors: with_knots
+                .iter()
+                .map(|&i| points[i].types.crossing_fraction(c).1)
+                .collect(),
         })
         .collect();
     if with_knots.iter().any(|&i| points[i].types.composite > 0) {
@@ -76,6 +80,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             points: with_knots
                 .iter()
                 .map(|&i| (x_of(i), points[i].types.composite_fraction().0))
+                .collect(),
+            errors: with_knots
+                .iter()
+                .map(|&i| points[i].types.composite_fraction().1)
                 .collect(),
         });
     }
