@@ -432,6 +432,31 @@ pub fn curve_label(p: &PointStats, sweep_keys: &[String], exclude: &str) -> Stri
     parts.join(", ")
 }
 
+/// The point with knots whose `key` is nearest `target` (of those at the same distance, the one
+/// with the most knotted samples, then the first), when `key` is swept over two or more values.
+pub fn nearest_with_knots(
+    points: &[PointStats],
+    sweep_keys: &[String],
+    key: &str,
+    target: f64,
+) -> Option<usize> {
+    let mut values: Vec<f64> = points.iter().filter_map(|p| p.coordinate(key)).collect();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    if !sweep_keys.iter().any(|k| k == key) || values.len() < 2 {
+        return None;
+    }
+    (0..points.len())
+        .filter(|&i| points[i].types.knotted > 0)
+        .filter_map(|i| Some((i, (points[i].coordinate(key)? - target).abs())))
+        .min_by(|a, b| {
+            a.1.total_cmp(&b.1)
+                .then(points[b.0].types.knotted.cmp(&points[a.0].types.knotted))
+                .then(a.0.cmp(&b.0))
+        })
+        .map(|(i, _)| i)
+}
+
 /// Whether swept key `a` determines `b` over the points (equal values of `a` come with equal
 /// values of `b`) while `b` takes at least two values. The keys of a zipped sweep determine
 /// one another (fig8: r₀ sets the points per unit length); in a product sweep none does.

@@ -431,6 +431,11 @@ fn length_sweep_report_fits_the_power_law_and_draws_the_inset() {
         md.contains("| flow = L7 | P = A (λ − λc)^δ | lambda_c |"),
         "{md}"
     );
+    // Fig. 3c is at the paper's λ = 10, not pooled over the sweep.
+    assert!(
+        md.contains("Favier Fig. 3c, at length = 10, the λ nearest the paper's 10."),
+        "{md}"
+    );
     // As the caption prints them (not "2.10"), with the text's digits named.
     let row = |p: &str| {
         md.lines()

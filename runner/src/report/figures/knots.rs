@@ -103,8 +103,20 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     };
     w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 3b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
 
-    // Types within their crossing number, with unknotting numbers (Fig. 3c). Beyond ~24 bars
-    // the labels overlap: the rarest types of more than 6 crossings are pooled (CSV only).
+    // Types within their crossing number, with unknotting numbers (Fig. 3c, at λ = 10): at the
+    // λ nearest the paper's 10 when the length is swept (of points there, the one with the most
+    // knotted samples), else pooled over all points. Beyond ~24 bars the labels overlap: the
+    // rarest types of more than 6 crossings are pooled (CSV only).
+    let lookup = |name: &str| unknotting.and_then(|f| f(name));
+    let at_10 = analysis::nearest_with_knots(points, &input.sweep_keys, "length", 10.0);
+    let at_10_types = at_10.map(|i| points[i].types.within_crossing(&lookup));
+    let (within, whose) = match (at_10, &at_10_types) {
+        (Some(i), Some(types)) => (
+            types.as_slice(),
+            format!("at {}, the λ nearest the paper's 10", points[i].label),
+        ),
+        _ => (within, "pooled over all points".to_string()),
+    };
     let shown = data::drawn_types(within);
     let type_bars: Vec<Bar> = within
         .iter()
@@ -163,7 +175,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     w.add(
         "knot_types",
         "Knot types within their crossing number",
-        format!("Favier Fig. 3c, pooled over all points. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}{cut_note}"),
+        format!("Favier Fig. 3c, {whose}. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}{cut_note}"),
         drawn,
     )?;
 
