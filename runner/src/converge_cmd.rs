@@ -443,6 +443,7 @@ fn pareto(
             label,
             points,
             errors: Vec::new(),
+            bin_width: None,
         })
         .collect();
     line_plot(

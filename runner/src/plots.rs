@@ -522,6 +522,9 @@ pub struct Line {
     pub points: Vec<(f64, f64)>,
     /// Binomial error bars, one per point; empty for none.
     pub errors: Vec<f64>,
+    /// A histogram's bin width: the line breaks where bins are missing (empty bins of a PDF on
+    /// a log axis), rather than drawing a plateau across them. `None`: one unbroken line.
+    pub bin_width: Option<f64>,
 }
 
 /// Lines with markers, and an optional labelled vertical marker line (e.g. a bound).
@@ -610,21 +613,45 @@ fn draw_line_plot(
     for (i, (line, pts)) in lines.iter().zip(&mapped).enumerate() {
         let colour = palette(i);
         // Past the palette's colours, lines are dashed, so that no two look alike.
+        // Runs of consecutive bins (or the whole line), each drawn on its own.
+        let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+        let mut last_x: Option<f64> = None;
+        for (&(x, _), &m) in line
+            .points
+            .iter()
+            .filter(|&&(x, y)| xs.map(x).is_some() && ys.map(y).is_some())
+            .zip(pts)
+        {
+            let gap = matches!((last_x, line.bin_width), (Some(l), Some(w)) if x - l > 1.5 * w);
+            if gap || runs.is_empty() {
+                runs.push(Vec::new());
+            }
+            runs.last_mut().expect("pushed").push(m);
+            last_x = Some(x);
+        }
+        for run in runs.iter().skip(1) {
+            if i < PALETTE_SIZE {
+                chart.draw_series(LineSeries::new(run.clone(), colour.stroke_width(2)))?;
+            } else {
+                chart.draw_series(DashedLineSeries::new(
+                    run.clone(),
+                    6,
+                    4,
+                    colour.stroke_width(2),
+                ))?;
+            }
+        }
+        let first = runs.first().cloned().unwrap_or_default();
         if i < PALETTE_SIZE {
             chart
-                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+                .draw_series(LineSeries::new(first, colour.stroke_width(2)))?
                 .label(line.label.clone())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
         } else {
             chart
-                .draw_series(DashedLineSeries::new(
-                    pts.clone(),
-                    6,
-                    4,
-                    colour.stroke_width(2),
-                ))?
+                .draw_series(DashedLineSeries::new(first, 6, 4, colour.stroke_width(2)))?
                 .label(line.label.clone())
                 .legend(move |(x, y)| {
                     EmptyElement::at((x, y))

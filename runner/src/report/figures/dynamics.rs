@@ -24,11 +24,12 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         .iter()
         .take(6)
         .filter_map(|&i| {
-            let pts = quantised_pdf(&points[i].lifetimes.complete, quantum?, 30)?;
+            let (pts, bin_width) = quantised_pdf(&points[i].lifetimes.complete, quantum?, 30)?;
             Some(Line {
                 label: points[i].label.clone(),
                 points: pts,
                 errors: Vec::new(),
+                bin_width: Some(bin_width),
             })
         })
         .collect();
@@ -60,6 +61,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 label: points[i].label.clone(),
                 points: pts,
                 errors: Vec::new(),
+                bin_width: None,
             })
         })
         .collect();
@@ -275,7 +277,8 @@ fn kymograph_spans(
 
 /// PDF of values quantised to `quantum`, in at most `max_bins` bins whose width is a whole
 /// number of quanta and whose edges fall halfway between quanta; empty bins are left out.
-fn quantised_pdf(values: &[f64], quantum: f64, max_bins: usize) -> Option<Vec<(f64, f64)>> {
+/// The PDF's non-empty bins (centre, density) and the bin width.
+fn quantised_pdf(values: &[f64], quantum: f64, max_bins: usize) -> Option<(Vec<(f64, f64)>, f64)> {
     if values.is_empty() {
         return None;
     }
@@ -291,15 +294,14 @@ fn quantised_pdf(values: &[f64], quantum: f64, max_bins: usize) -> Option<Vec<(f
         counts[((v - lo) / width) as usize] += 1;
     }
     let norm = values.len() as f64 * width as f64 * quantum;
-    Some(
-        counts
-            .iter()
-            .enumerate()
-            .filter(|(_, &c)| c > 0)
-            .map(|(b, &c)| {
-                let centre = (lo + b as i64 * width) as f64 + 0.5 * (width - 1) as f64;
-                (centre * quantum, c as f64 / norm)
-            })
-            .collect(),
-    )
+    let bins: Vec<(f64, f64)> = counts
+        .iter()
+        .enumerate()
+        .filter(|(_, &c)| c > 0)
+        .map(|(b, &c)| {
+            let centre = (lo + b as i64 * width) as f64 + 0.5 * (width - 1) as f64;
+            (centre * quantum, c as f64 / norm)
+        })
+        .collect();
+    Some((bins, width as f64 * quantum))
 }

@@ -72,6 +72,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 .iter()
                 .map(|&i| points[i].types.crossing_fraction(c).1)
                 .collect(),
+            bin_width: None,
         })
         .collect();
     if with_knots.iter().any(|&i| points[i].types.composite > 0) {
@@ -85,6 +86,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 .iter()
                 .map(|&i| points[i].types.composite_fraction().1)
                 .collect(),
+            bin_width: None,
         });
     }
     let drawn = if lines.is_empty() {
