@@ -68,6 +68,6 @@ studies:
     reference_scene: {accuracy: fine, points_per_length: 192, dt: 2.5e-4}
 probability:
   manifests: [../convergence.yaml, ../convergence_overdamped.yaml]
-  profile: quick
+  profile: local
   reference: {accuracy: fine}
   margin: 0.2
