@@ -216,18 +216,22 @@ fn probability_section(p: &ProbabilityStudy, dir: &Path, cache: &Cache) -> Resul
             let wall: f64 = records.iter().map(|r| r.wall_seconds).sum();
             let mut coords = point.coords.clone();
             coords.insert("manifest".into(), m.display().to_string().into());
-            rows.push((coords, est, records.len(), wall));
+            let failed = records
+                .iter()
+                .filter(|r| matches!(r.outcome, crate::record::Outcome::Failed { .. }))
+                .count();
+            rows.push((coords, est, records.len(), failed, wall));
         }
     }
     let reference = rows
         .iter()
         .find(|(c, ..)| p.reference.iter().all(|(k, v)| c.get(k) == Some(v)));
     let mut out = format!(
-        "## Knot probability\n\n{}; the honest error bar (between realizations with ≥ 4, else batch means). Equivalence: two one-sided tests at 5 % — the 90 % interval of P − P_ref must lie within ±{:.0} % of P_ref.\n\n| point | realizations | samples | P | honest error | CPU s | P − P_ref (90 % interval) | equivalent to the reference? |\n|---|---|---|---|---|---|---|---|\n",
+        "## Knot probability\n\n{}; the honest error bar (between realizations with ≥ 4, else batch means). Equivalence: two one-sided tests at 5 % — the 90 % interval of P − P_ref must lie within ±{:.0} % of P_ref.\n\n| point | realizations | failed (samples stop at the failure; a high fraction biases P) | samples | P | honest error | CPU s | P − P_ref (90 % interval) | equivalent to the reference? |\n|---|---|---|---|---|---|---|---|---|\n",
         profiles.join(", "),
         100.0 * p.margin
     );
-    for (coords, est, n, wall) in &rows {
+    for (coords, est, n, failed, wall) in &rows {
         let label = serde_json::Value::Object(coords.clone()).to_string();
         let (interval, verdict) = match reference {
             _ if est.samples == 0 => ("—".to_string(), "not run".to_string()),
@@ -264,7 +268,7 @@ fn probability_section(p: &ProbabilityStudy, dir: &Path, cache: &Cache) -> Resul
             )
         };
         out.push_str(&format!(
-            "| {label} | {n} | {} | {pv} | {ev} | {wall:.0} | {interval} | {verdict} |\n",
+            "| {label} | {n} | {failed} | {} | {pv} | {ev} | {wall:.0} | {interval} | {verdict} |\n",
             est.samples
         ));
     }
