@@ -382,12 +382,7 @@ fn draw_error_plot(
             )))?;
             if let Some(t) = ys.map(p.y + p.thin_error) {
                 let b = clip(p.y - p.thin_error);
-                let thin = BLACK.stroke_width(1);
-                chart.draw_series([
-                    PathElement::new(vec![(x, b), (x, t)], thin),
-                    PathElement::new(vec![(x - cap, t), (x + cap, t)], thin),
-                    PathElement::new(vec![(x - cap, b), (x + cap, b)], thin),
-                ])?;
+                chart.draw_series(capped_bar(x, b, t, cap, BLACK.stroke_width(1)))?;
             }
             if let (Some(f), true) = (floor, lowest <= 0.0) {
                 clipped_any = true;
@@ -477,6 +472,21 @@ fn draw_error_plot(
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+/// A vertical error bar from `lo` to `hi` at `x` with caps of half-width `cap`.
+fn capped_bar(
+    x: f64,
+    lo: f64,
+    hi: f64,
+    cap: f64,
+    style: ShapeStyle,
+) -> [PathElement<(f64, f64)>; 3] {
+    [
+        PathElement::new(vec![(x, lo), (x, hi)], style),
+        PathElement::new(vec![(x - cap, hi), (x + cap, hi)], style),
+        PathElement::new(vec![(x - cap, lo), (x + cap, lo)], style),
+    ]
 }
 
 /// Keeps the legend off the data: the corner (a box of 45 % of the width and 40 % of the
@@ -666,12 +676,7 @@ fn draw_line_plot(
             else {
                 continue;
             };
-            let thin = colour.stroke_width(1);
-            chart.draw_series([
-                PathElement::new(vec![(mx, lo), (mx, hi)], thin),
-                PathElement::new(vec![(mx - cap, hi), (mx + cap, hi)], thin),
-                PathElement::new(vec![(mx - cap, lo), (mx + cap, lo)], thin),
-            ])?;
+            chart.draw_series(capped_bar(mx, lo, hi, cap, colour.stroke_width(1)))?;
         }
     }
     if lines.iter().any(|l| !l.errors.is_empty()) {

@@ -237,6 +237,19 @@ fn fit_slope(x: &[f64], y: &[f64]) -> f64 {
     sxy / sxx
 }
 
+/// Observed order of `run` (the modal amplitude after 0.2 time units at step dt) against a
+/// run at 1/16 of the finest step: the slope of log error against log dt, and the errors.
+fn observed_time_order(run: impl Fn(f64) -> f64) -> (f64, Vec<f64>) {
+    let reference = run(0.2 / 1600.0);
+    let dts = [0.2 / 25.0, 0.2 / 50.0, 0.2 / 100.0];
+    let errs: Vec<f64> = dts.iter().map(|&dt| (run(dt) - reference).abs()).collect();
+    let slope = fit_slope(
+        &dts.map(f64::ln),
+        &errs.iter().map(|e| e.ln()).collect::<Vec<_>>(),
+    );
+    (slope, errs)
+}
+
 /// Overdamped relaxation of free-free mode 3 in a quiescent fluid, amplitude 1e-3.
 fn mode3_relaxation(gamma: f64, length: f64, n: usize, dt: f64, order: usize) -> SceneSpec {
     scene(
@@ -292,13 +305,7 @@ fn time_convergence_matches_bdf_order() {
             sim.run_sampled(0.2, &mut |_| true).unwrap();
             modal_amplitude(sim.arclength(), sim.positions(), beta, length)
         };
-        let reference = run(0.2 / 1600.0);
-        let dts = [0.2 / 25.0, 0.2 / 50.0, 0.2 / 100.0];
-        let errs: Vec<f64> = dts.iter().map(|&dt| (run(dt) - reference).abs()).collect();
-        let slope = fit_slope(
-            &dts.map(f64::ln),
-            &errs.iter().map(|e| e.ln()).collect::<Vec<_>>(),
-        );
+        let (slope, errs) = observed_time_order(run);
         assert!(
             (slope - order as f64).abs() < 0.5,
             "BDF{order}: observed {slope:.2} ({errs:?})"
@@ -320,13 +327,7 @@ fn time_order_holds_from_a_cold_start() {
             sim.run_sampled(0.2, &mut |_| true).unwrap();
             modal_amplitude(sim.arclength(), sim.positions(), beta, length)
         };
-        let reference = run(0.2 / 1600.0);
-        let dts = [0.2 / 25.0, 0.2 / 50.0, 0.2 / 100.0];
-        let errs: Vec<f64> = dts.iter().map(|&dt| (run(dt) - reference).abs()).collect();
-        let slope = fit_slope(
-            &dts.map(f64::ln),
-            &errs.iter().map(|e| e.ln()).collect::<Vec<_>>(),
-        );
+        let (slope, errs) = observed_time_order(run);
         eprintln!("BDF{order} from a cold start: observed order {slope:.2} ({errs:?})");
         assert!(
             (slope - order as f64).abs() < 0.4,
