@@ -42,6 +42,15 @@ fn bound(p: &PointStats) -> f64 {
     3.0 / p.estimate.samples.max(1) as f64
 }
 
+/// "P = p ± error", or the 95 % bound of a point without knots.
+fn p_text(p: &PointStats) -> String {
+    if p.estimate.p == 0.0 {
+        format!("P < {} at 95 %", sig(bound(p)))
+    } else {
+        format!("P = {} ± {}", sig(p.estimate.p), sig(err(p)))
+    }
+}
+
 fn err(p: &PointStats) -> f64 {
     p.estimate.honest_error()
 }
@@ -348,19 +357,25 @@ fn l7_most_knot_prone(points: &[PointStats], keys: &[String]) -> Vec<ClaimRow> {
             } else {
                 format!(" ({label})")
             };
+            if top.estimate.p == 0.0 {
+                // A ranking of zeros says nothing: give the bounds instead.
+                let bound = g.iter().map(|p| bound(p)).fold(0.0, f64::max);
+                let ours = format!(
+                    "no knotted sample in any of the {} flows{at}: P < {} at 95 % in each",
+                    g.len(),
+                    sig(bound)
+                );
+                return Some(row(CLAIM, SOURCE, ours, UNCONSTRAINED));
+            }
             let rank = 1 + g.iter().filter(|p| p.estimate.p > l7.estimate.p).count();
             let ours = format!(
-                "L7 ranks {rank} of {}{at}: P = {} ± {}; the highest, {}, P = {} ± {}",
+                "L7 ranks {rank} of {}{at}: {}; the highest, {}, {}",
                 g.len(),
-                sig(l7.estimate.p),
-                sig(err(l7)),
+                p_text(l7),
                 top.flow,
-                sig(top.estimate.p),
-                sig(err(top))
+                p_text(top)
             );
-            let verdict = if top.estimate.p == 0.0 {
-                UNCONSTRAINED
-            } else if top.flow == "L7" || top.estimate.p == l7.estimate.p {
+            let verdict = if top.flow == "L7" || top.estimate.p == l7.estimate.p {
                 CONSISTENT
             } else if significantly_above(top, l7) {
                 INCONSISTENT

@@ -734,10 +734,10 @@ fn verdict_of(claims: &[(String, String, String)], prefix: &str) -> String {
 #[test]
 fn the_papers_statements_get_verdicts_that_follow_the_data() {
     // Flows: L7 first is consistent; another flow far above L7 is inconsistent.
-    let flows = |l7: f64, l10: f64| {
+    let flows = |l7: f64, l10: f64, rf: f64| {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut records = Vec::new();
-        for (flow, p) in [("L7", l7), ("L10", l10), ("RF", 0.002)] {
+        for (flow, p) in [("L7", l7), ("L10", l10), ("RF", rf)] {
             let spec = scene(flow, 2e-3, 4.0, true);
             for r in 0..4 {
                 let point: Map<String, Value> =
@@ -747,7 +747,7 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
         }
         claim_verdicts(&input("flows", &["flow"], records, &[]))
     };
-    let claims = flows(0.03, 0.005);
+    let claims = flows(0.03, 0.005, 0.002);
     assert_eq!(
         verdict_of(&claims, "L7 is the most knot-prone"),
         "consistent"
@@ -776,12 +776,24 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
         "inconsistent"
     };
     assert_eq!(tight.2, expected, "{tight:?}");
-    let claims = flows(0.005, 0.05);
+    let claims = flows(0.005, 0.05, 0.002);
     assert_eq!(
         verdict_of(&claims, "L7 is the most knot-prone"),
         "inconsistent"
     );
     assert!(claims.iter().any(|c| c.1.contains("the highest, L10")));
+    // No knots in any flow: no ranking, the bounds instead.
+    let claims = flows(0.0, 0.0, 0.0);
+    assert_eq!(
+        verdict_of(&claims, "L7 is the most knot-prone"),
+        "not constrained at this scale"
+    );
+    assert!(
+        claims
+            .iter()
+            .any(|c| c.1.starts_with("no knotted sample in any of the 3 flows")),
+        "{claims:?}"
+    );
 
     // λ ≤ 1.5: no knots is consistent, with its bound; knots there are inconsistent.
     let lengths = |p_short: f64| {
