@@ -1029,9 +1029,16 @@ fn draw_kymograph(
             RGBColor(60, 60, 60).stroke_width(1),
         ))?;
     }
+    // A one-sample episode of a long run is a fraction of a pixel wide: drawn at least 2 px
+    // wide, so that every knotted portion in the data (and at every marked time) can be seen.
+    let width_px = chart.plotting_area().dim_in_pixel().0.max(1) as f64;
+    let min_duration = 2.0 * (t1 - t0) / width_px;
     chart.draw_series(spans.iter().map(|s| {
         Rectangle::new(
-            [(s.time, s.s_start), (s.time + s.duration, s.s_end)],
+            [
+                (s.time, s.s_start),
+                (s.time + s.duration.max(min_duration), s.s_end),
+            ],
             RGBColor(214, 39, 40).filled(),
         )
     }))?;
@@ -1192,6 +1199,33 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    #[test]
+    fn a_one_sample_knotted_episode_of_a_long_run_is_drawn_visibly_wide() {
+        // 0.25 turnover times in 1000 is a fifth of a pixel: the episode marked at t = 748 of
+        // fig2a's kymograph could not be seen.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("k.svg");
+        let span = KnottedSpan {
+            time: 748.0,
+            duration: 0.25,
+            s_start: 0.5,
+            s_end: 3.5,
+        };
+        kymograph(&path, "k", (0.0, 1000.0), 4.0, &[span], &[748.0]).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let red: Vec<f64> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("#D62728"))
+            .map(|n| n.attribute("width").unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(red.len(), 1, "{svg}");
+        assert!(red[0] >= 2.0, "drawn {} px wide", red[0]);
+        // The CSV keeps the data's duration.
+        let csv = std::fs::read_to_string(path.with_extension("csv")).unwrap();
+        assert!(csv.contains("748,0.25,"), "{csv}");
     }
 
     #[test]
