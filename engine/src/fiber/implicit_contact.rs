@@ -1,8 +1,9 @@
 //! Linearly implicit contact: the step solves
 //!   (A ⊗ I₃ + Σ_p k_p a_p b_pᵀ) X^{n+1} = r + F_c(X^n) + Σ_p k_p a_p b_pᵀ X^n,
 //! i.e. F_c(X^{n+1}) ≈ F_c(X^n) − J (X^{n+1} − X^n) with the normal stiffness J of every active
-//! pair p = (i, j): b_p = (e_i − e_j) ⊗ n̂_p picks the change of the pair distance, a_p =
-//! (K e_i − K e_j) ⊗ n̂_p is its spread force (K the contact kernel, free-end rows zeroed).
+//! pair p = (i, j): b_p = (e_i − e_j) ⊗ n̂_p picks the change of the pair distance, a_p is
+//! its spread force K e_i − K e_j along n̂_p as the model applies it at each receiving point
+//! ([`ForceResponse`]; K the contact kernel, free-end rows zeroed).
 //! The linearisation error is O(|X^{n+1} − X^n|²), so BDF2 stays second order, and a pressed
 //! pair is integrated implicitly however stiff it is (ω dt ≈ 5 at dt = 2e-3 was the cause of
 //! the dense-contact failures).
@@ -47,13 +48,41 @@ pub struct ContactCoupling {
     pub(crate) total_iterations: u64,
 }
 
-/// The spread force direction of pair `p` at grid point `l`: n̂ without its component along the
-/// receiving tangent t_l, so that the implicit correction does not stretch the fiber (the
-/// tension, computed before the solve, only balances the explicit force).
-fn receiving_direction(n: [f64; 3], t: [f64; 3]) -> [f64; 3] {
-    let tt = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
-    let tn = (t[0] * n[0] + t[1] * n[1] + t[2] * n[2]) / tt;
-    [n[0] - tn * t[0], n[1] - tn * t[1], n[2] - tn * t[2]]
+/// How the position equation applies a force at a grid point, and so how the correction must
+/// apply its linearised pair force there (tangent t = X_s at the receiving point).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ForceResponse {
+    /// St > 0: the force enters as it is. The correction carries only its part normal to t,
+    /// so that it does not stretch the fiber (the tension, computed before the solve, balances
+    /// the explicit force); the tangential part stays explicit, where inertia bounds its rate
+    /// (ω dt = √(k/St) dt below 2 at the tangential fractions that occur).
+    Inertial,
+    /// St = 0: the force enters through the mobility I + t tᵀ of the anisotropic drag, as the
+    /// explicit force does. Nothing bounds an explicit tangential stiffness here (k dt ≈ 25
+    /// per pair at dt = 4e-3), so the correction carries the whole mobile force: a tangential
+    /// part left explicit made the stretch flip sign from step to step beside dense contact.
+    Overdamped,
+}
+
+impl ForceResponse {
+    /// Of the model with Stokes number `stokes`.
+    pub fn of_stokes(stokes: f64) -> Self {
+        if stokes > 0.0 {
+            Self::Inertial
+        } else {
+            Self::Overdamped
+        }
+    }
+
+    /// The direction in which a unit pair force along `n` acts at a point with tangent `t`.
+    fn direction(self, n: [f64; 3], t: [f64; 3]) -> [f64; 3] {
+        let tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+        let gain = match self {
+            Self::Inertial => -tn / (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]),
+            Self::Overdamped => tn,
+        };
+        [n[0] + gain * t[0], n[1] + gain * t[1], n[2] + gain * t[2]]
+    }
 }
 
 fn along(n: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -65,6 +94,7 @@ impl ContactCoupling {
     fn spread_force(
         p: &ContactPair,
         model: &ContactModel,
+        response: ForceResponse,
         tangents: &[[f64; 3]],
         interior: &std::ops::Range<usize>,
         mut visit: impl FnMut(usize, [f64; 3]),
@@ -74,7 +104,7 @@ impl ContactCoupling {
             for (k, wk) in w.iter().enumerate() {
                 let l = lo + k;
                 if interior.contains(&l) {
-                    let d = receiving_direction(p.normal, tangents[l]);
+                    let d = response.direction(p.normal, tangents[l]);
                     visit(l, [sign * wk * d[0], sign * wk * d[1], sign * wk * d[2]]);
                 }
             }
@@ -85,6 +115,7 @@ impl ContactCoupling {
     pub fn add_linearisation(
         pairs: &[ContactPair],
         model: &ContactModel,
+        response: ForceResponse,
         x: &[[f64; 3]],
         tangents: &[[f64; 3]],
         interior: std::ops::Range<usize>,
@@ -93,7 +124,7 @@ impl ContactCoupling {
         for p in pairs {
             let (i, j) = (p.i as usize, p.j as usize);
             let sep = along(p.normal, x[i], x[j]);
-            Self::spread_force(p, model, tangents, &interior, |l, a| {
+            Self::spread_force(p, model, response, tangents, &interior, |l, a| {
                 for c in 0..3 {
                     rhs[l][c] += p.stiffness * sep * a[c];
                 }
@@ -132,6 +163,7 @@ impl ContactCoupling {
         &mut self,
         lu: &BandedLu,
         model: &ContactModel,
+        response: ForceResponse,
         tangents: &[[f64; 3]],
         interior: std::ops::Range<usize>,
         y: &mut [[f64; 3]],
@@ -146,7 +178,7 @@ impl ContactCoupling {
         self.offsets.push(0);
         for p in &self.pairs {
             let spread = &mut self.spread;
-            Self::spread_force(p, model, tangents, &interior, |l, a| {
+            Self::spread_force(p, model, response, tangents, &interior, |l, a| {
                 spread.push((l as u32, a))
             });
             self.offsets.push(self.spread.len());
@@ -258,11 +290,35 @@ impl ContactCoupling {
 mod tests {
     use super::*;
 
+    /// The spread force points where each model's equation moves a point under a unit pair
+    /// force: normal to the tangent at St > 0, through the mobility I + t tᵀ at St = 0.
+    #[test]
+    fn each_model_receives_the_pair_force_as_its_equation_applies_it() {
+        let t = [0.6, 0.8 * 0.999, 0.02]; // |t| ≠ 1 by a little, as on the discrete grid
+        let n = [0.48, -0.6, 0.64];
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let inertial = ForceResponse::of_stokes(1e-2).direction(n, t);
+        assert!(dot(inertial, t).abs() < 1e-15, "{inertial:?}");
+        let mobile = ForceResponse::of_stokes(0.0).direction(n, t);
+        let tn = dot(t, n);
+        for k in 0..3 {
+            assert!((mobile[k] - (n[k] + t[k] * tn)).abs() < 1e-15, "{mobile:?}");
+        }
+        // Along the tangent the overdamped fiber moves twice as far (drag ratio 2).
+        assert!(((dot(mobile, t) - tn) / tn - dot(t, t)).abs() < 1e-14);
+    }
+
     /// The GMRES correction solves the full coupled system (A ⊗ I₃ + Σ k a bᵀ) x = r: checked
     /// by its residual against a dense product, with pairs dense enough that their spread
     /// forces overlap and stiff enough that the contact part dominates A.
     #[test]
     fn correction_solves_the_coupled_system() {
+        for response in [ForceResponse::Inertial, ForceResponse::Overdamped] {
+            correction_solves_the_coupled_system_for(response);
+        }
+    }
+
+    fn correction_solves_the_coupled_system_for(response: ForceResponse) {
         let n = 120;
         let s: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
         let ds = s[1];
@@ -310,7 +366,7 @@ mod tests {
             pairs: pairs.clone(),
             ..Default::default()
         };
-        assert!(coupling.correct(&lu, &model, &tangents, interior.clone(), &mut x));
+        assert!(coupling.correct(&lu, &model, response, &tangents, interior.clone(), &mut x));
         assert!(coupling.last_iterations > 1 && coupling.last_iterations <= pairs.len());
 
         // Residual of the full system, dense.
@@ -327,7 +383,7 @@ mod tests {
             .collect();
         for p in &pairs {
             let sep = along(p.normal, x[p.i as usize], x[p.j as usize]);
-            ContactCoupling::spread_force(p, &model, &tangents, &interior, |l, a| {
+            ContactCoupling::spread_force(p, &model, response, &tangents, &interior, |l, a| {
                 for c in 0..3 {
                     res[l][c] += p.stiffness * sep * a[c];
                 }

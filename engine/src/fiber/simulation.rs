@@ -39,7 +39,7 @@ use super::banded::BandedLu;
 use super::contact::{find_crossing, ContactModel};
 use super::fd::Derivatives;
 use super::grid::grid_points;
-use super::implicit_contact::ContactCoupling;
+use super::implicit_contact::{ContactCoupling, ForceResponse};
 use super::initial::initial_positions;
 use super::stepper::{coefficients, combine, combine3, History};
 use super::*;
@@ -848,6 +848,7 @@ impl Simulation {
             ContactCoupling::add_linearisation(
                 &c.pairs,
                 c,
+                ForceResponse::of_stokes(st),
                 self.state.x.newest(),
                 &sc.xs,
                 interior.clone(),
@@ -878,7 +879,10 @@ impl Simulation {
         lu.solve(&mut sc.rhs);
         if let (Some(c), false) = (&self.contact, sc.coupling.pairs.is_empty()) {
             let wb_clock = Instant::now();
-            let ok = sc.coupling.correct(lu, c, &sc.xs, interior, &mut sc.rhs);
+            let response = ForceResponse::of_stokes(st);
+            let ok = sc
+                .coupling
+                .correct(lu, c, response, &sc.xs, interior, &mut sc.rhs);
             let wb = wb_clock.elapsed().as_secs_f64();
             self.timers.contact_implicit += wb;
             self.timers.bending -= wb; // counted once, under the Woodbury term

@@ -251,3 +251,37 @@ fn a_tight_trefoil_needs_the_fine_grid_and_then_stays_tied() {
         "smallest knotted portion {smallest} (bound {bound}), sizes {sizes:?}"
     );
 }
+
+/// Issue 10: an overdamped (St = 0) realization in dense contact that numerics-4 could not
+/// carry: λ = 10 in L7 at dt = 4e-3, the `convergence_overdamped` scene, with the seed of the
+/// realization that failed there at t = 477.4 on the stretch bound after 22 recoveries (its
+/// stretch flipped sign from step to step beside 5–8 contact pairs: the tangential part of the
+/// pair force was explicit, k dt ≈ 25). Applying the whole mobile force implicitly, it runs
+/// 500 turnover times with 2 recoveries (measured). About a minute in release.
+#[test]
+fn an_overdamped_fiber_in_dense_contact_runs_where_an_explicit_tangential_force_failed() {
+    let s = with(10.0, 640, |s| {
+        s.physics.stokes = 0.0;
+        s.numerics.dt = 4e-3;
+    });
+    let mut sim = Simulation::new(&s, 14281834277224401883, 4.0).unwrap();
+    let result = sim.run_sampled(500.0, &mut |_| true);
+    let worst = sim.worst_diagnostics();
+    assert!(result.is_ok(), "{:?}", result.err().map(|e| e.to_string()));
+    assert!(
+        worst.length_error < 1e-3,
+        "length error {}",
+        worst.length_error
+    );
+    assert!(
+        worst.min_distance > 1.5e-2,
+        "strands at {}",
+        worst.min_distance
+    );
+    let recoveries = sim.recoveries().len();
+    eprintln!(
+        "St = 0, λ = 10: length error {:.2e}, stretch {:.2e}, min distance {:.4}, {recoveries} recoveries",
+        worst.length_error, worst.max_stretch_error, worst.min_distance
+    );
+    assert!(recoveries <= 5, "{recoveries} recoveries");
+}
