@@ -9,7 +9,8 @@
 //! runs one after another).
 //!
 //! Probability part (optional): the knot probability of every point of a manifest run
-//! separately (`runner run`), read from the cache, with the honest error bar, and an
+//! separately (`runner run`), read from its committed compact results and the cache as
+//! `runner report` reads them, with the honest error bar, and an
 //! equivalence test (two one-sided tests at 5 %: the 90 % interval of P − P_ref within
 //! ±margin · P_ref) against a reference point.
 
@@ -17,12 +18,16 @@ use crate::cache::Cache;
 use crate::manifest::{self, LoadOptions};
 #[cfg(feature = "reports")]
 use crate::plots::{line_plot, Line, Scale};
+use crate::record::RealizationRecord;
+use crate::results::ResultsFile;
+use crate::scan::report_plan;
 use crate::scene::SceneConfig;
 use clap::Args;
 use engine::fiber::{Simulation, StageTimers};
 use engine::stats::knot_probability;
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -197,17 +202,34 @@ fn probability_section(p: &ProbabilityStudy, dir: &Path, cache: &Cache) -> Resul
             },
         )
         .map_err(|e| e.to_string())?;
+        // As `runner report`: committed compact results first (at their numerics version
+        // while the cache holds none at this runner's), then the cache.
+        let path = crate::results::default_path(Path::new("results"), &plan.name, &plan.profile);
+        let compact = if path.is_file() {
+            Some(ResultsFile::read(&path).map_err(|e| e.to_string())?)
+        } else {
+            None
+        };
+        let plan = report_plan(&plan, cache, compact.as_ref()).map_err(|e| e.to_string())?;
+        let held: HashMap<&str, &RealizationRecord> = compact
+            .iter()
+            .filter(|f| f.header.engine_version == plan.engine_version)
+            .flat_map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)))
+            .collect();
         profiles.push(format!(
-            "`{}` (profile `{}`, {} realizations × {} turnover times per point)",
+            "`{}` (profile `{}`, {} realizations × {} turnover times per point, `{}`)",
             m.display(),
             plan.profile,
             plan.run.realizations,
-            plan.run.duration
+            plan.run.duration,
+            plan.engine_version
         ));
         for (pi, point) in plan.points.iter().enumerate() {
             let mut records = Vec::new();
             for task in plan.tasks.iter().filter(|t| t.point == pi) {
-                if let Ok(Some(r)) = cache.load_record(&task.key) {
+                if let Some(r) = held.get(task.key.as_str()) {
+                    records.push((*r).clone());
+                } else if let Ok(Some(r)) = cache.load_record(&task.key) {
                     records.push(r);
                 }
             }
@@ -267,8 +289,13 @@ fn probability_section(p: &ProbabilityStudy, dir: &Path, cache: &Cache) -> Resul
                 format!("{:.2e}", est.honest_error()),
             )
         };
+        let cpu = if *n == 0 {
+            "—".to_string()
+        } else {
+            format!("{wall:.0}")
+        };
         out.push_str(&format!(
-            "| {label} | {n} | {failed} | {} | {pv} | {ev} | {wall:.0} | {interval} | {verdict} |\n",
+            "| {label} | {n} | {failed} | {} | {pv} | {ev} | {cpu} | {interval} | {verdict} |\n",
             est.samples
         ));
     }

@@ -61,3 +61,57 @@ fn converge_measures_the_time_order_of_bdf2() {
         "{err}"
     );
 }
+
+/// The probability part reads a manifest's committed compact results as `runner report` does,
+/// also at an earlier numerics version, with the version named; it read only the cache, so after
+/// a numerics bump every committed point showed as "not run".
+#[test]
+fn converge_reads_committed_compact_results_of_an_earlier_version() {
+    use super::results::{relabelled, OLDER};
+    use runner::results::ResultsFile;
+    let w = Workspace::new();
+    let m = w.write(
+        "m.yaml",
+        &super::run_cache::manifest("P", "[1e-3, 1e-2]", 3.0),
+    );
+    w.run(&m, "results/cache", &["--jobs", "2"]);
+    let plan = runner::manifest::load(&m, &Default::default()).unwrap();
+    let file = w.path("results/tiny/base.jsonl");
+    relabelled(&ResultsFile::read(&file).unwrap(), &plan, OLDER, None)
+        .write(&file)
+        .unwrap();
+    std::fs::remove_dir_all(w.path("results/cache")).unwrap();
+    w.write(
+        "study.yaml",
+        &format!(
+            "{STUDY}probability:\n  manifests: [m.yaml]\n  profile: base\n  reference: {{rigidity: 1.0e-2}}\n  margin: 0.2\n"
+        ),
+    );
+    let out = Command::new(BIN)
+        .args(["converge", "study.yaml", "--reports-dir", "reports"])
+        .args(["--cache-dir", "results/cache"])
+        .current_dir(w.path(""))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(w.path("reports/tiny_orders.md")).unwrap();
+    let section = &text[text
+        .find("## Knot probability")
+        .expect("probability section")..];
+    assert!(section.contains(&format!("`{OLDER}`")), "{section}");
+    let rows: Vec<&str> = section
+        .lines()
+        .filter(|l| l.starts_with("| {\"manifest\""))
+        .collect();
+    assert_eq!(rows.len(), 2, "{section}");
+    for row in rows {
+        // Two realizations per point, read from the compact results, none failed.
+        let cells: Vec<&str> = row.split(" | ").collect();
+        assert_eq!((cells[1], cells[2]), ("2", "0"), "{row}");
+        assert!(!row.contains("not run"), "{row}");
+    }
+}
