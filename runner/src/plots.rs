@@ -93,6 +93,57 @@ impl Scale {
     }
 }
 
+/// One axis of a lin/log chart: its description, scale, range (in mapped units) and labels.
+struct ScaledAxis<'a> {
+    desc: &'a str,
+    scale: Scale,
+    range: (f64, f64),
+    labels: usize,
+}
+
+impl<'a> ScaledAxis<'a> {
+    fn new(desc: &'a str, scale: Scale, range: (f64, f64), labels: usize) -> Self {
+        Self {
+            desc,
+            scale,
+            range,
+            labels,
+        }
+    }
+}
+
+/// A chart with two f64 axes.
+type XyChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The titled frame of the error-bar and line plots: axes, tick labels in data units, no
+/// light grid lines. `x_label_area` is the height (px) under the x axis.
+fn scaled_chart<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x_label_area: u32,
+    x: ScaledAxis,
+    y: ScaledAxis,
+) -> Result<XyChart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(x_label_area)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x.range.0..x.range.1, y.range.0..y.range.1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x.desc)
+        .y_desc(y.desc)
+        .x_labels(x.labels)
+        .y_labels(y.labels)
+        .axis_desc_style(("sans-serif", 18))
+        .x_label_formatter(&|v| x.scale.label(*v))
+        .y_label_formatter(&|v| y.scale.label(*v))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    Ok(chart)
+}
+
 /// `10⁻³` at integer exponents; empty between decades (log axes are labelled by decade only).
 pub fn decade_label(exponent: f64) -> String {
     if (exponent - exponent.round()).abs() > 1e-9 {
@@ -302,23 +353,13 @@ fn draw_error_plot(
     let (y0, y1, ny) = ys.axis((y0, y1));
     let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(50)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_labels(nx)
-        .y_labels(ny)
-        .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|v| xs.label(*v))
-        .y_label_formatter(&|v| ys.label(*v))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
+    let mut chart = scaled_chart(
+        &root,
+        title,
+        50,
+        ScaledAxis::new(x_label, xs, (x0, x1), nx),
+        ScaledAxis::new(y_label, ys, (y0, y1), ny),
+    )?;
     // Lower bars that reach P ≤ 0 on a log axis end at the axis itself (its bottom, y0, after
     // rounding to a decade), where their marker is drawn: not at the smallest P / 3, which
     // can lie a decade above the axis.
@@ -602,23 +643,13 @@ fn draw_line_plot(
     let root = SVGBackend::new(path, (if outside { 1050 } else { 820 }, 560)).into_drawing_area();
     root.fill(&WHITE)?;
     let (plot_area, legend_area) = root.split_horizontally(if outside { 800 } else { 820 });
-    let mut chart = ChartBuilder::on(&plot_area)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_labels(nx)
-        .y_labels(ny)
-        .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|v| xs.label(*v))
-        .y_label_formatter(&|v| ys.label(*v))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
+    let mut chart = scaled_chart(
+        &plot_area,
+        title,
+        45,
+        ScaledAxis::new(x_label, xs, (x0, x1), nx),
+        ScaledAxis::new(y_label, ys, (y0, y1), ny),
+    )?;
     let cap = (x1 - x0) * 0.006;
     for (i, (line, pts)) in lines.iter().zip(&mapped).enumerate() {
         let colour = palette(i);
@@ -998,13 +1029,12 @@ fn draw_kymograph(
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
     let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart: ChartContext<_, Cartesian2d<RangedCoordf64, RangedCoordf64>> =
-        ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(t0..t1, 0.0..length)?;
+    let mut chart: XyChart<_> = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1, 0.0..length)?;
     chart
         .configure_mesh()
         .x_desc("t (turnover times)")
