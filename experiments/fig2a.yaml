@@ -50,6 +50,16 @@ profiles:
       duration: 950
     sweep:
       rigidity: [1.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 8.0e-3, 1.0e-2]
+  # The `local` sweep in the overdamped model (St = 0) at twice the step: whether the cheaper
+  # model reproduces P(Γ) of the paper's St = 1e-2 (issue 10). About half the CPU of `local`.
+  overdamped:
+    scene:
+      stokes: 0
+      dt: 4.0e-3
+    run:
+      duration: 950
+    sweep:
+      rigidity: [1.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 8.0e-3, 1.0e-2]
   quick:
     run:
       duration: 100

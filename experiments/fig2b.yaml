@@ -45,6 +45,16 @@ profiles:
       duration: 650
     sweep:
       length: [1.5, 2, 3, 4, 5, 6, 8, 10]
+  # The `local` sweep in the overdamped model (St = 0) at twice the step: whether the cheaper
+  # model reproduces P(λ) of the paper's St = 1e-2 (issue 10). About half the CPU of `local`.
+  overdamped:
+    scene:
+      stokes: 0
+      dt: 4.0e-3
+    run:
+      duration: 650
+    sweep:
+      length: [1.5, 2, 3, 4, 5, 6, 8, 10]
   quick:
     run:
       duration: 100
