@@ -37,6 +37,19 @@ profiles:
     run:
       duration: 10000
       realizations: 512
+  # Sized for the ±20 % equivalence test with 80 % power where two presets agree: the 90 %
+  # interval of the difference must fit within ±0.2 P_ref, so σ_diff ≤ 0.2 P_ref / (1.645 +
+  # 1.28) = 2.0e-3 at P ≈ 0.029. `local` measured σ_P ≈ 0.015 per 4000 turnover times (σ² T ≈
+  # 0.9), so each preset needs T = 2 × 0.9 / σ_diff² ≈ 4.5e5 turnover times: 128 × 4000. CPU at
+  # `local`'s measured cost (0.065, 0.11 and 0.34 s per turnover time): ~9, 16 and 48 h, ~73 h
+  # in all (`runner plan`'s estimate: 4.2 days), 1–2 h as a 64-core Slurm array (`runner slurm experiments/convergence.yaml
+  # --profile equivalence`), then `runner converge experiments/studies/convergence_orders.yaml
+  # --profile equivalence`. A tenth of `paper`.
+  equivalence:
+    run:
+      duration: 4000
+      realizations: 128
+      checkpoint_every: 500
   local:
     run:
       duration: 1000

@@ -30,6 +30,12 @@ profiles:
     run:
       duration: 10000
       realizations: 512
+  # As convergence.yaml's `equivalence` (128 × 4000 turnover times, ~7.5 h of CPU at 0.053 s).
+  equivalence:
+    run:
+      duration: 4000
+      realizations: 128
+      checkpoint_every: 500
   local: {}
   quick:
     run:

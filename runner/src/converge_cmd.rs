@@ -44,6 +44,10 @@ pub struct ConvergeArgs {
     /// Override the study's horizon (turnover times).
     #[arg(long)]
     pub horizon: Option<f64>,
+    /// Profile of the probability manifests (default: the study's `probability.profile`),
+    /// e.g. `equivalence` once a Slurm job has computed it.
+    #[arg(long)]
+    pub profile: Option<String>,
 }
 
 /// The study file.
@@ -191,14 +195,19 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// P ± honest error of every point of the probability manifest, and the equivalence verdicts.
-fn probability_section(p: &ProbabilityStudy, dir: &Path, cache: &Cache) -> Result<String, String> {
+fn probability_section(
+    p: &ProbabilityStudy,
+    profile: Option<String>,
+    dir: &Path,
+    cache: &Cache,
+) -> Result<String, String> {
     let mut rows = Vec::new();
     let mut profiles = Vec::new();
     for m in &p.manifests {
         let plan = manifest::load(
             &dir.join(m),
             &LoadOptions {
-                profile: p.profile.clone(),
+                profile: profile.clone(),
             },
         )
         .map_err(|e| e.to_string())?;
@@ -452,7 +461,8 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
     md.push_str(&pareto(&out_dir, &study.name, lines)?);
     if let Some(p) = &study.probability {
         let cache = Cache::new(&args.cache_dir);
-        md.push_str(&probability_section(p, dir, &cache)?);
+        let profile = args.profile.clone().or_else(|| p.profile.clone());
+        md.push_str(&probability_section(p, profile, dir, &cache)?);
     }
     let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
     std::fs::write(out_dir.join("results.json"), json).map_err(|e| e.to_string())?;

@@ -108,6 +108,16 @@ fn converge_reads_committed_compact_results_of_an_earlier_version() {
         .filter(|l| l.starts_with("| {\"manifest\""))
         .collect();
     assert_eq!(rows.len(), 2, "{section}");
+    // `--profile` selects the manifests' profile; one they lack is refused, named.
+    let out = Command::new(BIN)
+        .args(["converge", "study.yaml", "--profile", "equivalence"])
+        .args(["--reports-dir", "reports", "--cache-dir", "results/cache"])
+        .current_dir(w.path(""))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("equivalence"), "{err}");
     for row in rows {
         // Two realizations per point, read from the compact results, none failed.
         let cells: Vec<&str> = row.split(" | ").collect();
