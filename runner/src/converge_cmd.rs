@@ -18,16 +18,13 @@ use crate::cache::Cache;
 use crate::manifest::{self, LoadOptions};
 #[cfg(feature = "reports")]
 use crate::plots::{line_plot, Line, Scale};
-use crate::record::RealizationRecord;
-use crate::results::ResultsFile;
-use crate::scan::report_plan;
+use crate::scan::records_by_point;
 use crate::scene::SceneConfig;
 use clap::Args;
 use engine::fiber::{Simulation, StageTimers};
 use engine::stats::knot_probability;
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -211,20 +208,7 @@ fn probability_section(
             },
         )
         .map_err(|e| e.to_string())?;
-        // As `runner report`: committed compact results first (at their numerics version
-        // while the cache holds none at this runner's), then the cache.
-        let path = crate::results::default_path(Path::new("results"), &plan.name, &plan.profile);
-        let compact = if path.is_file() {
-            Some(ResultsFile::read(&path).map_err(|e| e.to_string())?)
-        } else {
-            None
-        };
-        let plan = report_plan(&plan, cache, compact.as_ref()).map_err(|e| e.to_string())?;
-        let held: HashMap<&str, &RealizationRecord> = compact
-            .iter()
-            .filter(|f| f.header.engine_version == plan.engine_version)
-            .flat_map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)))
-            .collect();
+        let (plan, by_point) = records_by_point(&plan, cache, Path::new("results"))?;
         profiles.push(format!(
             "`{}` (profile `{}`, {} realizations × {} turnover times per point, `{}`)",
             m.display(),
@@ -233,15 +217,7 @@ fn probability_section(
             plan.run.duration,
             plan.engine_version
         ));
-        for (pi, point) in plan.points.iter().enumerate() {
-            let mut records = Vec::new();
-            for task in plan.tasks.iter().filter(|t| t.point == pi) {
-                if let Some(r) = held.get(task.key.as_str()) {
-                    records.push((*r).clone());
-                } else if let Ok(Some(r)) = cache.load_record(&task.key) {
-                    records.push(r);
-                }
-            }
+        for (point, records) in plan.points.iter().zip(&by_point) {
             let series: Vec<_> = records.iter().map(|r| &r.series).collect();
             let est = knot_probability(&series);
             let wall: f64 = records.iter().map(|r| r.wall_seconds).sum();

@@ -5,6 +5,7 @@ pub mod bench_cmd;
 pub mod cache;
 pub mod canonical;
 pub mod claim;
+pub mod compare_cmd;
 pub mod converge_cmd;
 pub mod execute;
 pub mod export;

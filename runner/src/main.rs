@@ -59,6 +59,8 @@ enum Command {
     /// Convergence study: trajectory error, observed orders and cost of numerical settings,
     /// and the knot probability's equivalence across them.
     Converge(runner::converge_cmd::ConvergeArgs),
+    /// Two profiles of one manifest, point by point: P, z, χ², failures, recoveries, cost.
+    Compare(runner::compare_cmd::CompareArgs),
     /// Finite-time Lyapunov exponents of Table I flows, cached for reports (Favier Fig. 4).
     Ftle(runner::ftle_cmd::FtleArgs),
 }
@@ -258,6 +260,7 @@ fn main() {
         Command::Knots(a) => knots_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Converge(a) => runner::converge_cmd::run(a),
+        Command::Compare(a) => runner::compare_cmd::run(a),
         Command::Ftle(a) => runner::ftle_cmd::run(a),
     };
     std::process::exit(code);

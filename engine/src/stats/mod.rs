@@ -5,11 +5,13 @@ use crate::knot::{KnotName, KnotNameError};
 use std::fmt;
 use std::str::FromStr;
 
+pub mod consistency;
 pub mod fit;
 pub mod knot_types;
 pub mod lifetimes;
 pub mod probability;
 
+pub use consistency::{chi2_survival, standardised_difference};
 pub use fit::{
     fit_amplitude, fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts, Verdict,
 };

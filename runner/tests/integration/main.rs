@@ -1,5 +1,6 @@
 //! All integration tests of the crate in one binary: one link at opt-level 3 instead of one per file.
 
+mod compare;
 mod converge;
 mod dynamics_only;
 mod experiments;

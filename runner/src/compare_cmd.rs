@@ -1,0 +1,286 @@
+//! `runner compare MANIFEST --profiles A,B`: two profiles of one manifest, point by point —
+//! for example the paper's inertial model against the overdamped one, or two accuracy
+//! settings. Each point's knot probability (honest error bar) in both, their standardised
+//! difference z, and χ² = Σ z² over the points with knots on both sides with its probability
+//! under the hypothesis that the two give the same P; also failures, recoveries and cost.
+//! Realizations are read as `runner report` reads them (committed compact results, then the
+//! cache); nothing is computed.
+
+use crate::cache::Cache;
+use crate::manifest::{self, LoadOptions};
+use crate::plan::Plan;
+use crate::record::{Outcome, RealizationRecord};
+use crate::scan::records_by_point;
+use clap::Args;
+use engine::stats::{chi2_survival, knot_probability, standardised_difference};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+#[derive(Args, Debug, Clone)]
+pub struct CompareArgs {
+    /// The experiment manifest (YAML).
+    pub manifest: PathBuf,
+    /// The two profiles, `A,B`: B is compared with A.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub profiles: Vec<String>,
+    /// Cache folder.
+    #[arg(long, default_value = "results/cache")]
+    pub cache_dir: PathBuf,
+    /// Folder of the compact results (`NAME/PROFILE.jsonl`).
+    #[arg(long, default_value = "results")]
+    pub results_root: PathBuf,
+    /// Write the Markdown table here instead of to standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// What one profile gives at one point.
+struct Side {
+    p: f64,
+    error: f64,
+    knotted: usize,
+    samples: usize,
+    realizations: usize,
+    failed: usize,
+    recoveries: usize,
+    simulated: f64,
+    cpu: f64,
+}
+
+impl Side {
+    fn of(records: &[RealizationRecord], duration: f64) -> Self {
+        let series: Vec<_> = records.iter().map(|r| &r.series).collect();
+        let est = knot_probability(&series);
+        let simulated = |r: &RealizationRecord| match &r.outcome {
+            Outcome::Failed { time, .. } => time.unwrap_or(0.0),
+            _ => duration,
+        };
+        Side {
+            p: est.p,
+            error: est.honest_error(),
+            knotted: est.knotted,
+            samples: est.samples,
+            realizations: records.len(),
+            failed: records.iter().filter(|r| !r.outcome.is_complete()).count(),
+            recoveries: records.iter().map(|r| r.outcome.recoveries().len()).sum(),
+            simulated: records.iter().map(simulated).sum(),
+            cpu: records.iter().map(|r| r.wall_seconds).sum(),
+        }
+    }
+
+    /// P ± error, or its 95 % bound without a knotted sample (as the reports give it).
+    fn probability(&self) -> String {
+        if self.samples == 0 {
+            "—".into()
+        } else if self.knotted == 0 {
+            format!("< {:.1e}", 3.0 / self.samples as f64)
+        } else {
+            format!("{:.2e} ± {:.1e}", self.p, self.error)
+        }
+    }
+
+    fn per_thousand(&self, count: usize) -> String {
+        if self.simulated > 0.0 {
+            format!("{:.1}", 1000.0 * count as f64 / self.simulated)
+        } else {
+            "—".into()
+        }
+    }
+
+    fn cost(&self) -> String {
+        if self.simulated > 0.0 {
+            format!("{:.3}", self.cpu / self.simulated)
+        } else {
+            "—".into()
+        }
+    }
+}
+
+/// Dotted leaves of a JSON value (`physics.stokes` → 0.01).
+fn leaves(prefix: &str, v: &serde_json::Value, out: &mut BTreeMap<String, String>) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                leaves(&key, x, out);
+            }
+        }
+        other => {
+            out.insert(prefix.to_string(), other.to_string());
+        }
+    }
+}
+
+/// The scene and run settings that differ between the two plans, at their first point.
+fn differences(a: &Plan, b: &Plan) -> Result<Vec<String>, String> {
+    let flat = |plan: &Plan| -> Result<BTreeMap<String, String>, String> {
+        let mut out = BTreeMap::new();
+        let scene = plan.points.first().map(|p| &p.spec);
+        leaves(
+            "scene",
+            &serde_json::to_value(scene).map_err(|e| e.to_string())?,
+            &mut out,
+        );
+        leaves(
+            "run",
+            &serde_json::to_value(&plan.run).map_err(|e| e.to_string())?,
+            &mut out,
+        );
+        Ok(out)
+    };
+    let (fa, fb) = (flat(a)?, flat(b)?);
+    let keys: std::collections::BTreeSet<&String> = fa.keys().chain(fb.keys()).collect();
+    Ok(keys
+        .into_iter()
+        .filter(|k| fa.get(*k) != fb.get(*k))
+        .map(|k| {
+            let show = |m: &BTreeMap<String, String>| m.get(k).cloned().unwrap_or("—".into());
+            format!("`{k}`: {} → {}", show(&fa), show(&fb))
+        })
+        .collect())
+}
+
+/// The comparison as Markdown.
+pub fn compare(args: &CompareArgs) -> Result<String, String> {
+    let [a_name, b_name] = args.profiles.as_slice() else {
+        return Err(format!(
+            "--profiles: give two profiles, `A,B`, got {}",
+            args.profiles.len()
+        ));
+    };
+    let cache = Cache::new(&args.cache_dir);
+    let load = |profile: &str| -> Result<(Plan, Vec<Vec<RealizationRecord>>), String> {
+        let plan = manifest::load(
+            &args.manifest,
+            &LoadOptions {
+                profile: Some(profile.to_string()),
+            },
+        )
+        .map_err(|e| e.to_string())?;
+        records_by_point(&plan, &cache, &args.results_root)
+    };
+    let (a, a_records) = load(a_name)?;
+    let (b, b_records) = load(b_name)?;
+    let mut md = format!(
+        "# {}: profile `{b_name}` against `{a_name}`\n\n`runner compare {} --profiles {a_name},{b_name}`. Differences: {}. Engine numerics: `{}` and `{}`. P with its honest error (or the 95 % bound without a knotted sample); z = (P_B − P_A)/√(σ_A² + σ_B²); realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
+        a.title,
+        args.manifest.display(),
+        differences(&a, &b)?.join("; "),
+        a.engine_version,
+        b.engine_version
+    );
+    md.push_str(&format!(
+        "| point | P ({a_name}) | P ({b_name}) | z | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|\n"
+    ));
+    let (mut chi2, mut dof, mut one_sided, mut neither) = (0.0, 0usize, 0usize, 0usize);
+    let mut unmatched = Vec::new();
+    let (mut cost_a, mut cost_b) = ((0.0, 0.0), (0.0, 0.0));
+    for (pa, ra) in a.points.iter().zip(&a_records) {
+        let Some(pb) = b.points.iter().position(|p| p.coords == pa.coords) else {
+            unmatched.push(serde_json::Value::Object(pa.coords.clone()).to_string());
+            continue;
+        };
+        let (sa, sb) = (
+            Side::of(ra, a.run.duration),
+            Side::of(&b_records[pb], b.run.duration),
+        );
+        cost_a = (cost_a.0 + sa.cpu, cost_a.1 + sa.simulated);
+        cost_b = (cost_b.0 + sb.cpu, cost_b.1 + sb.simulated);
+        let z = if sa.knotted > 0 && sb.knotted > 0 {
+            let z = standardised_difference((sa.p, sa.error), (sb.p, sb.error));
+            if let Some(z) = z {
+                chi2 += z * z;
+                dof += 1;
+            }
+            z.map_or("—".into(), |z| format!("{z:+.2}"))
+        } else if sa.knotted + sb.knotted > 0 {
+            one_sided += 1;
+            "one side without knots".into()
+        } else {
+            neither += 1;
+            "no knots in either".into()
+        };
+        let label = serde_json::Value::Object(pa.coords.clone()).to_string();
+        md.push_str(&format!(
+            "| {label} | {} | {} | {z} | {} ({}) / {} ({}) | {} / {} | {} / {} |\n",
+            sa.probability(),
+            sb.probability(),
+            sa.realizations,
+            sa.failed,
+            sb.realizations,
+            sb.failed,
+            sa.per_thousand(sa.recoveries),
+            sb.per_thousand(sb.recoveries),
+            sa.cost(),
+            sb.cost()
+        ));
+    }
+    md.push('\n');
+    if dof > 0 {
+        let q = chi2_survival(chi2, dof);
+        let verdict = if q >= 0.05 {
+            "consistent with the same P at every point (at 5 %)"
+        } else {
+            "**not** consistent with the same P at every point (at 5 %)"
+        };
+        md.push_str(&format!(
+            "**χ² = {chi2:.2} over {dof} point(s) with knots in both** (χ²/dof = {:.2}), P(χ² ≥ this | same P) = {q:.3}: {verdict}. The test has the power of the errors: where they are wide, agreement says little.",
+            chi2 / dof as f64
+        ));
+    } else {
+        md.push_str("No point has knots in both profiles: P is not compared.");
+    }
+    if one_sided > 0 {
+        md.push_str(&format!(
+            " {one_sided} point(s) have knots in one profile only (left out of χ²; compare the bound with the other's P)."
+        ));
+    }
+    if neither > 0 {
+        md.push_str(&format!(" {neither} point(s) have no knot in either."));
+    }
+    if !unmatched.is_empty() {
+        md.push_str(&format!(
+            " Points of `{a_name}` missing from `{b_name}`: {}.",
+            unmatched.join(", ")
+        ));
+    }
+    if cost_a.1 > 0.0 && cost_b.1 > 0.0 {
+        let (ca, cb) = (cost_a.0 / cost_a.1, cost_b.0 / cost_b.1);
+        md.push_str(&format!(
+            " Cost over the matched points: {ca:.3} and {cb:.3} CPU s per turnover time ({:.2}×).",
+            cb / ca
+        ));
+    }
+    md.push('\n');
+    Ok(md)
+}
+
+/// Runs the command; returns the process exit status.
+pub fn run(args: &CompareArgs) -> i32 {
+    match compare(args) {
+        Ok(md) => match &args.out {
+            Some(path) => match std::fs::write(path, md) {
+                Ok(()) => {
+                    println!("comparison: {}", path.display());
+                    0
+                }
+                Err(e) => {
+                    eprintln!("error: {}: {e}", path.display());
+                    2
+                }
+            },
+            None => {
+                print!("{md}");
+                0
+            }
+        },
+        Err(e) => {
+            eprintln!("error: {e}");
+            2
+        }
+    }
+}

@@ -1,0 +1,114 @@
+//! `runner compare` through the real binary: two profiles of one tiny manifest are run, their
+//! compact results are given knot series of known probability, and the comparison must find
+//! agreement where the two share P and disagreement where they do not.
+
+use super::run_cache::{Workspace, BIN};
+use engine::knot::KnotName;
+use engine::stats::KnotSeries;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use runner::results::ResultsFile;
+use std::process::{Command, Output};
+
+const MANIFEST: &str = "name: pair\ntitle: Pair\nscene:\n  flow: L7\n  length: 1\n  points: 32\n  contact_force: off\n\
+run:\n  duration: 2\n  transient: 0.5\n  realizations: 2\n  checkpoint_every: 1\n\
+sweep:\n  rigidity: [1.0e-3, 1.0e-2]\n\
+profiles:\n  coarse:\n    scene:\n      dt: 4.0e-3\n";
+
+/// Independent samples, each knotted with probability `p` (a trefoil).
+fn series(rng: &mut ChaCha8Rng, samples: usize, p: f64) -> KnotSeries {
+    let mut s = KnotSeries::new();
+    let trefoil: KnotName = "3_1".parse().unwrap();
+    for i in 0..samples {
+        let knot = if rng.gen::<f64>() < p {
+            &trefoil
+        } else {
+            &KnotName::Unknot
+        };
+        s.push(0.5 + i as f64 * 0.25, knot, None);
+    }
+    s
+}
+
+/// Replaces the knot series of every realization in `profile`'s compact results, P given per
+/// rigidity.
+fn give_series(w: &Workspace, profile: &str, seed: u64, p_of: impl Fn(f64) -> f64) {
+    let file = w.path(&format!("results/pair/{profile}.jsonl"));
+    let mut compact = ResultsFile::read(&file).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for r in &mut compact.realizations {
+        let rigidity = r.point["rigidity"].as_f64().unwrap();
+        r.series = series(&mut rng, 4000, p_of(rigidity));
+    }
+    compact.write(&file).unwrap();
+}
+
+fn compare(w: &Workspace, profiles: &str) -> Output {
+    Command::new(BIN)
+        .args(["compare", "m.yaml", "--profiles", profiles])
+        .args(["--cache-dir", "no-cache"])
+        .current_dir(w.path(""))
+        .output()
+        .unwrap()
+}
+
+fn table(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn compare_finds_agreement_and_disagreement_of_two_profiles() {
+    let w = Workspace::new();
+    let m = w.write("m.yaml", MANIFEST);
+    w.run(&m, "results/cache", &["--jobs", "2"]);
+    w.run(&m, "results/cache", &["--jobs", "2", "--profile", "coarse"]);
+    // The comparison reads the compact results; the cache is gone.
+    std::fs::remove_dir_all(w.path("results/cache")).unwrap();
+
+    give_series(&w, "base", 1, |g| if g < 5e-3 { 0.05 } else { 0.02 });
+    give_series(&w, "coarse", 2, |g| if g < 5e-3 { 0.05 } else { 0.02 });
+    let same = table(&compare(&w, "base,coarse"));
+    let rows: Vec<&str> = same.lines().filter(|l| l.starts_with("| {")).collect();
+    assert_eq!(rows.len(), 2, "{same}");
+    assert!(same.contains("`scene.numerics.dt`"), "{same}");
+    for row in &rows {
+        // Two realizations on each side, none failed, and a z of either sign.
+        assert!(row.contains("| 2 (0) / 2 (0) |"), "{row}");
+        let z: f64 = row.split(" | ").nth(3).unwrap().parse().unwrap();
+        assert!(z.abs() < 4.0, "{row}");
+    }
+    assert!(
+        same.contains("over 2 point(s) with knots in both"),
+        "{same}"
+    );
+    assert!(same.contains(": consistent with the same P"), "{same}");
+
+    // P doubled at one point: χ² must reject (z ≈ 9 with 8000 samples per side, even with
+    // the honest error's allowance for correlation).
+    give_series(&w, "coarse", 3, |g| if g < 5e-3 { 0.10 } else { 0.02 });
+    let differ = table(&compare(&w, "base,coarse"));
+    assert!(
+        differ.contains("**not** consistent with the same P"),
+        "{differ}"
+    );
+
+    // No knots on one side: that point leaves χ² and is named as one-sided.
+    give_series(&w, "coarse", 4, |g| if g < 5e-3 { 0.0 } else { 0.02 });
+    let one_sided = table(&compare(&w, "base,coarse"));
+    assert!(one_sided.contains("| < 3."), "{one_sided}");
+    assert!(one_sided.contains("over 1 point(s)"), "{one_sided}");
+    assert!(one_sided.contains("1 point(s) have knots in one profile only"));
+
+    // One profile, or one the manifest lacks, is refused, naming what is wrong.
+    let out = compare(&w, "base");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--profiles"));
+    let out = compare(&w, "base,fine");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("fine"));
+}
