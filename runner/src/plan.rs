@@ -108,6 +108,9 @@ pub struct Plan {
     pub description: String,
     /// Selected profile (`base` when none).
     pub profile: String,
+    /// File stem of the report: the manifest's name for its default profile, `NAME.PROFILE`
+    /// for any other, so that the reports of two profiles never overwrite each other.
+    pub report_stem: String,
     pub manifest_text: String,
     pub run: RunSettings,
     pub analysis: AnalysisSettings,

@@ -37,7 +37,11 @@ pub type UnknottingLookup = fn(&str) -> Option<u32>;
 /// Everything a report needs; built by the runner from the manifest and the cache.
 #[derive(Clone, Debug, Default)]
 pub struct ReportInput {
+    /// The manifest's name.
     pub name: String,
+    /// File stem of the report and of its figure folder ([`crate::plan::Plan::report_stem`]);
+    /// `None`: the name.
+    pub stem: Option<String>,
     pub title: String,
     pub description: String,
     pub profile: String,
@@ -60,6 +64,13 @@ pub struct ReportInput {
     pub planned: usize,
     /// Cached FTLE of the flows in the records (`runner ftle`); the report integrates nothing.
     pub ftle: Vec<crate::ftle_cmd::FtleResult>,
+}
+
+impl ReportInput {
+    /// File stem of the report and of its figure folder.
+    pub fn file_stem(&self) -> &str {
+        self.stem.as_deref().unwrap_or(&self.name)
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -121,7 +132,8 @@ pub fn render_report_with(
         return Err(ReportError::UnknownFit(name));
     }
 
-    let figure_dir = out_dir.join(&input.name);
+    let stem = input.file_stem();
+    let figure_dir = out_dir.join(stem);
     std::fs::create_dir_all(&figure_dir).map_err(|e| ReportError::Io(figure_dir.clone(), e))?;
 
     let points = analysis::group_points(&input.records, &input.sweep_keys);
@@ -131,7 +143,7 @@ pub fn render_report_with(
     let within = pooled.within_crossing(&lookup);
     let mut report = data::build(input, &points, &fits, &within);
 
-    let mut writer = figures::FigureWriter::new(&figure_dir, &input.name);
+    let mut writer = figures::FigureWriter::new(&figure_dir, stem);
     figures::draw_all(
         &mut writer,
         &figures::FigureInput {
@@ -149,6 +161,6 @@ pub fn render_report_with(
         &template_path,
         &template_name,
         &figure_dir,
-        out_dir.join(format!("{}.md", input.name)),
+        out_dir.join(format!("{stem}.md")),
     )
 }

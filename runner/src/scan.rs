@@ -164,6 +164,7 @@ pub fn report_input_with(
         .collect();
     let input = ReportInput {
         name: plan.name.clone(),
+        stem: Some(plan.report_stem.clone()),
         title: plan.title.clone(),
         description: plan.description.clone(),
         profile: plan.profile.clone(),

@@ -162,11 +162,19 @@ pub fn parse(
     let engine_version = engine::NUMERICS_VERSION;
     let tasks = build::tasks(&ctx, &blocks, &points, engine_version)?;
 
+    let profile = sel.requested.unwrap_or_else(|| BASE_PROFILE.into());
+    let default_profile = raw.default_profile.as_deref().unwrap_or(BASE_PROFILE);
+    let report_stem = if profile == default_profile {
+        name.clone()
+    } else {
+        format!("{name}.{profile}")
+    };
     Ok(Plan {
         name: name.clone(),
         title: raw.title.clone().unwrap_or(name),
         description: raw.description.clone().unwrap_or_default(),
-        profile: sel.requested.unwrap_or_else(|| BASE_PROFILE.into()),
+        profile,
+        report_stem,
         manifest_text: text.to_string(),
         run,
         analysis,
@@ -438,6 +446,12 @@ mod tests {
         )
         .unwrap();
         assert_eq!((b.run.duration, b.profile.as_str()), (2.0, "base"));
+        // The default profile's report is NAME.md; another's NAME.PROFILE.md, so that a run of
+        // one profile never overwrites another's report.
+        let name = &q.name;
+        assert_eq!(q.report_stem, *name);
+        assert_eq!(b.report_stem, format!("{name}.base"));
+        assert_eq!(plan(BASE).unwrap().report_stem, *name);
         let e = parse(
             &text,
             "t",

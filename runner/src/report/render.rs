@@ -56,8 +56,13 @@ pub fn write(
     tera.register_filter("sig", sig_filter);
     tera.add_raw_template(template_name, &template_text)
         .map_err(|e| ReportError::Template(template_path.display().to_string(), error_chain(&e)))?;
-    let ctx = tera::Context::from_serialize(data)
+    let mut ctx = tera::Context::from_serialize(data)
         .map_err(|e| ReportError::Template(template_name.to_string(), error_chain(&e)))?;
+    // The figure folder's name (the report's file stem), which the summary does not hold.
+    let stem = figure_dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned());
+    ctx.insert("stem", &stem.unwrap_or_default());
     let text = tera
         .render(template_name, &ctx)
         .map_err(|e| ReportError::Template(template_path.display().to_string(), error_chain(&e)))?;

@@ -147,20 +147,33 @@ fn committed_reports_regenerate_byte_identically_from_committed_compact_results(
         let Ok(entries) = std::fs::read_dir(root.join("results").join(&name)) else {
             continue;
         };
-        let report = root.join("results/reports").join(format!("{name}.md"));
-        let committed_md = std::fs::read_to_string(&report).unwrap_or_default();
         for file in entries.map(|e| e.unwrap().path()) {
             if file.extension().is_none_or(|e| e != "jsonl") {
                 continue;
             }
             let profile = file.file_stem().unwrap().to_string_lossy().to_string();
-            // The committed report is of one profile; others' results are checked for parsing.
             let results =
                 runner::results::ResultsFile::read(&file).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(results.header.name, name, "{}", file.display());
-            if !committed_md.contains(&format!("| Profile | `{profile}` |")) {
+            // Each profile's report has its own stem; results without a committed report are
+            // checked for parsing only.
+            let stem = load(
+                &manifest,
+                &LoadOptions {
+                    profile: Some(profile.clone()),
+                },
+            )
+            .unwrap()
+            .report_stem;
+            let Ok(committed_md) =
+                std::fs::read_to_string(root.join("results/reports").join(format!("{stem}.md")))
+            else {
                 continue;
-            }
+            };
+            assert!(
+                committed_md.contains(&format!("| Profile | `{profile}` |")),
+                "results/reports/{stem}.md is not of profile {profile}"
+            );
             let out = tempfile::tempdir().unwrap();
             let run = std::process::Command::new(super::run_cache::BIN)
                 .args(["report", "--profile", &profile, "--cache-dir"])
@@ -185,16 +198,16 @@ fn committed_reports_regenerate_byte_identically_from_committed_compact_results(
             let fresh = out.path().join("reports");
             let stale = |what: &str| {
                 format!(
-                    "{what}: results/reports/{name} is stale; run `runner report experiments/{name}.yaml --profile {profile}` and commit it"
+                    "{what}: results/reports/{stem} is stale; run `runner report experiments/{name}.yaml --profile {profile}` and commit it"
                 )
             };
             assert!(
-                std::fs::read_to_string(fresh.join(format!("{name}.md"))).unwrap() == committed_md,
+                std::fs::read_to_string(fresh.join(format!("{stem}.md"))).unwrap() == committed_md,
                 "{}",
-                stale(&format!("{name}.md"))
+                stale(&format!("{stem}.md"))
             );
-            let dir = root.join("results/reports").join(&name);
-            let mut files: Vec<_> = std::fs::read_dir(fresh.join(&name))
+            let dir = root.join("results/reports").join(&stem);
+            let mut files: Vec<_> = std::fs::read_dir(fresh.join(&stem))
                 .unwrap()
                 .map(|e| e.unwrap().file_name())
                 .collect();
@@ -207,7 +220,7 @@ fn committed_reports_regenerate_byte_identically_from_committed_compact_results(
             assert_eq!(files, committed, "{}", stale("the list of figure files"));
             for f in &files {
                 assert!(
-                    std::fs::read(fresh.join(&name).join(f)).unwrap()
+                    std::fs::read(fresh.join(&stem).join(f)).unwrap()
                         == std::fs::read(dir.join(f)).unwrap(),
                     "{}",
                     stale(&f.to_string_lossy())

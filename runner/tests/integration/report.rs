@@ -163,6 +163,7 @@ fn input(
 ) -> ReportInput {
     ReportInput {
         name: name.into(),
+        stem: None,
         title: format!("Test report {name}"),
         description: "Hand-built records with a known knot probability.".into(),
         profile: "test".into(),
