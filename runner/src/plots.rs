@@ -351,10 +351,19 @@ fn draw_error_plot(
     );
     let (x0, x1, nx) = xs.axis((x0, x1));
     let (y0, y1, ny) = ys.axis((y0, y1));
-    let root = SVGBackend::new(path, (820, 560)).into_drawing_area();
+    // A legend in a corner that holds data would hide points: then it goes in a column beside
+    // the axes (plotters clamps its own legend to the plotting area, so that one is drawn here).
+    let (corner, covered) = emptiest_corner(
+        &curve_marks(curves, |x, y| Some((xs.map(x)?, ys.map(y)?))),
+        (x0, x1, y0, y1),
+    );
+    let beside = covered > 0;
+    let root = SVGBackend::new(path, (if beside { 1120 } else { 820 }, 560)).into_drawing_area();
     root.fill(&WHITE)?;
+    let (plot_area, legend_area) = root.split_horizontally(if beside { 800 } else { 820 });
+    let mut legend: Vec<(Glyph, RGBColor, String)> = Vec::new();
     let mut chart = scaled_chart(
-        &root,
+        &plot_area,
         title,
         50,
         ScaledAxis::new(x_label, xs, (x0, x1), nx),
@@ -382,6 +391,7 @@ fn draw_error_plot(
             )?
             .label(curve.label.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        legend.push((Glyph::Marker, colour, curve.label.clone()));
         // Tags to the right of their markers, at the point or, without one, its bound.
         chart.draw_series(
             curve
@@ -437,6 +447,7 @@ fn draw_error_plot(
                 .collect()
         };
         if let Some(fit) = &curve.fit {
+            legend.push((Glyph::Fit, colour, curve.fit_label.clone()));
             chart
                 .draw_series(DashedLineSeries::new(
                     to_line(fit),
@@ -452,6 +463,7 @@ fn draw_error_plot(
                 });
         }
         if let Some(reference) = &curve.reference {
+            legend.push((Glyph::Reference, colour, curve.reference_label.clone()));
             chart
                 .draw_series(DashedLineSeries::new(
                     to_line(reference),
@@ -468,6 +480,43 @@ fn draw_error_plot(
                         + PathElement::new(vec![(18, 0), (20, 0)], colour.stroke_width(2))
                 });
         }
+    }
+    if beside {
+        let notes = [
+            (
+                bars_any,
+                Glyph::ThinBar,
+                BLACK,
+                "thin bar with caps: binomial error",
+            ),
+            (
+                bars_any,
+                Glyph::ThickBar,
+                RGBColor(90, 90, 90),
+                "thick bar: error with sample correlation",
+            ),
+            (
+                bound_any,
+                Glyph::Bound,
+                BLACK,
+                "no knotted sample: 95 % upper bound 3/n",
+            ),
+            (
+                clipped_any,
+                Glyph::Floor,
+                BLACK,
+                "lower bar reaches P = 0, clipped at the axis",
+            ),
+        ];
+        legend.extend(
+            notes
+                .into_iter()
+                .filter(|n| n.0)
+                .map(|(_, g, c, l)| (g, c, l.to_string())),
+        );
+        draw_glyph_legend(&legend_area, &legend)?;
+        root.present()?;
+        return Ok(());
     }
     if bars_any {
         chart
@@ -504,10 +553,7 @@ fn draw_error_plot(
     }
     chart
         .configure_series_labels()
-        .position(emptiest_corner(
-            &curve_marks(curves, |x, y| Some((xs.map(x)?, ys.map(y)?))),
-            (x0, x1, y0, y1),
-        ))
+        .position(corner)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
@@ -532,11 +578,11 @@ fn capped_bar(
 
 /// Keeps the legend off the data: the corner (a box of 45 % of the width and 40 % of the
 /// height) that the fewest of `marks` (points and error-bar ends, in the axes' coordinates)
-/// fall in; of equals, upper right, lower right, upper left, lower left.
+/// fall in, with that number; of equals, upper right, lower right, upper left, lower left.
 fn emptiest_corner(
     marks: &[(f64, f64)],
     (x0, x1, y0, y1): (f64, f64, f64, f64),
-) -> SeriesLabelPosition {
+) -> (SeriesLabelPosition, usize) {
     let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
         (SeriesLabelPosition::LowerRight, true, false),
@@ -549,8 +595,12 @@ fn emptiest_corner(
     };
     corners
         .into_iter()
-        .min_by_key(|&(_, right, top)| marks.iter().filter(|m| inside(m, right, top)).count())
-        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+        .map(|(corner, right, top)| {
+            let count = marks.iter().filter(|m| inside(m, right, top)).count();
+            (corner, count)
+        })
+        .min_by_key(|&(_, count)| count)
+        .unwrap_or((SeriesLabelPosition::UpperRight, 0))
 }
 
 /// The marks of error-plot curves that a legend should not cover, mapped by `at`.
@@ -752,11 +802,76 @@ fn draw_line_plot(
         .collect();
     chart
         .configure_series_labels()
-        .position(emptiest_corner(&marks, (x0, x1, y0, y1)))
+        .position(emptiest_corner(&marks, (x0, x1, y0, y1)).0)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
     root.present()?;
+    Ok(())
+}
+
+/// What a legend row of an error plot shows beside its label.
+#[derive(Clone, Copy, Debug)]
+enum Glyph {
+    /// A curve's point marker.
+    Marker,
+    /// Our fit: dashes.
+    Fit,
+    /// The paper's law: dots.
+    Reference,
+    ThinBar,
+    ThickBar,
+    /// The open triangle of a point without knots.
+    Bound,
+    /// The filled triangle of a lower bar clipped at the axis.
+    Floor,
+}
+
+impl Glyph {
+    /// The glyph with its left end at `(x, y)` (as plotters places legend glyphs).
+    fn element<'a, DB: DrawingBackend + 'a>(
+        self,
+        colour: RGBColor,
+        (x, y): (i32, i32),
+    ) -> DynElement<'a, DB, (i32, i32)> {
+        let dash = |a: i32, b: i32| PathElement::new(vec![(a, 0), (b, 0)], colour.stroke_width(2));
+        match self {
+            Glyph::Marker => Circle::new((x + 10, y), 4, colour.filled()).into_dyn(),
+            Glyph::Fit => (EmptyElement::at((x, y)) + dash(0, 7) + dash(12, 19)).into_dyn(),
+            Glyph::Reference => {
+                (EmptyElement::at((x, y)) + dash(0, 2) + dash(6, 8) + dash(12, 14) + dash(18, 20))
+                    .into_dyn()
+            }
+            Glyph::ThinBar => {
+                PathElement::new(vec![(x + 10, y - 6), (x + 10, y + 6)], colour).into_dyn()
+            }
+            Glyph::ThickBar => PathElement::new(
+                vec![(x + 10, y - 6), (x + 10, y + 6)],
+                colour.stroke_width(3),
+            )
+            .into_dyn(),
+            Glyph::Bound => (EmptyElement::at((x + 10, y))
+                + PathElement::new(
+                    vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
+                    colour.stroke_width(2),
+                ))
+            .into_dyn(),
+            Glyph::Floor => floor_marker!((x + 10, y + 5)).into_dyn(),
+        }
+    }
+}
+
+/// An error plot's legend in its own column beside the axes, one row per entry.
+fn draw_glyph_legend(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    entries: &[(Glyph, RGBColor, String)],
+) -> DrawResult {
+    let font = ("sans-serif", 13).into_font();
+    for (k, (glyph, colour, label)) in entries.iter().enumerate() {
+        let y = 70 + 20 * k as i32;
+        area.draw(&glyph.element(*colour, (8, y)))?;
+        area.draw(&Text::new(label.clone(), (40, y - 7), font.clone()))?;
+    }
     Ok(())
 }
 
@@ -1323,5 +1438,75 @@ mod tests {
             (tip - lowest_bar).abs() < 1.0,
             "tip {tip}, bar end {lowest_bar}"
         );
+    }
+
+    /// A legend in a corner with data hid points (fig2a at St = 0: flow 111 at Γ = 1e-4): where
+    /// every corner holds data, the legend is drawn in a column beside the axes, every entry
+    /// in it; with an empty corner it stays inside, in that corner, and the figure keeps its width.
+    #[test]
+    fn the_legend_moves_beside_the_axes_when_every_corner_holds_data() {
+        let point = |x: f64, y: f64| ErrorPoint {
+            x,
+            y,
+            thin_error: 0.05 * y,
+            thick_error: 0.1 * y,
+            upper_bound: None,
+            tag: String::new(),
+        };
+        let curve = |points: Vec<ErrorPoint>| Curve {
+            label: "flow = test".into(),
+            points,
+            fit_label: "our fit".into(),
+            fit: Some(vec![(1.0, 1.0), (10.0, 10.0)]),
+            ..Curve::default()
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let draw = |name: &str, points: Vec<ErrorPoint>| {
+            let path = dir.path().join(name);
+            error_plot(
+                &path,
+                "t",
+                "x",
+                "y",
+                (Scale::Linear, Scale::Linear),
+                &[curve(points)],
+            )
+            .unwrap();
+            let svg = std::fs::read_to_string(&path).unwrap();
+            let doc = roxmltree::Document::parse(&svg).unwrap();
+            let width = doc.root_element().attribute("width").unwrap().to_string();
+            // Each text with its x: the legend's labels lie right of the axes (x > 800) or not.
+            let texts: Vec<(String, f64)> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("text"))
+                .filter_map(|n| {
+                    let x = n.attribute("x")?.parse().ok()?;
+                    Some((n.text()?.trim().to_string(), x))
+                })
+                .collect();
+            (width, texts)
+        };
+        let corners = vec![
+            point(1.0, 1.0),
+            point(1.0, 10.0),
+            point(10.0, 1.0),
+            point(10.0, 10.0),
+        ];
+        let (width, texts) = draw("corners.svg", corners);
+        assert_eq!(width, "1120");
+        for label in [
+            "flow = test",
+            "our fit",
+            "thin bar with caps: binomial error",
+        ] {
+            assert!(
+                texts.iter().any(|(t, x)| t == label && *x > 800.0),
+                "{label} not beside the axes: {texts:?}"
+            );
+        }
+        let diagonal = vec![point(1.0, 1.0), point(5.0, 5.0), point(10.0, 10.0)];
+        let (width, texts) = draw("diagonal.svg", diagonal);
+        assert_eq!(width, "820");
+        assert!(texts.iter().any(|(t, x)| t == "flow = test" && *x < 800.0));
     }
 }
