@@ -390,7 +390,7 @@ fn draw_error_plot(
                     .map(|&(x, y)| Circle::new((x, y), 4, colour.filled())),
             )?
             .label(curve.label.clone())
-            .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+            .legend(move |at| Glyph::Marker.at(colour, at));
         legend.push((Glyph::Marker, colour, curve.label.clone()));
         // Tags to the right of their markers, at the point or, without one, its bound.
         chart.draw_series(
@@ -456,11 +456,7 @@ fn draw_error_plot(
                     colour.stroke_width(2),
                 ))?
                 .label(curve.fit_label.clone())
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (7, 0)], colour.stroke_width(2))
-                        + PathElement::new(vec![(12, 0), (19, 0)], colour.stroke_width(2))
-                });
+                .legend(move |at| Glyph::Fit.at(colour, at));
         }
         if let Some(reference) = &curve.reference {
             legend.push((Glyph::Reference, colour, curve.reference_label.clone()));
@@ -472,84 +468,50 @@ fn draw_error_plot(
                     colour.stroke_width(2),
                 ))?
                 .label(curve.reference_label.clone())
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (2, 0)], colour.stroke_width(2))
-                        + PathElement::new(vec![(6, 0), (8, 0)], colour.stroke_width(2))
-                        + PathElement::new(vec![(12, 0), (14, 0)], colour.stroke_width(2))
-                        + PathElement::new(vec![(18, 0), (20, 0)], colour.stroke_width(2))
-                });
+                .legend(move |at| Glyph::Reference.at(colour, at));
         }
     }
+    let notes = [
+        (
+            bars_any,
+            Glyph::ThinBar,
+            BLACK,
+            "thin bar with caps: binomial error",
+        ),
+        (
+            bars_any,
+            Glyph::ThickBar,
+            RGBColor(90, 90, 90),
+            "thick bar: error with sample correlation",
+        ),
+        (
+            bound_any,
+            Glyph::Bound,
+            BLACK,
+            "no knotted sample: 95 % upper bound 3/n",
+        ),
+        (
+            clipped_any,
+            Glyph::Floor,
+            BLACK,
+            "lower bar reaches P = 0, clipped at the axis",
+        ),
+    ];
+    let notes = notes
+        .into_iter()
+        .filter(|n| n.0)
+        .map(|(_, g, c, l)| (g, c, l));
     if beside {
-        let notes = [
-            (
-                bars_any,
-                Glyph::ThinBar,
-                BLACK,
-                "thin bar with caps: binomial error",
-            ),
-            (
-                bars_any,
-                Glyph::ThickBar,
-                RGBColor(90, 90, 90),
-                "thick bar: error with sample correlation",
-            ),
-            (
-                bound_any,
-                Glyph::Bound,
-                BLACK,
-                "no knotted sample: 95 % upper bound 3/n",
-            ),
-            (
-                clipped_any,
-                Glyph::Floor,
-                BLACK,
-                "lower bar reaches P = 0, clipped at the axis",
-            ),
-        ];
-        legend.extend(
-            notes
-                .into_iter()
-                .filter(|n| n.0)
-                .map(|(_, g, c, l)| (g, c, l.to_string())),
-        );
+        legend.extend(notes.map(|(g, c, l)| (g, c, l.to_string())));
         draw_glyph_legend(&legend_area, &legend)?;
         root.present()?;
         return Ok(());
     }
-    if bars_any {
+    for (glyph, colour, label) in notes {
         chart
             .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label("thin bar with caps: binomial error")
-            .legend(|(x, y)| PathElement::new(vec![(x + 10, y - 6), (x + 10, y + 6)], BLACK));
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label("thick bar: error with sample correlation")
-            .legend(|(x, y)| {
-                PathElement::new(
-                    vec![(x + 10, y - 6), (x + 10, y + 6)],
-                    RGBColor(90, 90, 90).stroke_width(3),
-                )
-            });
-    }
-    if bound_any {
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label("no knotted sample: 95 % upper bound 3/n")
-            .legend(|(x, y)| {
-                EmptyElement::at((x + 10, y))
-                    + PathElement::new(
-                        vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
-                        BLACK.stroke_width(2),
-                    )
-            });
-    }
-    if clipped_any {
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label("lower bar reaches P = 0, clipped at the axis")
-            .legend(|(x, y)| floor_marker!((x + 10, y + 5)));
+            .label(label)
+            .legend(move |at| glyph.at(colour, at));
     }
     chart
         .configure_series_labels()
@@ -828,36 +790,75 @@ enum Glyph {
 }
 
 impl Glyph {
-    /// The glyph with its left end at `(x, y)` (as plotters places legend glyphs).
-    fn element<'a, DB: DrawingBackend + 'a>(
-        self,
-        colour: RGBColor,
-        (x, y): (i32, i32),
-    ) -> DynElement<'a, DB, (i32, i32)> {
-        let dash = |a: i32, b: i32| PathElement::new(vec![(a, 0), (b, 0)], colour.stroke_width(2));
-        match self {
-            Glyph::Marker => Circle::new((x + 10, y), 4, colour.filled()).into_dyn(),
-            Glyph::Fit => (EmptyElement::at((x, y)) + dash(0, 7) + dash(12, 19)).into_dyn(),
-            Glyph::Reference => {
-                (EmptyElement::at((x, y)) + dash(0, 2) + dash(6, 8) + dash(12, 14) + dash(18, 20))
-                    .into_dyn()
-            }
-            Glyph::ThinBar => {
-                PathElement::new(vec![(x + 10, y - 6), (x + 10, y + 6)], colour).into_dyn()
-            }
-            Glyph::ThickBar => PathElement::new(
-                vec![(x + 10, y - 6), (x + 10, y + 6)],
-                colour.stroke_width(3),
-            )
-            .into_dyn(),
-            Glyph::Bound => (EmptyElement::at((x + 10, y))
-                + PathElement::new(
-                    vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
-                    colour.stroke_width(2),
-                ))
-            .into_dyn(),
-            Glyph::Floor => floor_marker!((x + 10, y + 5)).into_dyn(),
+    /// The glyph in `colour` with its left end at `at` (where plotters puts legend glyphs).
+    fn at(self, colour: RGBColor, at: (i32, i32)) -> GlyphElement {
+        GlyphElement {
+            glyph: self,
+            colour,
+            at,
         }
+    }
+}
+
+/// One glyph as one plotters element, so that the legend inside the axes (plotters' series
+/// labels, which take one element type per closure) and the column beside them draw the
+/// same shapes from one definition.
+struct GlyphElement {
+    glyph: Glyph,
+    colour: RGBColor,
+    at: (i32, i32),
+}
+
+impl<'a> plotters::element::PointCollection<'a, (i32, i32)> for &'a GlyphElement {
+    type Point = &'a (i32, i32);
+    type IntoIter = std::iter::Once<&'a (i32, i32)>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> plotters::element::Drawable<DB> for GlyphElement {
+    fn draw<I: Iterator<Item = (i32, i32)>>(
+        &self,
+        mut at: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), plotters_backend::DrawingErrorKind<DB::ErrorType>> {
+        let Some((x, y)) = at.next() else {
+            return Ok(());
+        };
+        let colour = self.colour;
+        let mut path = |points: &[(i32, i32)], style: ShapeStyle| {
+            backend.draw_path(points.iter().map(|&(dx, dy)| (x + dx, y + dy)), &style)
+        };
+        let thin = colour.stroke_width(1);
+        let thick = colour.stroke_width(2);
+        match self.glyph {
+            Glyph::Marker => {
+                return backend.draw_circle((x + 10, y), 4, &colour.filled(), true);
+            }
+            Glyph::Fit => {
+                path(&[(0, 0), (7, 0)], thick)?;
+                path(&[(12, 0), (19, 0)], thick)?;
+            }
+            Glyph::Reference => {
+                for (a, b) in [(0, 2), (6, 8), (12, 14), (18, 20)] {
+                    path(&[(a, 0), (b, 0)], thick)?;
+                }
+            }
+            Glyph::ThinBar => path(&[(10, -6), (10, 6)], thin)?,
+            Glyph::ThickBar => path(&[(10, -6), (10, 6)], colour.stroke_width(3))?,
+            Glyph::Bound => path(&[(5, -4), (15, -4), (10, 5), (5, -4)], thick)?,
+            Glyph::Floor => {
+                // The floor marker's triangle, tip at (x + 10, y + 5).
+                let tip = (x + 10, y + 5);
+                return backend.fill_polygon(
+                    [(-5, -10), (5, -10), (0, 0)].map(|(dx, dy)| (tip.0 + dx, tip.1 + dy)),
+                    &colour.filled().color.to_backend_color(),
+                );
+            }
+        }
+        Ok(())
     }
 }
 
@@ -869,7 +870,7 @@ fn draw_glyph_legend(
     let font = ("sans-serif", 13).into_font();
     for (k, (glyph, colour, label)) in entries.iter().enumerate() {
         let y = 70 + 20 * k as i32;
-        area.draw(&glyph.element(*colour, (8, y)))?;
+        area.draw(&glyph.at(*colour, (8, y)))?;
         area.draw(&Text::new(label.clone(), (40, y - 7), font.clone()))?;
     }
     Ok(())
