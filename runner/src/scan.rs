@@ -229,10 +229,11 @@ pub fn unknotting_number(name: &str) -> Option<u32> {
     t.unknotting(&name.parse().ok()?)?.exact()
 }
 
-/// The realizations of every point of `plan` as a report sees them: its committed compact
-/// results (`results/NAME/PROFILE.jsonl` under `results_root`) first, at their numerics
-/// version while the cache holds none at this runner's ([`report_plan`]), then the cache.
-/// Returns the plan they are keyed by and, per point, its records in realization order.
+/// The realizations of every point of `plan` as a report sees them ([`report_input_with`]:
+/// its committed compact results, `results/NAME/PROFILE.jsonl` under `results_root`, first, at
+/// their numerics version while the cache holds none at this runner's, [`report_plan`]; then
+/// the cache). Returns the plan they are keyed by and, per point, its records in realization
+/// order.
 pub fn records_by_point(
     plan: &Plan,
     cache: &Cache,
@@ -247,17 +248,12 @@ pub fn records_by_point(
     let plan = report_plan(plan, cache, compact.as_ref())
         .map_err(|e| e.to_string())?
         .into_owned();
-    let held: HashMap<&str, &RealizationRecord> = compact
-        .iter()
-        .filter(|f| f.header.engine_version == plan.engine_version)
-        .flat_map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)))
-        .collect();
+    let (input, _, _) = report_input_with(&plan, cache, compact.as_ref());
     let mut by_point = vec![Vec::new(); plan.points.len()];
-    for task in &plan.tasks {
-        if let Some(r) = held.get(task.key.as_str()) {
-            by_point[task.point].push((*r).clone());
-        } else if let Ok(Some(r)) = cache.load_record(&task.key) {
-            by_point[task.point].push(r);
+    for r in input.records {
+        // Records carry their point's coordinates (set from the plan).
+        if let Some(i) = plan.points.iter().position(|p| p.coords == r.point) {
+            by_point[i].push(r);
         }
     }
     Ok((plan, by_point))
