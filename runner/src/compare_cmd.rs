@@ -9,7 +9,8 @@
 use crate::cache::Cache;
 use crate::manifest::{self, LoadOptions};
 use crate::plan::Plan;
-use crate::record::{Outcome, RealizationRecord};
+use crate::record::RealizationRecord;
+use crate::report::health::{self, HealthRow};
 use crate::scan::records_by_point;
 use clap::Args;
 use engine::stats::{chi2_survival, knot_probability, standardised_difference};
@@ -34,38 +35,39 @@ pub struct CompareArgs {
     pub out: Option<PathBuf>,
 }
 
-/// What one profile gives at one point.
+/// What one profile gives at one point: P and the numerical health, as its report counts them.
 struct Side {
     p: f64,
     error: f64,
     knotted: usize,
     samples: usize,
     realizations: usize,
-    failed: usize,
-    recoveries: usize,
-    simulated: f64,
-    cpu: f64,
+    health: HealthRow,
 }
 
 impl Side {
-    fn of(records: &[RealizationRecord], duration: f64) -> Self {
+    fn of(records: &[RealizationRecord], plan: &Plan) -> Self {
         let series: Vec<_> = records.iter().map(|r| &r.series).collect();
         let est = knot_probability(&series);
-        let simulated = |r: &RealizationRecord| match &r.outcome {
-            Outcome::Failed { time, .. } => time.unwrap_or(0.0),
-            _ => duration,
-        };
+        let run = &plan.run;
         Side {
             p: est.p,
             error: est.honest_error(),
             knotted: est.knotted,
             samples: est.samples,
             realizations: records.len(),
-            failed: records.iter().filter(|r| !r.outcome.is_complete()).count(),
-            recoveries: records.iter().map(|r| r.outcome.recoveries().len()).sum(),
-            simulated: records.iter().map(simulated).sum(),
-            cpu: records.iter().map(|r| r.wall_seconds).sum(),
+            health: health::row(
+                String::new(),
+                &records.iter().collect::<Vec<_>>(),
+                None,
+                (run.duration, run.transient, run.samples_per_time),
+            ),
         }
+    }
+
+    /// CPU seconds of the realizations (their own wall times).
+    fn cpu(&self) -> f64 {
+        self.health.seconds_per_turnover.unwrap_or(0.0) * self.health.simulated
     }
 
     /// P ± error, or its 95 % bound without a knotted sample (as the reports give it).
@@ -79,20 +81,16 @@ impl Side {
         }
     }
 
-    fn per_thousand(&self, count: usize) -> String {
-        if self.simulated > 0.0 {
-            format!("{:.1}", 1000.0 * count as f64 / self.simulated)
-        } else {
-            "—".into()
-        }
+    fn recovery_rate(&self) -> String {
+        self.health
+            .recovery_rate
+            .map_or("—".into(), |r| format!("{r:.1}"))
     }
 
     fn cost(&self) -> String {
-        if self.simulated > 0.0 {
-            format!("{:.3}", self.cpu / self.simulated)
-        } else {
-            "—".into()
-        }
+        self.health
+            .seconds_per_turnover
+            .map_or("—".into(), |c| format!("{c:.3}"))
     }
 }
 
@@ -184,12 +182,9 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
             unmatched.push(serde_json::Value::Object(pa.coords.clone()).to_string());
             continue;
         };
-        let (sa, sb) = (
-            Side::of(ra, a.run.duration),
-            Side::of(&b_records[pb], b.run.duration),
-        );
-        cost_a = (cost_a.0 + sa.cpu, cost_a.1 + sa.simulated);
-        cost_b = (cost_b.0 + sb.cpu, cost_b.1 + sb.simulated);
+        let (sa, sb) = (Side::of(ra, &a), Side::of(&b_records[pb], &b));
+        cost_a = (cost_a.0 + sa.cpu(), cost_a.1 + sa.health.simulated);
+        cost_b = (cost_b.0 + sb.cpu(), cost_b.1 + sb.health.simulated);
         let z = if sa.knotted > 0 && sb.knotted > 0 {
             let z = standardised_difference((sa.p, sa.error), (sb.p, sb.error));
             if let Some(z) = z {
@@ -210,11 +205,11 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
             sa.probability(),
             sb.probability(),
             sa.realizations,
-            sa.failed,
+            sa.health.failed,
             sb.realizations,
-            sb.failed,
-            sa.per_thousand(sa.recoveries),
-            sb.per_thousand(sb.recoveries),
+            sb.health.failed,
+            sa.recovery_rate(),
+            sb.recovery_rate(),
             sa.cost(),
             sb.cost()
         ));

@@ -4,7 +4,7 @@
 //! changes the topology that P counts.
 
 use super::analysis::PointStats;
-use crate::record::Outcome;
+use crate::record::{Outcome, RealizationRecord};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -65,74 +65,89 @@ pub fn rows(
     points
         .iter()
         .map(|p| {
-            let mut row = HealthRow {
-                point: p.label.clone(),
-                completed: 0,
-                recovered: 0,
-                failed: 0,
-                simulated: 0.0,
-                recoveries: 0,
-                recovery_rate: None,
-                causes: String::new(),
-                length_error: None,
-                stretch_error: None,
-                min_distance: None,
-                min_distance_r0: None,
-                max_active_pairs: 0,
-                seconds_per_turnover: None,
-            };
-            let mut causes: BTreeMap<&str, usize> = BTreeMap::new();
-            let mut wall = 0.0;
-            let worst = |acc: Option<f64>, v: Option<f64>, pick: fn(f64, f64) -> f64| match (acc, v)
-            {
-                (Some(a), Some(b)) => Some(pick(a, b)),
-                (a, b) => a.or(b),
-            };
-            for r in &p.records {
-                match r.outcome {
-                    Outcome::Completed => row.completed += 1,
-                    Outcome::Recovered { .. } => row.recovered += 1,
-                    Outcome::Failed { .. } => row.failed += 1,
-                }
-                for rec in r.outcome.recoveries() {
-                    row.recoveries += 1;
-                    *causes.entry(cause_class(&rec.cause)).or_default() += 1;
-                }
-                row.simulated += match r.outcome {
-                    Outcome::Failed { time: Some(t), .. } => t,
-                    // The series holds the samples after the transient, one per interval.
-                    Outcome::Failed { time: None, .. } => {
-                        transient + r.series.len().saturating_sub(1) as f64 / samples_per_time
-                    }
-                    Outcome::Completed | Outcome::Recovered { .. } => duration,
-                };
-                wall += r.wall_seconds;
-                let d = &r.diagnostics;
-                row.length_error = worst(row.length_error, stored(d.length_error), f64::max);
-                row.stretch_error = worst(row.stretch_error, stored(d.max_stretch_error), f64::max);
-                row.min_distance = worst(row.min_distance, stored(d.min_distance), f64::min);
-                row.max_active_pairs = row.max_active_pairs.max(d.active_contacts);
-            }
-            if let (Some(d), Some(scene)) = (row.min_distance, &p.scene) {
-                row.min_distance_r0 = Some(d / scene.physics.radius);
-            }
-            if row.simulated > 0.0 {
-                row.recovery_rate = Some(1e3 * row.recoveries as f64 / row.simulated);
-                row.seconds_per_turnover = Some(wall / row.simulated);
-            }
-            let mut by_count: Vec<(&str, usize)> = causes.into_iter().collect();
-            by_count.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
-            row.causes = by_count
-                .iter()
-                .map(|(c, n)| format!("{c}: {n}"))
-                .collect::<Vec<_>>()
-                .join(", ");
-            if row.causes.is_empty() {
-                row.causes = "—".into();
-            }
-            row
+            row(
+                p.label.clone(),
+                &p.records,
+                p.scene.as_ref().map(|s| s.physics.radius),
+                (duration, transient, samples_per_time),
+            )
         })
         .collect()
+}
+
+/// The health of one point's realizations; `radius`: the contact radius r0, `run`: every
+/// realization's duration and transient (turnover times) and samples per turnover time.
+pub fn row(
+    point: String,
+    records: &[&RealizationRecord],
+    radius: Option<f64>,
+    (duration, transient, samples_per_time): (f64, f64, f64),
+) -> HealthRow {
+    let mut row = HealthRow {
+        point,
+        completed: 0,
+        recovered: 0,
+        failed: 0,
+        simulated: 0.0,
+        recoveries: 0,
+        recovery_rate: None,
+        causes: String::new(),
+        length_error: None,
+        stretch_error: None,
+        min_distance: None,
+        min_distance_r0: None,
+        max_active_pairs: 0,
+        seconds_per_turnover: None,
+    };
+    let mut causes: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut wall = 0.0;
+    let worst = |acc: Option<f64>, v: Option<f64>, pick: fn(f64, f64) -> f64| match (acc, v) {
+        (Some(a), Some(b)) => Some(pick(a, b)),
+        (a, b) => a.or(b),
+    };
+    for r in records {
+        match r.outcome {
+            Outcome::Completed => row.completed += 1,
+            Outcome::Recovered { .. } => row.recovered += 1,
+            Outcome::Failed { .. } => row.failed += 1,
+        }
+        for rec in r.outcome.recoveries() {
+            row.recoveries += 1;
+            *causes.entry(cause_class(&rec.cause)).or_default() += 1;
+        }
+        row.simulated += match r.outcome {
+            Outcome::Failed { time: Some(t), .. } => t,
+            // The series holds the samples after the transient, one per interval.
+            Outcome::Failed { time: None, .. } => {
+                transient + r.series.len().saturating_sub(1) as f64 / samples_per_time
+            }
+            Outcome::Completed | Outcome::Recovered { .. } => duration,
+        };
+        wall += r.wall_seconds;
+        let d = &r.diagnostics;
+        row.length_error = worst(row.length_error, stored(d.length_error), f64::max);
+        row.stretch_error = worst(row.stretch_error, stored(d.max_stretch_error), f64::max);
+        row.min_distance = worst(row.min_distance, stored(d.min_distance), f64::min);
+        row.max_active_pairs = row.max_active_pairs.max(d.active_contacts);
+    }
+    if let (Some(d), Some(r0)) = (row.min_distance, radius) {
+        row.min_distance_r0 = Some(d / r0);
+    }
+    if row.simulated > 0.0 {
+        row.recovery_rate = Some(1e3 * row.recoveries as f64 / row.simulated);
+        row.seconds_per_turnover = Some(wall / row.simulated);
+    }
+    let mut by_count: Vec<(&str, usize)> = causes.into_iter().collect();
+    by_count.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    row.causes = by_count
+        .iter()
+        .map(|(c, n)| format!("{c}: {n}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if row.causes.is_empty() {
+        row.causes = "—".into();
+    }
+    row
 }
 
 #[cfg(test)]
