@@ -13,7 +13,9 @@ use crate::record::RealizationRecord;
 use crate::report::health::{self, HealthRow};
 use crate::scan::records_by_point;
 use clap::Args;
-use engine::stats::{chi2_survival, knot_probability, standardised_difference};
+use engine::stats::{
+    chi2_survival, knot_probability, standardised_difference, ProbabilityEstimate,
+};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -37,10 +39,7 @@ pub struct CompareArgs {
 
 /// What one profile gives at one point: P and the numerical health, as its report counts them.
 struct Side {
-    p: f64,
-    error: f64,
-    knotted: usize,
-    samples: usize,
+    estimate: ProbabilityEstimate,
     realizations: usize,
     health: HealthRow,
 }
@@ -48,13 +47,9 @@ struct Side {
 impl Side {
     fn of(records: &[RealizationRecord], plan: &Plan) -> Self {
         let series: Vec<_> = records.iter().map(|r| &r.series).collect();
-        let est = knot_probability(&series);
         let run = &plan.run;
         Side {
-            p: est.p,
-            error: est.honest_error(),
-            knotted: est.knotted,
-            samples: est.samples,
+            estimate: knot_probability(&series),
             realizations: records.len(),
             health: health::row(
                 String::new(),
@@ -72,13 +67,16 @@ impl Side {
 
     /// P ± error, or its 95 % bound without a knotted sample (as the reports give it).
     fn probability(&self) -> String {
-        if self.samples == 0 {
-            "—".into()
-        } else if self.knotted == 0 {
-            format!("< {:.1e}", 3.0 / self.samples as f64)
-        } else {
-            format!("{:.2e} ± {:.1e}", self.p, self.error)
+        let e = &self.estimate;
+        match e.upper_bound_95() {
+            _ if e.samples == 0 => "—".into(),
+            Some(bound) => format!("< {bound:.1e}"),
+            None => format!("{:.2e} ± {:.1e}", e.p, e.honest_error()),
         }
+    }
+
+    fn knotted(&self) -> usize {
+        self.estimate.knotted
     }
 
     fn recovery_rate(&self) -> String {
@@ -185,14 +183,15 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
         let (sa, sb) = (Side::of(ra, &a), Side::of(&b_records[pb], &b));
         cost_a = (cost_a.0 + sa.cpu(), cost_a.1 + sa.health.simulated);
         cost_b = (cost_b.0 + sb.cpu(), cost_b.1 + sb.health.simulated);
-        let z = if sa.knotted > 0 && sb.knotted > 0 {
-            let z = standardised_difference((sa.p, sa.error), (sb.p, sb.error));
+        let z = if sa.knotted() > 0 && sb.knotted() > 0 {
+            let (ea, eb) = (&sa.estimate, &sb.estimate);
+            let z = standardised_difference((ea.p, ea.honest_error()), (eb.p, eb.honest_error()));
             if let Some(z) = z {
                 chi2 += z * z;
                 dof += 1;
             }
             z.map_or("—".into(), |z| format!("{z:+.2}"))
-        } else if sa.knotted + sb.knotted > 0 {
+        } else if sa.knotted() + sb.knotted() > 0 {
             one_sided += 1;
             "one side without knots".into()
         } else {

@@ -42,6 +42,12 @@ pub struct ProbabilityEstimate {
 pub const MIN_REALIZATIONS_FOR_SPREAD: usize = 4;
 
 impl ProbabilityEstimate {
+    /// The 95 % upper bound 3/n of a point without a knotted sample (the rule of three, n
+    /// taken as independent); `None` when it has knots or no samples.
+    pub fn upper_bound_95(&self) -> Option<f64> {
+        (self.knotted == 0 && self.samples > 0).then(|| 3.0 / self.samples as f64)
+    }
+
     /// The error bar that accounts for correlation. With at least
     /// [`MIN_REALIZATIONS_FOR_SPREAD`] realizations and batch means as well, the larger of the
     /// two: either alone can come out low (the spread of a few realizations has few degrees of
@@ -316,6 +322,15 @@ fn batch_means(realizations: &[&Vec<bool>], tau: f64) -> (Option<f64>, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rule_of_three_bounds_only_points_without_knots() {
+        let none = probability_from_indicators(&[vec![false; 300], vec![false; 300]]);
+        assert_eq!(none.upper_bound_95(), Some(3.0 / 600.0));
+        let some = probability_from_indicators(&[vec![false; 299], vec![true]]);
+        assert_eq!(some.upper_bound_95(), None);
+        assert_eq!(probability_from_indicators(&[]).upper_bound_95(), None);
+    }
 
     #[test]
     fn fft_autocovariance_matches_the_direct_sum() {

@@ -424,7 +424,7 @@ pub fn build(
                 honest: e.honest_error(),
                 method: e.honest_error_method().to_string(),
                 ratio: (e.binomial_error > 0.0).then(|| e.honest_error() / e.binomial_error),
-                upper_95: (e.knotted == 0 && e.samples > 0).then(|| 3.0 / e.samples as f64),
+                upper_95: e.upper_bound_95(),
             }
         })
         .collect();

@@ -77,8 +77,7 @@ fn error_point(p: &PointStats, x: f64) -> ErrorPoint {
         y: p.estimate.p,
         thin_error: p.estimate.binomial_error,
         thick_error: p.estimate.honest_error(),
-        upper_bound: (p.estimate.knotted == 0 && p.estimate.samples > 0)
-            .then(|| 3.0 / p.estimate.samples as f64),
+        upper_bound: p.estimate.upper_bound_95(),
         tag: String::new(),
     }
 }
