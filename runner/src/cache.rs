@@ -9,7 +9,7 @@
 //! no shared index file (the folder listing is the index), which is what makes the cache safe
 //! on NFS. Format: README "Cache format".
 
-use crate::canonical::{canonical_json, sha256_hex};
+use crate::key::{canonical_json, sha256_hex};
 use crate::record::{RealizationRecord, Snapshot};
 use engine::fiber::{Checkpoint, Diagnostics};
 use engine::stats::KnotSeries;

@@ -252,7 +252,7 @@ impl Claims {
     /// lease (its bytes, heartbeat included) may rename it, so two takers cannot both win.
     fn take_over(&self, key: &str, path: &Path, seen: &[u8]) -> Result<Option<Claim>, CacheError> {
         let dir = self.cache.dir();
-        let id = crate::canonical::sha256_hex(&String::from_utf8_lossy(seen));
+        let id = crate::key::sha256_hex(&String::from_utf8_lossy(seen));
         let marker = dir.join(format!(".{key}.takeover.{}", &id[..16]));
         if let Err(e) = std::fs::OpenOptions::new()
             .write(true)

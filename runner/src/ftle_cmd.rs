@@ -7,7 +7,7 @@
 //! Results live in `<cache>/ftle/<sha256>.json`, keyed by the canonical JSON of
 //! [`FtleSettings`].
 
-use crate::canonical::{canonical_json, sha256_hex};
+use crate::key::{canonical_json, sha256_hex};
 use clap::Args;
 use engine::flow::{finite_time_lyapunov, FlowSpec, TABLE_I};
 use rayon::prelude::*;

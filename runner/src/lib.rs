@@ -3,13 +3,13 @@
 
 pub mod bench_cmd;
 pub mod cache;
-pub mod canonical;
 pub mod claim;
 pub mod compare_cmd;
 pub mod converge_cmd;
 pub mod execute;
 pub mod export;
 pub mod ftle_cmd;
+pub mod key;
 pub mod knots_cmd;
 pub mod manifest;
 pub mod plan;
@@ -28,3 +28,6 @@ pub mod simulate_cmd;
 pub mod slurm;
 pub mod status;
 pub mod transition;
+
+/// The old name of [`key`]'s serialisation half, kept so that existing paths still resolve.
+pub use key as canonical;

@@ -1,7 +1,8 @@
 //! The resolved plan of a manifest: every realization to run, its key and seed, and the cost
 //! estimate. Built by [`crate::manifest::load`]; nothing here touches the file system.
 
-use crate::canonical::{canonical_json, seed_from_key, sha256_hex, CanonicalError};
+use crate::key::CanonicalError;
+pub use crate::key::PointIdentity;
 pub use crate::settings::{
     AnalysisSettings, ReportSettings, RunIdentity, RunSettings, TaskSettings,
 };
@@ -179,42 +180,6 @@ pub fn keyed_tasks(
     Ok(tasks)
 }
 
-/// The identity of every realization of one point, serialised once: the canonical text of
-/// [`TaskSettings`] is `{"analysis":…,"engine":…,"realization":N,"run":…,"scene":…}` (keys in
-/// sorted order), so only N changes between realizations.
-pub struct PointIdentity {
-    prefix: String,
-    suffix: String,
-}
-
-impl PointIdentity {
-    pub fn new(
-        spec: &SceneSpec,
-        run: &RunSettings,
-        analysis: &AnalysisSettings,
-        engine: &str,
-    ) -> Result<Self, CanonicalError> {
-        let prefix = format!(
-            "{{\"analysis\":{},\"engine\":{},\"realization\":",
-            canonical_json(analysis)?,
-            canonical_json(&engine)?
-        );
-        let suffix = format!(
-            ",\"run\":{},\"scene\":{}}}",
-            canonical_json(&run.identity())?,
-            canonical_json(spec)?
-        );
-        Ok(Self { prefix, suffix })
-    }
-
-    /// Key and seed of realization `index`.
-    pub fn realization(&self, index: usize) -> (String, u64) {
-        let key = sha256_hex(&format!("{}{index}{}", self.prefix, self.suffix));
-        let seed = seed_from_key(&key);
-        (key, seed)
-    }
-}
-
 /// Human-readable duration.
 pub fn format_seconds(s: f64) -> String {
     if s < 120.0 {
@@ -238,53 +203,4 @@ pub fn format_bytes(b: f64) -> String {
         u += 1;
     }
     format!("{v:.1} {}", UNITS[u])
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use engine::knot::KnotOptions;
-
-    #[test]
-    fn spliced_identity_is_the_canonical_serialisation() {
-        let spec = SceneSpec {
-            flow: engine::flow::FlowSpec::from_label("L11").unwrap(),
-            physics: Default::default(),
-            numerics: Default::default(),
-            initial: engine::fiber::Initial::Mode {
-                mode: 2,
-                amplitude: 0.1,
-            },
-        };
-        let run = RunSettings {
-            duration: 12.5,
-            transient: 1.0,
-            samples_per_time: 4.0,
-            realizations: 3,
-            checkpoint_every: 5.0,
-        };
-        let analysis = AnalysisSettings {
-            knot: KnotOptions::default(),
-            snapshots: 6,
-            knots: true,
-            transition_interval: None,
-        };
-        let point = PointIdentity::new(&spec, &run, &analysis, "knotflow-numerics-test").unwrap();
-        for index in [0, 7, 511] {
-            let whole = TaskSettings {
-                analysis: analysis.clone(),
-                engine: "knotflow-numerics-test".into(),
-                realization: index,
-                run: run.identity(),
-                scene: spec.clone(),
-            };
-            let (key, seed) = point.realization(index);
-            assert_eq!(key, whole.key().unwrap());
-            assert_eq!(seed, seed_from_key(&key));
-            // The typed settings survive a JSON round trip (what a record stores).
-            let text = serde_json::to_string(&whole).unwrap();
-            let back: TaskSettings = serde_json::from_str(&text).unwrap();
-            assert_eq!(back.key().unwrap(), key);
-        }
-    }
 }

@@ -2,7 +2,7 @@
 //! to do) and `report`. The folder is the index: one record file per key, read one at a time.
 
 use crate::cache::{Cache, CacheError};
-use crate::canonical::CanonicalError;
+use crate::key::CanonicalError;
 use crate::plan::{Plan, Task};
 use crate::record::RealizationRecord;
 use crate::report::ReportInput;

@@ -2,7 +2,6 @@
 //! what the cache key hashes, and what a record carries. A neutral layer: the manifest, the
 //! plan, the cache and the reports all depend on it, and it depends on none of them.
 
-use crate::canonical::{canonical_json, sha256_hex, CanonicalError};
 use engine::fiber::SceneSpec;
 use engine::knot::KnotOptions;
 use serde::{Deserialize, Serialize};
@@ -111,7 +110,8 @@ pub struct RunIdentity {
 }
 
 /// Everything that identifies one realization: its canonical JSON is what the cache key
-/// hashes (see [`crate::plan::PointIdentity`]), and a record stores it as `settings`.
+/// hashes (see [`crate::key`], which also holds [`TaskSettings::key`]), and a record stores it
+/// as `settings`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskSettings {
@@ -121,13 +121,4 @@ pub struct TaskSettings {
     pub realization: usize,
     pub run: RunIdentity,
     pub scene: SceneSpec,
-}
-
-impl TaskSettings {
-    /// The cache key: hex SHA-256 of the canonical JSON. [`crate::plan::PointIdentity`] splices
-    /// the same text for speed; this is the reference, and the check that a cache file's
-    /// settings belong to its name.
-    pub fn key(&self) -> Result<String, CanonicalError> {
-        Ok(sha256_hex(&canonical_json(self)?))
-    }
 }

@@ -232,15 +232,22 @@ pub fn manifest_scene_keys() -> BTreeSet<String> {
     blocks::scene_keys().into_iter().collect()
 }
 
+/// A small manifest and its plan, for the tests here and in [`crate::key`].
 #[cfg(test)]
-mod tests {
+pub(crate) mod test_support {
     use super::*;
 
-    fn plan(text: &str) -> Result<Plan, ManifestError> {
+    pub fn plan(text: &str) -> Result<Plan, ManifestError> {
         parse(text, "test.yaml", Path::new("."), &LoadOptions::default())
     }
 
-    const BASE: &str = "name: t\nscene:\n  flow: L7\n  points: 16\n  contact_force: off\nrun:\n  duration: 2\n  realizations: 2\n";
+    pub const BASE: &str = "name: t\nscene:\n  flow: L7\n  points: 16\n  contact_force: off\nrun:\n  duration: 2\n  realizations: 2\n";
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::{plan, BASE};
+    use super::*;
 
     #[test]
     fn line_index_follows_nesting() {
@@ -300,134 +307,6 @@ mod tests {
         .unwrap();
         let l: Vec<f64> = p.points.iter().map(|q| q.spec.physics.length).collect();
         assert_eq!(l, vec![2.0, 2.5, 3.0]);
-    }
-
-    #[test]
-    fn keys_ignore_title_and_depend_on_values() {
-        let a = plan(BASE).unwrap();
-        let b = plan(&format!(
-            "{BASE}title: Another title\ndescription: words\nreport:\n  fits: [x]\n"
-        ))
-        .unwrap();
-        assert_eq!(a.tasks, b.tasks);
-        let c = plan(&BASE.replace("duration: 2", "duration: 3")).unwrap();
-        assert_ne!(a.tasks[0].key, c.tasks[0].key);
-        assert_ne!(a.tasks[0].key, a.tasks[1].key);
-        assert_ne!(a.tasks[0].seed, a.tasks[1].seed);
-        // `length: 4` and `length: 4.0` are the same scene.
-        let d = plan(&BASE.replace("flow: L7", "flow: L7\n  length: 4")).unwrap();
-        let e = plan(&BASE.replace("flow: L7", "flow: L7\n  length: 4.0")).unwrap();
-        assert_eq!(d.tasks, e.tasks);
-        // Changing checkpoint_every does not change keys.
-        let f = plan(&BASE.replace(
-            "realizations: 2",
-            "realizations: 2\n  checkpoint_every: 0.5",
-        ))
-        .unwrap();
-        assert_eq!(a.tasks, f.tasks);
-    }
-
-    /// The numerics version is part of every key, through the plan's one field: rekeying
-    /// changes every key and seed, each key is that of the task's settings, and rekeying back
-    /// gives the manifest's plan.
-    #[test]
-    fn keys_follow_the_plans_engine_version() {
-        let a = plan(BASE).unwrap();
-        assert_eq!(a.engine_version, engine::NUMERICS_VERSION);
-        assert!(a.is_this_runners_numerics());
-        let old = a.with_engine_version("knotflow-numerics-0").unwrap();
-        assert!(!old.is_this_runners_numerics());
-        assert_eq!(old.tasks.len(), a.tasks.len());
-        for (t, o) in a.tasks.iter().zip(&old.tasks) {
-            assert_ne!(t.key, o.key);
-            assert_ne!(t.seed, o.seed);
-            assert_eq!((t.point, t.realization), (o.point, o.realization));
-            let s = old.settings(o);
-            assert_eq!(s.engine, "knotflow-numerics-0");
-            assert_eq!(s.key().unwrap(), o.key);
-            assert_eq!(a.settings(t).key().unwrap(), t.key);
-        }
-        let back = old.with_engine_version(engine::NUMERICS_VERSION).unwrap();
-        assert_eq!(back.tasks, a.tasks);
-    }
-
-    /// Issue 10: a preset is hashed only through what it resolves to, and `standard` resolves
-    /// to the defaults, so existing keys stay put.
-    #[test]
-    fn accuracy_presets_hash_as_their_settings() {
-        let base = BASE.replace("points: 16\n", "length: 2\n");
-        let plain = plan(&base).unwrap();
-        let standard = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: standard")).unwrap();
-        let explicit = plan(&base.replace(
-            "flow: L7",
-            "flow: L7\n  points_per_length: 64\n  dt: 2.0e-3\n  fd_order: 6\n  bdf_order: 2",
-        ))
-        .unwrap();
-        assert_eq!(plain.tasks, standard.tasks);
-        assert_eq!(plain.tasks, explicit.tasks);
-        let draft = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: draft")).unwrap();
-        assert_ne!(plain.tasks[0].key, draft.tasks[0].key);
-        assert_eq!(draft.points[0].spec.numerics.dt, 4e-3);
-        assert_eq!(draft.points[0].spec.numerics.fd_order, 4);
-        let fine = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: fine")).unwrap();
-        assert_eq!(fine.points[0].spec.numerics.points, 256);
-        // An explicit key overrides the preset: fine with dt 2e-3 differs from fine only in dt.
-        let fine_dt =
-            plan(&base.replace("flow: L7", "flow: L7\n  accuracy: fine\n  dt: 2.0e-3")).unwrap();
-        assert_eq!(fine_dt.points[0].spec.numerics.dt, 2e-3);
-        assert_eq!(fine_dt.points[0].spec.numerics.points, 256);
-        let e = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: rough")).unwrap_err();
-        assert_eq!((e.key.as_str(), e.line), ("scene.accuracy", Some(4)));
-        assert!(
-            e.message.contains("draft, standard or fine"),
-            "{}",
-            e.message
-        );
-    }
-
-    /// `analysis: {knots: false}` is a different key; with knots on (the default) the hashed
-    /// text is what it was before the option existed.
-    #[test]
-    fn knot_analysis_can_be_turned_off() {
-        let on = plan(BASE).unwrap();
-        let off = plan(&format!("{BASE}analysis:\n  knots: false\n")).unwrap();
-        assert!(on.analysis.knots && !off.analysis.knots);
-        assert_ne!(on.tasks[0].key, off.tasks[0].key);
-        let text = crate::canonical::canonical_json(&on.analysis).unwrap();
-        assert_eq!(
-            text,
-            r#"{"knot":{"closure":"minimally_interfering","locate":true},"snapshots":6}"#
-        );
-        // Without analysis the knot options are not part of the key.
-        let off_direct = plan(&format!(
-            "{BASE}analysis:\n  knots: false\n  closure: direct\n  snapshots: 3\n"
-        ))
-        .unwrap();
-        assert_eq!(off.tasks, off_direct.tasks);
-        let e = plan(&format!("{BASE}analysis:\n  knots: maybe\n")).unwrap_err();
-        assert_eq!(e.key, "analysis.knots");
-    }
-
-    /// Transition frames change what a record holds, so they are part of the key; absent,
-    /// the key is what it was before the option existed (checked above).
-    #[test]
-    fn transition_frames_are_part_of_the_key_only_when_asked_for() {
-        let on = plan(&format!("{BASE}analysis:\n  transition_interval: 10\n")).unwrap();
-        assert_eq!(on.analysis.transition_interval, Some(10.0));
-        assert_ne!(on.tasks[0].key, plan(BASE).unwrap().tasks[0].key);
-        let text = crate::canonical::canonical_json(&on.analysis).unwrap();
-        assert!(text.contains(r#""transition_interval":1e1"#), "{text}");
-        let with_panel = format!(
-            "{BASE}analysis:\n  transition_interval: 10\nreport:\n  panels: [tight_transition, composite_knots]\n"
-        );
-        let p = plan(&with_panel).unwrap();
-        assert_eq!(
-            p.report.panels,
-            [
-                crate::settings::Panel::TightTransition,
-                crate::settings::Panel::CompositeKnots
-            ]
-        );
     }
 
     #[test]
