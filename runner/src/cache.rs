@@ -4,7 +4,7 @@
 //! Every file is written to a temporary name in the same folder, fsync'd, then moved into place
 //! atomically, so a reader sees either nothing or a whole file. Records are write-once: the move
 //! is a hard link that fails when the record already exists (another runner finished first), so
-//! even without claims ([`crate::claim`]) two runners on one cache at worst compute a
+//! even without claims ([`crate::lease`]) two runners on one cache at worst compute a
 //! realization twice and keep the first result. Nothing is ever edited in place and there is
 //! no shared index file (the folder listing is the index), which is what makes the cache safe
 //! on NFS. Format: README "Cache format".
@@ -62,7 +62,7 @@ pub struct CheckpointFile {
     pub started: Option<String>,
     /// The tight-knot transition kept so far (`analysis.transition_interval`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub transition: Option<crate::transition::TransitionCapture>,
+    pub transition: Option<crate::record::transition::TransitionCapture>,
 }
 
 #[derive(Clone, Debug)]

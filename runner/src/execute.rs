@@ -4,15 +4,15 @@
 //! single-threaded and depends only on its key, so results do not depend on `--jobs`.
 //!
 //! With claims on ([`ExecOptions::lease`]), a realization is computed only under a lease (see
-//! [`crate::claim`]): one claimed by another runner is skipped, then looked at again every
+//! [`crate::lease`]): one claimed by another runner is skipped, then looked at again every
 //! heartbeat until it is in the cache or its lease goes stale and this runner takes it over.
 
 use crate::cache::{Cache, CacheError, CheckpointFile, CHECKPOINT_FORMAT};
-use crate::claim::{Claim, Claims, LeaseConfig};
+use crate::lease::{Claim, Claims, LeaseConfig};
 use crate::plan::{Plan, Task};
 use crate::progress::Progress;
+use crate::record::transition::TransitionCapture;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
-use crate::transition::TransitionCapture;
 use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
 use engine::knot::KnotAnalyzer;
 use engine::knot::KnotName;

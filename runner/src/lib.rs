@@ -3,14 +3,17 @@
 
 pub mod bench_cmd;
 pub mod cache;
-pub mod claim;
 pub mod compare_cmd;
 pub mod converge_cmd;
 pub mod execute;
 pub mod export;
+pub mod format;
+pub mod ftle;
 pub mod ftle_cmd;
+pub mod gather;
 pub mod key;
 pub mod knots_cmd;
+pub mod lease;
 pub mod manifest;
 pub mod plan;
 #[cfg(feature = "reports")]
@@ -22,12 +25,16 @@ pub mod report;
 pub mod results;
 pub mod scan;
 pub mod scene;
+pub mod selection;
 pub mod settings;
 pub mod shard;
 pub mod simulate_cmd;
 pub mod slurm;
 pub mod status;
-pub mod transition;
 
 /// The old name of [`key`]'s serialisation half, kept so that existing paths still resolve.
 pub use key as canonical;
+/// The old name of [`lease`].
+pub use lease as claim;
+/// The old path of [`record::transition`].
+pub use record::transition;

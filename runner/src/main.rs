@@ -5,14 +5,14 @@
 
 use clap::{Args, Parser, Subcommand};
 use runner::cache::Cache;
-use runner::claim::LeaseConfig;
 use runner::execute::{run_tasks, ExecOptions};
+use runner::lease::LeaseConfig;
 use runner::manifest::{load, LoadOptions};
 use runner::plan::Plan;
 use runner::results::{self, ResultsFile};
 use runner::scan::{compact_results, scan};
 #[cfg(feature = "reports")]
-use runner::scan::{render, report_input_with, report_plan};
+use runner::scan::{report_input_with, report_plan};
 use runner::shard::{tasks_of, ShardSpec};
 use runner::slurm::{self, SlurmOptions};
 use runner::status::{plan_summary, status};
@@ -608,7 +608,7 @@ fn render_cmd(
         .templates_dir
         .clone()
         .unwrap_or_else(|| find_templates(manifest));
-    let code = match render(&input, &templates, &dirs.reports_dir) {
+    let code = match runner::report::render(&input, &templates, &dirs.reports_dir) {
         Ok(path) => {
             let (found, planned) = (input.records.len(), input.planned);
             let complete = if found < planned {

@@ -89,7 +89,7 @@ impl Estimate {
             };
         // Transition frames: three latest and three best in memory, three in the record.
         let frames = if analysis.transition_interval.is_some() {
-            crate::transition::FRAMES as f64
+            crate::record::transition::FRAMES as f64
         } else {
             0.0
         };
@@ -178,29 +178,4 @@ pub fn keyed_tasks(
         }));
     }
     Ok(tasks)
-}
-
-/// Human-readable duration.
-pub fn format_seconds(s: f64) -> String {
-    if s < 120.0 {
-        format!("{s:.0} s")
-    } else if s < 7200.0 {
-        format!("{:.1} min", s / 60.0)
-    } else if s < 2.0 * 86400.0 {
-        format!("{:.1} h", s / 3600.0)
-    } else {
-        format!("{:.1} days", s / 86400.0)
-    }
-}
-
-/// Human-readable byte count.
-pub fn format_bytes(b: f64) -> String {
-    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
-    let mut v = b;
-    let mut u = 0;
-    while v >= 1024.0 && u + 1 < UNITS.len() {
-        v /= 1024.0;
-        u += 1;
-    }
-    format!("{v:.1} {}", UNITS[u])
 }

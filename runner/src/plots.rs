@@ -164,7 +164,7 @@ pub fn decade_label(exponent: f64) -> String {
     format!("10{digits}")
 }
 
-pub use crate::report::format::short_number;
+use crate::format::short_number;
 
 /// Padded range of the mapped values (never empty).
 fn range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {

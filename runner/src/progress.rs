@@ -96,9 +96,9 @@ impl Progress {
             100.0 * frac,
             self.tasks.load(Ordering::Relaxed),
             self.total_tasks,
-            crate::plan::format_seconds(elapsed),
+            crate::format::format_seconds(elapsed),
             if eta.is_finite() {
-                crate::plan::format_seconds(eta)
+                crate::format::format_seconds(eta)
             } else {
                 "?".into()
             }

@@ -7,25 +7,20 @@
 //! typed report data (what `summary.json` serialises); [`figures`] draws one family of figures
 //! per module; [`render`] formats numbers and fills the template.
 
-pub mod alexander;
 pub mod analysis;
-pub mod claims;
 pub mod data;
+pub mod favier;
 #[cfg(feature = "reports")]
 pub mod figures;
-pub mod format;
 pub mod health;
 #[cfg(feature = "reports")]
 pub mod render;
 
-use crate::record::RealizationRecord;
 #[cfg(feature = "reports")]
 use engine::stats::FitGuard;
 #[cfg(feature = "reports")]
 use std::path::Path;
 use std::path::PathBuf;
-
-pub use format::sig;
 
 /// The manifest's `report:` block (defined with the other settings, so that the manifest
 /// layer need not depend on this one).
@@ -34,44 +29,9 @@ pub use crate::settings::ReportSettings;
 /// Unknotting number of a prime knot by name without chirality (`3_1` → 1); `None` if unknown.
 pub type UnknottingLookup = fn(&str) -> Option<u32>;
 
-/// Everything a report needs; built by the runner from the manifest and the cache.
-#[derive(Clone, Debug, Default)]
-pub struct ReportInput {
-    /// The manifest's name.
-    pub name: String,
-    /// File stem of the report and of its figure folder ([`crate::plan::Plan::report_stem`]);
-    /// `None`: the name.
-    pub stem: Option<String>,
-    pub title: String,
-    pub description: String,
-    pub profile: String,
-    /// The manifest as written (YAML text).
-    pub manifest_text: String,
-    /// The realizations' engine numerics version (that of the plan's keys).
-    pub engine_version: String,
-    /// This runner's, when it differs from `engine_version` (a report of results computed by
-    /// an earlier runner): the report says so, and that `runner run` would recompute them.
-    pub runner_engine_version: Option<String>,
-    /// Names of the swept parameters, in manifest order.
-    pub sweep_keys: Vec<String>,
-    pub duration: f64,
-    pub transient: f64,
-    pub samples_per_time: f64,
-    pub settings: ReportSettings,
-    /// Every realization of the plan found in the cache (missing ones are simply absent).
-    pub records: Vec<RealizationRecord>,
-    /// Realizations planned in total (to say how many are missing).
-    pub planned: usize,
-    /// Cached FTLE of the flows in the records (`runner ftle`); the report integrates nothing.
-    pub ftle: Vec<crate::ftle_cmd::FtleResult>,
-}
-
-impl ReportInput {
-    /// File stem of the report and of its figure folder.
-    pub fn file_stem(&self) -> &str {
-        self.stem.as_deref().unwrap_or(&self.name)
-    }
-}
+/// Everything a report needs (gathered below this layer, from the plan, the cache and
+/// compact results).
+pub use crate::gather::ReportInput;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -163,4 +123,21 @@ pub fn render_report_with(
         &figure_dir,
         out_dir.join(format!("{stem}.md")),
     )
+}
+
+#[cfg(feature = "reports")]
+/// Renders a report into `reports_dir`, with unknotting numbers from the knot table.
+pub fn render(
+    input: &ReportInput,
+    templates: &Path,
+    reports_dir: &Path,
+) -> Result<PathBuf, ReportError> {
+    render_report_with(input, templates, reports_dir, Some(unknotting_number))
+}
+
+/// Unknotting number of a prime knot name as the analyser prints it (`3_1`, `+5_2`, `-7_4`),
+/// from the KnotInfo table; `None` for composites and for knots whose number is only bounded.
+pub fn unknotting_number(name: &str) -> Option<u32> {
+    let t = engine::knot::table::table();
+    t.unknotting(&name.parse().ok()?)?.exact()
 }

@@ -16,7 +16,7 @@
 //!   ([`crate::report::analysis::retain_snapshots`]); the report applies the same selection to
 //!   records read from the cache, so both routes render the same bytes.
 
-use crate::ftle_cmd::FtleResult;
+use crate::ftle::FtleResult;
 use crate::provenance::Computed;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
 use crate::settings::TaskSettings;

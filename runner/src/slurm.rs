@@ -7,7 +7,8 @@
 //! the limit Slurm sends SIGINT (`--signal=B:INT@120`): the runner stops cleanly, keeping its
 //! checkpoints, and a resubmitted task skips what is cached and resumes the rest.
 
-use crate::plan::{format_bytes, format_seconds, Plan};
+use crate::format::{format_bytes, format_seconds};
+use crate::plan::Plan;
 use crate::shard::partition;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};

@@ -4,8 +4,9 @@
 
 use crate::cache::result_digest;
 use crate::cache::Cache;
-use crate::claim::{host_name, inspect, LeaseConfig, LeaseState};
-use crate::plan::{format_bytes, format_seconds, Plan, PlanPoint};
+use crate::format::{format_bytes, format_seconds};
+use crate::lease::{host_name, inspect, LeaseConfig, LeaseState};
+use crate::plan::{Plan, PlanPoint};
 use crate::scan::scan;
 use crate::shard::{partition, ShardSpec};
 use std::collections::{BTreeMap, HashMap, HashSet};

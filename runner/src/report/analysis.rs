@@ -1,8 +1,12 @@
 //! From cached records to per-point statistics and fits (no file output here).
 
+pub use super::favier::paper_values::{paper_values, PaperValue};
+pub use crate::format::flow_label;
 use crate::record::{Outcome, RealizationRecord};
+pub use crate::selection::{
+    example_realization, retain_snapshots, scene_of, transition_example, transition_size,
+};
 use engine::fiber::SceneSpec;
-use engine::flow::{FlowSpec, TABLE_I};
 use engine::stats::{
     fit_amplitude, fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard,
     FitModel, FitPoint, KnotSeries, KnotTypeCounts, Lifetimes, ProbabilityEstimate,
@@ -57,109 +61,6 @@ impl PointStats<'_> {
     }
 }
 
-/// The engine scene of a record (always present since settings are typed; kept as an
-/// `Option` so that callers need not change).
-pub fn scene_of(record: &RealizationRecord) -> Option<SceneSpec> {
-    Some(record.settings.scene.clone())
-}
-
-/// The example realization (Favier Fig. 1): at the length nearest the paper's λ = 6, the one
-/// with the most located knotted samples (the first of equals, in the order given); its
-/// kymograph and its conformations go together. `None` when no knotted portion was located.
-pub fn example_realization(records: &[RealizationRecord]) -> Option<usize> {
-    let located = |r: &RealizationRecord| {
-        (0..r.series.len())
-            .filter(|&i| r.series.is_knotted(i) && r.series.start[i] >= 0)
-            .count()
-    };
-    let distance_to_6 = |r: &RealizationRecord| {
-        let l = scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
-        ((l - 6.0).abs() * 1e6) as u64
-    };
-    (0..records.len())
-        .filter(|&i| located(&records[i]) > 0)
-        .min_by_key(|&i| {
-            (
-                distance_to_6(&records[i]),
-                std::cmp::Reverse(located(&records[i])),
-            )
-        })
-}
-
-/// Size of the knot at a transition's last frame (from the series, as Fig. 6a's sizes are);
-/// `None` unless the record holds a whole transition ending at a located knot.
-pub fn transition_size(record: &RealizationRecord) -> Option<f64> {
-    let [.., last] = record.transition.as_slice() else {
-        return None;
-    };
-    if record.transition.len() != crate::transition::FRAMES || last.start < 0 {
-        return None;
-    }
-    let s = &record.series;
-    let i = s.time.iter().position(|&t| t == last.time)?;
-    (s.start[i] >= 0).then_some(s.size[i])
-}
-
-/// The tight-knot transition a report draws (Favier Fig. 6b): the record whose transition
-/// ends at the tightest knot, in ropelength ℓ/(2r₀), over every point; of equals, the one at
-/// the length nearest the paper's λ = 6, then the first in the order given. Tightest rather
-/// than at λ = 6: a run whose λ = 6 knots all stay loose would otherwise draw a loose knot
-/// under the title of a tight one. `None` when no record holds one.
-pub fn transition_example(records: &[RealizationRecord]) -> Option<usize> {
-    let distance_to_6 = |r: &RealizationRecord| {
-        let l = scene_of(r).map_or(f64::INFINITY, |s| s.physics.length);
-        (l - 6.0).abs()
-    };
-    let ropelength = |r: &RealizationRecord, size: f64| {
-        let diameter = scene_of(r).map_or(1.0, |s| 2.0 * s.physics.radius);
-        size / diameter
-    };
-    (0..records.len())
-        .filter_map(|i| Some((i, ropelength(&records[i], transition_size(&records[i])?))))
-        .min_by(|a, b| {
-            a.1.total_cmp(&b.1)
-                .then(distance_to_6(&records[a.0]).total_cmp(&distance_to_6(&records[b.0])))
-                .then(a.0.cmp(&b.0))
-        })
-        .map(|(i, _)| i)
-}
-
-/// Keeps the conformations that a report may draw: every snapshot of the
-/// [`example_realization`] and, over the other records in order, the first snapshot of each
-/// knot type not kept yet; and the transition frames of the [`transition_example`] only.
-/// Reports apply it to records from the cache and the compact results hold only what it keeps;
-/// it is idempotent, so both routes draw the same figures.
-pub fn retain_snapshots(records: &mut [RealizationRecord]) {
-    let tight = transition_example(records);
-    for (i, r) in records.iter_mut().enumerate() {
-        if Some(i) != tight {
-            r.transition.clear();
-        }
-    }
-    let example = example_realization(records);
-    let mut seen: Vec<Option<engine::stats::SampleKnot>> = example
-        .map(|i| {
-            records[i]
-                .snapshots
-                .iter()
-                .map(|s| s.knot.clone())
-                .collect()
-        })
-        .unwrap_or_default();
-    for (i, r) in records.iter_mut().enumerate() {
-        if Some(i) == example {
-            continue;
-        }
-        r.snapshots.retain(|s| {
-            let new = !seen.contains(&s.knot);
-            if new {
-                seen.push(s.knot.clone());
-            }
-            new
-        });
-    }
-}
-
 /// A snapshot's knot as the report names it: `None` when its realization's samples were not
 /// knot-analysed (`analysis: {knots: false}`), whatever the record stores (records written
 /// before the knot could be left out stored the unknot there).
@@ -173,37 +74,12 @@ pub fn snapshot_knot<'a>(
         .filter(|_| record.settings.analysis.knots)
 }
 
-/// Table I label of a flow (coefficients compared after normalisation), else a description.
-pub fn flow_label(flow: &FlowSpec) -> String {
-    match flow.normalised() {
-        Ok(FlowSpec::Abc(c)) => TABLE_I
-            .iter()
-            .find(|row| {
-                let FlowSpec::Abc(d) = FlowSpec::Abc(row.abc())
-                    .normalised()
-                    .unwrap_or(FlowSpec::None)
-                else {
-                    return false;
-                };
-                (0..3).all(|k| (c[k] - d[k]).abs() < 2e-3)
-            })
-            .map_or_else(
-                || format!("ABC({:.3}, {:.3}, {:.3})", c[0], c[1], c[2]),
-                |row| row.label.to_string(),
-            ),
-        Ok(FlowSpec::None) => "none".into(),
-        Ok(FlowSpec::Uniform(_)) => "uniform".into(),
-        Ok(FlowSpec::Linear(_)) => "linear".into(),
-        Err(_) => "invalid".into(),
-    }
-}
-
 pub fn format_value(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
         Value::Number(n) => n
             .as_f64()
-            .map_or_else(|| n.to_string(), super::format::short_number),
+            .map_or_else(|| n.to_string(), crate::format::short_number),
         other => other.to_string(),
     }
 }
@@ -307,82 +183,6 @@ pub fn abscissa(model: FitModel) -> &'static str {
         FitModel::GammaExponential => "rigidity",
         FitModel::LengthPowerLaw => "length",
     }
-}
-
-/// A value that the paper quotes, as it prints it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PaperValue {
-    pub parameter: &'static str,
-    pub value: f64,
-    /// As printed in the caption that is compared.
-    pub printed: &'static str,
-    /// Where it is printed, and other digits the text gives.
-    pub source: &'static str,
-}
-
-const fn pv(
-    parameter: &'static str,
-    value: f64,
-    printed: &'static str,
-    source: &'static str,
-) -> PaperValue {
-    PaperValue {
-        parameter,
-        value,
-        printed,
-        source,
-    }
-}
-
-/// Values that Favier quotes for a law, flow and contact setting (Fig. 2 and Fig. 5a captions).
-pub fn paper_values(model: FitModel, flow: &str, contact: bool) -> Option<Vec<PaperValue>> {
-    const F2A: &str = "Fig. 2a caption";
-    const F2B: &str = "Fig. 2b caption";
-    Some(match (model, flow, contact) {
-        (FitModel::GammaExponential, "L7", true) => vec![
-            pv("alpha", 2.6e-3, "2.6×10⁻³", F2A),
-            pv("beta", 9.6e4, "9.6×10⁴", F2A),
-        ],
-        (FitModel::GammaExponential, "L11", true) => vec![
-            pv("alpha", 1.4e-3, "1.4×10⁻³", F2A),
-            pv("beta", 2.4e4, "2.4×10⁴", F2A),
-        ],
-        (FitModel::GammaExponential, "111", true) => vec![
-            pv("alpha", 4.2e-4, "4.2×10⁻⁴", F2A),
-            pv("beta", 2.1e4, "2.1×10⁴", F2A),
-        ],
-        (FitModel::LengthPowerLaw, "L7", true) => vec![
-            pv(
-                "lambda_c",
-                2.1,
-                "2.1",
-                "Fig. 2b and 5a captions (the text of Sec. III C gives 2.07; 2.1 is compared)",
-            ),
-            pv(
-                "delta",
-                2.9,
-                "2.9",
-                "Fig. 2b and 5a captions (the text of Sec. III C gives 2.88; 2.9 is compared)",
-            ),
-        ],
-        (FitModel::LengthPowerLaw, "L11", true) => {
-            vec![
-                pv("lambda_c", 1.6, "1.6", F2B),
-                pv("delta", 4.2, "4.2", F2B),
-            ]
-        }
-        (FitModel::LengthPowerLaw, "111", true) => {
-            vec![
-                pv("lambda_c", 1.8, "1.8", F2B),
-                pv("delta", 2.8, "2.8", F2B),
-            ]
-        }
-        (FitModel::LengthPowerLaw, "L7", false) => vec![
-            pv("lambda_c", 2.35, "2.35", "Fig. 5a caption, without contact"),
-            pv("delta", 1.98, "1.98", "Fig. 5a caption, without contact"),
-        ],
-        _ => return None,
-    })
 }
 
 /// The paper's law on our axes: its quoted parameters, with the amplitude A (which it does not
@@ -597,6 +397,7 @@ mod tests {
     use super::*;
     use crate::record::{Outcome, RealizationRecord};
     use engine::fiber::{Diagnostics, Initial, Numerics, Physics};
+    use engine::flow::FlowSpec;
 
     fn record_with(scene: SceneSpec) -> RealizationRecord {
         RealizationRecord {

@@ -63,8 +63,8 @@ pub struct ReportData {
     /// Where the paper prints the values compared.
     pub paper_sources: Vec<String>,
     /// The paper's other statements (onsets, absences, rankings, bounds) against ours.
-    pub claims: Vec<super::claims::ClaimRow>,
-    /// Points that support no statement (see `claims::supports_claims`).
+    pub claims: Vec<super::favier::statements::ClaimRow>,
+    /// Points that support no statement (see `favier::statements::supports_claims`).
     pub claims_left_out: Vec<String>,
     pub crossing_columns: Vec<String>,
     pub crossing_rows: Vec<CellsRow>,
@@ -75,11 +75,11 @@ pub struct ReportData {
     pub size_rows: Vec<SizeRow>,
     pub scale_note: String,
     /// Our names beside the Alexander-only classification the paper used.
-    pub classification_rows: Vec<super::alexander::ClassificationRow>,
+    pub classification_rows: Vec<super::favier::classification::ClassificationRow>,
     /// Composite knots (Favier Fig. 7), when the manifest asks for that panel.
     pub composites: Option<Composites>,
     /// The paper's open question: granny, square or 8_20 among knots with 8_20's polynomial.
-    pub eight_twenty: super::alexander::EightTwenty,
+    pub eight_twenty: super::favier::classification::EightTwenty,
     /// The cached FTLE of the flows (`runner ftle`), by horizon.
     pub ftle_rows: Vec<FtleRow>,
     /// The paper's ranking statements checked against ours.
@@ -504,7 +504,7 @@ pub fn build(
         .collect();
 
     let series: Vec<&engine::stats::KnotSeries> = input.records.iter().map(|r| &r.series).collect();
-    let classification = super::alexander::classify(&series);
+    let classification = super::favier::classification::classify(&series);
     ReportData {
         name: input.name.clone(),
         title: input.title.clone(),
@@ -556,10 +556,10 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
-        claims: super::claims::claims(points, &input.sweep_keys),
+        claims: super::favier::statements::claims(points, &input.sweep_keys),
         claims_left_out: points
             .iter()
-            .filter(|p| !super::claims::supports_claims(p))
+            .filter(|p| !super::favier::statements::supports_claims(p))
             .map(|p| format!("{} ({} of {} failed)", p.label, p.failed, p.records.len()))
             .collect(),
         crossing_columns,
@@ -592,7 +592,7 @@ pub fn build(
             })
             .collect(),
         ftle_ranking: if input.ftle.len() > 1 {
-            crate::ftle_cmd::ranking_check(&input.ftle)
+            crate::ftle::ranking_check(&input.ftle)
         } else {
             Vec::new()
         },
@@ -611,10 +611,10 @@ fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
             format!(
                 "dt = {} (requested; the step divides the sample interval), BDF order {}, \
                  finite differences of order {}, grid clustering {}",
-                super::format::sig(n.dt),
+                crate::format::sig(n.dt),
                 n.bdf_order,
                 n.fd_order,
-                super::format::sig(n.grid_clustering)
+                crate::format::sig(n.grid_clustering)
             )
         })
         .collect();
@@ -676,7 +676,7 @@ pub fn law_text(model: FitModel) -> &'static str {
 }
 
 fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
-    use super::format::sig;
+    use crate::format::sig;
     let mut rows = Vec::new();
     for f in fits {
         let paper = f.paper.clone().unwrap_or_default();
@@ -784,7 +784,7 @@ pub fn refusal_sentence(e: &FitError) -> String {
 }
 
 fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {
-    use super::format::sig;
+    use crate::format::sig;
     let per_point: Vec<f64> = points
         .iter()
         .map(|p| p.estimate.samples as f64 / input.samples_per_time.max(f64::MIN_POSITIVE))

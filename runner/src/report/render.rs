@@ -5,7 +5,7 @@ use super::ReportError;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-pub use super::format::{opt, sig};
+use crate::format::sig;
 
 /// Tera filter `sig`: a number (or null, for a missing value) with [`sig`]'s formatting.
 fn sig_filter(value: &tera::Value, _: &HashMap<String, tera::Value>) -> tera::Result<tera::Value> {

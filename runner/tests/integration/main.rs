@@ -4,6 +4,7 @@ mod compare;
 mod converge;
 mod dynamics_only;
 mod experiments;
+mod layers;
 mod manifest_errors;
 mod report;
 mod report_vtk;

@@ -186,17 +186,17 @@ fn input(
 }
 
 /// FTLE of `flows` from a small computation through a temporary cache.
-fn tiny_ftle(flows: &[&str]) -> Vec<runner::ftle_cmd::FtleResult> {
+fn tiny_ftle(flows: &[&str]) -> Vec<runner::ftle::FtleResult> {
     let cache = tempfile::tempdir().unwrap();
     flows
         .iter()
         .map(|f| {
-            let settings = runner::ftle_cmd::FtleSettings {
+            let settings = runner::ftle::FtleSettings {
                 horizons: vec![5.0, 10.0],
                 tracers: 8,
-                ..runner::ftle_cmd::FtleSettings::default_for(f).unwrap()
+                ..runner::ftle::FtleSettings::default_for(f).unwrap()
             };
-            runner::ftle_cmd::compute(cache.path(), &settings).unwrap()
+            runner::ftle::compute(cache.path(), &settings).unwrap()
         })
         .collect()
 }
@@ -577,14 +577,14 @@ fn flow_sweep_compares_flows_by_ftle_and_reads_numeric_labels() {
     // A small FTLE computation through the cache (the report itself integrates nothing).
     let cache = tempfile::tempdir().unwrap();
     for f in ["111", "L7", "RF"] {
-        let settings = runner::ftle_cmd::FtleSettings {
+        let settings = runner::ftle::FtleSettings {
             horizons: vec![5.0, 10.0],
             tracers: 8,
-            ..runner::ftle_cmd::FtleSettings::default_for(f).unwrap()
+            ..runner::ftle::FtleSettings::default_for(f).unwrap()
         };
-        let computed = runner::ftle_cmd::compute(cache.path(), &settings).unwrap();
+        let computed = runner::ftle::compute(cache.path(), &settings).unwrap();
         assert_eq!(
-            runner::ftle_cmd::load(cache.path(), &settings),
+            runner::ftle::load(cache.path(), &settings),
             Some(computed.clone())
         );
         flows.ftle.push(computed);

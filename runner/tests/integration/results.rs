@@ -421,12 +421,12 @@ fn compact_results_of_an_earlier_numerics_version_render_but_are_not_done() {
         Some(&fake),
     );
     // Their FTLE too is keyed by the numerics version: the report finds it at theirs.
-    older.header.ftle = vec![runner::ftle_cmd::FtleResult {
-        settings: runner::ftle_cmd::FtleSettings {
+    older.header.ftle = vec![runner::ftle::FtleResult {
+        settings: runner::ftle::FtleSettings {
             engine: OLDER.into(),
-            ..runner::ftle_cmd::FtleSettings::default_for("L7").unwrap()
+            ..runner::ftle::FtleSettings::default_for("L7").unwrap()
         },
-        rows: vec![runner::ftle_cmd::HorizonRow {
+        rows: vec![runner::ftle::HorizonRow {
             horizon: 100.0,
             mean: 0.0123,
             std_error: 0.0004,
@@ -525,9 +525,9 @@ fn compact_results_of_an_earlier_numerics_version_render_but_are_not_done() {
     // While other runners hold every realization, `run --no-wait` computes nothing: its report
     // shows the older results, and it leaves their file as it is (the two on disk agree).
     std::fs::create_dir_all(ws.path("results/cache")).unwrap();
-    let now = runner::claim::unix_now();
+    let now = runner::lease::unix_now();
     for t in &plan.tasks {
-        let lease = runner::claim::Lease {
+        let lease = runner::lease::Lease {
             host: "another-host".into(),
             pid: 1,
             token: "t".into(),

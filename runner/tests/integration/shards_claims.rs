@@ -214,7 +214,7 @@ fn a_runner_whose_claim_is_taken_over_stops_and_resumes_after_the_taker_dies() {
         .duration_since(std::time::UNIX_EPOCH)
         .unwrap()
         .as_secs_f64();
-    let foreign = runner::claim::Lease {
+    let foreign = runner::lease::Lease {
         host: "elsewhere".into(),
         pid: 1,
         token: "taker".into(),

@@ -1,10 +1,10 @@
 //! Lifetimes, sizes, the kymograph and conformations (Favier Figs. 1, 5b, 6).
 
 use super::{FigureInput, FigureWriter};
+use crate::format::{opt, sig};
 use crate::plots::{self, ConformationPanel, KnottedSpan, Line, Scale};
 use crate::record::{RealizationRecord, Snapshot};
 use crate::report::analysis;
-use crate::report::render::{opt, sig};
 use crate::report::ReportError;
 use engine::stats::TREFOIL_ROPELENGTH;
 

@@ -1,10 +1,10 @@
 //! Knot types: by crossing number, within a crossing number, by unknotting number (Favier Fig. 3).
 
 use super::{FigureInput, FigureWriter};
+use crate::format::sig;
 use crate::plots::{self, Bar, Line, Scale};
 use crate::report::analysis;
 use crate::report::data::{self, ALWAYS_DRAWN_CROSSINGS, MAX_TYPE_BARS};
-use crate::report::format::sig;
 use crate::report::ReportError;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {

@@ -4,11 +4,11 @@
 
 use super::dynamics::panel;
 use super::{FigureInput, FigureWriter};
+use crate::format::{opt, short_number, sig};
 use crate::plots;
 use crate::record::RealizationRecord;
 use crate::report::analysis;
 use crate::report::data;
-use crate::report::format::{opt, short_number, sig};
 use crate::report::ReportError;
 use crate::settings::Panel;
 use engine::stats::TREFOIL_ROPELENGTH;

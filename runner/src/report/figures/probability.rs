@@ -2,9 +2,9 @@
 //! (Favier Figs. 2, 4).
 
 use super::{error_point, FigureInput, FigureWriter, BARS};
+use crate::format::sig;
 use crate::plots::{self, Curve, ErrorPoint, Scale};
 use crate::report::analysis::{self, CurveFit, PointStats};
-use crate::report::render::sig;
 use crate::report::ReportError;
 use engine::stats::FitModel;
 

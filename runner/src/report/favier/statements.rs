@@ -7,8 +7,8 @@
 //! "significant" means more than two combined standard errors. An absence of knots gives the
 //! 95 % bound 3/n (samples taken as independent, as the paper's binomial errors do).
 
-use super::analysis::{curve_label, curves_along, PointStats};
-use super::format::sig;
+use crate::format::sig;
+use crate::report::analysis::{curve_label, curves_along, PointStats};
 use engine::stats::{SampleKnot, TREFOIL_ROPELENGTH};
 use serde::Serialize;
 use std::collections::BTreeMap;

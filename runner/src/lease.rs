@@ -1,4 +1,4 @@
-//! Claims: a runner takes a lease on a realization before computing it, so that several runners
+//! Leases: a runner takes a lease on a realization before computing it, so that several runners
 //! on one cache (one machine or many, sharing it over NFS) compute each realization once.
 //!
 //! The lease `<cache>/<key>.lease` is created with `O_EXCL` (`create_new`), which is atomic on

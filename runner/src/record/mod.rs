@@ -3,6 +3,8 @@
 //! Format (JSON, readable with `json.load` + `numpy.asarray` on the `series` columns):
 //! see README "Cache format".
 
+pub mod transition;
+
 use crate::provenance::Computed;
 use crate::settings::TaskSettings;
 use engine::fiber::{Diagnostics, FiberError, Recovery};

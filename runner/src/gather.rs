@@ -1,0 +1,238 @@
+//! A report's input, gathered: the plan's realizations from its committed compact results
+//! and the cache (at the numerics version they were computed with), the FTLE of their flows,
+//! and the plan's metadata. Also the compact results of a plan, which hold what a report would
+//! show. The layer below reports: nothing here renders.
+
+use crate::cache::Cache;
+use crate::key::CanonicalError;
+use crate::plan::Plan;
+use crate::record::RealizationRecord;
+use crate::results::{Header, ResultsFile};
+use crate::scan::scan;
+use crate::settings::ReportSettings;
+use std::borrow::Cow;
+use std::collections::HashMap;
+
+/// Everything a report needs; built by the runner from the manifest and the cache.
+#[derive(Clone, Debug, Default)]
+pub struct ReportInput {
+    /// The manifest's name.
+    pub name: String,
+    /// File stem of the report and of its figure folder ([`crate::plan::Plan::report_stem`]);
+    /// `None`: the name.
+    pub stem: Option<String>,
+    pub title: String,
+    pub description: String,
+    pub profile: String,
+    /// The manifest as written (YAML text).
+    pub manifest_text: String,
+    /// The realizations' engine numerics version (that of the plan's keys).
+    pub engine_version: String,
+    /// This runner's, when it differs from `engine_version` (a report of results computed by
+    /// an earlier runner): the report says so, and that `runner run` would recompute them.
+    pub runner_engine_version: Option<String>,
+    /// Names of the swept parameters, in manifest order.
+    pub sweep_keys: Vec<String>,
+    pub duration: f64,
+    pub transient: f64,
+    pub samples_per_time: f64,
+    pub settings: ReportSettings,
+    /// Every realization of the plan found in the cache (missing ones are simply absent).
+    pub records: Vec<RealizationRecord>,
+    /// Realizations planned in total (to say how many are missing).
+    pub planned: usize,
+    /// Cached FTLE of the flows in the records (`runner ftle`); the report integrates nothing.
+    pub ftle: Vec<crate::ftle::FtleResult>,
+}
+
+impl ReportInput {
+    /// File stem of the report and of its figure folder.
+    pub fn file_stem(&self) -> &str {
+        self.stem.as_deref().unwrap_or(&self.name)
+    }
+}
+
+/// The plan whose realizations a report shows. Compact results computed by an earlier (or
+/// other) numerics version are shown at theirs, `plan` rekeyed to find them, so that a version
+/// bump does not leave every committed report unrenderable until it is recomputed; unless
+/// the cache already holds some of `plan`'s realizations: they are the newer results, and one
+/// report shows one version. Nothing is ever computed with the rekeyed plan.
+pub fn report_plan<'a>(
+    plan: &'a Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+) -> Result<Cow<'a, Plan>, CanonicalError> {
+    match results.map(|f| f.header.engine_version.as_str()) {
+        Some(v)
+            if v != plan.engine_version && !plan.tasks.iter().any(|t| cache.has_record(&t.key)) =>
+        {
+            plan.with_engine_version(v).map(Cow::Owned)
+        }
+        _ => Ok(Cow::Borrowed(plan)),
+    }
+}
+
+/// The report's input: the plan's records found in the cache (a partial cache gives a partial
+/// report that says how many realizations it holds), and the warnings met reading them.
+pub fn report_input(plan: &Plan, cache: &Cache) -> (ReportInput, Vec<String>) {
+    let (input, warnings, _) = report_input_with(plan, cache, None);
+    (input, warnings)
+}
+
+/// [`report_input`] with compact results: every realization they hold is taken from them (so
+/// that a committed report regenerates from its committed results whatever the cache holds),
+/// the others from the cache; FTLE results from the cache, else from them. Also returns how
+/// many realizations came from them.
+pub fn report_input_with(
+    plan: &Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+) -> (ReportInput, Vec<String>, usize) {
+    // A record may have been computed by another manifest with the same scene: its sweep
+    // coordinates are those of this plan.
+    let scan = scan(plan, cache, |t, mut r| {
+        r.point = plan.points[t.point].coords.clone();
+        r
+    });
+    let mut warnings = scan.corrupt.clone();
+    warnings.extend(scan.io_errors.iter().cloned());
+    let compact: HashMap<&str, &RealizationRecord> = results
+        .map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)).collect())
+        .unwrap_or_default();
+    if let Some(f) = results {
+        let h = &f.header;
+        if h.engine_version != plan.engine_version {
+            warnings.push(format!(
+                "the compact results were computed with engine numerics `{}`, this plan is keyed at `{}`: none of them belong to it, only the {} realization(s) the cache holds at `{}` are used",
+                h.engine_version,
+                plan.engine_version,
+                scan.found(),
+                plan.engine_version
+            ));
+        } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
+            warnings.push(format!(
+                "the compact results are those of `{}` profile `{}`, not of `{}` profile `{}`; only realizations with the same settings are used",
+                h.name, h.profile, plan.name, plan.profile
+            ));
+        }
+    }
+    let mut from_results = 0;
+    let records: Vec<RealizationRecord> = scan
+        .records
+        .into_iter()
+        .zip(&plan.tasks)
+        .filter_map(|(cached, t)| match compact.get(t.key.as_str()) {
+            // The committed record first: the cache's has the same results bit for bit (the
+            // key fixes them) but its own provenance and timings, which would change the report.
+            Some(&r) => {
+                let mut r = r.clone();
+                r.point = plan.points[t.point].coords.clone();
+                from_results += 1;
+                Some(r)
+            }
+            None => cached,
+        })
+        .collect();
+    let mut flows: Vec<String> = records
+        .iter()
+        .map(|r| crate::format::flow_label(&r.settings.scene.flow))
+        .collect();
+    flows.sort();
+    flows.dedup();
+    let ftle = flows
+        .iter()
+        .filter_map(|f| {
+            // Keyed like the realizations: an earlier version's results carry its FTLE.
+            let settings = crate::ftle::FtleSettings {
+                engine: plan.engine_version.clone(),
+                ..crate::ftle::FtleSettings::default_for(f)?
+            };
+            crate::ftle::load(cache.dir(), &settings).or_else(|| {
+                results?
+                    .header
+                    .ftle
+                    .iter()
+                    .find(|r| r.settings == settings)
+                    .cloned()
+            })
+        })
+        .collect();
+    let input = ReportInput {
+        name: plan.name.clone(),
+        stem: Some(plan.report_stem.clone()),
+        title: plan.title.clone(),
+        description: plan.description.clone(),
+        profile: plan.profile.clone(),
+        manifest_text: plan.manifest_text.clone(),
+        engine_version: plan.engine_version.clone(),
+        runner_engine_version: (!plan.is_this_runners_numerics())
+            .then(|| engine::NUMERICS_VERSION.to_string()),
+        sweep_keys: plan.sweep_keys.clone(),
+        duration: plan.run.duration,
+        transient: plan.run.transient,
+        samples_per_time: plan.run.samples_per_time,
+        settings: plan.report.clone(),
+        planned: plan.tasks.len(),
+        records,
+        ftle,
+    };
+    (input, warnings, from_results)
+}
+
+/// The compact results of `plan`: its realizations from `previous` where it holds them (so
+/// that exporting again never changes or loses committed realizations), else from the cache,
+/// with the conformations the report keeps. Returns them with the warnings met and the number of realizations found.
+pub fn compact_results(
+    plan: &Plan,
+    cache: &Cache,
+    previous: Option<&ResultsFile>,
+) -> (ResultsFile, Vec<String>) {
+    let (mut input, warnings, _) = report_input_with(plan, cache, previous);
+    crate::selection::retain_snapshots(&mut input.records);
+    let header = Header {
+        format: crate::results::FORMAT.into(),
+        version: crate::results::VERSION,
+        name: plan.name.clone(),
+        profile: plan.profile.clone(),
+        engine_version: plan.engine_version.clone(),
+        realizations: input.records.len(),
+        ftle: input.ftle,
+    };
+    (
+        ResultsFile {
+            header,
+            realizations: input.records,
+        },
+        warnings,
+    )
+}
+
+/// The realizations of every point of `plan` as a report sees them ([`report_input_with`]:
+/// its committed compact results, `results/NAME/PROFILE.jsonl` under `results_root`, first, at
+/// their numerics version while the cache holds none at this runner's, [`report_plan`]; then
+/// the cache). Returns the plan they are keyed by and, per point, its records in realization
+/// order.
+pub fn records_by_point(
+    plan: &Plan,
+    cache: &Cache,
+    results_root: &std::path::Path,
+) -> Result<(Plan, Vec<Vec<RealizationRecord>>), String> {
+    let path = crate::results::default_path(results_root, &plan.name, &plan.profile);
+    let compact = if path.is_file() {
+        Some(ResultsFile::read(&path).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    let plan = report_plan(plan, cache, compact.as_ref())
+        .map_err(|e| e.to_string())?
+        .into_owned();
+    let (input, _, _) = report_input_with(&plan, cache, compact.as_ref());
+    let mut by_point = vec![Vec::new(); plan.points.len()];
+    for r in input.records {
+        // Records carry their point's coordinates (set from the plan).
+        if let Some(i) = plan.points.iter().position(|p| p.coords == r.point) {
+            by_point[i].push(r);
+        }
+    }
+    Ok((plan, by_point))
+}
