@@ -22,7 +22,9 @@ pub mod progress;
 pub mod provenance;
 pub mod record;
 pub mod report;
+pub mod report_cmd;
 pub mod results;
+pub mod run_cmd;
 pub mod scan;
 pub mod scene;
 pub mod selection;
@@ -30,6 +32,7 @@ pub mod settings;
 pub mod shard;
 pub mod simulate_cmd;
 pub mod slurm;
+pub mod slurm_cmd;
 pub mod status;
 
 /// The old name of [`key`]'s serialisation half, kept so that existing paths still resolve.

@@ -1,0 +1,461 @@
+//! `runner run`, `runner plan` and `runner status`: what counts as done, what is left to
+//! compute, and the run itself. The command line is parsed by the binary (`cli/`); these take
+//! plain options, so that the policy is tested here rather than only through the binary.
+//!
+//! Exit status: 0 success, 1 a runtime failure (I/O, report), 2 an invalid manifest or
+//! option, 130 interrupted (finished realizations are kept).
+
+use crate::cache::Cache;
+use crate::execute::{run_tasks, ExecOptions};
+use crate::lease::LeaseConfig;
+use crate::manifest::{load, LoadOptions};
+use crate::plan::Plan;
+use crate::report_cmd::{export_to, render_cmd, results_path, ReportDirs};
+use crate::results::{self, ResultsFile};
+use crate::scan::{scan, CacheScan};
+use crate::shard::{tasks_of, ShardSpec};
+use crate::status::{plan_summary, status};
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// The manifest a command reads, with its profile and the cache.
+#[derive(Clone, Debug)]
+pub struct ManifestArgs {
+    pub manifest: PathBuf,
+    /// `None`: the manifest's `default_profile`.
+    pub profile: Option<String>,
+    pub cache_dir: PathBuf,
+}
+
+/// `runner run`.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    pub common: ManifestArgs,
+    /// Realizations computed at once (`None`: the number of cores).
+    pub jobs: Option<usize>,
+    pub dry_run: bool,
+    pub no_report: bool,
+    pub quiet: bool,
+    pub shard: Option<ShardSpec>,
+    /// Do not wait for realizations that other runners are computing.
+    pub no_wait: bool,
+    pub lease: LeaseConfig,
+    pub out: ReportDirs,
+    /// Set (by a Ctrl-C handler) to stop cleanly: realizations in progress keep their last
+    /// checkpoint and the run returns 130.
+    pub stop: Arc<AtomicBool>,
+    /// Install a Ctrl-C handler that sets `stop` ([`stop_on_interrupt`]); the binary does.
+    pub handle_interrupts: bool,
+}
+
+/// `runner plan`.
+#[derive(Clone, Debug)]
+pub struct PlanOptions {
+    pub common: ManifestArgs,
+    /// Compact results whose realizations count as done (`None`: the default file).
+    pub results: Option<PathBuf>,
+    pub jobs: Option<usize>,
+    pub shard: Option<ShardSpec>,
+}
+
+/// `runner status`.
+#[derive(Clone, Debug)]
+pub struct StatusOptions {
+    pub common: ManifestArgs,
+    pub results: Option<PathBuf>,
+    /// List every realization with its key and result digest.
+    pub hashes: bool,
+    pub lease: LeaseConfig,
+}
+
+pub fn load_plan(c: &ManifestArgs) -> Result<Plan, i32> {
+    load(
+        &c.manifest,
+        &LoadOptions {
+            profile: c.profile.clone(),
+        },
+    )
+    .map_err(|e| {
+        eprintln!("error: {e}");
+        2
+    })
+}
+
+/// `--jobs`, else the number of cores; 0 is refused.
+pub fn default_jobs(jobs: Option<usize>) -> Result<usize, i32> {
+    match jobs {
+        Some(0) => {
+            eprintln!("error: `--jobs` must be at least 1");
+            Err(2)
+        }
+        Some(j) => Ok(j),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+/// `runner plan`: the plan, what is cached, the estimated cost.
+pub fn plan(a: &PlanOptions) -> i32 {
+    let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
+        Ok(pj) => pj,
+        Err(c) => return c,
+    };
+    let (held, _) = match compact_keys(&plan, a.results.as_deref()) {
+        Ok(h) => h,
+        Err(c) => return c,
+    };
+    print!(
+        "{}",
+        plan_summary(
+            &plan,
+            &Cache::new(&a.common.cache_dir),
+            &held,
+            jobs,
+            a.shard
+        )
+    );
+    print!("{}", compact_note(&plan, a.results.as_deref()));
+    0
+}
+
+/// The keys of `plan`'s realizations that its compact results hold (`given`, else the default
+/// file; none when the file does not exist yet): `run` and `plan` count them as done, since the
+/// report takes them from there. An unreadable file is an error: computing beside it would
+/// end in a report that cannot be rendered.
+/// Also returns the file's engine numerics version (none without a file).
+pub fn compact_keys(
+    plan: &Plan,
+    given: Option<&Path>,
+) -> Result<(HashSet<String>, Option<String>), i32> {
+    match compact_held(plan, given) {
+        Ok((held, version)) => Ok((held.into_keys().collect(), version)),
+        Err(e) => {
+            eprintln!("error: {e} (move it away to compute from the cache alone)");
+            Err(1)
+        }
+    }
+}
+
+/// `plan`'s realizations in its compact results (see [`compact_keys`]), each with whether it
+/// completed, and the file's engine numerics version (none without a file). Only same keys
+/// count: results of another numerics version are not this plan's (`run` computes them
+/// again), whatever `report` shows.
+pub fn compact_held(
+    plan: &Plan,
+    given: Option<&Path>,
+) -> Result<(HashMap<String, bool>, Option<String>), results::ResultsError> {
+    let path = results_path(plan, given);
+    if !path.is_file() {
+        return Ok((HashMap::new(), None));
+    }
+    let file = ResultsFile::read(&path)?;
+    let complete: HashMap<&str, bool> = file
+        .realizations
+        .iter()
+        .map(|r| (r.key.as_str(), r.outcome.is_complete()))
+        .collect();
+    let held = plan
+        .tasks
+        .iter()
+        .filter_map(|t| Some((t.key.clone(), *complete.get(t.key.as_str())?)))
+        .collect();
+    Ok((held, Some(file.header.engine_version)))
+}
+
+/// How much of the plan the compact results hold (empty when there are none), and, for results
+/// of another numerics version, that `run` computes them again while `report` shows them.
+pub fn compact_note(plan: &Plan, given: Option<&Path>) -> String {
+    let path = results_path(plan, given);
+    if !path.is_file() {
+        return String::new();
+    }
+    let file = match ResultsFile::read(&path) {
+        Ok(f) => f,
+        Err(e) => return format!("warning: {e}\n"),
+    };
+    let keys: HashSet<&str> = file.realizations.iter().map(|r| r.key.as_str()).collect();
+    let held = |p: &Plan| {
+        p.tasks
+            .iter()
+            .filter(|t| keys.contains(t.key.as_str()))
+            .count()
+    };
+    let mut note = format!(
+        "compact results {}: {} of {} realizations (reports take them from there; \
+         `run` computes only what neither they nor the cache hold)\n",
+        path.display(),
+        held(plan),
+        plan.tasks.len()
+    );
+    let theirs = &file.header.engine_version;
+    if *theirs != plan.engine_version {
+        let at_theirs = plan.with_engine_version(theirs).map_or(0, |p| held(&p));
+        note.push_str(&format!(
+            "note: they were computed with engine numerics `{theirs}`, this runner's are `{}`: \
+             `run` computes them again; `report` shows the {at_theirs} of them that belong to \
+             this plan at `{theirs}` while the cache holds none at `{}`\n",
+            plan.engine_version, plan.engine_version
+        ));
+    }
+    note
+}
+
+/// `runner status`.
+pub fn status_cmd(a: &StatusOptions) -> i32 {
+    let plan = match load_plan(&a.common) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let cache = Cache::new(&a.common.cache_dir);
+    // Status only reports: an unreadable compact file is said (by the note) and counts nothing.
+    let (held, _) = compact_held(&plan, a.results.as_deref()).unwrap_or_default();
+    let st = status(&plan, &cache, &held, &a.lease, a.hashes);
+    print!("{}", st.render(&plan, &cache));
+    print!("{}", compact_note(&plan, a.results.as_deref()));
+    0
+}
+
+/// The realizations a run computes: those of its shard that neither the cache nor the compact
+/// results hold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Work {
+    /// The tasks of this shard (every task without one), as indices into the plan's tasks.
+    pub mine: Vec<usize>,
+    /// Those still to compute.
+    pub pending: Vec<usize>,
+    /// Those done: in the cache, or only in the compact results (`compact_only` of them).
+    pub cached: usize,
+    pub compact_only: usize,
+    /// Cache records that are truncated, foreign or misnamed: recomputed.
+    pub corrupt: Vec<String>,
+}
+
+/// What is left of `plan` (shard `shard`) given the cache and the keys `held` by its compact
+/// results. A realization in the compact results is done: the report takes it from there, so a
+/// fresh clone does not recompute committed work. Also removes the checkpoints left beside
+/// finished records (by a runner killed after another one finished the same realization: they
+/// would never be used). `Err`: the corrupt records met and why the cache could not be read.
+pub fn pending_work(
+    plan: &Plan,
+    cache: &Cache,
+    held: &HashSet<String>,
+    shard: Option<ShardSpec>,
+) -> Result<Work, (Vec<String>, String)> {
+    let before: CacheScan<()> = scan(plan, cache, |_, _| ());
+    if let Some(e) = before.io_errors.first() {
+        return Err((before.corrupt, e.clone()));
+    }
+    let mine: Vec<usize> = match shard {
+        Some(s) => tasks_of(plan, s),
+        None => (0..plan.tasks.len()).collect(),
+    };
+    let in_compact = |i: usize| before.records[i].is_none() && held.contains(&plan.tasks[i].key);
+    let pending: Vec<usize> = mine
+        .iter()
+        .copied()
+        .filter(|&i| before.records[i].is_none() && !in_compact(i))
+        .collect();
+    for &i in &mine {
+        let key = &plan.tasks[i].key;
+        if before.records[i].is_some() && cache.has_checkpoint(key) {
+            cache.remove_checkpoint(key);
+        }
+    }
+    Ok(Work {
+        cached: mine.len() - pending.len(),
+        compact_only: mine.iter().filter(|&&i| in_compact(i)).count(),
+        mine,
+        pending,
+        corrupt: before.corrupt,
+    })
+}
+
+/// Ctrl-C (or Slurm's time-limit SIGINT): the first sets `stop` (finished realizations are
+/// already in the cache; those in progress keep their last checkpoint and release their
+/// claims), a second one exits at once. The `ctrlc` crate installs the handler portably
+/// without unsafe signal code here.
+pub fn stop_on_interrupt(stop: &Arc<AtomicBool>) {
+    let stop = stop.clone();
+    let _ = ctrlc::set_handler(move || {
+        if stop.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!(
+            "\n[runner] stopping: finished realizations are kept; press Ctrl-C again to quit at once"
+        );
+    });
+}
+
+/// `runner run`: computes what [`pending_work`] leaves, then renders the report and writes the
+/// compact results beside it (not for a shard, nor with `no_report`).
+pub fn run(a: &RunOptions) -> i32 {
+    let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
+        Ok(pj) => pj,
+        Err(c) => return c,
+    };
+    let cache = Cache::new(&a.common.cache_dir);
+    let (held, version) = match compact_keys(&plan, a.out.results.as_deref()) {
+        Ok(h) => h,
+        Err(c) => return c,
+    };
+    // A version bump exists to recompute: another version's results are not done here.
+    if let Some(v) = version.filter(|v| *v != plan.engine_version && !a.quiet) {
+        eprintln!(
+            "[runner] the compact results were computed with engine numerics `{v}`, this runner's are `{}`: none of them counts as done",
+            plan.engine_version
+        );
+    }
+    if a.dry_run {
+        print!("{}", plan_summary(&plan, &cache, &held, jobs, a.shard));
+        return 0;
+    }
+    cache.remove_stale_temp_files();
+    let work = pending_work(&plan, &cache, &held, a.shard);
+    let corrupt = match &work {
+        Ok(w) => &w.corrupt,
+        Err((corrupt, _)) => corrupt,
+    };
+    for c in corrupt {
+        eprintln!("warning: {c} — it will be recomputed");
+    }
+    let work = match work {
+        Ok(w) => w,
+        Err((_, e)) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    if a.handle_interrupts {
+        stop_on_interrupt(&a.stop);
+    }
+    let code = compute(a, &plan, &cache, &work, jobs);
+    if code == 130 {
+        return 130;
+    }
+    code.max(finish(a, &plan, &cache))
+}
+
+/// Runs the pending realizations on `jobs` threads and says what happened; 130 when
+/// interrupted, 1 when a realization could not be stored.
+fn compute(a: &RunOptions, plan: &Plan, cache: &Cache, work: &Work, jobs: usize) -> i32 {
+    let (cached, compact_only) = (work.cached, work.compact_only);
+    let of_compact = if compact_only > 0 {
+        format!(" ({compact_only} of them only in the compact results)")
+    } else {
+        String::new()
+    };
+    let of_shard = a.shard.map_or(String::new(), |s| format!(" (shard {s})"));
+    if !a.quiet || a.shard.is_some() {
+        eprintln!(
+            "[runner] {}{of_shard}: {} realizations, {cached} cached{of_compact}, {} to run on {jobs} threads",
+            plan.name,
+            work.mine.len(),
+            work.pending.len()
+        );
+    }
+    let mut opts = ExecOptions::new(jobs, a.quiet, a.stop.clone());
+    opts.lease = Some(a.lease.clone());
+    opts.wait_for_others = !a.no_wait;
+    let summary = run_tasks(plan, cache, &work.pending, &opts);
+    eprintln!(
+        "[runner] computed {} ({} failed), cached {cached}{of_compact}, computed by other runners {}, left to other runners {}, interrupted {}, errors {}",
+        summary.computed,
+        summary.failed,
+        summary.already_cached,
+        summary.claimed_elsewhere,
+        summary.interrupted,
+        summary.errors.len()
+    );
+    for e in &summary.errors {
+        eprintln!("error: {e}");
+    }
+    if a.stop.load(Ordering::SeqCst) || summary.interrupted > 0 {
+        return 130;
+    }
+    if summary.errors.is_empty() {
+        0
+    } else {
+        1
+    }
+}
+
+/// After a run: the report and, beside it, the compact results, so that the two on disk always
+/// agree (and a committed report regenerates from the committed results). A report of another
+/// version's compact results (nothing of this one computed) leaves them as they are.
+fn finish(a: &RunOptions, plan: &Plan, cache: &Cache) -> i32 {
+    if a.shard.is_some() {
+        eprintln!("[runner] shard done; `runner report` renders the report once every shard is");
+        return 0;
+    }
+    if a.no_report {
+        return 0;
+    }
+    if !cfg!(feature = "reports") {
+        eprintln!("[runner] built without the `reports` feature: no report rendered");
+        return 0;
+    }
+    let rendered = render_cmd(plan, &a.common.manifest, cache, &a.out, true);
+    let out = results_path(plan, a.out.results.as_deref());
+    let exported = match (rendered.code, &rendered.other_numerics) {
+        (0, None) => export_to(plan, cache, &out),
+        (0, Some(v)) => {
+            eprintln!(
+                "[runner] {} left as it is (the report shows it at `{v}`): nothing of the plan is computed at `{}` yet",
+                out.display(),
+                plan.engine_version
+            );
+            0
+        }
+        _ => 0,
+    };
+    rendered.code.max(exported)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::test_support::{plan, BASE};
+
+    /// What counts as done: a realization in the compact results is not computed again, and
+    /// a shard sees only its own tasks.
+    #[test]
+    fn compact_results_count_as_done_and_shards_split_the_rest() {
+        let p = plan(BASE).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let none = pending_work(&p, &cache, &HashSet::new(), None).unwrap();
+        assert_eq!(
+            (none.mine.len(), none.pending.len(), none.cached),
+            (2, 2, 0)
+        );
+        let held: HashSet<String> = [p.tasks[1].key.clone()].into();
+        let w = pending_work(&p, &cache, &held, None).unwrap();
+        assert_eq!(w.pending, vec![0]);
+        assert_eq!((w.cached, w.compact_only), (1, 1));
+        let shards: Vec<Work> = (0..2)
+            .map(|i| {
+                let s: ShardSpec = format!("{i}/2").parse().unwrap();
+                pending_work(&p, &cache, &HashSet::new(), Some(s)).unwrap()
+            })
+            .collect();
+        let mut all: Vec<usize> = shards.iter().flat_map(|w| w.mine.clone()).collect();
+        all.sort();
+        assert_eq!(all, vec![0, 1]);
+    }
+
+    /// No compact results file: nothing is held, and the note says nothing.
+    #[test]
+    fn without_compact_results_nothing_is_held() {
+        let p = plan(BASE).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("none.jsonl");
+        let (held, version) = compact_held(&p, Some(&missing)).unwrap();
+        assert!(held.is_empty() && version.is_none());
+        assert_eq!(compact_note(&p, Some(&missing)), "");
+        // An unreadable file is an error, not an empty set (computing beside it would end in
+        // a report that cannot be rendered).
+        std::fs::write(&missing, "not json\n").unwrap();
+        assert!(compact_held(&p, Some(&missing)).is_err());
+    }
+}

@@ -1,0 +1,114 @@
+//! `runner slurm`: an sbatch script for a job array over a manifest's shards ([`crate::slurm`]
+//! writes it), written and, if asked, submitted.
+
+use crate::run_cmd::{load_plan, ManifestArgs};
+use crate::slurm::{self, SlurmOptions};
+use std::path::{Path, PathBuf};
+
+/// `runner slurm`.
+#[derive(Clone, Debug)]
+pub struct SlurmCmdOptions {
+    pub common: ManifestArgs,
+    /// Array tasks (`None`: enough for about 8 hours each).
+    pub shards: Option<usize>,
+    pub partition: Option<String>,
+    /// Time limit per task in a Slurm format (`None`: from the cost estimate, with a margin).
+    pub time: Option<String>,
+    pub cpus_per_task: usize,
+    pub array_limit: Option<usize>,
+    /// `None`: `results/slurm/NAME-PROFILE.sbatch`.
+    pub out: Option<PathBuf>,
+    pub lease_timeout: u64,
+    pub submit: bool,
+    /// The command line that wrote the script (recorded in it).
+    pub command_line: String,
+}
+
+/// An absolute path (the compute nodes do not share the caller's working folder).
+fn absolute(p: &Path) -> PathBuf {
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map(|d| d.join(p))
+            .unwrap_or_else(|_| p.to_path_buf())
+    }
+}
+
+/// `runner slurm`.
+pub fn run(a: &SlurmCmdOptions) -> i32 {
+    let plan = match load_plan(&a.common) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let workdir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    let log_dir = workdir.join("results/slurm/logs");
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "results/slurm/{}-{}.sbatch",
+            plan.name, plan.profile
+        ))
+    });
+    let runner = std::env::current_exe()
+        .and_then(|p| p.canonicalize())
+        .unwrap_or_else(|_| PathBuf::from("runner"));
+    let opts = SlurmOptions {
+        shards: a.shards,
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+        array_limit: a.array_limit,
+        runner,
+        manifest: absolute(&a.common.manifest),
+        cache_dir: absolute(&a.common.cache_dir),
+        workdir,
+        log_dir: log_dir.clone(),
+        lease_timeout_s: a.lease_timeout,
+        command_line: a.command_line.clone(),
+    };
+    let text = match slurm::script(&plan, &opts) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let written = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map_or(Ok(()), std::fs::create_dir_all)
+        .and_then(|_| std::fs::create_dir_all(&log_dir))
+        .and_then(|_| std::fs::write(&out, &text));
+    if let Err(e) = written {
+        eprintln!("error: {}: {e}", out.display());
+        return 1;
+    }
+    println!(
+        "wrote {} ({} array tasks)",
+        out.display(),
+        slurm::shard_count(&plan, &opts)
+    );
+    let slowest =
+        slurm::slowest_task_seconds(&plan, slurm::shard_count(&plan, &opts), a.cpus_per_task);
+    if a.time.is_none() && slowest * slurm::TIME_MARGIN + slurm::TIME_FLOOR_S > 86400.0 {
+        eprintln!(
+            "note: the estimated limit is over a day, beyond many partitions' maximum: use more \
+             --shards or --cpus-per-task, or give --time and resubmit the tasks that hit it \
+             (they resume from their checkpoints)"
+        );
+    }
+    if !a.submit {
+        println!("submit it with: sbatch {}", out.display());
+        return 0;
+    }
+    match slurm::submit(&out) {
+        Ok(id) => {
+            println!("submitted job {id}");
+            0
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
