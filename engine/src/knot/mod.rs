@@ -246,6 +246,20 @@ fn validate(points: &[[f64; 3]]) -> Result<(), KnotError> {
     Ok(())
 }
 
+/// A ring's points, checked, without a repeated first point at the end.
+fn ring_points(points: &[[f64; 3]]) -> Result<&[[f64; 3]], KnotError> {
+    validate(points)?;
+    let pts = if points.len() > 4 && points.first() == points.last() {
+        &points[..points.len() - 1]
+    } else {
+        points
+    };
+    if pts.first() == pts.last() {
+        return Err(KnotError::CoincidentPoints(pts.len() - 1));
+    }
+    Ok(pts)
+}
+
 /// Arc length of `points[start..=end]`.
 pub fn arc_length(points: &[[f64; 3]], start: usize, end: usize) -> f64 {
     points[start..=end]
@@ -335,17 +349,28 @@ impl KnotAnalyzer {
 
     /// Identify the knot of a closed ring (a repeated first point at the end is dropped).
     pub fn analyze_ring(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
-        validate(points)?;
-        let pts = if points.len() > 4 && points.first() == points.last() {
-            &points[..points.len() - 1]
-        } else {
-            points
-        };
-        if pts.first() == pts.last() {
-            return Err(KnotError::CoincidentPoints(pts.len() - 1));
-        }
-        let inv = self.ring_invariants(pts)?;
+        let inv = self.ring_invariants(ring_points(points)?)?;
         Ok(identify(&inv))
+    }
+
+    /// The simplified diagram whose invariants [`Self::analyze_open`] (`closed` false) or
+    /// [`Self::analyze_ring`] (`closed` true) read, with the same checks: for invariants the
+    /// report leaves out, such as HOMFLY-PT ([`diagram_homfly`]). An open chain is closed by
+    /// this analyser's closure (minimally interfering for `Stochastic`, as localisation does).
+    pub fn diagram(&mut self, points: &[[f64; 3]], closed: bool) -> Result<Diagram, KnotError> {
+        if closed {
+            return self.ring_diagram(ring_points(points)?);
+        }
+        validate(points)?;
+        let closure = match self.options.closure {
+            Closure::Stochastic => Closure::MinimallyInterfering,
+            c => c,
+        };
+        let mut ring = std::mem::take(&mut self.ring);
+        close_chain(points, closure, &self.dirs, &mut ring);
+        let d = self.ring_diagram(&ring);
+        self.ring = ring;
+        d
     }
 
     /// KMT-reduced, projected and simplified diagram of a ring.

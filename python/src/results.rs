@@ -1,0 +1,134 @@
+//! Compact results files (`results/<name>/<profile>.jsonl`) read by the runner's own reader,
+//! handed to Python as columns; and the engine's probability estimator.
+
+use crate::sim::json_to_py;
+use engine::stats::probability_from_indicators;
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use runner::record::Outcome;
+use runner::results::{ResultsError, ResultsFile};
+use std::path::PathBuf;
+
+/// Reads `path`: a dict with `header` (the file's header), `realizations` (one dict per
+/// realization) and `samples` (columns over every sample, `record` the realization's row).
+#[pyfunction]
+fn read_results<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let file = py
+        .allow_threads(|| ResultsFile::read(&path))
+        .map_err(|e| match e {
+            ResultsError::Io { .. } => PyOSError::new_err(e.to_string()),
+            other => PyValueError::new_err(other.to_string()),
+        })?;
+    let header =
+        serde_json::to_value(&file.header).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let out = PyDict::new(py);
+    out.set_item("header", json_to_py(py, &header)?)?;
+    let mut realizations = Vec::with_capacity(file.realizations.len());
+    let (mut record, mut time, mut knot, mut start, mut end, mut size) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
+    for (i, r) in file.realizations.iter().enumerate() {
+        let d = PyDict::new(py);
+        let point = serde_json::Value::Object(r.point.clone());
+        d.set_item("point", json_to_py(py, &point)?)?;
+        d.set_item("realization", r.realization)?;
+        d.set_item("seed", r.seed)?;
+        d.set_item("key", &r.key)?;
+        let (status, error) = match &r.outcome {
+            Outcome::Completed => ("completed", None),
+            Outcome::Recovered { .. } => ("recovered", None),
+            Outcome::Failed { error, .. } => ("failed", Some(error.clone())),
+        };
+        d.set_item("outcome", status)?;
+        d.set_item("error", error)?;
+        d.set_item("recoveries", r.outcome.recoveries().len())?;
+        d.set_item("wall_seconds", r.wall_seconds)?;
+        d.set_item("steps", r.steps)?;
+        d.set_item("samples", r.series.len())?;
+        let knotted = (0..r.series.len())
+            .filter(|&k| r.series.is_knotted(k))
+            .count();
+        d.set_item("knotted", knotted)?;
+        d.set_item("samples_per_time", r.settings.run.samples_per_time)?;
+        d.set_item("duration", r.settings.run.duration)?;
+        d.set_item("transient", r.settings.run.transient)?;
+        let scene = serde_json::to_value(&r.settings.scene)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        d.set_item("scene", json_to_py(py, &scene)?)?;
+        let mut snapshots = Vec::with_capacity(r.snapshots.len());
+        for snap in &r.snapshots {
+            let sd = PyDict::new(py);
+            sd.set_item("time", snap.time)?;
+            sd.set_item("knot", snap.knot.as_ref().map(|k| k.to_string()))?;
+            sd.set_item("start", snap.start)?;
+            sd.set_item("end", snap.end)?;
+            sd.set_item("positions", crate::curves::to_array(py, &snap.positions)?)?;
+            snapshots.push(sd);
+        }
+        d.set_item("snapshots", snapshots)?;
+        realizations.push(d);
+        let s = &r.series;
+        for k in 0..s.len() {
+            record.push(i as i64);
+            time.push(s.time[k]);
+            knot.push(s.knot_at(k).to_string());
+            start.push(s.start[k]);
+            end.push(s.end[k]);
+            size.push(s.size[k]);
+        }
+    }
+    out.set_item("realizations", realizations)?;
+    let samples = PyDict::new(py);
+    samples.set_item("record", PyArray1::from_vec(py, record))?;
+    samples.set_item("time", PyArray1::from_vec(py, time))?;
+    samples.set_item("knot", knot)?;
+    samples.set_item("start", PyArray1::from_vec(py, start))?;
+    samples.set_item("end", PyArray1::from_vec(py, end))?;
+    samples.set_item("length", PyArray1::from_vec(py, size))?;
+    out.set_item("samples", samples)?;
+    Ok(out)
+}
+
+/// The engine's knot-probability estimate from one knotted/unknotted indicator sequence per
+/// realization (in time order), as the reports compute it: a dict of its fields plus
+/// `honest_error`, `honest_error_method`, `fit_sigma` and `upper_bound_95`.
+#[pyfunction]
+fn probability<'py>(
+    py: Python<'py>,
+    realizations: Vec<PyReadonlyArray1<'py, bool>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let indicators: Vec<Vec<bool>> = realizations
+        .iter()
+        .map(|r| r.as_array().iter().copied().collect())
+        .collect();
+    let e = py.allow_threads(|| probability_from_indicators(&indicators));
+    let d = PyDict::new(py);
+    d.set_item("p", e.p)?;
+    d.set_item("honest_error", e.honest_error())?;
+    d.set_item("honest_error_method", e.honest_error_method())?;
+    d.set_item("binomial_error", e.binomial_error)?;
+    d.set_item("between_realizations_error", e.between_realizations_error)?;
+    d.set_item("batch_means_error", e.batch_means_error)?;
+    d.set_item("batch_length", e.batch_length)?;
+    d.set_item("autocorrelation_time", e.autocorrelation_time)?;
+    d.set_item("effective_samples", e.effective_samples)?;
+    d.set_item("samples", e.samples)?;
+    d.set_item("knotted", e.knotted)?;
+    d.set_item("realizations", e.realizations)?;
+    d.set_item("upper_bound_95", e.upper_bound_95())?;
+    d.set_item("fit_sigma", e.fit_sigma())?;
+    Ok(d)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(read_results, m)?)?;
+    m.add_function(wrap_pyfunction!(probability, m)?)?;
+    Ok(())
+}
