@@ -2,6 +2,7 @@
 
 mod compare;
 mod converge;
+mod docs_commands;
 mod dynamics_only;
 mod experiments;
 mod layers;
