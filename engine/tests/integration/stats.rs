@@ -433,69 +433,64 @@ fn bootstrap_intervals_cover_the_truth_at_about_their_nominal_rate() {
     );
 }
 
-/// Not a check: prints LM results and timing on fixed noisy data sets, to compare solver
-/// implementations (`cargo test --release -p knotflow-engine --test integration
-/// lm_numbers_and_timing -- --ignored --nocapture`).
+/// On noisy data (10 % scatter, fixed seed) the fit stops at a minimum of χ² that it reports
+/// truthfully: χ² recomputed from the parameters equals the one returned, moving any parameter
+/// by a tenth of its standard error raises it, and the truth lies within 4 standard errors.
 #[test]
-#[ignore]
-fn lm_numbers_and_timing() {
+fn lm_on_noisy_data_stops_at_a_true_minimum_of_chi2() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
-    let cases: Vec<(FitModel, Vec<f64>, [f64; 3])> = vec![
+    let cases: [(FitModel, Vec<f64>, Vec<f64>); 2] = [
         (
             FitModel::GammaExponential,
             vec![1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3],
-            [2.6e-3, 9.6e4, 0.0],
+            vec![2.6e-3, 9.6e4],
         ),
         (
             FitModel::LengthPowerLaw,
             vec![3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0],
-            [6e-5, 2.1, 2.9],
+            vec![6e-5, 2.1, 2.9],
         ),
     ];
-    type Data = (FitModel, Vec<f64>, Vec<f64>, Vec<f64>);
-    let data: Vec<Data> = cases
-        .iter()
-        .map(|(m, x, t)| {
-            let y: Vec<f64> = x
-                .iter()
-                .map(|&xi| m.evaluate(t, xi) * (1.0 + 0.1 * (rng.gen::<f64>() - 0.5)))
-                .collect();
-            let s: Vec<f64> = y.iter().map(|v| 0.05 * v).collect();
-            (*m, x.clone(), y, s)
-        })
-        .collect();
-    for (m, x, y, s) in &data {
-        let r = fit_once(*m, x, y, s).unwrap();
-        println!(
-            "{m:?} params {:?}",
-            r.params
-                .iter()
-                .map(|v| format!("{v:.12e}"))
-                .collect::<Vec<_>>()
+    for (m, x, truth) in &cases {
+        let y: Vec<f64> = x
+            .iter()
+            .map(|&xi| m.evaluate(truth, xi) * (1.0 + 0.1 * (rng.gen::<f64>() - 0.5)))
+            .collect();
+        let s: Vec<f64> = y.iter().map(|v| 0.05 * v).collect();
+        let chi2 = |p: &[f64]| -> f64 {
+            x.iter()
+                .zip(&y)
+                .zip(&s)
+                .map(|((&xi, &yi), &si)| ((m.evaluate(p, xi) - yi) / si).powi(2))
+                .sum()
+        };
+        let r = fit_once(*m, x, &y, &s).unwrap();
+        let at_min = chi2(&r.params);
+        assert!(
+            (at_min - r.chi2).abs() <= 1e-9 * r.chi2.max(1.0),
+            "{m:?}: reported χ² {} but the parameters give {at_min}",
+            r.chi2
         );
-        println!(
-            "{m:?} covariance {:?}",
-            r.covariance
-                .iter()
-                .flatten()
-                .map(|v| format!("{v:.8e}"))
-                .collect::<Vec<_>>()
-        );
-    }
-    let start = std::time::Instant::now();
-    let repeats: usize = std::env::var("KNOTFLOW_LM_REPEATS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2000);
-    for _ in 0..repeats {
-        for (m, x, y, s) in &data {
-            std::hint::black_box(fit_once(*m, x, y, s).unwrap());
+        for k in 0..r.params.len() {
+            let sd = r.covariance[k][k].sqrt();
+            assert!(sd.is_finite() && sd > 0.0, "{m:?}: σ_{k} = {sd}");
+            for sign in [-1.0, 1.0] {
+                let mut p = r.params.clone();
+                p[k] += sign * 0.1 * sd;
+                assert!(
+                    chi2(&p) > at_min,
+                    "{m:?}: moving parameter {k} by {sign}·0.1σ lowers χ² below {at_min}"
+                );
+            }
+            assert!(
+                (r.params[k] - truth[k]).abs() < 4.0 * sd,
+                "{m:?}: parameter {k} = {} is {:.1}σ from the truth {}",
+                r.params[k],
+                (r.params[k] - truth[k]).abs() / sd,
+                truth[k]
+            );
         }
     }
-    println!(
-        "{:.1} µs per fit_once",
-        start.elapsed().as_secs_f64() * 1e6 / (2 * repeats) as f64
-    );
 }
 
 fn exact_points(model: FitModel, truth: &[f64], xs: &[f64], samples: usize) -> Vec<FitPoint> {
