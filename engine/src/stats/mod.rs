@@ -7,17 +7,24 @@ use std::str::FromStr;
 
 pub mod consistency;
 pub mod fit;
+pub mod interval;
 pub mod knot_types;
 pub mod lifetimes;
 pub mod probability;
+pub mod quantiles;
 
 pub use consistency::{chi2_survival, standardised_difference};
 pub use fit::{
     fit_amplitude, fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts, Verdict,
 };
+pub use interval::{interval_from_indicators, IntervalEstimate, IntervalMethod, StartBias};
 pub use knot_types::KnotTypeCounts;
 pub use lifetimes::{knot_events, knot_sizes, log_binned_pdf, Lifetimes, Pdf, TREFOIL_ROPELENGTH};
-pub use probability::{knot_probability, probability_from_indicators, ProbabilityEstimate};
+pub use probability::{
+    knot_probability, probability_from_indicators, probability_with_sampling, Correlation,
+    NotMeasured, ProbabilityEstimate,
+};
+pub use quantiles::{poisson_limits_95, student_t_quantile};
 
 /// What the analysis of one sample gave: a knot name, or a failure (e.g. coincident points).
 /// Stored as the name, or `?` for a failure.

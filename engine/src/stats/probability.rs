@@ -9,8 +9,15 @@
 //!
 //! The integrated autocorrelation time τ (in samples, Sokal's self-consistent window) gives the
 //! effective sample size n_eff = n / τ.
+//!
+//! Beside them, [`ProbabilityEstimate::interval`] holds the estimate and 95 % interval of
+//! issue 21 (corrected for the unknotted start, t quantiles for few realizations, Poisson limits
+//! on the knotting episodes; see [`super::interval`]), and [`ProbabilityEstimate::correlation`]
+//! says when τ, n_eff and the honest error were not measured at all.
 
+use super::interval::{interval_from_indicators, IntervalEstimate, IntervalMethod};
 use super::KnotSeries;
+use std::fmt;
 
 /// Knot probability of one parameter point and its error bars.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,6 +43,49 @@ pub struct ProbabilityEstimate {
     pub autocorrelation_time: f64,
     /// n / τ.
     pub effective_samples: f64,
+    /// The estimate corrected for the realizations' start and its 95 % interval (issue 21).
+    pub interval: IntervalEstimate,
+}
+
+/// Why a point's correlation time, effective sample size and honest error were not measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum NotMeasured {
+    /// The point has no samples.
+    NoSamples,
+    /// No sample is knotted: the indicator is constant, so nothing correlates.
+    NoKnottedSample,
+    /// Every sample is knotted: the indicator is constant, so nothing correlates.
+    NoUnknottedSample,
+}
+
+impl fmt::Display for NotMeasured {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::NoSamples => "no samples",
+            Self::NoKnottedSample => {
+                "no knotted sample: the indicator is constant, so its correlation time, \
+                 effective sample size and error are not measured"
+            }
+            Self::NoUnknottedSample => {
+                "every sample knotted: the indicator is constant, so its correlation time, \
+                 effective sample size and error are not measured"
+            }
+        })
+    }
+}
+
+/// What the correlation within realizations measured, where it could be measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Correlation {
+    /// Integrated autocorrelation time of the knotted indicator (samples).
+    pub autocorrelation_time: f64,
+    /// n / τ.
+    pub effective_samples: f64,
+    /// [`ProbabilityEstimate::honest_error`].
+    pub honest_error: f64,
 }
 
 /// Fewest realizations for which the between-realization error is preferred as the honest one.
@@ -46,6 +96,44 @@ impl ProbabilityEstimate {
     /// taken as independent); `None` when it has knots or no samples.
     pub fn upper_bound_95(&self) -> Option<f64> {
         (self.knotted == 0 && self.samples > 0).then(|| 3.0 / self.samples as f64)
+    }
+
+    /// The 95 % interval of P (issue 21): it covers at ≥ 0.90 on the synthetic processes of
+    /// `tests/integration/stats_coverage.rs` (see [`super::interval`] for how). It brackets
+    /// [`IntervalEstimate::p`], the start-corrected estimate, which can exceed [`Self::p`].
+    /// (NaN, NaN) without samples.
+    pub fn interval_95(&self) -> (f64, f64) {
+        (self.interval.low, self.interval.high)
+    }
+
+    /// The 95 % upper bound of a point without a knotted sample, counting correlation: the
+    /// rule of three on the effective number of independent samples n / τ, τ assumed to be one
+    /// turnover time (the flow's decorrelation time; nothing at such a point measures it, and
+    /// knots that would live ℓ turnover times make the bound ℓ times larger). `None` when the
+    /// point has knots or no samples.
+    pub fn upper_bound_95_correlated(&self) -> Option<f64> {
+        match self.interval.method {
+            IntervalMethod::RuleOfThree { .. } if self.knotted == 0 => Some(self.interval.high),
+            _ => None,
+        }
+    }
+
+    /// τ, n_eff and the honest error, or why they were not measured (a constant indicator has
+    /// nothing to correlate: the fields of `self` then hold placeholders, not measurements).
+    pub fn correlation(&self) -> Result<Correlation, NotMeasured> {
+        if self.samples == 0 {
+            Err(NotMeasured::NoSamples)
+        } else if self.knotted == 0 {
+            Err(NotMeasured::NoKnottedSample)
+        } else if self.knotted == self.samples {
+            Err(NotMeasured::NoUnknottedSample)
+        } else {
+            Ok(Correlation {
+                autocorrelation_time: self.autocorrelation_time,
+                effective_samples: self.effective_samples,
+                honest_error: self.honest_error(),
+            })
+        }
     }
 
     /// The error bar that accounts for correlation. With at least
@@ -113,11 +201,31 @@ pub fn knot_probability(series: &[&KnotSeries]) -> ProbabilityEstimate {
         .filter(|s| !s.is_empty())
         .map(|s| (0..s.len()).map(|i| s.is_knotted(i)).collect())
         .collect();
-    probability_from_indicators(&indicators)
+    // Samples per turnover time, from the densest series' mean spacing.
+    let per_turnover = series
+        .iter()
+        .filter(|s| s.len() >= 2)
+        .map(|s| (s.len() - 1) as f64 / (s.time[s.len() - 1] - s.time[0]))
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .fold(None, |best: Option<f64>, r| {
+            Some(best.map_or(r, |b| b.max(r)))
+        });
+    probability_with_sampling(&indicators, per_turnover.unwrap_or(1.0))
 }
 
-/// Same as [`knot_probability`] on plain knotted/unknotted sequences (one per realization).
+/// Same as [`knot_probability`] on plain knotted/unknotted sequences (one per realization),
+/// their samples taken as one turnover time apart (see [`probability_with_sampling`]).
 pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEstimate {
+    probability_with_sampling(realizations, 1.0)
+}
+
+/// [`probability_from_indicators`] for samples `samples_per_turnover` to a turnover time: a
+/// point without knots is then bounded on n_eff = n / samples_per_turnover independent samples
+/// (see [`ProbabilityEstimate::upper_bound_95_correlated`]).
+pub fn probability_with_sampling(
+    realizations: &[Vec<bool>],
+    samples_per_turnover: f64,
+) -> ProbabilityEstimate {
     let realizations: Vec<&Vec<bool>> = realizations.iter().filter(|r| !r.is_empty()).collect();
     let samples: usize = realizations.iter().map(|r| r.len()).sum();
     let knotted: usize = realizations
@@ -125,6 +233,7 @@ pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEst
         .map(|r| r.iter().filter(|&&k| k).count())
         .sum();
     let r_count = realizations.len();
+    let interval = interval_from_indicators(&realizations, samples_per_turnover);
     if samples == 0 {
         return ProbabilityEstimate {
             p: f64::NAN,
@@ -137,6 +246,7 @@ pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEst
             batch_length: 0,
             autocorrelation_time: f64::NAN,
             effective_samples: 0.0,
+            interval,
         };
     }
     let n = samples as f64;
@@ -171,6 +281,7 @@ pub fn probability_from_indicators(realizations: &[Vec<bool>]) -> ProbabilityEst
         batch_length,
         autocorrelation_time: tau,
         effective_samples: n / tau,
+        interval,
     }
 }
 
@@ -330,6 +441,31 @@ mod tests {
         let some = probability_from_indicators(&[vec![false; 299], vec![true]]);
         assert_eq!(some.upper_bound_95(), None);
         assert_eq!(probability_from_indicators(&[]).upper_bound_95(), None);
+    }
+
+    /// A point without knots: τ, n_eff and the honest error are reported as not measured (not
+    /// as the placeholders τ = 1, n_eff = n); its correlated bound counts n / τ_assumed.
+    #[test]
+    fn a_point_without_knots_has_no_measured_correlation() {
+        let none = probability_with_sampling(&[vec![false; 400], vec![false; 400]], 4.0);
+        assert_eq!(none.correlation(), Err(NotMeasured::NoKnottedSample));
+        assert_eq!(none.upper_bound_95(), Some(3.0 / 800.0));
+        assert_eq!(none.upper_bound_95_correlated(), Some(3.0 / 200.0));
+        assert_eq!(none.interval_95(), (0.0, 3.0 / 200.0));
+        let all = probability_from_indicators(&[vec![true; 10]]);
+        assert_eq!(all.correlation(), Err(NotMeasured::NoUnknottedSample));
+        assert_eq!(all.upper_bound_95_correlated(), None);
+        assert_eq!(
+            probability_from_indicators(&[]).correlation(),
+            Err(NotMeasured::NoSamples)
+        );
+        let some = probability_from_indicators(&vec![vec![false, true, false, false]; 3]);
+        let c = some.correlation().expect("knotted and unknotted samples");
+        assert_eq!(c.honest_error, some.honest_error());
+        assert_eq!(some.upper_bound_95_correlated(), None);
+        assert!(NotMeasured::NoKnottedSample
+            .to_string()
+            .contains("not measured"));
     }
 
     #[test]

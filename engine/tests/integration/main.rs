@@ -9,4 +9,5 @@ mod knot_identify;
 mod knot_open;
 mod knot_table;
 mod stats;
+mod stats_coverage;
 mod stats_ftle;

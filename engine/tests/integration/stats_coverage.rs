@@ -1,0 +1,287 @@
+//! Does the 95 % interval of P cover (issue 21)? Alternating renewal processes with a known
+//! stationary P, sampled as the runs are: unknotted waits exponential, knotted lifetimes
+//! exponential, lognormal or Pareto; 2600 samples per realization (650 turnover times at 4 per
+//! turnover time); 4, 16 or 64 realizations; started stationary or unknotted (as a straight
+//! fiber starts).
+//!
+//! Each case runs `KNOTFLOW_COVERAGE_TRIALS` independent data sets (default 400) and asserts:
+//! - **coverage** ≥ 0.90 − 2 √(0.9 · 0.1 / trials), i.e. the trial count's two-sigma binomial
+//!   tolerance below the required 0.90 (0.870 at 400 trials);
+//! - **no simple widening**: the median width ≤ 2 × 3.92 × the estimator's spread over trials.
+//!
+//! The old interval P ± 1.96 × honest error is measured on the worst case too, to show the
+//! test can fail (it covers ~0.5 there).
+
+use engine::stats::{interval_from_indicators, probability_from_indicators};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const SAMPLES: usize = 2600;
+const DT: f64 = 0.25;
+
+#[derive(Clone, Copy, Debug)]
+enum Lifetime {
+    Exponential,
+    /// σ of ln τ.
+    LogNormal(f64),
+    /// Tail exponent α.
+    Pareto(f64),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Case {
+    lifetime: Lifetime,
+    /// Mean knotted lifetime (turnover times).
+    mean: f64,
+    p: f64,
+    realizations: usize,
+    stationary: bool,
+}
+
+fn exponential(rng: &mut ChaCha8Rng, mean: f64) -> f64 {
+    -mean * (1.0 - rng.gen::<f64>()).ln()
+}
+
+fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u = 1.0 - rng.gen::<f64>();
+    let v: f64 = rng.gen();
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+/// A knotted lifetime of mean `mean`; `length_biased` draws from x f(x)/mean instead (the law
+/// of the lifetime in progress at a random time, whose uniform fraction is the residual).
+fn lifetime(rng: &mut ChaCha8Rng, law: Lifetime, mean: f64, length_biased: bool) -> f64 {
+    match law {
+        Lifetime::Exponential if length_biased => exponential(rng, mean) + exponential(rng, mean),
+        Lifetime::Exponential => exponential(rng, mean),
+        Lifetime::LogNormal(s) => {
+            let mu = mean.ln() - 0.5 * s * s + if length_biased { s * s } else { 0.0 };
+            (mu + s * standard_normal(rng)).exp()
+        }
+        Lifetime::Pareto(a) => {
+            let scale = mean * (a - 1.0) / a;
+            let exponent = if length_biased { a - 1.0 } else { a };
+            scale * (1.0 - rng.gen::<f64>()).powf(-1.0 / exponent)
+        }
+    }
+}
+
+/// One realization of the alternating renewal process, sampled every DT.
+fn realization(rng: &mut ChaCha8Rng, c: &Case) -> Vec<bool> {
+    let wait = c.mean * (1.0 - c.p) / c.p;
+    let mut knotted = c.stationary && rng.gen::<f64>() < c.p;
+    let mut end = if knotted {
+        rng.gen::<f64>() * lifetime(rng, c.lifetime, c.mean, true)
+    } else {
+        exponential(rng, wait)
+    };
+    (0..SAMPLES)
+        .map(|i| {
+            let t = i as f64 * DT;
+            while t >= end {
+                knotted = !knotted;
+                end += if knotted {
+                    lifetime(rng, c.lifetime, c.mean, false)
+                } else {
+                    exponential(rng, wait)
+                };
+            }
+            knotted
+        })
+        .collect()
+}
+
+struct Outcome {
+    coverage: f64,
+    /// Median width / (3.92 × the spread of the point estimate over trials).
+    width_ratio: f64,
+    /// Mean estimate / P − 1.
+    bias: f64,
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(f64::total_cmp);
+    x[x.len() / 2]
+}
+
+/// Runs `trials` data sets of `case`; `interval` gives the point estimate and its interval.
+fn measure(
+    case: &Case,
+    trials: usize,
+    seed: u64,
+    interval: impl Fn(&[Vec<bool>]) -> (f64, (f64, f64)),
+) -> Outcome {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut covered, mut widths, mut estimates) = (0, Vec::new(), Vec::new());
+    for _ in 0..trials {
+        let data: Vec<Vec<bool>> = (0..case.realizations)
+            .map(|_| realization(&mut rng, case))
+            .collect();
+        let (p, (low, high)) = interval(&data);
+        covered += usize::from(low <= case.p && case.p <= high);
+        widths.push(high - low);
+        estimates.push(p);
+    }
+    let n = trials as f64;
+    let mean = estimates.iter().sum::<f64>() / n;
+    let spread = (estimates.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    Outcome {
+        coverage: covered as f64 / n,
+        width_ratio: median(widths) / (3.92 * spread),
+        bias: mean / case.p - 1.0,
+    }
+}
+
+/// The new interval (the cheap path: what `ProbabilityEstimate::interval_95` holds, checked
+/// equal in `the_estimate_holds_the_same_interval`).
+fn new_interval(data: &[Vec<bool>]) -> (f64, (f64, f64)) {
+    let e = interval_from_indicators(data, 4.0);
+    (e.p, (e.low, e.high))
+}
+
+fn old_interval(data: &[Vec<bool>]) -> (f64, (f64, f64)) {
+    let e = probability_from_indicators(data);
+    let h = e.honest_error();
+    (e.p, (e.p - 1.96 * h, e.p + 1.96 * h))
+}
+
+#[test]
+fn the_estimate_holds_the_same_interval() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for (_, case) in cases().iter().step_by(5) {
+        let data: Vec<Vec<bool>> = (0..case.realizations)
+            .map(|_| realization(&mut rng, case))
+            .collect();
+        let e = engine::stats::probability_with_sampling(&data, 4.0);
+        assert_eq!(e.interval, interval_from_indicators(&data, 4.0));
+        let (low, high) = e.interval_95();
+        assert!(
+            low <= e.interval.p && e.interval.p <= high,
+            "{:?}",
+            e.interval
+        );
+        assert!(e.interval.p >= 0.0 && high <= 1.0);
+    }
+}
+
+fn trials() -> usize {
+    std::env::var("KNOTFLOW_COVERAGE_TRIALS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(400)
+}
+
+/// The issue's table (exponential P = 0.0015, lognormal σ = 1.5 of mean 30 turnover times
+/// P = 0.07, Pareto α = 1.5 of mean 50 P = 0.2) at 4, 16 and 64 realizations, plus two milder
+/// ones (exponential of mean 10, P = 0.07; lognormal σ = 1 of mean 5, P = 0.02).
+fn cases() -> Vec<(&'static str, Case)> {
+    let laws = [
+        (
+            "exponential 1 TT, P = 0.0015",
+            Lifetime::Exponential,
+            1.0,
+            0.0015,
+        ),
+        (
+            "lognormal 30 TT, P = 0.07",
+            Lifetime::LogNormal(1.5),
+            30.0,
+            0.07,
+        ),
+        ("Pareto 50 TT, P = 0.2", Lifetime::Pareto(1.5), 50.0, 0.2),
+        (
+            "exponential 10 TT, P = 0.07",
+            Lifetime::Exponential,
+            10.0,
+            0.07,
+        ),
+        (
+            "lognormal σ = 1 5 TT, P = 0.02",
+            Lifetime::LogNormal(1.0),
+            5.0,
+            0.02,
+        ),
+    ];
+    let mut out = Vec::new();
+    for (name, lifetime, mean, p) in laws {
+        for realizations in [4, 16, 64] {
+            for stationary in [false, true] {
+                out.push((
+                    name,
+                    Case {
+                        lifetime,
+                        mean,
+                        p,
+                        realizations,
+                        stationary,
+                    },
+                ));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_95_interval_covers_on_alternating_renewal_processes() {
+    let trials = trials();
+    let tolerance = 2.0 * (0.9f64 * 0.1 / trials as f64).sqrt();
+    let mut failures = Vec::new();
+    println!("| lifetimes | R | start | coverage | median width / 3.92 σ | bias of P |");
+    for (i, (name, case)) in cases().iter().enumerate() {
+        let o = measure(case, trials, 21_000 + i as u64, new_interval);
+        let start = if case.stationary {
+            "stationary"
+        } else {
+            "unknotted"
+        };
+        println!(
+            "| {name} | {} | {start} | {:.3} | {:.2} | {:+.3} |",
+            case.realizations, o.coverage, o.width_ratio, o.bias
+        );
+        if o.coverage < 0.90 - tolerance || o.width_ratio > 2.0 {
+            failures.push(format!(
+                "{name}, {} realizations, {start}: coverage {:.3} (need ≥ {:.3}), width ratio {:.2} (need ≤ 2)",
+                case.realizations,
+                o.coverage,
+                0.90 - tolerance,
+                o.width_ratio
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Regression test named after the bug: the old honest bar covered 0.44 on Pareto lifetimes
+/// with 64 unknotted starts (issue 21); the new interval covers there.
+#[test]
+fn issue_21_old_honest_bar_misses_long_lived_knots_from_an_unknotted_start() {
+    let case = Case {
+        lifetime: Lifetime::Pareto(1.5),
+        mean: 50.0,
+        p: 0.2,
+        realizations: 64,
+        stationary: false,
+    };
+    // The old estimator's FFTs make this the slow part: 60 trials (σ of a coverage ≈ 0.065).
+    let trials = 60;
+    let old = measure(&case, trials, 2121, old_interval);
+    let new = measure(&case, trials, 2121, new_interval);
+    println!(
+        "old coverage {:.3} (bias {:+.3}), new {:.3} (bias {:+.3})",
+        old.coverage, old.bias, new.coverage, new.bias
+    );
+    assert!(old.coverage < 0.75, "old {:.3}", old.coverage);
+    assert!(
+        old.bias < -0.1,
+        "the unknotted start biases P low: {:+.3}",
+        old.bias
+    );
+    assert!(new.coverage >= 0.85, "new {:.3}", new.coverage);
+    assert!(
+        new.bias > old.bias + 0.03,
+        "{:+.3} vs {:+.3}",
+        new.bias,
+        old.bias
+    );
+}
