@@ -12,5 +12,5 @@ python3 -m venv "$venv"
 echo "python: pip install ./python (+ pandas, pytest, matplotlib) took $((SECONDS - start)) s"
 (cd python && cargo fmt --check && PYO3_PYTHON="$venv/bin/python" cargo clippy --all-targets -- -D warnings)
 cd python/tests
-KNOTFLOW_RUNNER="$PWD/../../target/release/runner" "$venv/bin/python" -m pytest -q -p no:cacheprovider .
+KNOTFLOW_RUNNER="${KNOTFLOW_RUNNER:-$PWD/../../target/release/runner}" "$venv/bin/python" -m pytest -q -p no:cacheprovider .
 echo "python: package step took $((SECONDS - start)) s"

@@ -1,7 +1,8 @@
 """Knot identification and localisation at N = 1536 on 24 chains: knotflow, and Topoly when it
 is installed (`pip install topoly`), in the same run.
 
-    python bench.py [--chains 24] [--points 1536] [--topoly-locate-chains 1]
+    python bench.py [--chains 24] [--points 1536] [--topoly-default-chains 2]
+                    [--topoly-locate-chains 1] [--topoly-matrix-density 128]
 
 The chains are fiber-like (a tangent turned by a small random rotation each unit step and
 pulled inwards outside a sphere of radius 1.5·√N: the recipe of engine/benches/knot.rs, with
@@ -9,14 +10,16 @@ numpy's generator), seeded 0, 1, … Times are wall seconds for the whole set; "
 by the chains timed. knotflow's batch runs on every core (rayon, GIL released); its serial
 column calls it one chain at a time. Topoly is run as its users call it: `alexander` with its
 default closure (Closure.TWO_POINTS, 200 random closures, its own worker pool) and with one
-deterministic closure (Closure.MASS_CENTER); its localisation is the knot fingerprint matrix
-(`alexander(..., matrix=True)`) read by `find_spots`, over every subchain, so it is timed on
-fewer chains (`--topoly-locate-chains`).
+deterministic closure (Closure.MASS_CENTER); the default takes minutes per chain at this N, so
+it is timed on `--topoly-default-chains` chains. Its localisation is the knot fingerprint
+matrix (`alexander(..., matrix=True)`, one subchain every `--topoly-matrix-density` points)
+read by `find_spots`, timed on `--topoly-locate-chains` knotted chains.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import time
 
@@ -48,6 +51,15 @@ def timed(f):
     return time.perf_counter() - start, value
 
 
+class Rows(list):
+    """The table's rows, each also printed when measured (a slow Topoly step loses nothing)."""
+
+    def append(self, row):
+        what, seconds, n = row
+        print(f"  {what}: {seconds:.3f} s for {n} chains", flush=True)
+        super().append(row)
+
+
 def topoly_name(result) -> str:
     """Topoly's answer for one chain: its most probable knot ('0_1' for the unknot)."""
     if isinstance(result, dict):
@@ -57,14 +69,29 @@ def topoly_name(result) -> str:
     return str(result)
 
 
+def _fingerprint(chains, density, queue) -> None:
+    import topoly
+
+    spots = []
+    for c in chains:
+        m = topoly.alexander(
+            c, closure=topoly.Closure.MASS_CENTER, tries=1, matrix=True, matrix_density=density
+        )
+        spots.append(topoly.find_spots(m))
+    queue.put(spots)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--chains", type=int, default=24)
     ap.add_argument("--points", type=int, default=1536)
     ap.add_argument("--topoly-locate-chains", type=int, default=1)
+    ap.add_argument("--topoly-default-chains", type=int, default=2)
+    ap.add_argument("--topoly-matrix-density", type=int, default=128)
+    ap.add_argument("--topoly-locate-timeout", type=float, default=300.0)
     args = ap.parse_args()
     chains = [fiber_like(args.points, s) for s in range(args.chains)]
-    rows = []
+    rows = Rows()
 
     t_id, knots = timed(lambda: knotflow.identify(chains))
     rows.append(("knotflow identify (batch, all cores)", t_id, len(chains)))
@@ -90,38 +117,48 @@ def main() -> None:
         print("topoly: not installed (pip install topoly)")
     if topoly is not None:
         lists = [c.tolist() for c in chains]
-        t_tp, tp = timed(lambda: [topoly.alexander(c) for c in lists])
-        rows.append(("topoly alexander (TWO_POINTS, 200 closures)", t_tp, len(chains)))
         t_tm, tm = timed(
             lambda: [topoly.alexander(c, closure=topoly.Closure.MASS_CENTER, tries=1) for c in lists]
         )
         rows.append(("topoly alexander (MASS_CENTER, 1 closure)", t_tm, len(chains)))
-        agree = sum(
-            topoly_name(a).lstrip("+-") == n.lstrip("+-") or (n == "0_1" and topoly_name(a) == "0_1")
-            for a, n in zip(tp, names)
-        )
-        print(f"topoly (TWO_POINTS) names: {[topoly_name(a) for a in tp]}")
-        print(f"topoly agrees with knotflow (unsigned names) on {agree}/{len(chains)} chains")
+        d = min(args.topoly_default_chains, len(chains))
+        t_tp, tp = timed(lambda: [topoly.alexander(c) for c in lists[:d]])
+        rows.append(("topoly alexander (default: TWO_POINTS, 200 closures)", t_tp, d))
+        for label, answers in (("MASS_CENTER", tm), ("TWO_POINTS", tp)):
+            got = [topoly_name(a) for a in answers]
+            agree = sum(g.lstrip("+-") == n.lstrip("+-") for g, n in zip(got, names))
+            print(f"topoly ({label}) names: {got}")
+            print(f"  same (unsigned) name as knotflow on {agree}/{len(got)} chains")
         k = min(args.topoly_locate_chains, len(chains))
         if k > 0:
             knotted = [i for i, n in enumerate(names) if n != "0_1"][:k] or list(range(k))
             sub = [lists[i] for i in knotted]
 
-            def fingerprint():
-                spots = []
-                for c in sub:
-                    m = topoly.alexander(
-                        c, closure=topoly.Closure.MASS_CENTER, tries=1, matrix=True
-                    )
-                    spots.append(topoly.find_spots(m))
-                return spots
-
-            t_fp, spots = timed(fingerprint)
-            rows.append((f"topoly matrix + find_spots (knotted chains {knotted})", t_fp, len(sub)))
-            print(f"topoly find_spots: {spots}")
+            # In a child process with a time limit: the fingerprint matrix can take hours.
+            ctx = multiprocessing.get_context("fork")
+            queue = ctx.Queue()
+            child = ctx.Process(
+                target=_fingerprint, args=(sub, args.topoly_matrix_density, queue)
+            )
+            start = time.perf_counter()
+            child.start()
+            child.join(args.topoly_locate_timeout)
+            t_fp = time.perf_counter() - start
+            what = f"topoly matrix (density {args.topoly_matrix_density}) + find_spots, chains {knotted}"
+            if child.is_alive():
+                child.terminate()
+                child.join()
+                rows.append((what + f": stopped after {args.topoly_locate_timeout} s", t_fp, len(sub)))
+            else:
+                rows.append((what, t_fp, len(sub)))
+                print(f"topoly find_spots: {queue.get()}")
             print(
                 "knotflow portions of the same chains: "
-                + ", ".join(f"{located[i].portion.start}-{located[i].portion.end}" for i in knotted if located[i].portion)
+                + ", ".join(
+                    f"{located[i].portion.start}-{located[i].portion.end}"
+                    for i in knotted
+                    if located[i].portion
+                )
             )
 
     cores = os.cpu_count()

@@ -163,9 +163,6 @@ impl Checkpoint {
     }
 }
 
-/// Simulation(**scene)
-/// --
-///
 /// One realization of an elastic fiber in a flow, integrated by the knotflow engine.
 ///
 /// The keyword arguments are the scene keys of `runner simulate`'s YAML file, checked by the

@@ -121,3 +121,28 @@ def test_results_pickle_and_repr():
     assert pickle.loads(pickle.dumps(cp)) == cp
     k = knotflow.identify(torus_knot(2, 3), locate=True)
     assert "3_1" in repr(k) and "Portion" in repr(k)
+
+
+def test_batches_are_identical_at_any_thread_count(tmp_path, curves):
+    """One rayon thread or all of them: the same knots and portions, bit for bit."""
+    import os
+    import sys
+
+    (tmp_path / "curves.pkl").write_bytes(pickle.dumps(curves[:20]))
+    script = (
+        "import sys, json, pickle, knotflow\n"
+        "cs = pickle.load(open(sys.argv[1], 'rb'))\n"
+        "ks = knotflow.identify(cs, locate=True)\n"
+        "print(json.dumps([[k.name, k.portion and [k.portion.start, k.portion.end, k.portion.length]] for k in ks]))\n"
+    )
+    outs = []
+    for threads in ("1", "3"):
+        env = {**os.environ, "RAYON_NUM_THREADS": threads}
+        done = subprocess.run(
+            [sys.executable, "-c", script, str(tmp_path / "curves.pkl")],
+            capture_output=True, text=True, env=env,
+        )
+        assert done.returncode == 0, done.stderr
+        outs.append(json.loads(done.stdout))
+    assert outs[0] == outs[1]
+    assert any(k[1] for k in outs[0])
