@@ -1,8 +1,10 @@
 //! The scene keys shared by `runner simulate SCENE.yaml` and a manifest's `scene:` block.
-//! Defined once here; [`SceneConfig::resolve`] validates ranges and builds the engine's
-//! [`SceneSpec`].
+//! Defined once here; [`SceneConfig::resolve`] parses them, builds the engine's [`SceneSpec`]
+//! and has the engine validate it ([`SceneSpec::validate`]: every rule on a setting lives
+//! there). This file only parses, fills defaults, checks its own keys (`accuracy`,
+//! `points_per_length`, `duration`) and maps an engine [`Setting`] to its key.
 
-use engine::fiber::{Accuracy, Initial, Numerics, Physics, SceneSpec};
+use engine::fiber::{Accuracy, Initial, Numerics, Physics, SceneSpec, Setting, SettingError};
 use engine::flow::FlowSpec;
 use serde::{Deserialize, Serialize};
 use serde_yaml::Value;
@@ -21,6 +23,38 @@ impl KeyError {
             key: key.into(),
             message: message.into(),
         }
+    }
+}
+
+/// The scene key of an engine setting (the engine names its fields as the keys do; the match
+/// makes a new setting a compile error here until it has its key).
+pub fn scene_key(field: Setting) -> &'static str {
+    match field {
+        Setting::Stokes => "stokes",
+        Setting::Rigidity => "rigidity",
+        Setting::Length => "length",
+        Setting::Radius => "radius",
+        Setting::ContactForce => "contact_force",
+        Setting::Penalty => "penalty",
+        Setting::Points => "points",
+        Setting::FdOrder => "fd_order",
+        Setting::BdfOrder => "bdf_order",
+        Setting::Dt => "dt",
+        Setting::GridClustering => "grid_clustering",
+        Setting::MaxLengthError => "max_length_error",
+        Setting::MaxStretchError => "max_stretch_error",
+        Setting::RecoveryLevels => "recovery_levels",
+        Setting::ContactSpreading => "contact_spreading",
+        Setting::InitialMode => "initial.mode",
+        Setting::InitialAmplitude => "initial.amplitude",
+        Setting::InitialCurve => "initial.file",
+        Setting::SamplesPerTime => "samples_per_time",
+    }
+}
+
+impl From<SettingError> for KeyError {
+    fn from(e: SettingError) -> Self {
+        KeyError::new(scene_key(e.field), e.message)
     }
 }
 
@@ -97,17 +131,6 @@ fn positive(key: &str, v: f64) -> Result<f64, KeyError> {
         Err(KeyError::new(
             key,
             format!("must be a finite number > 0, got {v}"),
-        ))
-    }
-}
-
-fn non_negative(key: &str, v: f64) -> Result<f64, KeyError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(KeyError::new(
-            key,
-            format!("must be a finite number ≥ 0, got {v}"),
         ))
     }
 }
@@ -192,22 +215,44 @@ pub fn parse_contact(v: &Value) -> Result<Option<f64>, KeyError> {
     }
     match v.as_f64() {
         Some(0.0) => Ok(None),
-        Some(f) => positive(key, f).map(Some),
+        Some(f) => Ok(Some(f)), // its range is the engine's rule (Physics::validate)
         None => Err(KeyError::new(key, "expected a number or `off`")),
     }
 }
 
-/// Parses `initial`. Relative curve paths are resolved against `base_dir`.
-/// Parses the `initial` key; a curve file is checked against the fiber it will start.
+/// Where a curve was read from: its file and the file line of each point, so that the engine's
+/// objection to a point ([`Setting::InitialCurve`]) can name its line.
+pub struct CurveSource {
+    pub path: std::path::PathBuf,
+    pub lines: Vec<usize>,
+}
+
+impl CurveSource {
+    /// The engine's error on the curve, at the file's line of its point.
+    fn locate(&self, e: &SettingError) -> KeyError {
+        let point: usize = e.value.parse().unwrap_or(0);
+        let line = self
+            .lines
+            .get(point.saturating_sub(1))
+            .copied()
+            .unwrap_or(0);
+        KeyError::new(
+            "initial.file",
+            format!("{}:{line}: {}", self.path.display(), e.message),
+        )
+    }
+}
+
+/// Parses the `initial` key (relative curve paths against `base_dir`). The engine checks the
+/// result ([`Initial::validate`]: mode, amplitude, the curve against the fiber).
 pub fn parse_initial(
     v: &Value,
     base_dir: &std::path::Path,
-    physics: &Physics,
-) -> Result<Initial, KeyError> {
+) -> Result<(Initial, Option<CurveSource>), KeyError> {
     let key = "initial";
     if let Some(s) = v.as_str() {
         return match s {
-            "random_straight" => Ok(Initial::RandomStraight),
+            "random_straight" => Ok((Initial::RandomStraight, None)),
             _ => Err(KeyError::new(key, format!("unknown initial state `{s}`: expected random_straight, {{mode: n, amplitude: a}} or {{file: path}}"))),
         };
     }
@@ -227,26 +272,16 @@ pub fn parse_initial(
         })?;
         let (curve, lines) = read_curve_lines(&text)
             .map_err(|e| KeyError::new("initial.file", format!("{}: {e}", path.display())))?;
-        // The engine's checks (kinks, overlaps), reported at the file's line.
-        engine::fiber::check_curve(&curve, physics.length, physics.radius).map_err(|e| {
-            let line = lines.get(e.point.saturating_sub(1)).copied().unwrap_or(0);
-            KeyError::new(
-                "initial.file",
-                format!("{}:{line}: {}", path.display(), e.message),
-            )
-        })?;
-        return Ok(Initial::Curve(curve));
+        return Ok((Initial::Curve(curve), Some(CurveSource { path, lines })));
     }
     let mode = map
         .get("mode")
         .and_then(Value::as_u64)
-        .filter(|&m| m >= 1)
-        .ok_or_else(|| KeyError::new("initial.mode", "expected an integer ≥ 1"))?;
+        .ok_or_else(|| KeyError::new("initial.mode", "expected a whole number"))?;
     let amplitude = map
         .get("amplitude")
         .and_then(Value::as_f64)
-        .filter(|a| a.is_finite())
-        .ok_or_else(|| KeyError::new("initial.amplitude", "expected a finite number"))?;
+        .ok_or_else(|| KeyError::new("initial.amplitude", "expected a number"))?;
     for k in map.keys() {
         let k = k.as_str().unwrap_or("?");
         if k != "mode" && k != "amplitude" {
@@ -256,10 +291,8 @@ pub fn parse_initial(
             ));
         }
     }
-    Ok(Initial::Mode {
-        mode: mode as usize,
-        amplitude,
-    })
+    let mode = mode as usize;
+    Ok((Initial::Mode { mode, amplitude }, None))
 }
 
 /// Parses the fields of one `x y z` line (line numbers from 1, for the message).
@@ -314,26 +347,64 @@ pub fn read_curve_lines(text: &str) -> Result<(Vec<[f64; 3]>, Vec<usize>), Strin
 }
 
 impl SceneConfig {
-    /// Validates every key and builds the engine settings. `base_dir` resolves relative paths.
+    /// Parses every key, builds the engine settings and has the engine validate them.
+    /// `base_dir` resolves relative paths.
     pub fn resolve(&self, base_dir: &std::path::Path) -> Result<ResolvedScene, KeyError> {
-        let d = Physics::default();
         let flow = match &self.flow {
             Some(v) => parse_flow(v)?,
             None => FlowSpec::from_label("L7").expect("L7 is in Table I"),
         };
-        let length = positive("length", self.length.unwrap_or(d.length))?;
-        let radius = positive("radius", self.radius.unwrap_or(d.radius))?;
-        let physics = Physics {
-            stokes: non_negative("stokes", self.stokes.unwrap_or(d.stokes))?,
-            rigidity: positive("rigidity", self.rigidity.unwrap_or(d.rigidity))?,
-            length,
-            radius,
+        let physics = self.physics()?;
+        let numerics = self.numerics(physics.length)?;
+        let samples_per_time = self.samples_per_time.unwrap_or(4.0);
+        engine::fiber::validate_samples_per_time(samples_per_time)?;
+        let duration = self.duration.unwrap_or(10.0);
+        if !(duration.is_finite() && duration >= 0.0) {
+            let message = format!("must be a finite number ≥ 0, got {duration}");
+            return Err(KeyError::new("duration", message));
+        }
+        let (initial, curve) = match &self.initial {
+            Some(v) => parse_initial(v, base_dir)?,
+            None => (Initial::RandomStraight, None),
+        };
+        let spec = SceneSpec {
+            flow,
+            physics,
+            numerics,
+            initial,
+        };
+        // Every rule on the settings, before any computing.
+        spec.validate().map_err(|e| match (&curve, e.field) {
+            (Some(source), Setting::InitialCurve) => source.locate(&e),
+            _ => KeyError::from(e),
+        })?;
+        Ok(ResolvedScene {
+            spec,
+            duration,
+            samples_per_time,
+            seed: self.seed.unwrap_or(0),
+        })
+    }
+
+    /// The physical keys over the paper's defaults.
+    fn physics(&self) -> Result<Physics, KeyError> {
+        let d = Physics::default();
+        Ok(Physics {
+            stokes: self.stokes.unwrap_or(d.stokes),
+            rigidity: self.rigidity.unwrap_or(d.rigidity),
+            length: self.length.unwrap_or(d.length),
+            radius: self.radius.unwrap_or(d.radius),
             contact_force: match &self.contact_force {
                 Some(v) => parse_contact(v)?,
                 None => d.contact_force,
             },
-            penalty: non_negative("penalty", self.penalty.unwrap_or(d.penalty))?,
-        };
+            penalty: self.penalty.unwrap_or(d.penalty),
+        })
+    }
+
+    /// The numerical keys over the accuracy preset and the engine's defaults; N from
+    /// `points_per_length` × `length` when `points` is absent.
+    fn numerics(&self, length: f64) -> Result<Numerics, KeyError> {
         let dn = Numerics::default();
         let preset = match &self.accuracy {
             None => Accuracy::Standard,
@@ -352,102 +423,18 @@ impl SceneConfig {
                 ((ppl * length).ceil() as usize).max(64)
             }
         };
-        let numerics = Numerics {
+        Ok(Numerics {
             points,
             fd_order: self.fd_order.unwrap_or(preset.fd_order),
             bdf_order: self.bdf_order.unwrap_or(preset.bdf_order),
-            dt: positive("dt", self.dt.unwrap_or(preset.dt))?,
+            dt: self.dt.unwrap_or(preset.dt),
             grid_clustering: self.grid_clustering.unwrap_or(dn.grid_clustering),
-            max_length_error: positive(
-                "max_length_error",
-                self.max_length_error.unwrap_or(dn.max_length_error),
-            )?,
-            max_stretch_error: positive(
-                "max_stretch_error",
-                self.max_stretch_error.unwrap_or(dn.max_stretch_error),
-            )?,
+            max_length_error: self.max_length_error.unwrap_or(dn.max_length_error),
+            max_stretch_error: self.max_stretch_error.unwrap_or(dn.max_stretch_error),
             recovery_levels: self.recovery_levels.unwrap_or(dn.recovery_levels),
             recovery_samples: self.recovery_samples.unwrap_or(dn.recovery_samples),
             implicit_contact: self.implicit_contact.unwrap_or(dn.implicit_contact),
-            contact_spreading: positive(
-                "contact_spreading",
-                self.contact_spreading.unwrap_or(dn.contact_spreading),
-            )?,
-        };
-        if ![2, 4, 6].contains(&numerics.fd_order) {
-            return Err(KeyError::new(
-                "fd_order",
-                format!("must be 2, 4 or 6, got {}", numerics.fd_order),
-            ));
-        }
-        if !(1..=3).contains(&numerics.bdf_order) {
-            return Err(KeyError::new(
-                "bdf_order",
-                format!("must be 1, 2 or 3, got {}", numerics.bdf_order),
-            ));
-        }
-        if !(0.0..1.0).contains(&numerics.grid_clustering) {
-            return Err(KeyError::new("grid_clustering", "must be in [0, 1)"));
-        }
-        let min_points = numerics.fd_order + 6;
-        if points < min_points {
-            return Err(KeyError::new(
-                "points",
-                format!(
-                    "{points} is too few: at least {min_points} for fd_order {}",
-                    numerics.fd_order
-                ),
-            ));
-        }
-        if points > 200_000 {
-            return Err(KeyError::new("points", format!("{points} is beyond what one fiber realization can hold sensibly (limit 200000)")));
-        }
-        if physics.contact_force.is_some() {
-            let widest = engine::fiber::widest_spacing(length, points, numerics.grid_clustering);
-            if widest > 2.0 * radius {
-                let needed = engine::fiber::points_for_spacing(
-                    length,
-                    2.0 * radius,
-                    numerics.grid_clustering,
-                );
-                return Err(KeyError::new(
-                    "points",
-                    format!("{points} points leave a grid spacing of {widest:.4} > 2·radius = {:.4}, so contact could miss crossings: use at least {needed} points (or turn contact_force off)", 2.0 * radius),
-                ));
-            }
-        }
-        let samples_per_time = positive("samples_per_time", self.samples_per_time.unwrap_or(4.0))?;
-        let spec = SceneSpec {
-            flow,
-            physics,
-            numerics,
-            initial: Initial::RandomStraight,
-        };
-        // The engine's own rules (BDF3 window, radius against length), before any computing.
-        if let Err(engine::fiber::FiberError::InvalidSetting { field, message }) = spec.validate() {
-            return Err(KeyError::new(field, message));
-        }
-        let SceneSpec {
-            flow,
-            physics,
-            numerics,
-            ..
-        } = spec;
-        let duration = non_negative("duration", self.duration.unwrap_or(10.0))?;
-        let initial = match &self.initial {
-            Some(v) => parse_initial(v, base_dir, &physics)?,
-            None => Initial::RandomStraight,
-        };
-        Ok(ResolvedScene {
-            spec: SceneSpec {
-                flow,
-                physics,
-                numerics,
-                initial,
-            },
-            duration,
-            samples_per_time,
-            seed: self.seed.unwrap_or(0),
+            contact_spreading: self.contact_spreading.unwrap_or(dn.contact_spreading),
         })
     }
 }

@@ -1,6 +1,8 @@
 //! Banded LU with partial pivoting (the scheme of LAPACK's gbtrf/gbtrs), O(N · kl · (kl+ku)).
 //! The fiber's implicit operators are banded with half-widths set by the FD stencils.
 
+use super::fd::Stencil;
+
 /// A square banded matrix, row-major band storage: row i holds columns i−kl ..= i+ku+kl (the
 /// extra kl columns receive fill-in from pivoting).
 #[derive(Clone, Debug)]
@@ -44,6 +46,25 @@ impl BandedLu {
             extent: (0..n).map(|i| (i + ku).min(n.saturating_sub(1))).collect(),
             factored: false,
         }
+    }
+
+    /// The band of the operator assembled from `rows`: each (row, stencil, at) adds the
+    /// stencil's row at point `at` to matrix row `row`. The half-widths are exact and each
+    /// row's extent is its last column, so that the factorisation skips the band's structural
+    /// zeros.
+    pub fn for_stencil_rows(n: usize, rows: &[(usize, &Stencil, usize)]) -> Self {
+        let (mut kl, mut ku) = (0, 0);
+        let mut last: Vec<usize> = (0..n).collect();
+        for &(row, op, at) in rows {
+            let (lo, _) = op.row(at);
+            let end = lo + op.width - 1;
+            kl = kl.max(row.saturating_sub(lo));
+            ku = ku.max(end.saturating_sub(row));
+            last[row] = last[row].max(end);
+        }
+        let mut lu = Self::new(n, kl, ku);
+        lu.set_row_extents(&last);
+        lu
     }
 
     #[inline]

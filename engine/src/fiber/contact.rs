@@ -132,6 +132,20 @@ impl ContactModel {
         }
     }
 
+    /// Stage 3 of a step, after [`ContactModel::update_candidates`]: F_c and ∂_s F_c (by
+    /// `d1`) into `fields`, which records whether any pair is in range.
+    pub(super) fn step_forces(
+        &mut self,
+        x: &[[f64; 3]],
+        d1: &super::fd::Stencil,
+        fields: &mut super::fields::Fields,
+    ) {
+        fields.contact = self.forces(x, &mut fields.fc);
+        if fields.contact {
+            d1.apply3(&fields.fc, &mut fields.fcs);
+        }
+    }
+
     /// Contact force density at each point, written to `force` only when some pair is in range
     /// (returns whether one is; otherwise `force` is left untouched and must be read as zero).
     /// The candidates must be current ([`ContactModel::update_candidates`]).

@@ -65,15 +65,6 @@ pub enum ForceResponse {
 }
 
 impl ForceResponse {
-    /// Of the model with Stokes number `stokes`.
-    pub fn of_stokes(stokes: f64) -> Self {
-        if stokes > 0.0 {
-            Self::Inertial
-        } else {
-            Self::Overdamped
-        }
-    }
-
     /// The direction in which a unit pair force along `n` acts at a point with tangent `t`.
     fn direction(self, n: [f64; 3], t: [f64; 3]) -> [f64; 3] {
         let tn = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
@@ -297,9 +288,16 @@ mod tests {
         let t = [0.6, 0.8 * 0.999, 0.02]; // |t| ≠ 1 by a little, as on the discrete grid
         let n = [0.48, -0.6, 0.64];
         let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-        let inertial = ForceResponse::of_stokes(1e-2).direction(n, t);
+        let response = |stokes| {
+            let physics = crate::fiber::Physics {
+                stokes,
+                ..Default::default()
+            };
+            crate::fiber::model::for_physics(&physics).force_response()
+        };
+        let inertial = response(1e-2).direction(n, t);
         assert!(dot(inertial, t).abs() < 1e-15, "{inertial:?}");
-        let mobile = ForceResponse::of_stokes(0.0).direction(n, t);
+        let mobile = response(0.0).direction(n, t);
         let tn = dot(t, n);
         for k in 0..3 {
             assert!((mobile[k] - (n[k] + t[k] * tn)).abs() < 1e-15, "{mobile:?}");

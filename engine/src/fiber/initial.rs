@@ -1,6 +1,6 @@
 //! Initial conformations.
 
-use super::{FiberError, Initial};
+use super::Initial;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use std::f64::consts::PI;
@@ -161,14 +161,9 @@ pub fn free_free_mode(beta: f64, length: f64, x: f64) -> (f64, f64) {
     (phi, dphi)
 }
 
-/// Grid-point positions of the initial conformation (the fiber starts at rest).
-pub fn initial_positions(
-    initial: &Initial,
-    s: &[f64],
-    length: f64,
-    radius: f64,
-    seed: u64,
-) -> Result<Vec<[f64; 3]>, FiberError> {
+/// Grid-point positions of the initial conformation (the fiber starts at rest), which
+/// [`Initial::validate`] has accepted.
+pub fn initial_positions(initial: &Initial, s: &[f64], length: f64, seed: u64) -> Vec<[f64; 3]> {
     match initial {
         Initial::RandomStraight => {
             let mut rng = ChaCha20Rng::seed_from_u64(seed);
@@ -177,17 +172,11 @@ pub fn initial_positions(
             let r = (1.0 - z * z).sqrt();
             let dir = [r * phi.cos(), r * phi.sin(), z];
             let c: [f64; 3] = [rng.gen(), rng.gen(), rng.gen()];
-            Ok(s.iter()
+            s.iter()
                 .map(|&si| [0, 1, 2].map(|k| c[k] + (si - 0.5 * length) * dir[k]))
-                .collect())
+                .collect()
         }
         Initial::Mode { mode, amplitude } => {
-            if *mode == 0 {
-                return Err(FiberError::InvalidSetting {
-                    field: "initial.mode".into(),
-                    message: "modes are numbered from 1".into(),
-                });
-            }
             let beta = free_free_wavenumber(*mode);
             // y = a φ(s) normalised so that max |y| = a at the ends (|φ(0)| = 2); x chosen so
             // that |X_s| = 1 exactly: x' = sqrt(1 − y'^2), integrated with fine trapezoids.
@@ -213,15 +202,9 @@ pub fn initial_positions(
                     0.0,
                 ]);
             }
-            if a.abs() * free_free_mode(beta, length, 0.0).1.abs() >= 1.0 {
-                return Err(FiberError::InvalidSetting {
-                    field: "initial.amplitude".into(),
-                    message: format!("{amplitude} is too large for mode {mode}: slope exceeds 1"),
-                });
-            }
-            Ok(out)
+            out
         }
-        Initial::Curve(curve) => resample_curve(curve, s, length, radius),
+        Initial::Curve(curve) => resample_curve(curve, s, length),
     }
 }
 
@@ -384,16 +367,7 @@ pub fn end_layer(s: &[f64]) -> f64 {
 /// derivatives, at the end. Curvature and its derivative thus go to zero at both ends, and
 /// the rest of the curve is untouched (the ends are bent by at most the layer's total
 /// turning).
-fn resample_curve(
-    curve: &[[f64; 3]],
-    s: &[f64],
-    length: f64,
-    radius: f64,
-) -> Result<Vec<[f64; 3]>, FiberError> {
-    check_curve(curve, length, radius).map_err(|e| FiberError::InvalidSetting {
-        field: "initial.file".into(),
-        message: format!("point {}: {}", e.point, e.message),
-    })?;
+fn resample_curve(curve: &[[f64; 3]], s: &[f64], length: f64) -> Vec<[f64; 3]> {
     // Dense spline samples and their cumulative arc length.
     let (dense, cum) = spline_samples(curve, (4 * s.len() / curve.len()).max(8));
     let scale = length / cum[cum.len() - 1];
@@ -463,10 +437,9 @@ fn resample_curve(
     }
     // Keep the centre of the given curve where it was.
     let (c0, c1) = (centroid(&on_grid), centroid(&out));
-    Ok(out
-        .into_iter()
+    out.into_iter()
         .map(|p| [0, 1, 2].map(|k| p[k] - c1[k] + c0[k]))
-        .collect())
+        .collect()
 }
 
 fn centroid(x: &[[f64; 3]]) -> [f64; 3] {

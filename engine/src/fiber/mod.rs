@@ -5,6 +5,24 @@
 //!   (exactly what a cache key hashes).
 //! - [`Simulation`]: the integrator state; [`Simulation::run_sampled`] streams [`Sample`]s.
 //! - [`Checkpoint`]: full integrator state, restore-and-continue is bit-identical.
+//! - [`SettingError`]: a refused setting, naming the [`Setting`]; every rule is in
+//!   `validate.rs` ([`SceneSpec::validate`]).
+//!
+//! Files, in the order of a step (`step.rs` writes the order down):
+//! - `simulation.rs`: [`Simulation`], its state, construction and restore;
+//! - `model/`: the two models, `inertial.rs` (St > 0) and `overdamped.rs` (St = 0), each with
+//!   its equations of motion and tension, behind one trait;
+//! - `fields.rs`: stages 1–2, derivatives and flow at the grid points;
+//! - `contact.rs`: stage 3, the cell list and pair forces (`implicit_contact.rs`: their
+//!   Woodbury correction in stage 7);
+//! - `tension.rs`: stage 4, the tension boundary-value problem;
+//! - `stepper.rs`: stages 5–6, the BDF coefficients, histories and sums;
+//! - `implicit.rs`: stage 7, the implicit solve for X^{n+1};
+//! - `checks.rs`: stage 8, the checks and the diagnostics;
+//! - `recovery.rs`: the sampled run and its recovery from failed steps;
+//! - `timers.rs`: wall time per stage; `validate.rs`: the rules on the settings;
+//! - `fd.rs`, `grid.rs`, `banded.rs`, `initial.rs`, `presets.rs`, `bench.rs`: finite
+//!   differences, the grid, banded LU, initial states, accuracy presets, the benchmark.
 
 use crate::flow::FlowSpec;
 
@@ -142,42 +160,6 @@ pub struct SceneSpec {
     pub initial: Initial,
 }
 
-impl SceneSpec {
-    /// The engine's rules on the settings, checked before any computing (the runner calls this
-    /// at plan time, so nothing is refused only after hours of work).
-    pub fn validate(&self) -> Result<(), FiberError> {
-        let (p, num) = (&self.physics, &self.numerics);
-        let invalid = |field: &str, message: String| FiberError::InvalidSetting {
-            field: field.into(),
-            message,
-        };
-        if p.stokes > 0.0 && num.bdf_order == 3 && num.dt < p.stokes / 6.0 {
-            return Err(invalid(
-                "dt",
-                format!(
-                    "BDF3 with St = {} is unstable for dt < St/6 = {:.3e} (its stability region misses the weakly damped bending oscillations): use dt ≥ {:.3e} or bdf_order 2",
-                    p.stokes, p.stokes / 6.0, p.stokes / 6.0
-                ),
-            ));
-        }
-        // Contact ignores points closer than π r0 along the fiber: with π r0 ≥ λ/2 no two
-        // points of the fiber could ever repel.
-        if p.contact_force.is_some() && std::f64::consts::PI * p.radius >= 0.5 * p.length {
-            return Err(invalid(
-                "radius",
-                format!(
-                    "r0 = {} is not small against the length λ = {}: contact excludes points closer than π r0 = {:.3} along the fiber, which is at least half of it; use radius < λ/(2π) = {:.3e} (the paper: 1e-2) or turn contact_force off",
-                    p.radius,
-                    p.length,
-                    std::f64::consts::PI * p.radius,
-                    p.length / (2.0 * std::f64::consts::PI)
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// Health of the current state.
 #[derive(Clone, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -277,14 +259,24 @@ pub struct Sample<'a> {
 
 mod banded;
 pub mod bench;
+mod checks;
 mod contact;
 mod fd;
+mod fields;
 mod grid;
+mod implicit;
 mod implicit_contact;
 mod initial;
+mod model;
 mod presets;
+mod recovery;
 mod simulation;
+mod step;
 mod stepper;
+mod tension;
+mod timers;
+mod validate;
+mod vec3;
 pub use contact::find_crossing;
 pub use fd::{fornberg_weights, Derivatives, Stencil};
 pub use grid::{grid_points, points_for_spacing, widest_spacing};
@@ -295,3 +287,6 @@ pub use initial::{
 pub use presets::{Accuracy, PresetSettings, DEFAULT_POINTS_PER_LENGTH};
 pub use simulation::{Checkpoint, Simulation, StageTimers};
 pub use stepper::History;
+pub use validate::{
+    validate_samples_per_time, Setting, SettingError, MAX_POINTS, MAX_RECOVERY_LEVELS,
+};

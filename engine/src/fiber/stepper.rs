@@ -77,6 +77,47 @@ pub fn combine(h: &History<f64>, c: &[f64], out: &mut [f64]) {
     }
 }
 
+/// The extrapolated and summed terms of one step (stage 6), from the histories.
+pub(super) struct Extrapolation {
+    /// E* = Σ b_j E^{n+1−j}.
+    pub e: Vec<[f64; 3]>,
+    /// T* = Σ b_j T^{n+1−j} and its derivative T*_s.
+    pub t_star: Vec<f64>,
+    pub t_s: Vec<f64>,
+    /// Σ a_j X^{n+1−j} and Σ a_j V^{n+1−j}.
+    pub sum_x: Vec<[f64; 3]>,
+    pub sum_v: Vec<[f64; 3]>,
+}
+
+impl Extrapolation {
+    pub fn new(n: usize) -> Self {
+        Self {
+            e: vec![[0.0; 3]; n],
+            t_star: vec![0.0; n],
+            t_s: vec![0.0; n],
+            sum_x: vec![[0.0; 3]; n],
+            sum_v: vec![[0.0; 3]; n],
+        }
+    }
+
+    /// The sums with BDF coefficients `a` and extrapolation weights `b`; `d1` differentiates T*.
+    pub fn compute(
+        &mut self,
+        (a, b): (&[f64], &[f64]),
+        explicit: &History<[f64; 3]>,
+        tension: &History<f64>,
+        x: &History<[f64; 3]>,
+        v: &History<[f64; 3]>,
+        d1: &super::fd::Stencil,
+    ) {
+        combine3(explicit, b, &mut self.e);
+        combine(tension, b, &mut self.t_star);
+        combine3(x, a, &mut self.sum_x);
+        combine3(v, a, &mut self.sum_v);
+        d1.apply(&self.t_star, &mut self.t_s);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

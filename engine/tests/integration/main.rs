@@ -4,6 +4,7 @@ mod extremes;
 mod fiber_initial;
 mod fiber_physics;
 mod fiber_recovery;
+mod fiber_validate;
 mod knot_composites;
 mod knot_identify;
 mod knot_open;

@@ -78,7 +78,10 @@ pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, Manifes
             format!("must be ≥ 0 and below run.duration = {duration}, got {transient}"),
         ));
     }
-    let samples_per_time = finite_pos("samples_per_time", raw.samples_per_time.unwrap_or(4.0))?;
+    // The engine's rule: the scene is sampled at this rate.
+    let samples_per_time = raw.samples_per_time.unwrap_or(4.0);
+    engine::fiber::validate_samples_per_time(samples_per_time)
+        .map_err(|e| ctx.err(&origin("samples_per_time"), e.message))?;
     let realizations = raw.realizations.unwrap_or(1);
     if realizations == 0 {
         return Err(ctx.err(&origin("realizations"), "must be at least 1"));

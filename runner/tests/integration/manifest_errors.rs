@@ -94,6 +94,36 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`run.samples_per_time`", "m.yaml:8:"],
         ),
         case(
+            "contact force < 0 (the engine's rule, at the key's line)",
+            g("contact_force: off", "contact_force: -5"),
+            &["`scene.contact_force`", "m.yaml:5:", "got -5", "`off`"],
+        ),
+        case(
+            "grid clustering outside [0, 1)",
+            g("points: 16", "points: 16\n  grid_clustering: 1.5"),
+            &["`scene.grid_clustering`", "m.yaml:5:", "[0, 1)", "1.5"],
+        ),
+        case(
+            "recovery levels beyond use",
+            g("points: 16", "points: 16\n  recovery_levels: 100"),
+            &["`scene.recovery_levels`", "m.yaml:5:", "limit 30"],
+        ),
+        case(
+            "initial mode 0",
+            g("points: 16", "points: 16\n  initial: {mode: 0, amplitude: 0.1}"),
+            &["`scene.initial.mode`", "m.yaml:5:", "numbered from 1"],
+        ),
+        case(
+            "initial amplitude too large for its mode",
+            g("points: 16", "points: 16\n  initial: {mode: 3, amplitude: 5}"),
+            &["`scene.initial.amplitude`", "m.yaml:5:", "too large for mode 3"],
+        ),
+        case(
+            "fd_order outside 2, 4, 6 in a sweep",
+            format!("{GOOD}sweep:\n  fd_order: [4, 5]\n"),
+            &["`sweep.fd_order`", "m.yaml:10:", "2, 4 or 6, got 5"],
+        ),
+        case(
             "unknown flow label",
             g("flow: L7", "flow: L13"),
             &["`scene.flow`", "L13"],

@@ -1,0 +1,62 @@
+//! Stage 4 of a step: the tension T^n from its boundary-value problem
+//!   w T_ss − |X_ss|² T = rhs,   T = 0 at both free ends,
+//! with the weight w and the right side from the model ([`super::model`]: the inertial and
+//! the overdamped tension equations are written there). One banded solve per step.
+
+use super::banded::{BandedLu, SingularMatrix};
+use super::fd::Derivatives;
+use super::fields::Fields;
+use super::model::FiberModel;
+use super::vec3::dot;
+
+/// The tension operator and its solution.
+pub(super) struct TensionSolve {
+    lu: BandedLu,
+    /// Right side, then T^n (one column).
+    t: Vec<[f64; 1]>,
+    /// T^n as a plain field, for the tension history.
+    pub tension: Vec<f64>,
+}
+
+impl TensionSolve {
+    pub fn new(ops: &Derivatives, n: usize) -> Self {
+        let rows: Vec<_> = (1..n - 1).map(|i| (i, &ops.d[1], i)).collect();
+        Self {
+            lu: BandedLu::for_stencil_rows(n, &rows),
+            t: vec![[0.0]; n],
+            tension: vec![0.0; n],
+        }
+    }
+
+    /// Assembles, factors and solves for T^n at the state of `f` (stages 1–3 done), with
+    /// velocities `v` and penalty rate `kappa`.
+    pub fn solve(
+        &mut self,
+        ops: &Derivatives,
+        model: &dyn FiberModel,
+        f: &Fields,
+        v: &[[f64; 3]],
+        kappa: f64,
+    ) -> Result<(), SingularMatrix> {
+        let n = self.t.len();
+        let d2 = &ops.d[1];
+        let weight = model.tension_weight();
+        self.lu.clear();
+        for i in 1..n - 1 {
+            let (lo, w) = d2.row(i);
+            self.lu.add_row(i, lo, w, weight);
+            self.lu.add(i, i, -dot(f.xss[i], f.xss[i]));
+        }
+        model.tension_rhs(f, v, kappa, &mut self.t);
+        for i in [0, n - 1] {
+            self.lu.add(i, i, 1.0);
+            self.t[i][0] = 0.0;
+        }
+        self.lu.factor()?;
+        self.lu.solve(&mut self.t);
+        for (o, t) in self.tension.iter_mut().zip(&self.t) {
+            *o = t[0];
+        }
+        Ok(())
+    }
+}
