@@ -29,6 +29,11 @@ _COLUMNS = [
     "realizations",
     "upper_bound_95",
     "fit_sigma",
+    "p_corrected",
+    "interval_95_low",
+    "interval_95_high",
+    "interval_method",
+    "upper_bound_95_correlated",
 ]
 
 
@@ -39,7 +44,9 @@ def estimate(realizations: Sequence[Any]) -> Dict[str, Any]:
     ``honest_error``, ``honest_error_method``, ``binomial_error``,
     ``between_realizations_error``, ``batch_means_error``, ``batch_length``,
     ``autocorrelation_time`` (in samples), ``effective_samples``, ``samples``, ``knotted``,
-    ``realizations``, ``upper_bound_95`` (3/n where no sample is knotted) and ``fit_sigma``.
+    ``realizations``, ``upper_bound_95`` (3/n where no sample is knotted), ``fit_sigma``, and
+    the start-corrected estimate ``p_corrected`` with its 95 % interval ``interval_95_low``,
+    ``interval_95_high`` (``interval_method``) and ``upper_bound_95_correlated``.
     """
     if isinstance(realizations, np.ndarray) and realizations.ndim == 1:
         realizations = [realizations]
@@ -69,7 +76,8 @@ def probability(df, by: Optional[Sequence[str]] = None):
     ``honest_error_method``, ``binomial_error``, ``between_realizations_error``,
     ``batch_means_error``, ``batch_length``, ``autocorrelation_time`` (samples), ``tau``
     (turnover times), ``effective_samples``, ``samples``, ``knotted``, ``realizations``,
-    ``upper_bound_95`` and ``fit_sigma``.
+    ``upper_bound_95``, ``fit_sigma``, ``p_corrected``, ``interval_95_low``,
+    ``interval_95_high``, ``interval_method`` and ``upper_bound_95_correlated``.
     """
     import pandas as pd
 

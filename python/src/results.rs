@@ -2,7 +2,7 @@
 //! handed to Python as columns; and the engine's probability estimator.
 
 use crate::sim::json_to_py;
-use engine::stats::probability_from_indicators;
+use engine::stats::{probability_from_indicators, IntervalMethod};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -124,6 +124,19 @@ fn probability<'py>(
     d.set_item("realizations", e.realizations)?;
     d.set_item("upper_bound_95", e.upper_bound_95())?;
     d.set_item("fit_sigma", e.fit_sigma())?;
+    // The start-corrected estimate and its 95 % interval (engine::stats::interval).
+    let (low, high) = e.interval_95();
+    d.set_item("p_corrected", e.interval.p)?;
+    d.set_item("interval_95_low", low)?;
+    d.set_item("interval_95_high", high)?;
+    let method = match e.interval.method {
+        IntervalMethod::Realizations { dof } => format!("realizations (t, {dof} dof)"),
+        IntervalMethod::Runs => "runs (Poisson)".to_string(),
+        IntervalMethod::RuleOfThree { .. } => "rule of three".to_string(),
+        IntervalMethod::Empty => "no samples".to_string(),
+    };
+    d.set_item("interval_method", method)?;
+    d.set_item("upper_bound_95_correlated", e.upper_bound_95_correlated())?;
     Ok(d)
 }
 

@@ -109,6 +109,8 @@ def test_estimate_on_plain_indicators():
     e = stats.estimate([np.array([False, False, True, True]), [0, 1, 0, 0]])
     assert (e["samples"], e["knotted"], e["realizations"]) == (8, 3, 2)
     assert e["p"] == 3 / 8
+    assert e["interval_95_low"] <= e["p_corrected"] <= e["interval_95_high"]
+    assert e["interval_method"].startswith("realizations")
     none = stats.estimate([np.zeros(100, bool)])
     assert none["p"] == 0 and none["upper_bound_95"] == pytest.approx(0.03)
     with pytest.raises(ValueError, match=r"realizations\[0\]: expected booleans"):
