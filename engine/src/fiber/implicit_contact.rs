@@ -316,6 +316,7 @@ mod tests {
         }
     }
 
+    /// (~95 lines: one hand-built system, its reference solution and the comparison.)
     fn correction_solves_the_coupled_system_for(response: ForceResponse) {
         let n = 120;
         let s: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();

@@ -12,6 +12,8 @@ use std::f64::consts::PI;
 /// smoothed with a Gaussian of width `bend / 2` in arc length, so that its curvature is
 /// continuous (a jump in X_ss is an unbounded bending force), and sampled every `bend / 40`.
 /// The knotted part is about 23.7 strand gaps long (the ideal trefoil: 16.4 tube diameters).
+/// (One construction read top to bottom, ~85 lines: its steps share the cut point, the
+/// tails' frame and the sampling, which separate functions would pass around.)
 pub fn open_trefoil(length: f64, strand_gap: f64, bend: f64) -> Vec<[f64; 3]> {
     let curve = |t: f64| {
         [

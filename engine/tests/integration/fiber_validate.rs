@@ -26,12 +26,32 @@ fn every_rule_names_its_field_and_value_and_the_engine_refuses_the_same() {
     type Edit = fn(&mut SceneSpec);
     let cases: Vec<(&str, Edit, Setting, &str)> = vec![
         ("St < 0", |s| s.physics.stokes = -1.0, Setting::Stokes, "-1"),
-        ("Γ = 0", |s| s.physics.rigidity = 0.0, Setting::Rigidity, "0"),
-        ("Γ NaN", |s| s.physics.rigidity = f64::NAN, Setting::Rigidity, "NaN"),
+        (
+            "Γ = 0",
+            |s| s.physics.rigidity = 0.0,
+            Setting::Rigidity,
+            "0",
+        ),
+        (
+            "Γ NaN",
+            |s| s.physics.rigidity = f64::NAN,
+            Setting::Rigidity,
+            "NaN",
+        ),
         ("λ < 0", |s| s.physics.length = -2.0, Setting::Length, "-2"),
         ("r0 = 0", |s| s.physics.radius = 0.0, Setting::Radius, "0"),
-        ("F0 < 0", |s| s.physics.contact_force = Some(-5.0), Setting::ContactForce, "-5"),
-        ("K < 0", |s| s.physics.penalty = -3.0, Setting::Penalty, "-3"),
+        (
+            "F0 < 0",
+            |s| s.physics.contact_force = Some(-5.0),
+            Setting::ContactForce,
+            "-5",
+        ),
+        (
+            "K < 0",
+            |s| s.physics.penalty = -3.0,
+            Setting::Penalty,
+            "-3",
+        ),
         (
             "r0 not small against λ",
             |s| {
@@ -42,19 +62,79 @@ fn every_rule_names_its_field_and_value_and_the_engine_refuses_the_same() {
             Setting::Radius,
             "0.05",
         ),
-        ("FD order 5", |s| s.numerics.fd_order = 5, Setting::FdOrder, "5"),
-        ("BDF order 4", |s| s.numerics.bdf_order = 4, Setting::BdfOrder, "4"),
-        ("BDF order 0", |s| s.numerics.bdf_order = 0, Setting::BdfOrder, "0"),
-        ("N below the stencils", |s| s.numerics.points = 11, Setting::Points, "11"),
-        ("N beyond the limit", |s| s.numerics.points = MAX_POINTS + 1, Setting::Points, "200001"),
+        (
+            "FD order 5",
+            |s| s.numerics.fd_order = 5,
+            Setting::FdOrder,
+            "5",
+        ),
+        (
+            "BDF order 4",
+            |s| s.numerics.bdf_order = 4,
+            Setting::BdfOrder,
+            "4",
+        ),
+        (
+            "BDF order 0",
+            |s| s.numerics.bdf_order = 0,
+            Setting::BdfOrder,
+            "0",
+        ),
+        (
+            "N below the stencils",
+            |s| s.numerics.points = 11,
+            Setting::Points,
+            "11",
+        ),
+        (
+            "N beyond the limit",
+            |s| s.numerics.points = MAX_POINTS + 1,
+            Setting::Points,
+            "200001",
+        ),
         ("dt = 0", |s| s.numerics.dt = 0.0, Setting::Dt, "0"),
-        ("dt = ∞", |s| s.numerics.dt = f64::INFINITY, Setting::Dt, "inf"),
-        ("clustering 1", |s| s.numerics.grid_clustering = 1.0, Setting::GridClustering, "1"),
-        ("clustering < 0", |s| s.numerics.grid_clustering = -0.1, Setting::GridClustering, "-0.1"),
-        ("length tolerance 0", |s| s.numerics.max_length_error = 0.0, Setting::MaxLengthError, "0"),
-        ("stretch tolerance < 0", |s| s.numerics.max_stretch_error = -1.0, Setting::MaxStretchError, "-1"),
-        ("recovery levels", |s| s.numerics.recovery_levels = 64, Setting::RecoveryLevels, "64"),
-        ("spreading 0", |s| s.numerics.contact_spreading = 0.0, Setting::ContactSpreading, "0"),
+        (
+            "dt = ∞",
+            |s| s.numerics.dt = f64::INFINITY,
+            Setting::Dt,
+            "inf",
+        ),
+        (
+            "clustering 1",
+            |s| s.numerics.grid_clustering = 1.0,
+            Setting::GridClustering,
+            "1",
+        ),
+        (
+            "clustering < 0",
+            |s| s.numerics.grid_clustering = -0.1,
+            Setting::GridClustering,
+            "-0.1",
+        ),
+        (
+            "length tolerance 0",
+            |s| s.numerics.max_length_error = 0.0,
+            Setting::MaxLengthError,
+            "0",
+        ),
+        (
+            "stretch tolerance < 0",
+            |s| s.numerics.max_stretch_error = -1.0,
+            Setting::MaxStretchError,
+            "-1",
+        ),
+        (
+            "recovery levels",
+            |s| s.numerics.recovery_levels = 64,
+            Setting::RecoveryLevels,
+            "64",
+        ),
+        (
+            "spreading 0",
+            |s| s.numerics.contact_spreading = 0.0,
+            Setting::ContactSpreading,
+            "0",
+        ),
         (
             "BDF3 inside its window",
             |s| {
@@ -66,19 +146,34 @@ fn every_rule_names_its_field_and_value_and_the_engine_refuses_the_same() {
         ),
         (
             "mode 0",
-            |s| s.initial = Initial::Mode { mode: 0, amplitude: 0.1 },
+            |s| {
+                s.initial = Initial::Mode {
+                    mode: 0,
+                    amplitude: 0.1,
+                }
+            },
             Setting::InitialMode,
             "0",
         ),
         (
             "amplitude NaN",
-            |s| s.initial = Initial::Mode { mode: 2, amplitude: f64::NAN },
+            |s| {
+                s.initial = Initial::Mode {
+                    mode: 2,
+                    amplitude: f64::NAN,
+                }
+            },
             Setting::InitialAmplitude,
             "NaN",
         ),
         (
             "amplitude too large for the mode",
-            |s| s.initial = Initial::Mode { mode: 3, amplitude: 2.0 },
+            |s| {
+                s.initial = Initial::Mode {
+                    mode: 3,
+                    amplitude: 2.0,
+                }
+            },
             Setting::InitialAmplitude,
             "2",
         ),
@@ -94,7 +189,10 @@ fn every_rule_names_its_field_and_value_and_the_engine_refuses_the_same() {
         let e = spec.validate().expect_err(name);
         assert_eq!(e.field, field, "{name}: {e}");
         assert_eq!(e.value, value, "{name}: {e}");
-        assert!(e.message.contains(value), "{name}: the message names the value: {e}");
+        assert!(
+            e.message.contains(value),
+            "{name}: the message names the value: {e}"
+        );
         assert!(e.to_string().contains(field.name()), "{name}: {e}");
         match Simulation::new(&spec, 1, 4.0) {
             Err(FiberError::InvalidSetting { field: f, message }) => {
@@ -149,7 +247,10 @@ fn contact_resolution_is_refused_by_validate_and_left_to_the_caller_by_the_engin
     let e = spec.validate().unwrap_err();
     assert_eq!(e.field, Setting::Points);
     let needed = points_for_spacing(8.0, 0.02, spec.numerics.grid_clustering);
-    assert!(e.message.contains(&format!("at least {needed} points")), "{e}");
+    assert!(
+        e.message.contains(&format!("at least {needed} points")),
+        "{e}"
+    );
     assert!(Simulation::new(&spec, 1, 4.0).is_ok());
     // Contact off: no resolution needed.
     let ghost = with(|s| {
