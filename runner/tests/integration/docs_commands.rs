@@ -1,9 +1,9 @@
 //! The docs are checked against the code: every `runner …` command line in README.md,
 //! docs/*.md and templates/README.md (shell code blocks and inline code) names a real
 //! subcommand and real flags (from the binary's own `--help`), every profile it selects exists
-//! in its manifest, every repository path the docs name exists, and every relative link (and
-//! its `#anchor`) resolves. The checker itself is tested on bad lines, so that it cannot pass
-//! by finding nothing.
+//! in its manifest, every repository path the docs name exists, every relative link (and its
+//! `#anchor`) resolves, every manifest shown is valid and every test cited by name exists.
+//! The checker itself is tested on bad lines, so that it cannot pass by finding nothing.
 
 use runner::manifest::{load, parse, LoadOptions};
 use std::collections::{BTreeSet, HashMap};
@@ -401,6 +401,10 @@ fn check_markdown(file: &str, text: &str, help: &Help) -> Checked {
         if let Some(args) = runner_args(&span) {
             commands += 1;
             check_command(&args, help, &at, &mut problems);
+        } else if looks_like_a_test_name(&span) {
+            if !rust_functions().contains(&span) {
+                problems.push(format!("{at}: no function `{span}` in the sources"));
+            }
         } else if !span.contains(' ') {
             check_path(&span, &mut problems, &at);
         }
@@ -410,6 +414,47 @@ fn check_markdown(file: &str, text: &str, help: &Help) -> Checked {
         commands,
         manifests,
     }
+}
+
+/// `a_tight_trefoil_needs_the_fine_grid_and_then_stays_tied`: snake case with at least four
+/// words, the way the docs cite a test.
+fn looks_like_a_test_name(span: &str) -> bool {
+    span.matches('_').count() >= 3
+        && span
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+}
+
+/// The names of every `fn` in the workspace's Rust sources (read once).
+fn rust_functions() -> &'static BTreeSet<String> {
+    static NAMES: std::sync::OnceLock<BTreeSet<String>> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| {
+        let mut names = BTreeSet::new();
+        let mut dirs: Vec<PathBuf> = ["engine", "runner", "src", "tests", "python/src"]
+            .iter()
+            .map(|d| repo().join(d))
+            .collect();
+        while let Some(dir) = dirs.pop() {
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            for path in entries.map(|e| e.unwrap().path()) {
+                if path.is_dir() {
+                    dirs.push(path);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    let text = std::fs::read_to_string(&path).unwrap_or_default();
+                    for rest in text.split("fn ").skip(1) {
+                        let name: String = rest
+                            .chars()
+                            .take_while(|c| c.is_alphanumeric() || *c == '_')
+                            .collect();
+                        names.insert(name);
+                    }
+                }
+            }
+        }
+        names
+    })
 }
 
 fn doc_files() -> Vec<String> {
@@ -473,6 +518,10 @@ fn the_docs_checker_refuses_bad_commands_paths_profiles_and_links() {
             "```yaml\nname: t\nscene:\n  rigidty: 1.0e-3\n```\n",
             "the manifest in this code block is invalid",
         ),
+        (
+            "The test `a_tight_trefoil_stays_tied_at_any_resolution` checks it.\n",
+            "no function `a_tight_trefoil_stays_tied_at_any_resolution`",
+        ),
     ];
     for (text, expected) in cases {
         let problems = check_markdown("README.md", text, &help).problems;
@@ -485,7 +534,8 @@ fn the_docs_checker_refuses_bad_commands_paths_profiles_and_links() {
     let good = "```sh\nrunner experiments/fig2b.yaml --profile quick --jobs 2   # a comment\n\
                 runner slurm experiments/fig2b.yaml --profile paper --shards 256 \\\n  [--partition P] [--submit]\n```\n\
                 `runner SUB --help`, `runner plan --shard I/N`, `results/reports/<name>.md`,\n\
-                `runner compare MANIFEST --profiles A,B [--out FILE]`, [model](docs/model.md#flows).\n";
+                `runner compare MANIFEST --profiles A,B [--out FILE]`, [model](docs/model.md#flows),\n\
+                the test `a_tight_trefoil_needs_the_fine_grid_and_then_stays_tied`.\n";
     let checked = check_markdown("README.md", good, &help);
     assert!(checked.problems.is_empty(), "{:?}", checked.problems);
     assert_eq!(checked.commands, 5, "command lines in the good text");
