@@ -1,0 +1,480 @@
+//! The report data built from its input: per-point rows, fits, types, lifetimes, composites,
+//! provenance.
+
+use super::text::scale_note;
+use super::*;
+use crate::record::Outcome;
+use crate::report::analysis::{CurveFit, PointStats};
+use crate::report::ReportInput;
+use engine::stats::{FitModel, KnotTypeCounts, Verdict, TREFOIL_ROPELENGTH};
+
+pub(super) fn is_composite(k: &engine::stats::SampleKnot) -> bool {
+    matches!(
+        k,
+        engine::stats::SampleKnot::Knot(engine::knot::KnotName::Composite(_))
+    )
+}
+
+pub fn composites(records: &[crate::record::RealizationRecord]) -> Composites {
+    let mut rows: Vec<CompositeRow> = Vec::new();
+    let mut with_any = 0;
+    let mut knotted = 0;
+    for r in records {
+        let s = &r.series;
+        let mut seen_here: Vec<String> = Vec::new();
+        for i in 0..s.len() {
+            knotted += usize::from(s.is_knotted(i));
+            let kind = s.knot_at(i);
+            if !is_composite(kind) {
+                continue;
+            }
+            let name = kind.to_string();
+            let row = match rows.iter_mut().position(|row| row.name == name) {
+                Some(k) => &mut rows[k],
+                None => {
+                    rows.push(CompositeRow {
+                        name: name.clone(),
+                        samples: 0,
+                        appearances: 0,
+                        realizations: 0,
+                    });
+                    rows.last_mut().expect("just pushed")
+                }
+            };
+            row.samples += 1;
+            row.appearances += usize::from(i == 0 || s.knot[i - 1] != s.knot[i]);
+            if !seen_here.contains(&name) {
+                row.realizations += 1;
+                seen_here.push(name);
+            }
+        }
+        with_any += usize::from(!seen_here.is_empty());
+    }
+    rows.sort_by(|a, b| b.samples.cmp(&a.samples).then(a.name.cmp(&b.name)));
+    Composites {
+        samples: rows.iter().map(|r| r.samples).sum(),
+        appearances: rows.iter().map(|r| r.appearances).sum(),
+        realizations: with_any,
+        total_realizations: records.len(),
+        knotted_samples: knotted,
+        rows,
+    }
+}
+
+pub(super) fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+pub(super) fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+pub(super) fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+/// Knot types pooled over all points (the types are the same families whatever the point).
+pub fn pooled_types(points: &[PointStats]) -> KnotTypeCounts {
+    let mut pooled = KnotTypeCounts::default();
+    for p in points {
+        pooled.knotted += p.types.knotted;
+        pooled.composite += p.types.composite;
+        pooled.unreadable += p.types.unreadable;
+        for (k, v) in &p.types.primes {
+            *pooled.primes.entry(k.clone()).or_default() += v;
+        }
+        for (k, v) in &p.types.by_crossing {
+            *pooled.by_crossing.entry(*k).or_default() += v;
+        }
+    }
+    pooled
+}
+
+/// The report's tables (figures are added by the caller once drawn).
+pub fn build(
+    input: &ReportInput,
+    points: &[PointStats],
+    fits: &[CurveFit],
+    within: &[engine::stats::knot_types::TypeFraction],
+) -> ReportData {
+    let per_time = input.samples_per_time.max(f64::MIN_POSITIVE);
+    let failures: Vec<String> = input
+        .records
+        .iter()
+        .filter_map(|r| match &r.outcome {
+            Outcome::Failed { error, .. } => Some(format!(
+                "realization {} of `{}`: {error}",
+                r.realization,
+                serde_json::Value::Object(r.point.clone())
+            )),
+            Outcome::Completed | Outcome::Recovered { .. } => None,
+        })
+        .collect();
+    let total_samples: usize = input.records.iter().map(|r| r.series.len()).sum();
+    let simulated = total_samples as f64 / per_time;
+    let cpu: f64 = input.records.iter().map(|r| r.wall_seconds).sum();
+    let mut cache_keys: Vec<String> = input.records.iter().map(|r| r.key.clone()).collect();
+    cache_keys.sort();
+
+    let probability_rows = points
+        .iter()
+        .map(|p| {
+            let e = &p.estimate;
+            ProbabilityRow {
+                point: p.label.clone(),
+                flow: p.flow.clone(),
+                realizations: e.realizations,
+                grid_points: p.scene.as_ref().map(|s| s.numerics.points),
+                failed: p.failed,
+                failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
+                recovered: p.recovered,
+                samples: e.samples,
+                knotted: e.knotted,
+                events: p.lifetimes.events(),
+                p: e.p,
+                binomial: e.binomial_error,
+                between: e.between_realizations_error,
+                batch: e.batch_means_error,
+                tau: e.autocorrelation_time / per_time,
+                n_eff: e.effective_samples,
+                honest: e.honest_error(),
+                method: e.honest_error_method().to_string(),
+                ratio: (e.binomial_error > 0.0).then(|| e.honest_error() / e.binomial_error),
+                upper_95: e.upper_bound_95(),
+            }
+        })
+        .collect();
+
+    // Knot types by crossing number, per point.
+    let mut crossings: Vec<u32> = points
+        .iter()
+        .flat_map(|p| p.types.by_crossing.keys().copied())
+        .collect();
+    crossings.sort_unstable();
+    crossings.dedup();
+    let mut crossing_columns: Vec<String> = crossings.iter().map(|c| format!("{c}_x")).collect();
+    crossing_columns.push("composite".into());
+    let crossing_rows = points
+        .iter()
+        .map(|p| {
+            let mut cells: Vec<f64> = crossings
+                .iter()
+                .map(|&c| p.types.crossing_fraction(c).0)
+                .collect();
+            cells.push(p.types.composite_fraction().0);
+            CellsRow {
+                point: p.label.clone(),
+                knotted: p.types.knotted,
+                cells,
+            }
+        })
+        .collect();
+
+    let drawn = drawn_types(within);
+    let type_rows: Vec<TypeRow> = within
+        .iter()
+        .zip(&drawn)
+        .map(|(t, &drawn)| TypeRow {
+            name: t.name.clone(),
+            crossings: t.crossings,
+            count: t.count,
+            fraction: t.fraction,
+            unknotting: t.unknotting,
+            drawn,
+        })
+        .collect();
+    let type_cut = TypeCut {
+        drawn: type_rows.iter().filter(|t| t.drawn).count(),
+        pooled: type_rows.iter().filter(|t| !t.drawn).count(),
+        pooled_samples: type_rows.iter().filter(|t| !t.drawn).map(|t| t.count).sum(),
+    };
+
+    let lifetime_rows = points
+        .iter()
+        .map(|p| {
+            let l = &p.lifetimes;
+            let mut complete = l.complete.clone();
+            LifetimeRow {
+                point: p.label.clone(),
+                events: l.events(),
+                complete: l.complete.len(),
+                censored: l.censored.len(),
+                mean: mean(&complete),
+                median: median(&mut complete),
+                longest_censored: finite(l.censored.iter().copied().fold(f64::NAN, f64::max)),
+            }
+        })
+        .collect();
+    let size_rows = points
+        .iter()
+        .map(|p| SizeRow {
+            point: p.label.clone(),
+            located: p.sizes.len(),
+            mean: mean(&p.sizes),
+            smallest: finite(p.sizes.iter().copied().fold(f64::NAN, f64::min)),
+            trefoil_bound: p
+                .scene
+                .as_ref()
+                .map(|s| TREFOIL_ROPELENGTH * 2.0 * s.physics.radius),
+        })
+        .collect();
+
+    let series: Vec<&engine::stats::KnotSeries> = input.records.iter().map(|r| &r.series).collect();
+    let classification = crate::report::favier::classification::classify(&series);
+    ReportData {
+        name: input.name.clone(),
+        title: input.title.clone(),
+        description: input.description.clone(),
+        profile: input.profile.clone(),
+        manifest_text: input.manifest_text.clone(),
+        engine_version: input.engine_version.clone(),
+        runner_engine_version: input.runner_engine_version.clone(),
+        sweep_keys: input.sweep_keys.clone(),
+        duration: input.duration,
+        transient: input.transient,
+        samples_per_time: input.samples_per_time,
+        planned: input.planned,
+        found: input.records.len(),
+        missing: input.planned.saturating_sub(input.records.len()),
+        failed: failures.len(),
+        knots_off: input
+            .records
+            .iter()
+            .filter(|r| !r.settings.analysis.knots)
+            .count(),
+        total_samples,
+        simulated_time: simulated,
+        cpu_hours: cpu / 3600.0,
+        longest_realization_hours: input
+            .records
+            .iter()
+            .map(|r| r.wall_seconds)
+            .fold(0.0, f64::max)
+            / 3600.0,
+        provenance: provenance(input, points),
+        cache_keys,
+        failures,
+        probability_rows,
+        health_rows: crate::report::health::rows(
+            points,
+            input.duration,
+            input.transient,
+            input.samples_per_time,
+        ),
+        paper_sources: {
+            let mut s: Vec<String> = fits
+                .iter()
+                .flat_map(|f| f.paper.iter().flatten().map(|v| v.source.to_string()))
+                .collect();
+            s.dedup();
+            s.sort();
+            s.dedup();
+            s
+        },
+        fit_rows: fit_table(fits),
+        claims: crate::report::favier::statements::claims(points, &input.sweep_keys),
+        claims_left_out: points
+            .iter()
+            .filter(|p| !crate::report::favier::statements::supports_claims(p))
+            .map(|p| format!("{} ({} of {} failed)", p.label, p.failed, p.records.len()))
+            .collect(),
+        crossing_columns,
+        crossing_rows,
+        type_rows,
+        type_cut,
+        lifetime_rows,
+        size_rows,
+        scale_note: scale_note(input, points, fits),
+        classification_rows: classification.0,
+        composites: input
+            .settings
+            .panels
+            .contains(&crate::settings::Panel::CompositeKnots)
+            .then(|| composites(&input.records)),
+        eight_twenty: classification.1,
+        ftle_rows: input
+            .ftle
+            .iter()
+            .flat_map(|r| {
+                r.rows.iter().map(|row| FtleRow {
+                    flow: r.settings.flow.clone(),
+                    tracers: r.settings.tracers,
+                    horizon: row.horizon,
+                    mean: row.mean,
+                    std_error: row.std_error,
+                    chaotic_fraction: row.chaotic_fraction,
+                    chaotic_mean: row.chaotic_mean,
+                })
+            })
+            .collect(),
+        ftle_ranking: if input.ftle.len() > 1 {
+            crate::ftle::ranking_check(&input.ftle)
+        } else {
+            Vec::new()
+        },
+        figures: Vec::new(),
+    }
+}
+
+pub(super) fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
+    let profile = format!("--profile {}", input.profile);
+    let manifest = format!("experiments/{}.yaml", input.name);
+    let mut numerics: Vec<String> = points
+        .iter()
+        .filter_map(|p| p.scene.as_ref())
+        .map(|s| {
+            let n = &s.numerics;
+            format!(
+                "dt = {} (requested; the step divides the sample interval), BDF order {}, \
+                 finite differences of order {}, grid clustering {}",
+                crate::format::sig(n.dt),
+                n.bdf_order,
+                n.fd_order,
+                crate::format::sig(n.grid_clustering)
+            )
+        })
+        .collect();
+    numerics.sort();
+    numerics.dedup();
+    let recorded: Vec<&crate::provenance::Computed> = input
+        .records
+        .iter()
+        .filter_map(|r| r.computed.as_ref())
+        .collect();
+    let mut commits: Vec<CommitRow> = Vec::new();
+    for c in &recorded {
+        match commits
+            .iter_mut()
+            .find(|row| row.commit == c.commit && row.tree == c.tree)
+        {
+            Some(row) => row.realizations += 1,
+            None => commits.push(CommitRow {
+                commit: c.commit.clone(),
+                tree: c.tree,
+                realizations: 1,
+            }),
+        }
+    }
+    commits.sort_by(|a, b| {
+        b.realizations
+            .cmp(&a.realizations)
+            .then(a.commit.cmp(&b.commit))
+    });
+    let parsed = |f: fn(&crate::provenance::Computed) -> &str| {
+        recorded
+            .iter()
+            .filter_map(move |c| crate::provenance::parse_utc(f(c)))
+    };
+    let first = parsed(|c| &c.started).min();
+    let last = parsed(|c| &c.finished).max();
+    Provenance {
+        report_command: format!("cargo run --release --bin runner -- report {manifest} {profile}"),
+        run_command: format!("cargo run --release --bin runner -- run {manifest} {profile}"),
+        numerics,
+        seeds: "Each realization's seed is the first 8 bytes (big-endian u64) of its cache key, the \
+                SHA-256 of its canonical settings (scene, run, analysis, engine version, realization \
+                index), so a result depends only on its settings, not on --jobs or scheduling. The \
+                fits' bootstrap uses fixed seeds (0x5eed + curve index)."
+            .into(),
+        commits,
+        unrecorded: input.records.len() - recorded.len(),
+        first_started: first.map(crate::provenance::format_utc),
+        last_finished: last.map(crate::provenance::format_utc),
+        elapsed_hours: first.zip(last).map(|(a, b)| (b - a) as f64 / 3600.0),
+    }
+}
+
+pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
+    use crate::format::sig;
+    let mut rows = Vec::new();
+    for f in fits {
+        let paper = f.paper.clone().unwrap_or_default();
+        let quoted = |name: &str| paper.iter().find(|v| v.parameter == name).copied();
+        let amplitude_note = |k: usize| match (&f.paper_params, f.model) {
+            (Some(p), FitModel::LengthPowerLaw) if k == 0 => format!(
+                "not quoted; {} with λc and δ held at the paper's",
+                sig(p[0])
+            ),
+            _ => "—".into(),
+        };
+        match &f.outcome {
+            Ok(fit) => {
+                for (k, name) in f.model.parameter_names().iter().enumerate() {
+                    let (l68, h68) = fit.interval_68[k];
+                    let (l95, h95) = fit.interval_95[k];
+                    let unconstrained =
+                        Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], 0.0)
+                            == Verdict::Unconstrained;
+                    let q = quoted(name);
+                    rows.push(FitRow {
+                        curve: f.curve.clone(),
+                        law: law_text(f.model).into(),
+                        refused: String::new(),
+                        parameter: name.to_string(),
+                        value: finite(fit.params[k]),
+                        std_error: finite(fit.std_errors[k]),
+                        interval_68: Some([l68, h68]),
+                        interval_95: Some([l95, h95]),
+                        bound: fit.upper_bounds[k],
+                        at_bound: fit.at_bound[k],
+                        constrained: !unconstrained,
+                        paper: q.map(|v| v.value),
+                        paper_printed: q.map_or_else(|| amplitude_note(k), |v| v.printed.into()),
+                        paper_source: q.map_or_else(String::new, |v| v.source.into()),
+                        verdict: q.map_or_else(String::new, |v| {
+                            Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], v.value)
+                                .as_str()
+                                .into()
+                        }),
+                        chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
+                        points: fit.x_used.len(),
+                    });
+                }
+            }
+            Err(e) => rows.push(FitRow {
+                curve: f.curve.clone(),
+                law: law_text(f.model).into(),
+                refused: refusal_sentence(e),
+                parameter: String::new(),
+                value: None,
+                std_error: None,
+                interval_68: None,
+                interval_95: None,
+                bound: None,
+                at_bound: false,
+                constrained: false,
+                paper: None,
+                paper_printed: if paper.is_empty() {
+                    "—".into()
+                } else {
+                    let mut text: Vec<String> = paper
+                        .iter()
+                        .map(|v| format!("{} = {}", symbol(v.parameter), v.printed))
+                        .collect();
+                    if f.paper_params.is_some() && f.model == FitModel::LengthPowerLaw {
+                        text.push(amplitude_note(0).replace("not quoted; ", "A = "));
+                    }
+                    text.join(", ")
+                },
+                paper_source: paper.first().map_or_else(String::new, |v| v.source.into()),
+                verdict: if paper.is_empty() {
+                    String::new()
+                } else {
+                    "not compared".into()
+                },
+                chi2_dof: None,
+                points: f.members.len(),
+            }),
+        }
+    }
+    rows
+}
