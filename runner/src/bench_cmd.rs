@@ -2,50 +2,38 @@
 //! issue's reference configurations (flow L7, Γ = 1e-3, contact on), with the cost of every
 //! term of a step. Seeded and sized from its flags; a measurement, never a test.
 
-use clap::Args;
 use engine::fiber::bench::{measure, BenchResult};
 use engine::fiber::{packed_helix, Initial, Numerics, Physics, SceneSpec};
 use engine::flow::FlowSpec;
 use engine::knot::KnotOptions;
 
-#[derive(Args, Debug, Clone)]
+/// The options of `runner bench` (parsed by the binary's `cli`).
+#[derive(Debug, Clone)]
 pub struct BenchArgs {
     /// Turnover times simulated per configuration.
-    #[arg(long, default_value_t = 20.0)]
     pub duration: f64,
     /// Time step (default: the engine's).
-    #[arg(long)]
     pub dt: Option<f64>,
     /// BDF order (default: the engine's).
-    #[arg(long)]
     pub bdf_order: Option<usize>,
     /// Finite-difference order (default: the engine's).
-    #[arg(long)]
     pub fd_order: Option<usize>,
     /// Stokes number (default 1e-2; 0 is the overdamped model).
-    #[arg(long)]
     pub stokes: Option<f64>,
     /// `LENGTH:POINTS`, repeatable (default: the two references 4:256 and 12:1536).
-    #[arg(long)]
     pub config: Vec<String>,
     /// Turn contact off.
-    #[arg(long)]
     pub no_contact: bool,
     /// Explicit contact instead of the default linearly implicit one.
-    #[arg(long)]
     pub explicit_contact: bool,
     /// Knot-analyse every sample (4 per turnover time), as a manifest run does by default.
-    #[arg(long)]
     pub knots: bool,
     /// Start from a packed helix (radius 0.15, pitch 0.017 < 2 r0: every turn presses on the
     /// next) instead of a random straight fiber: the cost in dense contact.
-    #[arg(long)]
     pub packed: bool,
     /// Seed of the random straight initial state.
-    #[arg(long, default_value_t = 3)]
     pub seed: u64,
     /// Print one JSON object per configuration instead of the tables.
-    #[arg(long)]
     pub json: bool,
 }
 

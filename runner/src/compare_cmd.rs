@@ -12,28 +12,24 @@ use crate::plan::Plan;
 use crate::record::RealizationRecord;
 use crate::report::health::{self, HealthRow};
 use crate::scan::records_by_point;
-use clap::Args;
 use engine::stats::{
     chi2_survival, knot_probability, standardised_difference, ProbabilityEstimate,
 };
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-#[derive(Args, Debug, Clone)]
+/// The options of `runner compare` (parsed by the binary's `cli`).
+#[derive(Debug, Clone)]
 pub struct CompareArgs {
     /// The experiment manifest (YAML).
     pub manifest: PathBuf,
     /// The two profiles, `A,B`: B is compared with A.
-    #[arg(long, value_delimiter = ',', required = true)]
     pub profiles: Vec<String>,
     /// Cache folder.
-    #[arg(long, default_value = "results/cache")]
     pub cache_dir: PathBuf,
     /// Folder of the compact results (`NAME/PROFILE.jsonl`).
-    #[arg(long, default_value = "results")]
     pub results_root: PathBuf,
     /// Write the Markdown table here instead of to standard output.
-    #[arg(long)]
     pub out: Option<PathBuf>,
 }
 

@@ -20,7 +20,6 @@ use crate::manifest::{self, LoadOptions};
 use crate::plots::{line_plot, Line, Scale};
 use crate::scan::records_by_point;
 use crate::scene::SceneConfig;
-use clap::Args;
 use engine::fiber::{Simulation, StageTimers};
 use engine::stats::knot_probability;
 use serde::{Deserialize, Serialize};
@@ -28,22 +27,19 @@ use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-#[derive(Args, Debug, Clone)]
+/// The options of `runner converge` (parsed by the binary's `cli`).
+#[derive(Debug, Clone)]
 pub struct ConvergeArgs {
     /// The study file (YAML, see experiments/studies/convergence_orders.yaml).
     pub study: PathBuf,
     /// Where the report goes (`<name>.md` and `<name>/`).
-    #[arg(long, default_value = "results/reports")]
     pub reports_dir: PathBuf,
     /// Cache folder holding the probability manifest's realizations.
-    #[arg(long, default_value = "results/cache")]
     pub cache_dir: PathBuf,
     /// Override the study's horizon (turnover times).
-    #[arg(long)]
     pub horizon: Option<f64>,
     /// Profile of the probability manifests (default: the study's `probability.profile`),
     /// e.g. `equivalence` once a Slurm job has computed it.
-    #[arg(long)]
     pub profile: Option<String>,
 }
 

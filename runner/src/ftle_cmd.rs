@@ -2,16 +2,15 @@
 //! ([`crate::ftle`]) and prints them with the ranking Favier states.
 
 pub use crate::ftle::{cached, compute, load, ranking_check, FtleResult, FtleSettings, HorizonRow};
-use clap::Args;
 use engine::flow::TABLE_I;
 use std::path::PathBuf;
 
-#[derive(Args, Debug, Clone)]
+/// The options of `runner ftle` (parsed by the binary's `cli`).
+#[derive(Debug, Clone)]
 pub struct FtleArgs {
     /// Table I labels (default: all 14 flows).
     pub flows: Vec<String>,
     /// Cache folder (results go to `<cache>/ftle/`).
-    #[arg(long, default_value = "results/cache")]
     pub cache_dir: PathBuf,
 }
 

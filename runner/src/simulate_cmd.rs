@@ -2,20 +2,18 @@
 //! sampled (KymoKnot's format, which `runner knots` reads back).
 
 use crate::scene::{ResolvedScene, SceneConfig};
-use clap::Args;
 use engine::fiber::Simulation;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-#[derive(Args, Debug, Clone)]
+/// The options of `runner simulate` (parsed by the binary's `cli`).
+#[derive(Debug, Clone)]
 pub struct SimulateArgs {
     /// Scene file: the same keys as a manifest's `scene:` plus duration, samples_per_time, seed.
     pub scene: PathBuf,
     /// Output folder (conformations.xyz, times.txt, summary.json).
-    #[arg(long)]
     pub out: PathBuf,
     /// Also write VTK polylines (one file per sample) with the knotted portion as a point field.
-    #[arg(long)]
     pub vtk: bool,
 }
 

@@ -1,6 +1,8 @@
 //! The command line: every subcommand's arguments (clap) and their translation into the
 //! library's plain options. The library has no clap; `main.rs` only parses and dispatches.
 
+mod tools;
+
 use clap::{Args, Parser, Subcommand};
 use runner::lease::LeaseConfig;
 use runner::report_cmd;
@@ -40,18 +42,18 @@ pub enum Command {
     /// Write an sbatch script for a Slurm job array over the manifest's shards.
     Slurm(SlurmArgs),
     /// Run one scene and write its conformations.
-    Simulate(simulate_cmd::SimulateArgs),
+    Simulate(tools::SimulateArgs),
     /// Identify knots in chains read from a file.
     Knots(knots_cmd::KnotsArgs),
     /// Measure the integrator's wall time per turnover time (one core).
-    Bench(bench_cmd::BenchArgs),
+    Bench(tools::BenchArgs),
     /// Convergence study: trajectory error, observed orders and cost of numerical settings,
     /// and the knot probability's equivalence across them.
-    Converge(runner::converge_cmd::ConvergeArgs),
+    Converge(tools::ConvergeArgs),
     /// Two profiles of one manifest, point by point: P, z, χ², failures, recoveries, cost.
-    Compare(runner::compare_cmd::CompareArgs),
+    Compare(tools::CompareArgs),
     /// Finite-time Lyapunov exponents of Table I flows, cached for reports (Favier Fig. 4).
-    Ftle(runner::ftle_cmd::FtleArgs),
+    Ftle(tools::FtleArgs),
 }
 
 #[derive(Args, Clone)]
@@ -299,11 +301,11 @@ pub fn dispatch(command: &Command) -> i32 {
             submit: a.submit,
             command_line: command_line(),
         }),
-        Command::Simulate(a) => simulate_cmd::run(a),
+        Command::Simulate(a) => simulate_cmd::run(&a.options()),
         Command::Knots(a) => knots_cmd::run(a),
-        Command::Bench(a) => bench_cmd::run(a),
-        Command::Converge(a) => runner::converge_cmd::run(a),
-        Command::Compare(a) => runner::compare_cmd::run(a),
-        Command::Ftle(a) => runner::ftle_cmd::run(a),
+        Command::Bench(a) => bench_cmd::run(&a.options()),
+        Command::Converge(a) => runner::converge_cmd::run(&a.options()),
+        Command::Compare(a) => runner::compare_cmd::run(&a.options()),
+        Command::Ftle(a) => runner::ftle_cmd::run(&a.options()),
     }
 }

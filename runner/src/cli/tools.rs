@@ -1,0 +1,167 @@
+//! The arguments of the commands that are tools beside the run (simulate, bench, converge,
+//! compare, ftle), and their translation into the library's options.
+
+use clap::Args;
+use runner::{bench_cmd, compare_cmd, converge_cmd, ftle_cmd, simulate_cmd};
+use std::path::PathBuf;
+
+#[derive(Args, Debug, Clone)]
+pub struct SimulateArgs {
+    /// Scene file: the same keys as a manifest's `scene:` plus duration, samples_per_time, seed.
+    pub scene: PathBuf,
+    /// Output folder (conformations.xyz, times.txt, summary.json).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also write VTK polylines (one file per sample) with the knotted portion as a point field.
+    #[arg(long)]
+    pub vtk: bool,
+}
+
+impl SimulateArgs {
+    pub fn options(&self) -> simulate_cmd::SimulateArgs {
+        simulate_cmd::SimulateArgs {
+            scene: self.scene.clone(),
+            out: self.out.clone(),
+            vtk: self.vtk,
+        }
+    }
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct BenchArgs {
+    /// Turnover times simulated per configuration.
+    #[arg(long, default_value_t = 20.0)]
+    pub duration: f64,
+    /// Time step (default: the engine's).
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// BDF order (default: the engine's).
+    #[arg(long)]
+    pub bdf_order: Option<usize>,
+    /// Finite-difference order (default: the engine's).
+    #[arg(long)]
+    pub fd_order: Option<usize>,
+    /// Stokes number (default 1e-2; 0 is the overdamped model).
+    #[arg(long)]
+    pub stokes: Option<f64>,
+    /// `LENGTH:POINTS`, repeatable (default: the two references 4:256 and 12:1536).
+    #[arg(long)]
+    pub config: Vec<String>,
+    /// Turn contact off.
+    #[arg(long)]
+    pub no_contact: bool,
+    /// Explicit contact instead of the default linearly implicit one.
+    #[arg(long)]
+    pub explicit_contact: bool,
+    /// Knot-analyse every sample (4 per turnover time), as a manifest run does by default.
+    #[arg(long)]
+    pub knots: bool,
+    /// Start from a packed helix (radius 0.15, pitch 0.017 < 2 r0: every turn presses on the
+    /// next) instead of a random straight fiber: the cost in dense contact.
+    #[arg(long)]
+    pub packed: bool,
+    /// Seed of the random straight initial state.
+    #[arg(long, default_value_t = 3)]
+    pub seed: u64,
+    /// Print one JSON object per configuration instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl BenchArgs {
+    pub fn options(&self) -> bench_cmd::BenchArgs {
+        bench_cmd::BenchArgs {
+            duration: self.duration,
+            dt: self.dt,
+            bdf_order: self.bdf_order,
+            fd_order: self.fd_order,
+            stokes: self.stokes,
+            config: self.config.clone(),
+            no_contact: self.no_contact,
+            explicit_contact: self.explicit_contact,
+            knots: self.knots,
+            packed: self.packed,
+            seed: self.seed,
+            json: self.json,
+        }
+    }
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct ConvergeArgs {
+    /// The study file (YAML, see experiments/studies/convergence_orders.yaml).
+    pub study: PathBuf,
+    /// Where the report goes (`<name>.md` and `<name>/`).
+    #[arg(long, default_value = "results/reports")]
+    pub reports_dir: PathBuf,
+    /// Cache folder holding the probability manifest's realizations.
+    #[arg(long, default_value = "results/cache")]
+    pub cache_dir: PathBuf,
+    /// Override the study's horizon (turnover times).
+    #[arg(long)]
+    pub horizon: Option<f64>,
+    /// Profile of the probability manifests (default: the study's `probability.profile`),
+    /// e.g. `equivalence` once a Slurm job has computed it.
+    #[arg(long)]
+    pub profile: Option<String>,
+}
+
+impl ConvergeArgs {
+    pub fn options(&self) -> converge_cmd::ConvergeArgs {
+        converge_cmd::ConvergeArgs {
+            study: self.study.clone(),
+            reports_dir: self.reports_dir.clone(),
+            cache_dir: self.cache_dir.clone(),
+            horizon: self.horizon,
+            profile: self.profile.clone(),
+        }
+    }
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct CompareArgs {
+    /// The experiment manifest (YAML).
+    pub manifest: PathBuf,
+    /// The two profiles, `A,B`: B is compared with A.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub profiles: Vec<String>,
+    /// Cache folder.
+    #[arg(long, default_value = "results/cache")]
+    pub cache_dir: PathBuf,
+    /// Folder of the compact results (`NAME/PROFILE.jsonl`).
+    #[arg(long, default_value = "results")]
+    pub results_root: PathBuf,
+    /// Write the Markdown table here instead of to standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+impl CompareArgs {
+    pub fn options(&self) -> compare_cmd::CompareArgs {
+        compare_cmd::CompareArgs {
+            manifest: self.manifest.clone(),
+            profiles: self.profiles.clone(),
+            cache_dir: self.cache_dir.clone(),
+            results_root: self.results_root.clone(),
+            out: self.out.clone(),
+        }
+    }
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct FtleArgs {
+    /// Table I labels (default: all 14 flows).
+    pub flows: Vec<String>,
+    /// Cache folder (results go to `<cache>/ftle/`).
+    #[arg(long, default_value = "results/cache")]
+    pub cache_dir: PathBuf,
+}
+
+impl FtleArgs {
+    pub fn options(&self) -> ftle_cmd::FtleArgs {
+        ftle_cmd::FtleArgs {
+            flows: self.flows.clone(),
+            cache_dir: self.cache_dir.clone(),
+        }
+    }
+}
