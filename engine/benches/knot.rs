@@ -45,6 +45,7 @@ fn pick(n: usize, want_knot: bool) -> (Vec<[f64; 3]>, String) {
     let mut a = KnotAnalyzer::new(KnotOptions {
         closure: Closure::MinimallyInterfering,
         locate: false,
+        ..Default::default()
     });
     for seed in 0..10_000 {
         let c = fiber_like(n, seed);
@@ -76,6 +77,7 @@ fn bench(c: &mut Criterion) {
                 let mut a = KnotAnalyzer::new(KnotOptions {
                     closure: Closure::MinimallyInterfering,
                     locate,
+                    ..Default::default()
                 });
                 let label = format!(
                     "{}/{}",
@@ -95,6 +97,7 @@ fn bench(c: &mut Criterion) {
                 let mut a = KnotAnalyzer::new(KnotOptions {
                     closure: Closure::MinimallyInterfering,
                     locate: true,
+                    ..Default::default()
                 });
                 a.set_block_reuse(false);
                 group.bench_with_input(
@@ -110,6 +113,7 @@ fn bench(c: &mut Criterion) {
     let mut a = KnotAnalyzer::new(KnotOptions {
         closure: Closure::MinimallyInterfering,
         locate: true,
+        ..Default::default()
     });
     let (chain, what) = (0..10_000)
         .find_map(|seed| {

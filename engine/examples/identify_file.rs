@@ -56,6 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut analyzer = KnotAnalyzer::new(KnotOptions {
         closure: Closure::MinimallyInterfering,
         locate: true,
+        ..Default::default()
     });
     let report = analyzer.analyze_open(&chain)?;
     println!("{} points: {}", chain.len(), report.knot);

@@ -3,7 +3,9 @@
 use crate::scene::parse_point;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
-use engine::knot::{Closure, KnotAnalyzer, KnotError, KnotOptions, KnotReport};
+use engine::knot::{
+    Closure, Invariant, KnotAnalyzer, KnotBudget, KnotError, KnotOptions, KnotReport,
+};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -27,9 +29,36 @@ pub struct KnotsArgs {
     /// One JSON object per chain per line.
     #[arg(long)]
     pub json: bool,
-    /// Print to stderr how long indexing the knot table took and the time per chain.
+    /// Print to stderr how long indexing the knot table took, and per chain its time and
+    /// reduction (points, points after KMT, crossings of the simplified diagram).
     #[arg(long)]
     pub timing: bool,
+    /// Seconds one chain may take (default 10); past it the chain is reported as unknown with
+    /// what was computed, never a hang.
+    #[arg(long, value_name = "SECONDS")]
+    pub budget_seconds: Option<f64>,
+    /// Megabytes of working memory one chain's invariants may take (default 1024).
+    #[arg(long, value_name = "MB")]
+    pub budget_memory_mb: Option<f64>,
+}
+
+impl KnotsArgs {
+    /// The budget from the flags over the defaults, checked.
+    pub fn budget(&self) -> Result<KnotBudget, String> {
+        let d = KnotBudget::default();
+        let b = KnotBudget {
+            seconds: self.budget_seconds.unwrap_or(d.seconds),
+            memory_mb: self.budget_memory_mb.unwrap_or(d.memory_mb),
+        };
+        b.validate().map_err(|e| {
+            let flag = match e.field {
+                "seconds" => "--budget-seconds",
+                _ => "--budget-memory-mb",
+            };
+            format!("{flag}: {e}")
+        })?;
+        Ok(b)
+    }
 }
 
 /// One chain read from the file: its points and the line each came from, or why it is malformed.
@@ -191,8 +220,43 @@ fn json_line(chain: usize, n: usize, r: &KnotReport) -> String {
         "end": end,
         "length": r.portion.as_ref().map(|p| p.length),
         "agreement": r.agreement,
+        "crossings": r.crossings,
+        "limited": r.limited.as_ref().map(|l| serde_json::json!({
+            "reason": l.reason,
+            "skipped": l.skipped,
+            "determinant": l.determinant,
+            "alexander_only": l.alexander_only,
+        })),
     })
     .to_string()
+}
+
+/// One line saying what the budget left out: `unknown: 721 crossings after reduction,
+/// estimated time over budget; determinant 123…; not computed: alexander, jones, signature`.
+fn limited_line(r: &KnotReport) -> Option<String> {
+    let l = r.limited.as_ref()?;
+    let mut s = format!(
+        "  limited: {} crossings after reduction ({} points), {}",
+        r.crossings, r.reduced_points, l.reason
+    );
+    if let Some(d) = &l.determinant {
+        s.push_str(&format!("; determinant |Δ(−1)| = {d}"));
+    }
+    if !l.skipped.is_empty() {
+        let names: Vec<&str> = l.skipped.iter().map(|i| i.name()).collect();
+        s.push_str(&format!("; not computed: {}", names.join(", ")));
+    }
+    s.push('\n');
+    Some(s)
+}
+
+/// A polynomial, or "not computed" for the zero that stands for one the budget left out.
+fn shown(p: &engine::knot::poly::Poly) -> String {
+    if p.is_zero() {
+        "not computed".into()
+    } else {
+        p.to_string()
+    }
 }
 
 fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
@@ -204,14 +268,24 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
     let mut s = format!(
         "chain {chain} ({n} points): {}\n  candidates: {}\n  chirality: {chir}\n  alexander: {}\n  jones: {}\n  signature: {}\n",
         r.knot,
-        if r.candidates.is_empty() {
-            "none in the table nor a product of its primes".into()
-        } else {
-            r.candidates.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ")
+        match (&r.limited, r.candidates.is_empty()) {
+            (Some(l), true) if !l.skipped.is_empty() => "not determined within the budget".into(),
+            (_, true) => "none in the table nor a product of its primes".into(),
+            (l, false) => {
+                let list = r.candidates.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", ");
+                if l.as_ref().is_some_and(|l| l.alexander_only) {
+                    format!("{list} (by the Alexander polynomial only)")
+                } else {
+                    list
+                }
+            }
         },
-        r.alexander,
-        r.jones,
-        r.signature,
+        shown(&r.alexander),
+        shown(&r.jones),
+        match &r.limited {
+            Some(l) if l.skipped.contains(&Invariant::Signature) => "not computed".into(),
+            _ => r.signature.to_string(),
+        },
     );
     if let Some(p) = &r.portion {
         s.push_str(&format!(
@@ -219,6 +293,7 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
             p.start, p.end, p.length
         ));
     }
+    s.extend(limited_line(r));
     s
 }
 
@@ -226,6 +301,13 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
 /// (0 when every chain was analysed, 1 when some chain failed, 2 for bad arguments).
 pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let closure = args.closure;
+    let budget = match args.budget() {
+        Ok(b) => b,
+        Err(e) => {
+            let _ = writeln!(err, "runner knots: {e}");
+            return 2;
+        }
+    };
     let text = match std::fs::read_to_string(&args.file) {
         Ok(t) => t,
         Err(e) => {
@@ -248,10 +330,13 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
     let mut analyzer = KnotAnalyzer::new(KnotOptions {
         closure,
         locate: args.locate && !args.ring,
+        budget,
     });
     let mut failed = 0;
     let chains_started = Instant::now();
+    let mut reduction = Vec::new();
     for c in &chains {
+        let chain_started = Instant::now();
         let result = match &c.error {
             Some(e) => Err(e.clone()),
             None => {
@@ -263,6 +348,19 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
                 r.map_err(|e| describe(&e, c))
             }
         };
+        if let (true, Ok(r)) = (args.timing, &result) {
+            reduction.push(format!(
+                "timing: chain {}: {} points → {} after KMT → {} crossings, {:.3} ms{}",
+                c.chain,
+                c.points.len(),
+                r.reduced_points,
+                r.crossings,
+                chain_started.elapsed().as_secs_f64() * 1e3,
+                r.limited
+                    .as_ref()
+                    .map_or(String::new(), |l| format!(" ({})", l.reason)),
+            ));
+        }
         match result {
             Ok(r) => {
                 let line = if args.json {
@@ -290,6 +388,9 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
             chains.len(),
             total / chains.len() as f64
         );
+        for line in &reduction {
+            let _ = writeln!(err, "{line}");
+        }
     }
     i32::from(failed > 0)
 }
@@ -314,6 +415,8 @@ mod tests {
             closure: Closure::MinimallyInterfering,
             json: extra.contains(&"json"),
             timing: extra.contains(&"timing"),
+            budget_seconds: None,
+            budget_memory_mb: None,
         }
     }
 

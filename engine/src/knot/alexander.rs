@@ -2,10 +2,14 @@
 //! Up to 61 crossings: evaluated at t = 1..n modulo 2^61−1 (and 2^31−1, 2147483629 when
 //! needed), interpolated and recombined (CRT, Garner); every coefficient is at most 4^(n−1) in size
 //! (Hadamard: each row's coefficients sum to at most 4 in absolute value), below half the
-//! modulus, so the result is exact. Larger diagrams: fraction-free (Bareiss) elimination over Z[t] with
-//! overflow-checked i128 arithmetic.
+//! modulus, so the result is exact. Larger diagrams: as many primes near 2^62 as the same bound
+//! needs, with Chinese remaindering into big integers (`modular.rs`), within the budget's
+//! estimate (issue 26; the Bareiss elimination over Z[t] it replaces overflowed i128 past about
+//! 100 crossings after tens of seconds).
 
+use super::budget::{Exceeded, Meter};
 use super::diagram::Diagram;
+use super::modular;
 use super::poly::Poly;
 
 /// Rows of the Alexander matrix: one per crossing, one column per arc; entry `[c0, c1]` is
@@ -41,7 +45,9 @@ pub(crate) fn alexander_matrix(d: &Diagram) -> Vec<Vec<[i64; 2]>> {
     m
 }
 
-/// Determinant over Z[t] by Bareiss elimination; `None` on i128 overflow.
+/// Determinant over Z[t] by Bareiss elimination; `None` on i128 overflow (the reference the
+/// modular routes are tested against).
+#[cfg(test)]
 fn det_poly(mut m: Vec<Vec<Poly>>) -> Option<Poly> {
     let n = m.len();
     if n == 0 {
@@ -261,6 +267,7 @@ fn det_poly_mod(m: &[Vec<[i64; 2]>], p: u64) -> Vec<u64> {
 }
 
 /// `e[0] + e[1] t`.
+#[cfg(test)]
 fn linear(e: &[i64; 2]) -> Poly {
     Poly::new(0, vec![e[0] as i128, e[1] as i128])
 }
@@ -308,28 +315,51 @@ fn modular_det_poly(m: &[Vec<[i64; 2]>]) -> Vec<i128> {
 }
 
 /// Alexander polynomial in normal form (lowest degree 0, lowest coefficient positive);
-/// `None` if intermediate coefficients overflow i128.
+/// `None` if a coefficient does not fit in i128. Exact at any size, at a cost of about n⁴/3
+/// modular multiplications per prime (no budget: for tests and tools).
 pub(crate) fn alexander(d: &Diagram) -> Option<Poly> {
-    let m = alexander_matrix(d);
-    let n = m.len();
+    alexander_metered(d, &Meter::unlimited()).unwrap_or(None)
+}
+
+/// [`alexander`] within a meter: refused up front when its estimated cost or memory exceeds
+/// the budget (the same answer on every machine), stopped by the clock otherwise.
+pub(crate) fn alexander_metered(d: &Diagram, meter: &Meter) -> Result<Option<Poly>, Exceeded> {
+    let n = d.crossings();
     if n <= 1 {
-        return Some(Poly::one());
+        return Ok(Some(Poly::one()));
     }
     if n <= MODULAR_MAX_CROSSINGS {
+        let m = alexander_matrix(d);
         let minor: Vec<Vec<[i64; 2]>> =
             m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
         let p = Poly::new(0, modular_det_poly(&minor));
-        return (!p.is_zero()).then(|| p.alexander_normal());
+        return Ok((!p.is_zero()).then(|| p.alexander_normal()));
     }
-    let minor: Vec<Vec<Poly>> = m[..n - 1]
+    meter.fits(modular::alexander_ops(n), modular::matrix_bytes(n))?;
+    let m = alexander_matrix(d);
+    let minor: Vec<Vec<[i64; 2]>> = m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
+    let coeffs = modular::alexander_exact(&minor, meter)?;
+    let Some(coeffs) = coeffs
         .iter()
-        .map(|row| row[..n - 1].iter().map(linear).collect())
-        .collect();
-    let p = det_poly(minor)?;
-    if p.is_zero() {
-        return None;
+        .map(|c| c.to_i128())
+        .collect::<Option<Vec<i128>>>()
+    else {
+        return Ok(None);
+    };
+    let p = Poly::new(0, coeffs);
+    Ok((!p.is_zero()).then(|| p.alexander_normal()))
+}
+
+/// |Δ(−1)| exactly, of any size, within a meter (cost about n³/3 per prime, 1.3 n bits).
+pub(crate) fn determinant_metered(d: &Diagram, meter: &Meter) -> Result<modular::BigInt, Exceeded> {
+    let n = d.crossings();
+    if n <= 1 {
+        return Ok(modular::BigInt::from(1));
     }
-    Some(p.alexander_normal())
+    meter.fits(modular::determinant_ops(n), modular::matrix_bytes(n))?;
+    let m = alexander_matrix(d);
+    let minor: Vec<Vec<[i64; 2]>> = m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
+    modular::determinant_exact(&minor, meter)
 }
 
 #[cfg(test)]

@@ -1,6 +1,12 @@
 //! Knot diagrams as signed Gauss codes, Reidemeister I/II simplification and PD codes.
 
+use super::budget::Meter;
 use std::collections::HashMap;
+
+/// Above this many crossings [`Diagram::simplify`] first removes every disjoint move found in
+/// one scan per pass; below it, one move per scan as it always has (so the diagrams of the
+/// chains a fiber makes are unchanged).
+const BATCH_ABOVE: usize = 2000;
 
 /// A knot diagram: the crossings met along the curve (`(crossing, is_over)`, each crossing twice)
 /// and each crossing's sign (+1 right-handed, −1 left-handed).
@@ -27,7 +33,29 @@ impl Diagram {
     /// joined by one edge where both are over and by another where both are under: the bigon they
     /// bound is a face, since nothing can cross its edges) until neither applies.
     pub fn simplify(&mut self) {
+        self.simplify_within(&Meter::unlimited());
+    }
+
+    /// [`simplify`](Self::simplify), stopping when the meter's clock runs out (every move is
+    /// an isotopy, so the diagram is the same knot wherever it stops).
+    pub(crate) fn simplify_within(&mut self, meter: &Meter) {
+        while self.sign.len() > BATCH_ABOVE {
+            let before = self.sign.len();
+            if meter.check().is_err() || !self.batch_pass() {
+                break;
+            }
+            // A pass that removes under 1 % leaves a diagram that further passes barely change.
+            if (before - self.sign.len()) * 100 < before {
+                break;
+            }
+        }
+        if self.sign.len() > BATCH_ABOVE {
+            return;
+        }
         loop {
+            if meter.check().is_err() {
+                return;
+            }
             let l = self.seq.len();
             if l == 0 {
                 return;
@@ -66,12 +94,66 @@ impl Diagram {
         }
     }
 
+    /// One scan collecting every Reidemeister I move and every R II move whose crossings no
+    /// other chosen move uses, all removed at once. Disjoint moves stay valid together: each
+    /// bounds a face with no crossing on its edges, and removing other crossings keeps it so.
+    /// Returns whether anything was removed.
+    fn batch_pass(&mut self) -> bool {
+        let l = self.seq.len();
+        let mut used = vec![false; self.sign.len()];
+        let mut ids = Vec::new();
+        for i in 0..l {
+            let x = self.seq[i].0;
+            if x == self.seq[(i + 1) % l].0 && !used[x as usize] {
+                used[x as usize] = true;
+                ids.push(x);
+            }
+        }
+        // Same-layer neighbours seen so far, filed under the smaller crossing: each crossing
+        // is met twice, so it heads at most four such pairs.
+        let mut seen: Vec<[(u32, bool); 4]> = vec![[(u32::MAX, false); 4]; self.sign.len()];
+        for i in 0..l {
+            let (x, ox) = self.seq[i];
+            let (y, oy) = self.seq[(i + 1) % l];
+            if ox != oy || x == y {
+                continue;
+            }
+            let (lo, hi) = (x.min(y), x.max(y));
+            let slots = &mut seen[lo as usize];
+            match slots.iter().find(|s| s.0 == hi) {
+                Some(&(_, o)) if o != ox => {
+                    let (xi, yi) = (x as usize, y as usize);
+                    if self.sign[xi] == -self.sign[yi] && !used[xi] && !used[yi] {
+                        used[xi] = true;
+                        used[yi] = true;
+                        ids.extend([x, y]);
+                    }
+                }
+                Some(_) => {}
+                None => {
+                    if let Some(free) = slots.iter_mut().find(|s| s.0 == u32::MAX) {
+                        *free = (hi, ox);
+                    }
+                }
+            }
+        }
+        if ids.is_empty() {
+            return false;
+        }
+        self.remove(&ids);
+        true
+    }
+
     fn remove(&mut self, ids: &[u32]) {
         let n = self.sign.len();
+        let mut gone = vec![false; n];
+        for &k in ids {
+            gone[k as usize] = true;
+        }
         let mut new_id = vec![u32::MAX; n];
         let mut sign = Vec::with_capacity(n);
         for (k, &s) in self.sign.iter().enumerate() {
-            if !ids.contains(&(k as u32)) {
+            if !gone[k] {
                 new_id[k] = sign.len() as u32;
                 sign.push(s);
             }

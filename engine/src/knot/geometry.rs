@@ -1,5 +1,6 @@
 //! Curves in space: closures of open chains, KMT triangle elimination, projection to a diagram.
 
+use super::budget::Meter;
 use super::diagram::Diagram;
 use rand::Rng;
 
@@ -246,12 +247,17 @@ impl Reducer {
     /// KMT-reduces an open chain (its closing edge counts as an obstacle, which is only
     /// conservative) keeping every `stride`-th vertex and the last; records the swept triangles.
     /// Returns the surviving vertex indices in chain order.
-    pub(crate) fn reduce_blocks(&mut self, chain: &[Point], stride: usize) -> Vec<u32> {
+    pub(crate) fn reduce_blocks(
+        &mut self,
+        chain: &[Point],
+        stride: usize,
+        meter: &Meter,
+    ) -> Vec<u32> {
         self.protect_stride = stride;
         self.record = true;
         self.swept.clear();
         let mut out = Vec::new();
-        self.reduce(chain, &mut out);
+        self.reduce(chain, &mut out, meter);
         self.protect_stride = 0;
         self.record = false;
         let mut survivors = vec![0u32];
@@ -263,7 +269,9 @@ impl Reducer {
         survivors
     }
 
-    pub(crate) fn reduce(&mut self, ring: &[Point], out: &mut Vec<Point>) {
+    /// KMT-reduces a ring into `out`. Every removal is an isotopy, so when the meter's clock
+    /// runs out the reduction stops where it is and the ring is still the same knot.
+    pub(crate) fn reduce(&mut self, ring: &[Point], out: &mut Vec<Point>, meter: &Meter) {
         let n = ring.len();
         out.clear();
         if n <= 3 {
@@ -290,12 +298,15 @@ impl Reducer {
             self.build_grid(alive);
         }
         let mut v = 0u32;
-        loop {
+        'passes: loop {
             let mut changed = false;
             let pass = alive;
-            for _ in 0..pass {
+            for k in 0..pass {
                 if alive <= 3 {
                     break;
+                }
+                if k % 64 == 63 && meter.check().is_err() {
+                    break 'passes;
                 }
                 let a = self.prev[v as usize];
                 let c = self.next[v as usize];
@@ -578,12 +589,34 @@ pub(crate) fn random_rotation<R: Rng>(rng: &mut R) -> [Point; 3] {
     ]
 }
 
-/// Projects a ring along the third axis of `frame` and reads its diagram; `None` when the
-/// direction is not generic (a crossing at a vertex, overlapping edges, or equal depths).
-pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
+/// What projecting a ring gave.
+pub(crate) enum Projection {
+    Diagram(Diagram),
+    /// The direction is not generic (a crossing at a vertex, overlapping edges, equal depths).
+    Degenerate,
+    /// More than the allowed number of crossings.
+    TooMany,
+}
+
+/// Projects a ring along the third axis of `frame` and reads its diagram, stopping past
+/// `max_crossings`.
+pub(crate) fn project(ring: &[Point], frame: &[Point; 3], max_crossings: usize) -> Projection {
+    match project_inner(ring, frame, max_crossings) {
+        Some(Some(d)) => Projection::Diagram(d),
+        Some(None) => Projection::TooMany,
+        None => Projection::Degenerate,
+    }
+}
+
+/// `None` when degenerate, `Some(None)` past `max_crossings`.
+fn project_inner(
+    ring: &[Point],
+    frame: &[Point; 3],
+    max_crossings: usize,
+) -> Option<Option<Diagram>> {
     let m = ring.len();
     if m < 4 {
-        return Some(Diagram::default());
+        return Some(Some(Diagram::default()));
     }
     let proj: Vec<Point> = ring
         .iter()
@@ -666,6 +699,9 @@ pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
             if (zi - zj).abs() <= 1e-12 * scale {
                 return None;
             }
+            if sign.len() >= max_crossings {
+                return Some(None);
+            }
             let id = sign.len() as u32;
             let i_over = zi > zj;
             let (o, u) = if i_over { (d1, d2) } else { (d2, d1) };
@@ -675,10 +711,10 @@ pub(crate) fn project(ring: &[Point], frame: &[Point; 3]) -> Option<Diagram> {
         }
     }
     occ.sort_by(|x, y| x.0.total_cmp(&y.0));
-    Some(Diagram {
+    Some(Some(Diagram {
         seq: occ.iter().map(|&(_, c, o)| (c, o)).collect(),
         sign,
-    })
+    }))
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! table lookup, HOMFLY-PT for ties, and factorisation into connected sums.
 
 use super::name::{Chirality, Factor, KnotName};
+use super::poly::Poly;
 use super::{homfly, table, Diagram, Invariants, KnotReport, MAX_FACTORISED_CROSSINGS};
 
 /// Skein-recursion steps allowed for HOMFLY-PT (up to ~0.2 s; a diagram that needs more keeps
@@ -88,9 +89,54 @@ fn composite_chirality(t: &table::KnotTable, factors: &[Factor]) -> Option<i8> {
         })
 }
 
-pub(super) fn identify(inv: &Invariants) -> KnotReport {
+/// The honest answer when the budget left invariants out: `unknown`, with the table entries
+/// whose Alexander polynomial (and signature, up to mirroring, when known) match as
+/// candidates, marked [`Limited::alexander_only`](super::Limited::alexander_only).
+fn identify_limited(inv: &Invariants) -> KnotReport {
     let t = table::table();
-    let mut matches = t.lookup(&inv.alexander, &inv.jones, inv.signature);
+    let mut limited = inv.limited.clone().expect("limited");
+    let mut found: Vec<(u32, KnotName)> = Vec::new();
+    if let Some(alexander) = &inv.alexander {
+        limited.alexander_only = inv.jones.is_none();
+        for &k in t.with_alexander(alexander) {
+            let e = t.entry(k);
+            if inv
+                .signature
+                .is_none_or(|s| e.signature == s || e.signature == -s)
+            {
+                let m = table::Match {
+                    index: k,
+                    chirality: None,
+                };
+                found.push((e.crossings, t.signed_name(&m)));
+            }
+        }
+        found.sort_by_key(|f| f.0);
+    }
+    KnotReport {
+        knot: KnotName::Unknown,
+        candidates: found.into_iter().map(|f| f.1).collect(),
+        chirality: None,
+        alexander: inv.alexander.clone().unwrap_or_else(Poly::zero),
+        jones: inv.jones.clone().unwrap_or_else(Poly::zero),
+        portion: None,
+        signature: inv.signature.unwrap_or(0),
+        agreement: None,
+        homfly: None,
+        crossings: inv.crossings,
+        reduced_points: inv.reduced_points,
+        limited: Some(limited),
+    }
+}
+
+pub(super) fn identify(inv: &Invariants) -> KnotReport {
+    let (Some(alexander), Some(jones), Some(signature), None) =
+        (&inv.alexander, &inv.jones, inv.signature, &inv.limited)
+    else {
+        return identify_limited(inv);
+    };
+    let t = table::table();
+    let mut matches = t.lookup(alexander, jones, signature);
     let needs_homfly = matches.len() > 1 || matches.first().is_some_and(|m| m.chirality.is_none());
     let homfly = if needs_homfly {
         refine_with_homfly(&inv.diagram, &mut matches)
@@ -104,12 +150,7 @@ pub(super) fn identify(inv: &Invariants) -> KnotReport {
         .collect();
     if inv.crossings >= 9 {
         // Connected sums the table does not list (three trefoils need 9 crossings).
-        for factors in t.factorise(
-            &inv.alexander,
-            &inv.jones,
-            inv.signature,
-            MAX_FACTORISED_CROSSINGS,
-        ) {
+        for factors in t.factorise(alexander, jones, signature, MAX_FACTORISED_CROSSINGS) {
             let crossings = factors.iter().map(|f| f.prime.crossings).sum();
             let chirality = composite_chirality(t, &factors);
             found.push((crossings, KnotName::Composite(factors), chirality));
@@ -125,12 +166,14 @@ pub(super) fn identify(inv: &Invariants) -> KnotReport {
         knot,
         candidates,
         chirality,
-        alexander: inv.alexander.clone(),
-        jones: inv.jones.clone(),
+        alexander: alexander.clone(),
+        jones: jones.clone(),
         portion: None,
-        signature: inv.signature,
+        signature,
         agreement: None,
         homfly,
         crossings: inv.crossings,
+        reduced_points: inv.reduced_points,
+        limited: None,
     }
 }

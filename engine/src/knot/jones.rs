@@ -5,11 +5,63 @@
 //! next crossing is the one sharing most edges with the boundary, which keeps the boundary short,
 //! so the cost grows with the number of matchings of the boundary instead of 2^crossings.
 
+use super::budget::{Exceeded, LimitReason, Meter};
 use super::poly::Poly;
 use std::collections::HashMap;
 
-/// Kauffman bracket `<D>` (in A, normalised so that the circle is 1) of a PD code.
-fn bracket(pd: &[[u32; 4]]) -> Option<Poly> {
+/// Bytes one tangle state holds besides its key and coefficients (the map slot, two vector
+/// headers, allocator rounding).
+const STATE_OVERHEAD: usize = 96;
+
+/// Why the bracket stopped: an i128 overflow, or the meter.
+pub(crate) enum Stop {
+    Overflow,
+    Limit(Exceeded),
+}
+
+impl From<Exceeded> for Stop {
+    fn from(e: Exceeded) -> Self {
+        Stop::Limit(e)
+    }
+}
+
+/// Largest boundary the greedy order meets, found without any state (a dry run, O(n²)).
+pub(crate) fn max_boundary(pd: &[[u32; 4]]) -> usize {
+    let mut boundary: Vec<u32> = Vec::new();
+    let mut done = vec![false; pd.len()];
+    let mut widest = 0;
+    for _ in 0..pd.len() {
+        let next = next_crossing(pd, &done, &boundary);
+        done[next] = true;
+        for &e in &pd[next] {
+            match boundary.iter().position(|&b| b == e) {
+                Some(i) => {
+                    boundary.swap_remove(i);
+                }
+                None => boundary.push(e),
+            }
+        }
+        widest = widest.max(boundary.len());
+    }
+    widest
+}
+
+/// Greedy order: the crossing with most edges shared with the current boundary.
+fn next_crossing(pd: &[[u32; 4]], done: &[bool], boundary: &[u32]) -> usize {
+    (0..pd.len())
+        .filter(|&k| !done[k])
+        .max_by_key(|&k| {
+            (
+                pd[k].iter().filter(|e| boundary.contains(e)).count(),
+                usize::MAX - k,
+            )
+        })
+        .unwrap()
+}
+
+/// Kauffman bracket `<D>` (in A, normalised so that the circle is 1) of a PD code; stops when
+/// the states would take more memory than the meter allows, or its clock runs out.
+fn bracket(pd: &[[u32; 4]], meter: &Meter) -> Result<Poly, Stop> {
     // d = −A² − A⁻²; intermediate tangle values can exceed i64 long before the bracket does.
     let loop_value = Poly::new(-2, vec![-1, 0, 0, 0, -1]);
     let mut loop_powers = vec![Poly::one()];
@@ -18,16 +70,8 @@ fn bracket(pd: &[[u32; 4]]) -> Option<Poly> {
     states.insert(Vec::new(), Poly::one());
     let mut done = vec![false; pd.len()];
     for _ in 0..pd.len() {
-        // Greedy order: most edges shared with the current boundary.
-        let next = (0..pd.len())
-            .filter(|&k| !done[k])
-            .max_by_key(|&k| {
-                (
-                    pd[k].iter().filter(|e| boundary.contains(e)).count(),
-                    usize::MAX - k,
-                )
-            })
-            .unwrap();
+        meter.check()?;
+        let next = next_crossing(pd, &done, &boundary);
         done[next] = true;
         let x = pd[next];
         let nb = boundary.len();
@@ -56,7 +100,12 @@ fn bracket(pd: &[[u32; 4]]) -> Option<Poly> {
         let mut new_states: HashMap<Vec<u8>, Poly> = HashMap::with_capacity(states.len() * 2);
         let mut link = vec![0usize; nb + 4];
         let mut seen = vec![false; nb + 4];
-        for (key, poly) in &states {
+        let memory = meter.budget.memory_bytes();
+        let mut bytes = 0usize;
+        for (count, (key, poly)) in states.iter().enumerate() {
+            if count % 256 == 255 {
+                meter.check()?;
+            }
             for (partner, a_exp) in &smoothings {
                 for i in 0..nb {
                     link[i] = key[i] as usize;
@@ -99,14 +148,26 @@ fn bracket(pd: &[[u32; 4]]) -> Option<Poly> {
                     }
                 }
                 while loop_powers.len() <= loops {
-                    let p = loop_powers.last().unwrap().checked_mul(&loop_value)?;
+                    let p = loop_powers
+                        .last()
+                        .unwrap()
+                        .checked_mul(&loop_value)
+                        .ok_or(Stop::Overflow)?;
                     loop_powers.push(p);
                 }
-                let term = poly.checked_mul(&loop_powers[loops])?;
-                new_states
-                    .entry(new_key)
-                    .or_default()
-                    .checked_add_shifted(&term, *a_exp)?;
+                let term = poly
+                    .checked_mul(&loop_powers[loops])
+                    .ok_or(Stop::Overflow)?;
+                let key_len = new_key.len();
+                let slot = new_states.entry(new_key).or_insert_with(|| {
+                    bytes += STATE_OVERHEAD + key_len + 16 * (term.coeffs().len() + 1);
+                    Poly::zero()
+                });
+                slot.checked_add_shifted(&term, *a_exp)
+                    .ok_or(Stop::Overflow)?;
+                if bytes as f64 > memory {
+                    return Err(Stop::Limit(Exceeded(LimitReason::Memory)));
+                }
             }
         }
         new_states.retain(|_, p| !p.is_zero());
@@ -115,19 +176,24 @@ fn bracket(pd: &[[u32; 4]]) -> Option<Poly> {
     }
     let total = states.remove(&Vec::new()).unwrap_or_default();
     // Every state of the closed diagram counted all its loops: divide one d back out.
-    total.div_exact(&loop_value)
+    total.div_exact(&loop_value).ok_or(Stop::Overflow)
 }
 
 /// Jones polynomial in t from a PD code and the diagram's writhe: V = (−A³)^(−w) <D>, t = A^(−4).
 pub(crate) fn jones(pd: &[[u32; 4]], writhe: i32) -> Option<Poly> {
+    jones_metered(pd, writhe, &Meter::unlimited()).ok()
+}
+
+/// [`jones`] within a meter's limits.
+pub(crate) fn jones_metered(pd: &[[u32; 4]], writhe: i32, meter: &Meter) -> Result<Poly, Stop> {
     if pd.is_empty() {
-        return Some(Poly::one());
+        return Ok(Poly::one());
     }
-    let b = bracket(pd)?.shifted(-3 * writhe);
+    let b = bracket(pd, meter)?.shifted(-3 * writhe);
     let v = if writhe.rem_euclid(2) == 0 {
         b
     } else {
-        b.checked_neg()?
+        b.checked_neg().ok_or(Stop::Overflow)?
     };
-    v.rescale_exponents(-1, 4)
+    v.rescale_exponents(-1, 4).ok_or(Stop::Overflow)
 }

@@ -37,19 +37,24 @@
 
 mod alexander;
 pub mod braid;
+mod budget;
 pub mod diagram;
 mod geometry;
 pub mod homfly;
 #[cfg(feature = "knot-table")]
 mod identify;
 mod jones;
+mod modular;
 pub mod name;
 pub mod poly;
 mod signature;
 #[cfg(feature = "knot-table")]
 pub mod table;
 
-use geometry::{close_chain, project, random_rotation, sphere_directions, Point, Reducer};
+use budget::{Exceeded, Meter};
+use geometry::{
+    close_chain, project, random_rotation, sphere_directions, Point, Projection, Reducer,
+};
 #[cfg(feature = "knot-table")]
 use identify::identify;
 use poly::Poly;
@@ -57,8 +62,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 pub use braid::{braid_closure, knot_curve, resample_ring};
+pub use budget::{BudgetError, Invariant, KnotBudget, LimitReason, Limited};
 pub use diagram::Diagram;
 pub use homfly::Homfly;
+pub use modular::BigInt;
 pub use name::{Chirality, Factor, Family, KnotName, KnotNameError, PrimeKnot};
 
 /// How an open chain is closed into a ring.
@@ -136,6 +143,13 @@ pub struct KnotOptions {
     pub closure: Closure,
     /// Locate the shortest knotted sub-portion.
     pub locate: bool,
+    /// Time and memory one chain may take ([`KnotBudget`]; default 10 s, 1024 MB). Left out
+    /// of the serialized form (and so of cache keys) when it is the default.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "KnotBudget::is_default")
+    )]
+    pub budget: KnotBudget,
 }
 
 impl Default for KnotOptions {
@@ -143,6 +157,18 @@ impl Default for KnotOptions {
         Self {
             closure: Closure::MinimallyInterfering,
             locate: true,
+            budget: KnotBudget::default(),
+        }
+    }
+}
+
+impl KnotOptions {
+    /// These options with the default budget.
+    pub fn new(closure: Closure, locate: bool) -> Self {
+        Self {
+            closure,
+            locate,
+            budget: KnotBudget::default(),
         }
     }
 }
@@ -184,6 +210,13 @@ pub struct KnotReport {
     pub agreement: Option<f64>,
     /// Crossings of the simplified diagram the invariants were computed from.
     pub crossings: usize,
+    /// Points of the ring after KMT reduction (closure points included), before projection.
+    pub reduced_points: usize,
+    /// Set when the budget left something out. When an invariant was skipped, `knot` is
+    /// [`KnotName::Unknown`], `candidates` are those of the invariants computed (see
+    /// [`Limited::alexander_only`]) and a polynomial not computed is zero (which no knot's
+    /// Alexander or Jones polynomial is); when only the portion was, the knot is named.
+    pub limited: Option<Limited>,
 }
 
 impl KnotReport {
@@ -208,9 +241,19 @@ pub enum KnotError {
     /// No projection without degenerate crossings was found in this many tries.
     #[error("no generic projection found in {0} tries (does the curve intersect itself?)")]
     Degenerate(usize),
-    /// An exact invariant overflowed i128 on a diagram of this many crossings.
+    /// An exact invariant overflowed i128 on a diagram of this many crossings. No longer
+    /// returned (issue 26): such a chain gets a [`KnotReport`] with [`KnotReport::limited`].
     #[error("invariant computation overflowed on a diagram with {0} crossings")]
     Overflow(usize),
+    /// The ring's diagram itself is beyond the budget (from [`KnotAnalyzer::ring_diagram`];
+    /// the analysers return a [`KnotReport`] with [`KnotReport::limited`] instead).
+    #[error("diagram of the {points}-point reduced ring is too complex: {reason}")]
+    TooComplex {
+        /// Points left after KMT reduction.
+        points: usize,
+        /// The limit met.
+        reason: LimitReason,
+    },
 }
 
 const SEED: u64 = 0x6b6e_6f74_666c_6f77;
@@ -231,6 +274,8 @@ pub struct KnotAnalyzer {
     ring: Vec<Point>,
     reduced: Vec<Point>,
     reuse_blocks: bool,
+    /// The current chain's clock and limits, restarted by each `analyze_*` call.
+    meter: Meter,
 }
 
 fn validate(points: &[[f64; 3]]) -> Result<(), KnotError> {
@@ -268,21 +313,63 @@ pub fn arc_length(points: &[[f64; 3]], start: usize, end: usize) -> f64 {
         .sum()
 }
 
-/// Invariants of one ring.
+/// Invariants of one ring; `None` where the budget left one out (then `limited` says why).
 struct Invariants {
-    alexander: Poly,
-    jones: Poly,
-    signature: i32,
+    alexander: Option<Poly>,
+    jones: Option<Poly>,
+    signature: Option<i32>,
     crossings: usize,
+    reduced_points: usize,
     /// The simplified diagram, for HOMFLY-PT when the other invariants tie.
     #[cfg_attr(not(feature = "knot-table"), allow(dead_code))]
     diagram: Diagram,
+    limited: Option<Limited>,
 }
+
+impl Invariants {
+    fn trivial(crossings: usize, reduced_points: usize) -> Self {
+        Self {
+            alexander: Some(Poly::one()),
+            jones: Some(Poly::one()),
+            signature: Some(0),
+            crossings,
+            reduced_points,
+            diagram: Diagram::default(),
+            limited: None,
+        }
+    }
+    /// Nothing known past the reduction: the budget ran out before any invariant.
+    fn none(crossings: usize, reduced_points: usize, reason: LimitReason) -> Self {
+        let mut limited = Limited::new(reason);
+        for i in [
+            Invariant::Alexander,
+            Invariant::Determinant,
+            Invariant::Jones,
+            Invariant::Signature,
+        ] {
+            limited.skip(i);
+        }
+        Self {
+            alexander: None,
+            jones: None,
+            signature: None,
+            crossings,
+            reduced_points,
+            diagram: Diagram::default(),
+            limited: Some(limited),
+        }
+    }
+}
+
+/// Above this many crossings the Jones polynomial is not tried: a greedy contraction's
+/// boundary, and with it the state count, grows at least like √n on such diagrams.
+const JONES_MAX_CROSSINGS: usize = 1500;
 
 impl KnotAnalyzer {
     /// An analyser with these options (and empty work buffers).
     pub fn new(options: KnotOptions) -> Self {
         Self {
+            meter: Meter::start(options.budget),
             options,
             reducer: Reducer::default(),
             dirs: sphere_directions(HULL_DIRECTIONS),
@@ -304,6 +391,7 @@ impl KnotAnalyzer {
     /// Identify (and, if `locate`, localise) the knot of an open chain.
     pub fn analyze_open(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
         validate(points)?;
+        self.meter = Meter::start(self.options.budget);
         if self.options.closure == Closure::Stochastic {
             return self.analyze_stochastic(points);
         }
@@ -313,8 +401,11 @@ impl KnotAnalyzer {
         self.ring = ring;
         let inv = result?;
         let mut report = identify(&inv);
-        if self.options.locate && inv.crossings >= 3 && report.is_knotted() {
-            report.portion = self.locate(points, &inv.alexander, &inv.jones);
+        if self.options.locate && inv.crossings >= 3 && report.is_knotted() && inv.limited.is_none()
+        {
+            let alexander = inv.alexander.as_ref().expect("computed when not limited");
+            let jones = inv.jones.as_ref().expect("computed when not limited");
+            report.portion = self.locate(points, alexander, jones, &mut report.limited);
         }
         Ok(report)
     }
@@ -322,26 +413,34 @@ impl KnotAnalyzer {
     /// Majority vote over seeded random far-point closures.
     fn analyze_stochastic(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
         let mut rng = ChaCha8Rng::seed_from_u64(SEED ^ 0x5354_4f43);
-        let mut votes: Vec<(KnotReport, (Poly, Poly), usize)> = Vec::new();
+        // (report, its Alexander and Jones polynomials when complete, votes)
+        type Vote = (KnotReport, Option<(Poly, Poly)>, usize);
+        let mut votes: Vec<Vote> = Vec::new();
         let mut ring = Vec::new();
         for _ in 0..STOCHASTIC_CLOSURES {
             let u = random_rotation(&mut rng)[2];
             geometry::close_through(points, u, &mut ring);
             let inv = self.ring_invariants(&ring)?;
             let report = identify(&inv);
+            let polys = match (&inv.alexander, &inv.jones) {
+                (Some(a), Some(j)) if inv.limited.is_none() => Some((a.clone(), j.clone())),
+                _ => None,
+            };
             match votes.iter_mut().find(|v| v.0.knot == report.knot) {
                 Some(v) => v.2 += 1,
-                None => votes.push((report, (inv.alexander, inv.jones), 1)),
+                None => votes.push((report, polys, 1)),
             }
         }
         // Most votes; among equals the first drawn (deterministic).
         let best = (0..votes.len()).fold(0, |b, k| if votes[k].2 > votes[b].2 { k } else { b });
-        let (mut report, (alexander, jones), count) = votes.swap_remove(best);
+        let (mut report, polys, count) = votes.swap_remove(best);
         report.agreement = Some(count as f64 / STOCHASTIC_CLOSURES as f64);
-        if self.options.locate && report.is_knotted() {
+        if let (true, true, Some((alexander, jones))) =
+            (self.options.locate, report.is_knotted(), polys)
+        {
             let saved = self.options.closure;
             self.options.closure = Closure::MinimallyInterfering;
-            report.portion = self.locate(points, &alexander, &jones);
+            report.portion = self.locate(points, &alexander, &jones, &mut report.limited);
             self.options.closure = saved;
         }
         Ok(report)
@@ -349,7 +448,9 @@ impl KnotAnalyzer {
 
     /// Identify the knot of a closed ring (a repeated first point at the end is dropped).
     pub fn analyze_ring(&mut self, points: &[[f64; 3]]) -> Result<KnotReport, KnotError> {
-        let inv = self.ring_invariants(ring_points(points)?)?;
+        let pts = ring_points(points)?;
+        self.meter = Meter::start(self.options.budget);
+        let inv = self.ring_invariants(pts)?;
         Ok(identify(&inv))
     }
 
@@ -373,36 +474,111 @@ impl KnotAnalyzer {
         d
     }
 
-    /// KMT-reduced, projected and simplified diagram of a ring.
+    /// KMT-reduced, projected and simplified diagram of a ring. A diagram too large for the
+    /// budget to hold is an error here ([`KnotError::TooComplex`]); the analysers report it.
     pub fn ring_diagram(&mut self, ring: &[[f64; 3]]) -> Result<Diagram, KnotError> {
+        self.meter = Meter::start(self.options.budget);
+        match self.reduced_diagram(ring)? {
+            (Ok(d), _) => Ok(d),
+            (Err(Exceeded(reason)), m) => Err(KnotError::TooComplex { points: m, reason }),
+        }
+    }
+
+    /// The diagram of a ring within the meter, and the number of points KMT left.
+    fn reduced_diagram(
+        &mut self,
+        ring: &[[f64; 3]],
+    ) -> Result<(Result<Diagram, Exceeded>, usize), KnotError> {
         let mut reduced = std::mem::take(&mut self.reduced);
-        self.reducer.reduce(ring, &mut reduced);
-        let result = diagram_of_reduced(&reduced);
+        self.reducer.reduce(ring, &mut reduced, &self.meter);
+        let m = reduced.len();
+        let result = diagram_of_reduced(&reduced, &self.meter);
         self.reduced = reduced;
-        result
+        Ok((result?, m))
     }
 
     fn ring_invariants(&mut self, ring: &[[f64; 3]]) -> Result<Invariants, KnotError> {
-        let d = self.ring_diagram(ring)?;
+        let (d, m) = self.reduced_diagram(ring)?;
+        let d = match d {
+            Ok(d) => d,
+            Err(Exceeded(reason)) => return Ok(Invariants::none(0, m, reason)),
+        };
         let n = d.crossings();
         if n < 3 {
-            return Ok(Invariants {
-                alexander: Poly::one(),
-                jones: Poly::one(),
-                signature: 0,
-                crossings: n,
-                diagram: Diagram::default(),
-            });
+            return Ok(Invariants::trivial(n, m));
         }
-        let alexander = alexander::alexander(&d).ok_or(KnotError::Overflow(n))?;
-        let jones = jones::jones(&d.pd(), d.writhe()).ok_or(KnotError::Overflow(n))?;
-        let signature = signature::signature(&d).ok_or(KnotError::Overflow(n))?;
+        let meter = &self.meter;
+        let mut limited: Option<Limited> = None;
+        let mut limit = |reason: LimitReason, skip: &[Invariant]| {
+            let l = limited.get_or_insert_with(|| Limited::new(reason));
+            for &i in skip {
+                l.skip(i);
+            }
+        };
+        // The Alexander polynomial, or failing that the determinant; both exact.
+        let alexander = match alexander::alexander_metered(&d, meter) {
+            Ok(Some(p)) => Some(p),
+            Ok(None) => {
+                // Coefficients past i128: only the determinant can be kept.
+                limit(LimitReason::Overflow, &[Invariant::Alexander]);
+                None
+            }
+            Err(Exceeded(reason)) => {
+                limit(reason, &[Invariant::Alexander]);
+                None
+            }
+        };
+        let mut determinant = None;
+        if alexander.is_none() {
+            match alexander::determinant_metered(&d, meter) {
+                Ok(v) => determinant = Some(v.to_string()),
+                Err(Exceeded(reason)) => limit(reason, &[Invariant::Determinant]),
+            }
+        }
+        // The Jones polynomial and the signature only name knots together with Δ.
+        let jones = if alexander.is_none() {
+            limit(LimitReason::Cost, &[Invariant::Jones, Invariant::Signature]);
+            None
+        } else {
+            match jones_within(&d, meter) {
+                Ok(j) => Some(j),
+                Err(reason) => {
+                    limit(reason, &[Invariant::Jones]);
+                    None
+                }
+            }
+        };
+        let signature = if alexander.is_none() {
+            None
+        } else {
+            match signature::signature_metered(&d, meter) {
+                Ok(Some(s)) => Some(s),
+                Ok(None) => {
+                    limit(LimitReason::Overflow, &[Invariant::Signature]);
+                    None
+                }
+                Err(Exceeded(reason)) => {
+                    limit(reason, &[Invariant::Signature]);
+                    None
+                }
+            }
+        };
+        if let Some(l) = limited.as_mut() {
+            if determinant.is_none() {
+                determinant = alexander
+                    .as_ref()
+                    .map(|a| a.eval_minus_one().unsigned_abs().to_string());
+            }
+            l.determinant = determinant;
+        }
         Ok(Invariants {
             alexander,
             jones,
             signature,
             crossings: n,
+            reduced_points: m,
             diagram: d,
+            limited,
         })
     }
 
@@ -414,9 +590,9 @@ impl KnotAnalyzer {
         s: usize,
         e: usize,
         target: (u64, &Poly, Option<&Poly>),
-    ) -> bool {
+    ) -> Result<bool, Exceeded> {
         if e < s + 3 {
-            return false;
+            return Ok(false);
         }
         let mut ring = std::mem::take(&mut self.ring);
         close_chain(&chain[s..=e], self.options.closure, &self.dirs, &mut ring);
@@ -427,40 +603,71 @@ impl KnotAnalyzer {
             }
         }
         ring.extend_from_slice(&closing);
-        let d = self.ring_diagram(&ring);
+        let d = self.reduced_diagram(&ring);
         self.ring = ring;
-        let Ok(d) = d else { return false };
-        if d.crossings() < 3 || alexander::determinant(&d) != Some(target.0) {
-            return false;
+        let Ok((d, _)) = d else { return Ok(false) };
+        let d = d?;
+        let n = d.crossings();
+        if n < 3 {
+            return Ok(false);
         }
-        if alexander::alexander(&d).as_ref() != Some(target.1) {
-            return false;
+        let meter = &self.meter;
+        let m = n as f64;
+        meter.fits(m * m * m / 3.0, m * m * 16.0)?;
+        if alexander::determinant(&d) != Some(target.0) {
+            return Ok(false);
+        }
+        if alexander::alexander_metered(&d, meter)?.as_ref() != Some(target.1) {
+            return Ok(false);
         }
         // A knot the Alexander polynomial cannot see (Δ = 1) is followed by its Jones polynomial.
-        match target.2 {
-            Some(j) => jones::jones(&d.pd(), d.writhe()).as_ref() == Some(j),
+        Ok(match target.2 {
+            Some(j) => jones_within(&d, meter).map_err(Exceeded)? == *j,
             None => true,
-        }
+        })
     }
 
     /// Top-down search for the shortest knotted portion: bisect the start with the end fixed,
     /// then the end with the start fixed, twice. Each bisection keeps a verified knotted bound.
     /// Work is shared between the candidate portions through one block-wise KMT reduction of
     /// the whole chain ([`BlockReduction`]); a candidate is rejected early by its determinant.
-    fn locate(&mut self, chain: &[[f64; 3]], alex: &Poly, jones: &Poly) -> Option<Portion> {
+    /// A budget met on the way leaves the portion out and says so in `limited`.
+    fn locate(
+        &mut self,
+        chain: &[[f64; 3]],
+        alex: &Poly,
+        jones: &Poly,
+        limited: &mut Option<Limited>,
+    ) -> Option<Portion> {
+        match self.locate_within(chain, alex, jones) {
+            Ok(p) => p,
+            Err(Exceeded(reason)) => {
+                limited
+                    .get_or_insert_with(|| Limited::new(reason))
+                    .skip(Invariant::Portion);
+                None
+            }
+        }
+    }
+
+    fn locate_within(
+        &mut self,
+        chain: &[[f64; 3]],
+        alex: &Poly,
+        jones: &Poly,
+    ) -> Result<Option<Portion>, Exceeded> {
         let trivial_alexander = *alex == Poly::one();
-        let target = (
-            u64::try_from(alex.eval_minus_one().unsigned_abs()).ok()?,
-            alex,
-            trivial_alexander.then_some(jones),
-        );
-        let blocks = BlockReduction::new(&mut self.reducer, chain);
+        let Ok(det) = u64::try_from(alex.eval_minus_one().unsigned_abs()) else {
+            return Ok(None);
+        };
+        let target = (det, alex, trivial_alexander.then_some(jones));
+        let blocks = BlockReduction::new(&mut self.reducer, chain, &self.meter);
         let (mut s, mut e) = (0usize, chain.len() - 1);
         for _round in 0..2 {
             let (mut lo, mut hi) = (s, e - 2);
             while hi - lo > 1 {
                 let mid = (lo + hi) / 2;
-                if self.portion_is_knotted(chain, &blocks, mid, e, target) {
+                if self.portion_is_knotted(chain, &blocks, mid, e, target)? {
                     lo = mid;
                 } else {
                     hi = mid;
@@ -470,7 +677,7 @@ impl KnotAnalyzer {
             let (mut lo, mut hi) = (s + 2, e);
             while hi - lo > 1 {
                 let mid = (lo + hi) / 2;
-                if self.portion_is_knotted(chain, &blocks, s, mid, target) {
+                if self.portion_is_knotted(chain, &blocks, s, mid, target)? {
                     hi = mid;
                 } else {
                     lo = mid;
@@ -478,11 +685,11 @@ impl KnotAnalyzer {
             }
             e = hi;
         }
-        Some(Portion {
+        Ok(Some(Portion {
             start: s,
             end: e,
             length: arc_length(chain, s, e),
-        })
+        }))
     }
 }
 
@@ -502,8 +709,8 @@ struct BlockReduction {
 }
 
 impl BlockReduction {
-    fn new(reducer: &mut Reducer, chain: &[Point]) -> Self {
-        let survivors = reducer.reduce_blocks(chain, BLOCK);
+    fn new(reducer: &mut Reducer, chain: &[Point], meter: &Meter) -> Self {
+        let survivors = reducer.reduce_blocks(chain, BLOCK, meter);
         let nblocks = chain.len().div_ceil(BLOCK);
         let mut swept = vec![Vec::new(); nblocks];
         for &(v, t) in &reducer.swept {
@@ -582,29 +789,80 @@ impl BlockReduction {
     }
 }
 
-fn diagram_of_reduced(reduced: &[Point]) -> Result<Diagram, KnotError> {
-    if reduced.len() <= 3 {
-        return Ok(Diagram::default());
+/// Jones polynomial within the meter: skipped past [`JONES_MAX_CROSSINGS`] or when the dry run
+/// of the contraction order already shows states beyond the memory budget.
+fn jones_within(d: &Diagram, meter: &Meter) -> Result<Poly, LimitReason> {
+    let n = d.crossings();
+    if n > JONES_MAX_CROSSINGS {
+        return Err(LimitReason::Cost);
     }
+    let pd = d.pd();
+    // At most Catalan(w/2) states on a boundary of w edges (~4^(w/2)); a factor 2^10 of
+    // room, since actual counts stay far below it, then the running count decides.
+    let w = jones::max_boundary(&pd);
+    let log2_states = w as f64 - 1.5 * (w as f64 / 2.0).max(1.0).log2();
+    let bytes_log2 = log2_states + (96.0 + 16.0 * (2 * n) as f64).log2();
+    if bytes_log2 - 10.0 > meter.budget.memory_bytes().log2() {
+        return Err(LimitReason::Memory);
+    }
+    match jones::jones_metered(&pd, d.writhe(), meter) {
+        Ok(j) => Ok(j),
+        Err(jones::Stop::Overflow) => Err(LimitReason::Overflow),
+        Err(jones::Stop::Limit(Exceeded(r))) => Err(r),
+    }
+}
+
+/// The smallest simplified diagram over a few generic projections. Each projection is
+/// estimated first (m²/2 segment pairs on the m reduced points) and bounded in crossings by
+/// the memory budget; the clock is checked between projections and simplification passes.
+fn diagram_of_reduced(
+    reduced: &[Point],
+    meter: &Meter,
+) -> Result<Result<Diagram, Exceeded>, KnotError> {
+    if reduced.len() <= 3 {
+        return Ok(Ok(Diagram::default()));
+    }
+    let m = reduced.len() as f64;
+    if let Err(e) = meter.fits(m * m / 2.0, m * 64.0) {
+        return Ok(Err(e));
+    }
+    // A crossing costs about 48 bytes while it is read and simplified.
+    let max_crossings = (meter.budget.memory_bytes() / 48.0).min(1e15) as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(SEED);
     let mut best: Option<Diagram> = None;
     let mut valid = 0;
+    // Estimated work of the projections so far: segment pairs, and sorting and simplifying
+    // the crossings read. Retries stop at a tenth of the budget (fiber chains never get near).
+    let mut work = 0.0;
     for _ in 0..MAX_PROJECTIONS {
+        if let Err(e) = meter.check() {
+            match best {
+                Some(b) => return Ok(Ok(b)),
+                None => return Ok(Err(e)),
+            }
+        }
         let frame = random_rotation(&mut rng);
-        let Some(mut d) = project(reduced, &frame) else {
-            continue;
+        let mut d = match project(reduced, &frame, max_crossings) {
+            Projection::Diagram(d) => d,
+            Projection::Degenerate => continue,
+            Projection::TooMany => return Ok(Err(Exceeded(LimitReason::Memory))),
         };
-        d.simplify();
+        let read = 2.0 * d.crossings() as f64;
+        work += m * m / 2.0 + read * read.max(2.0).log2() * 4.0;
+        d.simplify_within(meter);
         valid += 1;
         if best.as_ref().is_none_or(|b| d.crossings() < b.crossings()) {
             best = Some(d);
         }
         let n = best.as_ref().unwrap().crossings();
-        if n <= RETRY_ABOVE_CROSSINGS || valid >= EXTRA_PROJECTIONS {
+        if n <= RETRY_ABOVE_CROSSINGS
+            || valid >= EXTRA_PROJECTIONS
+            || work > 0.1 * meter.budget.operations()
+        {
             break;
         }
     }
-    best.ok_or(KnotError::Degenerate(MAX_PROJECTIONS))
+    best.map(Ok).ok_or(KnotError::Degenerate(MAX_PROJECTIONS))
 }
 
 /// Largest total crossing number of the connected sums found by factorising the invariants.
@@ -614,7 +872,10 @@ pub const MAX_FACTORISED_CROSSINGS: u32 = 16;
 /// and signature (the table's own test for `0_1`); anything else is [`KnotName::Unknown`].
 #[cfg(not(feature = "knot-table"))]
 fn identify(inv: &Invariants) -> KnotReport {
-    let unknot = inv.alexander == Poly::one() && inv.jones == Poly::one() && inv.signature == 0;
+    let unknot = inv.limited.is_none()
+        && inv.alexander == Some(Poly::one())
+        && inv.jones == Some(Poly::one())
+        && inv.signature == Some(0);
     let knot = if unknot {
         KnotName::Unknot
     } else {
@@ -628,13 +889,15 @@ fn identify(inv: &Invariants) -> KnotReport {
         },
         chirality: unknot.then_some(0),
         knot,
-        alexander: inv.alexander.clone(),
-        jones: inv.jones.clone(),
+        alexander: inv.alexander.clone().unwrap_or_else(Poly::zero),
+        jones: inv.jones.clone().unwrap_or_else(Poly::zero),
         portion: None,
-        signature: inv.signature,
+        signature: inv.signature.unwrap_or(0),
         agreement: None,
         homfly: None,
         crossings: inv.crossings,
+        reduced_points: inv.reduced_points,
+        limited: inv.limited.clone(),
     }
 }
 

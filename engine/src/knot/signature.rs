@@ -3,6 +3,7 @@
 //! crossings of type II. Mirror images have opposite signatures, so it also carries chirality,
 //! and it separates pairs that Alexander and Jones confuse (5_1/10_132, 6_2/12n_25).
 
+use super::budget::{Exceeded, Meter};
 use super::diagram::Diagram;
 
 /// Faces of the planar diagram: `face[x][k]` is the face at the corner of crossing `x` between
@@ -39,6 +40,15 @@ fn faces(pd: &[[u32; 4]]) -> (Vec<[usize; 4]>, usize) {
         }
     }
     (face, count)
+}
+
+/// [`signature`] after checking its cost against the meter: symmetric Bareiss elimination of
+/// the Goeritz matrix, about (n/2)³ i128 steps and 16·(n/2)² bytes on n crossings.
+pub(crate) fn signature_metered(d: &Diagram, meter: &Meter) -> Result<Option<i32>, Exceeded> {
+    let w = (d.crossings() / 2 + 2) as f64;
+    meter.fits(w * w * w, 16.0 * w * w + 64.0 * d.crossings() as f64)?;
+    meter.check()?;
+    Ok(signature(d))
 }
 
 /// Signature of the knot of a diagram (0 for fewer than 3 crossings), exactly, from the

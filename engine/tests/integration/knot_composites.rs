@@ -57,6 +57,7 @@ fn identify(word: &[i32], seed: u64) -> engine::knot::KnotReport {
     KnotAnalyzer::new(KnotOptions {
         closure: Closure::MinimallyInterfering,
         locate: false,
+        ..Default::default()
     })
     .analyze_ring(&curve)
     .unwrap()

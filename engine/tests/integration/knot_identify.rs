@@ -9,6 +9,7 @@ fn analyzer() -> KnotAnalyzer {
     KnotAnalyzer::new(KnotOptions {
         closure: Closure::MinimallyInterfering,
         locate: false,
+        ..Default::default()
     })
 }
 

@@ -6,7 +6,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn analyzer(closure: Closure, locate: bool) -> KnotAnalyzer {
-    KnotAnalyzer::new(KnotOptions { closure, locate })
+    KnotAnalyzer::new(KnotOptions::new(closure, locate))
 }
 
 /// A rough random walk whose x coordinate only increases: with any closure that leaves from the
