@@ -63,6 +63,9 @@ pub struct CheckpointFile {
     /// The tight-knot transition kept so far (`analysis.transition_interval`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transition: Option<crate::record::transition::TransitionCapture>,
+    /// Samples the knot budget cut short so far.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub knot_limits: Vec<crate::record::KnotLimit>,
 }
 
 #[derive(Clone, Debug)]
@@ -329,6 +332,7 @@ mod tests {
             series,
             snapshots: vec![],
             transition: vec![],
+            knot_limits: Vec::new(),
         }
     }
 

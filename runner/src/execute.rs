@@ -238,6 +238,7 @@ struct Accumulator {
     started: String,
     /// Frames of a tight-knot transition, when the analysis asks for them.
     transition: Option<TransitionCapture>,
+    knot_limits: Vec<crate::record::KnotLimit>,
 }
 
 /// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
@@ -352,6 +353,7 @@ fn compute(
             .analysis
             .transition_interval
             .map(TransitionCapture::new),
+        knot_limits: Vec::new(),
     };
     let mut wall_before = 0.0;
     let mut acc = fresh();
@@ -383,6 +385,7 @@ fn compute(
                     .transition_interval
                     .map(TransitionCapture::new)
             }),
+            knot_limits: cp.knot_limits,
         };
         progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
         Some(sim)
@@ -448,6 +451,9 @@ fn compute(
             if analyse && s.time >= transient {
                 match analyzer.analyze_open(s.positions) {
                     Ok(rep) => {
+                        // Cut short by the budget: `unknown` in the series, the reason here.
+                        acc.knot_limits
+                            .extend(crate::record::KnotLimit::new(s.time, &rep));
                         let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));
                         acc.series.push(s.time, &rep.knot, portion);
                         let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
@@ -530,6 +536,7 @@ fn compute(
                 wall_seconds: wall_before + started.elapsed().as_secs_f64(),
                 started: Some(acc.started.clone()),
                 transition: acc.transition.clone(),
+                knot_limits: acc.knot_limits.clone(),
             };
             if let Err(e) = cache.write_checkpoint(&cp) {
                 return TaskEnd::Error(e);
@@ -598,6 +605,7 @@ fn finish(
         series: acc.series,
         snapshots: acc.snapshots,
         transition,
+        knot_limits: acc.knot_limits,
     };
     match cache.write_record(&rec) {
         Ok(_) => {

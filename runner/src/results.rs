@@ -274,6 +274,7 @@ impl CompactRealization {
             series: self.series.decode()?,
             snapshots: self.snapshots.clone(),
             transition: self.transition.clone(),
+            knot_limits: Vec::new(),
         })
     }
 }

@@ -100,10 +100,12 @@ pub(super) fn resolve_analysis(ctx: &Ctx, l: &Layered) -> Result<AnalysisSetting
         Ok(Value::Mapping(m)) => m,
         _ => Mapping::new(),
     };
-    let knot_keys: Vec<String> = defaults
+    let mut knot_keys: Vec<String> = defaults
         .keys()
         .filter_map(|k| k.as_str().map(String::from))
         .collect();
+    // Left out of the defaults' serialized form (and the cache key) while it is the default.
+    knot_keys.push("budget".into());
     let mut known = knot_keys.clone();
     known.extend(field_names::<RawAnalysisExtra>());
     let is_knot = |k: &Value| knot_keys.iter().any(|n| Some(n.as_str()) == k.as_str());
@@ -135,6 +137,9 @@ pub(super) fn resolve_analysis(ctx: &Ctx, l: &Layered) -> Result<AnalysisSetting
         .map_err(|e| ctx.err("analysis", clean_serde_message(&e)))?;
     let extra: RawAnalysisExtra = serde_yaml::from_value(Value::Mapping(extra))
         .map_err(|e| ctx.err("analysis", clean_serde_message(&e)))?;
+    if let Err(e) = knot.budget.validate() {
+        return Err(ctx.err(&format!("{}.{}", origin("budget"), e.field), e.to_string()));
+    }
     let snapshots = extra.snapshots.unwrap_or(6);
     if snapshots > 1000 {
         return Err(ctx.err(

@@ -106,4 +106,36 @@ pub struct RealizationRecord {
     /// Fig. 6b), in time order; absent when not asked for or no located knot was framed.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub transition: Vec<Snapshot>,
+    /// Samples whose knot analysis the budget cut short (`analysis.budget`, issue 26): each
+    /// is `unknown` in `series`, and here with its reason. Absent when there were none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub knot_limits: Vec<KnotLimit>,
+}
+
+/// One sample the knot budget cut short.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KnotLimit {
+    pub time: f64,
+    /// Crossings of the reduced diagram.
+    pub crossings: usize,
+    pub reason: engine::knot::LimitReason,
+    /// Invariants not computed.
+    pub skipped: Vec<engine::knot::Invariant>,
+    /// |Δ(−1)| in decimal, when computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub determinant: Option<String>,
+}
+
+impl KnotLimit {
+    /// From a report the budget limited, at sample time `time`.
+    pub fn new(time: f64, r: &engine::knot::KnotReport) -> Option<Self> {
+        let l = r.limited.as_ref()?;
+        Some(Self {
+            time,
+            crossings: r.crossings,
+            reason: l.reason,
+            skipped: l.skipped.clone(),
+            determinant: l.determinant.clone(),
+        })
+    }
 }

@@ -430,6 +430,7 @@ mod tests {
             series: KnotSeries::new(),
             snapshots: Vec::new(),
             transition: Vec::new(),
+            knot_limits: Vec::new(),
         }
     }
 

@@ -152,6 +152,7 @@ fn record(
             },
         ],
         transition: Vec::new(),
+        knot_limits: Vec::new(),
     }
 }
 
