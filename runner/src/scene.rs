@@ -7,6 +7,9 @@ use engine::flow::FlowSpec;
 use serde::{Deserialize, Serialize};
 use serde_yaml::Value;
 
+/// Grid points one fiber realization may have.
+const MAX_POINTS: usize = 200_000;
+
 /// An invalid key: its name (dotted path) and what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("`{key}`: {message}")]
@@ -399,10 +402,19 @@ impl SceneConfig {
                 ),
             ));
         }
-        if points > 200_000 {
-            return Err(KeyError::new("points", format!("{points} is beyond what one fiber realization can hold sensibly (limit 200000)")));
+        if points > MAX_POINTS {
+            return Err(KeyError::new("points", format!("{points} is beyond what one fiber realization can hold sensibly (limit {MAX_POINTS})")));
         }
         if physics.contact_force.is_some() {
+            // The points contact needs (spacing ≤ 2·radius), bounded before any grid of that
+            // size is built: a radius of 1e-9 would ask for billions (issue 26).
+            let estimate = length * (1.0 + numerics.grid_clustering) / (2.0 * radius);
+            if !(estimate <= MAX_POINTS as f64) {
+                return Err(KeyError::new(
+                    "radius",
+                    format!("{radius:e} needs about {estimate:.1e} grid points for contact to see every crossing (spacing ≤ 2·radius; limit {MAX_POINTS}): use radius ≥ {:.1e} or turn contact_force off", length * (1.0 + numerics.grid_clustering) / (2.0 * MAX_POINTS as f64)),
+                ));
+            }
             let widest = engine::fiber::widest_spacing(length, points, numerics.grid_clustering);
             if widest > 2.0 * radius {
                 let needed = engine::fiber::points_for_spacing(
