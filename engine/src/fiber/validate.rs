@@ -305,6 +305,20 @@ impl SceneSpec {
             return Ok(());
         }
         let (n, c, range) = (num.points, num.grid_clustering, 2.0 * p.radius);
+        // Bounded before any grid of the needed size is built: a radius of 1e-9 would ask
+        // for billions of points (issue 26).
+        let estimate = p.length * (1.0 + c) / range;
+        if !(estimate <= MAX_POINTS as f64) {
+            return Err(SettingError::new(
+                Setting::Radius,
+                p.radius,
+                format!(
+                    "{:e} needs about {estimate:.1e} grid points for contact to see every crossing (spacing ≤ 2·radius; limit {MAX_POINTS}): use radius ≥ {:.1e} or turn contact_force off",
+                    p.radius,
+                    p.length * (1.0 + c) / (2.0 * MAX_POINTS as f64)
+                ),
+            ));
+        }
         let widest = widest_spacing(p.length, n, c);
         if widest > range {
             let needed = points_for_spacing(p.length, range, c);

@@ -291,3 +291,25 @@ fn a_checkpoint_refined_beyond_the_scene_is_refused_not_a_panic() {
         Ok(_) => panic!("a checkpoint refined 70 times was accepted"),
     }
 }
+
+#[test]
+fn a_radius_too_small_to_resolve_is_refused_at_once_naming_the_radius() {
+    // Without the bound, finding the points needed at r0 = 1e-9 builds grids of ~8e9 points.
+    for radius in [1e-9, 1e-300, 5e-6] {
+        let spec = with(|s| {
+            s.physics.length = 8.0;
+            s.physics.radius = radius;
+        });
+        let started = std::time::Instant::now();
+        let e = spec.validate().unwrap_err();
+        assert!(started.elapsed().as_secs_f64() < 1.0, "r0 = {radius}: slow refusal");
+        assert_eq!(e.field, Setting::Radius, "r0 = {radius}: {e}");
+        assert!(e.message.contains("grid points"), "{e}");
+    }
+    // Just inside the point limit the usual resolution rule answers instead.
+    let spec = with(|s| {
+        s.physics.length = 8.0;
+        s.physics.radius = 1e-4;
+    });
+    assert_eq!(spec.validate().unwrap_err().field, Setting::Points);
+}
