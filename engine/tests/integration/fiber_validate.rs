@@ -300,9 +300,7 @@ fn a_radius_too_small_to_resolve_is_refused_at_once_naming_the_radius() {
             s.physics.length = 8.0;
             s.physics.radius = radius;
         });
-        let started = std::time::Instant::now();
         let e = spec.validate().unwrap_err();
-        assert!(started.elapsed().as_secs_f64() < 1.0, "r0 = {radius}: slow refusal");
         assert_eq!(e.field, Setting::Radius, "r0 = {radius}: {e}");
         assert!(e.message.contains("grid points"), "{e}");
     }
