@@ -71,6 +71,10 @@ class Knot:
     @property
     def agreement(self) -> Optional[float]: ...
     @property
+    def limited(self) -> Optional[str]:
+        """Why the per-chain budget (10 s, 1024 MB) cut the analysis short, what it skipped
+        and the exact |Δ(−1)|; None for a complete analysis."""
+    @property
     def is_knotted(self) -> bool: ...
 
 class Checkpoint:

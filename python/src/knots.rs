@@ -201,6 +201,11 @@ pub struct Knot {
     /// Fraction of the stochastic closures that gave `name` (closure `stochastic` only).
     #[pyo3(get)]
     agreement: Option<f64>,
+    /// Why the per-chain budget cut the analysis short (then `name` is `unknown` or the
+    /// Alexander-only choice among `candidates`), what it skipped and the exact determinant
+    /// |Δ(−1)| where known; None for a complete analysis.
+    #[pyo3(get)]
+    limited: Option<String>,
 }
 
 #[pymethods]
@@ -252,7 +257,24 @@ fn knot(points: &[[f64; 3]], r: KnotReport, homfly: Option<Homfly>) -> Knot {
             end_arclength: arc_length(points, 0, p.end),
         }),
         agreement: r.agreement,
+        limited: r.limited.as_ref().map(describe_limit),
     }
+}
+
+/// `estimated time over budget; skipped: alexander, jones; |Δ(−1)| = 31407094633138645`.
+fn describe_limit(l: &engine::knot::Limited) -> String {
+    let mut text = l.reason.to_string();
+    if !l.skipped.is_empty() {
+        let names: Vec<&str> = l.skipped.iter().map(|i| i.name()).collect();
+        text += &format!("; skipped: {}", names.join(", "));
+    }
+    if let Some(d) = &l.determinant {
+        text += &format!("; |Δ(−1)| = {d}");
+    }
+    if l.alexander_only {
+        text += "; candidates by the Alexander polynomial alone";
+    }
+    text
 }
 
 /// Closure from its manifest spelling; the error names the argument.
@@ -337,6 +359,7 @@ fn analyze(
     let options = KnotOptions {
         closure: closure(closure_name)?,
         locate: locate && !closed,
+        ..KnotOptions::default()
     };
     let points: Vec<Vec<[f64; 3]>> = curves
         .iter()

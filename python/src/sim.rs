@@ -332,7 +332,11 @@ impl Simulation {
             }
             return Err(e);
         }
-        let options = KnotOptions { closure, locate };
+        let options = KnotOptions {
+            closure,
+            locate,
+            ..KnotOptions::default()
+        };
         let how = Analysis {
             closed: false,
             homfly_budget: None,

@@ -146,3 +146,21 @@ def test_batches_are_identical_at_any_thread_count(tmp_path, curves):
         outs.append(json.loads(done.stdout))
     assert outs[0] == outs[1]
     assert any(k[1] for k in outs[0])
+
+
+def test_a_random_polygon_past_the_budget_is_an_honest_unknown_as_in_the_rust_api(
+    runner, tmp_path
+):
+    # 100 points uniform in the cube: ~700 crossings, far past what the state sums afford.
+    chain = np.random.default_rng(3).uniform(-1.0, 1.0, (100, 3))
+    (rust,) = rust_reports(runner, tmp_path, [chain])
+    k = knotflow.identify(chain)
+    assert rust["limited"] is not None
+    assert k.limited is not None and "skipped" in k.limited
+    assert k.name == rust["knot"]
+    assert k.diagram_crossings == rust["crossings"]
+    # The determinant is exact whatever its size, and the same number the runner prints.
+    det = rust["limited"]["determinant"]
+    assert det is not None and f"|Δ(−1)| = {det}" in k.limited
+    if det != "1":  # |Δ(−1)| ≠ 1 proves a knot
+        assert k.is_knotted
