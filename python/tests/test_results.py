@@ -97,10 +97,14 @@ def test_probability_is_the_reports_estimate(root, name):
         assert int(row["Knotted"]) == est["knotted"], label
         assert int(row["Realizations"]) == est["realizations"], label
         assert number(row["P"]) == pytest.approx(est["p"], rel=5e-3, abs=1e-12), label
-        assert number(row["± honest"]) == pytest.approx(est["honest_error"], rel=5e-3, abs=1e-12)
-        assert number(row["n_eff"]) == pytest.approx(est["effective_samples"], rel=5e-3)
-        assert number(row["τ (turnover times)"]) == pytest.approx(est["tau"], rel=5e-3)
-        assert row["Method"] == est["honest_error_method"], label
+        if 0 < est["knotted"] < est["samples"]:
+            assert number(row["± honest"]) == pytest.approx(est["honest_error"], rel=5e-3, abs=1e-12)
+            assert number(row["n_eff"]) == pytest.approx(est["effective_samples"], rel=5e-3)
+            assert number(row["τ (turnover times)"]) == pytest.approx(est["tau"], rel=5e-3)
+            assert row["Method"] == est["honest_error_method"], label
+        else:
+            # A constant indicator: τ, n_eff and the honest error are not measured (issue 21).
+            assert row["± honest"] == row["n_eff"] == row["τ (turnover times)"] == "—", label
         checked += 1
     assert checked == len(rows) > 0
 

@@ -1,8 +1,10 @@
 //! `runner compare MANIFEST --profiles A,B`: two profiles of one manifest, point by point —
 //! for example the paper's inertial model against the overdamped one, or two accuracy
-//! settings. Each point's knot probability (honest error bar) in both, their standardised
-//! difference z, and χ² = Σ z² over the points with knots on both sides with its probability
-//! under the hypothesis that the two give the same P; also failures, recoveries and cost.
+//! settings. Each point's knot probability (95 % interval) in both, their standardised
+//! difference z, χ² = Σ z² over the points with knots on both sides with its probability
+//! under the hypothesis that the two give the same P, and an equivalence test per point with
+//! a stated margin (a χ² that fails to reject is not a test of equivalence, issue 21); also
+//! failures, recoveries and cost.
 //! Realizations are read as `runner report` reads them (committed compact results, then the
 //! cache); nothing is computed.
 
@@ -12,9 +14,8 @@ use crate::plan::Plan;
 use crate::record::RealizationRecord;
 use crate::report::health::{self, HealthRow};
 use crate::scan::records_by_point;
-use engine::stats::{
-    chi2_survival, knot_probability, standardised_difference, ProbabilityEstimate,
-};
+use engine::stats::hypothesis::{difference_z, equivalence, Bracketed, Outcome};
+use engine::stats::{chi2_survival, knot_probability, ProbabilityEstimate};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -61,13 +62,14 @@ impl Side {
         self.health.seconds_per_turnover.unwrap_or(0.0) * self.health.simulated
     }
 
-    /// P ± error, or its 95 % bound without a knotted sample (as the reports give it).
+    /// P [95 % interval], or its 95 % bound without a knotted sample (as the reports give it).
     fn probability(&self) -> String {
         let e = &self.estimate;
-        match e.upper_bound_95() {
+        let b = Bracketed::of(e);
+        match e.upper_bound_95_correlated() {
             _ if e.samples == 0 => "—".into(),
             Some(bound) => format!("< {bound:.1e}"),
-            None => format!("{:.2e} ± {:.1e}", e.p, e.honest_error()),
+            None => format!("{:.2e} [{:.1e}, {:.1e}]", b.p, b.low, b.high),
         }
     }
 
@@ -136,6 +138,9 @@ fn differences(a: &Plan, b: &Plan) -> Result<Vec<String>, String> {
         .collect())
 }
 
+/// The equivalence margin: B equivalent to A where P_B − P_A lies within ±50 % of P_A.
+pub const EQUIVALENCE_MARGIN: f64 = 0.5;
+
 /// The comparison as Markdown.
 pub fn compare(args: &CompareArgs) -> Result<String, String> {
     let [a_name, b_name] = args.profiles.as_slice() else {
@@ -157,8 +162,9 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
     };
     let (a, a_records) = load(a_name)?;
     let (b, b_records) = load(b_name)?;
+    let margin = 100.0 * EQUIVALENCE_MARGIN;
     let mut md = format!(
-        "# {}: profile `{b_name}` against `{a_name}`\n\n`runner compare {} --profiles {a_name},{b_name}`. Differences: {}. Engine numerics: `{}` and `{}`. P with its honest error (or the 95 % bound without a knotted sample); z = (P_B − P_A)/√(σ_A² + σ_B²); realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
+        "# {}: profile `{b_name}` against `{a_name}`\n\n`runner compare {} --profiles {a_name},{b_name}`. Differences: {}. Engine numerics: `{}` and `{}`. P (start-corrected) with its 95 % interval (or the 95 % bound on n_eff without a knotted sample); z = (P_B − P_A)/√(σ_A² + σ_B²), each σ the interval's half-width toward the other value / 1.96; equivalence: two one-sided tests at 5 %, the 90 % interval of P_B − P_A within ±{margin:.0} % of P_A; realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
         a.title,
         args.manifest.display(),
         differences(&a, &b)?.join("; "),
@@ -166,9 +172,10 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
         b.engine_version
     );
     md.push_str(&format!(
-        "| point | P ({a_name}) | P ({b_name}) | z | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|\n"
+        "| point | P ({a_name}) | P ({b_name}) | z | equivalent within ±{margin:.0} %? | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|---|\n"
     ));
     let (mut chi2, mut dof, mut one_sided, mut neither) = (0.0, 0usize, 0usize, 0usize);
+    let mut outcomes: Vec<Outcome> = Vec::new();
     let mut unmatched = Vec::new();
     let (mut cost_a, mut cost_b) = ((0.0, 0.0), (0.0, 0.0));
     for (pa, ra) in a.points.iter().zip(&a_records) {
@@ -179,9 +186,20 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
         let (sa, sb) = (Side::of(ra, &a), Side::of(&b_records[pb], &b));
         cost_a = (cost_a.0 + sa.cpu(), cost_a.1 + sa.health.simulated);
         cost_b = (cost_b.0 + sb.cpu(), cost_b.1 + sb.health.simulated);
+        let (ba, bb) = (Bracketed::of(&sa.estimate), Bracketed::of(&sb.estimate));
+        let equivalent = if sa.knotted() > 0 {
+            let o = equivalence(ba, bb, EQUIVALENCE_MARGIN * ba.p);
+            outcomes.push(o);
+            match o {
+                Outcome::Supported => "yes",
+                Outcome::Contradicted => "no: they differ",
+                Outcome::NotConstrained => "cannot tell",
+            }
+        } else {
+            "no knot in A: no margin"
+        };
         let z = if sa.knotted() > 0 && sb.knotted() > 0 {
-            let (ea, eb) = (&sa.estimate, &sb.estimate);
-            let z = standardised_difference((ea.p, ea.honest_error()), (eb.p, eb.honest_error()));
+            let z = difference_z(bb, ba);
             if let Some(z) = z {
                 chi2 += z * z;
                 dof += 1;
@@ -196,7 +214,7 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
         };
         let label = serde_json::Value::Object(pa.coords.clone()).to_string();
         md.push_str(&format!(
-            "| {label} | {} | {} | {z} | {} ({}) / {} ({}) | {} / {} | {} / {} |\n",
+            "| {label} | {} | {} | {z} | {equivalent} | {} ({}) / {} ({}) | {} / {} | {} / {} |\n",
             sa.probability(),
             sb.probability(),
             sa.realizations,
@@ -213,16 +231,26 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
     if dof > 0 {
         let q = chi2_survival(chi2, dof);
         let verdict = if q >= 0.05 {
-            "consistent with the same P at every point (at 5 %)"
+            "the same P at every point is not rejected (at 5 %); that is a failure to reject, not a test of equivalence"
         } else {
-            "**not** consistent with the same P at every point (at 5 %)"
+            "the same P at every point is **rejected** (at 5 %)"
         };
         md.push_str(&format!(
-            "**χ² = {chi2:.2} over {dof} point(s) with knots in both** (χ²/dof = {:.2}), P(χ² ≥ this | same P) = {q:.3}: {verdict}. The test has the power of the errors: where they are wide, agreement says little.",
+            "**χ² = {chi2:.2} over {dof} point(s) with knots in both** (χ²/dof = {:.2}), P(χ² ≥ this | same P) = {q:.3}: {verdict}.",
             chi2 / dof as f64
         ));
     } else {
         md.push_str("No point has knots in both profiles: P is not compared.");
+    }
+    let count = |o: Outcome| outcomes.iter().filter(|&&x| x == o).count();
+    if !outcomes.is_empty() {
+        md.push_str(&format!(
+            " **Equivalence within ±{margin:.0} % of P ({a_name})**, at the {} point(s) with knots in `{a_name}`: {} equivalent, {} different, {} cannot tell (their intervals are wider than the margin).",
+            outcomes.len(),
+            count(Outcome::Supported),
+            count(Outcome::Contradicted),
+            count(Outcome::NotConstrained)
+        ));
     }
     if one_sided > 0 {
         md.push_str(&format!(

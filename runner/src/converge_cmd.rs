@@ -10,7 +10,7 @@
 //!
 //! Probability part (optional): the knot probability of every point of a manifest run
 //! separately (`runner run`), read from its committed compact results and the cache as
-//! `runner report` reads them, with the honest error bar, and an
+//! `runner report` reads them, with its 95 % interval (start-corrected, issue 21), and an
 //! equivalence test (two one-sided tests at 5 %: the 90 % interval of P − P_ref within
 //! ±margin · P_ref) against a reference point.
 
@@ -21,6 +21,7 @@ use crate::plots::{line_plot, Line, Scale};
 use crate::scan::records_by_point;
 use crate::scene::SceneConfig;
 use engine::fiber::{Simulation, StageTimers};
+use engine::stats::hypothesis::{equivalence, Bracketed, Outcome, Z_90};
 use engine::stats::knot_probability;
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
@@ -187,7 +188,8 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-/// P ± honest error of every point of the probability manifest, and the equivalence verdicts.
+/// P and its 95 % interval at every point of the probability manifest, and the equivalence
+/// verdicts.
 fn probability_section(
     p: &ProbabilityStudy,
     profile: Option<String>,
@@ -230,33 +232,37 @@ fn probability_section(
         .iter()
         .find(|(c, ..)| p.reference.iter().all(|(k, v)| c.get(k) == Some(v)));
     let mut out = format!(
-        "## Knot probability\n\n{}; the honest error bar (between realizations with ≥ 4, else batch means). Equivalence: two one-sided tests at 5 % — the 90 % interval of P − P_ref must lie within ±{:.0} % of P_ref.\n\n| point | realizations | failed (samples stop at the failure; a high fraction biases P) | samples | P | honest error | CPU s | P − P_ref (90 % interval) | equivalent to the reference? |\n|---|---|---|---|---|---|---|---|---|\n",
+        "## Knot probability\n\n{}; P corrected for the unknotted start, with its 95 % interval (issue 21). Equivalence: two one-sided tests at 5 % — the 90 % interval of P − P_ref (each side's error the intervals' half-widths / 1.96) must lie within ±{:.0} % of P_ref; *different* where P − P_ref excludes 0 at 95 %.\n\n| point | realizations | failed (samples stop at the failure; a high fraction biases P) | samples | P | 95 % interval | CPU s | P − P_ref (90 % interval) | equivalent to the reference? |\n|---|---|---|---|---|---|---|---|---|\n",
         profiles.join(", "),
         100.0 * p.margin
     );
     for (coords, est, n, failed, wall) in &rows {
         let label = serde_json::Value::Object(coords.clone()).to_string();
+        let b = Bracketed::of(est);
         let (interval, verdict) = match reference {
             _ if est.samples == 0 => ("—".to_string(), "not run".to_string()),
-            Some((rc, re, ..)) if rc == coords => {
-                let _ = re;
-                ("—".into(), "(reference)".into())
-            }
+            Some((rc, ..)) if rc == coords => ("—".into(), "(reference)".into()),
             Some((_, re, ..)) if re.samples > 0 => {
-                let d = est.p - re.p;
-                let s = (est.honest_error().powi(2) + re.honest_error().powi(2)).sqrt();
-                let (lo, hi) = (d - 1.645 * s, d + 1.645 * s);
-                let m = p.margin * re.p;
+                let r = Bracketed::of(re);
+                let d = b.p - r.p;
+                let up = b
+                    .sigma_toward(f64::INFINITY)
+                    .hypot(r.sigma_toward(f64::NEG_INFINITY));
+                let down = b
+                    .sigma_toward(f64::NEG_INFINITY)
+                    .hypot(r.sigma_toward(f64::INFINITY));
+                let (lo, hi) = (d - Z_90 * down, d + Z_90 * up);
+                let m = p.margin * r.p;
                 let verdict = if re.knotted == 0 {
                     "cannot be established: no knot in the reference".to_string()
-                } else if lo > -m && hi < m {
-                    format!("yes (margin ±{m:.2e})")
-                } else if lo > m || hi < -m {
-                    format!("no: differs by more than ±{m:.2e}")
                 } else {
-                    format!(
-                        "cannot be established at this scale: the interval is wider than ±{m:.2e}"
-                    )
+                    match equivalence(r, b, m) {
+                        Outcome::Supported => format!("yes (margin ±{m:.2e})"),
+                        Outcome::Contradicted => "no: they differ at 95 %".to_string(),
+                        Outcome::NotConstrained => format!(
+                            "cannot be established at this scale: the interval is wider than ±{m:.2e}"
+                        ),
+                    }
                 };
                 (format!("{d:+.2e} [{lo:+.2e}, {hi:+.2e}]"), verdict)
             }
@@ -266,8 +272,8 @@ fn probability_section(
             ("—".to_string(), "—".to_string())
         } else {
             (
-                format!("{:.3e}", est.p),
-                format!("{:.2e}", est.honest_error()),
+                format!("{:.3e}", b.p),
+                format!("[{:.2e}, {:.2e}]", b.low, b.high),
             )
         };
         let cpu = if *n == 0 {

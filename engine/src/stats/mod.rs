@@ -7,6 +7,7 @@ use std::str::FromStr;
 
 pub mod consistency;
 pub mod fit;
+pub mod hypothesis;
 pub mod interval;
 pub mod knot_types;
 pub mod lifetimes;
@@ -16,6 +17,10 @@ pub mod quantiles;
 pub use consistency::{chi2_survival, standardised_difference};
 pub use fit::{
     fit_amplitude, fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts, Verdict,
+};
+pub use hypothesis::{
+    common_mean, difference_z, equivalence, mode_over_groups, spearman, Bracketed, CommonMean,
+    CountDifference, Mode, Outcome, RankCorrelation,
 };
 pub use interval::{interval_from_indicators, IntervalEstimate, IntervalMethod, StartBias};
 pub use knot_types::KnotTypeCounts;

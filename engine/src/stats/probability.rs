@@ -166,14 +166,21 @@ impl ProbabilityEstimate {
         }
     }
 
-    /// Error bar to weight fits with: the honest error, floored for points with no (or only)
-    /// knotted samples by the binomial error of (k + ½)/(n_eff + 1), so that a zero count still
-    /// carries information instead of an infinite weight.
+    /// Error bar to weight fits with: the 95 % interval's width over 3.92 (issue 21: the
+    /// honest error runs low with few realizations and long-lived knots), floored for points
+    /// with no (or only) knotted samples by the binomial error of (k + ½)/(n_eff + 1), so that
+    /// a zero count still carries information instead of an infinite weight.
     pub fn fit_sigma(&self) -> f64 {
         let n_eff = self.effective_samples.max(1.0);
         let p_floor = (self.p * n_eff + 0.5) / (n_eff + 1.0);
         let floor = (p_floor * (1.0 - p_floor) / n_eff).sqrt();
-        self.honest_error().max(floor)
+        let (low, high) = self.interval_95();
+        let width = (high - low) / (2.0 * super::hypothesis::Z_95);
+        if width.is_finite() {
+            width.max(floor)
+        } else {
+            floor
+        }
     }
 }
 

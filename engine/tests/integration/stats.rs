@@ -605,6 +605,24 @@ fn verdicts_follow_the_interval() {
     );
 }
 
+/// Issue 21 (fig5, contact off): λc = 2.54 [1.17, 3.00] under its bound 3 was called
+/// consistent with 2.35, though only the bound limits the interval from above.
+#[test]
+fn issue_21_an_interval_that_reaches_its_bound_constrains_nothing() {
+    assert_eq!(
+        Verdict::bounded(2.54, (1.17, 3.0), false, Some(3.0), 2.35),
+        Verdict::Unconstrained
+    );
+    assert_eq!(
+        Verdict::bounded(2.54, (2.2, 2.8), false, Some(3.0), 2.35),
+        Verdict::Consistent
+    );
+    assert_eq!(
+        Verdict::bounded(2.54, (2.45, 2.8), false, Some(3.0), 2.35),
+        Verdict::Inconsistent
+    );
+}
+
 #[test]
 fn amplitude_with_the_shape_held_fixed_recovers_the_generating_one() {
     let model = FitModel::LengthPowerLaw;

@@ -285,3 +285,37 @@ fn issue_21_old_honest_bar_misses_long_lived_knots_from_an_unknotted_start() {
         old.bias
     );
 }
+
+/// The coverage table of issue 21, old (P ± 1.96 × honest error) beside new (`interval_95`),
+/// for every case: `cargo test --release -p knotflow-engine --test integration
+/// coverage_table_old_and_new -- --ignored --nocapture` (KNOTFLOW_COVERAGE_TRIALS trials per
+/// case, default 400; the old estimator's FFTs make it minutes). Asserts what the table must
+/// show: the new interval covers where the old one fails.
+#[test]
+#[ignore = "long: prints the old and new coverage table of every case"]
+fn coverage_table_old_and_new() {
+    let trials = trials();
+    let tolerance = 2.0 * (0.9f64 * 0.1 / trials as f64).sqrt();
+    println!("{trials} trials per case");
+    println!("| lifetimes | R | start | old coverage | new coverage | new width / 3.92 σ | old bias | new bias |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let (mut old_worst, mut new_worst) = (1.0f64, 1.0f64);
+    for (i, (name, case)) in cases().iter().enumerate() {
+        let seed = 21_000 + i as u64;
+        let old = measure(case, trials, seed, old_interval);
+        let new = measure(case, trials, seed, new_interval);
+        let start = if case.stationary {
+            "stationary"
+        } else {
+            "unknotted"
+        };
+        println!(
+            "| {name} | {} | {start} | {:.3} | {:.3} | {:.2} | {:+.3} | {:+.3} |",
+            case.realizations, old.coverage, new.coverage, new.width_ratio, old.bias, new.bias
+        );
+        old_worst = old_worst.min(old.coverage);
+        new_worst = new_worst.min(new.coverage);
+    }
+    assert!(old_worst < 0.90 - tolerance, "old worst {old_worst:.3}");
+    assert!(new_worst >= 0.90 - tolerance, "new worst {new_worst:.3}");
+}

@@ -6,6 +6,7 @@ mod docs_commands;
 mod dynamics_only;
 mod experiments;
 mod fuzz_inputs;
+mod l7_lambda_8;
 mod layers;
 mod manifest_errors;
 mod report;

@@ -61,6 +61,22 @@ pub fn composites(records: &[crate::record::RealizationRecord]) -> Composites {
     }
 }
 
+/// How a point's 95 % interval was found, in words.
+fn interval_method_text(m: &engine::stats::IntervalMethod) -> String {
+    use engine::stats::IntervalMethod;
+    match m {
+        IntervalMethod::Realizations { dof } => {
+            format!("t ({dof} dof) between realizations, or episodes' Poisson if wider")
+        }
+        IntervalMethod::Runs => "episodes' Poisson".into(),
+        IntervalMethod::RuleOfThree { effective_samples } => format!(
+            "rule of three on n_eff = {}",
+            crate::format::sig(*effective_samples)
+        ),
+        IntervalMethod::Empty => "no samples".into(),
+    }
+}
+
 pub(super) fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
@@ -129,6 +145,8 @@ pub fn build(
         .iter()
         .map(|p| {
             let e = &p.estimate;
+            let measured = e.correlation();
+            let (low, high) = e.interval_95();
             ProbabilityRow {
                 point: p.label.clone(),
                 flow: p.flow.clone(),
@@ -144,12 +162,28 @@ pub fn build(
                 binomial: e.binomial_error,
                 between: e.between_realizations_error,
                 batch: e.batch_means_error,
-                tau: e.autocorrelation_time / per_time,
-                n_eff: e.effective_samples,
-                honest: e.honest_error(),
-                method: e.honest_error_method().to_string(),
-                ratio: (e.binomial_error > 0.0).then(|| e.honest_error() / e.binomial_error),
-                upper_95: e.upper_bound_95(),
+                tau: measured
+                    .as_ref()
+                    .ok()
+                    .map(|c| c.autocorrelation_time / per_time),
+                n_eff: measured.as_ref().ok().map(|c| c.effective_samples),
+                honest: measured.as_ref().ok().map(|c| c.honest_error),
+                method: if measured.is_ok() {
+                    e.honest_error_method().to_string()
+                } else {
+                    "—".into()
+                },
+                ratio: measured
+                    .as_ref()
+                    .ok()
+                    .filter(|_| e.binomial_error > 0.0)
+                    .map(|c| c.honest_error / e.binomial_error),
+                not_measured: measured.err().map(|why| why.to_string()),
+                p_corrected: finite(e.interval.p),
+                interval_95: (low.is_finite() && high.is_finite()).then_some([low, high]),
+                interval_method: interval_method_text(&e.interval.method),
+                start_bias: e.interval.start_bias.map(|b| b.to_string()),
+                upper_95: e.upper_bound_95_correlated(),
             }
         })
         .collect();
@@ -281,7 +315,7 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
-        claims: crate::report::favier::statements::claims(points, &input.sweep_keys),
+        claims: crate::report::favier::statements::claims(points, &input.sweep_keys, &input.ftle),
         claims_left_out: points
             .iter()
             .filter(|p| !crate::report::favier::statements::supports_claims(p))
@@ -411,9 +445,17 @@ pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                 for (k, name) in f.model.parameter_names().iter().enumerate() {
                     let (l68, h68) = fit.interval_68[k];
                     let (l95, h95) = fit.interval_95[k];
-                    let unconstrained =
-                        Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], 0.0)
-                            == Verdict::Unconstrained;
+                    let bound = fit.upper_bounds[k];
+                    let verdict_on = |published: f64| {
+                        Verdict::bounded(
+                            fit.params[k],
+                            (l95, h95),
+                            fit.at_bound[k],
+                            bound,
+                            published,
+                        )
+                    };
+                    let unconstrained = verdict_on(0.0) == Verdict::Unconstrained;
                     let q = quoted(name);
                     rows.push(FitRow {
                         curve: f.curve.clone(),
@@ -430,11 +472,8 @@ pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                         paper: q.map(|v| v.value),
                         paper_printed: q.map_or_else(|| amplitude_note(k), |v| v.printed.into()),
                         paper_source: q.map_or_else(String::new, |v| v.source.into()),
-                        verdict: q.map_or_else(String::new, |v| {
-                            Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], v.value)
-                                .as_str()
-                                .into()
-                        }),
+                        verdict: q
+                            .map_or_else(String::new, |v| verdict_on(v.value).as_str().into()),
                         chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
                         points: fit.x_used.len(),
                     });

@@ -155,15 +155,29 @@ pub struct ProbabilityRow {
     pub binomial: f64,
     pub between: Option<f64>,
     pub batch: Option<f64>,
-    /// Integrated autocorrelation time in turnover times.
-    pub tau: f64,
-    pub n_eff: f64,
-    pub honest: f64,
+    /// Integrated autocorrelation time in turnover times; `None` where it was not measured
+    /// (`not_measured` says why).
+    pub tau: Option<f64>,
+    pub n_eff: Option<f64>,
+    pub honest: Option<f64>,
     pub method: String,
-    /// Honest over binomial error; `None` when the binomial error is 0.
+    /// Honest over binomial error; `None` when either is not measured or the binomial is 0.
     pub ratio: Option<f64>,
-    /// Where no sample was knotted: the 95 % upper bound 3/n (rule of three, samples taken as
-    /// independent as the paper's binomial errors do; correlation makes the true bound larger).
+    /// Why τ, n_eff and the honest error are `null` (a point without a knotted, or without an
+    /// unknotted, sample: the indicator is constant); `None` where they were measured.
+    pub not_measured: Option<String>,
+    /// P corrected for the realizations' unknotted start (issue 21): what the interval brackets.
+    pub p_corrected: Option<f64>,
+    /// The 95 % interval of P (`ProbabilityEstimate::interval_95`): what every comparison,
+    /// bound and verdict of the report uses.
+    pub interval_95: Option<[f64; 2]>,
+    /// How the interval was found.
+    pub interval_method: String,
+    /// Set where knots live so long that the start correction is uncertain: by how much the
+    /// plain fraction P may be low, in words.
+    pub start_bias: Option<String>,
+    /// Where no sample was knotted: the 95 % upper bound on the effective number of
+    /// independent samples n / τ, τ taken as one turnover time (the interval's upper limit).
     pub upper_95: Option<f64>,
 }
 
