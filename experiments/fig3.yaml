@@ -28,6 +28,8 @@ analysis:
   snapshots: 8
 sweep:
   length: [4, 6, 8, 10, 12]
+report:
+  panels: [knot_examples]   # (a): one conformation per knot type at λ = 6
 profiles:
   paper:
     run:

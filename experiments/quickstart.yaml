@@ -1,10 +1,14 @@
 # The README's first command: `runner experiments/quickstart.yaml` (a few minutes on 2 cores).
-# Knot probability of a fiber in the ABC flow L7 for three lengths λ at Γ = 1e-3.
+# Knot probability of a fiber in the ABC flow L7 for three lengths λ at Γ = 1e-3, sized so
+# that each point holds about 20 knotting events or more (about 0.017, 0.03 and 0.05 events
+# per turnover time at λ = 6, 8, 10 in the committed fig5/fig6/stress runs), enough for its
+# points to test the paper's law.
 name: quickstart
 title: "Quickstart: knot probability versus fiber length in the flow L7"
 description: >
-  A small version of the paper's Figure 2(b): a few short realizations per length, enough to
-  see the first knots and exercise the whole pipeline (simulate, analyse, cache, report).
+  A small version of the paper's Figure 2(b): four realizations per length, each point holding
+  about 20 knotting events or more, enough to set its points beside the paper's law and to
+  exercise the whole pipeline (simulate, analyse, cache, report).
 scene:
   flow: L7
   stokes: 1.0e-2
@@ -12,9 +16,9 @@ scene:
   radius: 1.0e-2
   contact_force: 1.0e+3
   penalty: 1.0e+3
-  points_per_length: 64     # N = 64 λ: 256 points at λ = 4
+  points_per_length: 64     # N = 64 λ: 384 points at λ = 6
 run:
-  duration: 200             # turnover times per realization
+  duration: 300             # turnover times per realization
   transient: 10             # the initial straight fiber is not analysed
   samples_per_time: 4
   realizations: 4
@@ -23,7 +27,7 @@ analysis:
   closure: minimally_interfering
   locate: true
 sweep:
-  length: [4, 5, 6]
+  length: [6, 8, 10]
 report:
   fits: [length_power_law]
 profiles:

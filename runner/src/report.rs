@@ -101,7 +101,15 @@ pub fn render_report_with(
     let pooled = data::pooled_types(&points);
     let lookup = |name: &str| unknotting.and_then(|f| f(name));
     let within = pooled.within_crossing(&lookup);
-    let mut report = data::build(input, &points, &fits, &within);
+    let type_point = data::knot_type_point(&points, &input.sweep_keys);
+    let figure_types = type_point.map(|i| points[i].types.within_crossing(&lookup));
+    let mut report = data::build(
+        input,
+        &points,
+        &fits,
+        &within,
+        type_point.zip(figure_types.as_deref()),
+    );
 
     let mut writer = figures::FigureWriter::new(&figure_dir, stem);
     figures::draw_all(
@@ -111,8 +119,7 @@ pub fn render_report_with(
             unknotting,
             points: &points,
             fits: &fits,
-            pooled: &pooled,
-            within: &within,
+            type_point: type_point.zip(figure_types.as_deref()),
         },
     )?;
     report.figures = writer.figures;

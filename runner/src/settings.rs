@@ -84,7 +84,8 @@ pub struct ReportSettings {
     /// abscissa (rigidity, length) is swept.
     #[serde(default)]
     pub fits: Vec<String>,
-    /// Figures drawn only when asked for, e.g. `[tight_transition, composite_knots]`.
+    /// Figures drawn only when asked for, e.g. `[tight_transition, composite_knots]` or
+    /// `[knot_examples]`.
     #[serde(default)]
     pub panels: Vec<Panel>,
 }
@@ -98,6 +99,8 @@ pub enum Panel {
     TightTransition,
     /// Favier Fig. 7: how many composite knots appeared, and an example conformation.
     CompositeKnots,
+    /// Favier Fig. 3a: one conformation of each prime knot type seen at the λ nearest 6.
+    KnotExamples,
 }
 
 /// The hashed part of [`RunSettings`].

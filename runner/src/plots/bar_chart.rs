@@ -19,10 +19,31 @@ pub struct Bar {
     pub drawn: bool,
 }
 
+/// Symbols drawn over the bars (Favier Fig. 3c inset: one crossing number on its own), one
+/// value and error per bar, `None` where the series has none.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarMarkers {
+    pub label: String,
+    pub values: Vec<Option<(f64, f64)>>,
+}
+
 /// Vertical bars with error bars and annotations; only the `drawn` bars appear in the SVG.
 /// The CSV lists every bar in the order given, with a `status` column, and, when some are
 /// left out, a last row `others` that sums their samples.
 pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Result<(), PlotError> {
+    bar_chart_with_markers(path, title, y_label, bars, &[])
+}
+
+/// [`bar_chart`] with symbols over the bars, one shape and colour per series, in a legend at
+/// the upper right; the CSV adds one row per symbol (status `marker: <series>`). Every bar is
+/// drawn (markers are per bar, so none may be pooled).
+pub fn bar_chart_with_markers(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    bars: &[Bar],
+    markers: &[BarMarkers],
+) -> Result<(), PlotError> {
     let status = |b: &Bar| {
         if b.drawn {
             "drawn"
@@ -57,6 +78,21 @@ pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Resul
             text("others: sum of the pooled rows"),
         ]);
     }
+    for m in markers {
+        for (b, v) in bars.iter().zip(&m.values) {
+            if let Some((value, error)) = v {
+                rows.push(vec![
+                    text(&b.label),
+                    Cell::Num(f64::NAN),
+                    Cell::Num(*value),
+                    Cell::Num(*error),
+                    Cell::Num(f64::NAN),
+                    text(""),
+                    text(&format!("marker: {}", m.label)),
+                ]);
+            }
+        }
+    }
     write_csv(
         path,
         &[
@@ -71,10 +107,47 @@ pub fn bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> Resul
         &rows,
     )?;
     let drawn: Vec<Bar> = bars.iter().filter(|b| b.drawn).cloned().collect();
-    finish(path, draw_bar_chart(path, title, y_label, &drawn))
+    let markers = if drawn.len() == bars.len() {
+        markers
+    } else {
+        &[]
+    };
+    finish(path, draw_bar_chart(path, title, y_label, &drawn, markers))
 }
 
-pub(super) fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Bar]) -> DrawResult {
+/// The colours of marker series: yellow, blue and red, as the paper's 7, 8 and 9 crossings.
+const MARKER_COLOURS: [RGBColor; 3] = [
+    RGBColor(230, 170, 0),
+    RGBColor(31, 90, 200),
+    RGBColor(214, 39, 40),
+];
+
+/// The outline of marker `k` (a disc, a triangle, a square, in turn), in pixels around a
+/// centre `dx` pixels right of its anchor.
+fn marker_outline(k: usize, dx: i32) -> Vec<(i32, i32)> {
+    match k % 3 {
+        0 => (0..12)
+            .map(|j| {
+                let a = std::f64::consts::TAU * j as f64 / 12.0;
+                (dx + (5.5 * a.cos()).round() as i32, (5.5 * a.sin()).round() as i32)
+            })
+            .collect(),
+        1 => vec![(dx - 6, 5), (dx + 6, 5), (dx, -6)],
+        _ => vec![(dx - 5, -5), (dx + 5, -5), (dx + 5, 5), (dx - 5, 5)],
+    }
+}
+
+fn marker_colour(k: usize) -> RGBColor {
+    MARKER_COLOURS[k % MARKER_COLOURS.len()]
+}
+
+pub(super) fn draw_bar_chart(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    bars: &[Bar],
+    markers: &[BarMarkers],
+) -> DrawResult {
     let n = bars.len().max(1);
     let lines = bars
         .iter()
@@ -82,9 +155,14 @@ pub(super) fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Ba
         .max()
         .unwrap_or(0);
     // Room above the tallest bar for its annotation lines (about 4 % of the axis each).
+    let marker_top = markers
+        .iter()
+        .flat_map(|m| m.values.iter().flatten())
+        .map(|&(v, _)| v);
     let top = bars
         .iter()
         .map(|b| b.value + if b.error.is_finite() { b.error } else { 0.0 })
+        .chain(marker_top)
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max)
         .max(1e-12)
@@ -161,6 +239,42 @@ pub(super) fn draw_bar_chart(path: &Path, title: &str, y_label: &str, bars: &[Ba
                 )))?;
             }
         }
+    }
+    // Symbols side by side over their bar, 12 px apart.
+    for (k, m) in markers.iter().enumerate() {
+        let dx = (12.0 * (k as f64 - (markers.len() as f64 - 1.0) / 2.0)) as i32;
+        for (i, v) in m.values.iter().enumerate().take(bars.len()) {
+            if let Some((value, _)) = v {
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at((SegmentValue::CenterOf(i), *value))
+                        + Polygon::new(marker_outline(k, dx), marker_colour(k).filled()),
+                ))?;
+            }
+        }
+    }
+    let right = root.dim_in_pixel().0 as i32;
+    if !markers.is_empty() {
+        root.draw(&Rectangle::new(
+            [(right - 176, 54), (right - 164, 66)],
+            palette(0).mix(0.8).filled(),
+        ))?;
+        root.draw(&Text::new(
+            "bars: ≤ 9 crossings",
+            (right - 155, 53),
+            ("sans-serif", 13).into_font(),
+        ))?;
+    }
+    for (k, m) in markers.iter().enumerate() {
+        let y = 80 + 20 * k as i32;
+        root.draw(
+            &(EmptyElement::at((right - 170, y))
+                + Polygon::new(marker_outline(k, 0), marker_colour(k).filled())),
+        )?;
+        root.draw(&Text::new(
+            m.label.clone(),
+            (right - 155, y - 7),
+            ("sans-serif", 13).into_font(),
+        ))?;
     }
     root.present()?;
     Ok(())

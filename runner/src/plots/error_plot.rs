@@ -30,9 +30,10 @@ pub struct Curve {
     pub reference_label: String,
 }
 
-/// Points with two error bars and fit curves. Points that the scale cannot show (y ≤ 0 on a
-/// log axis) are left out; lower error bars that would cross zero on a log axis are clipped at
-/// the axis floor and marked there with a downward triangle (explained in the legend).
+/// Points with two error bars and fit curves, and an optional labelled vertical line (e.g.
+/// the paper's r₀ = 1e-2). Points that the scale cannot show (y ≤ 0 on a log axis) are left
+/// out; lower error bars that would cross zero on a log axis are clipped at the axis floor and
+/// marked there with a downward triangle (explained in the legend).
 pub fn error_plot(
     path: &Path,
     title: &str,
@@ -40,6 +41,7 @@ pub fn error_plot(
     y_label: &str,
     (x_scale, y_scale): (Scale, Scale),
     curves: &[Curve],
+    vertical: Option<(f64, &str)>,
 ) -> Result<(), PlotError> {
     let mut rows = Vec::new();
     for c in curves {
@@ -84,9 +86,49 @@ pub fn error_plot(
     )?;
     finish(
         path,
-        draw_error_plot(path, title, x_label, y_label, x_scale, y_scale, curves),
+        draw_error_plot(
+            path,
+            title,
+            (x_label, y_label),
+            (x_scale, y_scale),
+            curves,
+            vertical,
+        ),
     )
 }
+
+/// Pixel offsets that set side by side the upper-bound triangles of different curves at the
+/// same abscissa (equal n gives equal bounds, which would draw one triangle over another):
+/// per curve, per point, 11 px apart, centred on the abscissa.
+fn bound_offsets(curves: &[Curve], bounded: impl Fn(&ErrorPoint) -> bool) -> Vec<Vec<i32>> {
+    let xs: Vec<Vec<Option<f64>>> = curves
+        .iter()
+        .map(|c| {
+            c.points
+                .iter()
+                .map(|p| bounded(p).then_some(p.x))
+                .collect()
+        })
+        .collect();
+    xs.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .map(|x| {
+                    let Some(x) = x else { return 0 };
+                    let same: Vec<usize> = (0..xs.len())
+                        .filter(|&j| xs[j].iter().flatten().any(|v| v == x))
+                        .collect();
+                    let k = same.iter().position(|&j| j == i).unwrap_or(0) as f64;
+                    (11.0 * (k - (same.len() as f64 - 1.0) / 2.0)).round() as i32
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The vertical marker line's colour (the paper's gray line at r₀ = 1e-2).
+const GREY: RGBColor = RGBColor(150, 150, 150);
 
 /// A filled downward triangle whose tip is at `$at` (a lower bar clipped at the axis).
 macro_rules! floor_marker {
@@ -98,11 +140,10 @@ macro_rules! floor_marker {
 pub(super) fn draw_error_plot(
     path: &Path,
     title: &str,
-    x_label: &str,
-    y_label: &str,
-    xs: Scale,
-    ys: Scale,
+    (x_label, y_label): (&str, &str),
+    (xs, ys): (Scale, Scale),
     curves: &[Curve],
+    vertical: Option<(f64, &str)>,
 ) -> DrawResult {
     let visible = |p: &ErrorPoint| xs.map(p.x).is_some() && ys.map(p.y).is_some();
     let bounded = |p: &ErrorPoint| {
@@ -110,15 +151,20 @@ pub(super) fn draw_error_plot(
             .filter(|_| !visible(p))
             .and_then(|b| Some((xs.map(p.x)?, ys.map(b)?)))
     };
+    let vx = vertical.and_then(|(v, _)| xs.map(v));
     let (x0, x1) = range(
-        curves.iter().flat_map(|c| {
-            c.points
-                .iter()
-                .filter(|p| visible(p) || bounded(p).is_some())
-                .filter_map(|p| xs.map(p.x))
-        }),
+        curves
+            .iter()
+            .flat_map(|c| {
+                c.points
+                    .iter()
+                    .filter(|p| visible(p) || bounded(p).is_some())
+                    .filter_map(|p| xs.map(p.x))
+            })
+            .chain(vx),
         0.06,
     );
+    let offsets = bound_offsets(curves, |p| bounded(p).is_some());
     let y_floor = curves
         .iter()
         .flat_map(|c| c.points.iter())
@@ -177,6 +223,17 @@ pub(super) fn draw_error_plot(
     let mut clipped_any = false;
     let mut bound_any = false;
     let mut bars_any = false;
+    // Under the points, so that it hides none of their bars.
+    if let (Some(x), Some((_, label))) = (vx, vertical) {
+        legend.push((Glyph::Vertical, GREY, label.to_string()));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x, y0), (x, y1)],
+                GREY.stroke_width(2),
+            )))?
+            .label(label.to_string())
+            .legend(|at| Glyph::Vertical.at(GREY, at));
+    }
     for (i, curve) in curves.iter().enumerate() {
         let colour = palette(i);
         let pts: Vec<(f64, f64)> = curve
@@ -208,12 +265,13 @@ pub(super) fn draw_error_plot(
                 }),
         )?;
         let cap = (x1 - x0) * 0.006;
-        for b in curve.points.iter().filter_map(bounded) {
+        for (p, &dx) in curve.points.iter().zip(&offsets[i]) {
+            let Some(b) = bounded(p) else { continue };
             bound_any = true;
             chart.draw_series(std::iter::once(
                 EmptyElement::at(b)
                     + PathElement::new(
-                        vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
+                        vec![(dx - 5, -4), (dx + 5, -4), (dx, 5), (dx - 5, -4)],
                         colour.stroke_width(2),
                     ),
             ))?;

@@ -61,6 +61,8 @@ pub(super) enum Glyph {
     Bound,
     /// The filled triangle of a lower bar clipped at the axis.
     Floor,
+    /// A marked abscissa: a solid line.
+    Vertical,
 }
 
 impl Glyph {
@@ -120,6 +122,7 @@ impl<DB: DrawingBackend> plotters::element::Drawable<DB> for GlyphElement {
                     path(&[(a, 0), (b, 0)], thick)?;
                 }
             }
+            Glyph::Vertical => path(&[(0, 0), (20, 0)], thick)?,
             Glyph::ThinBar => path(&[(10, -6), (10, 6)], thin)?,
             Glyph::ThickBar => path(&[(10, -6), (10, 6)], colour.stroke_width(3))?,
             Glyph::Bound => path(&[(5, -4), (15, -4), (10, 5), (5, -4)], thick)?,

@@ -16,7 +16,7 @@ mod legend;
 mod line_plot;
 
 pub use axes::{decade_label, Scale};
-pub use bar_chart::{bar_chart, Bar};
+pub use bar_chart::{bar_chart, bar_chart_with_markers, Bar, BarMarkers};
 pub use conformations::{conformations, ConformationPanel};
 pub use error_plot::{error_plot, Curve, ErrorPoint};
 pub use kymograph::{kymograph, KnottedSpan};
@@ -45,28 +45,6 @@ pub(crate) fn finish(path: &Path, result: DrawResult) -> Result<(), PlotError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     })
-}
-
-/// A placeholder figure that says why the real one could not be drawn, so that every figure the
-/// template lists exists.
-pub fn message_figure(path: &Path, title: &str, message: &str) -> Result<(), PlotError> {
-    let draw = || -> DrawResult {
-        let root = SVGBackend::new(path, (700, 200)).into_drawing_area();
-        root.fill(&WHITE)?;
-        root.draw(&Text::new(
-            title.to_string(),
-            (20, 40),
-            ("sans-serif", 20).into_font(),
-        ))?;
-        root.draw(&Text::new(
-            message.to_string(),
-            (20, 100),
-            ("sans-serif", 15).into_font(),
-        ))?;
-        root.present()?;
-        Ok(())
-    };
-    finish(path, draw())
 }
 
 #[cfg(test)]
@@ -144,7 +122,16 @@ mod tests {
             reference: None,
             reference_label: String::new(),
         };
-        error_plot(&path, "t", "λ", "P", (Scale::Linear, Scale::Log), &[curve]).unwrap();
+        error_plot(
+            &path,
+            "t",
+            "λ",
+            "P",
+            (Scale::Linear, Scale::Log),
+            &[curve],
+            None,
+        )
+        .unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         let markers = shapes(&svg, "polygon", "fill", "#000000");
         // One on the plot, one in the legend.
@@ -185,6 +172,78 @@ mod tests {
         );
     }
 
+    /// Issue 21: fig2b's three flows had no knot at λ = 1.5 and 2, with equal n, so equal
+    /// bounds: their triangles were drawn on top of one another and read as one. They are set
+    /// side by side, 11 px apart, centred on the abscissa; a lone one stays on it.
+    #[test]
+    fn upper_bound_triangles_of_curves_at_one_abscissa_are_set_side_by_side() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("b.svg");
+        let point = |x: f64, y: f64, bound: Option<f64>| ErrorPoint {
+            x,
+            y,
+            thin_error: 0.0,
+            thick_error: 0.0,
+            upper_bound: bound,
+            tag: String::new(),
+        };
+        let curve = |label: &str, lone: bool| Curve {
+            label: label.into(),
+            points: vec![
+                point(2.0, 0.0, Some(3e-4)),
+                point(4.0, 1e-2, None),
+                point(3.0, if lone { 0.0 } else { 1e-3 }, lone.then_some(3e-4)),
+            ],
+            ..Curve::default()
+        };
+        let curves = [curve("a", true), curve("b", false), curve("c", false)];
+        error_plot(
+            &path,
+            "t",
+            "λ",
+            "P",
+            (Scale::Linear, Scale::Log),
+            &curves,
+            None,
+        )
+        .unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        // Hollow triangles are closed 4-point polylines; their centres, per colour.
+        let centre = |s: &Vec<(f64, f64)>| (s[0].0 + s[1].0) / 2.0;
+        let triangles = |colour: &str| -> Vec<f64> {
+            shapes(&svg, "polyline", "stroke", colour)
+                .iter()
+                .filter(|s| s.len() == 4 && s[0] == s[3])
+                .map(centre)
+                .collect()
+        };
+        let (a, b, c) = (
+            triangles("#1F77B4"),
+            triangles("#FF7F0E"),
+            triangles("#2CA02C"),
+        );
+        assert_eq!((a.len(), b.len(), c.len()), (2, 1, 1), "{svg}");
+        // At x = 2: three triangles, 11 px apart, in curve order; a's lone one at x = 3 is
+        // centred: it lies the distance of one abscissa step from the middle one at x = 2.
+        let at_2 = [a[0].min(a[1]), b[0], c[0]];
+        assert!(
+            (at_2[1] - at_2[0] - 11.0).abs() < 0.6 && (at_2[2] - at_2[1] - 11.0).abs() < 0.6,
+            "{at_2:?}"
+        );
+        let lone = a[0].max(a[1]);
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let at_4: f64 = doc
+            .descendants()
+            .find(|n| n.has_tag_name("circle") && n.attribute("fill") == Some("#1F77B4"))
+            .and_then(|n| n.attribute("cx")?.parse().ok())
+            .expect("a's marker at x = 4");
+        assert!(
+            (lone - (at_2[1] + at_4) / 2.0).abs() < 0.6,
+            "x = 3 at {lone}, x = 2 at {}, x = 4 at {at_4}",
+            at_2[1]
+        );
+    }
+
     /// A legend in a corner with data hid points (fig2a at St = 0: flow 111 at Γ = 1e-4): where
     /// every corner holds data, the legend is drawn in a column beside the axes, every entry
     /// in it; with an empty corner it stays inside, in that corner, and the figure keeps its width.
@@ -215,6 +274,7 @@ mod tests {
                 "y",
                 (Scale::Linear, Scale::Linear),
                 &[curve(points)],
+                None,
             )
             .unwrap();
             let svg = std::fs::read_to_string(&path).unwrap();

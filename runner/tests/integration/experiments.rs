@@ -80,10 +80,12 @@ fn every_experiment_is_valid_in_every_profile() {
     }
 }
 
-/// The README promises a quickstart of 12 realizations (3 lengths × 4) of 200 turnover times
-/// that runs in minutes. This checks the plan's shape and that the cost model (measured on a
-/// 2-core machine) puts it at a few minutes there; the time itself is measured by running it
-/// (`runner experiments/quickstart.yaml`, docs/performance.md), never asserted in a test.
+/// The README promises a quickstart of 12 realizations (3 lengths × 4) of 300 turnover times
+/// that runs in minutes, long enough that each length holds about 20 knotting events (issue 21:
+/// at λ = 4–6 and 200 turnover times its points held 1, 1 and 5). This checks the plan's shape
+/// and that the cost model (measured on a 2-core machine) puts it at a few minutes there; the
+/// time itself is measured by running it (`runner experiments/quickstart.yaml`,
+/// docs/accuracy-and-performance.md), never asserted in a test.
 #[test]
 fn quickstart_plan_is_twelve_short_realizations_estimated_at_minutes_on_two_cores() {
     let f = experiments()
@@ -93,9 +95,13 @@ fn quickstart_plan_is_twelve_short_realizations_estimated_at_minutes_on_two_core
     let plan = load(&f, &LoadOptions::default()).unwrap();
     assert_eq!(plan.points.len(), 3, "lengths swept");
     assert_eq!(plan.tasks.len(), 12, "realizations in all");
-    assert_eq!(plan.run.duration, 200.0);
+    assert_eq!(plan.run.duration, 300.0);
+    assert!(
+        plan.points.iter().all(|p| p.spec.physics.length >= 6.0),
+        "lengths with a knotting event every ~60 turnover times or more often"
+    );
     let wall = plan.estimate.core_seconds / 2.0;
-    assert!(wall > 30.0 && wall < 300.0, "estimated {wall} s on 2 cores");
+    assert!(wall > 60.0 && wall < 600.0, "estimated {wall} s on 2 cores");
 }
 
 /// Issue 9: each figure's local profile fits the issue's budget on this 2-core machine under

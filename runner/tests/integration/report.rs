@@ -509,16 +509,16 @@ fn thin_statistics_say_so_and_every_figure_still_exists() {
     assert!(md.contains("**Refused, too thin:"), "{md}");
     check_figures(&md, dir.path(), &["probability_rigidity", "knot_lifetimes"]);
 
-    // No records at all: still a report, every figure says why it is empty.
+    // No records at all: still a report, every figure says why it is empty (in words: no
+    // placeholder figure is written).
     let empty = input("empty", &["rigidity"], Vec::new(), &[]);
     let md = std::fs::read_to_string(render(&empty, &templates(), dir.path()).unwrap()).unwrap();
     assert!(md.contains("Realizations found / planned | 0 / 2"));
     assert!(md.contains("Not drawn"));
-    check_figures(
-        &md,
-        dir.path(),
-        &["knot_types", "kymograph", "conformations"],
-    );
+    assert!(image_links(&md).is_empty(), "{md}");
+    for key in ["knot_types", "kymograph", "conformations"] {
+        assert!(!dir.path().join(format!("empty/{key}.svg")).exists(), "{key}");
+    }
 }
 
 #[test]
@@ -1117,7 +1117,13 @@ fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() 
         md.contains("**Not drawn: no composite knot was seen in these records.**"),
         "{md}"
     );
-    check_figures(&md, dir.path(), &["tight_transition", "composite_knots"]);
+    let not_drawn = |md: &str| {
+        for key in ["tight_transition", "composite_knots"] {
+            assert!(!md.contains(&format!("/{key}.svg")), "{key} is linked");
+            assert!(!dir.path().join(format!("none/{key}.svg")).exists(), "{key}");
+        }
+    };
+    not_drawn(&md);
     // Frames asked for but no knot framed; a composite seen but none of its conformations kept.
     let mut framed = bare;
     for r in &mut framed {
@@ -1135,6 +1141,7 @@ fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() 
         md.contains("**Not drawn: composite knots were seen, but no conformation of one was kept"),
         "{md}"
     );
+    not_drawn(&md);
 }
 
 /// Issue 9 (fig8 at numerics-3): a point where every realization failed early holds a few
@@ -1217,4 +1224,271 @@ fn a_zipped_sweep_draws_one_curve_against_its_first_key() {
         .collect();
     assert_eq!(series.len(), 1, "one curve along r₀: {series:?}");
     assert_eq!(csv.lines().filter(|l| l.contains("\"point\"")).count(), 4);
+}
+
+/// The series labels of an error plot's or line plot's CSV, with the kinds of its rows.
+fn csv_series(csv: &str) -> Vec<(String, String)> {
+    csv.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let rest = l.strip_prefix('"')?;
+            let (label, rest) = rest.split_once('"')?;
+            let kind = rest.trim_start_matches(',').split(',').next()?;
+            Some((label.to_string(), kind.trim_matches('"').to_string()))
+        })
+        .collect()
+}
+
+/// Issue 21, item 5: defects a reader of fig5 saw. A sweep of `contact_force: [1e3, off]`
+/// drew P against contact_force (one number, on an axis from 900 to 1100, contact off left
+/// out); the lifetime PDFs mixed λ and bin widths (the paper's panel is λ = 12 alone); the knot
+/// types and their inset pooled different physics; the λ − λc inset drew the paper's law dashed,
+/// the dash of our fit elsewhere; a fit that constrains nothing was drawn; `simulated_time` was
+/// the analysed time.
+#[test]
+fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut records = Vec::new();
+    for contact in [true, false] {
+        for length in [4.0, 6.0, 8.0, 10.0, 12.0] {
+            let spec = scene("L7", 1e-3, length, contact);
+            let p = 2e-3 * (length - 2.1f64).powf(if contact { 2.0 } else { 1.6 });
+            for r in 0..4 {
+                let point: Map<String, Value> = [
+                    (
+                        "contact_force".to_string(),
+                        if contact { json!(1000.0) } else { json!("off") },
+                    ),
+                    ("length".to_string(), json!(length)),
+                ]
+                .into_iter()
+                .collect();
+                records.push(record(&mut rng, point, &spec, r, 4_000, p));
+            }
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let input = input(
+        "contact",
+        &["contact_force", "length"],
+        records,
+        &["length_power_law"],
+    );
+    let md = std::fs::read_to_string(render(&input, &templates(), dir.path()).unwrap()).unwrap();
+    let figures = dir.path().join("contact");
+    // No axis of one number: P is drawn against λ, with a curve for contact on and off.
+    assert!(!figures.join("probability_contact_force.svg").exists());
+    assert!(!md.contains("versus contact_force") && !md.contains("vs contact_force"));
+    let along_length = std::fs::read_to_string(figures.join("probability_length.csv")).unwrap();
+    let curves: std::collections::BTreeSet<String> = csv_series(&along_length)
+        .into_iter()
+        .map(|(l, _)| l)
+        .collect();
+    assert_eq!(
+        curves.iter().collect::<Vec<_>>(),
+        ["contact_force = 1000", "contact_force = off"],
+        "{along_length}"
+    );
+    // Knots by crossing number run along λ too, not along contact_force.
+    let crossing = std::fs::read_to_string(figures.join("knot_crossing.csv")).unwrap();
+    assert!(crossing.starts_with("series,λ,"), "{crossing}");
+
+    // Lifetimes: the points at λ = 12 alone, on and off, in one set of bins.
+    let lifetimes = std::fs::read_to_string(figures.join("knot_lifetimes.csv")).unwrap();
+    let rows = csv_series(&lifetimes);
+    let labels: std::collections::BTreeSet<&str> = rows.iter().map(|(l, _)| l.as_str()).collect();
+    assert_eq!(labels.len(), 2, "{lifetimes}");
+    assert!(labels.iter().all(|l| l.contains("length = 12")), "{labels:?}");
+    let centres: Vec<f64> = lifetimes
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplitn(3, ',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let caption = md
+        .split("### PDF of knot lifetimes")
+        .nth(1)
+        .unwrap()
+        .split("###")
+        .next()
+        .unwrap();
+    assert!(caption.contains("at λ = 12, as the paper's"), "{caption}");
+    let width: f64 = caption
+        .split("linear bins of ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("no bin width in {caption}"));
+    let first = centres[0];
+    assert!(
+        centres
+            .iter()
+            .all(|c| ((c - first) / width - ((c - first) / width).round()).abs() < 1e-6),
+        "every curve's bins lie on one lattice of width {width}: {centres:?}"
+    );
+
+    // Fig. 3c and its inset: one point, named.
+    for title in ["### Knot types within their crossing number", "### Fraction of knots by unknotting number"] {
+        let caption = md.split(title).nth(1).unwrap().split("###").next().unwrap();
+        assert!(
+            caption.contains(", at contact_force = 1000, length = 10, the λ nearest the paper's 10")
+                || caption.contains(", at contact_force = off, length = 10, the λ nearest the paper's 10"),
+            "{caption}"
+        );
+        assert!(!caption.contains("pooled over all points"), "{caption}");
+    }
+
+    // The λ − λc inset: our λc dashed (a `fit` line), the paper's dotted (a `paper` line),
+    // as in P(λ); and P(λ) draws our fit only where it constrains a parameter.
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(figures.join("summary.json")).unwrap())
+            .unwrap();
+    let inset = std::fs::read_to_string(figures.join("probability_lambda_minus_lambda_c.csv"))
+        .unwrap();
+    let mut lines_seen = 0;
+    for (label, kind) in csv_series(&inset).iter().filter(|(_, k)| k != "point") {
+        lines_seen += 1;
+        let expected = if label.contains("the paper's λc") { "paper" } else { "fit" };
+        assert_eq!(kind, expected, "{label}");
+    }
+    assert!(lines_seen > 0, "{inset}");
+    for curve in &curves {
+        let constrained = summary["fit_rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|r| r["curve"] == curve.as_str() && r["constrained"] == true);
+        let drawn = csv_series(&along_length)
+            .iter()
+            .any(|(l, k)| l == curve && k == "fit");
+        assert_eq!(drawn, constrained, "{curve}: fit line drawn {drawn}");
+    }
+
+    // The run totals: analysed (after the transients) and simulated (with them).
+    let samples = summary["total_samples"].as_f64().unwrap();
+    assert_eq!(summary["analysed_time"].as_f64().unwrap(), samples / 4.0);
+    let simulated: f64 = summary["health_rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|h| h["simulated"].as_f64().unwrap())
+        .sum();
+    assert_eq!(summary["simulated_time"].as_f64().unwrap(), simulated);
+    assert!(simulated > samples / 4.0, "{simulated} vs {samples}");
+    assert!(md.contains(&format!(
+        "({} turnover times after the transients;",
+        runner::format::sig(samples / 4.0)
+    )));
+}
+
+/// Issue 21, item 5: fig3a drew three conformations of one realization (two trefoils and a
+/// 5_2), where the paper shows one example of each knot type seen at λ = 6; fig8 had no mark
+/// at the main text's r₀ = 1e-2; figures without data were pictures of the sentence "Not drawn".
+#[test]
+fn regression_issue_21_knot_examples_radius_mark_and_no_placeholder_figures() {
+    use runner::settings::Panel;
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    let mut records = Vec::new();
+    for length in [4.0, 6.0, 8.0] {
+        let spec = scene("L7", 1e-3, length, true);
+        for r in 0..3 {
+            let point: Map<String, Value> = [("length".to_string(), json!(length))]
+                .into_iter()
+                .collect();
+            let mut rec = record(&mut rng, point, &spec, r, 2_000, 0.05);
+            // At λ = 6: 5_2 and +3_1 in #0, -3_1 (the same type) and 4_1 in #1, 7_2 in #2.
+            let kept: &[&str] = match (length == 6.0, r) {
+                (true, 0) => &["5_2", "+3_1"],
+                (true, 1) => &["-3_1", "4_1"],
+                (true, _) => &["7_2"],
+                _ => &["6_1"],
+            };
+            let template = rec.snapshots[0].clone();
+            rec.snapshots = kept
+                .iter()
+                .enumerate()
+                .map(|(k, name)| Snapshot {
+                    time: 10.0 + k as f64,
+                    knot: Some(name.parse().unwrap()),
+                    ..template.clone()
+                })
+                .collect();
+            records.push(rec);
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut lengths = input("examples", &["length"], records, &[]);
+    lengths.settings.panels = vec![Panel::KnotExamples];
+    let md = std::fs::read_to_string(render(&lengths, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(
+        md.contains("Here, at length = 6: one conformation of each prime type the records kept there (4 type(s); ")
+            && md.contains("of each the first in plan order: 3_1, 4_1, 5_2, 7_2."),
+        "{md}"
+    );
+    let svg = std::fs::read_to_string(dir.path().join("examples/knot_examples.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let titles: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .filter(|t| t.contains(" at t = "))
+        .collect();
+    assert_eq!(titles.len(), 4, "{titles:?}");
+    assert!(titles[0].starts_with("+3_1 at t = 11 (length = 6, #0)"), "{titles:?}");
+    // Conformations (Fig. 1a) come from one realization.
+    let conformations = md.split("### Fiber conformations").nth(1).unwrap();
+    assert!(conformations.contains("up to three conformations of one realization (#"));
+    assert!(conformations.contains("the flow being periodic with period 1"));
+    assert!(!md.contains("2π-periodic"));
+
+    // r₀ swept: the paper's r₀ = 1e-2 is marked.
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut records = Vec::new();
+    for radius in [5e-3, 2e-2, 4e-2] {
+        let mut spec = scene("L7", 1e-3, 4.0, true);
+        spec.physics.radius = radius;
+        for r in 0..2 {
+            let point: Map<String, Value> = [("radius".to_string(), json!(radius))]
+                .into_iter()
+                .collect();
+            records.push(record(&mut rng, point, &spec, r, 2_000, 0.01));
+        }
+    }
+    let radii = input("radii", &["radius"], records, &[]);
+    let md = std::fs::read_to_string(render(&radii, &templates(), dir.path()).unwrap()).unwrap();
+    assert!(md.contains("Gray line: r₀ = 1e-2, the radius of the paper's main text"));
+    let svg = std::fs::read_to_string(dir.path().join("radii/probability_radius.svg")).unwrap();
+    assert!(svg.contains("r₀ = 1e-2, the paper&apos;s main text") || svg.contains("r₀ = 1e-2, the paper's main text"), "{svg}");
+    let grey = shapes_of(&svg, "#969696");
+    assert!(
+        grey.iter().any(|s| s.len() == 2 && s[0].0 == s[1].0),
+        "a vertical grey line: {grey:?}"
+    );
+
+    // Not drawn: the report says why, and no figure or CSV is written for it.
+    let empty = input("empty_21", &["length"], Vec::new(), &[]);
+    let md = std::fs::read_to_string(render(&empty, &templates(), dir.path()).unwrap()).unwrap();
+    for key in ["knot_types", "kymograph", "conformations", "probability_length"] {
+        assert!(!md.contains(&format!("/{key}.svg")), "{key} is linked");
+        assert!(!dir.path().join(format!("empty_21/{key}.svg")).exists(), "{key}.svg");
+        assert!(!dir.path().join(format!("empty_21/{key}.csv")).exists(), "{key}.csv");
+    }
+    assert!(md.contains("**Not drawn: no record in the cache") || md.contains("**Not drawn: "));
+}
+
+/// Points of every polyline stroked in `colour`.
+fn shapes_of(svg: &str, colour: &str) -> Vec<Vec<(f64, f64)>> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") == Some(colour))
+        .map(|n| {
+            n.attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .filter_map(|p| {
+                    let (x, y) = p.split_once(',')?;
+                    Some((x.parse().ok()?, y.parse().ok()?))
+                })
+                .collect()
+        })
+        .collect()
 }

@@ -238,11 +238,13 @@ pub fn fit_points(
             })
             .collect()
     };
+    let interval_95 = interval(0.025, 0.975);
+    within_ranges(model, &interval_95)?;
     Ok(Fit {
         model,
         std_errors: (0..m).map(|k| best.covariance[k][k].sqrt()).collect(),
         interval_68: interval(0.16, 0.84),
-        interval_95: interval(0.025, 0.975),
+        interval_95,
         params: best.params,
         chi2: best.chi2,
         dof: x.len().saturating_sub(m),
@@ -252,6 +254,27 @@ pub fn fit_points(
         at_bound,
         condition: best.condition,
     })
+}
+
+/// Refuses intervals that leave the range a parameter can take ([`FitModel::parameter_ranges`]):
+/// bootstrap replicates that run off (fig2a L11: α up to 2e136, where α = P(Γ = 0) ≤ 1) make
+/// an interval that only says the points do not bound the parameter.
+fn within_ranges(model: FitModel, interval_95: &[(f64, f64)]) -> Result<(), FitError> {
+    let names = model.parameter_names();
+    for (k, (&(lo, hi), &(min, max))) in interval_95
+        .iter()
+        .zip(model.parameter_ranges())
+        .enumerate()
+    {
+        if !(lo.is_finite() && hi.is_finite() && lo >= min && hi <= max) {
+            return Err(FitError::Unbounded(format!(
+                "the bootstrap's 95 % interval of {} is [{lo:.3e}, {hi:.3e}], outside the range \
+                 [{min}, {max}] it can take: its replicates run off, so these points do not bound it",
+                names[k]
+            )));
+        }
+    }
+    Ok(())
 }
 
 pub(super) fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -394,4 +417,35 @@ pub fn fit_amplitude(model: FitModel, points: &[FitPoint], shape: &[f64]) -> Opt
         })?;
     }
     Some(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 21: fig2a's L11 α had the 95 % interval [6.9e-4, 2.2e136] and was printed as
+    /// "unconstrained"; an α above 1 (= P at Γ = 0) is no value at all, so it is a refusal.
+    #[test]
+    fn intervals_outside_a_parameters_range_are_refused() {
+        let gamma = FitModel::GammaExponential;
+        let err = within_ranges(gamma, &[(6.9e-4, 2.22e136), (1e3, 1e5)]).unwrap_err();
+        assert!(
+            matches!(&err, FitError::Unbounded(m) if m.contains("alpha") && m.contains("2.220e136")),
+            "{err}"
+        );
+        assert!(within_ranges(gamma, &[(6.9e-4, 2.1e-3), (1e3, 1e5)]).is_ok());
+        // Just above 1, a negative rate, a non-finite end: each is refused, naming its parameter.
+        for (interval, name) in [
+            ([(1e-3, 1.01), (1e3, 1e5)], "alpha"),
+            ([(1e-3, 0.5), (-1.0, 1e5)], "beta"),
+            ([(1e-3, 0.5), (1e3, f64::INFINITY)], "beta"),
+        ] {
+            let err = within_ranges(gamma, &interval).unwrap_err();
+            assert!(err.to_string().contains(name), "{err}");
+        }
+        let power = FitModel::LengthPowerLaw;
+        // λc and δ may take any value (λc has its own bound); A may not be negative.
+        assert!(within_ranges(power, &[(1e-5, 3.0), (-40.0, 2.0), (0.5, 60.0)]).is_ok());
+        assert!(within_ranges(power, &[(-1e-5, 3.0), (1.0, 2.0), (0.5, 6.0)]).is_err());
+    }
 }

@@ -21,6 +21,19 @@ impl FitModel {
         }
     }
 
+    /// The range each parameter can take, in [`FitModel::parameter_names`] order: α is P at
+    /// Γ = 0, so at most 1; the rate β and the amplitude A are not negative. A bootstrap
+    /// interval that leaves it says the data do not bound the parameter (see [`fit_points`]).
+    ///
+    /// [`fit_points`]: super::fit_points
+    pub fn parameter_ranges(self) -> &'static [(f64, f64)] {
+        const ANY: (f64, f64) = (f64::NEG_INFINITY, f64::INFINITY);
+        match self {
+            FitModel::GammaExponential => &[(0.0, 1.0), (0.0, f64::INFINITY)],
+            FitModel::LengthPowerLaw => &[(0.0, f64::INFINITY), ANY, ANY],
+        }
+    }
+
     /// The law at `x` (Γ or λ) for `params`.
     pub fn evaluate(self, params: &[f64], x: f64) -> f64 {
         match self {

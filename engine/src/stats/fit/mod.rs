@@ -39,6 +39,10 @@ pub enum FitError {
     /// Non-finite or non-positive input (an abscissa, an error bar).
     #[error("invalid fit input: {0}")]
     InvalidInput(String),
+    /// A parameter's bootstrap interval runs out of the range it can take (α above 1): the
+    /// points do not bound it, and no interval would mean anything.
+    #[error("not bounded by the data: {0}")]
+    Unbounded(String),
     /// The parameters' correlation matrix is singular or too ill-conditioned to trust.
     #[error("ill-conditioned fit: {0}")]
     IllConditioned(String),

@@ -105,6 +105,7 @@ pub fn build(
     points: &[PointStats],
     fits: &[CurveFit],
     within: &[engine::stats::knot_types::TypeFraction],
+    figure_types: Option<(usize, &[engine::stats::knot_types::TypeFraction])>,
 ) -> ReportData {
     let per_time = input.samples_per_time.max(f64::MIN_POSITIVE);
     let failures: Vec<String> = input
@@ -120,7 +121,13 @@ pub fn build(
         })
         .collect();
     let total_samples: usize = input.records.iter().map(|r| r.series.len()).sum();
-    let simulated = total_samples as f64 / per_time;
+    let analysed = total_samples as f64 / per_time;
+    let health_rows = crate::report::health::rows(
+        points,
+        input.duration,
+        input.transient,
+        input.samples_per_time,
+    );
     let cpu: f64 = input.records.iter().map(|r| r.wall_seconds).sum();
     let mut cache_keys: Vec<String> = input.records.iter().map(|r| r.key.clone()).collect();
     cache_keys.sort();
@@ -179,23 +186,34 @@ pub fn build(
         })
         .collect();
 
-    let drawn = drawn_types(within);
+    // The figure draws one point's types (Fig. 3c): the cut describes those, and a pooled row
+    // is `drawn` when the figure has a bar of its type.
+    let (figure_point, figure_within) = figure_types.unwrap_or((0, &[]));
+    let figure_drawn = drawn_types(figure_within);
+    let bar_of = |name: &str| {
+        figure_within
+            .iter()
+            .zip(&figure_drawn)
+            .any(|(t, &d)| d && t.name == name)
+    };
     let type_rows: Vec<TypeRow> = within
         .iter()
-        .zip(&drawn)
-        .map(|(t, &drawn)| TypeRow {
+        .map(|t| TypeRow {
             name: t.name.clone(),
             crossings: t.crossings,
             count: t.count,
             fraction: t.fraction,
             unknotting: t.unknotting,
-            drawn,
+            drawn: bar_of(&t.name),
         })
         .collect();
+    let pooled_in_figure = figure_within.iter().zip(&figure_drawn).filter(|(_, &d)| !d);
     let type_cut = TypeCut {
-        drawn: type_rows.iter().filter(|t| t.drawn).count(),
-        pooled: type_rows.iter().filter(|t| !t.drawn).count(),
-        pooled_samples: type_rows.iter().filter(|t| !t.drawn).map(|t| t.count).sum(),
+        point: figure_types.map_or_else(String::new, |_| points[figure_point].label.clone()),
+        types: figure_within.len(),
+        drawn: figure_drawn.iter().filter(|&&d| d).count(),
+        pooled: pooled_in_figure.clone().count(),
+        pooled_samples: pooled_in_figure.map(|(t, _)| t.count).sum(),
     };
 
     let lifetime_rows = points
@@ -252,7 +270,8 @@ pub fn build(
             .filter(|r| !r.settings.analysis.knots)
             .count(),
         total_samples,
-        simulated_time: simulated,
+        analysed_time: analysed,
+        simulated_time: health_rows.iter().map(|h| h.simulated).sum(),
         cpu_hours: cpu / 3600.0,
         longest_realization_hours: input
             .records
@@ -264,12 +283,7 @@ pub fn build(
         cache_keys,
         failures,
         probability_rows,
-        health_rows: crate::report::health::rows(
-            points,
-            input.duration,
-            input.transient,
-            input.samples_per_time,
-        ),
+        health_rows,
         paper_sources: {
             let mut s: Vec<String> = fits
                 .iter()

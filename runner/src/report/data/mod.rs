@@ -19,10 +19,10 @@ use serde::Serialize;
 pub struct Figure {
     pub key: String,
     pub title: String,
-    /// Path relative to the Markdown file.
+    /// The SVG, relative to the Markdown file (empty when not drawn: no file is written).
     pub file: String,
     pub caption: String,
-    /// Set when the figure could not be drawn from these data (the SVG says so too).
+    /// Set when the figure could not be drawn from these data: why.
     pub note: String,
     /// The figure's data as CSV, relative to the Markdown file (empty when not drawn).
     pub data: String,
@@ -53,7 +53,11 @@ pub struct ReportData {
     /// Realizations whose samples were not knot-analysed (`analysis: {knots: false}`).
     pub knots_off: usize,
     pub total_samples: usize,
-    /// Turnover times of samples over all realizations.
+    /// Turnover times covered by the analysed samples (after the transient), over all
+    /// realizations: `total_samples / samples_per_time`.
+    pub analysed_time: f64,
+    /// Turnover times simulated over all realizations, transients included, up to the failure
+    /// of a failed realization (the sum of the health table's column).
     pub simulated_time: f64,
     /// Sum of the realizations' wall times: the CPU time of the sweep (one core each).
     pub cpu_hours: f64,
@@ -210,13 +214,19 @@ pub struct TypeRow {
     pub count: usize,
     pub fraction: f64,
     pub unknotting: Option<u32>,
-    /// Drawn in the knot-type figure; false: pooled there as "others" (see [`drawn_types`]).
+    /// The knot-type figure (one point's types) has a bar of this type; false: it did not occur
+    /// there, or is pooled there as "others" (see [`drawn_types`]).
     pub drawn: bool,
 }
 
-/// What the knot-type figure leaves out: the types pooled as "others".
+/// What the knot-type figure (one point's types, see [`knot_type_point`]) leaves out: the
+/// types pooled as "others".
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct TypeCut {
+    /// The figure's point (empty when it is not drawn).
+    pub point: String,
+    /// Prime types at that point.
+    pub types: usize,
     pub drawn: usize,
     pub pooled: usize,
     pub pooled_samples: usize,
@@ -227,6 +237,21 @@ pub const MAX_TYPE_BARS: usize = 24;
 /// Types of at most this many crossings are drawn whatever their count: Favier's Fig. 3c
 /// shows every one of them.
 pub const ALWAYS_DRAWN_CROSSINGS: u32 = 6;
+
+/// The point whose knot types Favier Fig. 3c and its inset draw (the paper's is at λ = 10):
+/// when the length is swept, the one nearest λ = 10 (see [`analysis::nearest_with_knots`]);
+/// else the point with the most knotted samples (the first of equals). One point, so that a
+/// panel never pools different physics; `None` without knotted samples.
+pub fn knot_type_point(
+    points: &[crate::report::analysis::PointStats],
+    sweep_keys: &[String],
+) -> Option<usize> {
+    crate::report::analysis::nearest_with_knots(points, sweep_keys, "length", 10.0).or_else(|| {
+        (0..points.len())
+            .filter(|&i| points[i].types.knotted > 0)
+            .min_by_key(|&i| (std::cmp::Reverse(points[i].types.knotted), i))
+    })
+}
 
 /// Which of `within` (kept in its order) the knot-type figure draws: every type of at most
 /// [`ALWAYS_DRAWN_CROSSINGS`] crossings, then the most frequent others (ties: the earlier in

@@ -29,6 +29,7 @@ pub fn refusal_sentence(e: &FitError) -> String {
         FitError::TooThin(r) => format!("Refused, too thin: {r}."),
         FitError::IllConditioned(r) => format!("Refused, ill-conditioned: {r}."),
         FitError::NoConvergence(r) => format!("Refused, no convergence: {r}."),
+        FitError::Unbounded(r) => format!("Refused, not bounded by the data: {r}."),
         FitError::InvalidInput(r) => format!("Refused, invalid input: {r}."),
     };
     reason

@@ -10,46 +10,8 @@ use engine::stats::TREFOIL_ROPELENGTH;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let FigureInput { input, points, .. } = *f;
-    // Lifetime and size PDFs: the points with the most events (at most 6 curves).
+    lifetimes(w, f)?;
     let mut ranked: Vec<usize> = (0..points.len()).collect();
-    ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].lifetimes.complete.len()));
-    // Lifetimes are whole numbers of sample intervals: linear bins that are whole multiples
-    // of the interval, centred on the values (log bins would split the quanta unevenly).
-    let quantum = points
-        .iter()
-        .flat_map(|p| p.records.iter())
-        .map(|r| engine::stats::lifetimes::sample_interval(&r.series))
-        .find(|d| d.is_finite() && *d > 0.0);
-    let lifetime_lines: Vec<Line> = ranked
-        .iter()
-        .take(6)
-        .filter_map(|&i| {
-            let (pts, bin_width) = quantised_pdf(&points[i].lifetimes.complete, quantum?, 30)?;
-            Some(Line {
-                label: points[i].label.clone(),
-                points: pts,
-                errors: Vec::new(),
-                bin_width: Some(bin_width),
-            })
-        })
-        .collect();
-    let censored: usize = points.iter().map(|p| p.lifetimes.censored.len()).sum();
-    let drawn = if lifetime_lines.is_empty() {
-        Err("no knot both appeared and disappeared within a realization".to_string())
-    } else {
-        plots::line_plot(
-            &w.path("knot_lifetimes"),
-            "Knot lifetime PDF",
-            "lifetime t (turnover times)",
-            "PDF",
-            (Scale::Linear, Scale::Log),
-            &lifetime_lines,
-            None,
-        )?;
-        Ok(())
-    };
-    w.add("knot_lifetimes", "PDF of knot lifetimes", format!("Favier Fig. 5b: PDF of the time from a knot's appearance to its disappearance, in linear bins that are whole multiples of the sample interval (lifetimes are quantised to it); empty bins are not drawn on the log axis. {censored} knot(s) present at the start or end of a realization are censored (their lifetime is unknown) and left out."), drawn)?;
-
     ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].sizes.len()));
     let size_lines: Vec<Line> = ranked
         .iter()
@@ -92,27 +54,23 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             .map_or_else(String::new, |p| p.label.clone())
     };
     let best = analysis::example_realization(&input.records).map(|i| &input.records[i]);
-    // Conformations: the example's snapshots (knotted first), else any record's.
-    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = input
-        .records
+    // Conformations (Fig. 1a) of one realization, as the paper's: the example's (knotted
+    // first), else those of the first record that kept any; never mixed across points.
+    let shown = best.or_else(|| {
+        input
+            .records
+            .iter()
+            .find(|r| r.snapshots.iter().any(|s| s.positions.len() >= 2))
+    });
+    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = shown
         .iter()
-        .flat_map(|r| r.snapshots.iter().map(move |s| (r, s)))
+        .flat_map(|r| r.snapshots.iter().map(move |s| (*r, s)))
         .filter(|(_, s)| s.positions.len() >= 2)
         .collect();
-    snaps.sort_by_key(|(r, s)| {
-        (
-            u8::from(best.is_none_or(|b| b.key != r.key)),
-            u8::from(s.start < 0),
-        )
-    });
+    snaps.sort_by_key(|(_, s)| u8::from(s.start < 0));
     snaps.truncate(3);
-    // Shown in time order, the example's first.
-    snaps.sort_by(|a, b| {
-        let not_best = |r: &RealizationRecord| u8::from(best.is_none_or(|x| x.key != r.key));
-        (not_best(a.0), a.0.key.as_str())
-            .cmp(&(not_best(b.0), b.0.key.as_str()))
-            .then(a.1.time.total_cmp(&b.1.time))
-    });
+    // Shown in time order.
+    snaps.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
     let drawn = match best {
         Some(r) => {
             let scene = analysis::scene_of(r);
@@ -190,13 +148,108 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         "conformations",
         "Fiber conformations",
         format!(
-            "Favier Figs. 1a, 3a: each conformation centred on its centre of mass (coordinates are \
-             unwrapped, the flow being 2π-periodic) and projected on the x–y plane; the depth z sets the \
-             shade and the line width (darker and thicker: larger z, towards the viewer).{colours}"
+            "Favier Fig. 1a: up to three conformations of one realization{}, knotted ones first, in \
+             time order; each centred on its centre of mass (coordinates are unwrapped, the flow \
+             being periodic with period 1 in x, y and z) and projected on the x–y plane; the depth \
+             z sets the shade and the line width (darker and thicker: larger z, towards the \
+             viewer).{colours}",
+            shown.map_or_else(String::new, |r| format!(
+                " (#{} at {}, the kymograph's when it has one)",
+                r.realization,
+                point_label(r).trim_start_matches('(').trim_end_matches(')')
+            ))
         ),
         drawn,
     )?;
     Ok(())
+}
+
+/// Lifetime PDFs (Favier Fig. 5b, at λ = 12 with and without contact): when the length is
+/// swept, the points at the λ nearest 12 that hold complete lifetimes (one curve each, e.g.
+/// contact on and off), else the points with the most of them (at most 6); one bin width for
+/// every curve, so that their densities compare.
+fn lifetimes(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
+    let FigureInput { input, points, .. } = *f;
+    let with_lifetimes: Vec<usize> = (0..points.len())
+        .filter(|&i| !points[i].lifetimes.complete.is_empty())
+        .collect();
+    let at_12 = analysis::nearest_with_knots(points, &input.sweep_keys, "length", 12.0)
+        .and_then(|_| {
+            with_lifetimes
+                .iter()
+                .filter_map(|&i| points[i].coordinate("length"))
+                .min_by(|a, b| (a - 12.0).abs().total_cmp(&(b - 12.0).abs()))
+        });
+    let chosen: Vec<usize> = match at_12 {
+        Some(l) => with_lifetimes
+            .iter()
+            .copied()
+            .filter(|&i| points[i].coordinate("length") == Some(l))
+            .collect(),
+        None => {
+            let mut ranked = with_lifetimes.clone();
+            ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].lifetimes.complete.len()));
+            ranked.truncate(6);
+            ranked.sort_unstable();
+            ranked
+        }
+    };
+    // Lifetimes are whole numbers of sample intervals: linear bins that are whole multiples
+    // of the interval, centred on the values (log bins would split the quanta unevenly).
+    let quantum = chosen
+        .iter()
+        .flat_map(|&i| points[i].records.iter())
+        .map(|r| engine::stats::lifetimes::sample_interval(&r.series))
+        .find(|d| d.is_finite() && *d > 0.0);
+    let values: Vec<&[f64]> = chosen
+        .iter()
+        .map(|&i| points[i].lifetimes.complete.as_slice())
+        .collect();
+    let bins = quantum.and_then(|q| Some((q, shared_bins(&values, q, 30)?)));
+    let lines: Vec<Line> = match bins {
+        Some((q, b)) => chosen
+            .iter()
+            .zip(&values)
+            .map(|(&i, v)| Line {
+                label: format!("{} ({} lifetimes)", points[i].label, v.len()),
+                points: quantised_pdf(v, q, b),
+                errors: Vec::new(),
+                bin_width: Some(b.1 as f64 * q),
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    let censored: usize = chosen.iter().map(|&i| points[i].lifetimes.censored.len()).sum();
+    let drawn = if lines.is_empty() {
+        Err("no knot both appeared and disappeared within a realization".to_string())
+    } else {
+        plots::line_plot(
+            &w.path("knot_lifetimes"),
+            "Knot lifetime PDF",
+            "lifetime t (turnover times)",
+            "PDF",
+            (Scale::Linear, Scale::Log),
+            &lines,
+            None,
+        )?;
+        Ok(())
+    };
+    let whose = match at_12 {
+        Some(l) if (l - 12.0).abs() < 1e-9 => "at λ = 12, as the paper's".to_string(),
+        Some(l) => format!("at λ = {}, the swept λ nearest the paper's 12", sig(l)),
+        None => format!(
+            "the paper's is at λ = 12; here the length is not swept, and the {} point(s) with the \
+             most complete lifetimes are drawn",
+            chosen.len()
+        ),
+    };
+    let width = bins.map_or_else(String::new, |(q, (_, k))| {
+        format!(
+            " in linear bins of {} turnover times ({k} sample interval(s), the same for every curve)",
+            sig(k as f64 * q)
+        )
+    });
+    w.add("knot_lifetimes", "PDF of knot lifetimes", format!("Favier Fig. 5b ({whose}): PDF of the time from a knot's appearance to its disappearance{width}, centred on the values (lifetimes are quantised to the sample interval); empty bins are not drawn on the log axis. {censored} knot(s) of these points present at the start or end of a realization are censored (their lifetime is unknown) and left out; the table above gives every point."), drawn)
 }
 
 /// How a conformation of a run without knot analysis is described.
@@ -275,33 +328,35 @@ fn kymograph_spans(
         .collect()
 }
 
-/// PDF of values quantised to `quantum`, in at most `max_bins` bins whose width is a whole
-/// number of quanta and whose edges fall halfway between quanta; empty bins are left out.
-/// The PDF's non-empty bins (centre, density) and the bin width.
-fn quantised_pdf(values: &[f64], quantum: f64, max_bins: usize) -> Option<(Vec<(f64, f64)>, f64)> {
-    if values.is_empty() {
-        return None;
-    }
-    let q: Vec<i64> = values
+/// Bins shared by several PDFs of values quantised to `quantum`: their lowest quantum and a
+/// width of a whole number of quanta, so that at most `max_bins` bins span every value.
+fn shared_bins(values: &[&[f64]], quantum: f64, max_bins: usize) -> Option<(i64, i64)> {
+    let q = values
         .iter()
-        .map(|v| (v / quantum).round() as i64)
-        .collect();
-    let (lo, hi) = (*q.iter().min()?, *q.iter().max()?);
-    let width = ((hi - lo + 1) as usize).div_ceil(max_bins).max(1) as i64;
-    let bins = ((hi - lo) / width + 1) as usize;
-    let mut counts = vec![0usize; bins];
-    for v in &q {
-        counts[((v - lo) / width) as usize] += 1;
+        .flat_map(|v| v.iter())
+        .map(|v| (v / quantum).round() as i64);
+    let (lo, hi) = q.fold(None, |acc: Option<(i64, i64)>, v| {
+        Some(acc.map_or((v, v), |(a, b)| (a.min(v), b.max(v))))
+    })?;
+    Some((lo, ((hi - lo + 1) as usize).div_ceil(max_bins).max(1) as i64))
+}
+
+/// PDF of values quantised to `quantum`, in bins of `width` quanta from quantum `lo` on, whose
+/// edges fall halfway between quanta; empty bins are left out. The non-empty bins (centre,
+/// density).
+fn quantised_pdf(values: &[f64], quantum: f64, (lo, width): (i64, i64)) -> Vec<(f64, f64)> {
+    let mut counts: std::collections::BTreeMap<i64, usize> = std::collections::BTreeMap::new();
+    for v in values {
+        *counts
+            .entry(((v / quantum).round() as i64 - lo) / width)
+            .or_default() += 1;
     }
     let norm = values.len() as f64 * width as f64 * quantum;
-    let bins: Vec<(f64, f64)> = counts
-        .iter()
-        .enumerate()
-        .filter(|(_, &c)| c > 0)
-        .map(|(b, &c)| {
-            let centre = (lo + b as i64 * width) as f64 + 0.5 * (width - 1) as f64;
+    counts
+        .into_iter()
+        .map(|(b, c)| {
+            let centre = (lo + b * width) as f64 + 0.5 * (width - 1) as f64;
             (centre * quantum, c as f64 / norm)
         })
-        .collect();
-    Some((bins, width as f64 * quantum))
+        .collect()
 }

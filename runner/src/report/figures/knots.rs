@@ -5,6 +5,7 @@ use crate::format::sig;
 use crate::plots::{self, Bar, Line, Scale};
 use crate::report::analysis;
 use crate::report::data::{self, ALWAYS_DRAWN_CROSSINGS, MAX_TYPE_BARS};
+use engine::stats::KnotTypeCounts;
 use crate::report::ReportError;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
@@ -12,20 +13,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         input,
         unknotting,
         points,
-        pooled,
-        within,
+        type_point,
         ..
     } = *f;
-    let numeric_keys: Vec<&String> = input
-        .sweep_keys
-        .iter()
-        .filter(|k| k.as_str() != "flow")
-        .filter(|k| {
-            points
-                .iter()
-                .any(|p| p.point.get(*k).is_some_and(|v| v.is_number()))
-        })
-        .collect();
+    let numeric_keys = super::numeric_keys(input, points);
     // Knot types by crossing number versus the first numeric sweep key (Fig. 4b).
     let x_key = numeric_keys.first().map(|k| k.as_str());
     let mut crossings: Vec<u32> = points
@@ -105,19 +96,12 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     };
     w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 3b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
 
-    // Types within their crossing number, with unknotting numbers (Fig. 3c, at λ = 10): at the
-    // λ nearest the paper's 10 when the length is swept (of points there, the one with the most
-    // knotted samples), else pooled over all points. Beyond ~24 bars the labels overlap: the
-    // rarest types of more than 6 crossings are pooled (CSV only).
-    let lookup = |name: &str| unknotting.and_then(|f| f(name));
-    let at_10 = analysis::nearest_with_knots(points, &input.sweep_keys, "length", 10.0);
-    let at_10_types = at_10.map(|i| points[i].types.within_crossing(&lookup));
-    let (within, whose) = match (at_10, &at_10_types) {
-        (Some(i), Some(types)) => (
-            types.as_slice(),
-            format!("at {}, the λ nearest the paper's 10", points[i].label),
-        ),
-        _ => (within, "pooled over all points".to_string()),
+    // Types within their crossing number, with unknotting numbers (Fig. 3c, at λ = 10), at one
+    // point (see `data::knot_type_point`). Beyond ~24 bars the labels overlap: the rarest types
+    // of more than 6 crossings are pooled (CSV only).
+    let (within, whose) = match type_point {
+        Some((i, types)) => (types, type_point_text(f, i)),
+        None => (&[][..], String::new()),
     };
     let shown = data::drawn_types(within);
     let type_bars: Vec<Bar> = within
@@ -177,46 +161,94 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     w.add(
         "knot_types",
         "Knot types within their crossing number",
-        format!("Favier Fig. 3c, {whose}. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}{cut_note}"),
+        format!("Favier Fig. 3c{whose}. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}{cut_note}"),
         drawn,
     )?;
 
-    let drawn = match unknotting {
-        None => Err("no unknotting-number table was given to the report".to_string()),
-        Some(f) => {
-            let by_u = pooled.by_unknotting(&|n| f(n), 9);
-            if by_u.is_empty() {
-                Err("no prime knot with at most 9 crossings".to_string())
-            } else {
-                let bars: Vec<Bar> = by_u
-                    .iter()
-                    .map(|(u, (fr, er))| Bar {
-                        label: u.map_or_else(|| "unknown".into(), |u| format!("u = {u}")),
-                        value: *fr,
-                        error: *er,
-                        samples: None,
-                        annotation: None,
-                        group: 0,
-                        drawn: true,
-                    })
-                    .collect();
-                plots::bar_chart(
-                    &w.path("knot_unknotting"),
-                    "Knots by unknotting number",
-                    "fraction of prime knots (≤ 9 crossings)",
-                    &bars,
-                )?;
-                Ok(())
-            }
-        }
+    let at_point = type_point.map(|(i, _)| &points[i]);
+    let drawn = match (unknotting, at_point) {
+        (None, _) => Err("no unknotting-number table was given to the report".to_string()),
+        (Some(_), None) => Err("no identified prime knot".to_string()),
+        (Some(lookup), Some(p)) => unknotting_inset(w, &p.types, &lookup)?,
     };
     w.add(
         "knot_unknotting",
         "Fraction of knots by unknotting number",
-        "Favier Fig. 3c inset: prime knots with at most 9 crossings, pooled over all points."
-            .into(),
+        format!(
+            "Favier Fig. 3c inset{whose}: bars, the prime knots of at most 9 crossings by \
+             unknotting number, as a fraction of them all; symbols, the knots of 7, 8 and 9 \
+             crossings each as a fraction of their own crossing number (the paper's yellow, blue \
+             and red), drawn where that crossing number occurred. Error bars: binomial."
+        ),
         drawn,
     )?;
 
     Ok(())
+}
+
+/// `, at <point>` with why that point, for the captions of Fig. 3c and its inset.
+fn type_point_text(f: &FigureInput, i: usize) -> String {
+    let label = &f.points[i].label;
+    if analysis::nearest_with_knots(f.points, &f.input.sweep_keys, "length", 10.0) == Some(i) {
+        format!(", at {label}, the λ nearest the paper's 10")
+    } else if f.points.len() > 1 {
+        format!(", at {label}, the point with the most knotted samples (the paper's is at λ = 10)")
+    } else {
+        format!(", at {label}")
+    }
+}
+
+/// The inset of Fig. 3c: bars for every prime of at most 9 crossings, symbols for 7, 8 and 9
+/// crossings on their own. `Err` (why) when nothing has at most 9 crossings.
+fn unknotting_inset(
+    w: &mut FigureWriter,
+    types: &engine::stats::KnotTypeCounts,
+    lookup: &dyn Fn(&str) -> Option<u32>,
+) -> Result<Result<(), String>, ReportError> {
+    let by_u = types.by_unknotting(lookup, 9);
+    if by_u.is_empty() {
+        return Ok(Err("no prime knot with at most 9 crossings".to_string()));
+    }
+    let bars: Vec<Bar> = by_u
+        .iter()
+        .map(|(u, (fr, er))| Bar {
+            label: u.map_or_else(|| "unknown".into(), |u| format!("u = {u}")),
+            value: *fr,
+            error: *er,
+            samples: None,
+            annotation: None,
+            group: 0,
+            drawn: true,
+        })
+        .collect();
+    let markers: Vec<plots::BarMarkers> = [7, 8, 9]
+        .into_iter()
+        .filter(|c| types.by_crossing.contains_key(c))
+        .map(|c| {
+            let only = KnotTypeCounts {
+                primes: types
+                    .primes
+                    .iter()
+                    .filter(|(name, _)| {
+                        matches!(name.parse(), Ok(engine::knot::KnotName::Prime(f)) if f.prime.crossings == c)
+                    })
+                    .map(|(n, &k)| (n.clone(), k))
+                    .collect(),
+                ..KnotTypeCounts::default()
+            };
+            let within = only.by_unknotting(lookup, 9);
+            plots::BarMarkers {
+                label: format!("{c} crossings"),
+                values: by_u.keys().map(|u| within.get(u).copied()).collect(),
+            }
+        })
+        .collect();
+    plots::bar_chart_with_markers(
+        &w.path("knot_unknotting"),
+        "Knots by unknotting number",
+        "fraction",
+        &bars,
+        &markers,
+    )?;
+    Ok(Ok(()))
 }

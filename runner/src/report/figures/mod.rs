@@ -1,6 +1,6 @@
 //! The report's figures, one module per figure family. Each family reads the typed statistics
 //! (points, fits, pooled knot types) and writes SVGs through [`FigureWriter`], which records the
-//! caption, or why a figure could not be drawn, for the template.
+//! caption, or why a figure could not be drawn (then no file is written), for the template.
 
 mod dynamics;
 mod knots;
@@ -9,7 +9,7 @@ mod probability;
 
 use super::analysis::{CurveFit, PointStats};
 use super::{ReportError, ReportInput, UnknottingLookup};
-use crate::plots::{self, ErrorPoint};
+use crate::plots::ErrorPoint;
 use std::path::{Path, PathBuf};
 
 pub use super::data::Figure;
@@ -20,8 +20,9 @@ pub struct FigureInput<'a> {
     pub unknotting: Option<UnknottingLookup>,
     pub points: &'a [PointStats<'a>],
     pub fits: &'a [CurveFit],
-    pub pooled: &'a engine::stats::KnotTypeCounts,
-    pub within: &'a [engine::stats::knot_types::TypeFraction],
+    /// The point whose knot types Fig. 3c draws ([`super::data::knot_type_point`]) and its
+    /// types within their crossing numbers.
+    pub type_point: Option<(usize, &'a [engine::stats::knot_types::TypeFraction])>,
 }
 
 pub struct FigureWriter<'a> {
@@ -49,25 +50,50 @@ impl<'a> FigureWriter<'a> {
         caption: String,
         drawn: Result<(), String>,
     ) -> Result<(), ReportError> {
-        let (note, data) = match drawn {
-            Ok(()) => (String::new(), format!("{}/{key}.csv", self.prefix)),
+        let (note, file, data) = match drawn {
+            Ok(()) => (
+                String::new(),
+                format!("{}/{key}.svg", self.prefix),
+                format!("{}/{key}.csv", self.prefix),
+            ),
             Err(reason) => {
-                plots::message_figure(&self.path(key), title, &format!("Not drawn: {reason}"))?;
-                // No data: a CSV left by an earlier report of the same name would mislead.
+                // No figure: the report says why in words, rather than in a picture of a
+                // sentence; a figure or CSV left by an earlier report of that name would mislead.
+                let _ = std::fs::remove_file(self.path(key));
                 let _ = std::fs::remove_file(self.path(key).with_extension("csv"));
-                (format!("Not drawn: {reason}."), String::new())
+                (format!("Not drawn: {reason}."), String::new(), String::new())
             }
         };
         self.figures.push(Figure {
             key: key.to_string(),
             title: title.to_string(),
-            file: format!("{}/{key}.svg", self.prefix),
+            file,
             caption,
             note,
             data,
         });
         Ok(())
     }
+}
+
+/// The sweep keys that a figure can use as an axis: numeric (`flow: 111` reads as a number
+/// but is a label) with two or more values; `contact_force: [1e3, off]` has one number and is
+/// a label too (its curves are told apart in the legend).
+fn numeric_keys<'a>(input: &'a ReportInput, points: &[PointStats]) -> Vec<&'a String> {
+    input
+        .sweep_keys
+        .iter()
+        .filter(|k| k.as_str() != "flow")
+        .filter(|k| {
+            let mut values: Vec<f64> = points
+                .iter()
+                .filter_map(|p| p.point.get(*k).and_then(serde_json::Value::as_f64))
+                .collect();
+            values.sort_by(f64::total_cmp);
+            values.dedup();
+            values.len() >= 2
+        })
+        .collect()
 }
 
 /// A point's probability with its two error bars (binomial thin, correlation-aware thick).

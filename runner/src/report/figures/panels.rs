@@ -1,6 +1,7 @@
 //! Figures of single experiments that other reports leave out, drawn when the manifest asks
-//! for them (`report.panels`): the tight-knot transition (Favier Fig. 6b) and the composite
-//! knots (Fig. 7). Both are drawn from the records alone, and say why when they cannot be.
+//! for them (`report.panels`): examples of the knot types (Favier Fig. 3a), the tight-knot
+//! transition (Fig. 6b) and the composite knots (Fig. 7). Each is drawn from the records
+//! alone, and says why when it cannot be.
 
 use super::dynamics::panel;
 use super::{FigureInput, FigureWriter};
@@ -15,6 +16,9 @@ use engine::stats::TREFOIL_ROPELENGTH;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let asked = &f.input.settings.panels;
+    if asked.contains(&Panel::KnotExamples) {
+        knot_examples(w, f)?;
+    }
     if asked.contains(&Panel::TightTransition) {
         tight_transition(w, f)?;
     }
@@ -76,10 +80,19 @@ fn tight_transition(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportE
                 .collect();
             let bound = analysis::scene_of(r).map(|s| TREFOIL_ROPELENGTH * 2.0 * s.physics.radius);
             let path: Vec<String> = sizes.iter().map(|s| opt(*s)).collect();
+            let length = analysis::scene_of(r).map(|s| s.physics.length);
+            let where_ = match length {
+                Some(l) if (l - 6.0).abs() < 1e-9 => "at λ = 6, as the paper's",
+                Some(_) => {
+                    "not at the paper's λ = 6: no record at λ = 6 holds a tighter transition, \
+                     and the compact results keep the frames of the drawn one only"
+                }
+                None => "the paper's example is at λ = 6",
+            };
             caption.push_str(&format!(
                 " Shown: of all records, the one whose transition ends at the tightest knot (ℓ/2r₀; of \
                  equals, the one nearest the paper's λ = 6, then the first in plan order): realization \
-                 #{} at {label}; the paper's example is at λ = 6. The knot's size ℓ (arc length of the \
+                 #{} at {label}, {where_}. The knot's size ℓ (arc length of the \
                  knotted portion; — where none was located) goes {}; the ideal trefoil's 16.372 × 2r₀ \
                  is {}{}. Time runs from left to right; red: the knotted portion; shade and width by \
                  depth as in the conformations.",
@@ -168,4 +181,62 @@ fn composite_knots(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         }
     };
     w.add("composite_knots", "Composite knots", caption, drawn)
+}
+
+/// Favier Fig. 3a: one conformation of each prime knot type (chirality set aside) that the
+/// records kept at the λ nearest the paper's 6 (the point with knots nearest it; without a
+/// length sweep, the point with the most knotted samples), in knot-table order, at most 6; of
+/// each type, the first kept in plan order.
+fn knot_examples(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
+    let points = f.points;
+    let at = analysis::nearest_with_knots(points, &f.input.sweep_keys, "length", 6.0).or_else(|| {
+        (0..points.len())
+            .filter(|&i| points[i].types.knotted > 0)
+            .min_by_key(|&i| (std::cmp::Reverse(points[i].types.knotted), i))
+    });
+    let mut examples: Vec<(engine::knot::PrimeKnot, &RealizationRecord, &crate::record::Snapshot)> =
+        Vec::new();
+    for r in at.iter().flat_map(|&i| points[i].records.iter()) {
+        for s in r.snapshots.iter().filter(|s| s.positions.len() >= 2) {
+            if let Some(engine::stats::SampleKnot::Knot(engine::knot::KnotName::Prime(k))) =
+                analysis::snapshot_knot(r, s)
+            {
+                if !examples.iter().any(|(p, ..)| *p == k.prime) {
+                    examples.push((k.prime, r, s));
+                }
+            }
+        }
+    }
+    examples.sort_by_key(|(p, ..)| *p);
+    let seen = examples.len();
+    examples.truncate(6);
+    let label = at.map_or_else(String::new, |i| points[i].label.clone());
+    let names: Vec<String> = examples.iter().map(|(p, ..)| p.name()).collect();
+    let caption = format!(
+        "Favier Fig. 3a: examples of the knot types seen at λ = 6 (the paper shows 3_1, 4_1, 5_1, \
+         5_2, 6_1 and 7_2). Here, at {label}: one conformation of each prime type the records \
+         kept there ({seen} type(s){}; each realization keeps the first conformation of each \
+         type it meets, up to analysis.snapshots), in knot-table order, of each the first in plan \
+         order: {}. Red: the knotted portion; shade and width by depth as in the conformations.",
+        if seen > 6 { ", the first 6 drawn" } else { "" },
+        if names.is_empty() { "none".to_string() } else { names.join(", ") }
+    );
+    let drawn = if examples.is_empty() {
+        Err(match at {
+            None => "no knotted sample in these records".to_string(),
+            Some(_) => format!("no conformation of a prime knot was kept at {label}"),
+        })
+    } else {
+        let panels: Vec<plots::ConformationPanel> = examples
+            .iter()
+            .map(|(_, r, s)| panel(r, s, &point_label(f, r)))
+            .collect();
+        plots::conformations(
+            &w.path("knot_examples"),
+            &format!("Knot types seen at {label}"),
+            &panels,
+        )?;
+        Ok(())
+    };
+    w.add("knot_examples", "Examples of knot types", caption, drawn)
 }

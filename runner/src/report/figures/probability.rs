@@ -15,16 +15,8 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         fits,
         ..
     } = *f;
-    let numeric_keys: Vec<&String> = input
-        .sweep_keys
-        .iter()
-        // `flow: 111` reads as a number but is a label.
-        .filter(|k| k.as_str() != "flow")
-        .filter(|k| {
-            points
-                .iter()
-                .any(|p| p.point.get(*k).is_some_and(|v| v.is_number()))
-        })
+    let numeric_keys: Vec<&String> = super::numeric_keys(input, points)
+        .into_iter()
         .filter(|k| analysis::is_abscissa(points, &input.sweep_keys, k))
         .collect();
 
@@ -63,6 +55,8 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         let log_x = matches!(key.as_str(), "rigidity" | "radius");
         let figure_key = format!("probability_{key}");
         let symbol = axis_symbol(key);
+        // Favier Fig. 8 marks the main text's r₀ = 1e-2 with a vertical gray line.
+        let vertical = (key.as_str() == "radius").then_some((PAPER_RADIUS, "r₀ = 1e-2, the paper's main text"));
         let drawn = if curves.iter().any(|c| c.points.iter().any(|p| p.y > 0.0)) {
             plots::error_plot(
                 &w.path(&figure_key),
@@ -71,22 +65,22 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 "P",
                 (if log_x { Scale::Log } else { Scale::Linear }, Scale::Log),
                 &curves,
+                vertical,
             )?;
             Ok(())
         } else {
             Err("no knotted sample at any point".to_string())
         };
-        let fit_text = if fit_model.is_some() {
-            " Dashed: our weighted least-squares fit of the law in the fit table (drawn only where \
-             the fit was made). Dotted: the paper's law with its quoted parameters (for λ, A fitted \
-             to our points with its λc and δ held fixed)."
+        let fit_text = if fit_model.is_some() { LINES } else { "" };
+        let marker_text = if vertical.is_some() {
+            " Gray line: r₀ = 1e-2, the radius of the paper's main text (its Fig. 8 marks it so)."
         } else {
             ""
         };
         w.add(
             &figure_key,
             &format!("Knot probability vs {symbol}"),
-            format!("Log scale. {BARS}{fit_text}"),
+            format!("Log scale. {BARS}{fit_text}{marker_text}"),
             drawn,
         )?;
 
@@ -119,6 +113,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                     "P",
                     (Scale::Linear, Scale::Log),
                     &squared,
+                    None,
                 )?;
                 Ok(())
             } else {
@@ -127,7 +122,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             w.add(
                 "probability_gamma_squared",
                 "Knot probability vs Γ² (lin-log)",
-                format!("Favier Fig. 2a inset: an exponential in Γ² is a straight line. {BARS}"),
+                format!("Favier Fig. 2a inset: an exponential in Γ² is a straight line. {BARS}{LINES}"),
                 drawn,
             )?;
         }
@@ -181,12 +176,20 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                         (x, amplitude * x.powf(delta))
                     })
                     .collect();
+                // One convention in every panel: dashed is our fit, dotted the paper's law.
+                let line_label = format!("A (λ − λc)^δ, {whose} δ = {delta_text}");
+                let (fit, fit_label, reference, reference_label) = if ours.is_some() {
+                    (Some(line), line_label, None, String::new())
+                } else {
+                    (None, String::new(), Some(line), line_label)
+                };
                 curves_lc.push(Curve {
                     label: format!("{} ({whose} λc = {lc_text})", f.curve),
                     points: pts,
-                    fit: Some(line),
-                    fit_label: format!("A (λ − λc)^δ, {whose} δ = {delta_text}"),
-                    ..Curve::default()
+                    fit,
+                    fit_label,
+                    reference,
+                    reference_label,
                 });
             }
             let drawn = if curves_lc.iter().any(|c| !c.points.is_empty()) {
@@ -197,6 +200,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                     "P",
                     (Scale::Log, Scale::Log),
                     &curves_lc,
+                    None,
                 )?;
                 Ok(())
             } else {
@@ -204,9 +208,10 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             };
             let whose = if paper_threshold {
                 " Where our λc is unconstrained or the fit was refused, the paper's λc and δ are \
-                 used (A fitted), as the legend says."
+                 used (A fitted), as the legend says, and the line is dotted (the paper's law); \
+                 dashed: our fit, where our λc is constrained."
             } else {
-                ""
+                " Dashed: our fit."
             };
             w.add(
                 "probability_lambda_minus_lambda_c",
@@ -271,6 +276,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 "P",
                 (Scale::Linear, Scale::Log),
                 &curves,
+                None,
             )?;
             Ok(())
         } else {
@@ -308,6 +314,15 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
     Ok(())
 }
 
+/// The radius of Favier's main text, marked in his Fig. 8.
+const PAPER_RADIUS: f64 = 1e-2;
+
+/// What the lines of a probability figure mean, the same in every panel.
+const LINES: &str = " Dashed: our weighted least-squares fit of the law in the fit table, drawn only \
+                     where the fit was made and constrains at least one parameter. Dotted: the \
+                     paper's law with its quoted parameters (for λ, A fitted to our points with \
+                     its λc and δ held fixed).";
+
 /// The symbol of a swept parameter for axis labels.
 pub(super) fn axis_symbol(key: &str) -> String {
     match key {
@@ -341,9 +356,17 @@ fn span(xs: &[f64]) -> (f64, f64) {
     )
 }
 
-/// Our fitted law over the fitted range; `None` when the fit was refused.
+/// Our fitted law over the fitted range; `None` when the fit was refused or constrains none
+/// of its parameters (a curve through unconstrained values would read as a result).
 fn fit_line(f: &CurveFit, xs: &[f64]) -> Option<Vec<(f64, f64)>> {
     let fit = f.outcome.as_ref().ok()?;
+    let constrained = (0..fit.params.len()).any(|k| {
+        engine::stats::Verdict::of(fit.params[k], fit.interval_95[k], fit.at_bound[k], 0.0)
+            != engine::stats::Verdict::Unconstrained
+    });
+    if !constrained {
+        return None;
+    }
     let (lo, hi) = span(&fit.x_used);
     let lo = match f.model {
         FitModel::GammaExponential => lo,
