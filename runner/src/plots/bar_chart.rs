@@ -129,7 +129,10 @@ fn marker_outline(k: usize, dx: i32) -> Vec<(i32, i32)> {
         0 => (0..12)
             .map(|j| {
                 let a = std::f64::consts::TAU * j as f64 / 12.0;
-                (dx + (5.5 * a.cos()).round() as i32, (5.5 * a.sin()).round() as i32)
+                (
+                    dx + (5.5 * a.cos()).round() as i32,
+                    (5.5 * a.sin()).round() as i32,
+                )
             })
             .collect(),
         1 => vec![(dx - 6, 5), (dx + 6, 5), (dx, -6)],

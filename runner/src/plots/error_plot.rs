@@ -9,12 +9,25 @@ pub struct ErrorPoint {
     pub y: f64,
     /// Drawn thin with caps (e.g. the binomial error).
     pub thin_error: f64,
-    /// Drawn thick without caps (e.g. the correlation-aware error).
-    pub thick_error: f64,
+    /// Drawn thick without caps: the ends (low, high) of an interval in data units (e.g. the
+    /// 95 % interval, which counts correlation and may be asymmetric about `y`).
+    pub thick: (f64, f64),
     /// Where nothing was seen (y = 0): an upper bound, drawn as a hollow downward triangle.
     pub upper_bound: Option<f64>,
     /// Written beside the marker (a flow's name in Favier Fig. 4); empty for none.
     pub tag: String,
+}
+
+impl ErrorPoint {
+    /// The lowest end of either bar.
+    pub(super) fn lowest(&self) -> f64 {
+        (self.y - self.thin_error).min(self.thick.0)
+    }
+
+    /// The highest end of either bar.
+    pub(super) fn highest(&self) -> f64 {
+        (self.y + self.thin_error).max(self.thick.1)
+    }
 }
 
 /// A labelled set of points with an optional smooth curve (a fit), dashed, and an optional
@@ -32,7 +45,8 @@ pub struct Curve {
 
 /// Points with two error bars and fit curves, and an optional labelled vertical line (e.g.
 /// the paper's r₀ = 1e-2). Points that the scale cannot show (y ≤ 0 on a log axis) are left
-/// out; lower error bars that would cross zero on a log axis are clipped at the axis floor and
+/// out; lower error bars that would cross zero (or fall below a third of the smallest point) on
+/// a log axis are clipped at the axis floor and
 /// marked there with a downward triangle (explained in the legend).
 pub fn error_plot(
     path: &Path,
@@ -52,7 +66,8 @@ pub fn error_plot(
                 Cell::Num(p.x),
                 Cell::Num(p.y),
                 Cell::Num(p.thin_error),
-                Cell::Num(p.thick_error),
+                Cell::Num(p.thick.0),
+                Cell::Num(p.thick.1),
                 Cell::Num(p.upper_bound.unwrap_or(f64::NAN)),
             ]);
         }
@@ -67,6 +82,7 @@ pub fn error_plot(
                     nan,
                     Cell::Num(f64::NAN),
                     Cell::Num(f64::NAN),
+                    Cell::Num(f64::NAN),
                 ]);
             }
         }
@@ -79,7 +95,8 @@ pub fn error_plot(
             x_label,
             y_label,
             "binomial_error",
-            "honest_error",
+            "low_95",
+            "high_95",
             "upper_bound_95",
         ],
         &rows,
@@ -103,12 +120,7 @@ pub fn error_plot(
 fn bound_offsets(curves: &[Curve], bounded: impl Fn(&ErrorPoint) -> bool) -> Vec<Vec<i32>> {
     let xs: Vec<Vec<Option<f64>>> = curves
         .iter()
-        .map(|c| {
-            c.points
-                .iter()
-                .map(|p| bounded(p).then_some(p.x))
-                .collect()
-        })
+        .map(|c| c.points.iter().map(|p| bounded(p).then_some(p.x)).collect())
         .collect();
     xs.iter()
         .enumerate()
@@ -173,8 +185,10 @@ pub(super) fn draw_error_plot(
         .fold(f64::INFINITY, f64::min)
         / 3.0;
     let y_lo = |p: &ErrorPoint| {
-        let lo = p.y - p.thin_error.max(p.thick_error);
-        if ys == Scale::Log && lo <= 0.0 {
+        // A lower end far below every point (an interval reaching 1e-27) would squash the
+        // axis: on a log axis it is clipped at the floor, like one that reaches zero.
+        let lo = p.lowest();
+        if ys == Scale::Log && lo < y_floor {
             y_floor
         } else {
             lo
@@ -185,12 +199,7 @@ pub(super) fn draw_error_plot(
             c.points
                 .iter()
                 .filter(|p| visible(p))
-                .flat_map(|p| {
-                    [
-                        ys.map(y_lo(p)),
-                        ys.map(p.y + p.thin_error.max(p.thick_error)),
-                    ]
-                })
+                .flat_map(|p| [ys.map(y_lo(p)), ys.map(p.highest())])
                 .flatten()
                 .chain(c.points.iter().filter_map(|p| bounded(p).map(|b| b.1)))
         }),
@@ -277,24 +286,25 @@ pub(super) fn draw_error_plot(
             ))?;
         }
         for p in curve.points.iter().filter(|p| visible(p)) {
-            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.y + p.thick_error)) else {
+            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.thick.1)) else {
                 continue;
             };
-            bars_any |= p.thin_error > 0.0 || p.thick_error > 0.0;
-            let lowest = p.y - p.thin_error.max(p.thick_error);
+            bars_any |= p.thin_error > 0.0 || p.thick.1 > p.thick.0;
+            let lowest = p.lowest();
             let clip = |v: f64| match floor {
                 Some(f) => ys.map(v).map_or(f, |m| m.max(f)),
                 None => v,
             };
             chart.draw_series(std::iter::once(PathElement::new(
-                vec![(x, clip(p.y - p.thick_error)), (x, top)],
+                vec![(x, clip(p.thick.0)), (x, top)],
                 colour.stroke_width(3),
             )))?;
             if let Some(t) = ys.map(p.y + p.thin_error) {
                 let b = clip(p.y - p.thin_error);
                 chart.draw_series(capped_bar(x, b, t, cap, BLACK.stroke_width(1)))?;
             }
-            if let (Some(f), true) = (floor, lowest <= 0.0) {
+            let below = |f: f64| ys.map(lowest).is_none_or(|m| m < f);
+            if let Some(f) = floor.filter(|&f| below(f)) {
                 clipped_any = true;
                 chart.draw_series(std::iter::once(floor_marker!((x, f))))?;
             }
@@ -341,19 +351,19 @@ pub(super) fn draw_error_plot(
             bars_any,
             Glyph::ThickBar,
             RGBColor(90, 90, 90),
-            "thick bar: error with sample correlation",
+            "thick bar: 95 % interval",
         ),
         (
             bound_any,
             Glyph::Bound,
             BLACK,
-            "no knotted sample: 95 % upper bound 3/n",
+            "no knotted sample: 95 % upper bound",
         ),
         (
             clipped_any,
             Glyph::Floor,
             BLACK,
-            "lower bar reaches P = 0, clipped at the axis",
+            "lower bar clipped at the axis",
         ),
     ];
     let notes = notes

@@ -38,10 +38,7 @@ pub(super) fn curve_marks(
     curves
         .iter()
         .flat_map(|c| &c.points)
-        .flat_map(|p| {
-            let e = p.thin_error.max(p.thick_error);
-            [p.y, p.y + e, p.y - e].map(|y| at(p.x, y))
-        })
+        .flat_map(|p| [p.y, p.highest(), p.lowest()].map(|y| at(p.x, y)))
         .flatten()
         .collect()
 }

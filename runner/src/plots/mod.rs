@@ -106,7 +106,7 @@ mod tests {
             x,
             y,
             thin_error: e,
-            thick_error: e,
+            thick: (y - e, y + e),
             upper_bound: bound,
             tag: String::new(),
         };
@@ -183,7 +183,7 @@ mod tests {
             x,
             y,
             thin_error: 0.0,
-            thick_error: 0.0,
+            thick: (y, y),
             upper_bound: bound,
             tag: String::new(),
         };
@@ -253,7 +253,7 @@ mod tests {
             x,
             y,
             thin_error: 0.05 * y,
-            thick_error: 0.1 * y,
+            thick: (0.9 * y, 1.1 * y),
             upper_bound: None,
             tag: String::new(),
         };

@@ -354,7 +354,7 @@ fn gamma_sweep_report_has_every_table_and_figure() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "series,kind,Γ,P,binomial_error,honest_error,upper_bound_95"
+        "series,kind,Γ,P,binomial_error,low_95,high_95,upper_bound_95"
     );
     let first: Vec<&str> = lines
         .next()
@@ -517,7 +517,10 @@ fn thin_statistics_say_so_and_every_figure_still_exists() {
     assert!(md.contains("Not drawn"));
     assert!(image_links(&md).is_empty(), "{md}");
     for key in ["knot_types", "kymograph", "conformations"] {
-        assert!(!dir.path().join(format!("empty/{key}.svg")).exists(), "{key}");
+        assert!(
+            !dir.path().join(format!("empty/{key}.svg")).exists(),
+            "{key}"
+        );
     }
 }
 
@@ -1120,7 +1123,10 @@ fn tight_transition_and_composite_panels_come_from_the_records_or_say_why_not() 
     let not_drawn = |md: &str| {
         for key in ["tight_transition", "composite_knots"] {
             assert!(!md.contains(&format!("/{key}.svg")), "{key} is linked");
-            assert!(!dir.path().join(format!("none/{key}.svg")).exists(), "{key}");
+            assert!(
+                !dir.path().join(format!("none/{key}.svg")).exists(),
+                "{key}"
+            );
         }
     };
     not_drawn(&md);
@@ -1298,7 +1304,10 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
     let rows = csv_series(&lifetimes);
     let labels: std::collections::BTreeSet<&str> = rows.iter().map(|(l, _)| l.as_str()).collect();
     assert_eq!(labels.len(), 2, "{lifetimes}");
-    assert!(labels.iter().all(|l| l.contains("length = 12")), "{labels:?}");
+    assert!(
+        labels.iter().all(|l| l.contains("length = 12")),
+        "{labels:?}"
+    );
     let centres: Vec<f64> = lifetimes
         .lines()
         .skip(1)
@@ -1327,11 +1336,17 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
     );
 
     // Fig. 3c and its inset: one point, named.
-    for title in ["### Knot types within their crossing number", "### Fraction of knots by unknotting number"] {
+    for title in [
+        "### Knot types within their crossing number",
+        "### Fraction of knots by unknotting number",
+    ] {
         let caption = md.split(title).nth(1).unwrap().split("###").next().unwrap();
         assert!(
-            caption.contains(", at contact_force = 1000, length = 10, the λ nearest the paper's 10")
-                || caption.contains(", at contact_force = off, length = 10, the λ nearest the paper's 10"),
+            caption
+                .contains(", at contact_force = 1000, length = 10, the λ nearest the paper's 10")
+                || caption.contains(
+                    ", at contact_force = off, length = 10, the λ nearest the paper's 10"
+                ),
             "{caption}"
         );
         assert!(!caption.contains("pooled over all points"), "{caption}");
@@ -1342,12 +1357,16 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(figures.join("summary.json")).unwrap())
             .unwrap();
-    let inset = std::fs::read_to_string(figures.join("probability_lambda_minus_lambda_c.csv"))
-        .unwrap();
+    let inset =
+        std::fs::read_to_string(figures.join("probability_lambda_minus_lambda_c.csv")).unwrap();
     let mut lines_seen = 0;
     for (label, kind) in csv_series(&inset).iter().filter(|(_, k)| k != "point") {
         lines_seen += 1;
-        let expected = if label.contains("the paper's λc") { "paper" } else { "fit" };
+        let expected = if label.contains("the paper's λc") {
+            "paper"
+        } else {
+            "fit"
+        };
         assert_eq!(kind, expected, "{label}");
     }
     assert!(lines_seen > 0, "{inset}");
@@ -1433,7 +1452,10 @@ fn regression_issue_21_knot_examples_radius_mark_and_no_placeholder_figures() {
         .filter(|t| t.contains(" at t = "))
         .collect();
     assert_eq!(titles.len(), 4, "{titles:?}");
-    assert!(titles[0].starts_with("+3_1 at t = 11 (length = 6, #0)"), "{titles:?}");
+    assert!(
+        titles[0].starts_with("+3_1 at t = 11 (length = 6, #0)"),
+        "{titles:?}"
+    );
     // Conformations (Fig. 1a) come from one realization.
     let conformations = md.split("### Fiber conformations").nth(1).unwrap();
     assert!(conformations.contains("up to three conformations of one realization (#"));
@@ -1457,7 +1479,11 @@ fn regression_issue_21_knot_examples_radius_mark_and_no_placeholder_figures() {
     let md = std::fs::read_to_string(render(&radii, &templates(), dir.path()).unwrap()).unwrap();
     assert!(md.contains("Gray line: r₀ = 1e-2, the radius of the paper's main text"));
     let svg = std::fs::read_to_string(dir.path().join("radii/probability_radius.svg")).unwrap();
-    assert!(svg.contains("r₀ = 1e-2, the paper&apos;s main text") || svg.contains("r₀ = 1e-2, the paper's main text"), "{svg}");
+    assert!(
+        svg.contains("r₀ = 1e-2, the paper&apos;s main text")
+            || svg.contains("r₀ = 1e-2, the paper's main text"),
+        "{svg}"
+    );
     let grey = shapes_of(&svg, "#969696");
     assert!(
         grey.iter().any(|s| s.len() == 2 && s[0].0 == s[1].0),
@@ -1467,10 +1493,21 @@ fn regression_issue_21_knot_examples_radius_mark_and_no_placeholder_figures() {
     // Not drawn: the report says why, and no figure or CSV is written for it.
     let empty = input("empty_21", &["length"], Vec::new(), &[]);
     let md = std::fs::read_to_string(render(&empty, &templates(), dir.path()).unwrap()).unwrap();
-    for key in ["knot_types", "kymograph", "conformations", "probability_length"] {
+    for key in [
+        "knot_types",
+        "kymograph",
+        "conformations",
+        "probability_length",
+    ] {
         assert!(!md.contains(&format!("/{key}.svg")), "{key} is linked");
-        assert!(!dir.path().join(format!("empty_21/{key}.svg")).exists(), "{key}.svg");
-        assert!(!dir.path().join(format!("empty_21/{key}.csv")).exists(), "{key}.csv");
+        assert!(
+            !dir.path().join(format!("empty_21/{key}.svg")).exists(),
+            "{key}.svg"
+        );
+        assert!(
+            !dir.path().join(format!("empty_21/{key}.csv")).exists(),
+            "{key}.csv"
+        );
     }
     assert!(md.contains("**Not drawn: no record in the cache") || md.contains("**Not drawn: "));
 }

@@ -173,8 +173,8 @@ fn lifetimes(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let with_lifetimes: Vec<usize> = (0..points.len())
         .filter(|&i| !points[i].lifetimes.complete.is_empty())
         .collect();
-    let at_12 = analysis::nearest_with_knots(points, &input.sweep_keys, "length", 12.0)
-        .and_then(|_| {
+    let at_12 =
+        analysis::nearest_with_knots(points, &input.sweep_keys, "length", 12.0).and_then(|_| {
             with_lifetimes
                 .iter()
                 .filter_map(|&i| points[i].coordinate("length"))
@@ -219,7 +219,10 @@ fn lifetimes(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
             .collect(),
         None => Vec::new(),
     };
-    let censored: usize = chosen.iter().map(|&i| points[i].lifetimes.censored.len()).sum();
+    let censored: usize = chosen
+        .iter()
+        .map(|&i| points[i].lifetimes.censored.len())
+        .sum();
     let drawn = if lines.is_empty() {
         Err("no knot both appeared and disappeared within a realization".to_string())
     } else {
@@ -338,7 +341,10 @@ fn shared_bins(values: &[&[f64]], quantum: f64, max_bins: usize) -> Option<(i64,
     let (lo, hi) = q.fold(None, |acc: Option<(i64, i64)>, v| {
         Some(acc.map_or((v, v), |(a, b)| (a.min(v), b.max(v))))
     })?;
-    Some((lo, ((hi - lo + 1) as usize).div_ceil(max_bins).max(1) as i64))
+    Some((
+        lo,
+        ((hi - lo + 1) as usize).div_ceil(max_bins).max(1) as i64,
+    ))
 }
 
 /// PDF of values quantised to `quantum`, in bins of `width` quanta from quantum `lo` on, whose

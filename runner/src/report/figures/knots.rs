@@ -5,8 +5,8 @@ use crate::format::sig;
 use crate::plots::{self, Bar, Line, Scale};
 use crate::report::analysis;
 use crate::report::data::{self, ALWAYS_DRAWN_CROSSINGS, MAX_TYPE_BARS};
-use engine::stats::KnotTypeCounts;
 use crate::report::ReportError;
+use engine::stats::KnotTypeCounts;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let FigureInput {

@@ -61,7 +61,11 @@ impl<'a> FigureWriter<'a> {
                 // sentence; a figure or CSV left by an earlier report of that name would mislead.
                 let _ = std::fs::remove_file(self.path(key));
                 let _ = std::fs::remove_file(self.path(key).with_extension("csv"));
-                (format!("Not drawn: {reason}."), String::new(), String::new())
+                (
+                    format!("Not drawn: {reason}."),
+                    String::new(),
+                    String::new(),
+                )
             }
         };
         self.figures.push(Figure {
@@ -96,21 +100,22 @@ fn numeric_keys<'a>(input: &'a ReportInput, points: &[PointStats]) -> Vec<&'a St
         .collect()
 }
 
-/// A point's probability with its two error bars (binomial thin, correlation-aware thick).
+/// A point's probability with its two error bars (binomial thin, the 95 % interval thick).
 fn error_point(p: &PointStats, x: f64) -> ErrorPoint {
     ErrorPoint {
         x,
         y: p.estimate.p,
         thin_error: p.estimate.binomial_error,
-        thick_error: p.estimate.honest_error(),
-        upper_bound: p.estimate.upper_bound_95(),
+        thick: p.estimate.interval_95(),
+        upper_bound: p.estimate.upper_bound_95_correlated(),
         tag: String::new(),
     }
 }
 
-const BARS: &str = "Thin bars with caps: binomial error √(p(1−p)/n) (the paper's); thick bars: the error that accounts for \
-                correlation between samples (see the table). Hollow downward triangles: points without any knotted sample, drawn at their \
-                95 % upper bound 3/n (n samples taken as independent); filled triangles on the axis: lower bars that reach P = 0.";
+const BARS: &str = "Thin bars with caps: binomial error √(p(1−p)/n) (the paper's); thick bars: the 95 % interval, which counts \
+                correlation between samples and the unknotted start (see the table; it brackets the start-corrected P). Hollow downward \
+                triangles: points without any knotted sample, drawn at their 95 % upper bound on the effective number of independent \
+                samples; filled triangles on the axis: lower bars clipped there (they reach P = 0, or fall below a third of the smallest P).";
 
 /// Draws every figure family in the template's order.
 pub fn draw_all(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {

@@ -189,13 +189,17 @@ fn composite_knots(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
 /// each type, the first kept in plan order.
 fn knot_examples(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let points = f.points;
-    let at = analysis::nearest_with_knots(points, &f.input.sweep_keys, "length", 6.0).or_else(|| {
-        (0..points.len())
-            .filter(|&i| points[i].types.knotted > 0)
-            .min_by_key(|&i| (std::cmp::Reverse(points[i].types.knotted), i))
-    });
-    let mut examples: Vec<(engine::knot::PrimeKnot, &RealizationRecord, &crate::record::Snapshot)> =
-        Vec::new();
+    let at =
+        analysis::nearest_with_knots(points, &f.input.sweep_keys, "length", 6.0).or_else(|| {
+            (0..points.len())
+                .filter(|&i| points[i].types.knotted > 0)
+                .min_by_key(|&i| (std::cmp::Reverse(points[i].types.knotted), i))
+        });
+    let mut examples: Vec<(
+        engine::knot::PrimeKnot,
+        &RealizationRecord,
+        &crate::record::Snapshot,
+    )> = Vec::new();
     for r in at.iter().flat_map(|&i| points[i].records.iter()) {
         for s in r.snapshots.iter().filter(|s| s.positions.len() >= 2) {
             if let Some(engine::stats::SampleKnot::Knot(engine::knot::KnotName::Prime(k))) =
@@ -212,7 +216,8 @@ fn knot_examples(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportErro
     examples.truncate(6);
     let label = at.map_or_else(String::new, |i| points[i].label.clone());
     let names: Vec<String> = examples.iter().map(|(p, ..)| p.name()).collect();
-    let caption = format!(
+    let caption =
+        format!(
         "Favier Fig. 3a: examples of the knot types seen at λ = 6 (the paper shows 3_1, 4_1, 5_1, \
          5_2, 6_1 and 7_2). Here, at {label}: one conformation of each prime type the records \
          kept there ({seen} type(s){}; each realization keeps the first conformation of each \
