@@ -4,13 +4,21 @@ use super::{FigureInput, FigureWriter};
 use crate::format::{opt, sig};
 use crate::plots::{self, ConformationPanel, KnottedSpan, Line, Scale};
 use crate::record::{RealizationRecord, Snapshot};
-use crate::report::analysis;
+use crate::report::analysis::{self, PointStats};
 use crate::report::ReportError;
 use engine::stats::TREFOIL_ROPELENGTH;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
-    let FigureInput { input, points, .. } = *f;
     lifetimes(w, f)?;
+    sizes(w, f)?;
+    let example = Example::of(&f.input.records);
+    kymograph(w, &example, f)?;
+    conformations(w, &example, f)
+}
+
+/// Favier Fig. 6a: the PDF of the knotted portion's arc length at the points with most sizes.
+fn sizes(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
+    let points = f.points;
     let mut ranked: Vec<usize> = (0..points.len()).collect();
     ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].sizes.len()));
     let size_lines: Vec<Line> = ranked
@@ -46,31 +54,54 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         Ok(())
     };
     w.add("knot_sizes", "PDF of knot sizes", format!("Favier Fig. 6a: arc length of the knotted portion. Dashed line: the ideal trefoil's ropelength, 16.372 tube diameters (Denne et al. 2006), with the tube diameter 2r₀ = contact range here, i.e. {}; the paper's caption writes 16.372 r₀, which would be half of it.", opt(bound)), drawn)?;
+    Ok(())
+}
 
-    let point_label = |r: &RealizationRecord| {
-        points
+/// The example realization of Favier Fig. 1 and the conformations shown from it.
+struct Example<'a> {
+    /// The realization with most located knotted samples near λ = 6, for the kymograph.
+    best: Option<&'a RealizationRecord>,
+    /// The realization whose conformations are shown: `best`, else the first with snapshots.
+    shown: Option<&'a RealizationRecord>,
+    /// Up to three of its snapshots, knotted first, in time order.
+    snaps: Vec<(&'a RealizationRecord, &'a Snapshot)>,
+}
+
+impl<'a> Example<'a> {
+    fn of(records: &'a [RealizationRecord]) -> Self {
+        let best = analysis::example_realization(&records).map(|i| &records[i]);
+        // Conformations (Fig. 1a) of one realization, as the paper's: the example's (knotted
+        // first), else those of the first record that kept any; never mixed across points.
+        let shown = best.or_else(|| {
+            records
+                .iter()
+                .find(|r| r.snapshots.iter().any(|s| s.positions.len() >= 2))
+        });
+        let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = shown
             .iter()
-            .find(|p| p.records.iter().any(|x| x.key == r.key))
-            .map_or_else(String::new, |p| p.label.clone())
-    };
-    let best = analysis::example_realization(&input.records).map(|i| &input.records[i]);
-    // Conformations (Fig. 1a) of one realization, as the paper's: the example's (knotted
-    // first), else those of the first record that kept any; never mixed across points.
-    let shown = best.or_else(|| {
-        input
-            .records
-            .iter()
-            .find(|r| r.snapshots.iter().any(|s| s.positions.len() >= 2))
-    });
-    let mut snaps: Vec<(&RealizationRecord, &crate::record::Snapshot)> = shown
+            .flat_map(|r| r.snapshots.iter().map(move |s| (*r, s)))
+            .filter(|(_, s)| s.positions.len() >= 2)
+            .collect();
+        snaps.sort_by_key(|(_, s)| u8::from(s.start < 0));
+        snaps.truncate(3);
+        // Shown in time order.
+        snaps.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        Example { best, shown, snaps }
+    }
+}
+
+/// The point label of the point that holds record `r`.
+fn point_label(points: &[PointStats], r: &RealizationRecord) -> String {
+    points
         .iter()
-        .flat_map(|r| r.snapshots.iter().map(move |s| (*r, s)))
-        .filter(|(_, s)| s.positions.len() >= 2)
-        .collect();
-    snaps.sort_by_key(|(_, s)| u8::from(s.start < 0));
-    snaps.truncate(3);
-    // Shown in time order.
-    snaps.sort_by(|a, b| a.1.time.total_cmp(&b.1.time));
+        .find(|p| p.records.iter().any(|x| x.key == r.key))
+        .map_or_else(String::new, |p| p.label.clone())
+}
+
+/// Favier Fig. 1b: the knotted portion of the example realization versus time.
+fn kymograph(w: &mut FigureWriter, e: &Example, f: &FigureInput) -> Result<(), ReportError> {
+    let Example { best, snaps, .. } = e;
+    let best = *best;
     let drawn = match best {
         Some(r) => {
             let scene = analysis::scene_of(r);
@@ -98,7 +129,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
                 .filter(|(x, _)| x.key == r.key)
                 .map(|(_, s)| s.time)
                 .collect();
-            let label = point_label(r);
+            let label = point_label(f.points, r);
             let title = format!(
                 "Knotted portion, realization {} {}",
                 r.realization,
@@ -124,10 +155,16 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         _ => String::new(),
     };
     w.add("kymograph", "Knotted portion versus time", format!("Favier Fig. 1b: arc length s along the fiber versus time t for the example realization (at the λ nearest the paper's 6, the one with the most located knotted samples); red: the knotted portion; dotted lines: the times of the conformations below.{note}"), drawn)?;
+    Ok(())
+}
 
+/// Favier Fig. 1a: up to three conformations of the example realization.
+fn conformations(w: &mut FigureWriter, e: &Example, f: &FigureInput) -> Result<(), ReportError> {
+    let Example { shown, snaps, .. } = e;
+    let shown = *shown;
     let panels: Vec<ConformationPanel> = snaps
         .iter()
-        .map(|(r, s)| panel(r, s, &point_label(r)))
+        .map(|(r, s)| panel(r, s, &point_label(f.points, r)))
         .collect();
     let drawn = if panels.is_empty() {
         Err("no snapshot in the records".to_string())
@@ -156,7 +193,7 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
             shown.map_or_else(String::new, |r| format!(
                 " (#{} at {}, the kymograph's when it has one)",
                 r.realization,
-                point_label(r).trim_start_matches('(').trim_end_matches(')')
+                point_label(f.points, r).trim_start_matches('(').trim_end_matches(')')
             ))
         ),
         drawn,

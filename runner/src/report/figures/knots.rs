@@ -9,15 +9,19 @@ use crate::report::ReportError;
 use engine::stats::KnotTypeCounts;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
-    let FigureInput {
-        input,
-        unknotting,
-        points,
-        type_point,
-        ..
-    } = *f;
+    by_crossing(w, f)?;
+    // Fig. 3c and its inset are at one point (see `data::knot_type_point`), named in both.
+    let whose = f
+        .type_point
+        .map_or_else(String::new, |(i, _)| type_point_text(f, i));
+    within_crossing(w, f, &whose)?;
+    by_unknotting(w, f, &whose)
+}
+
+/// Knot types by crossing number versus the first numeric sweep key (Favier Fig. 3b).
+fn by_crossing(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
+    let FigureInput { input, points, .. } = *f;
     let numeric_keys = super::numeric_keys(input, points);
-    // Knot types by crossing number versus the first numeric sweep key (Fig. 4b).
     let x_key = numeric_keys.first().map(|k| k.as_str());
     let mut crossings: Vec<u32> = points
         .iter()
@@ -95,14 +99,20 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         Ok(())
     };
     w.add("knot_crossing", "Fraction of knots by crossing number", format!("Favier Fig. 3b: number of knotted samples with a given crossing number over all knotted samples; composites counted apart.{}", if chosen_label.is_empty() { String::new() } else { format!(" Curve: {chosen_label}.") }), drawn)?;
+    Ok(())
+}
 
+/// Types within their crossing number, with unknotting numbers (Favier Fig. 3c).
+fn within_crossing(w: &mut FigureWriter, f: &FigureInput, whose: &str) -> Result<(), ReportError> {
+    let FigureInput {
+        unknotting,
+        type_point,
+        ..
+    } = *f;
     // Types within their crossing number, with unknotting numbers (Fig. 3c, at λ = 10), at one
     // point (see `data::knot_type_point`). Beyond ~24 bars the labels overlap: the rarest types
     // of more than 6 crossings are pooled (CSV only).
-    let (within, whose) = match type_point {
-        Some((i, types)) => (types, type_point_text(f, i)),
-        None => (&[][..], String::new()),
-    };
+    let within = type_point.map_or(&[][..], |(_, types)| types);
     let shown = data::drawn_types(within);
     let type_bars: Vec<Bar> = within
         .iter()
@@ -164,7 +174,17 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         format!("Favier Fig. 3c{whose}. Error bars: binomial, √(f(1−f)/n) with n the knotted samples of that crossing number (the paper's; correlated samples make the true errors larger). Above each bar: u, its unknotting number, and n, its knotted samples. {unknot_note}{cut_note}"),
         drawn,
     )?;
+    Ok(())
+}
 
+/// Favier Fig. 3c inset: the prime knots by unknotting number.
+fn by_unknotting(w: &mut FigureWriter, f: &FigureInput, whose: &str) -> Result<(), ReportError> {
+    let FigureInput {
+        unknotting,
+        points,
+        type_point,
+        ..
+    } = *f;
     let at_point = type_point.map(|(i, _)| &points[i]);
     let drawn = match (unknotting, at_point) {
         (None, _) => Err("no unknotting-number table was given to the report".to_string()),
@@ -182,7 +202,6 @@ pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportEr
         ),
         drawn,
     )?;
-
     Ok(())
 }
 
