@@ -1,14 +1,14 @@
 # The README's first command: `runner experiments/quickstart.yaml` (a few minutes on 2 cores).
-# Knot probability of a fiber in the ABC flow L7 for three lengths λ at Γ = 1e-3, sized so
-# that each point holds about 20 knotting events or more (about 0.017, 0.03 and 0.05 events
-# per turnover time at λ = 6, 8, 10 in the committed fig5/fig6/stress runs), enough for its
-# points to test the paper's law.
+# Knot probability of a fiber in the ABC flow L7 for three lengths λ at Γ = 1e-3, sized from
+# the committed fig5/fig6/stress runs (about 0.017, 0.03 and 0.05 knotting events per turnover
+# time at λ = 6, 8, 10) for ~10 events at λ = 6 and ~30 at λ = 8 and 10.
 name: quickstart
 title: "Quickstart: knot probability versus fiber length in the flow L7"
 description: >
-  A small version of the paper's Figure 2(b): four realizations per length, each point holding
-  about 20 knotting events or more, enough to set its points beside the paper's law and to
-  exercise the whole pipeline (simulate, analyse, cache, report).
+  A small version of the paper's Figure 2(b): four realizations per length, about 10 knotting
+  events at λ = 6 and 30 at λ = 8 and 10, enough to set its points beside the paper's law
+  (their 95 % intervals say how far they can test it) and to exercise the whole pipeline
+  (simulate, analyse, cache, report).
 scene:
   flow: L7
   stokes: 1.0e-2

@@ -129,6 +129,7 @@ fn quote(p: &Path) -> String {
 }
 
 /// The sbatch script.
+/// Long because it writes the script top to bottom, in the order sbatch reads it.
 pub fn script(plan: &Plan, opts: &SlurmOptions) -> Result<String, SlurmError> {
     for (name, v) in [
         ("cpus-per-task", Some(opts.cpus_per_task)),

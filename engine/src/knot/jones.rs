@@ -61,6 +61,7 @@ fn next_crossing(pd: &[[u32; 4]], done: &[bool], boundary: &[u32]) -> usize {
 
 /// Kauffman bracket `<D>` (in A, normalised so that the circle is 1) of a PD code; stops when
 /// the states would take more memory than the meter allows, or its clock runs out.
+/// Long because it is one state-sum loop whose memory meter and clock are checked inside it.
 fn bracket(pd: &[[u32; 4]], meter: &Meter) -> Result<Poly, Stop> {
     // d = −A² − A⁻²; intermediate tangle values can exceed i64 long before the bracket does.
     let loop_value = Poly::new(-2, vec![-1, 0, 0, 0, -1]);

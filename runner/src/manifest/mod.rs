@@ -62,6 +62,8 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Plan, ManifestError> {
 }
 
 /// Parses and validates manifest text. `base_dir` resolves relative paths (initial curves).
+/// Long because it is the pipeline in order (YAML, profile layers, blocks, sweep, points,
+/// estimate, tasks), each step one call; it reads as the manifest's reference does.
 pub fn parse(
     text: &str,
     file: &str,

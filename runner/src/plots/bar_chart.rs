@@ -144,6 +144,8 @@ fn marker_colour(k: usize) -> RGBColor {
     MARKER_COLOURS[k % MARKER_COLOURS.len()]
 }
 
+/// Long because its layers (groups, bars, annotations, markers) draw into one plotters chart
+/// and share its layout; apart, each would take them all as arguments.
 pub(super) fn draw_bar_chart(
     path: &Path,
     title: &str,

@@ -149,6 +149,8 @@ macro_rules! floor_marker {
     };
 }
 
+/// Long because its layers (bounds, bars, fits, legend notes) draw into one plotters chart and
+/// share its scales and flags; apart, each would take them all as arguments.
 pub(super) fn draw_error_plot(
     path: &Path,
     title: &str,

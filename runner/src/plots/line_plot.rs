@@ -50,6 +50,8 @@ pub fn line_plot(
     )
 }
 
+/// Long because its layers (lines, error bars, marks, legend) draw into one plotters chart
+/// and share its scales; apart, each would take them all as arguments.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn draw_line_plot(
     path: &Path,

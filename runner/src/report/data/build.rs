@@ -115,7 +115,8 @@ pub fn pooled_types(points: &[PointStats]) -> KnotTypeCounts {
     pooled
 }
 
-/// The report's tables (figures are added by the caller once drawn).
+/// The report's tables (figures are added by the caller once drawn). Long because it is the
+/// one place that fills every field of [`ReportData`]: a struct literal, one line per field.
 pub fn build(
     input: &ReportInput,
     points: &[PointStats],
@@ -150,135 +151,15 @@ pub fn build(
 
     let probability_rows = points
         .iter()
-        .map(|p| {
-            let e = &p.estimate;
-            let measured = e.correlation();
-            let (low, high) = e.interval_95();
-            ProbabilityRow {
-                point: p.label.clone(),
-                flow: p.flow.clone(),
-                realizations: e.realizations,
-                grid_points: p.scene.as_ref().map(|s| s.numerics.points),
-                failed: p.failed,
-                failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
-                recovered: p.recovered,
-                samples: e.samples,
-                knotted: e.knotted,
-                events: p.lifetimes.events(),
-                p: e.p,
-                binomial: e.binomial_error,
-                between: e.between_realizations_error,
-                batch: e.batch_means_error,
-                tau: measured
-                    .as_ref()
-                    .ok()
-                    .map(|c| c.autocorrelation_time / per_time),
-                n_eff: measured.as_ref().ok().map(|c| c.effective_samples),
-                honest: measured.as_ref().ok().map(|c| c.honest_error),
-                method: if measured.is_ok() {
-                    e.honest_error_method().to_string()
-                } else {
-                    "—".into()
-                },
-                ratio: measured
-                    .as_ref()
-                    .ok()
-                    .filter(|_| e.binomial_error > 0.0)
-                    .map(|c| c.honest_error / e.binomial_error),
-                not_measured: measured.err().map(|why| why.to_string()),
-                p_corrected: finite(e.interval.p),
-                interval_95: (low.is_finite() && high.is_finite()).then_some([low, high]),
-                interval_method: interval_method_text(&e.interval.method),
-                start_bias: e.interval.start_bias.map(|b| b.to_string()),
-                upper_95: e.upper_bound_95_correlated(),
-            }
-        })
+        .map(|p| probability_row(p, per_time))
         .collect();
 
-    // Knot types by crossing number, per point.
-    let mut crossings: Vec<u32> = points
-        .iter()
-        .flat_map(|p| p.types.by_crossing.keys().copied())
-        .collect();
-    crossings.sort_unstable();
-    crossings.dedup();
-    let mut crossing_columns: Vec<String> = crossings.iter().map(|c| format!("{c}_x")).collect();
-    crossing_columns.push("composite".into());
-    let crossing_rows = points
-        .iter()
-        .map(|p| {
-            let mut cells: Vec<f64> = crossings
-                .iter()
-                .map(|&c| p.types.crossing_fraction(c).0)
-                .collect();
-            cells.push(p.types.composite_fraction().0);
-            CellsRow {
-                point: p.label.clone(),
-                knotted: p.types.knotted,
-                cells,
-            }
-        })
-        .collect();
+    let (crossing_columns, crossing_rows) = crossing_table(points);
 
-    // The figure draws one point's types (Fig. 3c): the cut describes those, and a pooled row
-    // is `drawn` when the figure has a bar of its type.
-    let (figure_point, figure_within) = figure_types.unwrap_or((0, &[]));
-    let figure_drawn = drawn_types(figure_within);
-    let bar_of = |name: &str| {
-        figure_within
-            .iter()
-            .zip(&figure_drawn)
-            .any(|(t, &d)| d && t.name == name)
-    };
-    let type_rows: Vec<TypeRow> = within
-        .iter()
-        .map(|t| TypeRow {
-            name: t.name.clone(),
-            crossings: t.crossings,
-            count: t.count,
-            fraction: t.fraction,
-            unknotting: t.unknotting,
-            drawn: bar_of(&t.name),
-        })
-        .collect();
-    let pooled_in_figure = figure_within.iter().zip(&figure_drawn).filter(|(_, &d)| !d);
-    let type_cut = TypeCut {
-        point: figure_types.map_or_else(String::new, |_| points[figure_point].label.clone()),
-        types: figure_within.len(),
-        drawn: figure_drawn.iter().filter(|&&d| d).count(),
-        pooled: pooled_in_figure.clone().count(),
-        pooled_samples: pooled_in_figure.map(|(t, _)| t.count).sum(),
-    };
+    let (type_rows, type_cut) = type_table(points, within, figure_types);
 
-    let lifetime_rows = points
-        .iter()
-        .map(|p| {
-            let l = &p.lifetimes;
-            let mut complete = l.complete.clone();
-            LifetimeRow {
-                point: p.label.clone(),
-                events: l.events(),
-                complete: l.complete.len(),
-                censored: l.censored.len(),
-                mean: mean(&complete),
-                median: median(&mut complete),
-                longest_censored: finite(l.censored.iter().copied().fold(f64::NAN, f64::max)),
-            }
-        })
-        .collect();
-    let size_rows = points
-        .iter()
-        .map(|p| SizeRow {
-            point: p.label.clone(),
-            located: p.sizes.len(),
-            mean: mean(&p.sizes),
-            smallest: finite(p.sizes.iter().copied().fold(f64::NAN, f64::min)),
-            trefoil_bound: p
-                .scene
-                .as_ref()
-                .map(|s| TREFOIL_ROPELENGTH * 2.0 * s.physics.radius),
-        })
-        .collect();
+    let lifetime_rows = points.iter().map(lifetime_row).collect();
+    let size_rows = points.iter().map(size_row).collect();
 
     let series: Vec<&engine::stats::KnotSeries> = input.records.iter().map(|r| &r.series).collect();
     let classification = crate::report::favier::classification::classify(&series);
@@ -349,21 +230,7 @@ pub fn build(
             .contains(&crate::settings::Panel::CompositeKnots)
             .then(|| composites(&input.records)),
         eight_twenty: classification.1,
-        ftle_rows: input
-            .ftle
-            .iter()
-            .flat_map(|r| {
-                r.rows.iter().map(|row| FtleRow {
-                    flow: r.settings.flow.clone(),
-                    tracers: r.settings.tracers,
-                    horizon: row.horizon,
-                    mean: row.mean,
-                    std_error: row.std_error,
-                    chaotic_fraction: row.chaotic_fraction,
-                    chaotic_mean: row.chaotic_mean,
-                })
-            })
-            .collect(),
+        ftle_rows: ftle_rows(input),
         ftle_ranking: if input.ftle.len() > 1 {
             crate::ftle::ranking_check(&input.ftle)
         } else {
@@ -371,6 +238,165 @@ pub fn build(
         },
         figures: Vec::new(),
     }
+}
+
+/// One point's row of the probability table; what was not measured is `None` with the reason.
+fn probability_row(p: &PointStats, per_time: f64) -> ProbabilityRow {
+    let e = &p.estimate;
+    let measured = e.correlation();
+    let (low, high) = e.interval_95();
+    ProbabilityRow {
+        point: p.label.clone(),
+        flow: p.flow.clone(),
+        realizations: e.realizations,
+        grid_points: p.scene.as_ref().map(|s| s.numerics.points),
+        failed: p.failed,
+        failed_fraction: p.failed as f64 / p.records.len().max(1) as f64,
+        recovered: p.recovered,
+        samples: e.samples,
+        knotted: e.knotted,
+        events: p.lifetimes.events(),
+        p: e.p,
+        binomial: e.binomial_error,
+        between: e.between_realizations_error,
+        batch: e.batch_means_error,
+        tau: measured
+            .as_ref()
+            .ok()
+            .map(|c| c.autocorrelation_time / per_time),
+        n_eff: measured.as_ref().ok().map(|c| c.effective_samples),
+        honest: measured.as_ref().ok().map(|c| c.honest_error),
+        method: if measured.is_ok() {
+            e.honest_error_method().to_string()
+        } else {
+            "—".into()
+        },
+        ratio: measured
+            .as_ref()
+            .ok()
+            .filter(|_| e.binomial_error > 0.0)
+            .map(|c| c.honest_error / e.binomial_error),
+        not_measured: measured.err().map(|why| why.to_string()),
+        p_corrected: finite(e.interval.p),
+        interval_95: (low.is_finite() && high.is_finite()).then_some([low, high]),
+        interval_method: interval_method_text(&e.interval.method),
+        start_bias: e.interval.start_bias.map(|b| b.to_string()),
+        upper_95: e.upper_bound_95_correlated(),
+    }
+}
+
+/// Knot types by crossing number, per point: the column names and a row per point.
+fn crossing_table(points: &[PointStats]) -> (Vec<String>, Vec<CellsRow>) {
+    let mut crossings: Vec<u32> = points
+        .iter()
+        .flat_map(|p| p.types.by_crossing.keys().copied())
+        .collect();
+    crossings.sort_unstable();
+    crossings.dedup();
+    let mut crossing_columns: Vec<String> = crossings.iter().map(|c| format!("{c}_x")).collect();
+    crossing_columns.push("composite".into());
+    let rows = points
+        .iter()
+        .map(|p| {
+            let mut cells: Vec<f64> = crossings
+                .iter()
+                .map(|&c| p.types.crossing_fraction(c).0)
+                .collect();
+            cells.push(p.types.composite_fraction().0);
+            CellsRow {
+                point: p.label.clone(),
+                knotted: p.types.knotted,
+                cells,
+            }
+        })
+        .collect();
+    (crossing_columns, rows)
+}
+
+/// The knot-type table and what the Fig. 3c figure draws of it.
+fn type_table(
+    points: &[PointStats],
+    within: &[engine::stats::knot_types::TypeFraction],
+    figure_types: Option<(usize, &[engine::stats::knot_types::TypeFraction])>,
+) -> (Vec<TypeRow>, TypeCut) {
+    // The figure draws one point's types (Fig. 3c): the cut describes those, and a pooled row
+    // is `drawn` when the figure has a bar of its type.
+    let (figure_point, figure_within) = figure_types.unwrap_or((0, &[]));
+    let figure_drawn = drawn_types(figure_within);
+    let bar_of = |name: &str| {
+        figure_within
+            .iter()
+            .zip(&figure_drawn)
+            .any(|(t, &d)| d && t.name == name)
+    };
+    let type_rows: Vec<TypeRow> = within
+        .iter()
+        .map(|t| TypeRow {
+            name: t.name.clone(),
+            crossings: t.crossings,
+            count: t.count,
+            fraction: t.fraction,
+            unknotting: t.unknotting,
+            drawn: bar_of(&t.name),
+        })
+        .collect();
+    let pooled_in_figure = figure_within.iter().zip(&figure_drawn).filter(|(_, &d)| !d);
+    let type_cut = TypeCut {
+        point: figure_types.map_or_else(String::new, |_| points[figure_point].label.clone()),
+        types: figure_within.len(),
+        drawn: figure_drawn.iter().filter(|&&d| d).count(),
+        pooled: pooled_in_figure.clone().count(),
+        pooled_samples: pooled_in_figure.map(|(t, _)| t.count).sum(),
+    };
+    (type_rows, type_cut)
+}
+
+/// One point's knot lifetimes: events, complete and censored, mean and median.
+fn lifetime_row(p: &PointStats) -> LifetimeRow {
+    let l = &p.lifetimes;
+    let mut complete = l.complete.clone();
+    LifetimeRow {
+        point: p.label.clone(),
+        events: l.events(),
+        complete: l.complete.len(),
+        censored: l.censored.len(),
+        mean: mean(&complete),
+        median: median(&mut complete),
+        longest_censored: finite(l.censored.iter().copied().fold(f64::NAN, f64::max)),
+    }
+}
+
+/// One point's located knot sizes beside the ideal trefoil's bound.
+fn size_row(p: &PointStats) -> SizeRow {
+    SizeRow {
+        point: p.label.clone(),
+        located: p.sizes.len(),
+        mean: mean(&p.sizes),
+        smallest: finite(p.sizes.iter().copied().fold(f64::NAN, f64::min)),
+        trefoil_bound: p
+            .scene
+            .as_ref()
+            .map(|s| TREFOIL_ROPELENGTH * 2.0 * s.physics.radius),
+    }
+}
+
+/// The FTLE table: every flow's mean at each horizon.
+fn ftle_rows(input: &ReportInput) -> Vec<FtleRow> {
+    input
+        .ftle
+        .iter()
+        .flat_map(|r| {
+            r.rows.iter().map(|row| FtleRow {
+                flow: r.settings.flow.clone(),
+                tracers: r.settings.tracers,
+                horizon: row.horizon,
+                mean: row.mean,
+                std_error: row.std_error,
+                chaotic_fraction: row.chaotic_fraction,
+                chaotic_mean: row.chaotic_mean,
+            })
+        })
+        .collect()
 }
 
 pub(super) fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenance {
