@@ -86,21 +86,25 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
         same.contains("over 2 point(s) with knots in both"),
         "{same}"
     );
-    assert!(same.contains(": consistent with the same P"), "{same}");
+    assert!(
+        same.contains("the same P at every point is not rejected (at 5 %); that is a failure to reject"),
+        "{same}"
+    );
 
     // P doubled at one point: χ² must reject (z ≈ 9 with 8000 samples per side, even with
     // the honest error's allowance for correlation).
     give_series(&w, "coarse", 3, |g| if g < 5e-3 { 0.10 } else { 0.02 });
     let differ = table(&compare(&w, "base,coarse"));
     assert!(
-        differ.contains("**not** consistent with the same P"),
+        differ.contains("the same P at every point is **rejected** (at 5 %)"),
         "{differ}"
     );
 
     // No knots on one side: that point leaves χ² and is named as one-sided.
     give_series(&w, "coarse", 4, |g| if g < 5e-3 { 0.0 } else { 0.02 });
     let one_sided = table(&compare(&w, "base,coarse"));
-    assert!(one_sided.contains("| < 3."), "{one_sided}");
+    // The side without knots gives its 95 % bound on n_eff.
+    assert!(one_sided.contains("| < "), "{one_sided}");
     assert!(one_sided.contains("over 1 point(s)"), "{one_sided}");
     assert!(one_sided.contains("1 point(s) have knots in one profile only"));
 

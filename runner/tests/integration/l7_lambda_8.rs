@@ -28,7 +28,12 @@ fn l7_lambda_8_estimates_of_five_reports() {
     println!("| report | realizations | turnover times per realization | P (plain) | P corrected | 95 % interval | old P ± honest | start flag |");
     println!("|---|---|---|---|---|---|---|---|");
     for name in ["fig2b", "fig5", "fig3", "fig6", "stress"] {
-        let file = root.join("results").join(name).join("local.jsonl");
+        // The stress report is its profile `full`.
+        let profile = if name == "stress" { "full" } else { "local" };
+        let file = root
+            .join("results")
+            .join(name)
+            .join(format!("{profile}.jsonl"));
         let results = runner::results::ResultsFile::read(&file).unwrap_or_else(|e| panic!("{e}"));
         let records: Vec<_> = results
             .realizations

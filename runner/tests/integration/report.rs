@@ -633,7 +633,10 @@ fn without_a_knot_table_unknotting_numbers_are_left_out_and_said_so() {
         md.contains("| 3_1 | 3 |") && md.contains("| ? |"),
         "unknown unknotting numbers show as ?"
     );
-    check_figures(&md, dir.path(), &["knot_types", "knot_unknotting"]);
+    check_figures(&md, dir.path(), &["knot_types"]);
+    // Without the table the inset is not drawn, and its caption says why (no placeholder).
+    assert!(!image_links(&md).iter().any(|l| l.ends_with("/knot_unknotting.svg")));
+    assert!(md.contains("**Not drawn: no unknotting-number table was given to the report.**"));
 }
 
 /// Issue 9: the quickstart's three lengths were fitted with three parameters and the result
@@ -755,7 +758,7 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
     let claims = flows(0.03, 0.005, 0.002);
     assert_eq!(
         verdict_of(&claims, "L7 is the most knot-prone"),
-        "consistent"
+        "supported"
     );
     // The synthetic types: 3_1 in either chirality is 3 of 7 names, so trefoils lead.
     assert_eq!(verdict_of(&claims, "The trefoil 3_1"), "consistent");
@@ -929,7 +932,7 @@ fn regression_issue_9_many_knot_types_are_cut_to_a_legible_chart() {
         "{caption}"
     );
     assert!(md.contains(&format!(
-        "draws 24 of these 80 types; the other 56 ({pooled_samples} samples) are pooled"
+        "draws 24 of the 80 types seen there; the other 56 ({pooled_samples} samples) are pooled"
     )));
     // The CSV: every type, its status, and the pooled remainder summed in an `others` row.
     let csv = std::fs::read_to_string(dir.path().join("many/knot_types.csv")).unwrap();
@@ -1158,7 +1161,8 @@ fn a_point_whose_realizations_mostly_failed_supports_no_statement() {
     let radii = |largest_fails: bool| {
         let mut rng = ChaCha8Rng::seed_from_u64(14);
         let mut records = Vec::new();
-        for (radius, p, samples) in [(5e-3, 0.02, 20_000), (1e-2, 0.02, 20_000), (4e-2, 0.0, 50)] {
+        // The largest r₀ holds enough samples that its bound on n_eff (n / 4) is below P = 0.02.
+        for (radius, p, samples) in [(5e-3, 0.02, 20_000), (1e-2, 0.02, 20_000), (4e-2, 0.0, 500)] {
             let mut spec = scene("L7", 1e-3, 4.0, true);
             spec.physics.radius = radius;
             for r in 0..4 {
@@ -1292,7 +1296,7 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
         .collect();
     assert_eq!(
         curves.iter().collect::<Vec<_>>(),
-        ["contact_force = 1000", "contact_force = off"],
+        ["flow = L7, contact_force = 1000", "flow = L7, contact_force = off"],
         "{along_length}"
     );
     // Knots by crossing number run along λ too, not along contact_force.
@@ -1449,11 +1453,13 @@ fn regression_issue_21_knot_examples_radius_mark_and_no_placeholder_figures() {
         .descendants()
         .filter(|n| n.has_tag_name("text"))
         .filter_map(|n| n.text())
+        .map(str::trim)
         .filter(|t| t.contains(" at t = "))
         .collect();
     assert_eq!(titles.len(), 4, "{titles:?}");
+    // Times to three significant digits, as everywhere in a report.
     assert!(
-        titles[0].starts_with("+3_1 at t = 11 (length = 6, #0)"),
+        titles[0].starts_with("+3_1 at t = 11.0 (length = 6, #0)"),
         "{titles:?}"
     );
     // Conformations (Fig. 1a) come from one realization.

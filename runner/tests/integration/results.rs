@@ -45,7 +45,14 @@ fn report_from_compact_results_without_the_cache_is_byte_identical() {
     let written_by_run = std::fs::read(ws.path("results/tiny/base.jsonl"))
         .expect("runner run writes the compact results beside its report");
     let from_cache = tree(&ws.path("reports"));
-    assert!(from_cache.contains_key("tiny.md") && from_cache.len() > 5);
+    // The report, its summary and the one figure a knot-free run draws (conformations).
+    assert!(
+        from_cache.contains_key("tiny.md")
+            && from_cache.contains_key("tiny/summary.json")
+            && from_cache.contains_key("tiny/conformations.svg"),
+        "{:?}",
+        from_cache.keys()
+    );
 
     let export = Command::new(BIN)
         .args(["export-results", "--cache-dir"])
@@ -486,7 +493,10 @@ fn compact_results_of_an_earlier_numerics_version_render_but_are_not_done() {
         .keys()
         .filter(|k| k.ends_with(".csv") || k.ends_with(".svg"))
         .collect();
-    assert!(figures.len() > 5, "{figures:?}");
+    assert!(
+        figures.iter().any(|k| k.ends_with("conformations.svg")),
+        "{figures:?}"
+    );
     for k in figures {
         assert!(shown[k] == current[k], "{k} differs");
     }

@@ -128,9 +128,14 @@ fn l7_ranking_needs_significance_both_ways() {
         verdicts(&by_flow(low, high), &["flow"], claim),
         [INCONSISTENT]
     );
-    // A lead of one knotted sample in 40: no significance either way.
-    let few = periodic(40, 20, 1, "3_1", 1.0);
-    let fewer = periodic(40, 40, 1, "3_1", 1.0);
+    // A lead of one knotted sample in 40: no significance either way. The knots are moved off
+    // the first sample: a realization that starts knotted has its start corrected away.
+    let off_start = |mut s: Samples| {
+        s.rotate_right(10);
+        s
+    };
+    let few = off_start(periodic(40, 20, 1, "3_1", 1.0));
+    let fewer = off_start(periodic(40, 40, 1, "3_1", 1.0));
     assert_eq!(
         verdicts(&by_flow(few, fewer), &["flow"], claim),
         [UNCONSTRAINED]
