@@ -17,6 +17,8 @@ pub(super) struct Checks {
     /// A given initial curve that breaks the free-end conditions fails in the first steps:
     /// the error then says so.
     initial_is_curve: bool,
+    /// X_s of the checked state: a buffer, so that a step allocates nothing.
+    xs: Vec<[f64; 3]>,
 }
 
 impl Checks {
@@ -34,6 +36,7 @@ impl Checks {
             max_length_error: numerics.max_length_error,
             max_stretch_error: numerics.max_stretch_error,
             initial_is_curve,
+            xs: vec![[0.0; 3]; n],
         }
     }
 
@@ -47,7 +50,17 @@ impl Checks {
     ) -> Diagnostics {
         let mut xs = vec![[0.0; 3]; x.len()];
         ops.d[0].apply3(x, &mut xs);
-        let (length_error, max_stretch_error) = self.length_errors(&xs);
+        self.diagnostics_of(&xs, contact, steps)
+    }
+
+    /// Diagnostics of a state with tangents `xs`, after `steps` steps.
+    fn diagnostics_of(
+        &self,
+        xs: &[[f64; 3]],
+        contact: Option<&ContactModel>,
+        steps: u64,
+    ) -> Diagnostics {
+        let (length_error, max_stretch_error) = self.length_errors(xs);
         let (min_distance, active_contacts) = match contact {
             Some(c) => (c.min_distance.min(c.range), c.pairs.len()),
             None => (f64::MAX, 0),
@@ -76,7 +89,7 @@ impl Checks {
     /// Finite values and the tolerances at `time`, after `step` steps; folds the new
     /// diagnostics into `worst` and returns them.
     pub fn health(
-        &self,
+        &mut self,
         ops: &Derivatives,
         x: &[[f64; 3]],
         contact: Option<&ContactModel>,
@@ -90,7 +103,10 @@ impl Checks {
                 diagnostics: worst.clone(),
             });
         }
-        let diag = self.diagnostics(ops, x, contact, step);
+        let mut xs = std::mem::take(&mut self.xs);
+        ops.d[0].apply3(x, &mut xs);
+        let diag = self.diagnostics_of(&xs, contact, step);
+        self.xs = xs;
         let w = worst;
         w.length_error = w.length_error.max(diag.length_error);
         w.max_stretch_error = w.max_stretch_error.max(diag.max_stretch_error);

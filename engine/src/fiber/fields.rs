@@ -2,7 +2,6 @@
 //! derivatives and flow that fill them. The contact stage (3, [`super::contact`]) adds F_c.
 
 use super::fd::Derivatives;
-use super::vec3::map3;
 use crate::flow::Flow;
 
 /// Grid fields of the state X^n, V^n: what the stages compute and the models read.
@@ -61,12 +60,7 @@ impl Fields {
             self.us.iter_mut().for_each(|v| *v = [0.0; 3]);
             return;
         }
-        for i in 0..x.len() {
-            let (u, g) = flow.velocity_and_gradient(x[i], time);
-            self.u[i] = u;
-            let t = self.xs[i];
-            self.us[i] = map3(|r| g[r][0] * t[0] + g[r][1] * t[1] + g[r][2] * t[2]);
-        }
+        flow.velocity_along(x, &self.xs, time, &mut self.u, &mut self.us);
     }
 
     /// F_c and ∂_s F_c at point `i`, zero when no pair is in range.

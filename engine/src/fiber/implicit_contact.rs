@@ -41,6 +41,8 @@ pub struct ContactCoupling {
     /// Krylov basis, column-major (m values per vector), and the Hessenberg matrix.
     basis: Vec<f64>,
     hessenberg: Vec<f64>,
+    /// GMRES's per-pair vectors, kept so that a step allocates nothing.
+    krylov: KrylovScratch,
     /// GMRES iterations of the last correction.
     pub(crate) last_iterations: usize,
     /// Corrections applied and GMRES iterations summed over them (for the benchmark).
@@ -74,6 +76,21 @@ impl ForceResponse {
         };
         [n[0] + gain * t[0], n[1] + gain * t[1], n[2] + gain * t[2]]
     }
+}
+
+/// Per-pair vectors of one correction: the right side g, the solution ĉ, the Givens rotations,
+/// the least-squares residual, the new Krylov vector w, the current basis vector v and the
+/// back-substituted coefficients c.
+#[derive(Default)]
+struct KrylovScratch {
+    g: Vec<f64>,
+    coef: Vec<f64>,
+    cs: Vec<f64>,
+    sn: Vec<f64>,
+    residual: Vec<f64>,
+    w: Vec<f64>,
+    v: Vec<f64>,
+    c: Vec<f64>,
 }
 
 fn along(n: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -181,54 +198,85 @@ impl ContactCoupling {
 
         // GMRES from ĉ = 0 on Ĉ ĉ = g, g = √K Bᵀ y: Arnoldi with modified Gram–Schmidt,
         // Givens rotations for the least-squares problem.
-        let g: Vec<f64> = self
-            .pairs
-            .iter()
-            .zip(&self.root_k)
-            .map(|(p, rk)| rk * along(p.normal, y[p.i as usize], y[p.j as usize]))
-            .collect();
-        let beta = g.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let mut coef = vec![0.0; m];
+        let mut krylov = std::mem::take(&mut self.krylov);
+        let converged = self.solve_capacitance(lu, &mut krylov, y);
+        if converged {
+            // y ← y − Ā⁻¹ U √K ĉ.
+            self.solve_spread(lu, &krylov.coef);
+            for (yl, fl) in y.iter_mut().zip(&self.field) {
+                for k in 0..3 {
+                    yl[k] -= fl[k];
+                }
+            }
+        }
+        self.krylov = krylov;
+        converged
+    }
+
+    /// ĉ = Ĉ⁻¹ g into `krylov.coef` (g = √K Bᵀ y); false without convergence.
+    fn solve_capacitance(
+        &mut self,
+        lu: &BandedLu,
+        krylov: &mut KrylovScratch,
+        y: &[[f64; 3]],
+    ) -> bool {
+        let m = self.pairs.len();
+        krylov.g.clear();
+        krylov.g.extend(
+            self.pairs
+                .iter()
+                .zip(&self.root_k)
+                .map(|(p, rk)| rk * along(p.normal, y[p.i as usize], y[p.j as usize])),
+        );
+        let beta = krylov.g.iter().map(|v| v * v).sum::<f64>().sqrt();
+        krylov.coef.clear();
+        krylov.coef.resize(m, 0.0);
         if beta > 0.0 {
-            let Some(iterations) = self.gmres(lu, &g, beta, &mut coef) else {
+            let Some(iterations) = self.gmres(lu, krylov, beta) else {
                 return false;
             };
             self.last_iterations = iterations;
             self.solves += 1;
             self.total_iterations += iterations as u64;
         }
-
-        // y ← y − Ā⁻¹ U √K ĉ.
-        self.solve_spread(lu, &coef);
-        for (yl, fl) in y.iter_mut().zip(&self.field) {
-            for k in 0..3 {
-                yl[k] -= fl[k];
-            }
-        }
         true
     }
 
-    /// Solves Ĉ x = g (‖g‖ = beta) into `x`; returns the iterations, or None without
-    /// convergence.
-    fn gmres(&mut self, lu: &BandedLu, g: &[f64], beta: f64, x: &mut [f64]) -> Option<usize> {
+    /// Solves Ĉ x = g (‖g‖ = beta; `krylov.g`, x into `krylov.coef`); returns the iterations,
+    /// or None without convergence.
+    fn gmres(&mut self, lu: &BandedLu, krylov: &mut KrylovScratch, beta: f64) -> Option<usize> {
+        let KrylovScratch {
+            g,
+            coef: x,
+            cs,
+            sn,
+            residual,
+            w,
+            v,
+            c,
+        } = krylov;
         let m = g.len();
         let cap = m + 1;
         self.basis.clear();
         self.basis.extend(g.iter().map(|v| v / beta));
         self.hessenberg.clear();
         self.hessenberg.resize(cap * m, 0.0); // column k holds h[0..=k+1][k]
-        let (mut cs, mut sn): (Vec<f64>, Vec<f64>) = (Vec::with_capacity(m), Vec::with_capacity(m));
-        let mut residual = vec![0.0; cap];
+        cs.clear();
+        sn.clear();
+        residual.clear();
+        residual.resize(cap, 0.0);
         residual[0] = beta;
-        let mut w = vec![0.0; m];
+        w.clear();
+        w.resize(m, 0.0);
         let mut done = 0;
         for k in 0..m {
-            let v = self.basis[k * m..(k + 1) * m].to_vec();
-            self.apply_capacitance(lu, &v, &mut w);
+            v.clear();
+            v.extend_from_slice(&self.basis[k * m..(k + 1) * m]);
+            self.apply_capacitance(lu, v, w);
             let h = &mut self.hessenberg[k * cap..(k + 1) * cap];
             for (j, hj) in h.iter_mut().enumerate().take(k + 1) {
                 let vj = &self.basis[j * m..(j + 1) * m];
-                *hj = vj.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
+                *hj = vj.iter().zip(w.iter()).map(|(a, b)| a * b).sum::<f64>();
                 for (wi, vi) in w.iter_mut().zip(vj) {
                     *wi -= *hj * vi;
                 }
@@ -260,7 +308,8 @@ impl ContactCoupling {
             return None;
         }
         // Back substitution for the Krylov coefficients, then x = V c.
-        let mut c = residual[..done].to_vec();
+        c.clear();
+        c.extend_from_slice(&residual[..done]);
         for i in (0..done).rev() {
             for j in i + 1..done {
                 c[i] -= self.hessenberg[j * cap + i] * c[j];

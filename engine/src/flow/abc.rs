@@ -14,9 +14,9 @@ const TWO_PI: f64 = 2.0 * PI;
 /// toolchain a run is reproducible bit for bit.
 ///
 /// [`FlowSpec::from_angles`]: super::FlowSpec::from_angles
-#[inline]
+#[inline(always)]
 pub fn sin_cos_2pi(x: f64) -> (f64, f64) {
-    let q = (4.0 * x).round_ties_even();
+    let q = round_ties_even(4.0 * x);
     let theta = TWO_PI * (x - 0.25 * q);
     let t2 = theta * theta;
     let s = theta
@@ -38,11 +38,25 @@ pub fn sin_cos_2pi(x: f64) -> (f64, f64) {
                             + t2 * (1.0 / 479_001_600.0
                                 + t2 * (-1.0 / 87_178_291_200.0
                                     + t2 * (1.0 / 20_922_789_888_000.0))))))));
-    match (q as i64).rem_euclid(4) {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
+    // The quadrant q mod 4 (two's complement bits, as rem_euclid): odd q swaps the pair,
+    // q mod 4 ≥ 2 negates it. Selects and a multiplication by ±1 (exact) instead of a branch
+    // per point, so the flow's loop over the points has none.
+    let quadrant = q as i64;
+    let (s, c) = if quadrant & 1 == 1 { (c, -s) } else { (s, c) };
+    let sign = if quadrant & 2 == 2 { -1.0 } else { 1.0 };
+    (sign * s, sign * c)
+}
+
+/// `y.round_ties_even()` without the libm call it compiles to on baseline x86-64 (no SSE4.1):
+/// adding and subtracting 1.5 · 2^52 rounds to the nearest integer, ties to even, for
+/// |y| < 2^51 (the sum's spacing is 1 there). Larger |y| take the library path.
+#[inline]
+fn round_ties_even(y: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    if y.abs() < 2_251_799_813_685_248.0 {
+        (y + SHIFT) - SHIFT
+    } else {
+        y.round_ties_even()
     }
 }
 
@@ -79,7 +93,9 @@ impl Flow for AbcFlow {
         ]
     }
 
-    #[inline]
+    // Always: the flow stage's loop over the points (`Flow::velocity_along`) is then one
+    // body, without a call per point.
+    #[inline(always)]
     fn velocity_and_gradient(&self, x: [f64; 3], _: f64) -> ([f64; 3], [[f64; 3]; 3]) {
         let [(sx, cx), (sy, cy), (sz, cz)] =
             [sin_cos_2pi(x[0]), sin_cos_2pi(x[1]), sin_cos_2pi(x[2])];
@@ -172,6 +188,21 @@ const fn row(label: &'static str, a: f64, b: f64, c: f64, phi_pi: f64, psi_pi: f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The shifted rounding is the library's, ties and signs included (up to the sign of a
+    /// zero result, which `sin_cos_2pi` reads only through x − q/4).
+    #[test]
+    fn shifted_rounding_matches_round_ties_even() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let ties = (-2000..2000).map(|k| k as f64 + 0.5);
+        let spread = (0..20_000).map(|_| rng.gen_range(-1e6..1e6));
+        let huge = [2f64.powi(51) - 0.5, 2f64.powi(51) + 1.0, 1e300, -3.5e17];
+        for y in ties.chain(spread).chain(huge) {
+            let (ours, std) = (round_ties_even(y), y.round_ties_even());
+            assert!(ours == std, "{y}: {ours} against {std}");
+        }
+    }
 
     #[test]
     fn fast_sin_cos_matches_libm() {

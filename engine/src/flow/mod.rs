@@ -17,6 +17,24 @@ pub trait Flow: Send + Sync {
     fn velocity_and_gradient(&self, x: [f64; 3], t: f64) -> ([f64; 3], [[f64; 3]; 3]) {
         (self.velocity(x, t), self.gradient(x, t))
     }
+    /// u at every point of `x` into `u`, and u_s = ∇u · X_s (the derivative along the fiber,
+    /// tangents `xs`) into `us`: the flow stage of a step. A default method is compiled for each
+    /// flow, so the per-point evaluation inlines into one loop (no virtual call per point).
+    fn velocity_along(
+        &self,
+        x: &[[f64; 3]],
+        xs: &[[f64; 3]],
+        t: f64,
+        u: &mut [[f64; 3]],
+        us: &mut [[f64; 3]],
+    ) {
+        for (((x, s), u), us) in x.iter().zip(xs).zip(u).zip(us) {
+            let (v, g) = self.velocity_and_gradient(*x, t);
+            *u = v;
+            let row = |r: [f64; 3]| r[0] * s[0] + r[1] * s[1] + r[2] * s[2];
+            *us = [row(g[0]), row(g[1]), row(g[2])];
+        }
+    }
     /// True when the flow is zero everywhere, so callers may skip its evaluation.
     fn is_quiescent(&self) -> bool {
         false
