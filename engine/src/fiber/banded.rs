@@ -20,6 +20,12 @@ pub struct BandedLu {
     inv_diag: Vec<f64>,
     /// Last structurally non-zero column of each row as assembled (default: i + ku).
     extent: Vec<usize>,
+    /// First structurally non-zero column of each row as assembled (default: i − kl).
+    start: Vec<usize>,
+    /// During the factorisation: a column at or before the first non-zero of each row, as
+    /// `start` widened by pivoting; the pivot search of column k stops at the last row that
+    /// can hold a non-zero there.
+    first: Vec<usize>,
     /// Last row holding a non-zero multiplier of each column of L: the forward substitution
     /// stops there.
     col_end: Vec<usize>,
@@ -44,6 +50,8 @@ impl BandedLu {
             inv_diag: vec![0.0; n],
             col_end: vec![0; n],
             extent: (0..n).map(|i| (i + ku).min(n.saturating_sub(1))).collect(),
+            start: (0..n).map(|i| i.saturating_sub(kl)).collect(),
+            first: vec![0; n],
             factored: false,
         }
     }
@@ -54,16 +62,18 @@ impl BandedLu {
     /// zeros.
     pub fn for_stencil_rows(n: usize, rows: &[(usize, &Stencil, usize)]) -> Self {
         let (mut kl, mut ku) = (0, 0);
-        let mut last: Vec<usize> = (0..n).collect();
+        let (mut first, mut last): (Vec<usize>, Vec<usize>) = ((0..n).collect(), (0..n).collect());
         for &(row, op, at) in rows {
             let (lo, _) = op.row(at);
             let end = lo + op.width - 1;
             kl = kl.max(row.saturating_sub(lo));
             ku = ku.max(end.saturating_sub(row));
+            first[row] = first[row].min(lo);
             last[row] = last[row].max(end);
         }
         let mut lu = Self::new(n, kl, ku);
         lu.set_row_extents(&last);
+        lu.start = first;
         lu
     }
 
@@ -122,9 +132,17 @@ impl BandedLu {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
         self.row_end.copy_from_slice(&self.extent);
+        self.first.copy_from_slice(&self.start);
         for k in 0..n {
-            // Pivot search in column k over rows k ..= k+kl; entry (i, k) sits at offset k+kl−i.
-            let last = (k + kl).min(n - 1);
+            // Pivot search in column k over rows k ..= k+kl that can hold a non-zero there (the
+            // FD operators' interior rows are narrower than the band): the rows skipped hold
+            // exact zeros, which neither win the search (strict >) nor eliminate anything, so
+            // the factors read by `solve` are the same to the bit. Entry (i, k) sits at offset
+            // k+kl−i.
+            let mut last = (k + kl).min(n - 1);
+            while last > k && self.first[last] > k {
+                last -= 1;
+            }
             let mut p = k;
             let mut best = self.data[k * s + kl].abs();
             for i in k + 1..=last {
@@ -143,6 +161,8 @@ impl BandedLu {
             if p != k {
                 self.row_end.swap(k, p);
                 self.row_end[k] = jmax;
+                // Row p now holds row k's columns k..: non-zeros from column k on.
+                self.first[p] = k;
                 // Columns k..=jmax of rows k and p: offsets kl.. in row k, kl+k−p.. in row p.
                 let (head, tail) = self.data.split_at_mut(p * s);
                 let row_k = &mut head[k * s + kl..k * s + kl + cols];
@@ -253,5 +273,52 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The pivot search and elimination skip the rows that the assembled structure keeps zero
+    /// in each column: the solution is the same to the bit as with the whole band searched,
+    /// on a stencil-shaped matrix whose small diagonal forces pivoting.
+    #[test]
+    fn skipping_structural_zeros_keeps_the_solution_bit_identical() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let n = 80;
+        let s: Vec<f64> = (0..n)
+            .map(|i| (i as f64 / (n - 1) as f64).powf(1.3))
+            .collect();
+        let d2 = Stencil::new(&s, 2, 6);
+        let rows: Vec<_> = (0..n).map(|i| (i, &d2, i)).collect();
+        let mut narrow = BandedLu::for_stencil_rows(n, &rows);
+        for i in 0..n {
+            let (lo, _) = d2.row(i);
+            let w: Vec<f64> = (0..d2.width)
+                .map(|k| {
+                    if lo + k == i {
+                        1e-3
+                    } else {
+                        rng.gen_range(-1.0..1.0)
+                    }
+                })
+                .collect();
+            narrow.add_row(i, lo, &w, 1.0);
+        }
+        let mut whole_band = narrow.clone();
+        whole_band.start = (0..n).map(|i| i.saturating_sub(whole_band.kl)).collect();
+        assert!(narrow
+            .start
+            .iter()
+            .zip(&whole_band.start)
+            .any(|(a, b)| a > b));
+        narrow.factor().unwrap();
+        whole_band.factor().unwrap();
+        assert!(
+            narrow.pivots.iter().enumerate().any(|(k, &p)| p != k),
+            "no pivoting"
+        );
+        let b: Vec<[f64; 3]> = (0..n).map(|i| [1.0, (i as f64).sin(), s[i]]).collect();
+        let (mut x, mut y) = (b.clone(), b);
+        narrow.solve(&mut x);
+        whole_band.solve(&mut y);
+        let bits = |v: &[[f64; 3]]| v.iter().flatten().map(|f| f.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&x), bits(&y));
     }
 }
