@@ -308,7 +308,8 @@ impl SceneSpec {
         // Bounded before any grid of the needed size is built: a radius of 1e-9 would ask
         // for billions of points (issue 26).
         let estimate = p.length * (1.0 + c) / range;
-        if !(estimate <= MAX_POINTS as f64) {
+        // NaN (from an overflowing product) is refused too.
+        if estimate.is_nan() || estimate > MAX_POINTS as f64 {
             return Err(SettingError::new(
                 Setting::Radius,
                 p.radius,

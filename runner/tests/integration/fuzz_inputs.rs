@@ -93,7 +93,7 @@ fn mutate_yaml(text: &str, rng: &mut ChaCha8Rng) -> String {
     }
     let i = rng.gen_range(0..lines.len());
     match rng.gen_range(0..7) {
-        0 | 1 | 2 => {
+        0..=2 => {
             // Replace the value after the first `: ` (or a list item) with a weird one.
             let l = &lines[i];
             let w = WEIRD[rng.gen_range(0..WEIRD.len())];
