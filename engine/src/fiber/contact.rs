@@ -216,11 +216,13 @@ impl ContactModel {
         if self.reference.len() != x.len() {
             return true;
         }
-        let n = x.len() as f64;
+        // Any c keeps the bound valid and the rebuilds only decide when the list is fresh,
+        // not the forces: a multiplication by 1/N instead of 3N divisions per step.
+        let inv_n = 1.0 / x.len() as f64;
         let mut mean = [0.0; 3];
         for (p, q) in x.iter().zip(&self.reference) {
             for k in 0..3 {
-                mean[k] += (p[k] - q[k]) / n;
+                mean[k] += (p[k] - q[k]) * inv_n;
             }
         }
         let limit = 0.25 * self.skin * self.skin;
