@@ -91,9 +91,9 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
         "{same}"
     );
 
-    // P doubled at one point: χ² must reject (z ≈ 9 with 8000 samples per side, even with
-    // the honest error's allowance for correlation).
-    give_series(&w, "coarse", 3, |g| if g < 5e-3 { 0.10 } else { 0.02 });
+    // P ten times higher at one point: χ² must reject, even with two realizations a side
+    // (Student's t on one degree of freedom widens the 95 % intervals twelvefold).
+    give_series(&w, "coarse", 3, |g| if g < 5e-3 { 0.5 } else { 0.02 });
     let differ = table(&compare(&w, "base,coarse"));
     assert!(
         differ.contains("the same P at every point is **rejected** (at 5 %)"),

@@ -760,8 +760,12 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
         verdict_of(&claims, "L7 is the most knot-prone"),
         "supported"
     );
-    // The synthetic types: 3_1 in either chirality is 3 of 7 names, so trefoils lead.
-    assert_eq!(verdict_of(&claims, "The trefoil 3_1"), "consistent");
+    // The synthetic types: 3_1 in either chirality is 3 of 7 names, so trefoils lead, but not
+    // by enough episodes to be significant (the statements' own tests give each outcome).
+    assert_eq!(
+        verdict_of(&claims, "The trefoil 3_1"),
+        "not constrained at this scale"
+    );
     // The synthetic sizes start at 10 grid spacings, close to 16.372 × 2r₀: the verdict
     // follows the printed ratio.
     let tight = claims
@@ -789,76 +793,22 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
         verdict_of(&claims, "L7 is the most knot-prone"),
         "inconsistent"
     );
-    assert!(claims.iter().any(|c| c.1.contains("the highest, L10")));
+    assert!(claims.iter().any(|c| c.1.contains("the highest other, L10")));
     // No knots in any flow: no ranking, the bounds instead.
     let claims = flows(0.0, 0.0, 0.0);
     assert_eq!(
         verdict_of(&claims, "L7 is the most knot-prone"),
         "not constrained at this scale"
     );
+    // Each flow then has only its bound on n_eff (20 000 samples, 4 per turnover time).
     assert!(
         claims
             .iter()
-            .any(|c| c.1.starts_with("no knotted sample in any of the 3 flows")),
+            .any(|c| c.1.contains("P < 1.50e-4 at 95 %") && c.1.contains("not below L7 at 95 %")),
         "{claims:?}"
     );
-
-    // λ ≤ 1.5: no knots is consistent, with its bound; knots there are inconsistent.
-    let lengths = |p_short: f64| {
-        let mut rng = ChaCha8Rng::seed_from_u64(12);
-        let mut records = Vec::new();
-        for (length, p) in [(1.5, p_short), (4.0, 0.01), (6.0, 0.03)] {
-            let spec = scene("L7", 1e-3, length, true);
-            for r in 0..4 {
-                let point: Map<String, Value> = [("length".to_string(), json!(length))]
-                    .into_iter()
-                    .collect();
-                records.push(record(&mut rng, point, &spec, r, 5_000, p));
-            }
-        }
-        claim_verdicts(&input("lengths", &["length"], records, &[]))
-    };
-    let claims = lengths(0.0);
-    assert_eq!(verdict_of(&claims, "No knot for λ < 1.5"), "consistent");
-    assert!(
-        claims
-            .iter()
-            .any(|c| c.1.contains("P < 1.50e-4 at λ = 1.50")),
-        "{claims:?}"
-    );
-    assert_eq!(
-        verdict_of(&lengths(0.02), "No knot for λ < 1.5"),
-        "inconsistent"
-    );
-
-    // Γ onset: knots up to 5e-3 are within half a decade of 1e-2; a sweep that stops at
-    // 2e-3 cannot tell.
-    let gammas = |top: f64| {
-        let mut rng = ChaCha8Rng::seed_from_u64(13);
-        let mut records = Vec::new();
-        for rigidity in [5e-4, 1e-3, top] {
-            let spec = scene("L7", rigidity, 4.0, true);
-            for r in 0..3 {
-                let point: Map<String, Value> = [("rigidity".to_string(), json!(rigidity))]
-                    .into_iter()
-                    .collect();
-                records.push(record(&mut rng, point, &spec, r, 5_000, 0.02));
-            }
-        }
-        claim_verdicts(&input("gammas", &["rigidity"], records, &[]))
-    };
-    assert_eq!(
-        verdict_of(&gammas(5e-3), "The first knots appear"),
-        "consistent"
-    );
-    assert_eq!(
-        verdict_of(&gammas(2e-3), "The first knots appear"),
-        "not constrained at this scale"
-    );
-    assert_eq!(
-        verdict_of(&gammas(0.1), "The first knots appear"),
-        "inconsistent"
-    );
+    // The other statements, each made to come out all three ways on synthetic points, are
+    // tested beside their code (`report/favier/statements/tests.rs`).
 }
 
 /// Issue 9: with some 80 knot types (λ = 10 in the paper's Fig. 3c) the type chart's labels
