@@ -3,7 +3,9 @@
 #   1. a 4-task job array submitted with `runner slurm --submit` gives the same cache and report
 #      as a single-process run (wall-clock fields left out);
 #   2. one array task killed mid-realization and resubmitted gives the same result again;
-#   3. two plain runners started at once on one cache compute each realization once.
+#   3. two plain runners started at once on one cache compute each realization once;
+#   4. one array task sent SIGTERM mid-realization (as before a preemption) stops cleanly and,
+#      requeued with `scontrol requeue`, resumes from its checkpoint: the same result again.
 # Installs slurm-wlm and munge with apt when missing (needs root). When the daemons cannot
 # start here, it prints why and exits 0 as SKIPPED. Daemons it started are stopped at the end.
 set -euo pipefail
@@ -219,6 +221,33 @@ cmp -s single.hashes killed.hashes || { diff single.hashes killed.hashes || true
 report_of killed rep-killed >killed.report
 cmp -s single.report killed.report || fail "killed+resubmitted report differs"
 step "test 2 passed: after resubmission the cache and report are identical to the single run"
+
+# --- 4. SIGTERM, as before a preemption, then a requeue --------------------------------------
+step "test 4: SIGTERM to array task 1 mid-realization, then scontrol requeue"
+export KNOTFLOW_TEST_SAMPLE_DELAY_MS=150
+"$RUNNER" slurm m.yaml --shards 4 --cache-dir termed --out termed.sbatch --submit | tee submit4.out
+JOB4=$(sed -n 's/^submitted job \([0-9]*\)$/\1/p' submit4.out)
+[ -n "$JOB4" ] || fail "no job id"
+t0=$SECONDS
+until [ "$(squeue -h -j "${JOB4}_1" -o %T 2>/dev/null)" = RUNNING ]; do
+    [ $((SECONDS - t0)) -lt 300 ] || fail "task 1 never ran"
+    sleep 0.2
+done
+sleep 4 # past the first checkpoints of its first realization
+scancel --signal=TERM --batch "${JOB4}_1"
+wait_job "$JOB4" 600
+log4="results/slurm/logs/slurmci-base-${JOB4}_1.out"
+grep -q 'stopping: finished realizations are kept' "$log4" || fail "task 1 did not stop cleanly on SIGTERM: $(tail -n 5 "$log4")"
+ls termed/*.lease >/dev/null 2>&1 && fail "the stopped task left its claims"
+ls termed/*.ckpt.json >/dev/null 2>&1 || fail "the stopped task left no checkpoint"
+unset KNOTFLOW_TEST_SAMPLE_DELAY_MS
+scontrol requeue "${JOB4}_1" || fail "scontrol requeue ${JOB4}_1"
+sleep 1
+wait_job "$JOB4" 600
+grep -h 'resuming' "$log4" | sed 's/^/  /' || fail "the requeued task did not resume from a checkpoint"
+hashes termed >termed.hashes
+cmp -s single.hashes termed.hashes || { diff single.hashes termed.hashes || true; fail "SIGTERM+requeue cache differs"; }
+step "test 4 passed: after SIGTERM and requeue the cache is identical to the single run"
 
 # --- 3. Two plain runners on one cache at once -----------------------------------------------
 step "test 3: two plain runners started at once on one cache"

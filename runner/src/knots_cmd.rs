@@ -1,8 +1,6 @@
 //! `runner knots FILE [--ring | --open] [--locate] [--closure NAME] [--json]` (issue 5).
 
 use crate::scene::parse_point;
-use clap::builder::{PossibleValuesParser, TypedValueParser};
-use clap::Args;
 use engine::knot::{
     Closure, Invariant, KnotAnalyzer, KnotBudget, KnotError, KnotOptions, KnotReport,
 };
@@ -10,35 +8,24 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-#[derive(Args, Debug, Clone)]
+/// The options of `runner knots` (parsed by the binary's `cli`).
+#[derive(Debug, Clone)]
 pub struct KnotsArgs {
     /// Chains in KymoKnot's format (N, then N lines `x y z`, repeated) or plain `x y z` lines.
     pub file: PathBuf,
-    /// Treat each chain as a closed ring.
-    #[arg(long, conflicts_with = "open")]
+    /// Treat each chain as a closed ring (else as an open chain).
     pub ring: bool,
-    /// Treat each chain as an open chain (default).
-    #[arg(long)]
-    pub open: bool,
     /// Locate the shortest knotted portion.
-    #[arg(long)]
     pub locate: bool,
-    /// Closure of open chains, spelled as in manifests.
-    #[arg(long, default_value_t = Closure::MinimallyInterfering, value_parser = closure_parser())]
+    /// Closure of open chains.
     pub closure: Closure,
     /// One JSON object per chain per line.
-    #[arg(long)]
     pub json: bool,
-    /// Print to stderr how long indexing the knot table took, and per chain its time and
-    /// reduction (points, points after KMT, crossings of the simplified diagram).
-    #[arg(long)]
+    /// Print to stderr the knot table's start-up time and per chain its time and reduction.
     pub timing: bool,
-    /// Seconds one chain may take (default 10); past it the chain is reported as unknown with
-    /// what was computed, never a hang.
-    #[arg(long, value_name = "SECONDS")]
+    /// Seconds one chain may take (default: [`KnotBudget::default`]).
     pub budget_seconds: Option<f64>,
-    /// Megabytes of working memory one chain's invariants may take (default 1024).
-    #[arg(long, value_name = "MB")]
+    /// Megabytes of working memory one chain's invariants may take (default: the same).
     pub budget_memory_mb: Option<f64>,
 }
 
@@ -156,12 +143,6 @@ pub fn parse_chains(text: &str) -> Vec<ChainText> {
         chains.push(c);
     }
     chains
-}
-
-/// Parses `--closure` with the engine's names, which clap lists in `--help` and in errors.
-fn closure_parser() -> impl TypedValueParser<Value = Closure> {
-    PossibleValuesParser::new(Closure::ALL.map(Closure::name))
-        .map(|name| name.parse().expect("a listed closure name parses"))
 }
 
 /// An engine error with point indices turned into file lines.
@@ -410,7 +391,6 @@ mod tests {
         KnotsArgs {
             file,
             ring: extra.contains(&"ring"),
-            open: false,
             locate: extra.contains(&"locate"),
             closure: Closure::MinimallyInterfering,
             json: extra.contains(&"json"),
@@ -518,29 +498,6 @@ mod tests {
         let err = String::from_utf8(err).unwrap();
         assert!(err.starts_with("timing: knot table indexed in "), "{err}");
         assert!(err.contains("1 chain(s) in"), "{err}");
-    }
-
-    #[test]
-    fn closure_names_are_the_manifest_spelling() {
-        use clap::Parser;
-        #[derive(Parser)]
-        struct Cli {
-            #[command(flatten)]
-            knots: KnotsArgs,
-        }
-        for c in Closure::ALL {
-            let cli = Cli::try_parse_from(["knots", "f.txt", "--closure", c.name()]).unwrap();
-            assert_eq!(cli.knots.closure, c);
-            // The manifest (serde) spelling is the same.
-            assert_eq!(serde_json::to_value(c).unwrap(), c.name());
-        }
-        let cli = Cli::try_parse_from(["knots", "f.txt"]).unwrap();
-        assert_eq!(cli.knots.closure, Closure::MinimallyInterfering);
-        let err = Cli::try_parse_from(["knots", "f.txt", "--closure", "minimally-interfering"])
-            .err()
-            .unwrap()
-            .to_string();
-        assert!(err.contains("minimally_interfering"), "{err}");
     }
 
     #[test]

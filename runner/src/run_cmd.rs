@@ -271,10 +271,11 @@ pub fn pending_work(
     })
 }
 
-/// Ctrl-C (or Slurm's time-limit SIGINT): the first sets `stop` (finished realizations are
-/// already in the cache; those in progress keep their last checkpoint and release their
-/// claims), a second one exits at once. The `ctrlc` crate installs the handler portably
-/// without unsafe signal code here.
+/// Ctrl-C, Slurm's time-limit SIGINT or the SIGTERM it sends before a preemption (and SIGHUP):
+/// the first sets `stop` (finished realizations are already in the cache; those in progress
+/// keep their last checkpoint and release their claims, so that a requeued task resumes at
+/// once), a second one exits at once. The `ctrlc` crate installs the handler portably without
+/// unsafe signal code here.
 pub fn stop_on_interrupt(stop: &Arc<AtomicBool>) {
     let stop = stop.clone();
     let _ = ctrlc::set_handler(move || {
@@ -285,6 +286,40 @@ pub fn stop_on_interrupt(stop: &Arc<AtomicBool>) {
             "\n[runner] stopping: finished realizations are kept; press Ctrl-C again to quit at once"
         );
     });
+}
+
+/// Whether `dir` takes new files (made if missing), probed with a temporary file named like
+/// the cache's: a read-only cache or results folder is refused once, before anything is
+/// computed, rather than after the work is done.
+fn check_writable(dir: &Path, probe: &Path, what: &str) -> Result<(), String> {
+    let made = std::fs::create_dir_all(dir).and_then(|()| std::fs::File::create(probe));
+    let _ = std::fs::remove_file(probe);
+    made.map(|_| ())
+        .map_err(|e| format!("{what} is not writable ({e}): nothing computed"))
+}
+
+/// The folders this run will write into: the cache's when anything is to be computed, and the
+/// compact results' when the run ends by writing them.
+fn check_outputs(a: &RunOptions, plan: &Plan, cache: &Cache, work: &Work) -> Result<(), String> {
+    if !work.pending.is_empty() {
+        let what = format!("the cache folder {}", cache.dir().display());
+        check_writable(cache.dir(), &cache.temp_path("probe"), &what)?;
+    }
+    if a.shard.is_none() && !a.no_report && cfg!(feature = "reports") {
+        let out = results_path(plan, a.out.results.as_deref());
+        let dir = out
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let probe = dir.join(format!(".probe.{}.tmp", std::process::id()));
+        let what = format!(
+            "the folder {} of the compact results {}",
+            dir.display(),
+            out.display()
+        );
+        check_writable(dir, &probe, &what)?;
+    }
+    Ok(())
 }
 
 /// `runner run`: computes what [`pending_work`] leaves, then renders the report and writes the
@@ -326,6 +361,10 @@ pub fn run(a: &RunOptions) -> i32 {
             return 1;
         }
     };
+    if let Err(e) = check_outputs(a, &plan, &cache, &work) {
+        eprintln!("error: {e}");
+        return 1;
+    }
     if a.handle_interrupts {
         stop_on_interrupt(&a.stop);
     }

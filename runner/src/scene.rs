@@ -420,7 +420,16 @@ impl SceneConfig {
             (Some(n), _) => n,
             (None, ppl) => {
                 let ppl = positive("points_per_length", ppl.unwrap_or(preset.points_per_length))?;
-                ((ppl * length).ceil() as usize).max(64)
+                let n = (ppl * length).ceil();
+                // Named here: the engine would only see `points`, which the manifest lacks.
+                if length.is_finite() && !(n <= engine::fiber::MAX_POINTS as f64) {
+                    let message = format!(
+                        "{ppl} × length {length} = {n:e} points, beyond the grid limit {}",
+                        engine::fiber::MAX_POINTS
+                    );
+                    return Err(KeyError::new("points_per_length", message));
+                }
+                (n as usize).max(64)
             }
         };
         Ok(Numerics {

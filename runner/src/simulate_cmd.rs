@@ -1,7 +1,11 @@
 //! `runner simulate SCENE.yaml --out DIR`: one realization, conformations written as they are
 //! sampled (KymoKnot's format, which `runner knots` reads back).
 
-use crate::scene::{ResolvedScene, SceneConfig};
+use crate::format::{format_bytes, format_seconds};
+use crate::manifest::MAX_TASK_CORE_HOURS;
+use crate::plan::Estimate;
+use crate::scene::{KeyError, ResolvedScene, SceneConfig};
+use crate::settings::{AnalysisSettings, RunSettings};
 use engine::fiber::Simulation;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -17,13 +21,65 @@ pub struct SimulateArgs {
     pub vtk: bool,
 }
 
-/// Reads and validates a scene file; errors name the key (and line, for YAML errors).
-pub fn load_scene(path: &Path) -> Result<ResolvedScene, String> {
+/// Largest output `runner simulate` is allowed to write (conformations and VTK files).
+pub const MAX_OUTPUT_BYTES: f64 = 16.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Bytes of one point in `conformations.xyz` (three `{:.10e}` numbers, two spaces, a newline).
+const XYZ_BYTES_PER_POINT: f64 = 52.0;
+
+/// The samples (duration × samples_per_time), the bytes they would write and the CPU time,
+/// checked against their limits before the simulation starts (issue 26): a duration of 1e300
+/// would otherwise fill the disk.
+fn check_size(scene: &ResolvedScene, vtk: bool) -> Result<(), KeyError> {
+    let samples = (scene.duration * scene.samples_per_time).floor() + 1.0;
+    let n = scene.spec.numerics.points as f64;
+    // A VTK file holds the points once more, with a point field.
+    let bytes = samples * (n * XYZ_BYTES_PER_POINT + 16.0) * if vtk { 2.5 } else { 1.0 };
+    if !(bytes <= MAX_OUTPUT_BYTES) {
+        return Err(KeyError::new(
+            "duration",
+            format!(
+                "{samples:.3e} samples of {n} points would write about {} (limit {}): shorten duration or lower samples_per_time",
+                format_bytes(bytes),
+                format_bytes(MAX_OUTPUT_BYTES)
+            ),
+        ));
+    }
+    let run = RunSettings {
+        duration: scene.duration,
+        transient: 0.0,
+        samples_per_time: scene.samples_per_time,
+        realizations: 1,
+        checkpoint_every: scene.duration,
+    };
+    let analysis = AnalysisSettings {
+        knots: vtk,
+        ..AnalysisSettings::default()
+    };
+    let (seconds, _, _) = Estimate::task(&scene.spec, &run, &analysis);
+    if !(seconds <= MAX_TASK_CORE_HOURS * 3600.0) {
+        return Err(KeyError::new(
+            "duration",
+            format!(
+                "the realization would take about {} of CPU (limit {MAX_TASK_CORE_HOURS} core-hours)",
+                format_seconds(seconds)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Reads and validates a scene file, and the size of what it would write (`vtk`: with VTK
+/// files); errors name the key (and line, for YAML errors).
+pub fn load_scene(path: &Path, vtk: bool) -> Result<ResolvedScene, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let config: SceneConfig =
         serde_yaml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let base = path.parent().unwrap_or(Path::new("."));
-    config.resolve(base).map_err(|e| {
+    let checked = config
+        .resolve(base)
+        .and_then(|scene| check_size(&scene, vtk).map(|()| scene));
+    checked.map_err(|e| {
         let line = text
             .lines()
             .position(|l| {
@@ -38,7 +94,7 @@ pub fn load_scene(path: &Path) -> Result<ResolvedScene, String> {
 
 /// Runs the command; returns the process exit status (2 for bad input, 1 for a failed run).
 pub fn run(args: &SimulateArgs) -> i32 {
-    let scene = match load_scene(&args.scene) {
+    let scene = match load_scene(&args.scene, args.vtk) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

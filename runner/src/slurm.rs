@@ -4,8 +4,9 @@
 //! The time limit comes from the plan's estimate: the largest shard's core-seconds spread over
 //! the task's cores (Graham's bound for list scheduling, load/c + (1 − 1/c)·largest
 //! realization), times [`TIME_MARGIN`], plus [`TIME_FLOOR_S`] for start-up. Two minutes before
-//! the limit Slurm sends SIGINT (`--signal=B:INT@120`): the runner stops cleanly, keeping its
-//! checkpoints, and a resubmitted task skips what is cached and resumes the rest.
+//! the limit Slurm sends SIGINT (`--signal=B:INT@120`), and before a preemption SIGTERM: the
+//! runner stops cleanly, keeping its checkpoints and releasing its claims, and a requeued
+//! (`--requeue`) or resubmitted task skips what is cached and resumes the rest.
 
 use crate::format::{format_bytes, format_seconds};
 use crate::plan::Plan;
@@ -207,6 +208,7 @@ pub fn script(plan: &Plan, opts: &SlurmOptions) -> Result<String, SlurmError> {
         let _ = writeln!(s, "#SBATCH --partition={p}");
     }
     let _ = writeln!(s, "#SBATCH --signal=B:INT@120");
+    let _ = writeln!(s, "#SBATCH --requeue");
     let _ = writeln!(s, "#SBATCH --open-mode=append");
     let log = opts
         .log_dir

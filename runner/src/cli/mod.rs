@@ -44,7 +44,7 @@ pub enum Command {
     /// Run one scene and write its conformations.
     Simulate(tools::SimulateArgs),
     /// Identify knots in chains read from a file.
-    Knots(knots_cmd::KnotsArgs),
+    Knots(tools::KnotsArgs),
     /// Measure the integrator's wall time per turnover time (one core).
     Bench(tools::BenchArgs),
     /// Convergence study: trajectory error, observed orders and cost of numerical settings,
@@ -302,7 +302,7 @@ pub fn dispatch(command: &Command) -> i32 {
             command_line: command_line(),
         }),
         Command::Simulate(a) => simulate_cmd::run(&a.options()),
-        Command::Knots(a) => knots_cmd::run(a),
+        Command::Knots(a) => knots_cmd::run(&a.options()),
         Command::Bench(a) => bench_cmd::run(&a.options()),
         Command::Converge(a) => runner::converge_cmd::run(&a.options()),
         Command::Compare(a) => runner::compare_cmd::run(&a.options()),

@@ -1,8 +1,10 @@
-//! The arguments of the commands that are tools beside the run (simulate, bench, converge,
-//! compare, ftle), and their translation into the library's options.
+//! The arguments of the commands that are tools beside the run (simulate, knots, bench,
+//! converge, compare, ftle), and their translation into the library's options.
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
-use runner::{bench_cmd, compare_cmd, converge_cmd, ftle_cmd, simulate_cmd};
+use engine::knot::Closure;
+use runner::{bench_cmd, compare_cmd, converge_cmd, ftle_cmd, knots_cmd, simulate_cmd};
 use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
@@ -25,6 +27,59 @@ impl SimulateArgs {
             vtk: self.vtk,
         }
     }
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct KnotsArgs {
+    /// Chains in KymoKnot's format (N, then N lines `x y z`, repeated) or plain `x y z` lines.
+    pub file: PathBuf,
+    /// Treat each chain as a closed ring.
+    #[arg(long, conflicts_with = "open")]
+    pub ring: bool,
+    /// Treat each chain as an open chain (default).
+    #[arg(long)]
+    pub open: bool,
+    /// Locate the shortest knotted portion.
+    #[arg(long)]
+    pub locate: bool,
+    /// Closure of open chains, spelled as in manifests.
+    #[arg(long, default_value_t = Closure::MinimallyInterfering, value_parser = closure_parser())]
+    pub closure: Closure,
+    /// One JSON object per chain per line.
+    #[arg(long)]
+    pub json: bool,
+    /// Print to stderr how long indexing the knot table took, and per chain its time and
+    /// reduction (points, points after KMT, crossings of the simplified diagram).
+    #[arg(long)]
+    pub timing: bool,
+    /// Seconds one chain may take (default 10); past it the chain is reported as unknown with
+    /// what was computed, never a hang.
+    #[arg(long, value_name = "SECONDS")]
+    pub budget_seconds: Option<f64>,
+    /// Megabytes of working memory one chain's invariants may take (default 1024).
+    #[arg(long, value_name = "MB")]
+    pub budget_memory_mb: Option<f64>,
+}
+
+impl KnotsArgs {
+    pub fn options(&self) -> knots_cmd::KnotsArgs {
+        knots_cmd::KnotsArgs {
+            file: self.file.clone(),
+            ring: self.ring,
+            locate: self.locate,
+            closure: self.closure,
+            json: self.json,
+            timing: self.timing,
+            budget_seconds: self.budget_seconds,
+            budget_memory_mb: self.budget_memory_mb,
+        }
+    }
+}
+
+/// Parses `--closure` with the engine's names, which clap lists in `--help` and in errors.
+fn closure_parser() -> impl TypedValueParser<Value = Closure> {
+    PossibleValuesParser::new(Closure::ALL.map(Closure::name))
+        .map(|name| name.parse().expect("a listed closure name parses"))
 }
 
 #[derive(Args, Debug, Clone)]
@@ -163,5 +218,62 @@ impl FtleArgs {
             flows: self.flows.clone(),
             cache_dir: self.cache_dir.clone(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        knots: KnotsArgs,
+    }
+
+    #[test]
+    fn closure_names_are_the_manifest_spelling() {
+        for c in Closure::ALL {
+            let cli = Cli::try_parse_from(["knots", "f.txt", "--closure", c.name()]).unwrap();
+            assert_eq!(cli.knots.options().closure, c);
+            // The manifest (serde) spelling is the same.
+            assert_eq!(serde_json::to_value(c).unwrap(), c.name());
+        }
+        let cli = Cli::try_parse_from(["knots", "f.txt"]).unwrap();
+        assert_eq!(cli.knots.closure, Closure::MinimallyInterfering);
+        let err = Cli::try_parse_from(["knots", "f.txt", "--closure", "minimally-interfering"])
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(err.contains("minimally_interfering"), "{err}");
+    }
+
+    #[test]
+    fn every_flag_reaches_the_options() {
+        let cli = Cli::try_parse_from([
+            "knots",
+            "f.txt",
+            "--ring",
+            "--locate",
+            "--json",
+            "--timing",
+            "--budget-seconds",
+            "2.5",
+            "--budget-memory-mb",
+            "64",
+            "--closure",
+            "direct",
+        ])
+        .unwrap();
+        let o = cli.knots.options();
+        assert_eq!(o.file, PathBuf::from("f.txt"));
+        assert!(o.ring && o.locate && o.json && o.timing);
+        assert_eq!(
+            (o.budget_seconds, o.budget_memory_mb),
+            (Some(2.5), Some(64.0))
+        );
+        assert_eq!(o.closure, Closure::Direct);
+        assert!(Cli::try_parse_from(["knots", "f.txt", "--ring", "--open"]).is_err());
     }
 }

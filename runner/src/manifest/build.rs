@@ -17,7 +17,11 @@ pub const MAX_TOTAL_CORE_HOURS: f64 = 1e6;
 pub const MAX_TASK_CORE_HOURS: f64 = 1e5;
 pub const MAX_TASK_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 pub const MAX_CACHE_BYTES: f64 = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-pub const MAX_TASKS: usize = 10_000_000;
+/// Realizations of a plan: each is keyed and held in memory while planning (about 12 µs and
+/// 100 bytes each), so 10⁶ plans in seconds. The paper's largest profile has 21 504.
+pub const MAX_TASKS: usize = 1_000_000;
+/// Sweep points of a plan (each is resolved and checked against the others).
+pub const MAX_SWEEP_POINTS: usize = 10_000;
 
 /// The merged blocks a plan is built from.
 pub(super) struct Blocks<'a> {
@@ -38,6 +42,7 @@ pub(super) fn points(
 ) -> Result<Vec<PlanPoint>, ManifestError> {
     let (scene, sweep) = (b.scene, b.sweep);
     let mut points: Vec<PlanPoint> = Vec::with_capacity(combos.len());
+    let mut seen: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for combo in combos {
         let mut map = scene.map.clone();
         let mut coords = serde_json::Map::new();
@@ -78,7 +83,10 @@ pub(super) fn points(
             };
             ctx.err(&key, format!("{}{at}", e.message))
         })?;
-        if let Some(other) = points.iter().find(|p| p.spec == resolved.spec) {
+        // Hashed by the scene's canonical text, so that checking stays linear in the points.
+        let identity =
+            serde_json::to_string(&resolved.spec).map_err(|e| ctx.err("scene", e.to_string()))?;
+        if let Some(other) = seen.get(&identity).map(|&j| &points[j]) {
             let key = sweep
                 .map
                 .keys()
@@ -96,6 +104,7 @@ pub(super) fn points(
             ));
         }
         let (task_seconds, _, _) = Estimate::task(&resolved.spec, b.run, b.analysis);
+        seen.insert(identity, points.len());
         points.push(PlanPoint {
             coords,
             spec: resolved.spec,

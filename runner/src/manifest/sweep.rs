@@ -1,6 +1,6 @@
 //! Sweeps: lists and log/linear ranges of scene values, combined as a product or zipped.
 
-use super::build::MAX_TASKS;
+use super::build::MAX_SWEEP_POINTS;
 use super::check::describe;
 use super::error::{Ctx, ManifestError};
 use super::profiles::Layered;
@@ -86,10 +86,10 @@ fn range_values(ctx: &Ctx, key: &str, m: &Mapping) -> Result<Vec<Value>, Manifes
         .as_u64()
         .filter(|&n| n >= 1)
         .ok_or_else(|| ctx.err(&format!("{key}.points"), "expected an integer ≥ 1"))?;
-    if n > 100_000 {
+    if n > MAX_SWEEP_POINTS as u64 {
         return Err(ctx.err(
             &format!("{key}.points"),
-            format!("{n} points is too many for a sweep (limit 100000)"),
+            format!("{n} points is too many for a sweep (limit {MAX_SWEEP_POINTS})"),
         ));
     }
     let [a, b] = bounds;
@@ -130,6 +130,12 @@ pub(super) fn combine_axes(
     match combine {
         Combine::Zip => {
             let n = axes[0].1.len();
+            if n > MAX_SWEEP_POINTS {
+                return Err(ctx.err(
+                    "sweep",
+                    format!("{n} zipped points is too many (limit {MAX_SWEEP_POINTS} points)"),
+                ));
+            }
             for (k, v) in axes {
                 if v.len() != n {
                     return Err(ctx.err(
@@ -150,9 +156,10 @@ pub(super) fn combine_axes(
                 })
                 .collect();
             // Zipped lists may repeat a value (r0 changes while N per length stays); the
-            // points they make may not.
+            // points they make may not. Hashed: a quadratic scan of 10⁴ points takes seconds.
+            let mut first = std::collections::HashMap::new();
             for (i, p) in points.iter().enumerate() {
-                if let Some(j) = points[..i].iter().position(|q| q == p) {
+                if let Some(j) = first.insert(p, i) {
                     return Err(ctx.err(
                         "sweep",
                         format!("zipped point {} repeats point {}: `combine: zip` needs distinct tuples", i + 1, j + 1),
@@ -163,8 +170,9 @@ pub(super) fn combine_axes(
         }
         Combine::Product => {
             for (k, values) in axes {
-                for (i, a) in values.iter().enumerate() {
-                    if values[..i].contains(a) {
+                let mut seen = std::collections::HashSet::new();
+                for a in values {
+                    if !seen.insert(a) {
                         return Err(ctx.err(
                             &sweep.origin_of(k, "sweep"),
                             format!("value {} appears twice", describe(a)),
@@ -175,8 +183,11 @@ pub(super) fn combine_axes(
             let total = axes
                 .iter()
                 .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len()));
-            if total.is_none_or(|t| t > MAX_TASKS) {
-                return Err(ctx.err("sweep", "the product of the sweep lists is too large"));
+            if total.is_none_or(|t| t > MAX_SWEEP_POINTS) {
+                return Err(ctx.err(
+                    "sweep",
+                    format!("the product of the sweep lists is too large (limit {MAX_SWEEP_POINTS} points)"),
+                ));
             }
             let mut combos: Vec<Vec<(String, Value)>> = vec![Vec::new()];
             for (k, values) in axes {

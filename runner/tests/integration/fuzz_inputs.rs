@@ -286,7 +286,6 @@ fn mutated_curve_files_answer_or_name_the_line() {
         let args = runner::knots_cmd::KnotsArgs {
             file: path.clone(),
             ring: k % 3 == 0,
-            open: false,
             locate: k % 2 == 0,
             closure: engine::knot::Closure::ALL[k % 4],
             json: k % 5 == 0,
@@ -306,10 +305,15 @@ fn mutated_curve_files_answer_or_name_the_line() {
         assert!(code == 0 || code == 1, "case {k}: exit {code}");
         if code == 1 {
             failed_chains += 1;
+            // `FILE: chain N: …` or `FILE holds no chain`; a chain's error names its line(s).
             for l in err.lines() {
+                let reason = l
+                    .split_once(": chain ")
+                    .and_then(|(_, r)| r.split_once(": "));
                 assert!(
-                    l.contains("line") || l.contains("holds no chain") || l.contains("chain"),
-                    "case {k}: error names no line or chain: {l}\n{mutated}"
+                    reason.is_some_and(|(_, r)| r.contains("line"))
+                        || l.ends_with("holds no chain"),
+                    "case {k}: error names no line: {l}\n{mutated}"
                 );
             }
         }

@@ -5,6 +5,7 @@ mod converge;
 mod docs_commands;
 mod dynamics_only;
 mod experiments;
+mod faults;
 mod fuzz_inputs;
 mod l7_lambda_8;
 mod layers;

@@ -294,3 +294,178 @@ fn the_good_manifest_is_accepted() {
     assert_eq!(code, 0, "{msg}");
     assert!(msg.contains("1 realizations, 0 cached, 1 to run"), "{msg}");
 }
+
+/// `runner plan` under an address-space limit of 1 GiB, killed after 60 s: a size that is
+/// allocated or looped over before its check shows as a crash or a hang here. Output goes to
+/// files: a plan of 10⁴ points prints more than a pipe holds unread.
+fn plan_bounded(dir: &Path, text: &str) -> (i32, String) {
+    let path = dir.join("m.yaml");
+    std::fs::write(&path, text).unwrap();
+    let (stdout, stderr) = (dir.join("stdout"), dir.join("stderr"));
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 1048576 && exec \"$0\" plan \"$1\" --cache-dir \"$2\"")
+        .arg(env!("CARGO_BIN_EXE_runner"))
+        .arg(&path)
+        .arg(dir.join("cache"))
+        .stdout(std::fs::File::create(&stdout).unwrap())
+        .stderr(std::fs::File::create(&stderr).unwrap())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            let _ = child.wait();
+            return (-2, "no answer in 60 s".into());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let status = child.wait().unwrap();
+    let text =
+        std::fs::read_to_string(&stderr).unwrap() + &std::fs::read_to_string(&stdout).unwrap();
+    (status.code().unwrap_or(-1), text)
+}
+
+#[test]
+fn every_derived_size_is_refused_at_its_limit_before_it_is_allocated() {
+    let contact = "name: t\nscene:\n  flow: L7\n  length: 4\n  radius: 1.0e-2\n  contact_force: 1.0e+3\nrun:\n  duration: 2\n  realizations: 1\n";
+    let run = |from: &str, to: &str| GOOD.replace(from, to);
+    let cases = vec![
+        // Points from the resolution rule: N ≥ λ/(2 r0) for contact.
+        case(
+            "radius 1e-9: billions of points",
+            contact.replace("1.0e-2", "1.0e-9"),
+            &["`scene.radius`", "grid points", "limit 200000"],
+        ),
+        case(
+            "radius 1e-300",
+            contact.replace("1.0e-2", "1.0e-300"),
+            &["`scene.radius`", "grid points", "limit 200000"],
+        ),
+        // Points from points_per_length × length.
+        case(
+            "points_per_length × length past the grid limit",
+            GOOD.replace("points: 16", "points_per_length: 1.0e+300"),
+            &["`scene.points_per_length`", "limit 200000"],
+        ),
+        case(
+            "points past the grid limit",
+            GOOD.replace("points: 16", "points: 1000000000"),
+            &["`scene.points`", "limit 200000"],
+        ),
+        // Samples = duration × samples_per_time, held in memory by each realization.
+        case(
+            "duration × samples_per_time past the memory of a realization",
+            run("duration: 2", "duration: 2\n  samples_per_time: 1.0e+12"),
+            &["`run.duration`", "in memory (limit 8.0 GiB)"],
+        ),
+        case(
+            "a duration of 1e300",
+            run("duration: 2", "duration: 1.0e+300"),
+            &["`run.duration`", "in memory (limit"],
+        ),
+        case(
+            "one realization's CPU time",
+            run("duration: 2", "duration: 1.0e+12\n  samples_per_time: 1.0e-9"),
+            &["`run.duration`", "core-hours"],
+        ),
+        case(
+            "realizations past the task limit",
+            run("realizations: 1", "realizations: 100000000"),
+            &["`run.realizations`", "beyond 1000000"],
+        ),
+        case(
+            "the whole plan's CPU time",
+            run("realizations: 1", "realizations: 900000")
+                .replace("duration: 2", "duration: 3.0e+6\n  samples_per_time: 1.0e-3"),
+            &["`run.realizations`", "core-hours"],
+        ),
+        case(
+            "the cache's growth",
+            run("realizations: 1", "realizations: 100000")
+                .replace("duration: 2", "duration: 10000\n  samples_per_time: 1000"),
+            &["`run.realizations`", "the cache would grow"],
+        ),
+        // Sweep points: a range, and the product of ranges each within the limit.
+        case(
+            "a sweep range past the limit",
+            format!("{GOOD}sweep:\n  rigidity: {{log: [1.0e-4, 1], points: 100000}}\n"),
+            &["`sweep.rigidity.points`", "limit 10000"],
+        ),
+        case(
+            "a sweep product past the limit",
+            format!("{GOOD}sweep:\n  rigidity: {{log: [1.0e-4, 1], points: 10000}}\n  length: {{linear: [1, 2], points: 1000}}\n"),
+            &["`sweep`", "too large (limit 10000 points)"],
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    let mut failures = Vec::new();
+    for c in &cases {
+        let (code, msg) = plan_bounded(dir.path(), &c.text);
+        let missing: Vec<_> = c.expect.iter().filter(|e| !msg.contains(*e)).collect();
+        if code != 2 || !missing.is_empty() || msg.contains("panicked") {
+            failures.push(format!(
+                "{}: exit {code}, missing {missing:?}\n{msg}",
+                c.what
+            ));
+        }
+    }
+    assert!(!dir.path().join("cache").exists());
+    assert!(failures.is_empty(), "{}", failures.join("\n---\n"));
+    // At the limits themselves the plan is made, within the same bounds: 10⁴ sweep points
+    // (their duplicates checked by hashing) and 10⁶ realizations.
+    for (what, text, total) in [
+        (
+            "10⁴ sweep points",
+            format!("{GOOD}sweep:\n  rigidity: {{log: [1.0e-4, 1], points: 10000}}\n"),
+            "total: 10000 realizations",
+        ),
+        (
+            "10⁶ realizations",
+            run("realizations: 1", "realizations: 1000000"),
+            "total: 1000000 realizations",
+        ),
+    ] {
+        let (code, msg) = plan_bounded(dir.path(), &text);
+        assert_eq!(code, 0, "{what}: {msg}");
+        assert!(msg.contains(total), "{what}: {msg}");
+    }
+}
+
+/// `runner simulate` writes every sample: duration × samples_per_time is bounded by what it
+/// would write, before the output folder is made.
+#[test]
+fn a_simulate_scene_that_would_fill_the_disk_is_refused_naming_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("scene.yaml");
+    let out = dir.path().join("out");
+    for (text, expect) in [
+        (
+            "flow: L7\npoints: 1536\nlength: 12\ncontact_force: off\nduration: 1.0e+300\n",
+            "limit 16.0 GiB",
+        ),
+        (
+            "flow: L7\npoints: 64\ncontact_force: off\nduration: 2\nsamples_per_time: 1.0e+12\n",
+            "limit 16.0 GiB",
+        ),
+        (
+            "flow: L7\npoints: 64\ncontact_force: off\nduration: 1.0e+13\nsamples_per_time: 1.0e-12\n",
+            "core-hours",
+        ),
+    ] {
+        std::fs::write(&scene, text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_runner"))
+            .arg("simulate")
+            .arg(&scene)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains("`duration`") && err.contains("(line "), "{err}");
+        assert!(err.contains(expect), "{text}: {err}");
+        assert!(!out.exists(), "nothing is written");
+    }
+}

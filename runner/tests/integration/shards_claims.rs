@@ -132,6 +132,7 @@ fn slurm_script_runs_each_shard_with_an_estimated_time_limit() {
         "#SBATCH --time=0-00:11:00",
         "--shard \"$SLURM_ARRAY_TASK_ID/3\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\"",
         "#SBATCH --signal=B:INT@120",
+        "#SBATCH --requeue",
     ] {
         assert!(text.contains(want), "missing {want:?} in\n{text}");
     }
