@@ -422,7 +422,7 @@ impl SceneConfig {
                 let ppl = positive("points_per_length", ppl.unwrap_or(preset.points_per_length))?;
                 let n = (ppl * length).ceil();
                 // Named here: the engine would only see `points`, which the manifest lacks.
-                if length.is_finite() && !(n <= engine::fiber::MAX_POINTS as f64) {
+                if length.is_finite() && (n.is_nan() || n > engine::fiber::MAX_POINTS as f64) {
                     let message = format!(
                         "{ppl} × length {length} = {n:e} points, beyond the grid limit {}",
                         engine::fiber::MAX_POINTS

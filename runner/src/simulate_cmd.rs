@@ -35,7 +35,7 @@ fn check_size(scene: &ResolvedScene, vtk: bool) -> Result<(), KeyError> {
     let n = scene.spec.numerics.points as f64;
     // A VTK file holds the points once more, with a point field.
     let bytes = samples * (n * XYZ_BYTES_PER_POINT + 16.0) * if vtk { 2.5 } else { 1.0 };
-    if !(bytes <= MAX_OUTPUT_BYTES) {
+    if bytes.is_nan() || bytes > MAX_OUTPUT_BYTES {
         return Err(KeyError::new(
             "duration",
             format!(
@@ -57,7 +57,7 @@ fn check_size(scene: &ResolvedScene, vtk: bool) -> Result<(), KeyError> {
         ..AnalysisSettings::default()
     };
     let (seconds, _, _) = Estimate::task(&scene.spec, &run, &analysis);
-    if !(seconds <= MAX_TASK_CORE_HOURS * 3600.0) {
+    if seconds.is_nan() || seconds > MAX_TASK_CORE_HOURS * 3600.0 {
         return Err(KeyError::new(
             "duration",
             format!(
