@@ -234,7 +234,9 @@ until [ "$(squeue -h -j "${JOB4}_1" -o %T 2>/dev/null)" = RUNNING ]; do
     sleep 0.2
 done
 sleep 4 # past the first checkpoints of its first realization
-scancel --signal=TERM --batch "${JOB4}_1"
+# --full: to every process of the task, as a preemption does. scancel exits non-zero (229
+# here) when the signal ends the task; the checks below say whether it stopped cleanly.
+scancel --signal=TERM --full "${JOB4}_1" || true
 wait_job "$JOB4" 600
 log4="results/slurm/logs/slurmci-base-${JOB4}_1.out"
 grep -q 'stopping: finished realizations are kept' "$log4" || fail "task 1 did not stop cleanly on SIGTERM: $(tail -n 5 "$log4")"
