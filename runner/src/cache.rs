@@ -113,6 +113,9 @@ impl Cache {
                 message: format!("it holds key {}", rec.key),
             });
         }
+        if let Err(message) = rec.check_format() {
+            return Err(CacheError::Corrupt { path, message });
+        }
         // The key must also be that of the settings inside: a file copied or edited by hand
         // would otherwise be trusted as this realization's result.
         match rec.settings.key() {
@@ -131,12 +134,29 @@ impl Cache {
     /// Writes a record once. Returns `false` when a record for the key already existed (it is
     /// left untouched).
     pub fn write_record(&self, rec: &RealizationRecord) -> Result<bool, CacheError> {
+        self.place_record(rec, false)
+    }
+
+    /// Stores a record: written once for a new key; a longer stretch of the same trajectory
+    /// (an extension) replaces a shorter one; otherwise the existing file is kept. Returns
+    /// whether it was placed. Both are prefixes of one trajectory, bit for bit, so a reader
+    /// sees one or the other whole, never a mixture; a runner extending under a claim
+    /// ([`crate::lease`]) is the only writer of its key.
+    pub fn store_record(&self, rec: &RealizationRecord) -> Result<bool, CacheError> {
+        match self.load_record(&rec.key) {
+            Ok(Some(old)) if old.simulated_duration() >= rec.simulated_duration() => Ok(false),
+            Ok(Some(_)) => self.place_record(rec, true),
+            _ => self.place_record(rec, false),
+        }
+    }
+
+    fn place_record(&self, rec: &RealizationRecord, replace: bool) -> Result<bool, CacheError> {
         let mut bytes = serde_json::to_vec(rec).map_err(|e| CacheError::Corrupt {
             path: self.record_path(&rec.key),
             message: e.to_string(),
         })?;
         bytes.push(b'\n');
-        self.atomic_write(&self.record_path(&rec.key), &bytes, false)
+        self.atomic_write(&self.record_path(&rec.key), &bytes, replace)
     }
 
     /// Removes a corrupt record so that it is recomputed.
@@ -303,8 +323,8 @@ mod tests {
             engine: engine::NUMERICS_VERSION.into(),
             realization: r,
             run: crate::settings::RunIdentity {
-                duration: 1.0,
-                transient: 0.0,
+                duration: None,
+                transient: None,
                 samples_per_time: 4.0,
             },
             scene: engine::fiber::SceneSpec {
@@ -321,6 +341,7 @@ mod tests {
             point: serde_json::Map::new(),
             realization: r,
             seed: 7,
+            duration: Some(1.0),
             outcome: Outcome::Completed,
             computed: None,
             wall_seconds: wall,
@@ -356,6 +377,31 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    /// Issue 24: an extension replaces the shorter stretch of its trajectory, never the
+    /// reverse; a record that is neither format 1 nor 2 is refused, naming why.
+    #[test]
+    fn longer_records_replace_shorter_ones_of_the_same_trajectory() {
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let short = record(0, 1.0);
+        let mut long = short.clone();
+        long.duration = Some(3.0);
+        assert!(cache.store_record(&short).unwrap());
+        assert!(cache.store_record(&long).unwrap());
+        assert_eq!(cache.load_record(&short.key).unwrap().unwrap(), long);
+        assert!(!cache.store_record(&short).unwrap());
+        assert_eq!(cache.load_record(&short.key).unwrap().unwrap(), long);
+        let mut neither = record(1, 0.0);
+        neither.duration = None;
+        std::fs::write(
+            cache.record_path(&neither.key),
+            serde_json::to_vec(&neither).unwrap(),
+        )
+        .unwrap();
+        let e = cache.load_record(&neither.key).unwrap_err();
+        assert!(e.to_string().contains("no `duration`"), "{e}");
     }
 
     #[test]

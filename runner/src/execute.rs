@@ -84,13 +84,18 @@ pub struct RunSummary {
 pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions) -> RunSummary {
     // A plan keyed at another runner's numerics only finds that runner's results: computing
     // it here would store this engine's results under those keys.
-    if !plan.is_this_runners_numerics() && !tasks.is_empty() {
-        return RunSummary {
-            errors: vec![format!(
+    if !plan.is_computable() && !tasks.is_empty() {
+        let why = if plan.is_this_runners_numerics() {
+            "the plan is keyed with run durations (record format 1): nothing computed".into()
+        } else {
+            format!(
                 "the plan is keyed at engine numerics `{}`, this runner computes `{}`: nothing computed",
                 plan.engine_version,
                 engine::NUMERICS_VERSION
-            )],
+            )
+        };
+        return RunSummary {
+            errors: vec![why],
             ..RunSummary::default()
         };
     }
@@ -269,7 +274,8 @@ fn storable(mut d: Diagnostics) -> Diagnostics {
     d
 }
 
-/// One realization: skipped if cached, claimed (with claims on), computed, stored.
+/// One realization: skipped if cached as long as asked, claimed (with claims on), computed
+/// or extended, stored.
 fn run_one(
     plan: &Plan,
     task: &Task,
@@ -280,8 +286,9 @@ fn run_one(
     delay: Option<Duration>,
 ) -> TaskEnd {
     let cached = |cache: &Cache| match cache.load_record(&task.key) {
-        Ok(Some(_)) => Some(TaskEnd::AlreadyCached),
-        Ok(None) | Err(CacheError::Corrupt { .. }) => None,
+        Ok(Some(r)) if r.covers(plan.run.duration) => Some(TaskEnd::AlreadyCached),
+        // Shorter than asked: extended from its end state.
+        Ok(_) | Err(CacheError::Corrupt { .. }) => None,
         Err(e) => Some(TaskEnd::Error(e)),
     };
     if let Some(end) = cached(cache) {
@@ -357,9 +364,14 @@ fn compute(
     };
     let mut wall_before = 0.0;
     let mut acc = fresh();
+    // A checkpoint is where the trajectory stands: a run in progress, or the end of a stored
+    // record, from which a longer request extends it. One past the request (an extension
+    // killed after its record was read) is carried to its own time rather than thrown away.
+    let mut duration = run.duration;
     let restored = cache.load_checkpoint(&task.key).and_then(|cp| {
         let sim = Simulation::restore(spec, &cp.simulation, spt).ok()?;
         wall_before = cp.wall_seconds;
+        duration = duration.max(sim.time());
         let knot = cp
             .series
             .knot
@@ -407,7 +419,7 @@ fn compute(
                     task,
                     cache,
                     fresh(),
-                    None,
+                    (None, duration),
                     Outcome::new(Some(&e), &[]),
                     wall_before + started.elapsed().as_secs_f64(),
                 )
@@ -416,7 +428,6 @@ fn compute(
     };
 
     let mut analyzer = KnotAnalyzer::new(plan.analysis.knot.clone());
-    let transient = run.transient - 1e-9 * run.transient.max(1.0);
     let max_snapshots = plan.analysis.snapshots;
     let analyse = plan.analysis.knots;
     // Times within a millionth of a sample interval are the same time (the engine's clock may
@@ -425,10 +436,10 @@ fn compute(
     let mut interrupted = false;
     let mut abandoned = false;
     let mut error: Option<FiberError> = None;
-    while sim.time() < run.duration - eps {
+    while sim.time() < duration - eps {
         let t0 = sim.time();
         let chunk_end = (((t0 + eps) / run.checkpoint_every).floor() + 1.0) * run.checkpoint_every;
-        let until = chunk_end.min(run.duration);
+        let until = chunk_end.min(duration);
         let result = sim.run_sampled(until, &mut |s: &Sample| {
             if stop.load(Ordering::Relaxed) {
                 interrupted = true;
@@ -448,7 +459,8 @@ fn compute(
             acc.last_positions.clear();
             acc.last_positions.extend_from_slice(s.positions);
             acc.last_time = s.time;
-            if analyse && s.time >= transient {
+            // Every sample from t = 0: the transient is the reader's choice (issue 24).
+            if analyse {
                 match analyzer.analyze_open(s.positions) {
                     Ok(rep) => {
                         // Cut short by the budget: `unknown` in the series, the reason here.
@@ -512,7 +524,7 @@ fn compute(
             break;
         }
         if sim.time() <= t0 {
-            if sim.time() >= run.duration - 0.5 / spt {
+            if sim.time() >= duration - 0.5 / spt {
                 break; // the clock stopped just short of the duration: the last sample is in
             }
             error = Some(FiberError::Unstable {
@@ -522,7 +534,8 @@ fn compute(
             });
             break;
         }
-        if sim.time() < run.duration - eps {
+        // Also at the end: the state a longer request extends from.
+        {
             let cp = CheckpointFile {
                 format: CHECKPOINT_FORMAT,
                 key: task.key.clone(),
@@ -550,7 +563,7 @@ fn compute(
         task,
         cache,
         acc,
-        Some(steps),
+        (Some(steps), duration),
         outcome,
         wall_before + started.elapsed().as_secs_f64(),
     )
@@ -561,7 +574,7 @@ fn finish(
     task: &Task,
     cache: &Cache,
     mut acc: Accumulator,
-    steps: Option<u64>,
+    (steps, duration): (Option<u64>, f64),
     outcome: Outcome,
     wall_seconds: f64,
 ) -> TaskEnd {
@@ -597,6 +610,7 @@ fn finish(
         point: plan.points[task.point].coords.clone(),
         realization: task.realization,
         seed: task.seed,
+        duration: Some(duration),
         outcome: outcome.clone(),
         computed: Some(crate::provenance::Computed::by_this_build(acc.started)),
         wall_seconds,
@@ -607,14 +621,15 @@ fn finish(
         transition,
         knot_limits: acc.knot_limits,
     };
-    match cache.write_record(&rec) {
-        Ok(_) => {
-            cache.remove_checkpoint(&task.key);
-            match outcome {
-                Outcome::Failed { error, .. } => TaskEnd::Failed(error),
-                _ => TaskEnd::Completed,
+    match cache.store_record(&rec) {
+        Ok(_) => match outcome {
+            // A failed trajectory ends there: nothing will extend it.
+            Outcome::Failed { error, .. } => {
+                cache.remove_checkpoint(&task.key);
+                TaskEnd::Failed(error)
             }
-        }
+            _ => TaskEnd::Completed,
+        },
         Err(e) => TaskEnd::Error(e),
     }
 }
@@ -668,8 +683,11 @@ mod tests {
         let opts = ExecOptions::new(2, true, Arc::new(AtomicBool::new(false)));
         let s = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((s.computed, s.errors.len()), (2, 0));
-        let rec = cache.load_record(&plan.tasks[1].key).unwrap().unwrap();
-        // Samples at t = 1, 1.25, …, 2.
+        let stored = cache.load_record(&plan.tasks[1].key).unwrap().unwrap();
+        // The trajectory holds every sample from t = 0; the plan reads those at t = 1, …, 2.
+        assert_eq!(stored.series.len(), 9);
+        assert_eq!(stored.duration, Some(2.0));
+        let rec = stored.prefix(&plan.run).unwrap();
         let expected = [1.0, 1.25, 1.5, 1.75, 2.0];
         assert_eq!(rec.series.len(), expected.len());
         for (t, e) in rec.series.time.iter().zip(expected) {
@@ -681,7 +699,8 @@ mod tests {
         let last = rec.snapshots.last().unwrap();
         assert!((last.time - 2.0).abs() < 1e-9);
         assert_eq!(last.positions.len(), 32);
-        assert!(!cache.has_checkpoint(&plan.tasks[1].key));
+        // The end state stays, for a longer run to extend.
+        assert!(cache.has_checkpoint(&plan.tasks[1].key));
         // Rerunning finds both in the cache.
         let again = run_tasks(&plan, &cache, &[0, 1], &opts);
         assert_eq!((again.computed, again.already_cached), (0, 2));

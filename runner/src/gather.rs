@@ -9,7 +9,7 @@ use crate::plan::Plan;
 use crate::record::RealizationRecord;
 use crate::results::{Header, ResultsFile};
 use crate::scan::scan;
-use crate::settings::ReportSettings;
+use crate::settings::{KeyScheme, ReportSettings};
 use std::borrow::Cow;
 use std::collections::HashMap;
 
@@ -53,22 +53,43 @@ impl ReportInput {
 }
 
 /// The plan whose realizations a report shows. Compact results computed by an earlier (or
-/// other) numerics version are shown at theirs, `plan` rekeyed to find them, so that a version
-/// bump does not leave every committed report unrenderable until it is recomputed; unless
+/// other) numerics version, or keyed with their durations (record format 1, before issue 24),
+/// are shown as they were keyed, `plan` rekeyed to find them, so that neither a version bump
+/// nor the change of key scheme leaves a committed report unrenderable until it is
+/// recomputed; without compact results, an old cache's duration-keyed records likewise. Unless
 /// the cache already holds some of `plan`'s realizations: they are the newer results, and one
-/// report shows one version. Nothing is ever computed with the rekeyed plan.
+/// report shows one keying. Nothing is ever computed with the rekeyed plan.
 pub fn report_plan<'a>(
     plan: &'a Plan,
     cache: &Cache,
     results: Option<&ResultsFile>,
 ) -> Result<Cow<'a, Plan>, CanonicalError> {
-    match results.map(|f| f.header.engine_version.as_str()) {
-        Some(v)
-            if v != plan.engine_version && !plan.tasks.iter().any(|t| cache.has_record(&t.key)) =>
-        {
-            plan.with_engine_version(v).map(Cow::Owned)
-        }
-        _ => Ok(Cow::Borrowed(plan)),
+    let holds_some = |p: &Plan| p.tasks.iter().any(|t| cache.has_record(&t.key));
+    if holds_some(plan) {
+        return Ok(Cow::Borrowed(plan));
+    }
+    let (engine, scheme) = match results {
+        Some(f) => (
+            f.header.engine_version.as_str(),
+            crate::results::scheme_of_version(f.header.version),
+        ),
+        None => (plan.engine_version.as_str(), KeyScheme::DurationKeyed),
+    };
+    if (engine, scheme) == (plan.engine_version.as_str(), plan.key_scheme) {
+        return Ok(Cow::Borrowed(plan));
+    }
+    let shown = plan.with_engine_version(engine)?.with_key_scheme(scheme)?;
+    if results.is_none() && !holds_some(&shown) {
+        return Ok(Cow::Borrowed(plan));
+    }
+    Ok(Cow::Owned(shown))
+}
+
+/// How a key scheme keys realizations, in words.
+pub fn scheme_words(scheme: KeyScheme) -> &'static str {
+    match scheme {
+        KeyScheme::DurationKeyed => "with their run durations (record format 1)",
+        KeyScheme::Trajectory => "by trajectory (record format 2)",
     }
 }
 
@@ -96,8 +117,14 @@ pub fn report_input_with(
     });
     let mut warnings = scan.corrupt.clone();
     warnings.extend(scan.io_errors.iter().cloned());
-    let compact: HashMap<&str, &RealizationRecord> = results
-        .map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)).collect())
+    // Those long enough for the plan, read at its length (as the cache's are).
+    let compact: HashMap<&str, RealizationRecord> = results
+        .map(|f| {
+            f.realizations
+                .iter()
+                .filter_map(|r| Some((r.key.as_str(), r.clone().prefix(&plan.run)?)))
+                .collect()
+        })
         .unwrap_or_default();
     if let Some(f) = results {
         let h = &f.header;
@@ -108,6 +135,14 @@ pub fn report_input_with(
                 plan.engine_version,
                 scan.found(),
                 plan.engine_version
+            ));
+        } else if crate::results::scheme_of_version(h.version) != plan.key_scheme {
+            warnings.push(format!(
+                "the compact results (version {}) are keyed {}, this plan {}: none of them belong to it, only the {} realization(s) the cache holds are used",
+                h.version,
+                scheme_words(crate::results::scheme_of_version(h.version)),
+                scheme_words(plan.key_scheme),
+                scan.found(),
             ));
         } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
             warnings.push(format!(
@@ -124,7 +159,7 @@ pub fn report_input_with(
         .filter_map(|(cached, t)| match compact.get(t.key.as_str()) {
             // The committed record first: the cache's has the same results bit for bit (the
             // key fixes them) but its own provenance and timings, which would change the report.
-            Some(&r) => {
+            Some(r) => {
                 let mut r = r.clone();
                 r.point = plan.points[t.point].coords.clone();
                 from_results += 1;
@@ -191,7 +226,7 @@ pub fn compact_results(
     crate::selection::retain_snapshots(&mut input.records);
     let header = Header {
         format: crate::results::FORMAT.into(),
-        version: crate::results::VERSION,
+        version: crate::results::version_of(plan.key_scheme),
         name: plan.name.clone(),
         profile: plan.profile.clone(),
         engine_version: plan.engine_version.clone(),

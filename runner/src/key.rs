@@ -9,7 +9,7 @@
 //! silently written as `null`. The value goes through `serde_yaml::Value` because, unlike
 //! `serde_json::Value`, it keeps NaN and infinities visible so that they can be refused.
 
-use crate::settings::{AnalysisSettings, RunSettings, TaskSettings};
+use crate::settings::{AnalysisSettings, RunIdentity, TaskSettings};
 use engine::fiber::SceneSpec;
 use serde::Serialize;
 use serde_yaml::Value;
@@ -56,6 +56,20 @@ impl TaskSettings {
     }
 }
 
+impl TaskSettings {
+    /// The configuration these settings are a realization of: the key with the realization
+    /// index at a sentinel and the run length left out (issue 24). Manifests whose points
+    /// resolve to the same configuration share its realizations; records keyed with their
+    /// duration (format 1) are of the same configuration, each under seeds of its own.
+    pub fn configuration(&self) -> Result<String, CanonicalError> {
+        let mut c = self.clone();
+        c.realization = SENTINEL;
+        c.run.duration = None;
+        c.run.transient = None;
+        c.key()
+    }
+}
+
 /// The identity of every realization of one point, serialised once. Only the realization
 /// index differs between them, so the canonical text of [`TaskSettings`] is cut at its
 /// `realization` value into a prefix and a suffix. The cut is found in the text that
@@ -73,7 +87,7 @@ const SENTINEL: usize = usize::MAX;
 impl PointIdentity {
     pub fn new(
         spec: &SceneSpec,
-        run: &RunSettings,
+        run: &RunIdentity,
         analysis: &AnalysisSettings,
         engine: &str,
     ) -> Result<Self, CanonicalError> {
@@ -81,7 +95,7 @@ impl PointIdentity {
             analysis: analysis.clone(),
             engine: engine.to_string(),
             realization: SENTINEL,
-            run: run.identity(),
+            run: run.clone(),
             scene: spec.clone(),
         };
         let text = canonical_json(&template)?;
@@ -190,6 +204,7 @@ fn write_value(v: &Value, path: &str, out: &mut String) -> Result<(), CanonicalE
 mod tests {
     use super::*;
     use crate::manifest::test_support::{plan, BASE};
+    use crate::settings::{KeyScheme, RunSettings};
     use engine::knot::KnotOptions;
     use std::collections::HashMap;
 
@@ -284,8 +299,6 @@ mod tests {
         ))
         .unwrap();
         assert_eq!(a.tasks, b.tasks);
-        let c = plan(&BASE.replace("duration: 2", "duration: 3")).unwrap();
-        assert_ne!(a.tasks[0].key, c.tasks[0].key);
         assert_ne!(a.tasks[0].key, a.tasks[1].key);
         assert_ne!(a.tasks[0].seed, a.tasks[1].seed);
         // `length: 4` and `length: 4.0` are the same scene.
@@ -299,6 +312,41 @@ mod tests {
         ))
         .unwrap();
         assert_eq!(a.tasks, f.tasks);
+    }
+
+    /// Issue 24: a realization is one trajectory whatever its length, and manifests whose
+    /// scenes resolve to the same settings share it. Duration, transient, the number of
+    /// realizations, titles and sweeps do not enter the key; the sampling does.
+    #[test]
+    fn manifests_sharing_a_configuration_share_keys() {
+        let a = plan(BASE).unwrap();
+        let other = BASE
+            .replace("name: t", "name: other\ntitle: Another figure")
+            .replace("duration: 2", "duration: 30\n  transient: 5")
+            .replace("realizations: 2", "realizations: 5");
+        let b = plan(&other).unwrap();
+        assert_eq!(b.tasks.len(), 5);
+        for (x, y) in a.tasks.iter().zip(&b.tasks) {
+            assert_eq!((&x.key, x.seed), (&y.key, y.seed));
+        }
+        // A sweep point with the same resolved scene: the same keys as the single point.
+        let swept = plan(&BASE.replace(
+            "contact_force: off\n",
+            "contact_force: off\nsweep:\n  rigidity: [1e-2, 1e-3]\n",
+        ))
+        .unwrap();
+        let single = plan(&BASE.replace("flow: L7", "flow: L7\n  rigidity: 1e-2")).unwrap();
+        assert_eq!(swept.tasks[0].key, single.tasks[0].key);
+        assert_ne!(swept.tasks[2].key, single.tasks[0].key);
+        // What a trajectory depends on still separates keys.
+        let sampled = plan(&BASE.replace("duration: 2", "duration: 2\n  samples_per_time: 8"));
+        assert_ne!(sampled.unwrap().tasks[0].key, a.tasks[0].key);
+        // The duration-keyed scheme (record format 1) keeps duration in the key.
+        let old = a.with_key_scheme(KeyScheme::DurationKeyed).unwrap();
+        let old_b = b.with_key_scheme(KeyScheme::DurationKeyed).unwrap();
+        assert_ne!(old.tasks[0].key, old_b.tasks[0].key);
+        assert_ne!(old.tasks[0].key, a.tasks[0].key);
+        assert_eq!(old.settings(&old.tasks[0]).key().unwrap(), old.tasks[0].key);
     }
 
     /// The numerics version is part of every key, through the plan's one field: rekeying
@@ -409,7 +457,7 @@ mod tests {
             analysis,
             engine: "knotflow-numerics-test".into(),
             realization: index,
-            run: run().identity(),
+            run: run().identity(KeyScheme::Trajectory),
             scene: spec(),
         }
     }
@@ -453,11 +501,20 @@ mod tests {
                 knots: true,
             },
         ];
-        for analysis in analyses {
-            let point =
-                PointIdentity::new(&spec(), &run(), &analysis, "knotflow-numerics-test").unwrap();
+        for (analysis, scheme) in analyses.into_iter().flat_map(|a| {
+            [
+                (a.clone(), KeyScheme::Trajectory),
+                (a, KeyScheme::DurationKeyed),
+            ]
+        }) {
+            let identity = run().identity(scheme);
+            let point = PointIdentity::new(&spec(), &identity, &analysis, "knotflow-numerics-test")
+                .unwrap();
             for index in [0, 7, 511, 1_000_000] {
-                let whole = settings(analysis.clone(), index);
+                let whole = TaskSettings {
+                    run: identity.clone(),
+                    ..settings(analysis.clone(), index)
+                };
                 let (key, seed) = point.realization(index);
                 assert_eq!(key, whole.key().unwrap());
                 assert_eq!(seed, seed_from_key(&key));
@@ -472,12 +529,21 @@ mod tests {
     /// Committed results are stored under their keys: the key of a fixed settings value is
     /// pinned, so a change to the hashed text (a renamed field, a new default written out)
     /// fails here before it orphans every record.
+    /// The duration-keyed key (record format 1) is the one committed before issue 24.
     #[test]
     fn keys_are_stable() {
+        let legacy = TaskSettings {
+            run: run().identity(KeyScheme::DurationKeyed),
+            ..settings(AnalysisSettings::default(), 3)
+        };
+        assert_eq!(
+            legacy.key().unwrap(),
+            "5c295377eb80a870a38fd20521052d45f94019b025762943acc413b8b03bbc16"
+        );
         let key = settings(AnalysisSettings::default(), 3).key().unwrap();
         assert_eq!(
             key,
-            "5c295377eb80a870a38fd20521052d45f94019b025762943acc413b8b03bbc16"
+            "cae68429b4ffe92e12c5365f632d9ae24c59c3a495fe9749868e15f15ae722d1"
         );
         assert_eq!(
             seed_from_key(&key),
@@ -490,7 +556,15 @@ mod tests {
     fn the_fast_path_refuses_what_the_reference_refuses() {
         let mut bad = run();
         bad.duration = f64::INFINITY;
-        let err = PointIdentity::new(&spec(), &bad, &AnalysisSettings::default(), "v").err();
+        let legacy = bad.identity(KeyScheme::DurationKeyed);
+        let err = PointIdentity::new(&spec(), &legacy, &AnalysisSettings::default(), "v").err();
         assert_eq!(err, Some(CanonicalError::NotFinite("run.duration".into())));
+        bad.samples_per_time = f64::NAN;
+        let id = bad.identity(KeyScheme::Trajectory);
+        let err = PointIdentity::new(&spec(), &id, &AnalysisSettings::default(), "v").err();
+        assert_eq!(
+            err,
+            Some(CanonicalError::NotFinite("run.samples_per_time".into()))
+        );
     }
 }

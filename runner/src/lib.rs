@@ -11,6 +11,7 @@ pub mod format;
 pub mod ftle;
 pub mod ftle_cmd;
 pub mod gather;
+pub mod holdings;
 pub mod key;
 pub mod knots_cmd;
 pub mod lease;

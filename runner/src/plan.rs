@@ -4,7 +4,7 @@
 use crate::key::CanonicalError;
 pub use crate::key::PointIdentity;
 pub use crate::settings::{
-    AnalysisSettings, ReportSettings, RunIdentity, RunSettings, TaskSettings,
+    AnalysisSettings, KeyScheme, ReportSettings, RunIdentity, RunSettings, TaskSettings,
 };
 use engine::fiber::SceneSpec;
 use serde::Serialize;
@@ -124,6 +124,9 @@ pub struct Plan {
     /// it from): [`engine::NUMERICS_VERSION`] from the manifest; an earlier one only to find
     /// the results an earlier runner computed ([`Plan::with_engine_version`]).
     pub engine_version: String,
+    /// Which run settings the keys hold: [`KeyScheme::Trajectory`] from a manifest; the
+    /// duration-keyed scheme only to find records of format 1 ([`Plan::with_key_scheme`]).
+    pub key_scheme: KeyScheme,
 }
 
 impl Plan {
@@ -134,9 +137,31 @@ impl Plan {
             analysis: self.analysis.clone(),
             engine: self.engine_version.clone(),
             realization: task.realization,
-            run: self.run.identity(),
+            run: self.run.identity(self.key_scheme),
             scene: self.points[task.point].spec.clone(),
         }
+    }
+
+    /// Whether this runner may compute the plan's realizations: its numerics, and keys that
+    /// name trajectories (a duration-keyed plan only finds what an earlier runner stored).
+    pub fn is_computable(&self) -> bool {
+        self.is_this_runners_numerics() && self.key_scheme == KeyScheme::Trajectory
+    }
+
+    /// The same plan under key scheme `scheme` (see [`Plan::with_engine_version`]).
+    pub fn with_key_scheme(&self, scheme: KeyScheme) -> Result<Plan, CanonicalError> {
+        let run = self.run.identity(scheme);
+        Ok(Plan {
+            tasks: keyed_tasks(
+                &self.points,
+                &run,
+                self.run.realizations,
+                &self.analysis,
+                &self.engine_version,
+            )?,
+            key_scheme: scheme,
+            ..self.clone()
+        })
     }
 
     /// Whether this runner computes the plan's numerics: only then may its realizations be
@@ -150,24 +175,31 @@ impl Plan {
     /// version stored these realizations (reports render them; nothing is computed with it).
     pub fn with_engine_version(&self, engine: &str) -> Result<Plan, CanonicalError> {
         Ok(Plan {
-            tasks: keyed_tasks(&self.points, &self.run, &self.analysis, engine)?,
+            tasks: keyed_tasks(
+                &self.points,
+                &self.run.identity(self.key_scheme),
+                self.run.realizations,
+                &self.analysis,
+                engine,
+            )?,
             engine_version: engine.to_string(),
             ..self.clone()
         })
     }
 }
 
-/// Every realization of every point, keyed at engine numerics `engine`.
+/// `realizations` realizations of every point, keyed by `run` at engine numerics `engine`.
 pub fn keyed_tasks(
     points: &[PlanPoint],
-    run: &RunSettings,
+    run: &RunIdentity,
+    realizations: usize,
     analysis: &AnalysisSettings,
     engine: &str,
 ) -> Result<Vec<Task>, CanonicalError> {
-    let mut tasks = Vec::with_capacity(points.len() * run.realizations);
+    let mut tasks = Vec::with_capacity(points.len() * realizations);
     for (pi, p) in points.iter().enumerate() {
         let point_id = PointIdentity::new(&p.spec, run, analysis, engine)?;
-        tasks.extend((0..run.realizations).map(|r| {
+        tasks.extend((0..realizations).map(|r| {
             let (key, seed) = point_id.realization(r);
             Task {
                 key,

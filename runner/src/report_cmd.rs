@@ -79,7 +79,8 @@ pub fn compact_file(
 }
 
 /// What [`render_cmd`] did: its exit status, and the numerics version the report shows when
-/// not the plan's (the compact results of another version, which `run` must not overwrite).
+/// not the plan's (the compact results of another version or key scheme, which `run` must not
+/// overwrite).
 pub struct Rendered {
     pub code: i32,
     pub other_numerics: Option<String>,
@@ -129,6 +130,13 @@ pub fn render_cmd(
             shown.engine_version
         );
     }
+    if shown.key_scheme != plan.key_scheme {
+        eprintln!(
+            "[runner] the report shows realizations keyed {} (`runner run` would compute them again, keyed {})",
+            crate::gather::scheme_words(shown.key_scheme),
+            crate::gather::scheme_words(plan.key_scheme)
+        );
+    }
     let (input, warnings, from_results) = report_input_with(&shown, cache, compact.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
@@ -163,7 +171,8 @@ pub fn render_cmd(
     };
     Rendered {
         code,
-        other_numerics: (shown.engine_version != plan.engine_version)
+        other_numerics: (shown.engine_version != plan.engine_version
+            || shown.key_scheme != plan.key_scheme)
             .then(|| shown.engine_version.clone()),
     }
 }

@@ -19,7 +19,7 @@
 use crate::ftle::FtleResult;
 use crate::provenance::Computed;
 use crate::record::{Outcome, RealizationRecord, Snapshot};
-use crate::settings::TaskSettings;
+use crate::settings::{KeyScheme, TaskSettings};
 use engine::fiber::Diagnostics;
 use engine::stats::{KnotSeries, SampleKnot};
 use serde::{Deserialize, Serialize};
@@ -28,8 +28,30 @@ use std::path::{Path, PathBuf};
 
 /// The `format` field of every compact results file.
 pub const FORMAT: &str = "knotflow-compact-results";
-/// Layout version; a reader refuses others.
-pub const VERSION: u32 = 1;
+/// Layout version written for trajectory-keyed plans; a reader refuses others than this and
+/// [`VERSION_DURATION_KEYED`].
+pub const VERSION: u32 = 2;
+/// Version 1: realizations of record format 1, keyed with their duration and transient
+/// ([`crate::settings::KeyScheme::DurationKeyed`]). Read so that committed reports render;
+/// written only when such a plan is exported again.
+pub const VERSION_DURATION_KEYED: u32 = 1;
+
+/// The compact layout version of plans keyed under `scheme`.
+pub fn version_of(scheme: KeyScheme) -> u32 {
+    match scheme {
+        KeyScheme::DurationKeyed => VERSION_DURATION_KEYED,
+        KeyScheme::Trajectory => VERSION,
+    }
+}
+
+/// The key scheme of a file of `version` (one the reader accepted).
+pub fn scheme_of_version(version: u32) -> KeyScheme {
+    if version == VERSION_DURATION_KEYED {
+        KeyScheme::DurationKeyed
+    } else {
+        KeyScheme::Trajectory
+    }
+}
 
 /// Where `runner export-results` writes a manifest's compact results, and where `runner report`
 /// looks for them: `<root>/<name>/<profile>.jsonl` with `root` usually `results`.
@@ -111,6 +133,9 @@ pub struct CompactRealization {
     pub point: serde_json::Map<String, serde_json::Value>,
     pub realization: usize,
     pub seed: u64,
+    /// The record's `duration` (version 2 only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
     pub outcome: Outcome,
     #[serde(default)]
     pub computed: Option<Computed>,
@@ -235,6 +260,7 @@ impl CompactRealization {
             point: r.point.clone(),
             realization: r.realization,
             seed: r.seed,
+            duration: r.duration,
             outcome: r.outcome.clone(),
             computed: r.computed.clone(),
             wall_seconds: r.wall_seconds,
@@ -259,13 +285,14 @@ impl CompactRealization {
             }
             Err(e) => return Err(format!("settings: {e}")),
         }
-        Ok(RealizationRecord {
+        let record = RealizationRecord {
             key: self.key.clone(),
             engine_version: self.engine_version.clone(),
             settings: self.settings.clone(),
             point: self.point.clone(),
             realization: self.realization,
             seed: self.seed,
+            duration: self.duration,
             outcome: self.outcome.clone(),
             computed: self.computed.clone(),
             wall_seconds: self.wall_seconds,
@@ -275,7 +302,9 @@ impl CompactRealization {
             snapshots: self.snapshots.clone(),
             transition: self.transition.clone(),
             knot_limits: Vec::new(),
-        })
+        };
+        record.check_format()?;
+        Ok(record)
     }
 }
 
@@ -385,13 +414,15 @@ impl ResultsFile {
                 ))
             }
         }
-        match probe.get("version").and_then(|v| v.as_u64()) {
-            Some(v) if v == u64::from(VERSION) => {}
+        let version = probe.get("version").and_then(|v| v.as_u64());
+        match version {
+            Some(v) if v == u64::from(VERSION) || v == u64::from(VERSION_DURATION_KEYED) => {}
             other => {
                 return Err(at(
                     1,
                     format!(
-                        "header field `version` is {}, this runner reads version {VERSION}",
+                        "header field `version` is {}, this runner reads versions \
+                         {VERSION_DURATION_KEYED} and {VERSION}",
                         other.map_or("missing".to_string(), |v| v.to_string())
                     ),
                 ))
@@ -406,7 +437,20 @@ impl ResultsFile {
             }
             let c: CompactRealization =
                 serde_json::from_str(line).map_err(|e| at(n, e.to_string()))?;
-            realizations.push(c.decode().map_err(|e| at(n, e))?);
+            let r = c.decode().map_err(|e| at(n, e))?;
+            // A version names its records' format: a line of the other is refused, not
+            // read under keys that would misname it.
+            if u64::from(r.format()) != version.unwrap_or(0) {
+                return Err(at(
+                    n,
+                    format!(
+                        "a realization of record format {} in a version {} file",
+                        r.format(),
+                        header.version
+                    ),
+                ));
+            }
+            realizations.push(r);
         }
         if realizations.len() != header.realizations {
             return Err(at(

@@ -150,9 +150,11 @@ pub fn compact_held(
         return Ok((HashMap::new(), None));
     }
     let file = ResultsFile::read(&path)?;
+    // A realization shorter than the plan asks is extended, not done.
     let complete: HashMap<&str, bool> = file
         .realizations
         .iter()
+        .filter(|r| r.covers(plan.run.duration))
         .map(|r| (r.key.as_str(), r.outcome.is_complete()))
         .collect();
     let held = plan
@@ -189,7 +191,15 @@ pub fn compact_note(plan: &Plan, given: Option<&Path>) -> String {
         plan.tasks.len()
     );
     let theirs = &file.header.engine_version;
-    if *theirs != plan.engine_version {
+    let scheme = results::scheme_of_version(file.header.version);
+    if scheme != plan.key_scheme {
+        note.push_str(&format!(
+            "note: they are keyed {}, this runner keys {}: `run` computes them again; `report` \
+             shows them while the cache holds none of this plan's realizations\n",
+            crate::gather::scheme_words(scheme),
+            crate::gather::scheme_words(plan.key_scheme)
+        ));
+    } else if *theirs != plan.engine_version {
         let at_theirs = plan.with_engine_version(theirs).map_or(0, |p| held(&p));
         note.push_str(&format!(
             "note: they were computed with engine numerics `{theirs}`, this runner's are `{}`: \
@@ -213,6 +223,22 @@ pub fn status_cmd(a: &StatusOptions) -> i32 {
     let st = status(&plan, &cache, &held, &a.lease, a.hashes);
     print!("{}", st.render(&plan, &cache));
     print!("{}", compact_note(&plan, a.results.as_deref()));
+    // Committed results of every manifest: the folder above this plan's own file's folder.
+    let own = results_path(&plan, a.results.as_deref());
+    let root = own
+        .parent()
+        .and_then(Path::parent)
+        .unwrap_or(Path::new("."));
+    let (holdings, warnings) = crate::holdings::holdings(&plan, &cache, root);
+    let labels: Vec<String> = plan
+        .points
+        .iter()
+        .map(crate::status::coords_label)
+        .collect();
+    print!("{}", crate::holdings::render(&holdings, &labels));
+    for w in warnings {
+        println!("warning: {w}");
+    }
     0
 }
 
@@ -234,15 +260,16 @@ pub struct Work {
 /// What is left of `plan` (shard `shard`) given the cache and the keys `held` by its compact
 /// results. A realization in the compact results is done: the report takes it from there, so a
 /// fresh clone does not recompute committed work. Also removes the checkpoints left beside
-/// finished records (by a runner killed after another one finished the same realization: they
-/// would never be used). `Err`: the corrupt records met and why the cache could not be read.
+/// failed records (a failed trajectory is never extended; beside a completed one, a checkpoint
+/// is the end state a longer run extends from). `Err`: the corrupt records met and why the
+/// cache could not be read.
 pub fn pending_work(
     plan: &Plan,
     cache: &Cache,
     held: &HashSet<String>,
     shard: Option<ShardSpec>,
 ) -> Result<Work, (Vec<String>, String)> {
-    let before: CacheScan<()> = scan(plan, cache, |_, _| ());
+    let before: CacheScan<bool> = scan(plan, cache, |_, r| r.outcome.is_complete());
     if let Some(e) = before.io_errors.first() {
         return Err((before.corrupt, e.clone()));
     }
@@ -258,7 +285,7 @@ pub fn pending_work(
         .collect();
     for &i in &mine {
         let key = &plan.tasks[i].key;
-        if before.records[i].is_some() && cache.has_checkpoint(key) {
+        if before.records[i] == Some(false) && cache.has_checkpoint(key) {
             cache.remove_checkpoint(key);
         }
     }

@@ -10,8 +10,9 @@ pub use crate::gather::{
 use crate::plan::{Plan, Task};
 use crate::record::RealizationRecord;
 
-/// What the cache holds for each task of a plan: `f` of each valid record (records are parsed
-/// one at a time and dropped unless `f` keeps them).
+/// What the cache holds for each task of a plan: `f` of each valid record at least as long as
+/// the plan's run, read at its length ([`RealizationRecord::prefix`]; records are parsed one at
+/// a time and dropped unless `f` keeps them).
 pub struct CacheScan<T> {
     /// One entry per task of the plan, in plan order.
     pub records: Vec<Option<T>>,
@@ -39,7 +40,10 @@ pub fn scan<T>(
     };
     for t in &plan.tasks {
         match cache.load_record(&t.key) {
-            Ok(r) => s.records.push(r.map(|r| f(t, r))),
+            // As long as the plan asks, read as that run sees it; shorter is not there yet.
+            Ok(r) => s
+                .records
+                .push(r.and_then(|r| r.prefix(&plan.run)).map(|r| f(t, r))),
             Err(e @ CacheError::Corrupt { .. }) => {
                 s.corrupt.push(e.to_string());
                 s.records.push(None);

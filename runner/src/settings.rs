@@ -22,14 +22,27 @@ pub struct RunSettings {
 }
 
 impl RunSettings {
-    /// The part of the run block that changes results (and so is hashed).
-    pub fn identity(&self) -> RunIdentity {
+    /// The part of the run block that a trajectory depends on (and so is hashed), under
+    /// `scheme`: since issue 24 only the sampling, so that a longer run extends a shorter one.
+    pub fn identity(&self, scheme: KeyScheme) -> RunIdentity {
+        let legacy = scheme == KeyScheme::DurationKeyed;
         RunIdentity {
-            duration: self.duration,
-            transient: self.transient,
+            duration: legacy.then_some(self.duration),
+            transient: legacy.then_some(self.transient),
             samples_per_time: self.samples_per_time,
         }
     }
+}
+
+/// Which run settings a realization's key holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KeyScheme {
+    /// Record format 1 (before issue 24): the key holds `duration` and `transient`, so each
+    /// length was its own trajectory. Read only: committed results and old caches render.
+    DurationKeyed,
+    /// Record format 2: one trajectory per realization whatever its length; the record says
+    /// how far it was simulated, and every sample from t = 0 is analysed.
+    Trajectory,
 }
 
 /// The manifest's `analysis:` block, validated.
@@ -100,13 +113,26 @@ pub enum Panel {
     CompositeKnots,
 }
 
-/// The hashed part of [`RunSettings`].
+/// The hashed part of [`RunSettings`]. `duration` and `transient` are set only under
+/// [`KeyScheme::DurationKeyed`] (and then hashed as before); absent, they are not written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunIdentity {
-    pub duration: f64,
-    pub transient: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transient: Option<f64>,
     pub samples_per_time: f64,
+}
+
+impl RunIdentity {
+    pub fn scheme(&self) -> KeyScheme {
+        if self.duration.is_some() {
+            KeyScheme::DurationKeyed
+        } else {
+            KeyScheme::Trajectory
+        }
+    }
 }
 
 /// Everything that identifies one realization: its canonical JSON is what the cache key

@@ -12,7 +12,7 @@ use crate::shard::{partition, ShardSpec};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fmt::Write;
 
-fn coords_label(p: &PlanPoint) -> String {
+pub(crate) fn coords_label(p: &PlanPoint) -> String {
     if p.coords.is_empty() {
         "(single point)".to_string()
     } else {

@@ -162,5 +162,7 @@ pub(super) fn tasks(
     points: &[PlanPoint],
     engine: &str,
 ) -> Result<Vec<Task>, ManifestError> {
-    keyed_tasks(points, b.run, b.analysis, engine).map_err(|e| ctx.err("scene", e.to_string()))
+    let run = b.run.identity(crate::settings::KeyScheme::Trajectory);
+    keyed_tasks(points, &run, b.run.realizations, b.analysis, engine)
+        .map_err(|e| ctx.err("scene", e.to_string()))
 }

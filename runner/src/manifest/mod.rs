@@ -184,6 +184,7 @@ pub fn parse(
         tasks,
         estimate,
         engine_version: engine_version.into(),
+        key_scheme: crate::settings::KeyScheme::Trajectory,
     })
 }
 

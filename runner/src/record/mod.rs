@@ -3,6 +3,7 @@
 //! Format (JSON, readable with `json.load` + `numpy.asarray` on the `series` columns):
 //! see README "Cache format".
 
+pub mod prefix;
 pub mod transition;
 
 use crate::provenance::Computed;
@@ -89,6 +90,10 @@ pub struct RealizationRecord {
     pub point: serde_json::Map<String, serde_json::Value>,
     pub realization: usize,
     pub seed: u64,
+    /// Turnover times the trajectory was simulated to (record format 2; absent in format 1,
+    /// whose key holds it as `settings.run.duration`). See [`RealizationRecord::format`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
     pub outcome: Outcome,
     /// Which code computed it and when (absent in records written before it was recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -413,8 +413,8 @@ mod tests {
                 engine: "v".into(),
                 realization: 0,
                 run: crate::settings::RunIdentity {
-                    duration: 1.0,
-                    transient: 0.0,
+                    duration: Some(1.0),
+                    transient: Some(0.0),
                     samples_per_time: 4.0,
                 },
                 scene,
@@ -422,6 +422,7 @@ mod tests {
             point: Map::new(),
             realization: 0,
             seed: 0,
+            duration: None,
             outcome: Outcome::Completed,
             computed: None,
             wall_seconds: 0.0,

@@ -39,6 +39,7 @@ fn give_series(w: &Workspace, profile: &str, seed: u64, p_of: impl Fn(f64) -> f6
     for r in &mut compact.realizations {
         let rigidity = r.point["rigidity"].as_f64().unwrap();
         r.series = series(&mut rng, 4000, p_of(rigidity));
+        r.duration = Some(1000.25);
     }
     compact.write(&file).unwrap();
 }
@@ -69,6 +70,12 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
     w.run(&m, "results/cache", &["--jobs", "2", "--profile", "coarse"]);
     // The comparison reads the compact results; the cache is gone.
     std::fs::remove_dir_all(w.path("results/cache")).unwrap();
+    // The series given below run to t = 1000.25: the same realizations (a duration is no
+    // part of a key), asked for that long.
+    w.write(
+        "m.yaml",
+        &MANIFEST.replace("duration: 2", "duration: 1000.25"),
+    );
 
     give_series(&w, "base", 1, |g| if g < 5e-3 { 0.05 } else { 0.02 });
     give_series(&w, "coarse", 2, |g| if g < 5e-3 { 0.05 } else { 0.02 });

@@ -16,6 +16,12 @@ fn files_under(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
+/// A cache record (not a checkpoint, which also holds a series).
+fn is_record(f: &std::path::Path) -> bool {
+    let name = f.to_string_lossy();
+    name.ends_with(".json") && !name.ends_with(".ckpt.json")
+}
+
 #[test]
 fn knots_off_runs_the_dynamics_and_writes_no_series() {
     let w = Workspace::new();
@@ -39,7 +45,7 @@ fn knots_off_runs_the_dynamics_and_writes_no_series() {
             "{} holds a NaN",
             f.display()
         );
-        if f.extension().is_some_and(|e| e == "json") {
+        if is_record(f) {
             let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
             if let Some(series) = v.get("series") {
                 records += 1;
@@ -53,7 +59,7 @@ fn knots_off_runs_the_dynamics_and_writes_no_series() {
     // analysed. The record stores no knot, and the report says the knots were not analysed.
     let record = files
         .iter()
-        .find(|f| f.starts_with(w.path("cache")) && f.extension().is_some_and(|e| e == "json"))
+        .find(|f| f.starts_with(w.path("cache")) && is_record(f))
         .unwrap();
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(record).unwrap()).unwrap();
@@ -93,6 +99,7 @@ fn knots_off_runs_the_dynamics_and_writes_no_series() {
     files_under(&w.path("cache"), &mut after);
     let analysed: Vec<_> = after
         .iter()
+        .filter(|f| is_record(f))
         .filter_map(|f| std::fs::read_to_string(f).ok())
         .filter_map(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .filter(|v| {

@@ -256,7 +256,11 @@ fn committed_quickstart_report_renders_after_a_numerics_bump() {
         runner::results::ResultsFile::read(&root.join("results/quickstart/base.jsonl")).unwrap();
     // The committed results may themselves be of an earlier version than this runner's.
     let stored = committed.header.engine_version.clone();
-    let plan = plan.with_engine_version(&stored).unwrap();
+    let plan = plan
+        .with_engine_version(&stored)
+        .unwrap()
+        .with_key_scheme(runner::results::scheme_of_version(committed.header.version))
+        .unwrap();
     let older = relabelled(&committed, &plan, OLDER, None);
     let out = tempfile::tempdir().unwrap();
     older.write(&out.path().join("older.jsonl")).unwrap();

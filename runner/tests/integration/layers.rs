@@ -21,8 +21,12 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("cache", &["cache", "lease"]),
     // Computing: realizations, their progress line, the FTLE of flows.
     ("execute", &["execute", "progress", "ftle"]),
-    // Results read back: cache scans, compact results, what a report shows and its input.
-    ("results", &["results", "scan", "selection", "gather"]),
+    // Results read back: cache scans, compact results, what a report shows and its input;
+    // statistics held per configuration, across manifests.
+    (
+        "results",
+        &["results", "scan", "selection", "gather", "holdings"],
+    ),
     // Charts (generic: axes, legends, series; no report types).
     ("plots", &["plots"]),
     // Reports: statistics, data, figures, text, the paper's statements.

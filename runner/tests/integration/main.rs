@@ -5,6 +5,7 @@ mod converge;
 mod docs_commands;
 mod dynamics_only;
 mod experiments;
+mod extend;
 mod fuzz_inputs;
 mod layers;
 mod manifest_errors;

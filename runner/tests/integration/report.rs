@@ -107,8 +107,8 @@ fn record(
             engine: engine::NUMERICS_VERSION.into(),
             realization,
             run: runner::settings::RunIdentity {
-                duration: 10005.0,
-                transient: 5.0,
+                duration: None,
+                transient: None,
                 samples_per_time: 4.0,
             },
             scene: spec.clone(),
@@ -116,6 +116,7 @@ fn record(
         point,
         realization,
         seed: realization as u64,
+        duration: Some(10005.0),
         outcome: if realization == 5 {
             Outcome::Failed {
                 error: "numerical instability at t = 9: test".into(),

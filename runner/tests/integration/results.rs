@@ -275,8 +275,20 @@ fn damaged_results_files_are_refused_with_the_line_named() {
         &lines[2][..lines[2].len() / 2]
     );
     assert!(parse(&cut).contains("r.jsonl, line 3:"), "{}", parse(&cut));
-    let newer = text.replacen("\"version\":1", "\"version\":2", 1);
-    assert!(parse(&newer).contains("`version` is 2, this runner reads version 1"));
+    let newer = text.replacen("\"version\":2", "\"version\":3", 1);
+    assert!(
+        parse(&newer).contains("`version` is 3, this runner reads versions 1 and 2"),
+        "{}",
+        parse(&newer)
+    );
+    // A version 1 file (keyed with durations) holding records of format 2 is refused, never
+    // read under the other key scheme.
+    let older = text.replacen("\"version\":2", "\"version\":1", 1);
+    assert!(
+        parse(&older).contains("line 2: a realization of record format 2 in a version 1 file"),
+        "{}",
+        parse(&older)
+    );
     assert!(parse("{\"a\": 1}").contains("`format` is missing"));
     // A result edited by hand: its settings no longer hash to its key.
     let edited = text.replacen("\"realization\":0", "\"realization\":7", 2);
@@ -663,12 +675,13 @@ fn regression_issue_9_status_counts_compact_results_as_done() {
         "{said}"
     );
 
-    // Without the file, they are missing again; an unreadable one is said, not a panic.
+    // Without the file they are to compute again, from the end states the cache keeps
+    // (paused); an unreadable file is said, not a panic.
     std::fs::write(ws.path("bad.jsonl"), "not json\n").unwrap();
     let said = status(&["--results", "bad.jsonl"]);
     assert!(
         said.contains(
-            "total: 1 completed, 0 failed, 0 running, 0 stale claims, 0 paused, 3 missing of 4"
+            "total: 1 completed, 0 failed, 0 running, 0 stale claims, 3 paused, 0 missing of 4"
         ),
         "{said}"
     );

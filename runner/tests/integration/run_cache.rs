@@ -143,21 +143,22 @@ fn second_run_computes_nothing_and_gives_the_same_report() {
     let files = ws.cache_files("cache");
     assert_eq!(
         files.len(),
-        4,
-        "one record per realization, no checkpoints or temp files left"
+        8,
+        "per realization a record and its end state (to extend from), no temp files"
     );
-    assert!(files
-        .keys()
-        .all(|k| k.ends_with(".json") && !k.ends_with(".ckpt.json")));
-    for bytes in files.values() {
+    assert!(files.keys().all(|k| k.ends_with(".json")));
+    let records = files.iter().filter(|(k, _)| !k.ends_with(".ckpt.json"));
+    for (_, bytes) in records {
         let rec: runner::record::RealizationRecord = serde_json::from_slice(bytes).unwrap();
         assert_eq!(
             rec.outcome,
             runner::record::Outcome::Completed,
             "the tiny scene must integrate"
         );
-        // duration 3, transient 0.5, 4 samples per turnover time: samples at 0.5, 0.75, …, 3.
-        assert_eq!(rec.series.len(), 11);
+        // A trajectory holds every sample from t = 0 (the transient is the reader's): 4 per
+        // turnover time up to t = 3.
+        assert_eq!(rec.series.len(), 13);
+        assert_eq!(rec.duration, Some(3.0));
         assert!(!rec.snapshots.is_empty(), "the final conformation is kept");
     }
 
@@ -213,7 +214,9 @@ fn changing_one_sweep_value_recomputes_only_its_realizations() {
     for k in kept {
         assert_eq!(before[k], after[k]);
     }
-    assert_eq!(count_ending(&ws.path("cache"), ".json"), 6);
+    // Six records, each with its end state.
+    assert_eq!(count_ending(&ws.path("cache"), ".ckpt.json"), 6);
+    assert_eq!(count_ending(&ws.path("cache"), ".json"), 12);
 }
 
 #[test]
@@ -239,6 +242,11 @@ fn jobs_1_and_jobs_2_give_identical_results() {
             .map(|(k, v)| {
                 let mut j: serde_json::Value = serde_json::from_slice(&v).unwrap();
                 j["wall_seconds"] = serde_json::Value::Null;
+                if k.ends_with(".ckpt.json") {
+                    // An end state: its start time is in `started`.
+                    j["started"] = serde_json::Value::Null;
+                    return (k, j);
+                }
                 let computed = j["computed"].as_object_mut().expect("provenance recorded");
                 assert_eq!(computed["commit"], runner::provenance::build_commit());
                 computed.remove("started");
@@ -296,8 +304,8 @@ fn sigkill_mid_run_then_resume_matches_an_uninterrupted_run() {
     assert_eq!(ws.hashes(&m, "killed"), reference);
     assert_eq!(
         count_ending(&dir, ".ckpt.json"),
-        0,
-        "checkpoints are removed once a record is written"
+        4,
+        "each realization keeps one checkpoint, its end state, for a longer run to extend"
     );
     assert_eq!(count_ending(&dir, ".tmp"), 0);
 }
@@ -371,11 +379,11 @@ fn two_concurrent_runners_leave_a_valid_identical_cache() {
     let files = ws.cache_files("shared");
     assert_eq!(
         files.len(),
-        4,
-        "records only: {:?}",
+        8,
+        "records and their end states only: {:?}",
         files.keys().collect::<Vec<_>>()
     );
-    for (name, bytes) in &files {
+    for (name, bytes) in files.iter().filter(|(k, _)| !k.ends_with(".ckpt.json")) {
         let rec: runner::record::RealizationRecord =
             serde_json::from_slice(bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(format!("{}.json", rec.key), *name);

@@ -1,0 +1,156 @@
+//! `runner status`'s count of the statistics held per configuration (issue 24): for each point
+//! of a plan, the turnover times the cache and every committed compact results file hold of
+//! its configuration ([`crate::settings::TaskSettings::configuration`]), whichever manifest
+//! computed them.
+
+use crate::cache::Cache;
+use crate::plan::{KeyScheme, Plan, PointIdentity};
+use crate::record::RealizationRecord;
+use crate::results::ResultsFile;
+use std::collections::{BTreeMap, HashMap};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// Realizations and the turnover times they were simulated to.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Held {
+    pub realizations: usize,
+    pub turnover_times: f64,
+}
+
+impl Held {
+    fn add(&mut self, r: &RealizationRecord) {
+        self.realizations += 1;
+        self.turnover_times += r.simulated_duration();
+    }
+}
+
+/// What one point's configuration has, where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointHoldings {
+    /// Trajectory-keyed records in the cache (indices 0.. as long as they are found, and every
+    /// index of the plan).
+    pub cache: Held,
+    /// Per committed file: trajectory-keyed realizations (format 2), and duration-keyed ones
+    /// (format 1, their own seeds: independent of every other file's).
+    pub results: Vec<(PathBuf, Held, Held)>,
+}
+
+/// The holdings of every point of `plan`, from `cache` and the `*.jsonl` files in the
+/// subfolders of `results_root`; unreadable files are named in the warnings.
+pub fn holdings(
+    plan: &Plan,
+    cache: &Cache,
+    results_root: &Path,
+) -> (Vec<PointHoldings>, Vec<String>) {
+    let mut warnings = Vec::new();
+    let identity = plan.run.identity(KeyScheme::Trajectory);
+    let configuration = |pi: usize| {
+        let task = plan.tasks.iter().find(|t| t.point == pi)?;
+        let mut s = plan.settings(task);
+        s.run = identity.clone();
+        s.configuration().ok()
+    };
+    let configurations: Vec<Option<String>> = (0..plan.points.len()).map(configuration).collect();
+    let mut by_configuration: HashMap<&str, BTreeMap<PathBuf, (Held, Held)>> = HashMap::new();
+    for path in compact_files(results_root) {
+        let file = match ResultsFile::read(&path) {
+            Ok(f) => f,
+            Err(e) => {
+                warnings.push(e.to_string());
+                continue;
+            }
+        };
+        for r in &file.realizations {
+            let Ok(c) = r.settings.configuration() else {
+                continue;
+            };
+            let Some(ours) = configurations.iter().flatten().find(|x| **x == c) else {
+                continue;
+            };
+            let (trajectory, legacy) = by_configuration
+                .entry(ours.as_str())
+                .or_default()
+                .entry(path.clone())
+                .or_default();
+            match r.format() {
+                1 => legacy.add(r),
+                _ => trajectory.add(r),
+            }
+        }
+    }
+    let points = plan
+        .points
+        .iter()
+        .enumerate()
+        .map(|(pi, p)| {
+            let mut in_cache = Held::default();
+            if let Ok(id) =
+                PointIdentity::new(&p.spec, &identity, &plan.analysis, &plan.engine_version)
+            {
+                for index in 0.. {
+                    match cache.load_record(&id.realization(index).0) {
+                        Ok(Some(r)) => in_cache.add(&r),
+                        _ if index < plan.run.realizations => {}
+                        _ => break,
+                    }
+                }
+            }
+            let results = configurations[pi]
+                .as_deref()
+                .and_then(|c| by_configuration.get(c))
+                .map(|files| {
+                    files
+                        .iter()
+                        .map(|(f, (t, l))| (f.clone(), t.clone(), l.clone()))
+                        .collect()
+                })
+                .unwrap_or_default();
+            PointHoldings {
+                cache: in_cache,
+                results,
+            }
+        })
+        .collect();
+    (points, warnings)
+}
+
+/// `<root>/<name>/<profile>.jsonl`, sorted.
+fn compact_files(root: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .flat_map(|d| std::fs::read_dir(d.path()).into_iter().flatten().flatten())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "jsonl"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The holdings as `runner status` prints them, each point under its label.
+pub fn render(points: &[PointHoldings], labels: &[String]) -> String {
+    let mut out = String::from(
+        "held per configuration (the same settings share realizations across manifests):\n",
+    );
+    let held = |h: &Held| format!("{} × {} turnover times", h.realizations, h.turnover_times);
+    for (p, label) in points.iter().zip(labels) {
+        let _ = write!(out, "  {label}: cache {}", held(&p.cache));
+        for (f, trajectory, legacy) in &p.results {
+            if trajectory.realizations > 0 {
+                let _ = write!(out, "; {} {}", f.display(), held(trajectory));
+            }
+            if legacy.realizations > 0 {
+                let _ = write!(
+                    out,
+                    "; {} {} (format 1, own seeds)",
+                    f.display(),
+                    held(legacy)
+                );
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
