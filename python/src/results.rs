@@ -57,7 +57,9 @@ fn read_results<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
             .count();
         d.set_item("knotted", knotted)?;
         d.set_item("samples_per_time", r.settings.run.samples_per_time)?;
-        d.set_item("duration", r.settings.run.duration)?;
+        // How far the trajectory was simulated; the transient is in the key of format 1 records
+        // only (format 2 holds every sample from t = 0: None).
+        d.set_item("duration", r.simulated_duration())?;
         d.set_item("transient", r.settings.run.transient)?;
         let scene = serde_json::to_value(&r.settings.scene)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;

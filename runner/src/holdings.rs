@@ -31,9 +31,9 @@ pub struct PointHoldings {
     /// Trajectory-keyed records in the cache (indices 0.. as long as they are found, and every
     /// index of the plan).
     pub cache: Held,
-    /// Per committed file: trajectory-keyed realizations (format 2), and duration-keyed ones
-    /// (format 1, their own seeds: independent of every other file's).
-    pub results: Vec<(PathBuf, Held, Held)>,
+    /// Per committed file and numerics version: trajectory-keyed realizations (format 2), and
+    /// duration-keyed ones (format 1, their own seeds: independent of every other file's).
+    pub results: Vec<(PathBuf, String, Held, Held)>,
 }
 
 /// The holdings of every point of `plan`, from `cache` and the `*.jsonl` files in the
@@ -52,7 +52,8 @@ pub fn holdings(
         s.configuration().ok()
     };
     let configurations: Vec<Option<String>> = (0..plan.points.len()).map(configuration).collect();
-    let mut by_configuration: HashMap<&str, BTreeMap<PathBuf, (Held, Held)>> = HashMap::new();
+    type PerFile = BTreeMap<(PathBuf, String), (Held, Held)>;
+    let mut by_configuration: HashMap<&str, PerFile> = HashMap::new();
     for path in compact_files(results_root) {
         let file = match ResultsFile::read(&path) {
             Ok(f) => f,
@@ -71,7 +72,7 @@ pub fn holdings(
             let (trajectory, legacy) = by_configuration
                 .entry(ours.as_str())
                 .or_default()
-                .entry(path.clone())
+                .entry((path.clone(), r.engine_version.clone()))
                 .or_default();
             match r.format() {
                 1 => legacy.add(r),
@@ -102,7 +103,7 @@ pub fn holdings(
                 .map(|files| {
                     files
                         .iter()
-                        .map(|(f, (t, l))| (f.clone(), t.clone(), l.clone()))
+                        .map(|((f, v), (t, l))| (f.clone(), v.clone(), t.clone(), l.clone()))
                         .collect()
                 })
                 .unwrap_or_default();
@@ -129,25 +130,29 @@ fn compact_files(root: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// The holdings as `runner status` prints them, each point under its label.
-pub fn render(points: &[PointHoldings], labels: &[String]) -> String {
+/// The holdings as `runner status` prints them, each point under its label; results of a
+/// numerics version other than `engine` are marked with theirs.
+pub fn render(points: &[PointHoldings], labels: &[String], engine: &str) -> String {
     let mut out = String::from(
         "held per configuration (the same settings share realizations across manifests):\n",
     );
     let held = |h: &Held| format!("{} × {} turnover times", h.realizations, h.turnover_times);
     for (p, label) in points.iter().zip(labels) {
         let _ = write!(out, "  {label}: cache {}", held(&p.cache));
-        for (f, trajectory, legacy) in &p.results {
-            if trajectory.realizations > 0 {
-                let _ = write!(out, "; {} {}", f.display(), held(trajectory));
+        for (f, version, trajectory, legacy) in &p.results {
+            let mut notes: Vec<&str> = Vec::new();
+            if version != engine {
+                notes.push(version);
             }
-            if legacy.realizations > 0 {
-                let _ = write!(
-                    out,
-                    "; {} {} (format 1, own seeds)",
-                    f.display(),
-                    held(legacy)
-                );
+            for (h, format) in [(trajectory, None), (legacy, Some("format 1, own seeds"))] {
+                if h.realizations == 0 {
+                    continue;
+                }
+                let notes: Vec<&str> = notes.iter().copied().chain(format).collect();
+                let _ = write!(out, "; {} {}", f.display(), held(h));
+                if !notes.is_empty() {
+                    let _ = write!(out, " ({})", notes.join(", "));
+                }
             }
         }
         out.push('\n');

@@ -58,12 +58,14 @@ impl TaskSettings {
 
 impl TaskSettings {
     /// The configuration these settings are a realization of: the key with the realization
-    /// index at a sentinel and the run length left out (issue 24). Manifests whose points
-    /// resolve to the same configuration share its realizations; records keyed with their
-    /// duration (format 1) are of the same configuration, each under seeds of its own.
+    /// index at a sentinel, the run length and the numerics version left out (issue 24).
+    /// Manifests whose points resolve to the same configuration share its realizations at one
+    /// numerics version; records keyed with their duration (format 1) or computed at another
+    /// version are of the same configuration, each under seeds of its own.
     pub fn configuration(&self) -> Result<String, CanonicalError> {
         let mut c = self.clone();
         c.realization = SENTINEL;
+        c.engine = String::new();
         c.run.duration = None;
         c.run.transient = None;
         c.key()

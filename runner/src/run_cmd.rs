@@ -235,7 +235,10 @@ pub fn status_cmd(a: &StatusOptions) -> i32 {
         .iter()
         .map(crate::status::coords_label)
         .collect();
-    print!("{}", crate::holdings::render(&holdings, &labels));
+    print!(
+        "{}",
+        crate::holdings::render(&holdings, &labels, &plan.engine_version)
+    );
     for w in warnings {
         println!("warning: {w}");
     }
