@@ -9,12 +9,25 @@ pub struct ErrorPoint {
     pub y: f64,
     /// Drawn thin with caps (e.g. the binomial error).
     pub thin_error: f64,
-    /// Drawn thick without caps (e.g. the correlation-aware error).
-    pub thick_error: f64,
+    /// Drawn thick without caps: the ends (low, high) of an interval in data units (e.g. the
+    /// 95 % interval, which counts correlation and may be asymmetric about `y`).
+    pub thick: (f64, f64),
     /// Where nothing was seen (y = 0): an upper bound, drawn as a hollow downward triangle.
     pub upper_bound: Option<f64>,
     /// Written beside the marker (a flow's name in Favier Fig. 4); empty for none.
     pub tag: String,
+}
+
+impl ErrorPoint {
+    /// The lowest end of either bar.
+    pub(super) fn lowest(&self) -> f64 {
+        (self.y - self.thin_error).min(self.thick.0)
+    }
+
+    /// The highest end of either bar.
+    pub(super) fn highest(&self) -> f64 {
+        (self.y + self.thin_error).max(self.thick.1)
+    }
 }
 
 /// A labelled set of points with an optional smooth curve (a fit), dashed, and an optional
@@ -30,9 +43,11 @@ pub struct Curve {
     pub reference_label: String,
 }
 
-/// Points with two error bars and fit curves. Points that the scale cannot show (y ≤ 0 on a
-/// log axis) are left out; lower error bars that would cross zero on a log axis are clipped at
-/// the axis floor and marked there with a downward triangle (explained in the legend).
+/// Points with two error bars and fit curves, and an optional labelled vertical line (e.g.
+/// the paper's r₀ = 1e-2). Points that the scale cannot show (y ≤ 0 on a log axis) are left
+/// out; lower error bars that would cross zero (or fall below a third of the smallest point) on
+/// a log axis are clipped at the axis floor and
+/// marked there with a downward triangle (explained in the legend).
 pub fn error_plot(
     path: &Path,
     title: &str,
@@ -40,6 +55,7 @@ pub fn error_plot(
     y_label: &str,
     (x_scale, y_scale): (Scale, Scale),
     curves: &[Curve],
+    vertical: Option<(f64, &str)>,
 ) -> Result<(), PlotError> {
     let mut rows = Vec::new();
     for c in curves {
@@ -50,7 +66,8 @@ pub fn error_plot(
                 Cell::Num(p.x),
                 Cell::Num(p.y),
                 Cell::Num(p.thin_error),
-                Cell::Num(p.thick_error),
+                Cell::Num(p.thick.0),
+                Cell::Num(p.thick.1),
                 Cell::Num(p.upper_bound.unwrap_or(f64::NAN)),
             ]);
         }
@@ -65,6 +82,7 @@ pub fn error_plot(
                     nan,
                     Cell::Num(f64::NAN),
                     Cell::Num(f64::NAN),
+                    Cell::Num(f64::NAN),
                 ]);
             }
         }
@@ -77,16 +95,52 @@ pub fn error_plot(
             x_label,
             y_label,
             "binomial_error",
-            "honest_error",
+            "low_95",
+            "high_95",
             "upper_bound_95",
         ],
         &rows,
     )?;
     finish(
         path,
-        draw_error_plot(path, title, x_label, y_label, x_scale, y_scale, curves),
+        draw_error_plot(
+            path,
+            title,
+            (x_label, y_label),
+            (x_scale, y_scale),
+            curves,
+            vertical,
+        ),
     )
 }
+
+/// Pixel offsets that set side by side the upper-bound triangles of different curves at the
+/// same abscissa (equal n gives equal bounds, which would draw one triangle over another):
+/// per curve, per point, 11 px apart, centred on the abscissa.
+fn bound_offsets(curves: &[Curve], bounded: impl Fn(&ErrorPoint) -> bool) -> Vec<Vec<i32>> {
+    let xs: Vec<Vec<Option<f64>>> = curves
+        .iter()
+        .map(|c| c.points.iter().map(|p| bounded(p).then_some(p.x)).collect())
+        .collect();
+    xs.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .map(|x| {
+                    let Some(x) = x else { return 0 };
+                    let same: Vec<usize> = (0..xs.len())
+                        .filter(|&j| xs[j].iter().flatten().any(|v| v == x))
+                        .collect();
+                    let k = same.iter().position(|&j| j == i).unwrap_or(0) as f64;
+                    (11.0 * (k - (same.len() as f64 - 1.0) / 2.0)).round() as i32
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The vertical marker line's colour (the paper's gray line at r₀ = 1e-2).
+const GREY: RGBColor = RGBColor(150, 150, 150);
 
 /// A filled downward triangle whose tip is at `$at` (a lower bar clipped at the axis).
 macro_rules! floor_marker {
@@ -98,11 +152,10 @@ macro_rules! floor_marker {
 pub(super) fn draw_error_plot(
     path: &Path,
     title: &str,
-    x_label: &str,
-    y_label: &str,
-    xs: Scale,
-    ys: Scale,
+    (x_label, y_label): (&str, &str),
+    (xs, ys): (Scale, Scale),
     curves: &[Curve],
+    vertical: Option<(f64, &str)>,
 ) -> DrawResult {
     let visible = |p: &ErrorPoint| xs.map(p.x).is_some() && ys.map(p.y).is_some();
     let bounded = |p: &ErrorPoint| {
@@ -110,15 +163,20 @@ pub(super) fn draw_error_plot(
             .filter(|_| !visible(p))
             .and_then(|b| Some((xs.map(p.x)?, ys.map(b)?)))
     };
+    let vx = vertical.and_then(|(v, _)| xs.map(v));
     let (x0, x1) = range(
-        curves.iter().flat_map(|c| {
-            c.points
-                .iter()
-                .filter(|p| visible(p) || bounded(p).is_some())
-                .filter_map(|p| xs.map(p.x))
-        }),
+        curves
+            .iter()
+            .flat_map(|c| {
+                c.points
+                    .iter()
+                    .filter(|p| visible(p) || bounded(p).is_some())
+                    .filter_map(|p| xs.map(p.x))
+            })
+            .chain(vx),
         0.06,
     );
+    let offsets = bound_offsets(curves, |p| bounded(p).is_some());
     let y_floor = curves
         .iter()
         .flat_map(|c| c.points.iter())
@@ -127,8 +185,10 @@ pub(super) fn draw_error_plot(
         .fold(f64::INFINITY, f64::min)
         / 3.0;
     let y_lo = |p: &ErrorPoint| {
-        let lo = p.y - p.thin_error.max(p.thick_error);
-        if ys == Scale::Log && lo <= 0.0 {
+        // A lower end far below every point (an interval reaching 1e-27) would squash the
+        // axis: on a log axis it is clipped at the floor, like one that reaches zero.
+        let lo = p.lowest();
+        if ys == Scale::Log && lo < y_floor {
             y_floor
         } else {
             lo
@@ -139,12 +199,7 @@ pub(super) fn draw_error_plot(
             c.points
                 .iter()
                 .filter(|p| visible(p))
-                .flat_map(|p| {
-                    [
-                        ys.map(y_lo(p)),
-                        ys.map(p.y + p.thin_error.max(p.thick_error)),
-                    ]
-                })
+                .flat_map(|p| [ys.map(y_lo(p)), ys.map(p.highest())])
                 .flatten()
                 .chain(c.points.iter().filter_map(|p| bounded(p).map(|b| b.1)))
         }),
@@ -177,6 +232,17 @@ pub(super) fn draw_error_plot(
     let mut clipped_any = false;
     let mut bound_any = false;
     let mut bars_any = false;
+    // Under the points, so that it hides none of their bars.
+    if let (Some(x), Some((_, label))) = (vx, vertical) {
+        legend.push((Glyph::Vertical, GREY, label.to_string()));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x, y0), (x, y1)],
+                GREY.stroke_width(2),
+            )))?
+            .label(label.to_string())
+            .legend(|at| Glyph::Vertical.at(GREY, at));
+    }
     for (i, curve) in curves.iter().enumerate() {
         let colour = palette(i);
         let pts: Vec<(f64, f64)> = curve
@@ -208,35 +274,37 @@ pub(super) fn draw_error_plot(
                 }),
         )?;
         let cap = (x1 - x0) * 0.006;
-        for b in curve.points.iter().filter_map(bounded) {
+        for (p, &dx) in curve.points.iter().zip(&offsets[i]) {
+            let Some(b) = bounded(p) else { continue };
             bound_any = true;
             chart.draw_series(std::iter::once(
                 EmptyElement::at(b)
                     + PathElement::new(
-                        vec![(-5, -4), (5, -4), (0, 5), (-5, -4)],
+                        vec![(dx - 5, -4), (dx + 5, -4), (dx, 5), (dx - 5, -4)],
                         colour.stroke_width(2),
                     ),
             ))?;
         }
         for p in curve.points.iter().filter(|p| visible(p)) {
-            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.y + p.thick_error)) else {
+            let (Some(x), Some(top)) = (xs.map(p.x), ys.map(p.thick.1)) else {
                 continue;
             };
-            bars_any |= p.thin_error > 0.0 || p.thick_error > 0.0;
-            let lowest = p.y - p.thin_error.max(p.thick_error);
+            bars_any |= p.thin_error > 0.0 || p.thick.1 > p.thick.0;
+            let lowest = p.lowest();
             let clip = |v: f64| match floor {
                 Some(f) => ys.map(v).map_or(f, |m| m.max(f)),
                 None => v,
             };
             chart.draw_series(std::iter::once(PathElement::new(
-                vec![(x, clip(p.y - p.thick_error)), (x, top)],
+                vec![(x, clip(p.thick.0)), (x, top)],
                 colour.stroke_width(3),
             )))?;
             if let Some(t) = ys.map(p.y + p.thin_error) {
                 let b = clip(p.y - p.thin_error);
                 chart.draw_series(capped_bar(x, b, t, cap, BLACK.stroke_width(1)))?;
             }
-            if let (Some(f), true) = (floor, lowest <= 0.0) {
+            let below = |f: f64| ys.map(lowest).is_none_or(|m| m < f);
+            if let Some(f) = floor.filter(|&f| below(f)) {
                 clipped_any = true;
                 chart.draw_series(std::iter::once(floor_marker!((x, f))))?;
             }
@@ -283,19 +351,19 @@ pub(super) fn draw_error_plot(
             bars_any,
             Glyph::ThickBar,
             RGBColor(90, 90, 90),
-            "thick bar: error with sample correlation",
+            "thick bar: 95 % interval",
         ),
         (
             bound_any,
             Glyph::Bound,
             BLACK,
-            "no knotted sample: 95 % upper bound 3/n",
+            "no knotted sample: 95 % upper bound",
         ),
         (
             clipped_any,
             Glyph::Floor,
             BLACK,
-            "lower bar reaches P = 0, clipped at the axis",
+            "lower bar clipped at the axis",
         ),
     ];
     let notes = notes

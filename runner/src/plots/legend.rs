@@ -38,10 +38,7 @@ pub(super) fn curve_marks(
     curves
         .iter()
         .flat_map(|c| &c.points)
-        .flat_map(|p| {
-            let e = p.thin_error.max(p.thick_error);
-            [p.y, p.y + e, p.y - e].map(|y| at(p.x, y))
-        })
+        .flat_map(|p| [p.y, p.highest(), p.lowest()].map(|y| at(p.x, y)))
         .flatten()
         .collect()
 }
@@ -61,6 +58,8 @@ pub(super) enum Glyph {
     Bound,
     /// The filled triangle of a lower bar clipped at the axis.
     Floor,
+    /// A marked abscissa: a solid line.
+    Vertical,
 }
 
 impl Glyph {
@@ -120,6 +119,7 @@ impl<DB: DrawingBackend> plotters::element::Drawable<DB> for GlyphElement {
                     path(&[(a, 0), (b, 0)], thick)?;
                 }
             }
+            Glyph::Vertical => path(&[(0, 0), (20, 0)], thick)?,
             Glyph::ThinBar => path(&[(10, -6), (10, 6)], thin)?,
             Glyph::ThickBar => path(&[(10, -6), (10, 6)], colour.stroke_width(3))?,
             Glyph::Bound => path(&[(5, -4), (15, -4), (10, 5), (5, -4)], thick)?,

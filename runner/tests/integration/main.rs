@@ -7,6 +7,7 @@ mod dynamics_only;
 mod experiments;
 mod extend;
 mod fuzz_inputs;
+mod l7_lambda_8;
 mod layers;
 mod manifest_errors;
 mod report;

@@ -61,6 +61,22 @@ pub fn composites(records: &[crate::record::RealizationRecord]) -> Composites {
     }
 }
 
+/// How a point's 95 % interval was found, in words.
+fn interval_method_text(m: &engine::stats::IntervalMethod) -> String {
+    use engine::stats::IntervalMethod;
+    match m {
+        IntervalMethod::Realizations { dof } => {
+            format!("t ({dof} dof) between realizations, or episodes' Poisson if wider")
+        }
+        IntervalMethod::Runs => "episodes' Poisson".into(),
+        IntervalMethod::RuleOfThree { effective_samples } => format!(
+            "rule of three on n_eff = {}",
+            crate::format::sig(*effective_samples)
+        ),
+        IntervalMethod::Empty => "no samples".into(),
+    }
+}
+
 pub(super) fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
@@ -105,6 +121,7 @@ pub fn build(
     points: &[PointStats],
     fits: &[CurveFit],
     within: &[engine::stats::knot_types::TypeFraction],
+    figure_types: Option<(usize, &[engine::stats::knot_types::TypeFraction])>,
 ) -> ReportData {
     let per_time = input.samples_per_time.max(f64::MIN_POSITIVE);
     let failures: Vec<String> = input
@@ -120,7 +137,13 @@ pub fn build(
         })
         .collect();
     let total_samples: usize = input.records.iter().map(|r| r.series.len()).sum();
-    let simulated = total_samples as f64 / per_time;
+    let analysed = total_samples as f64 / per_time;
+    let health_rows = crate::report::health::rows(
+        points,
+        input.duration,
+        input.transient,
+        input.samples_per_time,
+    );
     let cpu: f64 = input.records.iter().map(|r| r.wall_seconds).sum();
     let mut cache_keys: Vec<String> = input.records.iter().map(|r| r.key.clone()).collect();
     cache_keys.sort();
@@ -129,6 +152,8 @@ pub fn build(
         .iter()
         .map(|p| {
             let e = &p.estimate;
+            let measured = e.correlation();
+            let (low, high) = e.interval_95();
             ProbabilityRow {
                 point: p.label.clone(),
                 flow: p.flow.clone(),
@@ -144,12 +169,28 @@ pub fn build(
                 binomial: e.binomial_error,
                 between: e.between_realizations_error,
                 batch: e.batch_means_error,
-                tau: e.autocorrelation_time / per_time,
-                n_eff: e.effective_samples,
-                honest: e.honest_error(),
-                method: e.honest_error_method().to_string(),
-                ratio: (e.binomial_error > 0.0).then(|| e.honest_error() / e.binomial_error),
-                upper_95: e.upper_bound_95(),
+                tau: measured
+                    .as_ref()
+                    .ok()
+                    .map(|c| c.autocorrelation_time / per_time),
+                n_eff: measured.as_ref().ok().map(|c| c.effective_samples),
+                honest: measured.as_ref().ok().map(|c| c.honest_error),
+                method: if measured.is_ok() {
+                    e.honest_error_method().to_string()
+                } else {
+                    "—".into()
+                },
+                ratio: measured
+                    .as_ref()
+                    .ok()
+                    .filter(|_| e.binomial_error > 0.0)
+                    .map(|c| c.honest_error / e.binomial_error),
+                not_measured: measured.err().map(|why| why.to_string()),
+                p_corrected: finite(e.interval.p),
+                interval_95: (low.is_finite() && high.is_finite()).then_some([low, high]),
+                interval_method: interval_method_text(&e.interval.method),
+                start_bias: e.interval.start_bias.map(|b| b.to_string()),
+                upper_95: e.upper_bound_95_correlated(),
             }
         })
         .collect();
@@ -179,23 +220,34 @@ pub fn build(
         })
         .collect();
 
-    let drawn = drawn_types(within);
+    // The figure draws one point's types (Fig. 3c): the cut describes those, and a pooled row
+    // is `drawn` when the figure has a bar of its type.
+    let (figure_point, figure_within) = figure_types.unwrap_or((0, &[]));
+    let figure_drawn = drawn_types(figure_within);
+    let bar_of = |name: &str| {
+        figure_within
+            .iter()
+            .zip(&figure_drawn)
+            .any(|(t, &d)| d && t.name == name)
+    };
     let type_rows: Vec<TypeRow> = within
         .iter()
-        .zip(&drawn)
-        .map(|(t, &drawn)| TypeRow {
+        .map(|t| TypeRow {
             name: t.name.clone(),
             crossings: t.crossings,
             count: t.count,
             fraction: t.fraction,
             unknotting: t.unknotting,
-            drawn,
+            drawn: bar_of(&t.name),
         })
         .collect();
+    let pooled_in_figure = figure_within.iter().zip(&figure_drawn).filter(|(_, &d)| !d);
     let type_cut = TypeCut {
-        drawn: type_rows.iter().filter(|t| t.drawn).count(),
-        pooled: type_rows.iter().filter(|t| !t.drawn).count(),
-        pooled_samples: type_rows.iter().filter(|t| !t.drawn).map(|t| t.count).sum(),
+        point: figure_types.map_or_else(String::new, |_| points[figure_point].label.clone()),
+        types: figure_within.len(),
+        drawn: figure_drawn.iter().filter(|&&d| d).count(),
+        pooled: pooled_in_figure.clone().count(),
+        pooled_samples: pooled_in_figure.map(|(t, _)| t.count).sum(),
     };
 
     let lifetime_rows = points
@@ -252,7 +304,8 @@ pub fn build(
             .filter(|r| !r.settings.analysis.knots)
             .count(),
         total_samples,
-        simulated_time: simulated,
+        analysed_time: analysed,
+        simulated_time: health_rows.iter().map(|h| h.simulated).sum(),
         cpu_hours: cpu / 3600.0,
         longest_realization_hours: input
             .records
@@ -264,12 +317,7 @@ pub fn build(
         cache_keys,
         failures,
         probability_rows,
-        health_rows: crate::report::health::rows(
-            points,
-            input.duration,
-            input.transient,
-            input.samples_per_time,
-        ),
+        health_rows,
         paper_sources: {
             let mut s: Vec<String> = fits
                 .iter()
@@ -281,7 +329,7 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
-        claims: crate::report::favier::statements::claims(points, &input.sweep_keys),
+        claims: crate::report::favier::statements::claims(points, &input.sweep_keys, &input.ftle),
         claims_left_out: points
             .iter()
             .filter(|p| !crate::report::favier::statements::supports_claims(p))
@@ -411,9 +459,17 @@ pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                 for (k, name) in f.model.parameter_names().iter().enumerate() {
                     let (l68, h68) = fit.interval_68[k];
                     let (l95, h95) = fit.interval_95[k];
-                    let unconstrained =
-                        Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], 0.0)
-                            == Verdict::Unconstrained;
+                    let bound = fit.upper_bounds[k];
+                    let verdict_on = |published: f64| {
+                        Verdict::bounded(
+                            fit.params[k],
+                            (l95, h95),
+                            fit.at_bound[k],
+                            bound,
+                            published,
+                        )
+                    };
+                    let unconstrained = verdict_on(0.0) == Verdict::Unconstrained;
                     let q = quoted(name);
                     rows.push(FitRow {
                         curve: f.curve.clone(),
@@ -430,11 +486,8 @@ pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
                         paper: q.map(|v| v.value),
                         paper_printed: q.map_or_else(|| amplitude_note(k), |v| v.printed.into()),
                         paper_source: q.map_or_else(String::new, |v| v.source.into()),
-                        verdict: q.map_or_else(String::new, |v| {
-                            Verdict::of(fit.params[k], (l95, h95), fit.at_bound[k], v.value)
-                                .as_str()
-                                .into()
-                        }),
+                        verdict: q
+                            .map_or_else(String::new, |v| verdict_on(v.value).as_str().into()),
                         chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
                         points: fit.x_used.len(),
                     });
