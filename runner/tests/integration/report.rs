@@ -1312,7 +1312,7 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
     let centres: Vec<f64> = lifetimes
         .lines()
         .skip(1)
-        .map(|l| l.rsplitn(3, ',').nth(1).unwrap().parse().unwrap())
+        .map(|l| l.rsplit(',').nth(1).unwrap().parse().unwrap())
         .collect();
     let caption = md
         .split("### PDF of knot lifetimes")

@@ -55,8 +55,8 @@ fn record(
             engine: "v".into(),
             realization: index,
             run: crate::settings::RunIdentity {
-                duration: 1.0,
-                transient: 0.0,
+                duration: None,
+                transient: None,
                 samples_per_time: 4.0,
             },
             scene,
@@ -64,6 +64,7 @@ fn record(
         point: point.as_object().cloned().unwrap_or_else(Map::new),
         realization: index,
         seed: 0,
+        duration: Some(1.0),
         outcome: Outcome::Completed,
         computed: None,
         wall_seconds: 0.0,
