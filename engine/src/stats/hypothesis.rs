@@ -304,7 +304,7 @@ fn fullest_bin(groups: &[&Vec<f64>], bin: f64) -> Option<f64> {
         .iter()
         .enumerate()
         .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(&a.0)))?;
-    (n > 0).then(|| (k as f64 + 0.5) * bin)
+    (n > 0).then_some((k as f64 + 0.5) * bin)
 }
 
 /// [`Mode`] of `groups` with `resamples` bootstrap replicates.

@@ -261,10 +261,8 @@ pub fn fit_points(
 /// an interval that only says the points do not bound the parameter.
 fn within_ranges(model: FitModel, interval_95: &[(f64, f64)]) -> Result<(), FitError> {
     let names = model.parameter_names();
-    for (k, (&(lo, hi), &(min, max))) in interval_95
-        .iter()
-        .zip(model.parameter_ranges())
-        .enumerate()
+    for (k, (&(lo, hi), &(min, max))) in
+        interval_95.iter().zip(model.parameter_ranges()).enumerate()
     {
         if !(lo.is_finite() && hi.is_finite() && lo >= min && hi <= max) {
             return Err(FitError::Unbounded(format!(
