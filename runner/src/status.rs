@@ -51,15 +51,24 @@ pub fn plan_summary(
         plan.run.duration, plan.run.transient, plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
     );
     let mut pending_seconds = 0.0;
-    let (mut planned, mut cached, mut compact) = (0, 0, 0);
+    let (mut planned, mut cached, mut compact, mut extended) = (0, 0, 0, 0);
     for (pi, p) in plan.points.iter().enumerate() {
         let (mut total, mut here) = (0, 0);
         for (i, t) in plan.tasks.iter().enumerate() {
             if t.point == pi && in_shard[i] {
                 total += 1;
                 let only_compact = scan.records[i].is_none() && held.contains(&t.key);
-                here += usize::from(scan.records[i].is_some() || only_compact);
+                let done = scan.records[i].is_some() || only_compact;
+                here += usize::from(done);
                 compact += usize::from(only_compact);
+                if !done {
+                    // A checkpoint (a stopped run, or a shorter trajectory's end state) is
+                    // where the computation resumes: only the rest costs.
+                    let from = cache.load_checkpoint(&t.key).map_or(0.0, |c| c.last_time);
+                    extended += usize::from(from > 0.0);
+                    let left = (1.0 - from / plan.run.duration).clamp(0.0, 1.0);
+                    pending_seconds += p.task_seconds * left;
+                }
             }
         }
         if total == 0 {
@@ -67,7 +76,6 @@ pub fn plan_summary(
         }
         planned += total;
         cached += here;
-        pending_seconds += p.task_seconds * (total - here) as f64;
         let _ = writeln!(
             out,
             "  {}: N = {}, ~{} per realization, {here}/{total} cached",
@@ -82,9 +90,14 @@ pub fn plan_summary(
     } else {
         String::new()
     };
+    let resumed = if extended > 0 {
+        format!(" ({extended} of them resumed or extended from their checkpoints)")
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         out,
-        "total: {planned} realizations{of_shard}, {cached} cached{in_compact}, {} to run; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}",
+        "total: {planned} realizations{of_shard}, {cached} cached{in_compact}, {} to run{resumed}; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}",
         planned - cached,
         format_seconds(pending_seconds),
         format_seconds(pending_seconds / jobs as f64),

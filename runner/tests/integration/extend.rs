@@ -79,6 +79,25 @@ fn extending_a_trajectory_is_bit_identical_to_one_long_run() {
         assert_eq!(names(s), names(&l));
     }
 
+    // `runner plan` costs only the rest of each trajectory.
+    let plan = |cache: &str| {
+        let out = std::process::Command::new(crate::run_cache::BIN)
+            .args(["plan", "--cache-dir"])
+            .arg(ws.path(cache))
+            .arg(&long)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let said = plan("extended");
+    assert!(
+        said.contains("0 cached, 4 to run (4 of them resumed or extended from their checkpoints)"),
+        "{said}"
+    );
+    let fresh = plan("fresh");
+    assert!(fresh.contains("0 cached, 4 to run; estimated"), "{fresh}");
+
     let out = ws.run(&long, "extended", &["--no-report"]);
     assert_eq!(computed(&out), 4);
     let log = String::from_utf8_lossy(&out.stderr);
