@@ -181,7 +181,8 @@ fn manifests_sharing_a_configuration_pool_their_realizations() {
             .replace("realizations: 2", "realizations: 3"),
     );
     assert_eq!(computed(&ws.run(&first, "cache", &["--no-report"])), 4);
-    let out = ws.run(&second, "cache", &["--no-report"]);
+    // With its report: its compact results go to results/other/ (committed results).
+    let out = ws.run(&second, "cache", &[]);
     assert_eq!(computed(&out), 6, "4 extended and 2 new");
     let log = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
@@ -196,13 +197,18 @@ fn manifests_sharing_a_configuration_pool_their_realizations() {
         .args(["status", "--cache-dir"])
         .arg(ws.path("cache"))
         .arg(&first)
+        .current_dir(ws.path(""))
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&status.stdout);
     assert!(status.status.success(), "{text}");
-    // Per point: realizations 0, 1 extended to t = 5 and realization 2 of the second manifest.
+    // Per point: realizations 0, 1 extended to t = 5 and realization 2 of the second manifest,
+    // in the cache and in the second manifest's compact results.
     assert_eq!(
-        text.matches(": cache 3 × 15 turnover times").count(),
+        text.matches(
+            ": cache 3 × 15 turnover times; results/other/base.jsonl 3 × 15 turnover times\n"
+        )
+        .count(),
         2,
         "{text}"
     );
