@@ -107,8 +107,8 @@ fn record(
             engine: engine::NUMERICS_VERSION.into(),
             realization,
             run: runner::settings::RunIdentity {
-                duration: 10005.0,
-                transient: 5.0,
+                duration: None,
+                transient: None,
                 samples_per_time: 4.0,
             },
             scene: spec.clone(),
@@ -116,6 +116,7 @@ fn record(
         point,
         realization,
         seed: realization as u64,
+        duration: Some(10005.0),
         outcome: if realization == 5 {
             Outcome::Failed {
                 error: "numerical instability at t = 9: test".into(),
@@ -1265,7 +1266,7 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
     let centres: Vec<f64> = lifetimes
         .lines()
         .skip(1)
-        .map(|l| l.rsplitn(3, ',').nth(1).unwrap().parse().unwrap())
+        .map(|l| l.rsplit(',').nth(1).unwrap().parse().unwrap())
         .collect();
     let caption = md
         .split("### PDF of knot lifetimes")
