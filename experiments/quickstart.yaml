@@ -1,12 +1,12 @@
 # The README's first command: `runner experiments/quickstart.yaml` (a few minutes on 2 cores).
 # Knot probability of a fiber in the ABC flow L7 for three lengths λ at Γ = 1e-3, sized from
 # the committed fig5/fig6/stress runs (about 0.017, 0.03 and 0.05 knotting events per turnover
-# time at λ = 6, 8, 10) for ~10 events at λ = 6 and ~30 at λ = 8 and 10.
+# time at λ = 6, 8, 10) for some 10, 20 and 25 knotting events at λ = 6, 8 and 10.
 name: quickstart
 title: "Quickstart: knot probability versus fiber length in the flow L7"
 description: >
-  A small version of the paper's Figure 2(b): four realizations per length, about 10 knotting
-  events at λ = 6 and 30 at λ = 8 and 10, enough to set its points beside the paper's law
+  A small version of the paper's Figure 2(b): four realizations per length, some 10, 20 and 25
+  knotting events at λ = 6, 8 and 10, enough to set its points beside the paper's law
   (their 95 % intervals say how far they can test it) and to exercise the whole pipeline
   (simulate, analyse, cache, report).
 scene:

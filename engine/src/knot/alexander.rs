@@ -350,13 +350,16 @@ pub(crate) fn alexander_metered(d: &Diagram, meter: &Meter) -> Result<Option<Pol
     Ok((!p.is_zero()).then(|| p.alexander_normal()))
 }
 
-/// |Δ(−1)| exactly, of any size, within a meter (cost about n³/3 per prime, 1.3 n bits).
+/// |Δ(−1)| exactly, of any size, within a meter (1.3 n bits, one elimination per prime).
 pub(crate) fn determinant_metered(d: &Diagram, meter: &Meter) -> Result<modular::BigInt, Exceeded> {
     let n = d.crossings();
     if n <= 1 {
         return Ok(modular::BigInt::from(1));
     }
-    meter.fits(modular::determinant_ops(n), modular::matrix_bytes(n))?;
+    // Memory is bounded before anything is allocated; time by the clock, checked once per
+    // pivot. A dense count (n³/3 per prime) overstates the elimination of a diagram's sparse
+    // matrix by orders of magnitude: 859 crossings took 0.3 s where it predicted over 10.
+    meter.fits(0.0, modular::matrix_bytes(n))?;
     let m = alexander_matrix(d);
     let minor: Vec<Vec<[i64; 2]>> = m[..n - 1].iter().map(|row| row[..n - 1].to_vec()).collect();
     modular::determinant_exact(&minor, meter)

@@ -1,8 +1,9 @@
 //! Exact integer results of any size from arithmetic modulo many word-sized primes (issue 26):
 //! Montgomery multiplication modulo primes just below 2^62, Chinese remaindering into a small
 //! signed big integer, and the Alexander polynomial and determinant of diagrams too large for
-//! the three fixed primes of `alexander.rs`. Cost is polynomial in the crossing count and is
-//! estimated before anything runs ([`alexander_ops`], [`determinant_ops`]).
+//! the three fixed primes of `alexander.rs`. Cost is polynomial in the crossing count: the
+//! Alexander polynomial's is estimated before anything runs ([`alexander_ops`]); the
+//! determinant's memory is, and its time is bounded by the clock.
 
 use super::budget::{Exceeded, Meter};
 use std::fmt;
@@ -360,12 +361,6 @@ pub(crate) fn determinant_bits(n: usize) -> u64 {
 /// absolute value, so each coefficient of the minor's determinant is at most 4^(n−1)).
 pub(crate) fn alexander_bits(n: usize) -> u64 {
     2 * n.saturating_sub(1) as u64 + 1
-}
-
-/// Modular multiplications to get |Δ(−1)| of an n-crossing diagram.
-pub(crate) fn determinant_ops(n: usize) -> f64 {
-    let m = n.saturating_sub(1) as f64;
-    primes_for_bits(determinant_bits(n)) as f64 * m * m * m / 3.0
 }
 
 /// Modular multiplications to get Δ(t) of an n-crossing diagram (n evaluations per prime).

@@ -367,3 +367,30 @@ fn a_knot_with_trivial_alexander_polynomial_is_localised_by_jones() {
         "{p:?} vs knot {k_start}..{k_end}"
     );
 }
+
+/// Issue 26: a random polygon of 100 points uniform in the cube reduces to some 800 crossings,
+/// far past what the state sums afford within the default budget. It is an honest unknown
+/// that still carries the exact |Δ(−1)| (a dense cost estimate had refused the determinant
+/// too, though its sparse elimination takes a fraction of a second).
+#[test]
+fn a_random_polygon_past_the_budget_keeps_its_exact_determinant() {
+    let mut rng = ChaCha8Rng::seed_from_u64(26_100);
+    let chain: Vec<[f64; 3]> = (0..100)
+        .map(|_| std::array::from_fn(|_| rng.gen_range(-1.0..1.0)))
+        .collect();
+    let r = analyzer(Closure::MinimallyInterfering, false)
+        .analyze_open(&chain)
+        .unwrap();
+    let limited = r.limited.as_ref().expect("past the default budget");
+    let det = limited.determinant.as_deref().expect("|Δ(−1)| computed");
+    assert!(!limited.skipped.is_empty(), "{limited:?}");
+    // An odd integer (Δ(−1) of a knot is odd), and > 1 proves the chain knotted.
+    assert!(det.bytes().all(|b| b.is_ascii_digit()), "{det}");
+    assert!(
+        matches!(
+            det.as_bytes().last(),
+            Some(b'1' | b'3' | b'5' | b'7' | b'9')
+        ),
+        "{det}"
+    );
+}

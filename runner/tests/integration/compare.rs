@@ -94,7 +94,9 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
         "{same}"
     );
     assert!(
-        same.contains("the same P at every point is not rejected (at 5 %); that is a failure to reject"),
+        same.contains(
+            "the same P at every point is not rejected (at 5 %); that is a failure to reject"
+        ),
         "{same}"
     );
 

@@ -636,7 +636,9 @@ fn without_a_knot_table_unknotting_numbers_are_left_out_and_said_so() {
     );
     check_figures(&md, dir.path(), &["knot_types"]);
     // Without the table the inset is not drawn, and its caption says why (no placeholder).
-    assert!(!image_links(&md).iter().any(|l| l.ends_with("/knot_unknotting.svg")));
+    assert!(!image_links(&md)
+        .iter()
+        .any(|l| l.ends_with("/knot_unknotting.svg")));
     assert!(md.contains("**Not drawn: no unknotting-number table was given to the report.**"));
 }
 
@@ -794,7 +796,9 @@ fn the_papers_statements_get_verdicts_that_follow_the_data() {
         verdict_of(&claims, "L7 is the most knot-prone"),
         "inconsistent"
     );
-    assert!(claims.iter().any(|c| c.1.contains("the highest other, L10")));
+    assert!(claims
+        .iter()
+        .any(|c| c.1.contains("the highest other, L10")));
     // No knots in any flow: no ranking, the bounds instead.
     let claims = flows(0.0, 0.0, 0.0);
     assert_eq!(
@@ -1247,7 +1251,10 @@ fn regression_issue_21_contact_sweep_figures_hold_one_physics_each() {
         .collect();
     assert_eq!(
         curves.iter().collect::<Vec<_>>(),
-        ["flow = L7, contact_force = 1000", "flow = L7, contact_force = off"],
+        [
+            "flow = L7, contact_force = 1000",
+            "flow = L7, contact_force = off"
+        ],
         "{along_length}"
     );
     // Knots by crossing number run along λ too, not along contact_force.
