@@ -69,7 +69,7 @@ struct Example<'a> {
 
 impl<'a> Example<'a> {
     fn of(records: &'a [RealizationRecord]) -> Self {
-        let best = analysis::example_realization(&records).map(|i| &records[i]);
+        let best = analysis::example_realization(records).map(|i| &records[i]);
         // Conformations (Fig. 1a) of one realization, as the paper's: the example's (knotted
         // first), else those of the first record that kept any; never mixed across points.
         let shown = best.or_else(|| {
