@@ -352,5 +352,7 @@ fn sigterm_then_requeue_resumes_from_the_checkpoint_and_matches_an_uninterrupted
     assert!(log.contains("resuming"), "{log}");
     assert!(!log.contains("waiting for"), "{log}");
     assert_eq!(ws.hashes(&m, "cache"), reference);
-    assert_eq!(count_ending(&dir, ".ckpt.json"), 0);
+    // One checkpoint per realization stays: its end state, from which a longer request
+    // extends the trajectory (issue 24).
+    assert_eq!(count_ending(&dir, ".ckpt.json"), reference.len());
 }
