@@ -5,7 +5,7 @@
 //!
 //! Layers: [`analysis`] turns records into per-point statistics and fits; [`data`] holds the
 //! typed report data (what `summary.json` serialises); [`figures`] draws one family of figures
-//! per module; [`render`] formats numbers and fills the template.
+//! per module; [`render`](mod@render) formats numbers and fills the template.
 
 pub mod analysis;
 pub mod data;

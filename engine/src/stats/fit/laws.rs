@@ -80,7 +80,7 @@ pub struct RealizationCounts {
 
 /// One parameter point of a fit: its abscissa, error bar, and per-realization counts. The error
 /// bars start the fit and set the pooled variance inflation; the final weights come from the
-/// model (see [`fit_points`]).
+/// model (see [`fit_points`](super::fit_points)).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FitPoint {

@@ -4,7 +4,7 @@
 
 //!
 //! One module per job: this one is the schema (the serialised types); [`build`] computes them
-//! from the report's input and statistics; [`text`] holds the sentences and symbols.
+//! from the report's input and statistics; `text` holds the sentences and symbols.
 
 mod build;
 mod text;
@@ -253,7 +253,7 @@ pub const MAX_TYPE_BARS: usize = 24;
 pub const ALWAYS_DRAWN_CROSSINGS: u32 = 6;
 
 /// The point whose knot types Favier Fig. 3c and its inset draw (the paper's is at λ = 10):
-/// when the length is swept, the one nearest λ = 10 (see [`analysis::nearest_with_knots`]);
+/// when the length is swept, the one nearest λ = 10 (see [`crate::report::analysis::nearest_with_knots`]);
 /// else the point with the most knotted samples (the first of equals). One point, so that a
 /// panel never pools different physics; `None` without knotted samples.
 pub fn knot_type_point(
