@@ -21,16 +21,21 @@ def committed(root):
 
 
 def test_every_committed_results_file_loads(root):
+    versions = set()
     for path in committed(root):
         per_real = results.load(path, per="realization")
         header = per_real.attrs["header"]
-        assert header["format"] == results.FORMAT and header["version"] == results.VERSION
+        # Version 1 (written before trajectories were keyed without their duration) is read
+        # as it was; the quickstart is of the current version.
+        assert header["format"] == results.FORMAT and header["version"] in (1, results.VERSION)
+        versions.add(header["version"])
         assert len(per_real) == header["realizations"], path
         samples = results.load(path)
         assert len(samples) == per_real["samples"].sum(), path
         assert (samples["knot"] != "0_1").sum() == per_real["knotted"].sum(), path
         points = per_real.attrs["point_columns"]
         assert list(samples.columns[: len(points)]) == points
+    assert results.VERSION in versions
 
 
 def test_rows_hold_the_records_values(root):
@@ -127,7 +132,7 @@ def test_unknown_versions_and_bad_tables_are_refused(root, tmp_path):
     header["version"] = 99
     bad = tmp_path / "v99.jsonl"
     bad.write_text("\n".join([json.dumps(header)] + src[1:]) + "\n")
-    with pytest.raises(ValueError, match="header field `version` is 99, this runner reads version 1"):
+    with pytest.raises(ValueError, match="header field `version` is 99, this runner reads versions 1 and 2"):
         results.load(bad)
     other = tmp_path / "other.jsonl"
     other.write_text('{"format": "something-else"}\n')
