@@ -246,6 +246,135 @@ struct Accumulator {
     knot_limits: Vec<crate::record::KnotLimit>,
 }
 
+impl Accumulator {
+    /// A realization's state before its first sample.
+    fn fresh(plan: &Plan) -> Self {
+        Accumulator {
+            last_sample: None,
+            series: KnotSeries::new(),
+            snapshots: Vec::new(),
+            worst: Diagnostics {
+                min_distance: f64::INFINITY,
+                ..Default::default()
+            },
+            last_positions: Vec::new(),
+            last_time: 0.0,
+            last_knot: (SampleKnot::Knot(KnotName::Unknot), -1, -1),
+            started: crate::provenance::utc_now(),
+            transition: plan
+                .analysis
+                .transition_interval
+                .map(TransitionCapture::new),
+            knot_limits: Vec::new(),
+        }
+    }
+
+    /// The state a checkpoint carries.
+    fn from_checkpoint(cp: CheckpointFile, plan: &Plan) -> Self {
+        let knot = cp
+            .series
+            .knot
+            .last()
+            .map(|&k| cp.series.kinds[k as usize].clone())
+            .unwrap_or(SampleKnot::Knot(KnotName::Unknot));
+        let (s, e) = (
+            cp.series.start.last().copied().unwrap_or(-1),
+            cp.series.end.last().copied().unwrap_or(-1),
+        );
+        Accumulator {
+            last_sample: cp.last_sample,
+            series: cp.series,
+            snapshots: cp.snapshots,
+            worst: cp.worst,
+            last_positions: cp.last_positions,
+            last_time: cp.last_time,
+            last_knot: (knot, s, e),
+            // A checkpoint written before starts were recorded: this attempt's start.
+            started: cp.started.unwrap_or_else(crate::provenance::utc_now),
+            transition: cp.transition.or_else(|| {
+                plan.analysis
+                    .transition_interval
+                    .map(TransitionCapture::new)
+            }),
+            knot_limits: cp.knot_limits,
+        }
+    }
+
+    /// Folds in one sample: diagnostics, positions, and (with an analyser) its knot, portion,
+    /// transition frame and snapshot.
+    fn take(
+        &mut self,
+        s: &Sample,
+        analyzer: Option<&mut KnotAnalyzer>,
+        max_snapshots: usize,
+        eps: f64,
+    ) {
+        self.last_sample = Some(s.index);
+        worse(&mut self.worst, &s.diagnostics);
+        self.last_positions.clear();
+        self.last_positions.extend_from_slice(s.positions);
+        self.last_time = s.time;
+        // Every sample from t = 0: the transient is the reader's choice (issue 24).
+        let Some(analyzer) = analyzer else { return };
+        match analyzer.analyze_open(s.positions) {
+            Ok(rep) => {
+                // Cut short by the budget: `unknown` in the series, the reason here.
+                self.knot_limits
+                    .extend(crate::record::KnotLimit::new(s.time, &rep));
+                let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));
+                self.series.push(s.time, &rep.knot, portion);
+                let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
+                let knot = SampleKnot::Knot(rep.knot.clone());
+                if let Some(c) = self.transition.as_mut() {
+                    c.offer(s.time, s.positions, &knot, portion, eps);
+                }
+                self.last_knot = (knot.clone(), ps, pe);
+                if rep.is_knotted()
+                    && self.snapshots.len() < max_snapshots
+                    && !self
+                        .snapshots
+                        .iter()
+                        .any(|sn| sn.knot.as_ref() == Some(&knot))
+                {
+                    self.snapshots.push(Snapshot {
+                        time: s.time,
+                        knot: Some(knot),
+                        start: ps,
+                        end: pe,
+                        positions: s.positions.to_vec(),
+                    });
+                }
+            }
+            Err(_) => {
+                self.series.push_failed(s.time);
+                if let Some(c) = self.transition.as_mut() {
+                    c.offer(s.time, s.positions, &SampleKnot::AnalysisFailed, None, eps);
+                }
+                self.last_knot = (SampleKnot::AnalysisFailed, -1, -1);
+            }
+        }
+    }
+
+    /// The checkpoint of this state with the integrator's, after `wall_seconds` of work.
+    fn checkpoint(&self, key: &str, sim: &Simulation, wall_seconds: f64) -> CheckpointFile {
+        CheckpointFile {
+            format: CHECKPOINT_FORMAT,
+            key: key.to_string(),
+            simulation: sim.checkpoint(),
+            last_sample: self.last_sample,
+            series: self.series.clone(),
+            snapshots: self.snapshots.clone(),
+            worst: storable(self.worst.clone()),
+            last_positions: self.last_positions.clone(),
+            last_time: self.last_time,
+            wall_seconds,
+            started: Some(self.started.clone()),
+            transition: self.transition.clone(),
+            knot_limits: self.knot_limits.clone(),
+        }
+    }
+}
+
 /// Folds one sample's diagnostics into the worst so far. A NaN error counts as the worst
 /// possible (f64::MAX, what a checkpoint stores), so that a resumed run folds identically.
 fn worse(w: &mut Diagnostics, d: &Diagnostics) {
@@ -321,6 +450,37 @@ fn run_one(
     end
 }
 
+/// A realization restored from its checkpoint: the integrator, the accumulated state and the
+/// wall time already spent.
+struct Resumed {
+    sim: Simulation,
+    acc: Accumulator,
+    wall_before: f64,
+}
+
+/// Where a realization's trajectory stands, if a checkpoint holds it: a run in progress, or
+/// the end of a stored record, from which a longer request extends it.
+fn resume(plan: &Plan, task: &Task, cache: &Cache, progress: &Progress) -> Option<Resumed> {
+    let spec = &plan.points[task.point].spec;
+    let cp = cache.load_checkpoint(&task.key)?;
+    let sim = Simulation::restore(spec, &cp.simulation, plan.run.samples_per_time).ok()?;
+    let wall_before = cp.wall_seconds;
+    let acc = Accumulator::from_checkpoint(cp, plan);
+    progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
+    progress.println(&format!(
+        "[runner] resuming {} from its checkpoint at t = {}",
+        task_label(plan, task),
+        sim.time()
+    ));
+    Some(Resumed {
+        sim,
+        acc,
+        wall_before,
+    })
+}
+
+/// Runs one realization to its duration, checkpointing on the way. Long because its stepping
+/// loop's exits (interrupted, claim lost, failed, stalled, done) each end the task differently.
 fn compute(
     plan: &Plan,
     task: &Task,
@@ -344,84 +504,25 @@ fn compute(
     let run = &plan.run;
     let spt = run.samples_per_time;
 
-    let fresh = || Accumulator {
-        last_sample: None,
-        series: KnotSeries::new(),
-        snapshots: Vec::new(),
-        worst: Diagnostics {
-            min_distance: f64::INFINITY,
-            ..Default::default()
-        },
-        last_positions: Vec::new(),
-        last_time: 0.0,
-        last_knot: (SampleKnot::Knot(KnotName::Unknot), -1, -1),
-        started: crate::provenance::utc_now(),
-        transition: plan
-            .analysis
-            .transition_interval
-            .map(TransitionCapture::new),
-        knot_limits: Vec::new(),
-    };
-    let mut wall_before = 0.0;
-    let mut acc = fresh();
-    // A checkpoint is where the trajectory stands: a run in progress, or the end of a stored
-    // record, from which a longer request extends it. One past the request (an extension
-    // killed after its record was read) is carried to its own time rather than thrown away.
+    // A checkpoint one past the request (an extension killed after its record was read) is
+    // carried to its own time rather than thrown away.
     let mut duration = run.duration;
-    let restored = cache.load_checkpoint(&task.key).and_then(|cp| {
-        let sim = Simulation::restore(spec, &cp.simulation, spt).ok()?;
-        wall_before = cp.wall_seconds;
-        duration = duration.max(sim.time());
-        let knot = cp
-            .series
-            .knot
-            .last()
-            .map(|&k| cp.series.kinds[k as usize].clone())
-            .unwrap_or(SampleKnot::Knot(KnotName::Unknot));
-        let (s, e) = (
-            cp.series.start.last().copied().unwrap_or(-1),
-            cp.series.end.last().copied().unwrap_or(-1),
-        );
-        acc = Accumulator {
-            last_sample: cp.last_sample,
-            series: cp.series,
-            snapshots: cp.snapshots,
-            worst: cp.worst,
-            last_positions: cp.last_positions,
-            last_time: cp.last_time,
-            last_knot: (knot, s, e),
-            // A checkpoint written before starts were recorded: this attempt's start.
-            started: cp.started.unwrap_or_else(crate::provenance::utc_now),
-            transition: cp.transition.or_else(|| {
-                plan.analysis
-                    .transition_interval
-                    .map(TransitionCapture::new)
-            }),
-            knot_limits: cp.knot_limits,
-        };
-        progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
-        Some(sim)
-    });
-    let mut sim = match restored {
-        Some(sim) => {
-            progress.println(&format!(
-                "[runner] resuming {} from its checkpoint at t = {}",
-                task_label(plan, task),
-                sim.time()
-            ));
-            sim
+    let (mut sim, mut acc, wall_before) = match resume(plan, task, cache, progress) {
+        Some(r) => {
+            duration = duration.max(r.sim.time());
+            (r.sim, r.acc, r.wall_before)
         }
         None => match Simulation::new(spec, task.seed, spt) {
-            Ok(sim) => sim,
+            Ok(sim) => (sim, Accumulator::fresh(plan), 0.0),
             Err(e) => {
                 return finish(
                     plan,
                     task,
                     cache,
-                    fresh(),
+                    Accumulator::fresh(plan),
                     (None, duration),
                     Outcome::new(Some(&e), &[]),
-                    wall_before + started.elapsed().as_secs_f64(),
+                    started.elapsed().as_secs_f64(),
                 )
             }
         },
@@ -454,51 +555,7 @@ fn compute(
             if acc.last_sample.is_some() && s.time <= acc.last_time + eps {
                 return true;
             }
-            acc.last_sample = Some(s.index);
-            worse(&mut acc.worst, &s.diagnostics);
-            acc.last_positions.clear();
-            acc.last_positions.extend_from_slice(s.positions);
-            acc.last_time = s.time;
-            // Every sample from t = 0: the transient is the reader's choice (issue 24).
-            if analyse {
-                match analyzer.analyze_open(s.positions) {
-                    Ok(rep) => {
-                        // Cut short by the budget: `unknown` in the series, the reason here.
-                        acc.knot_limits
-                            .extend(crate::record::KnotLimit::new(s.time, &rep));
-                        let portion = rep.portion.as_ref().map(|p| (p.start, p.end, p.length));
-                        acc.series.push(s.time, &rep.knot, portion);
-                        let (ps, pe) = portion.map_or((-1, -1), |(a, b, _)| (a as i64, b as i64));
-                        let knot = SampleKnot::Knot(rep.knot.clone());
-                        if let Some(c) = acc.transition.as_mut() {
-                            c.offer(s.time, s.positions, &knot, portion, eps);
-                        }
-                        acc.last_knot = (knot.clone(), ps, pe);
-                        if rep.is_knotted()
-                            && acc.snapshots.len() < max_snapshots
-                            && !acc
-                                .snapshots
-                                .iter()
-                                .any(|sn| sn.knot.as_ref() == Some(&knot))
-                        {
-                            acc.snapshots.push(Snapshot {
-                                time: s.time,
-                                knot: Some(knot),
-                                start: ps,
-                                end: pe,
-                                positions: s.positions.to_vec(),
-                            });
-                        }
-                    }
-                    Err(_) => {
-                        acc.series.push_failed(s.time);
-                        if let Some(c) = acc.transition.as_mut() {
-                            c.offer(s.time, s.positions, &SampleKnot::AnalysisFailed, None, eps);
-                        }
-                        acc.last_knot = (SampleKnot::AnalysisFailed, -1, -1);
-                    }
-                }
-            }
+            acc.take(s, analyse.then_some(&mut analyzer), max_snapshots, eps);
             progress.samples(1);
             if let Some(d) = delay {
                 std::thread::sleep(d);
@@ -535,25 +592,9 @@ fn compute(
             break;
         }
         // Also at the end: the state a longer request extends from.
-        {
-            let cp = CheckpointFile {
-                format: CHECKPOINT_FORMAT,
-                key: task.key.clone(),
-                simulation: sim.checkpoint(),
-                last_sample: acc.last_sample,
-                series: acc.series.clone(),
-                snapshots: acc.snapshots.clone(),
-                worst: storable(acc.worst.clone()),
-                last_positions: acc.last_positions.clone(),
-                last_time: acc.last_time,
-                wall_seconds: wall_before + started.elapsed().as_secs_f64(),
-                started: Some(acc.started.clone()),
-                transition: acc.transition.clone(),
-                knot_limits: acc.knot_limits.clone(),
-            };
-            if let Err(e) = cache.write_checkpoint(&cp) {
-                return TaskEnd::Error(e);
-            }
+        let wall = wall_before + started.elapsed().as_secs_f64();
+        if let Err(e) = cache.write_checkpoint(&acc.checkpoint(&task.key, &sim, wall)) {
+            return TaskEnd::Error(e);
         }
     }
     let steps = sim.diagnostics().steps;
