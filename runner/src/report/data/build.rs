@@ -285,14 +285,20 @@ fn probability_row(p: &PointStats, per_time: f64) -> ProbabilityRow {
     }
 }
 
-/// Knot types by crossing number, per point: the column names and a row per point.
-fn crossing_table(points: &[PointStats]) -> (Vec<String>, Vec<CellsRow>) {
+/// Every crossing number seen at any point, ascending.
+pub fn crossing_numbers(points: &[PointStats]) -> Vec<u32> {
     let mut crossings: Vec<u32> = points
         .iter()
         .flat_map(|p| p.types.by_crossing.keys().copied())
         .collect();
     crossings.sort_unstable();
     crossings.dedup();
+    crossings
+}
+
+/// Knot types by crossing number, per point: the column names and a row per point.
+fn crossing_table(points: &[PointStats]) -> (Vec<String>, Vec<CellsRow>) {
+    let crossings = crossing_numbers(points);
     let mut crossing_columns: Vec<String> = crossings.iter().map(|c| format!("{c}_x")).collect();
     crossing_columns.push("composite".into());
     let rows = points

@@ -9,7 +9,7 @@
 mod build;
 mod text;
 
-pub use build::{build, composites, pooled_types};
+pub use build::{build, composites, crossing_numbers, pooled_types};
 pub use text::{law_text, refusal_sentence, symbol};
 
 use serde::Serialize;

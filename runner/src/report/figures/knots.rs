@@ -23,12 +23,7 @@ fn by_crossing(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError>
     let FigureInput { input, points, .. } = *f;
     let numeric_keys = super::numeric_keys(input, points);
     let x_key = numeric_keys.first().map(|k| k.as_str());
-    let mut crossings: Vec<u32> = points
-        .iter()
-        .flat_map(|p| p.types.by_crossing.keys().copied())
-        .collect();
-    crossings.sort_unstable();
-    crossings.dedup();
+    let crossings = data::crossing_numbers(points);
     // One curve only (the one with most knotted samples), so that lines join comparable points.
     let chosen: Vec<usize> = match x_key {
         Some(k) => analysis::curves_along(points, &input.sweep_keys, k)
