@@ -28,6 +28,11 @@ import numpy as np
 import knotflow
 
 
+def unsigned(name: str) -> str:
+    """A knot name without chirality marks, factor by factor (Topoly writes none)."""
+    return "#".join(factor.lstrip("+-") for factor in name.split("#"))
+
+
 def fiber_like(n: int, seed: int) -> np.ndarray:
     rng = np.random.default_rng(seed)
     radius = 1.5 * np.sqrt(n)
@@ -126,7 +131,7 @@ def main() -> None:
         rows.append(("topoly alexander (default: TWO_POINTS, 200 closures)", t_tp, d))
         for label, answers in (("MASS_CENTER", tm), ("TWO_POINTS", tp)):
             got = [topoly_name(a) for a in answers]
-            agree = sum(g.lstrip("+-") == n.lstrip("+-") for g, n in zip(got, names))
+            agree = sum(unsigned(g) == unsigned(n) for g, n in zip(got, names))
             print(f"topoly ({label}) names: {got}")
             print(f"  same (unsigned) name as knotflow on {agree}/{len(got)} chains")
         k = min(args.topoly_locate_chains, len(chains))
