@@ -21,7 +21,7 @@ use crate::plots::{line_plot, Line, Scale};
 use crate::scan::records_by_point;
 use crate::scene::SceneConfig;
 use engine::fiber::{Simulation, StageTimers};
-use engine::stats::hypothesis::{equivalence, Bracketed, Outcome, Z_90};
+use engine::stats::hypothesis::{difference_interval_90, equivalence, Bracketed, Outcome};
 use engine::stats::knot_probability;
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
@@ -245,13 +245,7 @@ fn probability_section(
             Some((_, re, ..)) if re.samples > 0 => {
                 let r = Bracketed::of(re);
                 let d = b.p - r.p;
-                let up = b
-                    .sigma_toward(f64::INFINITY)
-                    .hypot(r.sigma_toward(f64::NEG_INFINITY));
-                let down = b
-                    .sigma_toward(f64::NEG_INFINITY)
-                    .hypot(r.sigma_toward(f64::INFINITY));
-                let (lo, hi) = (d - Z_90 * down, d + Z_90 * up);
+                let (lo, hi) = difference_interval_90(r, b);
                 let m = p.margin * r.p;
                 let verdict = if re.knotted == 0 {
                     "cannot be established: no knot in the reference".to_string()

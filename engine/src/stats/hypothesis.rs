@@ -125,16 +125,27 @@ pub fn common_mean(estimates: &[Bracketed]) -> Option<CommonMean> {
     })
 }
 
-/// Equivalence of two estimates within ±`margin` (two one-sided tests at 5 %: the 90 %
-/// interval of b − a inside the margin), or a significant difference (95 %), or neither.
-pub fn equivalence(a: Bracketed, b: Bracketed, margin: f64) -> Outcome {
-    let d = b.p - a.p;
+/// b − a with its standard errors downwards and upwards (each side's error toward the other).
+pub fn difference(a: Bracketed, b: Bracketed) -> (f64, f64, f64) {
     let up = b
         .sigma_toward(f64::INFINITY)
         .hypot(a.sigma_toward(f64::NEG_INFINITY));
     let down = b
         .sigma_toward(f64::NEG_INFINITY)
         .hypot(a.sigma_toward(f64::INFINITY));
+    (b.p - a.p, down, up)
+}
+
+/// The 90 % interval of b − a: what [`equivalence`] holds against its margin.
+pub fn difference_interval_90(a: Bracketed, b: Bracketed) -> (f64, f64) {
+    let (d, down, up) = difference(a, b);
+    (d - Z_90 * down, d + Z_90 * up)
+}
+
+/// Equivalence of two estimates within ±`margin` (two one-sided tests at 5 %: the 90 %
+/// interval of b − a inside the margin), or a significant difference (95 %), or neither.
+pub fn equivalence(a: Bracketed, b: Bracketed, margin: f64) -> Outcome {
+    let (d, down, up) = difference(a, b);
     if d + Z_90 * up <= margin && d - Z_90 * down >= -margin {
         Outcome::Supported
     } else if d - Z_95 * down > 0.0 || d + Z_95 * up < 0.0 {

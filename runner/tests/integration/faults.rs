@@ -75,6 +75,17 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         .collect()
 }
 
+/// A run that stopped at once (exit 1), naming `path` as not writable, without a panic;
+/// returns its stderr.
+fn refused_as_not_writable(out: Output, path: &Path) -> String {
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains(&path.display().to_string()), "{err}");
+    assert!(err.contains("not writable"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
 #[test]
 fn a_read_only_cache_folder_is_refused_by_name_and_its_records_still_serve() {
     let ws = Workspace::new();
@@ -94,12 +105,7 @@ fn a_read_only_cache_folder_is_refused_by_name_and_its_records_still_serve() {
     let Some(mut run) = unprivileged(&ws, run) else {
         return;
     };
-    let out = run.output().unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains(&dir.display().to_string()), "{err}");
-    assert!(err.contains("not writable"), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
+    let err = refused_as_not_writable(run.output().unwrap(), &dir);
     assert!(!err.contains("] computed "), "nothing is computed: {err}");
 
     // Reading it still works: status counts the four finished realizations, and the report
@@ -227,12 +233,7 @@ fn a_results_file_that_cannot_be_written_is_refused_before_any_work() {
     let Some(mut run) = unprivileged(&ws, run) else {
         return;
     };
-    let out = run.output().unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains(&results.display().to_string()), "{err}");
-    assert!(err.contains("not writable"), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
+    let err = refused_as_not_writable(run.output().unwrap(), &results);
     assert!(!err.contains("] computed "), "no work is wasted: {err}");
     assert!(files(&ws.path("cache")).is_empty(), "nothing is started");
     assert_eq!(count_ending(&ws.path("results"), ".tmp"), 0);
