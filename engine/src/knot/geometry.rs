@@ -110,100 +110,106 @@ pub(crate) fn close_chain(
 ) {
     out.clear();
     out.extend_from_slice(chain);
-    let first = chain[0];
-    let last = *chain.last().unwrap();
     match closure {
         super::Closure::Direct => {}
-        super::Closure::Outside => {
-            let (c, r) = centroid_radius(chain);
-            let far = 3.0 * r;
-            let radial = |p: Point| {
-                let d = sub(p, c);
-                if norm(d) > 1e-12 * r {
-                    unit(d)
-                } else {
-                    [0.0, 0.0, 1.0]
-                }
-            };
-            let f_last = axpy(c, far, radial(last));
-            let f_first = axpy(c, far, radial(first));
-            push_arc(out, c, far, f_last, f_first);
-        }
+        super::Closure::Outside => close_outside(chain, out),
         super::Closure::MinimallyInterfering | super::Closure::Stochastic => {
-            // Support function on the starting directions `dirs`.
-            let support: Vec<f64> = dirs
-                .iter()
-                .map(|&d| {
-                    chain
-                        .iter()
-                        .map(|&p| dot(p, d))
-                        .fold(f64::NEG_INFINITY, f64::max)
-                })
-                .collect();
-            // dist(e, ∂hull) = min over unit d of h(d) − e·d (h the support function): start
-            // from the best facet normal and refine d by a shrinking pattern search.
-            let gap = |e: Point, d: Point| {
-                chain
-                    .iter()
-                    .map(|&p| dot(p, d))
-                    .fold(f64::NEG_INFINITY, f64::max)
-                    - dot(e, d)
-            };
-            let exit = |e: Point| {
-                let mut best = (f64::INFINITY, dirs[0]);
-                for (&d, &h) in dirs.iter().zip(&support) {
-                    let dist = h - dot(e, d);
-                    if dist < best.0 {
-                        best = (dist, d);
-                    }
-                }
-                let (mut dist, mut d) = best;
-                let mut step = 0.2;
-                while step > 0.01 {
-                    let helper = if d[0].abs() < 0.9 {
-                        [1.0, 0.0, 0.0]
-                    } else {
-                        [0.0, 1.0, 0.0]
-                    };
-                    let u = unit(cross(d, helper));
-                    let w = cross(d, u);
-                    let moved = [u, w, [-u[0], -u[1], -u[2]], [-w[0], -w[1], -w[2]]]
-                        .iter()
-                        .map(|&t| unit(axpy(d, step, t)))
-                        .map(|c| (gap(e, c), c))
-                        .fold((f64::INFINITY, d), |a, b| if b.0 < a.0 { b } else { a });
-                    if moved.0 < dist {
-                        (dist, d) = moved;
-                    } else {
-                        step *= 0.5;
-                    }
-                }
-                (dist.max(0.0), d)
-            };
-            let (d_first, n_first) = exit(first);
-            let (d_last, n_last) = exit(last);
-            // Tubiana et al. 2011: join the ends directly when they are closer to each other
-            // than to the hull; otherwise leave the hull along the shortest way and meet far out.
-            if norm(sub(first, last)) <= d_first + d_last {
-                return;
-            }
-            let (c, r) = centroid_radius(chain);
-            // Far enough that the exit rays point along their hull normals as seen from the
-            // centroid (tilt below r/far), so the closing arc stays in the outer normal cones.
-            let far = 50.0 * r;
-            // Point on the exit ray at distance `far` from the centroid (the ray starts inside
-            // the sphere of radius r, so it meets the sphere of radius 3r once).
-            let ray_to_far = |e: Point, n: Point| {
-                let ec = sub(e, c);
-                let b = dot(ec, n);
-                let s = -b + (b * b - dot(ec, ec) + far * far).sqrt();
-                axpy(e, s, n)
-            };
-            let f_last = ray_to_far(last, n_last);
-            let f_first = ray_to_far(first, n_first);
-            push_arc(out, c, far, f_last, f_first);
+            close_minimally_interfering(chain, dirs, out)
         }
     }
+}
+
+/// Joins the ends radially out to the sphere of radius 3r around the centroid and along it.
+fn close_outside(chain: &[Point], out: &mut Vec<Point>) {
+    let first = chain[0];
+    let last = *chain.last().unwrap();
+    let (c, r) = centroid_radius(chain);
+    let far = 3.0 * r;
+    let radial = |p: Point| {
+        let d = sub(p, c);
+        if norm(d) > 1e-12 * r {
+            unit(d)
+        } else {
+            [0.0, 0.0, 1.0]
+        }
+    };
+    let f_last = axpy(c, far, radial(last));
+    let f_first = axpy(c, far, radial(first));
+    push_arc(out, c, far, f_last, f_first);
+}
+
+/// Tubiana et al. 2011: join the ends directly when they are closer to each other than to the
+/// hull; otherwise leave the hull along the shortest way and meet far out.
+fn close_minimally_interfering(chain: &[Point], dirs: &[Point], out: &mut Vec<Point>) {
+    let first = chain[0];
+    let last = *chain.last().unwrap();
+    // Support function on the starting directions `dirs`.
+    let support: Vec<f64> = dirs.iter().map(|&d| support_at(chain, d)).collect();
+    let (d_first, n_first) = hull_exit(chain, dirs, &support, first);
+    let (d_last, n_last) = hull_exit(chain, dirs, &support, last);
+    if norm(sub(first, last)) <= d_first + d_last {
+        return;
+    }
+    let (c, r) = centroid_radius(chain);
+    // Far enough that the exit rays point along their hull normals as seen from the
+    // centroid (tilt below r/far), so the closing arc stays in the outer normal cones.
+    let far = 50.0 * r;
+    // Point on the exit ray at distance `far` from the centroid (the ray starts inside
+    // the sphere of radius r, so it meets the sphere of radius 3r once).
+    let ray_to_far = |e: Point, n: Point| {
+        let ec = sub(e, c);
+        let b = dot(ec, n);
+        let s = -b + (b * b - dot(ec, ec) + far * far).sqrt();
+        axpy(e, s, n)
+    };
+    let f_last = ray_to_far(last, n_last);
+    let f_first = ray_to_far(first, n_first);
+    push_arc(out, c, far, f_last, f_first);
+}
+
+/// The support function h(d) = max over the chain of p·d.
+fn support_at(chain: &[Point], d: Point) -> f64 {
+    chain
+        .iter()
+        .map(|&p| dot(p, d))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The distance from `e` to the chain's hull boundary and the direction of that shortest
+/// way out: dist(e, ∂hull) = min over unit d of h(d) − e·d (h the support function), started
+/// from the best of `dirs` (whose support values are `support`) and refined by a shrinking
+/// pattern search.
+fn hull_exit(chain: &[Point], dirs: &[Point], support: &[f64], e: Point) -> (f64, Point) {
+    let gap = |d: Point| support_at(chain, d) - dot(e, d);
+    let mut best = (f64::INFINITY, dirs[0]);
+    for (&d, &h) in dirs.iter().zip(support) {
+        let dist = h - dot(e, d);
+        if dist < best.0 {
+            best = (dist, d);
+        }
+    }
+    let (mut dist, mut d) = best;
+    let mut step = 0.2;
+    while step > 0.01 {
+        let helper = if d[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let u = unit(cross(d, helper));
+        let w = cross(d, u);
+        let moved = [u, w, [-u[0], -u[1], -u[2]], [-w[0], -w[1], -w[2]]]
+            .iter()
+            .map(|&t| unit(axpy(d, step, t)))
+            .map(|c| (gap(c), c))
+            .fold((f64::INFINITY, d), |a, b| if b.0 < a.0 { b } else { a });
+        if moved.0 < dist {
+            (dist, d) = moved;
+        } else {
+            step *= 0.5;
+        }
+    }
+    (dist.max(0.0), d)
 }
 
 /// Closes a chain through one far point: both ends are joined to `c + 3r·u` (c, r the chain's
@@ -278,25 +284,8 @@ impl Reducer {
             out.extend_from_slice(ring);
             return;
         }
-        self.pts.clear();
-        self.pts.extend_from_slice(ring);
-        self.next.clear();
-        self.next.extend((0..n as u32).map(|i| (i + 1) % n as u32));
-        self.prev.clear();
-        self.prev
-            .extend((0..n as u32).map(|i| (i + n as u32 - 1) % n as u32));
-        self.alive.clear();
-        self.alive.resize(n, true);
-        self.version.clear();
-        self.version.resize(n, 0);
-        self.stamp.clear();
-        self.stamp.resize(n, 0);
-        self.stamp_id = 0;
+        self.start_on(ring);
         let mut alive = n;
-        self.grid_on = false;
-        if n > GRID_MIN {
-            self.build_grid(alive);
-        }
         let mut v = 0u32;
         'passes: loop {
             let mut changed = false;
@@ -313,26 +302,9 @@ impl Reducer {
                 let protected = self.protect_stride > 0
                     && ((v as usize).is_multiple_of(self.protect_stride) || v as usize == n - 1);
                 if !protected && self.removable(a, v, c) {
-                    if self.record {
-                        let p = &self.pts;
-                        self.swept
-                            .push((v, [p[a as usize], p[v as usize], p[c as usize]]));
-                    }
-                    self.alive[v as usize] = false;
-                    self.next[a as usize] = c;
-                    self.prev[c as usize] = a;
-                    self.version[a as usize] += 1;
                     alive -= 1;
+                    self.remove(a, v, c, alive);
                     changed = true;
-                    if self.grid_on {
-                        if alive < GRID_MIN {
-                            self.grid_on = false;
-                        } else if alive * 2 < self.grid_built_at {
-                            self.build_grid(alive);
-                        } else {
-                            self.insert(a);
-                        }
-                    }
                     // Skip c: removing every other vertex per pass keeps triangles about as
                     // long as the current edges (no long fans), so grid queries stay local.
                     v = self.next[c as usize];
@@ -344,7 +316,58 @@ impl Reducer {
                 break;
             }
         }
-        let start = v;
+        self.read_ring_from(v, out);
+    }
+
+    /// Loads `ring` (over three points) as the doubly linked ring to reduce, every vertex
+    /// alive, and builds the grid when the ring is long enough to need it.
+    fn start_on(&mut self, ring: &[Point]) {
+        let n = ring.len();
+        self.pts.clear();
+        self.pts.extend_from_slice(ring);
+        self.next.clear();
+        self.next.extend((0..n as u32).map(|i| (i + 1) % n as u32));
+        self.prev.clear();
+        self.prev
+            .extend((0..n as u32).map(|i| (i + n as u32 - 1) % n as u32));
+        self.alive.clear();
+        self.alive.resize(n, true);
+        self.version.clear();
+        self.version.resize(n, 0);
+        self.stamp.clear();
+        self.stamp.resize(n, 0);
+        self.stamp_id = 0;
+        self.grid_on = false;
+        if n > GRID_MIN {
+            self.build_grid(n);
+        }
+    }
+
+    /// Removes vertex v (between a and c) from the ring, `alive` vertices staying, and keeps
+    /// the grid in step: dropped when too few remain, rebuilt when half are gone since.
+    fn remove(&mut self, a: u32, v: u32, c: u32, alive: usize) {
+        if self.record {
+            let p = &self.pts;
+            self.swept
+                .push((v, [p[a as usize], p[v as usize], p[c as usize]]));
+        }
+        self.alive[v as usize] = false;
+        self.next[a as usize] = c;
+        self.prev[c as usize] = a;
+        self.version[a as usize] += 1;
+        if self.grid_on {
+            if alive < GRID_MIN {
+                self.grid_on = false;
+            } else if alive * 2 < self.grid_built_at {
+                self.build_grid(alive);
+            } else {
+                self.insert(a);
+            }
+        }
+    }
+
+    /// The ring's live vertices in order from `start` into `out`.
+    fn read_ring_from(&self, start: u32, out: &mut Vec<Point>) {
         let mut u = start;
         loop {
             out.push(self.pts[u as usize]);
@@ -618,53 +641,14 @@ fn project_inner(
     if m < 4 {
         return Some(Some(Diagram::default()));
     }
-    let proj: Vec<Point> = ring
-        .iter()
-        .map(|&p| [dot(p, frame[0]), dot(p, frame[1]), dot(p, frame[2])])
-        .collect();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &proj {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
+    let plane = Projected::new(ring, frame);
+    if plane.folds_back() {
+        return None;
     }
-    let scale = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
-    let cross2 = |u: [f64; 2], v: [f64; 2]| u[0] * v[1] - u[1] * v[0];
-    let seg = |i: usize| {
-        let a = proj[i];
-        let b = proj[(i + 1) % m];
-        (a, b, [b[0] - a[0], b[1] - a[1]])
-    };
-    // Consecutive edges folding back onto each other in projection.
-    for i in 0..m {
-        let (_, _, d1) = seg(i);
-        let (_, _, d2) = seg((i + 1) % m);
-        let l1 = d1[0].hypot(d1[1]);
-        let l2 = d2[0].hypot(d2[1]);
-        if l1 <= 1e-12 * scale || l2 <= 1e-12 * scale {
-            return None;
-        }
-        if cross2(d1, d2).abs() <= 1e-10 * l1 * l2 && d1[0] * d2[0] + d1[1] * d2[1] < 0.0 {
-            return None;
-        }
-    }
+    let boxes: Vec<[f64; 4]> = (0..m).map(|i| plane.bounding_box(i)).collect();
     let mut occ: Vec<(f64, u32, bool)> = Vec::new();
     let mut sign: Vec<i8> = Vec::new();
-    let boxes: Vec<[f64; 4]> = (0..m)
-        .map(|i| {
-            let (a, b, _) = seg(i);
-            [
-                a[0].min(b[0]),
-                a[0].max(b[0]),
-                a[1].min(b[1]),
-                a[1].max(b[1]),
-            ]
-        })
-        .collect();
     for i in 0..m {
-        let (a, _, d1) = seg(i);
         let bi = boxes[i];
         for j in i + 2..m {
             if i == 0 && j == m - 1 {
@@ -674,40 +658,16 @@ fn project_inner(
             if bi[1] < bj[0] || bj[1] < bi[0] || bi[3] < bj[2] || bj[3] < bi[2] {
                 continue;
             }
-            let (p, _, d2) = seg(j);
-            let den = cross2(d1, d2);
-            let l1 = d1[0].hypot(d1[1]);
-            let l2 = d2[0].hypot(d2[1]);
-            let ap = [p[0] - a[0], p[1] - a[1]];
-            if den.abs() <= 1e-10 * l1 * l2 {
-                if cross2(d1, ap).abs() <= 1e-10 * l1 * scale {
-                    return None; // collinear overlap in projection
-                }
+            let Some(x) = plane.crossing(i, j)? else {
                 continue;
-            }
-            let s = cross2(ap, d2) / den;
-            let t = cross2(ap, d1) / den;
-            let m_eps = 1e-9;
-            if s < -m_eps || s > 1.0 + m_eps || t < -m_eps || t > 1.0 + m_eps {
-                continue;
-            }
-            if s < m_eps || s > 1.0 - m_eps || t < m_eps || t > 1.0 - m_eps {
-                return None; // through a vertex
-            }
-            let zi = a[2] + s * (proj[(i + 1) % m][2] - a[2]);
-            let zj = p[2] + t * (proj[(j + 1) % m][2] - p[2]);
-            if (zi - zj).abs() <= 1e-12 * scale {
-                return None;
-            }
+            };
             if sign.len() >= max_crossings {
                 return Some(None);
             }
             let id = sign.len() as u32;
-            let i_over = zi > zj;
-            let (o, u) = if i_over { (d1, d2) } else { (d2, d1) };
-            sign.push(if cross2(o, u) > 0.0 { 1 } else { -1 });
-            occ.push((i as f64 + s, id, i_over));
-            occ.push((j as f64 + t, id, !i_over));
+            sign.push(x.sign);
+            occ.push((i as f64 + x.s, id, x.i_over));
+            occ.push((j as f64 + x.t, id, !x.i_over));
         }
     }
     occ.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -715,6 +675,117 @@ fn project_inner(
         seq: occ.iter().map(|&(_, c, o)| (c, o)).collect(),
         sign,
     }))
+}
+
+/// A ring in the coordinates of a projection frame: the first two the plane, the third the
+/// depth.
+struct Projected {
+    proj: Vec<Point>,
+    /// The largest extent along the frame's axes, the scale of the tolerances.
+    scale: f64,
+}
+
+/// Where edges i < j cross in projection: at fraction s along i and t along j, with the sign
+/// of the crossing and whether i passes over.
+struct Crossing {
+    s: f64,
+    t: f64,
+    i_over: bool,
+    sign: i8,
+}
+
+fn cross2(u: [f64; 2], v: [f64; 2]) -> f64 {
+    u[0] * v[1] - u[1] * v[0]
+}
+
+impl Projected {
+    fn new(ring: &[Point], frame: &[Point; 3]) -> Self {
+        let proj: Vec<Point> = ring
+            .iter()
+            .map(|&p| [dot(p, frame[0]), dot(p, frame[1]), dot(p, frame[2])])
+            .collect();
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &proj {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let scale = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+        Projected { proj, scale }
+    }
+
+    /// Edge i: its start, its end and its direction in the plane.
+    fn seg(&self, i: usize) -> (Point, Point, [f64; 2]) {
+        let a = self.proj[i];
+        let b = self.proj[(i + 1) % self.proj.len()];
+        (a, b, [b[0] - a[0], b[1] - a[1]])
+    }
+
+    /// Edge i's bounding box in the plane: x min, x max, y min, y max.
+    fn bounding_box(&self, i: usize) -> [f64; 4] {
+        let (a, b, _) = self.seg(i);
+        [
+            a[0].min(b[0]),
+            a[0].max(b[0]),
+            a[1].min(b[1]),
+            a[1].max(b[1]),
+        ]
+    }
+
+    /// Whether an edge vanishes or two consecutive edges fold back onto each other in
+    /// projection.
+    fn folds_back(&self) -> bool {
+        let m = self.proj.len();
+        let scale = self.scale;
+        (0..m).any(|i| {
+            let (_, _, d1) = self.seg(i);
+            let (_, _, d2) = self.seg((i + 1) % m);
+            let l1 = d1[0].hypot(d1[1]);
+            let l2 = d2[0].hypot(d2[1]);
+            l1 <= 1e-12 * scale
+                || l2 <= 1e-12 * scale
+                || (cross2(d1, d2).abs() <= 1e-10 * l1 * l2 && d1[0] * d2[0] + d1[1] * d2[1] < 0.0)
+        })
+    }
+
+    /// The crossing of edges i < j (not neighbours): `None` when degenerate (collinear
+    /// overlap, through a vertex, equal depths), `Some(None)` when they do not cross.
+    fn crossing(&self, i: usize, j: usize) -> Option<Option<Crossing>> {
+        let m = self.proj.len();
+        let scale = self.scale;
+        let (a, _, d1) = self.seg(i);
+        let (p, _, d2) = self.seg(j);
+        let den = cross2(d1, d2);
+        let l1 = d1[0].hypot(d1[1]);
+        let l2 = d2[0].hypot(d2[1]);
+        let ap = [p[0] - a[0], p[1] - a[1]];
+        if den.abs() <= 1e-10 * l1 * l2 {
+            if cross2(d1, ap).abs() <= 1e-10 * l1 * scale {
+                return None; // collinear overlap in projection
+            }
+            return Some(None);
+        }
+        let s = cross2(ap, d2) / den;
+        let t = cross2(ap, d1) / den;
+        let m_eps = 1e-9;
+        if s < -m_eps || s > 1.0 + m_eps || t < -m_eps || t > 1.0 + m_eps {
+            return Some(None);
+        }
+        if s < m_eps || s > 1.0 - m_eps || t < m_eps || t > 1.0 - m_eps {
+            return None; // through a vertex
+        }
+        let zi = a[2] + s * (self.proj[(i + 1) % m][2] - a[2]);
+        let zj = p[2] + t * (self.proj[(j + 1) % m][2] - p[2]);
+        if (zi - zj).abs() <= 1e-12 * scale {
+            return None;
+        }
+        let i_over = zi > zj;
+        let (o, u) = if i_over { (d1, d2) } else { (d2, d1) };
+        let sign = if cross2(o, u) > 0.0 { 1 } else { -1 };
+        Some(Some(Crossing { s, t, i_over, sign }))
+    }
 }
 
 #[cfg(test)]
