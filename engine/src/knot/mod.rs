@@ -508,69 +508,16 @@ impl KnotAnalyzer {
             return Ok(Invariants::trivial(n, m));
         }
         let meter = &self.meter;
-        let mut limited: Option<Limited> = None;
-        let mut limit = |reason: LimitReason, skip: &[Invariant]| {
-            let l = limited.get_or_insert_with(|| Limited::new(reason));
-            for &i in skip {
-                l.skip(i);
-            }
-        };
-        // The Alexander polynomial, or failing that the determinant; both exact.
-        let alexander = match alexander::alexander_metered(&d, meter) {
-            Ok(Some(p)) => Some(p),
-            Ok(None) => {
-                // Coefficients past i128: only the determinant can be kept.
-                limit(LimitReason::Overflow, &[Invariant::Alexander]);
-                None
-            }
-            Err(Exceeded(reason)) => {
-                limit(reason, &[Invariant::Alexander]);
-                None
-            }
-        };
-        let mut determinant = None;
-        if alexander.is_none() {
-            match alexander::determinant_metered(&d, meter) {
-                Ok(v) => determinant = Some(v.to_string()),
-                Err(Exceeded(reason)) => limit(reason, &[Invariant::Determinant]),
-            }
-        }
+        let mut limits = Limits::default();
+        let (alexander, determinant) = limits.alexander(&d, meter);
         // The Jones polynomial and the signature only name knots together with Δ.
-        let jones = if alexander.is_none() {
-            limit(LimitReason::Cost, &[Invariant::Jones, Invariant::Signature]);
-            None
+        let (jones, signature) = if alexander.is_none() {
+            limits.note(LimitReason::Cost, &[Invariant::Jones, Invariant::Signature]);
+            (None, None)
         } else {
-            match jones_within(&d, meter) {
-                Ok(j) => Some(j),
-                Err(reason) => {
-                    limit(reason, &[Invariant::Jones]);
-                    None
-                }
-            }
+            (limits.jones(&d, meter), limits.signature(&d, meter))
         };
-        let signature = if alexander.is_none() {
-            None
-        } else {
-            match signature::signature_metered(&d, meter) {
-                Ok(Some(s)) => Some(s),
-                Ok(None) => {
-                    limit(LimitReason::Overflow, &[Invariant::Signature]);
-                    None
-                }
-                Err(Exceeded(reason)) => {
-                    limit(reason, &[Invariant::Signature]);
-                    None
-                }
-            }
-        };
-        if let Some(l) = limited.as_mut() {
-            if determinant.is_none() {
-                determinant = alexander
-                    .as_ref()
-                    .map(|a| a.eval_minus_one().unsigned_abs().to_string());
-            }
-            l.determinant = determinant;
-        }
+        let limited = limits.finish(determinant, alexander.as_ref());
         Ok(Invariants {
             alexander,
             jones,
@@ -786,6 +733,79 @@ impl BlockReduction {
         ring.extend(self.survivors[from..to].iter().map(|&v| chain[v as usize]));
         ring.extend_from_slice(&chain[pe + 1..=e]);
         Some(ring)
+    }
+}
+
+/// The limits met while computing one diagram's invariants: the first reason and every
+/// invariant skipped.
+#[derive(Default)]
+struct Limits(Option<Limited>);
+
+impl Limits {
+    fn note(&mut self, reason: LimitReason, skip: &[Invariant]) {
+        let l = self.0.get_or_insert_with(|| Limited::new(reason));
+        for &i in skip {
+            l.skip(i);
+        }
+    }
+
+    /// The Alexander polynomial, or failing that the determinant; both exact.
+    fn alexander(&mut self, d: &Diagram, meter: &Meter) -> (Option<Poly>, Option<String>) {
+        let alexander = match alexander::alexander_metered(d, meter) {
+            Ok(Some(p)) => Some(p),
+            Ok(None) => {
+                // Coefficients past i128: only the determinant can be kept.
+                self.note(LimitReason::Overflow, &[Invariant::Alexander]);
+                None
+            }
+            Err(Exceeded(reason)) => {
+                self.note(reason, &[Invariant::Alexander]);
+                None
+            }
+        };
+        let mut determinant = None;
+        if alexander.is_none() {
+            match alexander::determinant_metered(d, meter) {
+                Ok(v) => determinant = Some(v.to_string()),
+                Err(Exceeded(reason)) => self.note(reason, &[Invariant::Determinant]),
+            }
+        }
+        (alexander, determinant)
+    }
+
+    fn jones(&mut self, d: &Diagram, meter: &Meter) -> Option<Poly> {
+        match jones_within(d, meter) {
+            Ok(j) => Some(j),
+            Err(reason) => {
+                self.note(reason, &[Invariant::Jones]);
+                None
+            }
+        }
+    }
+
+    fn signature(&mut self, d: &Diagram, meter: &Meter) -> Option<i32> {
+        match signature::signature_metered(d, meter) {
+            Ok(Some(s)) => Some(s),
+            Ok(None) => {
+                self.note(LimitReason::Overflow, &[Invariant::Signature]);
+                None
+            }
+            Err(Exceeded(reason)) => {
+                self.note(reason, &[Invariant::Signature]);
+                None
+            }
+        }
+    }
+
+    /// The limits met, if any, with the determinant: the one computed in Δ's place, else
+    /// |Δ(−1)|.
+    fn finish(self, determinant: Option<String>, alexander: Option<&Poly>) -> Option<Limited> {
+        let mut limited = self.0;
+        if let Some(l) = limited.as_mut() {
+            l.determinant = determinant
+                .or_else(|| alexander.map(|a| a.eval_minus_one().unsigned_abs().to_string()));
+        }
+        limited
     }
 }
 
