@@ -12,9 +12,15 @@ use std::f64::consts::PI;
 /// smoothed with a Gaussian of width `bend / 2` in arc length, so that its curvature is
 /// continuous (a jump in X_ss is an unbounded bending force), and sampled every `bend / 40`.
 /// The knotted part is about 23.7 strand gaps long (the ideal trefoil: 16.4 tube diameters).
-/// (One construction read top to bottom, ~85 lines: its steps share the cut point, the
-/// tails' frame and the sampling, which separate functions would pass around.)
 pub fn open_trefoil(length: f64, strand_gap: f64, bend: f64) -> Vec<[f64; 3]> {
+    let path = trefoil_with_tails(length, strand_gap, bend);
+    let h = bend / 40.0;
+    smoothed(&resample_by_arclength(&path, h), h, 0.5 * bend)
+}
+
+/// The polyline before smoothing: the opened trefoil, its two turning arcs and its straight
+/// tails, `length` long in all.
+fn trefoil_with_tails(length: f64, strand_gap: f64, bend: f64) -> Vec<[f64; 3]> {
     let curve = |t: f64| {
         [
             t.sin() + 2.0 * (2.0 * t).sin(),
@@ -40,22 +46,8 @@ pub fn open_trefoil(length: f64, strand_gap: f64, bend: f64) -> Vec<[f64; 3]> {
     let mut knot: Vec<[f64; 3]> = (0..=4000)
         .map(|k| curve(t0 + (t1 - t0) * k as f64 / 4000.0).map(|v| v * scale))
         .collect();
-    // From a cut end at p with outward direction d: the arc that turns d into +x.
-    let ex = [1.0, 0.0, 0.0];
-    let turn = |p: [f64; 3], d: [f64; 3]| -> Vec<[f64; 3]> {
-        let c = d[0].clamp(-1.0, 1.0);
-        let u = sub(ex, d.map(|v| v * c));
-        let u = u.map(|v| v / norm(u));
-        let phi = c.acos();
-        (1..=200)
-            .map(|k| {
-                let f = phi * k as f64 / 200.0;
-                [0, 1, 2].map(|i| p[i] + bend * (f.sin() * d[i] + (1.0 - f.cos()) * u[i]))
-            })
-            .collect()
-    };
-    let back = turn(knot[0], tangent(t0).map(|v| -v));
-    let front = turn(knot[knot.len() - 1], tangent(t1));
+    let back = turn_to_x(knot[0], tangent(t0).map(|v| -v), bend);
+    let front = turn_to_x(knot[knot.len() - 1], tangent(t1), bend);
     let mut path: Vec<[f64; 3]> = back.into_iter().rev().collect();
     path.append(&mut knot);
     path.extend(front);
@@ -64,12 +56,28 @@ pub fn open_trefoil(length: f64, strand_gap: f64, bend: f64) -> Vec<[f64; 3]> {
     let (first, last) = (path[0], path[path.len() - 1]);
     path.insert(0, [first[0] + tail, first[1], first[2]]);
     path.push([last[0] + tail, last[1], last[2]]);
+    path
+}
 
-    // Uniform resampling, then Gaussian smoothing; the straight tails are extended linearly
-    // beyond the ends so that the ends stay straight.
-    let h = bend / 40.0;
-    let uniform = resample_by_arclength(&path, h);
-    let sigma = 0.5 * bend;
+/// From a cut end at p with outward unit direction d: the arc of radius `bend` that turns d
+/// into +x.
+fn turn_to_x(p: [f64; 3], d: [f64; 3], bend: f64) -> Vec<[f64; 3]> {
+    let ex = [1.0, 0.0, 0.0];
+    let c = d[0].clamp(-1.0, 1.0);
+    let u = sub(ex, d.map(|v| v * c));
+    let u = u.map(|v| v / norm(u));
+    let phi = c.acos();
+    (1..=200)
+        .map(|k| {
+            let f = phi * k as f64 / 200.0;
+            [0, 1, 2].map(|i| p[i] + bend * (f.sin() * d[i] + (1.0 - f.cos()) * u[i]))
+        })
+        .collect()
+}
+
+/// Points `h` apart smoothed with a Gaussian of width `sigma`; the straight tails are
+/// extended linearly beyond the ends so that the ends stay straight.
+fn smoothed(uniform: &[[f64; 3]], h: f64, sigma: f64) -> Vec<[f64; 3]> {
     let w = (4.0 * sigma / h).ceil() as isize;
     let weights: Vec<f64> = (-w..=w)
         .map(|k| (-0.5 * (k as f64 * h / sigma).powi(2)).exp())
