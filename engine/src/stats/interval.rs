@@ -276,16 +276,7 @@ fn interval_estimate(sums: &[RealizationSums], assumed_tau: f64) -> IntervalEsti
         return out;
     }
     if t.knotted == 0.0 || t.knotted == t.samples {
-        let effective_samples = t.samples / assumed_tau.max(1.0);
-        let bound = (3.0 / effective_samples).min(1.0);
-        let none = t.knotted == 0.0;
-        out.p = if none { 0.0 } else { 1.0 };
-        (out.low, out.high) = if none {
-            (0.0, bound)
-        } else {
-            (1.0 - bound, 1.0)
-        };
-        out.method = IntervalMethod::RuleOfThree { effective_samples };
+        rule_of_three(&mut out, t.samples, t.knotted == 0.0, assumed_tau);
         return out;
     }
     let plain = t.knotted / t.samples;
@@ -300,51 +291,82 @@ fn interval_estimate(sums: &[RealizationSums], assumed_tau: f64) -> IntervalEsti
 
     let r = sums.len();
     if r >= 2 {
-        // Jackknife over realizations: the variance of the whole estimator, correction included.
-        let leave_out: Vec<f64> = (0..r)
-            .map(|i| {
-                corrected(
-                    sums.iter()
-                        .enumerate()
-                        .filter(|&(j, _)| j != i)
-                        .map(|(_, s)| s),
-                )
-            })
-            .collect();
-        let m = r as f64;
-        let mean = leave_out.iter().sum::<f64>() / m;
-        let variance = (m - 1.0) / m * leave_out.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
-        let half = student_t_quantile(0.975, m - 1.0) * variance.sqrt();
-        // Symmetric on P^λ: half-width λ P^(λ−1) × half there, mapped back.
-        let g = p.powf(SCALE_POWER);
-        let dg = SCALE_POWER * p.powf(SCALE_POWER - 1.0) * half;
-        let t_low = if g > dg {
-            (g - dg).powf(1.0 / SCALE_POWER)
-        } else {
-            0.0
-        };
+        let (t_low, t_high) = jackknife_interval(sums, p);
         low = low.min(t_low);
-        high = high.max((g + dg).powf(1.0 / SCALE_POWER));
+        high = high.max(t_high);
         out.method = IntervalMethod::Realizations { dof: r - 1 };
     } else {
         out.method = IntervalMethod::Runs;
     }
 
-    let shortest = sums.iter().map(|s| s.samples).fold(f64::INFINITY, f64::min);
-    let longest_run = sums.iter().map(|s| s.longest_run).fold(0.0, f64::max);
-    let longest_run_fraction = longest_run / shortest;
-    if longest_run_fraction > FLAG_RUN_FRACTION && p > plain {
-        let correction = p / plain - 1.0;
-        out.start_bias = Some(StartBias {
-            correction,
-            may_be_low_by: (1.0 + FLAG_ALLOWANCE) * correction,
-            longest_run_fraction,
-        });
+    out.start_bias = start_bias(sums, p, plain);
+    if out.start_bias.is_some() {
         high += FLAG_ALLOWANCE * (p - plain);
     }
     out.low = low.max(0.0);
     out.high = high.min(1.0);
     out
+}
+
+/// A point whose samples are all unknotted (`none`) or all knotted: P is 0 or 1, bounded on
+/// the other side by the rule of three on the effective sample size.
+fn rule_of_three(out: &mut IntervalEstimate, samples: f64, none: bool, assumed_tau: f64) {
+    let effective_samples = samples / assumed_tau.max(1.0);
+    let bound = (3.0 / effective_samples).min(1.0);
+    out.p = if none { 0.0 } else { 1.0 };
+    (out.low, out.high) = if none {
+        (0.0, bound)
+    } else {
+        (1.0 - bound, 1.0)
+    };
+    out.method = IntervalMethod::RuleOfThree { effective_samples };
+}
+
+/// The 95 % interval of the jackknife over (two or more) realizations: the variance of the
+/// whole estimator, correction included, symmetric on P^λ and mapped back.
+fn jackknife_interval(sums: &[RealizationSums], p: f64) -> (f64, f64) {
+    let r = sums.len();
+    let leave_out: Vec<f64> = (0..r)
+        .map(|i| {
+            corrected(
+                sums.iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, s)| s),
+            )
+        })
+        .collect();
+    let m = r as f64;
+    let mean = leave_out.iter().sum::<f64>() / m;
+    let variance = (m - 1.0) / m * leave_out.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
+    let half = student_t_quantile(0.975, m - 1.0) * variance.sqrt();
+    // Half-width λ P^(λ−1) × half on P^λ.
+    let g = p.powf(SCALE_POWER);
+    let dg = SCALE_POWER * p.powf(SCALE_POWER - 1.0) * half;
+    let t_low = if g > dg {
+        (g - dg).powf(1.0 / SCALE_POWER)
+    } else {
+        0.0
+    };
+    (t_low, (g + dg).powf(1.0 / SCALE_POWER))
+}
+
+/// The flag on a start-corrected `p` above the `plain` fraction when the longest knotted run
+/// is a large share of the shortest realization.
+fn start_bias(sums: &[RealizationSums], p: f64, plain: f64) -> Option<StartBias> {
+    let shortest = sums.iter().map(|s| s.samples).fold(f64::INFINITY, f64::min);
+    let longest_run = sums.iter().map(|s| s.longest_run).fold(0.0, f64::max);
+    let longest_run_fraction = longest_run / shortest;
+    if longest_run_fraction > FLAG_RUN_FRACTION && p > plain {
+        let correction = p / plain - 1.0;
+        Some(StartBias {
+            correction,
+            may_be_low_by: (1.0 + FLAG_ALLOWANCE) * correction,
+            longest_run_fraction,
+        })
+    } else {
+        None
+    }
 }
 
 #[cfg(test)]
