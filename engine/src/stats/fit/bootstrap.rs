@@ -135,6 +135,51 @@ pub fn fit_points(
     guard: &FitGuard,
     seed: u64,
 ) -> Result<Fit, FitError> {
+    let points = points_to_fit(model, points);
+    enough_to_fit(model, &points, guard)?;
+    let m = model.parameter_names().len();
+    let x: Vec<f64> = points.iter().map(|p| p.x).collect();
+    let sigma: Vec<f64> = points.iter().map(|p| p.sigma).collect();
+    let y: Vec<f64> = points.iter().map(FitPoint::probability).collect();
+    let n: Vec<f64> = points.iter().map(|p| p.samples() as f64).collect();
+    let inflation = variance_inflation(&points);
+    let best = fit_reweighted(model, &x, &y, &sigma, &n, inflation)?;
+    if best.condition.is_nan() || best.condition > guard.max_condition {
+        return Err(FitError::IllConditioned(format!(
+            "the parameters' correlation matrix has condition number {:.1e} (above {:.0e}): \
+             the points cannot tell the parameters apart",
+            best.condition, guard.max_condition
+        )));
+    }
+    let replicates = bootstrap(model, &points, &sigma, inflation, guard, seed)?;
+    let bound = lambda_c_bound(model, &x, &y);
+    let upper_bounds: Vec<Option<f64>> =
+        (0..m).map(|k| if k == 1 { bound } else { None }).collect();
+    // The solver stops short of a bound it pushes against: within 1e-3 of it counts as on it.
+    let at_bound = (0..m)
+        .map(|k| upper_bounds[k].is_some_and(|b| b - best.params[k] < 1e-3 * b.abs().max(1.0)))
+        .collect();
+    let interval_95 = percentile_intervals(&replicates, m, 0.025, 0.975);
+    within_ranges(model, &interval_95)?;
+    Ok(Fit {
+        model,
+        std_errors: (0..m).map(|k| best.covariance[k][k].sqrt()).collect(),
+        interval_68: percentile_intervals(&replicates, m, 0.16, 0.84),
+        interval_95,
+        params: best.params,
+        chi2: best.chi2,
+        dof: x.len().saturating_sub(m),
+        x_used: x,
+        bootstrap_converged: replicates.len(),
+        upper_bounds,
+        at_bound,
+        condition: best.condition,
+    })
+}
+
+/// The points with a finite P in order of x; for [`FitModel::GammaExponential`] only those
+/// from the maximum of P on.
+fn points_to_fit(model: FitModel, points: &[FitPoint]) -> Vec<FitPoint> {
     let mut points: Vec<FitPoint> = points
         .iter()
         .filter(|p| p.probability().is_finite())
@@ -148,6 +193,12 @@ pub fn fit_points(
             points.drain(..peak);
         }
     }
+    points
+}
+
+/// Refuses too thin a set of points: too few with knots, too few degrees of freedom or too
+/// few knotting events.
+fn enough_to_fit(model: FitModel, points: &[FitPoint], guard: &FitGuard) -> Result<(), FitError> {
     let with_knots = points.iter().filter(|p| p.probability() > 0.0).count();
     let needed = guard
         .min_points_with_knots
@@ -173,44 +224,28 @@ pub fn fit_points(
             guard.min_events
         )));
     }
-    let x: Vec<f64> = points.iter().map(|p| p.x).collect();
-    let sigma: Vec<f64> = points.iter().map(|p| p.sigma).collect();
-    let y: Vec<f64> = points.iter().map(FitPoint::probability).collect();
-    let n: Vec<f64> = points.iter().map(|p| p.samples() as f64).collect();
-    let inflation = variance_inflation(&points);
-    let best = fit_reweighted(model, &x, &y, &sigma, &n, inflation)?;
-    if best.condition.is_nan() || best.condition > guard.max_condition {
-        return Err(FitError::IllConditioned(format!(
-            "the parameters' correlation matrix has condition number {:.1e} (above {:.0e}): \
-             the points cannot tell the parameters apart",
-            best.condition, guard.max_condition
-        )));
-    }
+    Ok(())
+}
 
+/// The parameters of the bootstrap replicates that converged, refused when fewer than the
+/// guard's fraction did. A replicate with fewer points with knots than parameters is skipped.
+fn bootstrap(
+    model: FitModel,
+    points: &[FitPoint],
+    sigma: &[f64],
+    inflation: f64,
+    guard: &FitGuard,
+    seed: u64,
+) -> Result<Vec<Vec<f64>>, FitError> {
+    let x: Vec<f64> = points.iter().map(|p| p.x).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut replicates: Vec<Vec<f64>> = Vec::new();
     for _ in 0..guard.bootstrap {
-        let (yb, nb): (Vec<f64>, Vec<f64>) = points
-            .iter()
-            .map(|p| {
-                let r = p.realizations.len();
-                let (mut n, mut k) = (0usize, 0usize);
-                for _ in 0..r {
-                    let c = p.realizations[rng.gen_range(0..r)];
-                    n += c.samples;
-                    k += c.knotted;
-                }
-                if n == 0 {
-                    (0.0, 1.0)
-                } else {
-                    (k as f64 / n as f64, n as f64)
-                }
-            })
-            .unzip();
+        let (yb, nb): (Vec<f64>, Vec<f64>) = points.iter().map(|p| resampled(p, &mut rng)).unzip();
         if yb.iter().filter(|&&v| v > 0.0).count() < model.parameter_names().len() {
             continue;
         }
-        if let Ok(f) = fit_reweighted(model, &x, &yb, &sigma, &nb, inflation) {
+        if let Ok(f) = fit_reweighted(model, &x, &yb, sigma, &nb, inflation) {
             replicates.push(f.params);
         }
     }
@@ -222,38 +257,34 @@ pub fn fit_points(
             guard.bootstrap
         )));
     }
-    let bound = lambda_c_bound(model, &x, &y);
-    let upper_bounds: Vec<Option<f64>> =
-        (0..m).map(|k| if k == 1 { bound } else { None }).collect();
-    // The solver stops short of a bound it pushes against: within 1e-3 of it counts as on it.
-    let at_bound = (0..m)
-        .map(|k| upper_bounds[k].is_some_and(|b| b - best.params[k] < 1e-3 * b.abs().max(1.0)))
-        .collect();
-    let interval = |lo: f64, hi: f64| -> Vec<(f64, f64)> {
-        (0..m)
-            .map(|k| {
-                let mut v: Vec<f64> = replicates.iter().map(|r| r[k]).collect();
-                v.sort_by(f64::total_cmp);
-                (quantile(&v, lo), quantile(&v, hi))
-            })
-            .collect()
-    };
-    let interval_95 = interval(0.025, 0.975);
-    within_ranges(model, &interval_95)?;
-    Ok(Fit {
-        model,
-        std_errors: (0..m).map(|k| best.covariance[k][k].sqrt()).collect(),
-        interval_68: interval(0.16, 0.84),
-        interval_95,
-        params: best.params,
-        chi2: best.chi2,
-        dof: x.len().saturating_sub(m),
-        x_used: x,
-        bootstrap_converged: replicates.len(),
-        upper_bounds,
-        at_bound,
-        condition: best.condition,
-    })
+    Ok(replicates)
+}
+
+/// One point's P and sample count with its realizations drawn with replacement.
+fn resampled(p: &FitPoint, rng: &mut ChaCha8Rng) -> (f64, f64) {
+    let r = p.realizations.len();
+    let (mut n, mut k) = (0usize, 0usize);
+    for _ in 0..r {
+        let c = p.realizations[rng.gen_range(0..r)];
+        n += c.samples;
+        k += c.knotted;
+    }
+    if n == 0 {
+        (0.0, 1.0)
+    } else {
+        (k as f64 / n as f64, n as f64)
+    }
+}
+
+/// Each parameter's interval between the `lo` and `hi` quantiles of the replicates.
+fn percentile_intervals(replicates: &[Vec<f64>], m: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
+    (0..m)
+        .map(|k| {
+            let mut v: Vec<f64> = replicates.iter().map(|r| r[k]).collect();
+            v.sort_by(f64::total_cmp);
+            (quantile(&v, lo), quantile(&v, hi))
+        })
+        .collect()
 }
 
 /// Refuses intervals that leave the range a parameter can take ([`FitModel::parameter_ranges`]):
