@@ -174,22 +174,55 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
     md.push_str(&format!(
         "| point | P ({a_name}) | P ({b_name}) | z | equivalent within ±{margin:.0} %? | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|---|\n"
     ));
-    let (mut chi2, mut dof, mut one_sided, mut neither) = (0.0, 0usize, 0usize, 0usize);
-    let mut outcomes: Vec<Outcome> = Vec::new();
-    let mut unmatched = Vec::new();
-    let (mut cost_a, mut cost_b) = ((0.0, 0.0), (0.0, 0.0));
+    let mut tally = Tally::default();
     for (pa, ra) in a.points.iter().zip(&a_records) {
+        let label = serde_json::Value::Object(pa.coords.clone()).to_string();
         let Some(pb) = b.points.iter().position(|p| p.coords == pa.coords) else {
-            unmatched.push(serde_json::Value::Object(pa.coords.clone()).to_string());
+            tally.unmatched.push(label);
             continue;
         };
         let (sa, sb) = (Side::of(ra, &a), Side::of(&b_records[pb], &b));
-        cost_a = (cost_a.0 + sa.cpu(), cost_a.1 + sa.health.simulated);
-        cost_b = (cost_b.0 + sb.cpu(), cost_b.1 + sb.health.simulated);
+        md.push_str(&tally.row(&label, &sa, &sb));
+    }
+    md.push('\n');
+    md.push_str(&tally.summary(a_name, b_name));
+    md.push('\n');
+    Ok(md)
+}
+
+/// What the matched points add up to, for the paragraph under the table.
+#[derive(Default)]
+struct Tally {
+    /// Σ z² over the points with knots in both, and their number.
+    chi2: f64,
+    dof: usize,
+    /// Points with knots in one profile only, and in neither.
+    one_sided: usize,
+    neither: usize,
+    /// The equivalence verdicts at the points with knots in A.
+    outcomes: Vec<Outcome>,
+    /// Points of A missing from B.
+    unmatched: Vec<String>,
+    /// (CPU seconds, turnover times simulated) of A and B.
+    cost_a: (f64, f64),
+    cost_b: (f64, f64),
+}
+
+impl Tally {
+    /// The table row of one point (`label`) seen by both profiles, counted in.
+    fn row(&mut self, label: &str, sa: &Side, sb: &Side) -> String {
+        self.cost_a = (
+            self.cost_a.0 + sa.cpu(),
+            self.cost_a.1 + sa.health.simulated,
+        );
+        self.cost_b = (
+            self.cost_b.0 + sb.cpu(),
+            self.cost_b.1 + sb.health.simulated,
+        );
         let (ba, bb) = (Bracketed::of(&sa.estimate), Bracketed::of(&sb.estimate));
         let equivalent = if sa.knotted() > 0 {
             let o = equivalence(ba, bb, EQUIVALENCE_MARGIN * ba.p);
-            outcomes.push(o);
+            self.outcomes.push(o);
             match o {
                 Outcome::Supported => "yes",
                 Outcome::Contradicted => "no: they differ",
@@ -201,19 +234,18 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
         let z = if sa.knotted() > 0 && sb.knotted() > 0 {
             let z = difference_z(bb, ba);
             if let Some(z) = z {
-                chi2 += z * z;
-                dof += 1;
+                self.chi2 += z * z;
+                self.dof += 1;
             }
             z.map_or("—".into(), |z| format!("{z:+.2}"))
         } else if sa.knotted() + sb.knotted() > 0 {
-            one_sided += 1;
+            self.one_sided += 1;
             "one side without knots".into()
         } else {
-            neither += 1;
+            self.neither += 1;
             "no knots in either".into()
         };
-        let label = serde_json::Value::Object(pa.coords.clone()).to_string();
-        md.push_str(&format!(
+        format!(
             "| {label} | {} | {} | {z} | {equivalent} | {} ({}) / {} ({}) | {} / {} | {} / {} |\n",
             sa.probability(),
             sb.probability(),
@@ -225,56 +257,68 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
             sb.recovery_rate(),
             sa.cost(),
             sb.cost()
-        ));
+        )
     }
-    md.push('\n');
-    if dof > 0 {
-        let q = chi2_survival(chi2, dof);
-        let verdict = if q >= 0.05 {
-            "the same P at every point is not rejected (at 5 %); that is a failure to reject, not a test of equivalence"
+
+    /// The paragraph under the table: χ², the equivalence counts, the points left out and
+    /// the cost ratio.
+    fn summary(&self, a_name: &str, b_name: &str) -> String {
+        let (chi2, dof) = (self.chi2, self.dof);
+        let margin = 100.0 * EQUIVALENCE_MARGIN;
+        let mut md = String::new();
+        if dof > 0 {
+            let q = chi2_survival(chi2, dof);
+            let verdict = if q >= 0.05 {
+                "the same P at every point is not rejected (at 5 %); that is a failure to reject, not a test of equivalence"
+            } else {
+                "the same P at every point is **rejected** (at 5 %)"
+            };
+            md.push_str(&format!(
+                "**χ² = {chi2:.2} over {dof} point(s) with knots in both** (χ²/dof = {:.2}), P(χ² ≥ this | same P) = {q:.3}: {verdict}.",
+                chi2 / dof as f64
+            ));
         } else {
-            "the same P at every point is **rejected** (at 5 %)"
-        };
-        md.push_str(&format!(
-            "**χ² = {chi2:.2} over {dof} point(s) with knots in both** (χ²/dof = {:.2}), P(χ² ≥ this | same P) = {q:.3}: {verdict}.",
-            chi2 / dof as f64
-        ));
-    } else {
-        md.push_str("No point has knots in both profiles: P is not compared.");
+            md.push_str("No point has knots in both profiles: P is not compared.");
+        }
+        let outcomes = &self.outcomes;
+        let count = |o: Outcome| outcomes.iter().filter(|&&x| x == o).count();
+        if !outcomes.is_empty() {
+            md.push_str(&format!(
+                " **Equivalence within ±{margin:.0} % of P ({a_name})**, at the {} point(s) with knots in `{a_name}`: {} equivalent, {} different, {} cannot tell (their intervals are wider than the margin).",
+                outcomes.len(),
+                count(Outcome::Supported),
+                count(Outcome::Contradicted),
+                count(Outcome::NotConstrained)
+            ));
+        }
+        if self.one_sided > 0 {
+            md.push_str(&format!(
+                " {} point(s) have knots in one profile only (left out of χ²; compare the bound with the other's P).",
+                self.one_sided
+            ));
+        }
+        if self.neither > 0 {
+            md.push_str(&format!(
+                " {} point(s) have no knot in either.",
+                self.neither
+            ));
+        }
+        if !self.unmatched.is_empty() {
+            md.push_str(&format!(
+                " Points of `{a_name}` missing from `{b_name}`: {}.",
+                self.unmatched.join(", ")
+            ));
+        }
+        let (cost_a, cost_b) = (self.cost_a, self.cost_b);
+        if cost_a.1 > 0.0 && cost_b.1 > 0.0 {
+            let (ca, cb) = (cost_a.0 / cost_a.1, cost_b.0 / cost_b.1);
+            md.push_str(&format!(
+                " Cost over the matched points: {ca:.3} and {cb:.3} CPU s per turnover time ({:.2}×).",
+                cb / ca
+            ));
+        }
+        md
     }
-    let count = |o: Outcome| outcomes.iter().filter(|&&x| x == o).count();
-    if !outcomes.is_empty() {
-        md.push_str(&format!(
-            " **Equivalence within ±{margin:.0} % of P ({a_name})**, at the {} point(s) with knots in `{a_name}`: {} equivalent, {} different, {} cannot tell (their intervals are wider than the margin).",
-            outcomes.len(),
-            count(Outcome::Supported),
-            count(Outcome::Contradicted),
-            count(Outcome::NotConstrained)
-        ));
-    }
-    if one_sided > 0 {
-        md.push_str(&format!(
-            " {one_sided} point(s) have knots in one profile only (left out of χ²; compare the bound with the other's P)."
-        ));
-    }
-    if neither > 0 {
-        md.push_str(&format!(" {neither} point(s) have no knot in either."));
-    }
-    if !unmatched.is_empty() {
-        md.push_str(&format!(
-            " Points of `{a_name}` missing from `{b_name}`: {}.",
-            unmatched.join(", ")
-        ));
-    }
-    if cost_a.1 > 0.0 && cost_b.1 > 0.0 {
-        let (ca, cb) = (cost_a.0 / cost_a.1, cost_b.0 / cost_b.1);
-        md.push_str(&format!(
-            " Cost over the matched points: {ca:.3} and {cb:.3} CPU s per turnover time ({:.2}×).",
-            cb / ca
-        ));
-    }
-    md.push('\n');
-    Ok(md)
 }
 
 /// Runs the command; returns the process exit status.
