@@ -188,6 +188,16 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
+/// One point of the probability manifests: its coordinates (with the manifest's path), P, and
+/// its realizations, failed realizations and wall seconds.
+struct ProbabilityRow {
+    coords: serde_json::Map<String, serde_json::Value>,
+    est: engine::stats::ProbabilityEstimate,
+    realizations: usize,
+    failed: usize,
+    wall: f64,
+}
+
 /// P and its 95 % interval at every point of the probability manifest, and the equivalence
 /// verdicts.
 fn probability_section(
@@ -199,88 +209,120 @@ fn probability_section(
     let mut rows = Vec::new();
     let mut profiles = Vec::new();
     for m in &p.manifests {
-        let plan = manifest::load(
-            &dir.join(m),
-            &LoadOptions {
-                profile: profile.clone(),
-            },
-        )
-        .map_err(|e| e.to_string())?;
-        let (plan, by_point) = records_by_point(&plan, cache, Path::new("results"))?;
-        profiles.push(format!(
-            "`{}` (profile `{}`, {} realizations × {} turnover times per point, `{}`)",
-            m.display(),
-            plan.profile,
-            plan.run.realizations,
-            plan.run.duration,
-            plan.engine_version
-        ));
-        for (point, records) in plan.points.iter().zip(&by_point) {
-            let series: Vec<_> = records.iter().map(|r| &r.series).collect();
-            let est = knot_probability(&series);
-            let wall: f64 = records.iter().map(|r| r.wall_seconds).sum();
-            let mut coords = point.coords.clone();
-            coords.insert("manifest".into(), m.display().to_string().into());
-            let failed = records
-                .iter()
-                .filter(|r| matches!(r.outcome, crate::record::Outcome::Failed { .. }))
-                .count();
-            rows.push((coords, est, records.len(), failed, wall));
-        }
+        profiles.push(probability_rows(m, profile.clone(), dir, cache, &mut rows)?);
     }
     let reference = rows
         .iter()
-        .find(|(c, ..)| p.reference.iter().all(|(k, v)| c.get(k) == Some(v)));
+        .find(|r| p.reference.iter().all(|(k, v)| r.coords.get(k) == Some(v)));
     let mut out = format!(
         "## Knot probability\n\n{}; P corrected for the unknotted start, with its 95 % interval (issue 21). Equivalence: two one-sided tests at 5 % — the 90 % interval of P − P_ref (each side's error the intervals' half-widths / 1.96) must lie within ±{:.0} % of P_ref; *different* where P − P_ref excludes 0 at 95 %.\n\n| point | realizations | failed (samples stop at the failure; a high fraction biases P) | samples | P | 95 % interval | CPU s | P − P_ref (90 % interval) | equivalent to the reference? |\n|---|---|---|---|---|---|---|---|---|\n",
         profiles.join(", "),
         100.0 * p.margin
     );
-    for (coords, est, n, failed, wall) in &rows {
-        let label = serde_json::Value::Object(coords.clone()).to_string();
-        let b = Bracketed::of(est);
-        let (interval, verdict) = match reference {
-            _ if est.samples == 0 => ("—".to_string(), "not run".to_string()),
-            Some((rc, ..)) if rc == coords => ("—".into(), "(reference)".into()),
-            Some((_, re, ..)) if re.samples > 0 => {
-                let r = Bracketed::of(re);
-                let d = b.p - r.p;
-                let (lo, hi) = difference_interval_90(r, b);
-                let m = p.margin * r.p;
-                let verdict = if re.knotted == 0 {
-                    "cannot be established: no knot in the reference".to_string()
-                } else {
-                    match equivalence(r, b, m) {
-                        Outcome::Supported => format!("yes (margin ±{m:.2e})"),
-                        Outcome::Contradicted => "no: they differ at 95 %".to_string(),
-                        Outcome::NotConstrained => format!(
-                            "cannot be established at this scale: the interval is wider than ±{m:.2e}"
-                        ),
-                    }
-                };
-                (format!("{d:+.2e} [{lo:+.2e}, {hi:+.2e}]"), verdict)
-            }
-            _ => ("—".into(), "reference not run".into()),
-        };
-        let (pv, ev) = if est.samples == 0 {
-            ("—".to_string(), "—".to_string())
-        } else {
-            (
-                format!("{:.3e}", b.p),
-                format!("[{:.2e}, {:.2e}]", b.low, b.high),
-            )
-        };
-        let cpu = if *n == 0 {
-            "—".to_string()
-        } else {
-            format!("{wall:.0}")
-        };
-        out.push_str(&format!(
-            "| {label} | {n} | {failed} | {} | {pv} | {ev} | {cpu} | {interval} | {verdict} |\n",
-            est.samples
-        ));
+    for row in &rows {
+        out.push_str(&probability_line(p.margin, reference, row));
     }
     Ok(out)
+}
+
+/// Appends the points of manifest `m` to `rows`; returns its description for the header.
+fn probability_rows(
+    m: &Path,
+    profile: Option<String>,
+    dir: &Path,
+    cache: &Cache,
+    rows: &mut Vec<ProbabilityRow>,
+) -> Result<String, String> {
+    let plan = manifest::load(&dir.join(m), &LoadOptions { profile }).map_err(|e| e.to_string())?;
+    let (plan, by_point) = records_by_point(&plan, cache, Path::new("results"))?;
+    for (point, records) in plan.points.iter().zip(&by_point) {
+        let series: Vec<_> = records.iter().map(|r| &r.series).collect();
+        let mut coords = point.coords.clone();
+        coords.insert("manifest".into(), m.display().to_string().into());
+        rows.push(ProbabilityRow {
+            coords,
+            est: knot_probability(&series),
+            realizations: records.len(),
+            failed: records
+                .iter()
+                .filter(|r| matches!(r.outcome, crate::record::Outcome::Failed { .. }))
+                .count(),
+            wall: records.iter().map(|r| r.wall_seconds).sum(),
+        });
+    }
+    Ok(format!(
+        "`{}` (profile `{}`, {} realizations × {} turnover times per point, `{}`)",
+        m.display(),
+        plan.profile,
+        plan.run.realizations,
+        plan.run.duration,
+        plan.engine_version
+    ))
+}
+
+/// One point's line of the probability table, compared with the `reference` point within
+/// `margin` (a fraction of its P).
+fn probability_line(
+    margin: f64,
+    reference: Option<&ProbabilityRow>,
+    row: &ProbabilityRow,
+) -> String {
+    let ProbabilityRow {
+        coords,
+        est,
+        realizations: n,
+        failed,
+        wall,
+    } = row;
+    let label = serde_json::Value::Object(coords.clone()).to_string();
+    let b = Bracketed::of(est);
+    let (interval, verdict) = match reference {
+        _ if est.samples == 0 => ("—".to_string(), "not run".to_string()),
+        Some(r) if &r.coords == coords => ("—".into(), "(reference)".into()),
+        Some(r) if r.est.samples > 0 => versus_reference(margin, &r.est, b),
+        _ => ("—".into(), "reference not run".into()),
+    };
+    let (pv, ev) = if est.samples == 0 {
+        ("—".to_string(), "—".to_string())
+    } else {
+        (
+            format!("{:.3e}", b.p),
+            format!("[{:.2e}, {:.2e}]", b.low, b.high),
+        )
+    };
+    let cpu = if *n == 0 {
+        "—".to_string()
+    } else {
+        format!("{wall:.0}")
+    };
+    format!(
+        "| {label} | {n} | {failed} | {} | {pv} | {ev} | {cpu} | {interval} | {verdict} |\n",
+        est.samples
+    )
+}
+
+/// P − P_ref with its 90 % interval, and the equivalence verdict within `margin` × P_ref.
+fn versus_reference(
+    margin: f64,
+    re: &engine::stats::ProbabilityEstimate,
+    b: Bracketed,
+) -> (String, String) {
+    let r = Bracketed::of(re);
+    let d = b.p - r.p;
+    let (lo, hi) = difference_interval_90(r, b);
+    let m = margin * r.p;
+    let verdict = if re.knotted == 0 {
+        "cannot be established: no knot in the reference".to_string()
+    } else {
+        match equivalence(r, b, m) {
+            Outcome::Supported => format!("yes (margin ±{m:.2e})"),
+            Outcome::Contradicted => "no: they differ at 95 %".to_string(),
+            Outcome::NotConstrained => {
+                format!("cannot be established at this scale: the interval is wider than ±{m:.2e}")
+            }
+        }
+    };
+    (format!("{d:+.2e} [{lo:+.2e}, {hi:+.2e}]"), verdict)
 }
 
 /// Runs the command; returns the process exit status.
@@ -309,71 +351,7 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
     let dir = args.study.parent().unwrap_or(Path::new("."));
     let mut results: Vec<RunResult> = Vec::new();
     for s in &study.studies {
-        let mut runs = Vec::new();
-        for v in &s.values {
-            eprintln!("{}: {} = {}", s.name, s.vary, text_of(v));
-            runs.push(run_setting(&study.scene, s, v, horizon, dir)?);
-        }
-        let at = match (&s.reference, &s.reference_scene) {
-            (Some(r), None) => s.values.iter().position(|v| v == r).ok_or_else(|| {
-                format!(
-                    "study `{}`: the reference {} is not among its values",
-                    s.name,
-                    text_of(r)
-                )
-            })?,
-            (None, Some(extra)) => {
-                let mut with = Study {
-                    name: s.name.clone(),
-                    description: String::new(),
-                    scene: s.scene.clone(),
-                    vary: s.vary.clone(),
-                    values: Vec::new(),
-                    reference: None,
-                    reference_scene: None,
-                };
-                for (k, v) in extra {
-                    with.scene.insert(k.clone(), v.clone());
-                }
-                // The reference keeps the study's first value of `vary` unless it sets it.
-                let value = extra
-                    .get(s.vary.as_str())
-                    .or(s.values.first())
-                    .cloned()
-                    .unwrap_or(Value::Null);
-                eprintln!("{}: reference", s.name);
-                let mut r = run_setting(&study.scene, &with, &value, horizon, dir)?;
-                r.value = "reference".into();
-                runs.push(r);
-                runs.len() - 1
-            }
-            _ => {
-                return Err(format!(
-                    "study `{}`: give exactly one of `reference` and `reference_scene`",
-                    s.name
-                ))
-            }
-        };
-        let reference = runs[at].ends;
-        for (i, r) in runs.iter_mut().enumerate() {
-            if i != at {
-                r.error = match (r.ends, reference) {
-                    (Some(a), Some(b)) => Some(distance(a[0], b[0]).max(distance(a[1], b[1]))),
-                    _ => None,
-                };
-            }
-        }
-        for i in 1..s.values.len() {
-            let (a, b) = (&runs[i - 1], &runs[i]);
-            let order = match (a.error, b.error, step_of(&s.vary, a), step_of(&s.vary, b)) {
-                (Some(ea), Some(eb), Some(ha), Some(hb)) if ea > 0.0 && eb > 0.0 && ha != hb => {
-                    Some((ea / eb).ln() / (ha / hb).ln())
-                }
-                _ => None,
-            };
-            runs[i].order = order;
-        }
-        results.extend(runs);
+        results.extend(run_study(&study.scene, s, horizon, dir)?);
     }
     let out_dir = args.reports_dir.join(&study.name);
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
@@ -386,42 +364,7 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
     let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for s in &study.studies {
         let rs: Vec<&RunResult> = results.iter().filter(|r| r.study == s.name).collect();
-        md.push_str(&format!(
-            "## {}\n\n{}\n\nVaried: `{}`; reference: {}.\n\n| {} | N | dt | FD | BDF | penalty rate | end error | observed order | length error | min distance | s per turnover time | outcome |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-            s.name,
-            s.description.trim(),
-            s.vary,
-            s.reference.as_ref().map_or("the reference run (below)".into(), text_of),
-            s.vary
-        ));
-        for r in &rs {
-            let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("—".into(), f);
-            md.push_str(&format!(
-                "| {} | {} | {:.3e} | {} | {} | {:.0} | {} | {} | {:.2e} | {} | {:.3} | {} |\n",
-                r.value,
-                r.points,
-                r.dt,
-                r.fd_order,
-                r.bdf_order,
-                r.penalty_rate,
-                if r.error.is_none()
-                    && r.failure.is_none()
-                    && r.ends.is_some()
-                    && (r.value == "reference"
-                        || s.reference.as_ref().is_some_and(|v| text_of(v) == r.value))
-                {
-                    "(reference)".to_string()
-                } else {
-                    opt(r.error, &|e| format!("{e:.2e}"))
-                },
-                opt(r.order, &|o| format!("{o:.2}")),
-                r.length_error,
-                opt(r.min_distance, &|d| format!("{d:.4}")),
-                r.seconds_per_turnover,
-                r.failure.as_deref().unwrap_or("completed")
-            ));
-        }
-        md.push('\n');
+        md.push_str(&study_table(s, &rs));
         let points: Vec<(f64, f64)> = rs
             .iter()
             .filter_map(|r| Some((r.seconds_per_turnover, r.error?)))
@@ -441,6 +384,133 @@ fn converge(args: &ConvergeArgs) -> Result<PathBuf, String> {
     let path = args.reports_dir.join(format!("{}.md", study.name));
     std::fs::write(&path, md).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
+}
+
+/// Runs one study's settings and its reference, then measures each against the reference and
+/// the observed order between neighbouring values.
+fn run_study(
+    base: &Mapping,
+    s: &Study,
+    horizon: f64,
+    dir: &Path,
+) -> Result<Vec<RunResult>, String> {
+    let mut runs = Vec::new();
+    for v in &s.values {
+        eprintln!("{}: {} = {}", s.name, s.vary, text_of(v));
+        runs.push(run_setting(base, s, v, horizon, dir)?);
+    }
+    let at = match (&s.reference, &s.reference_scene) {
+        (Some(r), None) => s.values.iter().position(|v| v == r).ok_or_else(|| {
+            format!(
+                "study `{}`: the reference {} is not among its values",
+                s.name,
+                text_of(r)
+            )
+        })?,
+        (None, Some(extra)) => {
+            runs.push(reference_run(base, s, extra, horizon, dir)?);
+            runs.len() - 1
+        }
+        _ => {
+            return Err(format!(
+                "study `{}`: give exactly one of `reference` and `reference_scene`",
+                s.name
+            ))
+        }
+    };
+    let reference = runs[at].ends;
+    for (i, r) in runs.iter_mut().enumerate() {
+        if i != at {
+            r.error = match (r.ends, reference) {
+                (Some(a), Some(b)) => Some(distance(a[0], b[0]).max(distance(a[1], b[1]))),
+                _ => None,
+            };
+        }
+    }
+    for i in 1..s.values.len() {
+        let (a, b) = (&runs[i - 1], &runs[i]);
+        let order = match (a.error, b.error, step_of(&s.vary, a), step_of(&s.vary, b)) {
+            (Some(ea), Some(eb), Some(ha), Some(hb)) if ea > 0.0 && eb > 0.0 && ha != hb => {
+                Some((ea / eb).ln() / (ha / hb).ln())
+            }
+            _ => None,
+        };
+        runs[i].order = order;
+    }
+    Ok(runs)
+}
+
+/// The separate reference run of a study: its scene with the `extra` keys over it.
+fn reference_run(
+    base: &Mapping,
+    s: &Study,
+    extra: &Mapping,
+    horizon: f64,
+    dir: &Path,
+) -> Result<RunResult, String> {
+    let mut with = Study {
+        name: s.name.clone(),
+        description: String::new(),
+        scene: s.scene.clone(),
+        vary: s.vary.clone(),
+        values: Vec::new(),
+        reference: None,
+        reference_scene: None,
+    };
+    for (k, v) in extra {
+        with.scene.insert(k.clone(), v.clone());
+    }
+    // The reference keeps the study's first value of `vary` unless it sets it.
+    let value = extra
+        .get(s.vary.as_str())
+        .or(s.values.first())
+        .cloned()
+        .unwrap_or(Value::Null);
+    eprintln!("{}: reference", s.name);
+    let mut r = run_setting(base, &with, &value, horizon, dir)?;
+    r.value = "reference".into();
+    Ok(r)
+}
+
+/// A study's section: its description and the table of its runs `rs`.
+fn study_table(s: &Study, rs: &[&RunResult]) -> String {
+    let mut md = format!(
+        "## {}\n\n{}\n\nVaried: `{}`; reference: {}.\n\n| {} | N | dt | FD | BDF | penalty rate | end error | observed order | length error | min distance | s per turnover time | outcome |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        s.name,
+        s.description.trim(),
+        s.vary,
+        s.reference.as_ref().map_or("the reference run (below)".into(), text_of),
+        s.vary
+    );
+    for r in rs {
+        let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("—".into(), f);
+        md.push_str(&format!(
+            "| {} | {} | {:.3e} | {} | {} | {:.0} | {} | {} | {:.2e} | {} | {:.3} | {} |\n",
+            r.value,
+            r.points,
+            r.dt,
+            r.fd_order,
+            r.bdf_order,
+            r.penalty_rate,
+            if r.error.is_none()
+                && r.failure.is_none()
+                && r.ends.is_some()
+                && (r.value == "reference"
+                    || s.reference.as_ref().is_some_and(|v| text_of(v) == r.value))
+            {
+                "(reference)".to_string()
+            } else {
+                opt(r.error, &|e| format!("{e:.2e}"))
+            },
+            opt(r.order, &|o| format!("{o:.2}")),
+            r.length_error,
+            opt(r.min_distance, &|d| format!("{d:.4}")),
+            r.seconds_per_turnover,
+            r.failure.as_deref().unwrap_or("completed")
+        ));
+    }
+    md.push('\n');
+    md
 }
 
 /// The error-against-cost figure (SVG and its CSV), and the report's paragraph on it.
