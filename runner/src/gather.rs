@@ -127,29 +127,7 @@ pub fn report_input_with(
         })
         .unwrap_or_default();
     if let Some(f) = results {
-        let h = &f.header;
-        if h.engine_version != plan.engine_version {
-            warnings.push(format!(
-                "the compact results were computed with engine numerics `{}`, this plan is keyed at `{}`: none of them belong to it, only the {} realization(s) the cache holds at `{}` are used",
-                h.engine_version,
-                plan.engine_version,
-                scan.found(),
-                plan.engine_version
-            ));
-        } else if crate::results::scheme_of_version(h.version) != plan.key_scheme {
-            warnings.push(format!(
-                "the compact results (version {}) are keyed {}, this plan {}: none of them belong to it, only the {} realization(s) the cache holds are used",
-                h.version,
-                scheme_words(crate::results::scheme_of_version(h.version)),
-                scheme_words(plan.key_scheme),
-                scan.found(),
-            ));
-        } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
-            warnings.push(format!(
-                "the compact results are those of `{}` profile `{}`, not of `{}` profile `{}`; only realizations with the same settings are used",
-                h.name, h.profile, plan.name, plan.profile
-            ));
-        }
+        warnings.extend(mismatch(plan, &f.header, scan.found()));
     }
     let mut from_results = 0;
     let records: Vec<RealizationRecord> = scan
@@ -168,30 +146,7 @@ pub fn report_input_with(
             None => cached,
         })
         .collect();
-    let mut flows: Vec<String> = records
-        .iter()
-        .map(|r| crate::format::flow_label(&r.settings.scene.flow))
-        .collect();
-    flows.sort();
-    flows.dedup();
-    let ftle = flows
-        .iter()
-        .filter_map(|f| {
-            // Keyed like the realizations: an earlier version's results carry its FTLE.
-            let settings = crate::ftle::FtleSettings {
-                engine: plan.engine_version.clone(),
-                ..crate::ftle::FtleSettings::default_for(f)?
-            };
-            crate::ftle::load(cache.dir(), &settings).or_else(|| {
-                results?
-                    .header
-                    .ftle
-                    .iter()
-                    .find(|r| r.settings == settings)
-                    .cloned()
-            })
-        })
-        .collect();
+    let ftle = ftle_of_flows(plan, cache, results, &records);
     let input = ReportInput {
         name: plan.name.clone(),
         stem: Some(plan.report_stem.clone()),
@@ -212,6 +167,69 @@ pub fn report_input_with(
         ftle,
     };
     (input, warnings, from_results)
+}
+
+/// Why compact results with header `h` do not (all) belong to `plan`, if they do not; `found`
+/// is the number of realizations the cache holds.
+fn mismatch(plan: &Plan, h: &Header, found: usize) -> Option<String> {
+    if h.engine_version != plan.engine_version {
+        Some(format!(
+            "the compact results were computed with engine numerics `{}`, this plan is keyed at `{}`: none of them belong to it, only the {} realization(s) the cache holds at `{}` are used",
+            h.engine_version,
+            plan.engine_version,
+            found,
+            plan.engine_version
+        ))
+    } else if crate::results::scheme_of_version(h.version) != plan.key_scheme {
+        Some(format!(
+            "the compact results (version {}) are keyed {}, this plan {}: none of them belong to it, only the {} realization(s) the cache holds are used",
+            h.version,
+            scheme_words(crate::results::scheme_of_version(h.version)),
+            scheme_words(plan.key_scheme),
+            found,
+        ))
+    } else if (h.name.as_str(), h.profile.as_str()) != (&plan.name, &plan.profile) {
+        Some(format!(
+            "the compact results are those of `{}` profile `{}`, not of `{}` profile `{}`; only realizations with the same settings are used",
+            h.name, h.profile, plan.name, plan.profile
+        ))
+    } else {
+        None
+    }
+}
+
+/// The FTLE result of each flow the records use (in order of flow label), from the cache, else
+/// from the compact results.
+fn ftle_of_flows(
+    plan: &Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+    records: &[RealizationRecord],
+) -> Vec<crate::ftle::FtleResult> {
+    let mut flows: Vec<String> = records
+        .iter()
+        .map(|r| crate::format::flow_label(&r.settings.scene.flow))
+        .collect();
+    flows.sort();
+    flows.dedup();
+    flows
+        .iter()
+        .filter_map(|f| {
+            // Keyed like the realizations: an earlier version's results carry its FTLE.
+            let settings = crate::ftle::FtleSettings {
+                engine: plan.engine_version.clone(),
+                ..crate::ftle::FtleSettings::default_for(f)?
+            };
+            crate::ftle::load(cache.dir(), &settings).or_else(|| {
+                results?
+                    .header
+                    .ftle
+                    .iter()
+                    .find(|r| r.settings == settings)
+                    .cloned()
+            })
+        })
+        .collect()
 }
 
 /// The compact results of `plan`: its realizations from `previous` where it holds them (so
