@@ -281,7 +281,6 @@ fn text_block(chain: usize, n: usize, r: &KnotReport) -> String {
 /// Runs the command writing results to `out` and errors to `err`; returns the exit status
 /// (0 when every chain was analysed, 1 when some chain failed, 2 for bad arguments).
 pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
-    let closure = args.closure;
     let budget = match args.budget() {
         Ok(b) => b,
         Err(e) => {
@@ -289,27 +288,18 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
             return 2;
         }
     };
-    let text = match std::fs::read_to_string(&args.file) {
-        Ok(t) => t,
+    let chains = match read_chains(args) {
+        Ok(c) => c,
         Err(e) => {
-            let _ = writeln!(
-                err,
-                "runner knots: cannot read {}: {e}",
-                args.file.display()
-            );
+            let _ = writeln!(err, "runner knots: {e}");
             return 1;
         }
     };
-    let chains = parse_chains(&text);
-    if chains.is_empty() {
-        let _ = writeln!(err, "runner knots: {} holds no chain", args.file.display());
-        return 1;
-    }
     let started = Instant::now();
     let _ = engine::knot::table::table();
     let table_time = started.elapsed();
     let mut analyzer = KnotAnalyzer::new(KnotOptions {
-        closure,
+        closure: args.closure,
         locate: args.locate && !args.ring,
         budget,
     });
@@ -318,46 +308,12 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
     let mut reduction = Vec::new();
     for c in &chains {
         let chain_started = Instant::now();
-        let result = match &c.error {
-            Some(e) => Err(e.clone()),
-            None => {
-                let r = if args.ring {
-                    analyzer.analyze_ring(&c.points)
-                } else {
-                    analyzer.analyze_open(&c.points)
-                };
-                r.map_err(|e| describe(&e, c))
-            }
-        };
+        let result = analyze(&mut analyzer, args, c);
         if let (true, Ok(r)) = (args.timing, &result) {
-            reduction.push(format!(
-                "timing: chain {}: {} points → {} after KMT → {} crossings, {:.3} ms{}",
-                c.chain,
-                c.points.len(),
-                r.reduced_points,
-                r.crossings,
-                chain_started.elapsed().as_secs_f64() * 1e3,
-                r.limited
-                    .as_ref()
-                    .map_or(String::new(), |l| format!(" ({})", l.reason)),
-            ));
+            reduction.push(timing_line(c, r, chain_started));
         }
-        match result {
-            Ok(r) => {
-                let line = if args.json {
-                    json_line(c.chain, c.points.len(), &r) + "\n"
-                } else {
-                    text_block(c.chain, c.points.len(), &r)
-                };
-                let _ = out.write_all(line.as_bytes());
-            }
-            Err(e) => {
-                failed += 1;
-                let _ = writeln!(err, "{}: chain {}: {e}", args.file.display(), c.chain);
-                if args.json {
-                    let _ = writeln!(out, "{}", serde_json::json!({"chain": c.chain, "error": e}));
-                }
-            }
+        if !write_result(args, c, result, out, err) {
+            failed += 1;
         }
     }
     if args.timing {
@@ -374,6 +330,78 @@ pub fn run_to(args: &KnotsArgs, out: &mut dyn Write, err: &mut dyn Write) -> i32
         }
     }
     i32::from(failed > 0)
+}
+
+/// The chains of the input file; an error when it cannot be read or holds none.
+fn read_chains(args: &KnotsArgs) -> Result<Vec<ChainText>, String> {
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| format!("cannot read {}: {e}", args.file.display()))?;
+    let chains = parse_chains(&text);
+    if chains.is_empty() {
+        return Err(format!("{} holds no chain", args.file.display()));
+    }
+    Ok(chains)
+}
+
+/// One chain's report, or why it has none (unreadable or not analysable).
+fn analyze(
+    analyzer: &mut KnotAnalyzer,
+    args: &KnotsArgs,
+    c: &ChainText,
+) -> Result<KnotReport, String> {
+    if let Some(e) = &c.error {
+        return Err(e.clone());
+    }
+    let r = if args.ring {
+        analyzer.analyze_ring(&c.points)
+    } else {
+        analyzer.analyze_open(&c.points)
+    };
+    r.map_err(|e| describe(&e, c))
+}
+
+/// The `--timing` line of one chain analysed since `started`.
+fn timing_line(c: &ChainText, r: &KnotReport, started: Instant) -> String {
+    format!(
+        "timing: chain {}: {} points → {} after KMT → {} crossings, {:.3} ms{}",
+        c.chain,
+        c.points.len(),
+        r.reduced_points,
+        r.crossings,
+        started.elapsed().as_secs_f64() * 1e3,
+        r.limited
+            .as_ref()
+            .map_or(String::new(), |l| format!(" ({})", l.reason)),
+    )
+}
+
+/// Writes one chain's report to `out`, or its error to `err` (and as JSON to `out` with
+/// `--json`); returns whether it was analysed.
+fn write_result(
+    args: &KnotsArgs,
+    c: &ChainText,
+    result: Result<KnotReport, String>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> bool {
+    match result {
+        Ok(r) => {
+            let line = if args.json {
+                json_line(c.chain, c.points.len(), &r) + "\n"
+            } else {
+                text_block(c.chain, c.points.len(), &r)
+            };
+            let _ = out.write_all(line.as_bytes());
+            true
+        }
+        Err(e) => {
+            let _ = writeln!(err, "{}: chain {}: {e}", args.file.display(), c.chain);
+            if args.json {
+                let _ = writeln!(out, "{}", serde_json::json!({"chain": c.chain, "error": e}));
+            }
+            false
+        }
+    }
 }
 
 /// Runs the command; returns the process exit status.
