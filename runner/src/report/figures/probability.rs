@@ -5,7 +5,7 @@ use super::{error_point, FigureInput, FigureWriter, BARS};
 use crate::format::sig;
 use crate::plots::{self, Curve, ErrorPoint, Scale};
 use crate::report::analysis::{self, CurveFit, PointStats};
-use crate::report::ReportError;
+use crate::report::{ReportError, ReportInput};
 use engine::stats::FitModel;
 
 pub(super) fn draw(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
@@ -148,66 +148,11 @@ fn lambda_minus_lambda_c(w: &mut FigureWriter, f: &FigureInput) -> Result<(), Re
     let mut curves_lc = Vec::new();
     let mut paper_threshold = false;
     for f in fits.iter().filter(|f| f.model == FitModel::LengthPowerLaw) {
-        // Our λc where it is constrained, else the paper's (and then say so).
-        let ours = f.outcome.as_ref().ok().filter(|fit| {
-            let (lo, hi) = fit.interval_95[1];
-            engine::stats::Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 0.0)
-                != engine::stats::Verdict::Unconstrained
-        });
-        // The paper's values as it prints them (2.1, not 2.10).
-        let printed = |name: &str, v: f64| {
-            f.paper
-                .iter()
-                .flatten()
-                .find(|q| q.parameter == name)
-                .map_or_else(|| sig(v), |q| q.printed.to_string())
-        };
-        let (lc, amplitude, delta, whose, lc_text, delta_text) = match (ours, &f.paper_params) {
-            (Some(fit), _) => {
-                let p = &fit.params;
-                (p[1], p[0], p[2], "our", sig(p[1]), sig(p[2]))
-            }
-            (None, Some(p)) => {
-                paper_threshold = true;
-                let (lc, d) = (printed("lambda_c", p[1]), printed("delta", p[2]));
-                (p[1], p[0], p[2], "the paper's", lc, d)
-            }
-            (None, None) => continue,
-        };
-        let pts: Vec<ErrorPoint> = f
-            .members
-            .iter()
-            .filter_map(|&i| {
-                let x = points[i].coordinate("length")? - lc;
-                (x > 0.0).then(|| error_point(&points[i], x))
-            })
-            .collect();
-        if pts.is_empty() {
+        let Some(law) = PowerLaw::chosen(f) else {
             continue;
-        }
-        let xmax = pts.iter().map(|p| p.x).fold(0.0, f64::max);
-        let xmin = pts.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
-        let line = (0..=60)
-            .map(|k| {
-                let x = xmin * (xmax / xmin).powf(k as f64 / 60.0);
-                (x, amplitude * x.powf(delta))
-            })
-            .collect();
-        // One convention in every panel: dashed is our fit, dotted the paper's law.
-        let line_label = format!("A (λ − λc)^δ, {whose} δ = {delta_text}");
-        let (fit, fit_label, reference, reference_label) = if ours.is_some() {
-            (Some(line), line_label, None, String::new())
-        } else {
-            (None, String::new(), Some(line), line_label)
         };
-        curves_lc.push(Curve {
-            label: format!("{} ({whose} λc = {lc_text})", f.curve),
-            points: pts,
-            fit,
-            fit_label,
-            reference,
-            reference_label,
-        });
+        paper_threshold |= law.paper;
+        curves_lc.extend(law.curve(points, f));
     }
     let drawn = if curves_lc.iter().any(|c| !c.points.is_empty()) {
         plots::error_plot(
@@ -239,6 +184,96 @@ fn lambda_minus_lambda_c(w: &mut FigureWriter, f: &FigureInput) -> Result<(), Re
     Ok(())
 }
 
+/// The power law A (λ − λc)^δ drawn for one length fit: ours where our λc is constrained,
+/// else the paper's (`paper`), with λc and δ as the legend prints them.
+struct PowerLaw {
+    lc: f64,
+    amplitude: f64,
+    delta: f64,
+    whose: &'static str,
+    lc_text: String,
+    delta_text: String,
+    paper: bool,
+}
+
+impl PowerLaw {
+    /// `None` when our λc is not constrained and the paper gives none.
+    fn chosen(f: &CurveFit) -> Option<Self> {
+        let ours = f.outcome.as_ref().ok().filter(|fit| {
+            let (lo, hi) = fit.interval_95[1];
+            engine::stats::Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 0.0)
+                != engine::stats::Verdict::Unconstrained
+        });
+        // The paper's values as it prints them (2.1, not 2.10).
+        let printed = |name: &str, v: f64| {
+            f.paper
+                .iter()
+                .flatten()
+                .find(|q| q.parameter == name)
+                .map_or_else(|| sig(v), |q| q.printed.to_string())
+        };
+        let (p, whose, lc_text, delta_text, paper) = match (ours, &f.paper_params) {
+            (Some(fit), _) => {
+                let p = &fit.params;
+                (p, "our", sig(p[1]), sig(p[2]), false)
+            }
+            (None, Some(p)) => {
+                let (lc, d) = (printed("lambda_c", p[1]), printed("delta", p[2]));
+                (p, "the paper's", lc, d, true)
+            }
+            (None, None) => return None,
+        };
+        Some(PowerLaw {
+            lc: p[1],
+            amplitude: p[0],
+            delta: p[2],
+            whose,
+            lc_text,
+            delta_text,
+            paper,
+        })
+    }
+
+    /// The fit's points at λ − λc > 0 with the law through them (dashed when ours, dotted
+    /// when the paper's, the one convention in every panel); `None` without such a point.
+    fn curve(&self, points: &[PointStats], f: &CurveFit) -> Option<Curve> {
+        let pts: Vec<ErrorPoint> = f
+            .members
+            .iter()
+            .filter_map(|&i| {
+                let x = points[i].coordinate("length")? - self.lc;
+                (x > 0.0).then(|| error_point(&points[i], x))
+            })
+            .collect();
+        if pts.is_empty() {
+            return None;
+        }
+        let xmax = pts.iter().map(|p| p.x).fold(0.0, f64::max);
+        let xmin = pts.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+        let line = (0..=60)
+            .map(|k| {
+                let x = xmin * (xmax / xmin).powf(k as f64 / 60.0);
+                (x, self.amplitude * x.powf(self.delta))
+            })
+            .collect();
+        let whose = self.whose;
+        let line_label = format!("A (λ − λc)^δ, {whose} δ = {}", self.delta_text);
+        let (fit, fit_label, reference, reference_label) = if self.paper {
+            (None, String::new(), Some(line), line_label)
+        } else {
+            (Some(line), line_label, None, String::new())
+        };
+        Some(Curve {
+            label: format!("{} ({whose} λc = {})", f.curve, self.lc_text),
+            points: pts,
+            fit,
+            fit_label,
+            reference,
+            reference_label,
+        })
+    }
+}
+
 /// P versus the FTLE when several flows are compared (Favier Fig. 4), from the FTLE cache
 /// (`runner ftle`): the report integrates nothing.
 fn versus_ftle(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
@@ -250,10 +285,45 @@ fn versus_ftle(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError>
     if !(input.sweep_keys.iter().any(|k| k == "flow") || distinct.len() > 1) {
         return Ok(());
     }
-    // From the FTLE cache (`runner ftle`): the report integrates nothing.
+    let (curves, missing) = ftle_curves(input, &flows);
+    let pts: Vec<ErrorPoint> = curves.iter().flat_map(|c| c.points.clone()).collect();
+    let drawn = if pts.iter().any(|p| p.y > 0.0) {
+        plots::error_plot(
+            &w.path("probability_ftle"),
+            "Knot probability vs FTLE",
+            "FTLE σ (1/turnover time)",
+            "P",
+            (Scale::Linear, Scale::Log),
+            &curves,
+            None,
+        )?;
+        Ok(())
+    } else {
+        Err("no knotted sample for any flow".to_string())
+    };
+    let drawn = match drawn {
+        Err(_) if !missing.is_empty() && missing.len() == distinct.len() => Err(format!(
+            "no cached FTLE for these flows: run `runner ftle {}` first",
+            missing.join(" ")
+        )),
+        other => other,
+    };
+    let caption = ftle_caption(input, &missing);
+    w.add(
+        "probability_ftle",
+        "Knot probability vs finite-time Lyapunov exponent",
+        caption,
+        drawn,
+    )?;
+    Ok(())
+}
+
+/// The points at their flow's cached FTLE, one curve per combination of the other sweep keys,
+/// and the flows without a cached FTLE.
+fn ftle_curves(input: &ReportInput, flows: &[&PointStats]) -> (Vec<Curve>, Vec<String>) {
     let mut missing: Vec<String> = Vec::new();
     let mut curves: Vec<Curve> = Vec::new();
-    for p in &flows {
+    for p in flows {
         let Some(row) = input
             .ftle
             .iter()
@@ -287,28 +357,11 @@ fn versus_ftle(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError>
             }),
         }
     }
-    let pts: Vec<ErrorPoint> = curves.iter().flat_map(|c| c.points.clone()).collect();
-    let drawn = if pts.iter().any(|p| p.y > 0.0) {
-        plots::error_plot(
-            &w.path("probability_ftle"),
-            "Knot probability vs FTLE",
-            "FTLE σ (1/turnover time)",
-            "P",
-            (Scale::Linear, Scale::Log),
-            &curves,
-            None,
-        )?;
-        Ok(())
-    } else {
-        Err("no knotted sample for any flow".to_string())
-    };
-    let drawn = match drawn {
-        Err(_) if !missing.is_empty() && missing.len() == distinct.len() => Err(format!(
-            "no cached FTLE for these flows: run `runner ftle {}` first",
-            missing.join(" ")
-        )),
-        other => other,
-    };
+    (curves, missing)
+}
+
+/// The FTLE figure's caption: how the FTLE was measured and the flows left out.
+fn ftle_caption(input: &ReportInput, missing: &[String]) -> String {
     let settings = input.ftle.first().map(|r| &r.settings);
     let measured = settings.map_or_else(String::new, |s| {
         format!(
@@ -328,8 +381,7 @@ fn versus_ftle(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError>
             missing.join(" ")
         )
     };
-    w.add("probability_ftle", "Knot probability vs finite-time Lyapunov exponent", format!("Favier Fig. 4. The paper took its FTLE values from Alexakis (2011), which is not available here, so values are not compared, only the ranking (see the FTLE table).{measured}{missing_text} {BARS}"), drawn)?;
-    Ok(())
+    format!("Favier Fig. 4. The paper took its FTLE values from Alexakis (2011), which is not available here, so values are not compared, only the ranking (see the FTLE table).{measured}{missing_text} {BARS}")
 }
 
 /// The radius of Favier's main text, marked in his Fig. 8.
