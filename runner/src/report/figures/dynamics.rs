@@ -207,55 +207,8 @@ fn conformations(w: &mut FigureWriter, e: &Example, f: &FigureInput) -> Result<(
 /// every curve, so that their densities compare.
 fn lifetimes(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
     let FigureInput { input, points, .. } = *f;
-    let with_lifetimes: Vec<usize> = (0..points.len())
-        .filter(|&i| !points[i].lifetimes.complete.is_empty())
-        .collect();
-    let at_12 =
-        analysis::nearest_with_knots(points, &input.sweep_keys, "length", 12.0).and_then(|_| {
-            with_lifetimes
-                .iter()
-                .filter_map(|&i| points[i].coordinate("length"))
-                .min_by(|a, b| (a - 12.0).abs().total_cmp(&(b - 12.0).abs()))
-        });
-    let chosen: Vec<usize> = match at_12 {
-        Some(l) => with_lifetimes
-            .iter()
-            .copied()
-            .filter(|&i| points[i].coordinate("length") == Some(l))
-            .collect(),
-        None => {
-            let mut ranked = with_lifetimes.clone();
-            ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].lifetimes.complete.len()));
-            ranked.truncate(6);
-            ranked.sort_unstable();
-            ranked
-        }
-    };
-    // Lifetimes are whole numbers of sample intervals: linear bins that are whole multiples
-    // of the interval, centred on the values (log bins would split the quanta unevenly).
-    let quantum = chosen
-        .iter()
-        .flat_map(|&i| points[i].records.iter())
-        .map(|r| engine::stats::lifetimes::sample_interval(&r.series))
-        .find(|d| d.is_finite() && *d > 0.0);
-    let values: Vec<&[f64]> = chosen
-        .iter()
-        .map(|&i| points[i].lifetimes.complete.as_slice())
-        .collect();
-    let bins = quantum.and_then(|q| Some((q, shared_bins(&values, q, 30)?)));
-    let lines: Vec<Line> = match bins {
-        Some((q, b)) => chosen
-            .iter()
-            .zip(&values)
-            .map(|(&i, v)| Line {
-                label: format!("{} ({} lifetimes)", points[i].label, v.len()),
-                points: quantised_pdf(v, q, b),
-                errors: Vec::new(),
-                bin_width: Some(b.1 as f64 * q),
-            })
-            .collect(),
-        None => Vec::new(),
-    };
+    let (chosen, at_12) = lifetime_points(points, &input.sweep_keys);
+    let (lines, bins) = lifetime_lines(points, &chosen);
     let censored: usize = chosen
         .iter()
         .map(|&i| points[i].lifetimes.censored.len())
@@ -290,6 +243,69 @@ fn lifetimes(w: &mut FigureWriter, f: &FigureInput) -> Result<(), ReportError> {
         )
     });
     w.add("knot_lifetimes", "PDF of knot lifetimes", format!("Favier Fig. 5b ({whose}): PDF of the time from a knot's appearance to its disappearance{width}, centred on the values (lifetimes are quantised to the sample interval); empty bins are not drawn on the log axis. {censored} knot(s) of these points present at the start or end of a realization are censored (their lifetime is unknown) and left out; the table above gives every point."), drawn)
+}
+
+/// The points whose lifetimes are drawn, and the swept λ they are at when it is swept: those
+/// at the λ nearest 12 with complete lifetimes, else the (at most 6) with the most of them.
+fn lifetime_points(points: &[PointStats], sweep_keys: &[String]) -> (Vec<usize>, Option<f64>) {
+    let with_lifetimes: Vec<usize> = (0..points.len())
+        .filter(|&i| !points[i].lifetimes.complete.is_empty())
+        .collect();
+    let at_12 = analysis::nearest_with_knots(points, sweep_keys, "length", 12.0).and_then(|_| {
+        with_lifetimes
+            .iter()
+            .filter_map(|&i| points[i].coordinate("length"))
+            .min_by(|a, b| (a - 12.0).abs().total_cmp(&(b - 12.0).abs()))
+    });
+    let chosen: Vec<usize> = match at_12 {
+        Some(l) => with_lifetimes
+            .iter()
+            .copied()
+            .filter(|&i| points[i].coordinate("length") == Some(l))
+            .collect(),
+        None => {
+            let mut ranked = with_lifetimes;
+            ranked.sort_by_key(|&i| std::cmp::Reverse(points[i].lifetimes.complete.len()));
+            ranked.truncate(6);
+            ranked.sort_unstable();
+            ranked
+        }
+    };
+    (chosen, at_12)
+}
+
+/// One PDF line per chosen point over shared bins, and the bins: the sample interval and
+/// (first bin, width in intervals).
+fn lifetime_lines(
+    points: &[PointStats],
+    chosen: &[usize],
+) -> (Vec<Line>, Option<(f64, (i64, i64))>) {
+    // Lifetimes are whole numbers of sample intervals: linear bins that are whole multiples
+    // of the interval, centred on the values (log bins would split the quanta unevenly).
+    let quantum = chosen
+        .iter()
+        .flat_map(|&i| points[i].records.iter())
+        .map(|r| engine::stats::lifetimes::sample_interval(&r.series))
+        .find(|d| d.is_finite() && *d > 0.0);
+    let values: Vec<&[f64]> = chosen
+        .iter()
+        .map(|&i| points[i].lifetimes.complete.as_slice())
+        .collect();
+    let bins = quantum.and_then(|q| Some((q, shared_bins(&values, q, 30)?)));
+    let lines: Vec<Line> = match bins {
+        Some((q, b)) => chosen
+            .iter()
+            .zip(&values)
+            .map(|(&i, v)| Line {
+                label: format!("{} ({} lifetimes)", points[i].label, v.len()),
+                points: quantised_pdf(v, q, b),
+                errors: Vec::new(),
+                bin_width: Some(b.1 as f64 * q),
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    (lines, bins)
 }
 
 /// How a conformation of a run without knot analysis is described.
