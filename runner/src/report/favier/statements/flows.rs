@@ -1,6 +1,7 @@
 //! Statements across flows: the L7 ranking and P against the FTLE.
 
 use super::*;
+use engine::stats::RankCorrelation;
 
 /// Points grouped by their coordinates other than `except` (the label lists the others).
 pub(super) fn groups_except(
@@ -101,33 +102,11 @@ pub(super) fn probability_grows_with_ftle(
         .collect();
     horizons.sort_by(f64::total_cmp);
     horizons.dedup();
-    let value = |flow: &str, horizon: f64| {
-        ftle.iter()
-            .find(|r| r.settings.flow == flow)?
-            .rows
-            .iter()
-            .find(|row| row.horizon == horizon)
-            .map(|row| row.mean)
-    };
     groups_except(points, keys, &["flow"])
         .into_iter()
         .enumerate()
         .filter_map(|(gi, (label, members))| {
-            let mut tests = Vec::new();
-            for (hi, &h) in horizons.iter().enumerate() {
-                let pairs: Vec<(f64, f64)> = members
-                    .iter()
-                    .filter_map(|&i| Some((value(&points[i].flow, h)?, est(&points[i]).p)))
-                    .collect();
-                if pairs.len() < 4 {
-                    continue;
-                }
-                let (x, y): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
-                let seed = 0xf71e + (gi * 64 + hi) as u64;
-                if let Some(r) = spearman(&x, &y, PERMUTATIONS, seed) {
-                    tests.push((h, x.len(), r));
-                }
-            }
+            let tests = rank_tests(points, &members, ftle, &horizons, PERMUTATIONS, gi);
             if tests.is_empty() {
                 return None;
             }
@@ -143,18 +122,7 @@ pub(super) fn probability_grows_with_ftle(
                 })
                 .collect::<Vec<_>>()
                 .join("; ");
-            let l7: Vec<f64> = horizons.iter().filter_map(|&h| value("L7", h)).collect();
-            let range = if l7.len() >= 2 {
-                format!(
-                    "; the FTLE is not converged in its horizon (L7: {} at T = {} to {} at T = {}), so the test is made at every T",
-                    sig(l7[0]),
-                    sig(horizons[0]),
-                    sig(l7[l7.len() - 1]),
-                    sig(horizons[horizons.len() - 1])
-                )
-            } else {
-                String::new()
-            };
+            let range = l7_range(ftle, &horizons);
             let verdict = if tests.iter().all(|(_, _, r)| r.p_increasing < 0.05) {
                 SUPPORTED
             } else if tests.iter().all(|(_, _, r)| r.p_decreasing < 0.05) {
@@ -173,4 +141,61 @@ pub(super) fn probability_grows_with_ftle(
             ))
         })
         .collect()
+}
+
+/// A flow's mean FTLE at horizon `horizon`, if computed.
+fn ftle_at(ftle: &[FtleResult], flow: &str, horizon: f64) -> Option<f64> {
+    ftle.iter()
+        .find(|r| r.settings.flow == flow)?
+        .rows
+        .iter()
+        .find(|row| row.horizon == horizon)
+        .map(|row| row.mean)
+}
+
+/// Spearman's ρ between FTLE and P over the flows of group `gi` (`members`), at each horizon
+/// where at least four of them have an FTLE: (horizon, flows, ρ).
+fn rank_tests(
+    points: &[PointStats],
+    members: &[usize],
+    ftle: &[FtleResult],
+    horizons: &[f64],
+    permutations: usize,
+    gi: usize,
+) -> Vec<(f64, usize, RankCorrelation)> {
+    let mut tests = Vec::new();
+    for (hi, &h) in horizons.iter().enumerate() {
+        let pairs: Vec<(f64, f64)> = members
+            .iter()
+            .filter_map(|&i| Some((ftle_at(ftle, &points[i].flow, h)?, est(&points[i]).p)))
+            .collect();
+        if pairs.len() < 4 {
+            continue;
+        }
+        let (x, y): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+        let seed = 0xf71e + (gi * 64 + hi) as u64;
+        if let Some(r) = spearman(&x, &y, permutations, seed) {
+            tests.push((h, x.len(), r));
+        }
+    }
+    tests
+}
+
+/// How L7's FTLE moves over the horizons, the reason the test is made at every one.
+fn l7_range(ftle: &[FtleResult], horizons: &[f64]) -> String {
+    let l7: Vec<f64> = horizons
+        .iter()
+        .filter_map(|&h| ftle_at(ftle, "L7", h))
+        .collect();
+    if l7.len() >= 2 {
+        format!(
+            "; the FTLE is not converged in its horizon (L7: {} at T = {} to {} at T = {}), so the test is made at every T",
+            sig(l7[0]),
+            sig(horizons[0]),
+            sig(l7[l7.len() - 1]),
+            sig(horizons[horizons.len() - 1])
+        )
+    } else {
+        String::new()
+    }
 }

@@ -15,89 +15,103 @@ fn paper_gamma_law(p: &PointStats) -> Option<(f64, f64)> {
 /// the paper's own law expects three or more there (detection-limited: its expected count is
 /// given).
 pub(super) fn first_knots_in_gamma(points: &[PointStats], keys: &[String]) -> Vec<ClaimRow> {
+    curves_along(points, keys, "rigidity")
+        .into_iter()
+        .filter(|(_, m)| m.len() >= 2)
+        .map(|(curve, members)| onset_on_curve(points, &curve, &members))
+        .collect()
+}
+
+/// [`first_knots_in_gamma`] on one curve along Γ.
+fn onset_on_curve(points: &[PointStats], curve: &str, members: &[usize]) -> ClaimRow {
     const CLAIM: &str = "The first knots appear at Γ ≈ 10⁻² (≈ taken as within half a decade, 3.2×10⁻³ to 3.2×10⁻²)";
     const SOURCE: &str = "Sec. III B, for L7, L11 and 111";
     let half_decade = 10f64.sqrt();
     let (band_low, band_high) = (1e-2 / half_decade, 1e-2 * half_decade);
-    curves_along(points, keys, "rigidity")
-        .into_iter()
-        .filter(|(_, m)| m.len() >= 2)
-        .map(|(curve, members)| {
-            let gamma = |i: usize| points[i].coordinate("rigidity").unwrap_or(f64::NAN);
-            let knotted = |i: &usize| points[*i].estimate.knotted > 0;
-            let above: Vec<usize> = members
-                .iter()
-                .copied()
-                .filter(|&i| gamma(i) > band_high)
-                .collect();
-            let band: Vec<usize> = members
-                .iter()
-                .copied()
-                .filter(|&i| (band_low..=band_high).contains(&gamma(i)))
-                .collect();
-            let list = |ids: &[usize]| {
-                ids.iter()
-                    .map(|&i| format!("{} at Γ = {}", p_text(&points[i]), sig(gamma(i))))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            if above.iter().any(knotted) {
-                let k: Vec<usize> = above.iter().copied().filter(|i| knotted(i)).collect();
-                return row(
-                    CLAIM,
-                    SOURCE,
-                    format!("{curve}: knots above 3.2×10⁻² ({})", list(&k)),
-                    INCONSISTENT,
-                );
-            }
-            // Expected independent knotted samples under the paper's law, per band point.
-            let expected: Vec<(usize, f64)> = band
-                .iter()
-                .filter_map(|&i| {
-                    let (alpha, beta) = paper_gamma_law(&points[i])?;
-                    let p = alpha * (-beta * gamma(i) * gamma(i)).exp();
-                    Some((i, p * independent_samples(&points[i])))
-                })
-                .collect();
-            let expected_text = if expected.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "; the paper's own law α exp(−βΓ²) expects {} independent knotted sample(s) there",
-                    expected
-                        .iter()
-                        .map(|&(i, e)| format!("{} at Γ = {}", sig(e), sig(gamma(i))))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            };
-            let mut ours = format!("{curve}: ");
-            ours.push_str(&if band.is_empty() {
-                "no point between 3.2×10⁻³ and 3.2×10⁻²".to_string()
-            } else {
-                list(&band)
-            });
-            if !above.is_empty() {
-                ours.push_str(&format!("; above 3.2×10⁻²: {}", list(&above)));
-            }
-            ours.push_str(&expected_text);
-            let in_band = band.iter().any(knotted);
-            let verdict = if in_band && !above.is_empty() {
-                CONSISTENT
-            } else if !in_band && expected.iter().any(|&(_, e)| e >= 3.0) {
-                INCONSISTENT
-            } else {
-                ours.push_str(if in_band {
-                    "; no point above 3.2×10⁻² could have contradicted the onset"
-                } else {
-                    "; detection-limited: no knot in the band is what the paper's law predicts \
-                     at this number of samples (3 expected are needed to see one at 95 %)"
-                });
-                UNCONSTRAINED
-            };
-            row(CLAIM, SOURCE, ours, verdict)
+    let gamma = |i: usize| gamma_of(&points[i]);
+    let knotted = |i: &usize| points[*i].estimate.knotted > 0;
+    let above: Vec<usize> = members
+        .iter()
+        .copied()
+        .filter(|&i| gamma(i) > band_high)
+        .collect();
+    let band: Vec<usize> = members
+        .iter()
+        .copied()
+        .filter(|&i| (band_low..=band_high).contains(&gamma(i)))
+        .collect();
+    let list = |ids: &[usize]| {
+        ids.iter()
+            .map(|&i| format!("{} at Γ = {}", p_text(&points[i]), sig(gamma(i))))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if above.iter().any(knotted) {
+        let k: Vec<usize> = above.iter().copied().filter(|i| knotted(i)).collect();
+        return row(
+            CLAIM,
+            SOURCE,
+            format!("{curve}: knots above 3.2×10⁻² ({})", list(&k)),
+            INCONSISTENT,
+        );
+    }
+    let expected = expected_under_paper(points, &band);
+    let mut ours = format!("{curve}: ");
+    ours.push_str(&if band.is_empty() {
+        "no point between 3.2×10⁻³ and 3.2×10⁻²".to_string()
+    } else {
+        list(&band)
+    });
+    if !above.is_empty() {
+        ours.push_str(&format!("; above 3.2×10⁻²: {}", list(&above)));
+    }
+    ours.push_str(&expected_text(points, &expected));
+    let in_band = band.iter().any(knotted);
+    let verdict = if in_band && !above.is_empty() {
+        CONSISTENT
+    } else if !in_band && expected.iter().any(|&(_, e)| e >= 3.0) {
+        INCONSISTENT
+    } else {
+        ours.push_str(if in_band {
+            "; no point above 3.2×10⁻² could have contradicted the onset"
+        } else {
+            "; detection-limited: no knot in the band is what the paper's law predicts \
+             at this number of samples (3 expected are needed to see one at 95 %)"
+        });
+        UNCONSTRAINED
+    };
+    row(CLAIM, SOURCE, ours, verdict)
+}
+
+fn gamma_of(p: &PointStats) -> f64 {
+    p.coordinate("rigidity").unwrap_or(f64::NAN)
+}
+
+/// Expected independent knotted samples under the paper's law, per point of `band` where the
+/// paper gives the law.
+fn expected_under_paper(points: &[PointStats], band: &[usize]) -> Vec<(usize, f64)> {
+    band.iter()
+        .filter_map(|&i| {
+            let (alpha, beta) = paper_gamma_law(&points[i])?;
+            let g = gamma_of(&points[i]);
+            let p = alpha * (-beta * g * g).exp();
+            Some((i, p * independent_samples(&points[i])))
         })
         .collect()
+}
+
+fn expected_text(points: &[PointStats], expected: &[(usize, f64)]) -> String {
+    if expected.is_empty() {
+        return String::new();
+    }
+    format!(
+        "; the paper's own law α exp(−βΓ²) expects {} independent knotted sample(s) there",
+        expected
+            .iter()
+            .map(|&(i, e)| format!("{} at Γ = {}", sig(e), sig(gamma_of(&points[i]))))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 /// Below the Γ where the paper's law has fallen to half its plateau α (Γ ≤ √(ln 2 / β)), P
