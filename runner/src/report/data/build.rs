@@ -6,7 +6,7 @@ use super::*;
 use crate::record::Outcome;
 use crate::report::analysis::{CurveFit, PointStats};
 use crate::report::ReportInput;
-use engine::stats::{FitModel, KnotTypeCounts, Verdict, TREFOIL_ROPELENGTH};
+use engine::stats::{FitError, FitModel, KnotTypeCounts, Verdict, TREFOIL_ROPELENGTH};
 
 pub(super) fn is_composite(k: &engine::stats::SampleKnot) -> bool {
     matches!(
@@ -474,92 +474,105 @@ pub(super) fn provenance(input: &ReportInput, points: &[PointStats]) -> Provenan
 }
 
 pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
-    use crate::format::sig;
     let mut rows = Vec::new();
     for f in fits {
-        let paper = f.paper.clone().unwrap_or_default();
-        let quoted = |name: &str| paper.iter().find(|v| v.parameter == name).copied();
-        let amplitude_note = |k: usize| match (&f.paper_params, f.model) {
-            (Some(p), FitModel::LengthPowerLaw) if k == 0 => format!(
-                "not quoted; {} with λc and δ held at the paper's",
-                sig(p[0])
-            ),
-            _ => "—".into(),
-        };
         match &f.outcome {
-            Ok(fit) => {
-                for (k, name) in f.model.parameter_names().iter().enumerate() {
-                    let (l68, h68) = fit.interval_68[k];
-                    let (l95, h95) = fit.interval_95[k];
-                    let bound = fit.upper_bounds[k];
-                    let verdict_on = |published: f64| {
-                        Verdict::bounded(
-                            fit.params[k],
-                            (l95, h95),
-                            fit.at_bound[k],
-                            bound,
-                            published,
-                        )
-                    };
-                    let unconstrained = verdict_on(0.0) == Verdict::Unconstrained;
-                    let q = quoted(name);
-                    rows.push(FitRow {
-                        curve: f.curve.clone(),
-                        law: law_text(f.model).into(),
-                        refused: String::new(),
-                        parameter: name.to_string(),
-                        value: finite(fit.params[k]),
-                        std_error: finite(fit.std_errors[k]),
-                        interval_68: Some([l68, h68]),
-                        interval_95: Some([l95, h95]),
-                        bound: fit.upper_bounds[k],
-                        at_bound: fit.at_bound[k],
-                        constrained: !unconstrained,
-                        paper: q.map(|v| v.value),
-                        paper_printed: q.map_or_else(|| amplitude_note(k), |v| v.printed.into()),
-                        paper_source: q.map_or_else(String::new, |v| v.source.into()),
-                        verdict: q
-                            .map_or_else(String::new, |v| verdict_on(v.value).as_str().into()),
-                        chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
-                        points: fit.x_used.len(),
-                    });
-                }
-            }
-            Err(e) => rows.push(FitRow {
-                curve: f.curve.clone(),
-                law: law_text(f.model).into(),
-                refused: refusal_sentence(e),
-                parameter: String::new(),
-                value: None,
-                std_error: None,
-                interval_68: None,
-                interval_95: None,
-                bound: None,
-                at_bound: false,
-                constrained: false,
-                paper: None,
-                paper_printed: if paper.is_empty() {
-                    "—".into()
-                } else {
-                    let mut text: Vec<String> = paper
-                        .iter()
-                        .map(|v| format!("{} = {}", symbol(v.parameter), v.printed))
-                        .collect();
-                    if f.paper_params.is_some() && f.model == FitModel::LengthPowerLaw {
-                        text.push(amplitude_note(0).replace("not quoted; ", "A = "));
-                    }
-                    text.join(", ")
-                },
-                paper_source: paper.first().map_or_else(String::new, |v| v.source.into()),
-                verdict: if paper.is_empty() {
-                    String::new()
-                } else {
-                    "not compared".into()
-                },
-                chi2_dof: None,
-                points: f.members.len(),
-            }),
+            Ok(fit) => rows.extend(
+                f.model
+                    .parameter_names()
+                    .iter()
+                    .enumerate()
+                    .map(|(k, name)| parameter_row(f, fit, k, name)),
+            ),
+            Err(e) => rows.push(refused_row(f, e)),
         }
     }
     rows
+}
+
+/// The paper column of a parameter the paper does not quote: the amplitude of the length law,
+/// fitted with λc and δ held at the paper's, else a dash.
+fn amplitude_note(f: &CurveFit, k: usize) -> String {
+    match (&f.paper_params, f.model) {
+        (Some(p), FitModel::LengthPowerLaw) if k == 0 => format!(
+            "not quoted; {} with λc and δ held at the paper's",
+            crate::format::sig(p[0])
+        ),
+        _ => "—".into(),
+    }
+}
+
+/// The row of parameter k (`name`) of a fit, against the paper's value where it quotes one.
+fn parameter_row(f: &CurveFit, fit: &engine::stats::fit::Fit, k: usize, name: &str) -> FitRow {
+    let (l68, h68) = fit.interval_68[k];
+    let (l95, h95) = fit.interval_95[k];
+    let bound = fit.upper_bounds[k];
+    let verdict_on = |published: f64| {
+        Verdict::bounded(fit.params[k], (l95, h95), fit.at_bound[k], bound, published)
+    };
+    let unconstrained = verdict_on(0.0) == Verdict::Unconstrained;
+    let q = f
+        .paper
+        .iter()
+        .flatten()
+        .find(|v| v.parameter == name)
+        .copied();
+    FitRow {
+        curve: f.curve.clone(),
+        law: law_text(f.model).into(),
+        refused: String::new(),
+        parameter: name.to_string(),
+        value: finite(fit.params[k]),
+        std_error: finite(fit.std_errors[k]),
+        interval_68: Some([l68, h68]),
+        interval_95: Some([l95, h95]),
+        bound: fit.upper_bounds[k],
+        at_bound: fit.at_bound[k],
+        constrained: !unconstrained,
+        paper: q.map(|v| v.value),
+        paper_printed: q.map_or_else(|| amplitude_note(f, k), |v| v.printed.into()),
+        paper_source: q.map_or_else(String::new, |v| v.source.into()),
+        verdict: q.map_or_else(String::new, |v| verdict_on(v.value).as_str().into()),
+        chi2_dof: (fit.dof > 0).then(|| fit.chi2 / fit.dof as f64),
+        points: fit.x_used.len(),
+    }
+}
+
+/// The one row of a refused fit: why, and the paper's values uncompared.
+fn refused_row(f: &CurveFit, e: &FitError) -> FitRow {
+    let paper = f.paper.clone().unwrap_or_default();
+    FitRow {
+        curve: f.curve.clone(),
+        law: law_text(f.model).into(),
+        refused: refusal_sentence(e),
+        parameter: String::new(),
+        value: None,
+        std_error: None,
+        interval_68: None,
+        interval_95: None,
+        bound: None,
+        at_bound: false,
+        constrained: false,
+        paper: None,
+        paper_printed: if paper.is_empty() {
+            "—".into()
+        } else {
+            let mut text: Vec<String> = paper
+                .iter()
+                .map(|v| format!("{} = {}", symbol(v.parameter), v.printed))
+                .collect();
+            if f.paper_params.is_some() && f.model == FitModel::LengthPowerLaw {
+                text.push(amplitude_note(f, 0).replace("not quoted; ", "A = "));
+            }
+            text.join(", ")
+        },
+        paper_source: paper.first().map_or_else(String::new, |v| v.source.into()),
+        verdict: if paper.is_empty() {
+            String::new()
+        } else {
+            "not compared".into()
+        },
+        chi2_dof: None,
+        points: f.members.len(),
+    }
 }
