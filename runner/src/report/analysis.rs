@@ -107,65 +107,7 @@ pub fn group_points<'a>(
     }
     let mut points: Vec<PointStats<'a>> = groups
         .into_iter()
-        .map(|(_, mut recs)| {
-            recs.sort_by_key(|r| r.realization);
-            let point = recs[0].point.clone();
-            let scene = scene_of(recs[0]);
-            let flow = match point.get("flow") {
-                Some(Value::String(s)) => s.clone(),
-                Some(v @ Value::Number(_)) => v.to_string(),
-                _ => scene
-                    .as_ref()
-                    .map_or_else(|| "?".into(), |s| flow_label(&s.flow)),
-            };
-            let mut label_keys: Vec<&String> = sweep_keys
-                .iter()
-                .filter(|k| point.contains_key(*k))
-                .collect();
-            label_keys.extend(point.keys().filter(|k| !sweep_keys.contains(k)));
-            let label = if label_keys.is_empty() {
-                "(single point)".to_string()
-            } else {
-                label_keys
-                    .iter()
-                    .map(|k| format!("{k} = {}", format_value(&point[*k])))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            let series: Vec<&KnotSeries> = recs.iter().map(|r| &r.series).collect();
-            let mut lifetimes = Lifetimes::default();
-            for s in &series {
-                lifetimes.extend(Lifetimes::from_series(s));
-            }
-            let counts = series
-                .iter()
-                .map(|s| RealizationCounts {
-                    samples: s.len(),
-                    knotted: (0..s.len()).filter(|&i| s.is_knotted(i)).count(),
-                    events: knot_events(s),
-                })
-                .collect();
-            PointStats {
-                failed: recs
-                    .iter()
-                    .filter(|r| matches!(r.outcome, Outcome::Failed { .. }))
-                    .count(),
-                recovered: recs
-                    .iter()
-                    .filter(|r| matches!(r.outcome, Outcome::Recovered { .. }))
-                    .count(),
-                estimate: knot_probability(&series),
-                types: KnotTypeCounts::from_series(&series),
-                sizes: knot_sizes(&series),
-                lifetimes,
-                counts,
-                point,
-                label,
-                flow,
-                scene,
-                records: recs,
-            }
-        })
+        .map(|(_, recs)| point_stats(recs, sweep_keys))
         .collect();
     points.sort_by(|a, b| {
         sweep_keys
@@ -175,6 +117,73 @@ pub fn group_points<'a>(
             .unwrap_or(Ordering::Equal)
     });
     points
+}
+
+/// The statistics of one sweep point from its records (in any order).
+fn point_stats<'a>(mut recs: Vec<&'a RealizationRecord>, sweep_keys: &[String]) -> PointStats<'a> {
+    recs.sort_by_key(|r| r.realization);
+    let point = recs[0].point.clone();
+    let scene = scene_of(recs[0]);
+    let flow = match point.get("flow") {
+        Some(Value::String(s)) => s.clone(),
+        Some(v @ Value::Number(_)) => v.to_string(),
+        _ => scene
+            .as_ref()
+            .map_or_else(|| "?".into(), |s| flow_label(&s.flow)),
+    };
+    let label = point_label(&point, sweep_keys);
+    let series: Vec<&KnotSeries> = recs.iter().map(|r| &r.series).collect();
+    let mut lifetimes = Lifetimes::default();
+    for s in &series {
+        lifetimes.extend(Lifetimes::from_series(s));
+    }
+    let counts = series
+        .iter()
+        .map(|s| RealizationCounts {
+            samples: s.len(),
+            knotted: (0..s.len()).filter(|&i| s.is_knotted(i)).count(),
+            events: knot_events(s),
+        })
+        .collect();
+    PointStats {
+        failed: recs
+            .iter()
+            .filter(|r| matches!(r.outcome, Outcome::Failed { .. }))
+            .count(),
+        recovered: recs
+            .iter()
+            .filter(|r| matches!(r.outcome, Outcome::Recovered { .. }))
+            .count(),
+        estimate: knot_probability(&series),
+        types: KnotTypeCounts::from_series(&series),
+        sizes: knot_sizes(&series),
+        lifetimes,
+        counts,
+        point,
+        label,
+        flow,
+        scene,
+        records: recs,
+    }
+}
+
+/// A point's label: its coordinates, the sweep keys first in manifest order, or "(single
+/// point)" without any.
+fn point_label(point: &serde_json::Map<String, Value>, sweep_keys: &[String]) -> String {
+    let mut label_keys: Vec<&String> = sweep_keys
+        .iter()
+        .filter(|k| point.contains_key(*k))
+        .collect();
+    label_keys.extend(point.keys().filter(|k| !sweep_keys.contains(k)));
+    if label_keys.is_empty() {
+        "(single point)".to_string()
+    } else {
+        label_keys
+            .iter()
+            .map(|k| format!("{k} = {}", format_value(&point[*k])))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 /// The sweep key that a law is a function of.
