@@ -274,12 +274,12 @@ fn lifetime_points(points: &[PointStats], sweep_keys: &[String]) -> (Vec<usize>,
     (chosen, at_12)
 }
 
-/// One PDF line per chosen point over shared bins, and the bins: the sample interval and
-/// (first bin, width in intervals).
-fn lifetime_lines(
-    points: &[PointStats],
-    chosen: &[usize],
-) -> (Vec<Line>, Option<(f64, (i64, i64))>) {
+/// Lifetime bins shared by every curve: the sample interval and (first bin, width), both in
+/// sample intervals.
+type Bins = (f64, (i64, i64));
+
+/// One PDF line per chosen point over shared bins, and the bins.
+fn lifetime_lines(points: &[PointStats], chosen: &[usize]) -> (Vec<Line>, Option<Bins>) {
     // Lifetimes are whole numbers of sample intervals: linear bins that are whole multiples
     // of the interval, centred on the values (log bins would split the quanta unevenly).
     let quantum = chosen
