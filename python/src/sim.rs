@@ -285,70 +285,11 @@ impl Simulation {
             )));
         }
         if let Some(spt) = samples_per_time {
-            if spt != self.scene.samples_per_time {
-                if self.started {
-                    return Err(PyValueError::new_err(format!(
-                        "samples_per_time: this simulation samples {} times per turnover time since it started; give samples_per_time to Simulation(...) or before the first run",
-                        self.scene.samples_per_time
-                    )));
-                }
-                let mut scene = self.scene.clone();
-                scene.samples_per_time = spt;
-                let sim = engine::fiber::Simulation::new(&scene.spec, scene.seed, spt)
-                    .map_err(fiber_error)?;
-                (self.scene, self.sim) = (scene, sim);
-            }
+            self.set_samples_per_time(spt)?;
         }
         self.started = true;
-        let mut collected = Collected {
-            times: Vec::new(),
-            positions: Vec::new(),
-            diagnostics: Vec::new(),
-        };
-        let mut interrupted: Option<PyErr> = None;
-        let sim = &mut self.sim;
-        let result = py.allow_threads(|| {
-            sim.run_sampled(until, &mut |s| {
-                collected.times.push(s.time);
-                collected.positions.push(s.positions.to_vec());
-                collected.diagnostics.push(s.diagnostics.clone());
-                // Ctrl-C: the state stays at this sample, so a later `run` goes on from it.
-                match Python::with_gil(|py| py.check_signals()) {
-                    Ok(()) => true,
-                    Err(e) => {
-                        interrupted = Some(e);
-                        false
-                    }
-                }
-            })
-        });
-        if let Some(e) = interrupted {
-            if e.is_instance_of::<PyKeyboardInterrupt>(py) {
-                return Err(PyKeyboardInterrupt::new_err(format!(
-                    "run interrupted at t = {} ({} samples); the simulation continues from there on the next run()",
-                    self.sim.time(),
-                    collected.times.len()
-                )));
-            }
-            return Err(e);
-        }
-        let options = KnotOptions {
-            closure,
-            locate,
-            ..KnotOptions::default()
-        };
-        let how = Analysis {
-            closed: false,
-            homfly_budget: None,
-        };
-        let analysed: Option<Vec<Option<Knot>>> = knots.then(|| {
-            py.allow_threads(|| {
-                knots::analyze_all(&collected.positions, &options, how)
-                    .into_iter()
-                    .map(Result::ok)
-                    .collect()
-            })
-        });
+        let (collected, result) = self.integrate(py, until)?;
+        let analysed = knots.then(|| analyse(py, &collected.positions, closure, locate));
         let outcome = runner::record::Outcome::new(result.as_ref().err(), self.sim.recoveries());
         let status = match &outcome {
             runner::record::Outcome::Completed => "completed",
@@ -423,6 +364,96 @@ impl Simulation {
             self.scene.seed
         )
     }
+}
+
+impl Simulation {
+    /// Samples `spt` times per turnover time: a fresh simulation of the scene, allowed only
+    /// before the first run.
+    fn set_samples_per_time(&mut self, spt: f64) -> PyResult<()> {
+        if spt == self.scene.samples_per_time {
+            return Ok(());
+        }
+        if self.started {
+            return Err(PyValueError::new_err(format!(
+                "samples_per_time: this simulation samples {} times per turnover time since it started; give samples_per_time to Simulation(...) or before the first run",
+                self.scene.samples_per_time
+            )));
+        }
+        let mut scene = self.scene.clone();
+        scene.samples_per_time = spt;
+        let sim =
+            engine::fiber::Simulation::new(&scene.spec, scene.seed, spt).map_err(fiber_error)?;
+        (self.scene, self.sim) = (scene, sim);
+        Ok(())
+    }
+
+    /// Integrates to time `until` without the GIL, collecting every sample, and returns them
+    /// with the integration's result; Ctrl-C stops at a sample (a `KeyboardInterrupt` saying
+    /// where), and the state stays there.
+    fn integrate(
+        &mut self,
+        py: Python<'_>,
+        until: f64,
+    ) -> PyResult<(Collected, Result<(), FiberError>)> {
+        let mut collected = Collected {
+            times: Vec::new(),
+            positions: Vec::new(),
+            diagnostics: Vec::new(),
+        };
+        let mut interrupted: Option<PyErr> = None;
+        let sim = &mut self.sim;
+        let result = py.allow_threads(|| {
+            sim.run_sampled(until, &mut |s| {
+                collected.times.push(s.time);
+                collected.positions.push(s.positions.to_vec());
+                collected.diagnostics.push(s.diagnostics.clone());
+                // Ctrl-C: the state stays at this sample, so a later `run` goes on from it.
+                match Python::with_gil(|py| py.check_signals()) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        interrupted = Some(e);
+                        false
+                    }
+                }
+            })
+        });
+        if let Some(e) = interrupted {
+            if e.is_instance_of::<PyKeyboardInterrupt>(py) {
+                return Err(PyKeyboardInterrupt::new_err(format!(
+                    "run interrupted at t = {} ({} samples); the simulation continues from there on the next run()",
+                    self.sim.time(),
+                    collected.times.len()
+                )));
+            }
+            return Err(e);
+        }
+        Ok((collected, result))
+    }
+}
+
+/// The knots of open chains, analysed in parallel without the GIL; None where the analysis
+/// failed.
+fn analyse(
+    py: Python<'_>,
+    positions: &[Vec<[f64; 3]>],
+    closure: engine::knot::Closure,
+    locate: bool,
+) -> Vec<Option<Knot>> {
+    let options = KnotOptions {
+        closure,
+        locate,
+        ..KnotOptions::default()
+    };
+    let how = Analysis {
+        closed: false,
+        homfly_budget: None,
+    };
+    py.allow_threads(|| {
+        knots::analyze_all(positions, &options, how)
+            .into_iter()
+            .map(Result::ok)
+            .collect()
+    })
 }
 
 fn build_run(
