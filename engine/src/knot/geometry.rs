@@ -155,7 +155,7 @@ fn close_minimally_interfering(chain: &[Point], dirs: &[Point], out: &mut Vec<Po
     // centroid (tilt below r/far), so the closing arc stays in the outer normal cones.
     let far = 50.0 * r;
     // Point on the exit ray at distance `far` from the centroid (the ray starts inside
-    // the sphere of radius r, so it meets the sphere of radius 3r once).
+    // the sphere of radius r, so it meets the sphere of radius `far` once).
     let ray_to_far = |e: Point, n: Point| {
         let ec = sub(e, c);
         let b = dot(ec, n);
