@@ -51,6 +51,7 @@ pub mod fiber;
 pub mod flow;
 pub mod knot;
 pub mod linalg;
+pub mod platform;
 pub mod stats;
 
 /// Version of the engine's numerics. Bump it whenever a change would alter any result for the

@@ -14,6 +14,9 @@ use pyo3::prelude::*;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    if let Some(message) = engine::platform::unsupported_cpu_message() {
+        return Err(pyo3::exceptions::PyImportError::new_err(message));
+    }
     m.add("NUMERICS_VERSION", engine::NUMERICS_VERSION)?;
     m.add("RESULTS_FORMAT", runner::results::FORMAT)?;
     m.add("RESULTS_VERSION", runner::results::VERSION)?;

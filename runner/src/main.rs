@@ -8,6 +8,10 @@ mod cli;
 use clap::Parser;
 
 fn main() {
+    if let Some(message) = engine::platform::unsupported_cpu_message() {
+        eprintln!("error: {message}");
+        std::process::exit(1);
+    }
     let cli = cli::Cli::parse_from(cli::with_default_subcommand(std::env::args().collect()));
     std::process::exit(cli::dispatch(&cli.command));
 }
