@@ -99,12 +99,14 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
             ..RunSummary::default()
         };
     }
-    let samples_per_task = (plan.run.duration * plan.run.samples_per_time).floor() as u64 + 1;
-    let progress = Progress::new(
-        tasks.len() as u64,
-        samples_per_task * tasks.len() as u64,
-        opts.quiet,
-    );
+    let samples: u64 = tasks
+        .iter()
+        .map(|&i| {
+            let duration = task_duration(plan, &plan.tasks[i]);
+            (duration * plan.run.samples_per_time).floor() as u64 + 1
+        })
+        .sum();
+    let progress = Progress::new(tasks.len() as u64, samples, opts.quiet);
     let delay = std::env::var(SAMPLE_DELAY_ENV)
         .ok()
         .and_then(|v| v.parse::<f64>().ok())
@@ -403,6 +405,13 @@ fn storable(mut d: Diagnostics) -> Diagnostics {
     d
 }
 
+/// How long `task` is simulated: its point's own length where a precision target sized it.
+fn task_duration(plan: &Plan, task: &Task) -> f64 {
+    plan.points[task.point]
+        .size
+        .map_or(plan.run.duration, |s| s.duration)
+}
+
 /// One realization: skipped if cached as long as asked, claimed (with claims on), computed
 /// or extended, stored.
 fn run_one(
@@ -415,7 +424,7 @@ fn run_one(
     delay: Option<Duration>,
 ) -> TaskEnd {
     let cached = |cache: &Cache| match cache.load_record(&task.key) {
-        Ok(Some(r)) if r.covers(plan.run.duration) => Some(TaskEnd::AlreadyCached),
+        Ok(Some(r)) if r.covers(task_duration(plan, task)) => Some(TaskEnd::AlreadyCached),
         // Shorter than asked: extended from its end state.
         Ok(_) | Err(CacheError::Corrupt { .. }) => None,
         Err(e) => Some(TaskEnd::Error(e)),
@@ -506,7 +515,7 @@ fn compute(
 
     // A checkpoint one past the request (an extension killed after its record was read) is
     // carried to its own time rather than thrown away.
-    let mut duration = run.duration;
+    let mut duration = task_duration(plan, task);
     let (mut sim, mut acc, wall_before) = match resume(plan, task, cache, progress) {
         Some(r) => {
             duration = duration.max(r.sim.time());

@@ -118,11 +118,19 @@ pub fn report_input_with(
     let mut warnings = scan.corrupt.clone();
     warnings.extend(scan.io_errors.iter().cloned());
     // Those long enough for the plan, read at its length (as the cache's are).
+    let point_of: HashMap<&str, usize> = plan
+        .tasks
+        .iter()
+        .map(|t| (t.key.as_str(), t.point))
+        .collect();
     let compact: HashMap<&str, RealizationRecord> = results
         .map(|f| {
             f.realizations
                 .iter()
-                .filter_map(|r| Some((r.key.as_str(), r.clone().prefix(&plan.run)?)))
+                .filter_map(|r| {
+                    let run = plan.run_of(*point_of.get(r.key.as_str())?);
+                    Some((r.key.as_str(), r.clone().prefix(&run)?))
+                })
                 .collect()
         })
         .unwrap_or_default();

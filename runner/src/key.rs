@@ -483,6 +483,7 @@ mod tests {
             samples_per_time: 4.0,
             realizations: 3,
             checkpoint_every: 5.0,
+            target: None,
         }
     }
 

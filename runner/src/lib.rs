@@ -35,6 +35,7 @@ pub mod simulate_cmd;
 pub mod slurm;
 pub mod slurm_cmd;
 pub mod status;
+pub mod target;
 
 /// The old name of [`key`]'s serialisation half, kept so that existing paths still resolve.
 pub use key as canonical;

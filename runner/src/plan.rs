@@ -17,6 +17,24 @@ pub struct PlanPoint {
     pub spec: SceneSpec,
     /// Estimated core-seconds of one realization (see [`Estimate::task`]).
     pub task_seconds: f64,
+    /// This point's own count and length, where a precision target sized it
+    /// ([`crate::target`]); `None`: the run block's.
+    pub size: Option<PointSize>,
+}
+
+/// How many realizations of a point, each simulated how long.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointSize {
+    pub realizations: usize,
+    /// Turnover times per realization.
+    pub duration: f64,
+}
+
+impl PointSize {
+    /// Turnover times of all the point's realizations, transients included.
+    pub fn turnover_times(&self) -> f64 {
+        self.realizations as f64 * self.duration
+    }
 }
 
 /// One realization of one point.
@@ -130,6 +148,16 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// The run settings of point `point`: the run block's, at the point's own size if it has one.
+    pub fn run_of(&self, point: usize) -> RunSettings {
+        let mut run = self.run.clone();
+        if let Some(size) = self.points[point].size {
+            run.duration = size.duration;
+            run.realizations = size.realizations;
+        }
+        run
+    }
+
     /// The hashed identity of `task`, as stored in its record. Built on demand rather than
     /// kept per task: a plan may hold millions of tasks that share a few scenes.
     pub fn settings(&self, task: &Task) -> TaskSettings {
@@ -188,7 +216,8 @@ impl Plan {
     }
 }
 
-/// `realizations` realizations of every point, keyed by `run` at engine numerics `engine`.
+/// `realizations` realizations of every point (a sized point: its own count), keyed by `run`
+/// at engine numerics `engine`.
 pub fn keyed_tasks(
     points: &[PlanPoint],
     run: &RunIdentity,
@@ -199,7 +228,8 @@ pub fn keyed_tasks(
     let mut tasks = Vec::with_capacity(points.len() * realizations);
     for (pi, p) in points.iter().enumerate() {
         let point_id = PointIdentity::new(&p.spec, run, analysis, engine)?;
-        tasks.extend((0..realizations).map(|r| {
+        let count = p.size.map_or(realizations, |s| s.realizations);
+        tasks.extend((0..count).map(|r| {
             let (key, seed) = point_id.realization(r);
             Task {
                 key,

@@ -150,17 +150,23 @@ pub fn compact_held(
         return Ok((HashMap::new(), None));
     }
     let file = ResultsFile::read(&path)?;
-    // A realization shorter than the plan asks is extended, not done.
-    let complete: HashMap<&str, bool> = file
+    let by_key: HashMap<&str, &crate::record::RealizationRecord> = file
         .realizations
         .iter()
-        .filter(|r| r.covers(plan.run.duration))
-        .map(|r| (r.key.as_str(), r.outcome.is_complete()))
+        .map(|r| (r.key.as_str(), r))
         .collect();
+    // A realization shorter than the plan (or its point's size) asks is extended, not done.
     let held = plan
         .tasks
         .iter()
-        .filter_map(|t| Some((t.key.clone(), *complete.get(t.key.as_str())?)))
+        .filter_map(|t| {
+            let r = by_key.get(t.key.as_str())?;
+            let duration = plan.points[t.point]
+                .size
+                .map_or(plan.run.duration, |s| s.duration);
+            r.covers(duration)
+                .then(|| (t.key.clone(), r.outcome.is_complete()))
+        })
         .collect();
     Ok((held, Some(file.header.engine_version)))
 }

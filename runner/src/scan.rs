@@ -38,12 +38,17 @@ pub fn scan<T>(
         corrupt: Vec::new(),
         io_errors: Vec::new(),
     };
+    // A point sized by a precision target has its own length.
+    let run_of = |t: &Task| match plan.points[t.point].size {
+        Some(_) => std::borrow::Cow::Owned(plan.run_of(t.point)),
+        None => std::borrow::Cow::Borrowed(&plan.run),
+    };
     for t in &plan.tasks {
         match cache.load_record(&t.key) {
             // As long as the plan asks, read as that run sees it; shorter is not there yet.
             Ok(r) => s
                 .records
-                .push(r.and_then(|r| r.prefix(&plan.run)).map(|r| f(t, r))),
+                .push(r.and_then(|r| r.prefix(&run_of(t))).map(|r| f(t, r))),
             Err(e @ CacheError::Corrupt { .. }) => {
                 s.corrupt.push(e.to_string());
                 s.records.push(None);

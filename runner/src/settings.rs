@@ -19,6 +19,21 @@ pub struct RunSettings {
     pub realizations: usize,
     /// Checkpoint interval (turnover times). Not part of the key: it does not change results.
     pub checkpoint_every: f64,
+    /// A precision to reach instead of a fixed count ([`crate::target`]); `duration` and
+    /// `realizations` are then the first round's. Not part of the key: a targeted run's
+    /// realizations are those of a fixed run with the same index.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<Target>,
+}
+
+/// `run.target`: add or extend realizations until the 95 % interval of P is this narrow, or
+/// the point has spent its budget.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    /// Half-width of the 95 % interval over the estimate it brackets, in (0, 1).
+    pub relative_error: f64,
+    /// Turnover times the point's realizations may add up to, transients included.
+    pub max_turnover_times: f64,
 }
 
 impl RunSettings {

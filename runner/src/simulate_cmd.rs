@@ -51,6 +51,7 @@ fn check_size(scene: &ResolvedScene, vtk: bool) -> Result<(), KeyError> {
         samples_per_time: scene.samples_per_time,
         realizations: 1,
         checkpoint_every: scene.duration,
+        target: None,
     };
     let analysis = AnalysisSettings {
         knots: vtk,

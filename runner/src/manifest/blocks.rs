@@ -6,7 +6,7 @@ use super::error::{Ctx, ManifestError};
 use super::profiles::Layered;
 use super::raw::{RawAnalysisExtra, RawRun};
 use crate::scene::SceneConfig;
-use crate::settings::{AnalysisSettings, RunSettings};
+use crate::settings::{AnalysisSettings, RunSettings, Target};
 use engine::knot::KnotOptions;
 use serde_yaml::{Mapping, Value};
 
@@ -87,12 +87,62 @@ pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, Manifes
         return Err(ctx.err(&origin("realizations"), "must be at least 1"));
     }
     let checkpoint_every = finite_pos("checkpoint_every", raw.checkpoint_every.unwrap_or(100.0))?;
+    let target = match &raw.target {
+        Some(t) => Some(check_target(
+            ctx,
+            &origin("target"),
+            t,
+            realizations,
+            duration,
+        )?),
+        None => None,
+    };
     Ok(RunSettings {
         duration,
         transient,
         samples_per_time,
         realizations,
         checkpoint_every,
+        target,
+    })
+}
+
+/// `run.target`: a relative error a 95 % interval can reach, and a budget that holds at least
+/// the first round (`realizations` × `duration`, which a target run starts from).
+fn check_target(
+    ctx: &Ctx,
+    key: &str,
+    t: &super::raw::RawTarget,
+    realizations: usize,
+    duration: f64,
+) -> Result<Target, ManifestError> {
+    let e = t.relative_error;
+    if !(e.is_finite() && e > 0.0 && e < 1.0) {
+        let mut err = ctx.err(
+            &format!("{key}.relative_error"),
+            format!("must be a number in (0, 1), got {e}"),
+        );
+        err.hint = Some("0.15 asks for P within ±15 % at 95 %".into());
+        return Err(err);
+    }
+    let budget = t.max_turnover_times;
+    let first_round = realizations as f64 * duration;
+    if !(budget.is_finite() && budget >= first_round) {
+        let mut err = ctx.err(
+            &format!("{key}.max_turnover_times"),
+            format!(
+                "must be a finite number of at least the first round, run.realizations × run.duration = {realizations} × {duration} = {first_round}, got {budget}"
+            ),
+        );
+        err.hint = Some(
+            "raise the budget, or lower run.realizations or run.duration (the first round's)"
+                .into(),
+        );
+        return Err(err);
+    }
+    Ok(Target {
+        relative_error: e,
+        max_turnover_times: budget,
     })
 }
 

@@ -109,6 +109,7 @@ pub(super) fn points(
             coords,
             spec: resolved.spec,
             task_seconds,
+            size: None,
         });
     }
     Ok(points)

@@ -41,6 +41,16 @@ pub struct RawRun {
     pub realizations: Option<usize>,
     /// Checkpoint interval in turnover times. Default 100.
     pub checkpoint_every: Option<f64>,
+    /// A precision instead of a count: `{relative_error, max_turnover_times}`.
+    pub target: Option<RawTarget>,
+}
+
+/// The raw `run.target:` block (both keys required).
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTarget {
+    pub relative_error: f64,
+    pub max_turnover_times: f64,
 }
 
 /// The raw `analysis:` block: the engine's [`KnotOptions`](engine::knot::KnotOptions) keys plus `snapshots`.

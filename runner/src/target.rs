@@ -1,0 +1,484 @@
+//! Precision-targeted runs (issue 24, item 3): `run.target` asks for a relative error of P
+//! instead of a count, and the runner sizes each point in rounds.
+//!
+//! A round is a fixed size (R realizations, each D turnover times) run through the ordinary
+//! execute path. The size of round r + 1 is [`decide`]d from realizations 0..R of round r at
+//! length D only, a prefix in index order, so that it depends on neither `-j` nor the order in
+//! which realizations finish; and a realization's key is the one a fixed run gives its index, so
+//! that target runs pool with fixed runs and with the cache. Every round lives in the cache:
+//! [`standing`] replays the rounds from the first one each time, so an interrupted run, a
+//! shard, `runner plan` or `runner slurm` all find the same current round.
+
+use crate::cache::Cache;
+use crate::plan::{Estimate, Plan, PointIdentity, PointSize};
+use crate::record::RealizationRecord;
+use crate::results::ResultsFile;
+use crate::settings::Target;
+use engine::stats::{knot_probability, KnotSeries, Lifetimes};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::fmt::Write;
+
+/// Extend the realizations rather than add some while their analysed length is below this
+/// many mean knot lifetimes: the start correction of P needs runs long against the lifetimes.
+pub const EXTEND_BELOW_LIFETIMES: f64 = 10.0;
+/// A round at most doubles the realizations or their length, so that the number of rounds
+/// grows as the logarithm of the budget and no round overshoots a target by much.
+pub const GROWTH: f64 = 2.0;
+/// Rounds replayed at most (2⁶⁴ realizations are out of reach well before).
+const MAX_ROUNDS: usize = 64;
+
+/// What a round decision sees of one point: realizations 0..R at length D.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observed {
+    pub size: PointSize,
+    pub transient: f64,
+    pub samples_per_time: f64,
+    /// The start-corrected estimate and its 95 % interval
+    /// ([`engine::stats::ProbabilityEstimate::interval_95`]).
+    pub p: f64,
+    pub low: f64,
+    pub high: f64,
+    pub knotted: usize,
+    /// Mean duration of the knotting episodes seen (censored ones at their measured length);
+    /// `None` without any.
+    pub mean_lifetime: Option<f64>,
+}
+
+impl Observed {
+    /// The statistics of `records` (a point's realizations at `size`, each read at its length).
+    pub fn of(size: PointSize, plan: &Plan, records: &[RealizationRecord]) -> Self {
+        let series: Vec<&KnotSeries> = records.iter().map(|r| &r.series).collect();
+        let estimate = knot_probability(&series);
+        let (low, high) = estimate.interval_95();
+        let mut lifetimes = Lifetimes::default();
+        for s in &series {
+            lifetimes.extend(Lifetimes::from_series(s));
+        }
+        let all: Vec<f64> = lifetimes
+            .complete
+            .iter()
+            .chain(&lifetimes.censored)
+            .copied()
+            .collect();
+        Observed {
+            size,
+            transient: plan.run.transient,
+            samples_per_time: plan.run.samples_per_time,
+            p: estimate.interval.p,
+            low,
+            high,
+            knotted: estimate.knotted,
+            mean_lifetime: (!all.is_empty()).then(|| all.iter().sum::<f64>() / all.len() as f64),
+        }
+    }
+
+    /// Half-width of the 95 % interval over the estimate it brackets; `None` when P is zero (or
+    /// unmeasured): no relative precision is reached then, only an upper bound.
+    pub fn relative_error(&self) -> Option<f64> {
+        let e = 0.5 * (self.high - self.low) / self.p;
+        (self.p > 0.0 && e.is_finite()).then_some(e)
+    }
+}
+
+/// What to do with a point after a round.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    /// Its interval is as narrow as the target asks.
+    Met,
+    /// Not met, and no larger round fits the budget.
+    BudgetSpent,
+    /// Run this size next.
+    Next(PointSize),
+}
+
+/// The next round of a point from what its last round `seen`: extend while the realizations
+/// are short against the knot lifetimes ([`EXTEND_BELOW_LIFETIMES`]), else add realizations,
+/// as many as the error's 1/√R scaling asks (at least one, at most [`GROWTH`] ×); each within
+/// the budget, the other way when the preferred one does not fit. A pure function, so that
+/// every runner that sees the same prefix decides the same.
+pub fn decide(target: &Target, seen: &Observed) -> Decision {
+    let error = seen.relative_error();
+    if error.is_some_and(|e| e <= target.relative_error) {
+        return Decision::Met;
+    }
+    let size = seen.size;
+    let analysed = size.duration - seen.transient;
+    let short = seen
+        .mean_lifetime
+        .is_some_and(|l| analysed < EXTEND_BELOW_LIFETIMES * l);
+    let wanted = error.map_or(usize::MAX, |e| {
+        let ratio = e / target.relative_error;
+        (size.realizations as f64 * ratio * ratio).ceil() as usize
+    });
+    let extend = || extended(size, target.max_turnover_times, seen.samples_per_time);
+    let add = || added(size, target.max_turnover_times, wanted);
+    let next = if short {
+        extend().or_else(add)
+    } else {
+        add().or_else(extend)
+    };
+    next.map_or(Decision::BudgetSpent, Decision::Next)
+}
+
+/// The same realizations [`GROWTH`] × longer, or as long as the budget allows (on the sample
+/// grid); `None` if that is no longer.
+fn extended(size: PointSize, budget: f64, samples_per_time: f64) -> Option<PointSize> {
+    let most = budget / size.realizations as f64;
+    let duration =
+        ((GROWTH * size.duration).min(most) * samples_per_time + 1e-9).floor() / samples_per_time;
+    (duration > size.duration).then_some(PointSize { duration, ..size })
+}
+
+/// `wanted` realizations, at least one more and at most [`GROWTH`] × as many, within the
+/// budget; `None` if not even one more fits.
+fn added(size: PointSize, budget: f64, wanted: usize) -> Option<PointSize> {
+    let r = size.realizations;
+    let fit = (budget / size.duration + 1e-9).floor() as usize;
+    let most = ((GROWTH * r as f64) as usize).min(fit);
+    let realizations = wanted.max(r + 1).min(most);
+    (realizations > r).then_some(PointSize {
+        realizations,
+        ..size
+    })
+}
+
+/// Where a point's target stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Standing {
+    /// Its current round is not all in the cache yet.
+    Running,
+    Met,
+    BudgetSpent,
+}
+
+/// One point's target: its current size, the round it is in (1: the first) and the
+/// statistics of its last complete round.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointTarget {
+    pub size: PointSize,
+    pub round: usize,
+    pub standing: Standing,
+    pub observed: Option<Observed>,
+}
+
+/// Every point's target, replayed from the first round over the cache and the compact results
+/// `results` (each realization read at its round's length). A plan without a target: `None`.
+pub fn standing(
+    plan: &Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+) -> Option<Vec<PointTarget>> {
+    let target = plan.run.target?;
+    let compact: HashMap<&str, &RealizationRecord> = results
+        .map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)).collect())
+        .unwrap_or_default();
+    let load = |key: &str| match cache.load_record(key) {
+        Ok(Some(r)) => Some(r),
+        _ => compact.get(key).map(|r| (*r).clone()),
+    };
+    Some(
+        (0..plan.points.len())
+            .map(|point| replay_point(plan, &target, point, &load))
+            .collect(),
+    )
+}
+
+/// One point's rounds, from the run block's size, while each is complete in `load`.
+fn replay_point(
+    plan: &Plan,
+    target: &Target,
+    point: usize,
+    load: &dyn Fn(&str) -> Option<RealizationRecord>,
+) -> PointTarget {
+    let mut size = PointSize {
+        realizations: plan.run.realizations,
+        duration: plan.run.duration,
+    };
+    let mut observed = None;
+    let identity = PointIdentity::new(
+        &plan.points[point].spec,
+        &plan.run.identity(plan.key_scheme),
+        &plan.analysis,
+        &plan.engine_version,
+    );
+    for round in 1..=MAX_ROUNDS {
+        let mut run = plan.run.clone();
+        run.duration = size.duration;
+        let records: Option<Vec<RealizationRecord>> = match &identity {
+            Ok(id) => (0..size.realizations)
+                .map(|i| load(&id.realization(i).0)?.prefix(&run))
+                .collect(),
+            Err(_) => None,
+        };
+        let Some(records) = records else {
+            return PointTarget {
+                size,
+                round,
+                standing: Standing::Running,
+                observed,
+            };
+        };
+        let seen = Observed::of(size, plan, &records);
+        observed = Some(seen);
+        match decide(target, &seen) {
+            Decision::Next(next) => size = next,
+            end => {
+                let standing = if end == Decision::Met {
+                    Standing::Met
+                } else {
+                    Standing::BudgetSpent
+                };
+                return PointTarget {
+                    size,
+                    round,
+                    standing,
+                    observed,
+                };
+            }
+        }
+    }
+    PointTarget {
+        size,
+        round: MAX_ROUNDS,
+        standing: Standing::BudgetSpent,
+        observed,
+    }
+}
+
+/// `plan` with point i at `sizes[i]`: its realizations rekeyed (index i keeps its key), the
+/// cost of each point and of the whole recomputed.
+pub fn sized_plan(plan: &Plan, sizes: &[PointSize]) -> Plan {
+    let mut sized = plan.clone();
+    sized.estimate = Estimate {
+        core_seconds: 0.0,
+        max_task_seconds: 0.0,
+        max_task_bytes: 0.0,
+        cache_bytes: 0.0,
+    };
+    for (p, size) in sized.points.iter_mut().zip(sizes) {
+        p.size = Some(*size);
+        let mut run = plan.run.clone();
+        run.duration = size.duration;
+        let (seconds, bytes, cache) = Estimate::task(&p.spec, &run, &plan.analysis);
+        p.task_seconds = seconds;
+        let e = &mut sized.estimate;
+        let r = size.realizations as f64;
+        e.core_seconds += seconds * r;
+        e.max_task_seconds = e.max_task_seconds.max(seconds);
+        e.max_task_bytes = e.max_task_bytes.max(bytes);
+        e.cache_bytes += cache * r;
+    }
+    let rekeyed = crate::plan::keyed_tasks(
+        &sized.points,
+        &sized.run.identity(sized.key_scheme),
+        sized.run.realizations,
+        &sized.analysis,
+        &sized.engine_version,
+    );
+    // The plan's own keys were built from the same settings: this cannot fail where they did not.
+    sized.tasks = rekeyed.unwrap_or_default();
+    sized
+}
+
+/// The plan at every point's current round: what `run` computes next and what reports show.
+pub fn current_plan(plan: &Plan, targets: &[PointTarget]) -> Plan {
+    let sizes: Vec<PointSize> = targets.iter().map(|t| t.size).collect();
+    sized_plan(plan, &sizes)
+}
+
+/// One point's target as the compact results and `runner run` record it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TargetSummary {
+    pub point: serde_json::Map<String, serde_json::Value>,
+    pub relative_error_target: f64,
+    pub max_turnover_times: f64,
+    pub standing: Standing,
+    pub rounds: usize,
+    pub realizations: usize,
+    pub duration: f64,
+    /// Turnover times of the point's realizations, transients included.
+    pub turnover_times: f64,
+    pub p: Option<f64>,
+    pub interval_95: Option<[f64; 2]>,
+    /// Reached relative error (`None` at P = 0).
+    pub relative_error: Option<f64>,
+    /// The 95 % upper bound of a point without knots.
+    pub upper_bound_95: Option<f64>,
+}
+
+/// The summaries of every point (those of the last complete round's statistics).
+pub fn summaries(plan: &Plan, targets: &[PointTarget]) -> Vec<TargetSummary> {
+    let Some(target) = plan.run.target else {
+        return Vec::new();
+    };
+    plan.points
+        .iter()
+        .zip(targets)
+        .map(|(p, t)| {
+            let o = t.observed;
+            TargetSummary {
+                point: p.coords.clone(),
+                relative_error_target: target.relative_error,
+                max_turnover_times: target.max_turnover_times,
+                standing: t.standing,
+                rounds: t.round,
+                realizations: t.size.realizations,
+                duration: t.size.duration,
+                turnover_times: t.size.turnover_times(),
+                p: o.map(|o| o.p).filter(|p| p.is_finite()),
+                interval_95: o
+                    .filter(|o| o.low.is_finite() && o.high.is_finite())
+                    .map(|o| [o.low, o.high]),
+                relative_error: o.and_then(|o| o.relative_error()),
+                upper_bound_95: o.filter(|o| o.knotted == 0).map(|o| o.high),
+            }
+        })
+        .collect()
+}
+
+/// The targets as `runner run`, `plan` and `status` print them, one line per point.
+pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
+    let Some(target) = plan.run.target else {
+        return String::new();
+    };
+    let mut out = format!(
+        "target: relative error {} of P (95 % half-width / P), at most {} turnover times per point\n",
+        target.relative_error, target.max_turnover_times
+    );
+    for (s, p) in summaries(plan, targets).iter().zip(&plan.points) {
+        let standing = match s.standing {
+            Standing::Met => "met",
+            Standing::BudgetSpent => "budget spent",
+            Standing::Running => "running",
+        };
+        let stats = match (s.p, s.interval_95, s.relative_error, s.upper_bound_95) {
+            (_, _, _, Some(b)) => format!("no knot: P < {} (95 %)", crate::format::sig(b)),
+            (Some(p), Some([lo, hi]), e, None) => format!(
+                "P = {} [{}, {}], relative error {}",
+                crate::format::sig(p),
+                crate::format::sig(lo),
+                crate::format::sig(hi),
+                e.map_or("–".into(), |e| format!("{:.3}", e))
+            ),
+            _ => "no complete round yet".into(),
+        };
+        let _ = writeln!(
+            out,
+            "  {}: {standing}, round {}: {} × {} = {} turnover times; {stats}",
+            crate::status::coords_label(p),
+            s.rounds,
+            s.realizations,
+            s.duration,
+            s.turnover_times
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TARGET: Target = Target {
+        relative_error: 0.2,
+        max_turnover_times: 10_000.0,
+    };
+
+    fn seen(realizations: usize, duration: f64, p: f64, half: f64, life: Option<f64>) -> Observed {
+        Observed {
+            size: PointSize {
+                realizations,
+                duration,
+            },
+            transient: 10.0,
+            samples_per_time: 4.0,
+            p,
+            low: p - half,
+            high: p + half,
+            knotted: if p > 0.0 { 100 } else { 0 },
+            mean_lifetime: life,
+        }
+    }
+
+    fn next(d: Decision) -> (usize, f64) {
+        match d {
+            Decision::Next(s) => (s.realizations, s.duration),
+            other => panic!("expected a next round, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_narrow_enough_interval_meets_the_target() {
+        assert_eq!(
+            decide(&TARGET, &seen(4, 100.0, 0.1, 0.019, Some(1.0))),
+            Decision::Met
+        );
+        // Just wider than asked: not met.
+        assert_ne!(
+            decide(&TARGET, &seen(4, 100.0, 0.1, 0.021, Some(1.0))),
+            Decision::Met
+        );
+    }
+
+    /// Runs short against the lifetimes are extended, at most doubled; long ones get more
+    /// realizations, as many as 1/√R asks but at most twice as many.
+    #[test]
+    fn short_runs_are_extended_long_ones_multiplied() {
+        // Analysed 90 < 10 × 20: extend.
+        assert_eq!(
+            next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.05, Some(20.0)))),
+            (4, 200.0)
+        );
+        // Error 0.25 vs 0.2: (0.25/0.2)² × 4 = 6.25 → 7 realizations.
+        assert_eq!(
+            next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.025, Some(1.0)))),
+            (7, 100.0)
+        );
+        // Far from the target: at most doubled.
+        assert_eq!(
+            next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.09, Some(1.0)))),
+            (8, 100.0)
+        );
+    }
+
+    /// The budget caps a round, the other way is taken when one does not fit, and a point
+    /// that fits no larger round has spent its budget.
+    #[test]
+    fn the_budget_caps_every_round() {
+        let tight = Target {
+            max_turnover_times: 1000.0,
+            ..TARGET
+        };
+        // 8 × 100 spent: 10 realizations fit, not 16.
+        assert_eq!(
+            next(decide(&tight, &seen(8, 100.0, 0.1, 0.09, Some(1.0)))),
+            (10, 100.0)
+        );
+        // Extending 8 × 100 → 8 × 125 (the budget over 8, on the sample grid).
+        assert_eq!(
+            next(decide(&tight, &seen(8, 100.0, 0.1, 0.09, Some(50.0)))),
+            (8, 125.0)
+        );
+        // 10 × 100 is the whole budget: spent, knots or none.
+        assert_eq!(
+            decide(&tight, &seen(10, 100.0, 0.1, 0.09, Some(50.0))),
+            Decision::BudgetSpent
+        );
+        assert_eq!(
+            decide(&tight, &seen(10, 100.0, 0.0, 0.003, None)),
+            Decision::BudgetSpent
+        );
+    }
+
+    /// Without a knot no relative error is reached: realizations double up to the budget.
+    #[test]
+    fn a_point_without_knots_grows_to_its_budget() {
+        let o = seen(4, 100.0, 0.0, 0.001, None);
+        assert_eq!(o.relative_error(), None);
+        assert_eq!(next(decide(&TARGET, &o)), (8, 100.0));
+        // NaN (no samples at all) is no relative error either.
+        assert_eq!(seen(4, 100.0, f64::NAN, 0.1, None).relative_error(), None);
+    }
+}
