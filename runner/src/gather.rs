@@ -211,7 +211,10 @@ pub fn report_input_with(
         runner_engine_version: (!plan.is_this_runners_numerics())
             .then(|| engine::NUMERICS_VERSION.to_string()),
         sweep_keys: plan.sweep_keys.clone(),
-        duration: plan.run.duration,
+        // A target sizes each point: the longest one's (a fixed plan's is the run block's).
+        duration: (0..plan.points.len())
+            .map(|i| plan.run_of(i).duration)
+            .fold(plan.run.duration, f64::max),
         transient: plan.run.transient,
         samples_per_time: plan.run.samples_per_time,
         settings: plan.report.clone(),
@@ -240,6 +243,9 @@ pub fn compact_results(
         engine_version: plan.engine_version.clone(),
         realizations: input.records.len(),
         ftle: input.ftle,
+        targets: crate::target::standing(plan, cache, previous)
+            .map(|t| crate::target::summaries(plan, &t))
+            .unwrap_or_default(),
     };
     (
         ResultsFile {

@@ -7,7 +7,7 @@ use crate::gather::compact_results;
 use crate::gather::{report_input_with, report_plan};
 use crate::plan::Plan;
 use crate::results::{self, ResultsFile};
-use crate::run_cmd::{load_plan, ManifestArgs};
+use crate::run_cmd::{load_plan_at_round, ManifestArgs};
 use std::path::{Path, PathBuf};
 
 /// Where a report reads compact results and templates, and where it is written.
@@ -179,7 +179,7 @@ pub fn render_cmd(
 
 /// `runner report`.
 pub fn report(a: &ReportOptions) -> i32 {
-    match load_plan(&a.common) {
+    match load_plan_at_round(&a.common, a.out.results.as_deref()) {
         Ok(plan) => {
             render_cmd(
                 &plan,
@@ -204,7 +204,7 @@ pub fn results_path(plan: &Plan, given: Option<&Path>) -> PathBuf {
 
 /// `runner export-results`.
 pub fn export(a: &ExportOptions) -> i32 {
-    match load_plan(&a.common) {
+    match load_plan_at_round(&a.common, a.out.as_deref()) {
         Ok(plan) => export_to(
             &plan,
             &Cache::new(&a.common.cache_dir),

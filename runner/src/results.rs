@@ -93,6 +93,10 @@ pub struct Header {
     pub realizations: usize,
     /// Cached FTLE results of the flows in the realizations (`runner ftle`).
     pub ftle: Vec<FtleResult>,
+    /// Per point, the precision target of a `run.target` plan and where it stands (absent for
+    /// a plan without one, so that their files stay as they were).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub targets: Vec<crate::target::TargetSummary>,
 }
 
 /// Sample times: sample indices when every time is exactly `index / per_time` (what the

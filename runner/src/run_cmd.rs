@@ -83,6 +83,18 @@ pub fn load_plan(c: &ManifestArgs) -> Result<Plan, i32> {
     })
 }
 
+/// [`load_plan`], a plan with a target at its current round ([`crate::target::at_current_round`]
+/// over the cache and the compact results `results`, else the default file): what `report`,
+/// `export-results`, `status` and `slurm` see of it.
+pub fn load_plan_at_round(c: &ManifestArgs, results: Option<&Path>) -> Result<Plan, i32> {
+    let plan = load_plan(c)?;
+    let file = results_path(&plan, results);
+    Ok(
+        crate::target::at_current_round(&plan, &Cache::new(&c.cache_dir), &file)
+            .map_or(plan, |(round, _)| round),
+    )
+}
+
 /// `--jobs`, else the number of cores; 0 is refused.
 pub fn default_jobs(jobs: Option<usize>) -> Result<usize, i32> {
     match jobs {
@@ -97,9 +109,15 @@ pub fn default_jobs(jobs: Option<usize>) -> Result<usize, i32> {
 
 /// `runner plan`: the plan, what is cached, the estimated cost.
 pub fn plan(a: &PlanOptions) -> i32 {
-    let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
+    let (base, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
         Ok(pj) => pj,
         Err(c) => return c,
+    };
+    let file = results_path(&base, a.results.as_deref());
+    let cache = Cache::new(&a.common.cache_dir);
+    let (plan, targets) = match crate::target::at_current_round(&base, &cache, &file) {
+        Some((round, t)) => (round, Some(t)),
+        None => (base.clone(), None),
     };
     let (held, _) = match compact_keys(&plan, a.results.as_deref()) {
         Ok(h) => h,
@@ -116,6 +134,22 @@ pub fn plan(a: &PlanOptions) -> i32 {
         )
     );
     print!("{}", compact_note(&plan, a.results.as_deref()));
+    if let Some(targets) = targets {
+        print!("{}", crate::target::render(&base, &targets));
+        let committed = file
+            .is_file()
+            .then(|| ResultsFile::read(&file).ok())
+            .flatten();
+        let name = file.display().to_string();
+        print!(
+            "{}",
+            crate::target::estimate(
+                &base,
+                &targets,
+                committed.as_ref().map(|f| (name.as_str(), f))
+            )
+        );
+    }
     0
 }
 
@@ -219,7 +253,7 @@ pub fn compact_note(plan: &Plan, given: Option<&Path>) -> String {
 
 /// `runner status`.
 pub fn status_cmd(a: &StatusOptions) -> i32 {
-    let plan = match load_plan(&a.common) {
+    let plan = match load_plan_at_round(&a.common, a.results.as_deref()) {
         Ok(p) => p,
         Err(c) => return c,
     };
@@ -248,7 +282,15 @@ pub fn status_cmd(a: &StatusOptions) -> i32 {
     for w in warnings {
         println!("warning: {w}");
     }
+    print!("{}", target_lines(&plan, &cache, a.results.as_deref()));
     0
+}
+
+/// Where a target plan's points stand (nothing for a plan without a target).
+fn target_lines(plan: &Plan, cache: &Cache, results: Option<&Path>) -> String {
+    let file = results_path(plan, results);
+    crate::target::at_current_round(plan, cache, &file)
+        .map_or_else(String::new, |(_, t)| crate::target::render(plan, &t))
 }
 
 /// The realizations a run computes: those of its shard that neither the cache nor the compact
@@ -359,17 +401,49 @@ fn check_outputs(a: &RunOptions, plan: &Plan, cache: &Cache, work: &Work) -> Res
 }
 
 /// `runner run`: computes what [`pending_work`] leaves, then renders the report and writes the
-/// compact results beside it (not for a shard, nor with `no_report`).
+/// compact results beside it (not for a shard, nor with `no_report`). A plan with a target
+/// runs round after round ([`run_target`]).
 pub fn run(a: &RunOptions) -> i32 {
     let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
         Ok(pj) => pj,
         Err(c) => return c,
     };
     let cache = Cache::new(&a.common.cache_dir);
-    let (held, version) = match compact_keys(&plan, a.out.results.as_deref()) {
-        Ok(h) => h,
-        Err(c) => return c,
+    if a.dry_run {
+        let results = results_path(&plan, a.out.results.as_deref());
+        let (shown, targets) = match crate::target::at_current_round(&plan, &cache, &results) {
+            Some((round, targets)) => (round, crate::target::render(&plan, &targets)),
+            None => (plan.clone(), String::new()),
+        };
+        let (held, _) = match compact_keys(&shown, a.out.results.as_deref()) {
+            Ok(h) => h,
+            Err(c) => return c,
+        };
+        print!("{}", plan_summary(&shown, &cache, &held, jobs, a.shard));
+        print!("{targets}");
+        return 0;
+    }
+    cache.remove_stale_temp_files();
+    if a.handle_interrupts {
+        stop_on_interrupt(&a.stop);
+    }
+    if plan.run.target.is_some() {
+        return run_target(a, &plan, &cache, jobs);
+    }
+    let code = match compute_pending(a, &plan, &cache, jobs) {
+        Ok(_) => 0,
+        Err(code) => code,
     };
+    if code == 130 {
+        return 130;
+    }
+    code.max(finish(a, &plan, &cache))
+}
+
+/// Computes the realizations of `plan` that neither the cache nor the compact results hold
+/// (of this shard); `Err`: the exit status of a failure.
+fn compute_pending(a: &RunOptions, plan: &Plan, cache: &Cache, jobs: usize) -> Result<(), i32> {
+    let (held, version) = compact_keys(plan, a.out.results.as_deref())?;
     // A version bump exists to recompute: another version's results are not done here.
     if let Some(v) = version.filter(|v| *v != plan.engine_version && !a.quiet) {
         eprintln!(
@@ -377,12 +451,7 @@ pub fn run(a: &RunOptions) -> i32 {
             plan.engine_version
         );
     }
-    if a.dry_run {
-        print!("{}", plan_summary(&plan, &cache, &held, jobs, a.shard));
-        return 0;
-    }
-    cache.remove_stale_temp_files();
-    let work = pending_work(&plan, &cache, &held, a.shard);
+    let work = pending_work(plan, cache, &held, a.shard);
     let corrupt = match &work {
         Ok(w) => &w.corrupt,
         Err((corrupt, _)) => corrupt,
@@ -390,25 +459,54 @@ pub fn run(a: &RunOptions) -> i32 {
     for c in corrupt {
         eprintln!("warning: {c} — it will be recomputed");
     }
-    let work = match work {
-        Ok(w) => w,
-        Err((_, e)) => {
-            eprintln!("error: {e}");
-            return 1;
-        }
-    };
-    if let Err(e) = check_outputs(a, &plan, &cache, &work) {
+    let work = work.map_err(|(_, e)| {
         eprintln!("error: {e}");
-        return 1;
+        1
+    })?;
+    if let Err(e) = check_outputs(a, plan, cache, &work) {
+        eprintln!("error: {e}");
+        return Err(1);
     }
-    if a.handle_interrupts {
-        stop_on_interrupt(&a.stop);
+    match compute(a, plan, cache, &work, jobs) {
+        0 => Ok(()),
+        code => Err(code),
     }
-    let code = compute(a, &plan, &cache, &work, jobs);
-    if code == 130 {
-        return 130;
+}
+
+/// A precision-targeted run: each round is the plan at every point's current size
+/// ([`crate::target::at_current_round`], replayed from the cache), computed like a fixed plan;
+/// the next round is decided once it is all in the cache. Ends when every point has met its
+/// target or spent its budget (then the report), after one round for a shard (the other
+/// shards' realizations decide the next), or when the rest is left to other runners.
+fn run_target(a: &RunOptions, plan: &Plan, cache: &Cache, jobs: usize) -> i32 {
+    let results = results_path(plan, a.out.results.as_deref());
+    let mut previous: Option<Vec<crate::target::PointTarget>> = None;
+    loop {
+        let Some((round, targets)) = crate::target::at_current_round(plan, cache, &results) else {
+            return 2;
+        };
+        // A round computed (or waited for) in full moves some point on; the same standing
+        // again means its rest is claimed by runners this one does not wait for.
+        if previous.as_ref() == Some(&targets) {
+            eprintln!("[runner] the rest of this round is left to other runners: run again once they are done");
+            return 0;
+        }
+        if crate::target::all_decided(&targets) {
+            print!("{}", crate::target::render(plan, &targets));
+            return finish(a, &round, cache);
+        }
+        if !a.quiet {
+            eprint!("[runner] {}", crate::target::render(plan, &targets));
+        }
+        if let Err(code) = compute_pending(a, &round, cache, jobs) {
+            return code;
+        }
+        if a.shard.is_some() {
+            eprintln!("[runner] this shard's part of the round is done; the next round is decided once every shard's is (`runner slurm` submits it)");
+            return 0;
+        }
+        previous = Some(targets);
     }
-    code.max(finish(a, &plan, &cache))
 }
 
 /// Runs the pending realizations on `jobs` threads and says what happened; 130 when

@@ -41,6 +41,21 @@ pub fn run(a: &SlurmCmdOptions) -> i32 {
         Ok(p) => p,
         Err(c) => return c,
     };
+    // A target plan: the array computes its next round, decided from the cache.
+    let results = crate::report_cmd::results_path(&plan, None);
+    let cache = crate::cache::Cache::new(&a.common.cache_dir);
+    let plan = match crate::target::at_current_round(&plan, &cache, &results) {
+        Some((_, targets)) if crate::target::all_decided(&targets) => {
+            print!("{}", crate::target::render(&plan, &targets));
+            println!("every point has met its target or spent its budget: nothing to submit (`runner report` renders it)");
+            return 0;
+        }
+        Some((round, targets)) => {
+            print!("{}", crate::target::render(&plan, &targets));
+            round
+        }
+        None => plan,
+    };
     let workdir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
     let log_dir = workdir.join("results/slurm/logs");
     let out = a.out.clone().unwrap_or_else(|| {

@@ -288,6 +288,28 @@ pub fn current_plan(plan: &Plan, targets: &[PointTarget]) -> Plan {
     sized_plan(plan, &sizes)
 }
 
+/// A target plan at its current round, replayed over the cache and the compact results at
+/// `results_file` (where readable: an unreadable one is refused by the command that reads it),
+/// with every point's target; `None` for a plan without a target.
+pub fn at_current_round(
+    plan: &Plan,
+    cache: &Cache,
+    results_file: &std::path::Path,
+) -> Option<(Plan, Vec<PointTarget>)> {
+    plan.run.target?;
+    let compact = results_file
+        .is_file()
+        .then(|| ResultsFile::read(results_file).ok())
+        .flatten();
+    let targets = standing(plan, cache, compact.as_ref())?;
+    Some((current_plan(plan, &targets), targets))
+}
+
+/// Whether every point has met its target or spent its budget.
+pub fn all_decided(targets: &[PointTarget]) -> bool {
+    targets.iter().all(|t| t.standing != Standing::Running)
+}
+
 /// One point's target as the compact results and `runner run` record it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TargetSummary {
@@ -347,12 +369,21 @@ pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
         "target: relative error {} of P (95 % half-width / P), at most {} turnover times per point\n",
         target.relative_error, target.max_turnover_times
     );
-    for (s, p) in summaries(plan, targets).iter().zip(&plan.points) {
+    for ((s, p), t) in summaries(plan, targets)
+        .iter()
+        .zip(&plan.points)
+        .zip(targets)
+    {
         let standing = match s.standing {
-            Standing::Met => "met",
-            Standing::BudgetSpent => "budget spent",
-            Standing::Running => "running",
+            Standing::Met => "met".to_string(),
+            Standing::BudgetSpent => "budget spent".to_string(),
+            Standing::Running => format!(
+                "round {} of {} × {} to run",
+                s.rounds, s.realizations, s.duration
+            ),
         };
+        // The statistics are those of the last complete round.
+        let last = t.observed.map(|o| o.size);
         let stats = match (s.p, s.interval_95, s.relative_error, s.upper_bound_95) {
             (_, _, _, Some(b)) => format!("no knot: P < {} (95 %)", crate::format::sig(b)),
             (Some(p), Some([lo, hi]), e, None) => format!(
@@ -362,18 +393,118 @@ pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
                 crate::format::sig(hi),
                 e.map_or("–".into(), |e| format!("{:.3}", e))
             ),
-            _ => "no complete round yet".into(),
+            _ => "no statistics".into(),
+        };
+        let spent = last.map_or("nothing complete yet".into(), |l| {
+            format!(
+                "after {} × {} = {} turnover times",
+                l.realizations,
+                l.duration,
+                crate::format::sig(l.turnover_times())
+            )
+        });
+        let _ = writeln!(
+            out,
+            "  {}: {standing}; {spent}: {stats}",
+            crate::status::coords_label(p),
+        );
+    }
+    out
+}
+
+/// Turnover times a point needs for `target`, from what `seen` measured on `spent` turnover
+/// times: the interval narrows as 1/√T whether realizations are added or extended, so
+/// T = spent × (error / target)², at least what is spent and at most the budget; the budget
+/// where no relative error is measured (P = 0: only a bound is reached).
+pub fn turnover_times_needed(target: &Target, seen: Option<&Observed>, spent: f64) -> f64 {
+    let needed = match seen.and_then(Observed::relative_error) {
+        Some(e) => spent * (e / target.relative_error).powi(2),
+        None => target.max_turnover_times,
+    };
+    needed.max(spent).min(target.max_turnover_times)
+}
+
+/// The statistics of a committed results file's realizations of `plan`'s point `point`,
+/// whatever their key (another numerics version, or format 1 with its own seeds and length):
+/// a pilot for an estimate, never realizations of the plan.
+fn committed_pilot(plan: &Plan, point: usize, file: &ResultsFile) -> Option<Observed> {
+    let spec = serde_json::to_value(&plan.points[point].spec).ok()?;
+    let records: Vec<RealizationRecord> = file
+        .realizations
+        .iter()
+        .filter(|r| r.settings.run.samples_per_time == plan.run.samples_per_time)
+        .filter(|r| serde_json::to_value(&r.settings.scene).ok().as_ref() == Some(&spec))
+        .cloned()
+        .collect();
+    let first = records.first()?;
+    let size = PointSize {
+        realizations: records.len(),
+        duration: first.simulated_duration(),
+    };
+    let mut view = plan.clone();
+    view.run.transient = first.settings.run.transient.unwrap_or(plan.run.transient);
+    Some(Observed::of(size, &view, &records))
+}
+
+/// `runner plan`'s estimate of a target plan, one line per point: the turnover times each
+/// point needs ([`turnover_times_needed`]) and their CPU by the cost model, from the point's
+/// last complete round in the cache (or compact results), else from the realizations of the
+/// same scene in `committed`, else the budget (the cost model alone knows no P).
+pub fn estimate(
+    plan: &Plan,
+    targets: &[PointTarget],
+    committed: Option<(&str, &ResultsFile)>,
+) -> String {
+    let Some(target) = plan.run.target else {
+        return String::new();
+    };
+    let mut out = format!(
+        "estimate of the target (relative error {}, at most {} turnover times per point):\n",
+        target.relative_error, target.max_turnover_times
+    );
+    let mut total = (0.0, 0.0);
+    for (i, (p, t)) in plan.points.iter().zip(targets).enumerate() {
+        let pilot = committed.and_then(|(name, f)| Some((name, committed_pilot(plan, i, f)?)));
+        let (seen, spent, source) = match (t.observed, &pilot) {
+            (Some(o), _) => (
+                Some(o),
+                o.size.turnover_times(),
+                format!("cache pilot {} × {}", o.size.realizations, o.size.duration),
+            ),
+            (None, Some((name, o))) => (
+                Some(*o),
+                o.size.turnover_times(),
+                format!(
+                    "committed pilot {name}: {} × {}",
+                    o.size.realizations, o.size.duration
+                ),
+            ),
+            (None, None) => (None, 0.0, "no pilot: the budget".into()),
+        };
+        let needed = turnover_times_needed(&target, seen.as_ref(), spent);
+        // The cost model's CPU per turnover time at this point (`plan` is at its first round).
+        let per_turnover = p.task_seconds / plan.run.duration;
+        let cpu = needed * per_turnover;
+        total = (total.0 + needed, total.1 + cpu);
+        let measured = match seen.and_then(|o| o.relative_error().map(|e| (o.p, e))) {
+            Some((p, e)) => format!("P = {}, relative error {:.3}", crate::format::sig(p), e),
+            None if seen.is_some() => "no knot in the pilot".into(),
+            None => "no P known".into(),
         };
         let _ = writeln!(
             out,
-            "  {}: {standing}, round {}: {} × {} = {} turnover times; {stats}",
+            "  {}: {} turnover times, {} CPU ({source}; {measured})",
             crate::status::coords_label(p),
-            s.rounds,
-            s.realizations,
-            s.duration,
-            s.turnover_times
+            crate::format::sig(needed),
+            crate::format::format_seconds(cpu),
         );
     }
+    let _ = writeln!(
+        out,
+        "  total: {} turnover times, {} CPU by the cost model",
+        crate::format::sig(total.0),
+        crate::format::format_seconds(total.1)
+    );
     out
 }
 

@@ -206,6 +206,7 @@ fn synthetic_records_survive_the_file_and_render_the_same_report() {
             engine_version: engine::NUMERICS_VERSION.into(),
             realizations: 0,
             ftle: input.ftle.clone(),
+            targets: Vec::new(),
         },
         realizations: input.records.clone(),
     };
@@ -260,6 +261,7 @@ fn damaged_results_files_are_refused_with_the_line_named() {
             engine_version: engine::NUMERICS_VERSION.into(),
             realizations: 0,
             ftle: Vec::new(),
+            targets: Vec::new(),
         },
         realizations: input.records[..3].to_vec(),
     };
