@@ -16,3 +16,4 @@ mod report_vtk;
 mod results;
 mod run_cache;
 mod shards_claims;
+mod target;

@@ -262,6 +262,31 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`report.panels`", "analysis.transition_interval: 10"],
         ),
         case(
+            "target relative error ≥ 1",
+            g("realizations: 1", "realizations: 1\n  target:\n    relative_error: 1.5\n    max_turnover_times: 100"),
+            &["`run.target.relative_error`", "m.yaml:10:", "(0, 1)", "got 1.5"],
+        ),
+        case(
+            "target relative error 0 (written inline)",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0, max_turnover_times: 100}"),
+            &["`run.target.relative_error`", "m.yaml:", "got 0"],
+        ),
+        case(
+            "target budget below the first round",
+            g("realizations: 1", "realizations: 3\n  target:\n    relative_error: 0.2\n    max_turnover_times: 5"),
+            &["`run.target.max_turnover_times`", "m.yaml:11:", "3 × 2 = 6", "got 5"],
+        ),
+        case(
+            "target without its budget",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2}"),
+            &["`run.target`", "max_turnover_times"],
+        ),
+        case(
+            "unknown key in target",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2, max_turnover_time: 10}"),
+            &["`run.target`", "max_turnover_time"],
+        ),
+        case(
             "unknown panel",
             format!("{GOOD}report:\n  panels: [composites]\n"),
             &["`report.panels`", "composite_knots"],

@@ -1,0 +1,120 @@
+//! Issue 24, item 3: precision-targeted runs. The rounds are decided on prefixes of the
+//! realizations in index order, so any `-j` gives the same realizations and the same P; a
+//! target the cache already settles computes nothing; a point without knots runs to its budget
+//! and reports its bound; the realizations pool with those of a fixed-count run.
+
+use crate::run_cache::{manifest, Workspace};
+use runner::results::ResultsFile;
+use runner::target::{Standing, TargetSummary};
+use std::process::Output;
+
+/// The tiny sweep (no knot at λ = 1: it doubles its realizations) with a target of 2 × 2
+/// turnover times first and a budget of 16 per point: rounds of 2, 4 and 8 realizations.
+fn target_manifest() -> String {
+    manifest("Target", "[1e-3, 1e-2]", 2.0).replace(
+        "  checkpoint_every: 1\n",
+        "  checkpoint_every: 1\n  target: {relative_error: 0.3, max_turnover_times: 16}\n",
+    )
+}
+
+fn summaries(ws: &Workspace, results: &str) -> Vec<TargetSummary> {
+    ResultsFile::read(&ws.path(results)).unwrap().header.targets
+}
+
+/// Every "computed N" of a run's rounds, added up.
+fn computed_in_all_rounds(out: &Output) -> usize {
+    String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .filter_map(|l| {
+            l.split("] computed ")
+                .nth(1)?
+                .split(' ')
+                .next()?
+                .parse::<usize>()
+                .ok()
+        })
+        .sum()
+}
+
+#[test]
+fn a_target_run_gives_the_same_realizations_and_p_with_j1_and_j2() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    let one = ws.run(&m, "one", &["--jobs", "1", "--results", "one.jsonl"]);
+    let two = ws.run(&m, "two", &["--jobs", "2", "--results", "two.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&one), 16);
+    assert_eq!(computed_in_all_rounds(&two), 16);
+    // The same keys and result digests, the same P bits and standing.
+    let (h1, h2) = (ws.hashes(&m, "one"), ws.hashes(&m, "two"));
+    assert_eq!(h1.len(), 16);
+    assert_eq!(h1, h2);
+    let (s1, s2) = (summaries(&ws, "one.jsonl"), summaries(&ws, "two.jsonl"));
+    assert_eq!(s1.len(), 2);
+    assert_eq!(s1, s2);
+    for s in &s1 {
+        assert_eq!((s.realizations, s.duration, s.rounds), (8, 2.0, 3));
+    }
+    assert_eq!(
+        serde_json::to_string(&s1).unwrap(),
+        serde_json::to_string(&s2).unwrap(),
+        "P and its interval bit for bit"
+    );
+}
+
+#[test]
+fn a_point_without_knots_spends_its_budget_and_reports_its_bound() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    let out = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    for s in summaries(&ws, "r.jsonl") {
+        assert_eq!(s.standing, Standing::BudgetSpent);
+        assert!(s.turnover_times <= s.max_turnover_times);
+        assert_eq!(s.turnover_times, 16.0);
+        assert_eq!(s.relative_error, None, "P = 0 has no relative error");
+        let bound = s.upper_bound_95.expect("a bound at P = 0");
+        assert!(bound > 0.0 && bound < 1.0, "{bound}");
+        assert_eq!(s.interval_95, Some([0.0, bound]));
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("budget spent") && stdout.contains("no knot: P <"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
+    let ws = Workspace::new();
+    // A fixed run of 4 realizations first: the target's first two rounds find them.
+    let fixed = ws.write(
+        "fixed.yaml",
+        &manifest("Target", "[1e-3, 1e-2]", 2.0).replace("realizations: 2", "realizations: 4"),
+    );
+    ws.run(&fixed, "cache", &["--no-report"]);
+    let m = ws.write("m.yaml", &target_manifest());
+    let first = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&first), 2 * (8 - 4));
+    let files = ws.cache_files("cache");
+    // Settled: nothing computed, nothing in the cache changed, the same summaries.
+    let before = summaries(&ws, "r.jsonl");
+    let again = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&again), 0);
+    assert!(!String::from_utf8_lossy(&again.stderr).contains("to run on"));
+    assert_eq!(ws.cache_files("cache"), files);
+    assert_eq!(summaries(&ws, "r.jsonl"), before);
+    // `plan` and `status` see the settled plan: 8 realizations per point, all cached.
+    let plan = std::process::Command::new(crate::run_cache::BIN)
+        .args(["plan", "--results"])
+        .arg(ws.path("r.jsonl"))
+        .arg("--cache-dir")
+        .arg(ws.path("cache"))
+        .arg(&m)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&plan.stdout);
+    assert!(
+        text.contains("total: 16 realizations, 16 cached, 0 to run"),
+        "{text}"
+    );
+    assert!(text.contains("estimate of the target"), "{text}");
+}
