@@ -20,7 +20,9 @@ use std::collections::HashMap;
 use std::fmt::Write;
 
 /// Extend the realizations rather than add some while their analysed length is below this
-/// many mean knot lifetimes: the start correction of P needs runs long against the lifetimes.
+/// many of the point's slower time, the mean knot lifetime or the mean time between knotting
+/// episodes: each realization starts unknotted, and P from runs short against either is
+/// biased low by more than the start correction can be trusted to remove.
 pub const EXTEND_BELOW_LIFETIMES: f64 = 10.0;
 /// A round at most doubles the realizations or their length, so that the number of rounds
 /// grows as the logarithm of the budget and no round overshoots a target by much.
@@ -40,6 +42,8 @@ pub struct Observed {
     pub low: f64,
     pub high: f64,
     pub knotted: usize,
+    /// Knotting episodes (runs of knotted samples, cut at the realizations' ends).
+    pub episodes: usize,
     /// Mean duration of the knotting episodes seen (censored ones at their measured length);
     /// `None` without any.
     pub mean_lifetime: Option<f64>,
@@ -69,6 +73,7 @@ impl Observed {
             low,
             high,
             knotted: estimate.knotted,
+            episodes: estimate.interval.runs,
             mean_lifetime: (!all.is_empty()).then(|| all.iter().sum::<f64>() / all.len() as f64),
         }
     }
@@ -93,7 +98,8 @@ pub enum Decision {
 }
 
 /// The next round of a point from what its last round `seen`: extend while the realizations
-/// are short against the knot lifetimes ([`EXTEND_BELOW_LIFETIMES`]), else add realizations,
+/// are short against the knot lifetimes or the time between episodes
+/// ([`EXTEND_BELOW_LIFETIMES`]), else add realizations,
 /// as many as the error's 1/√R scaling asks (at least one, at most [`GROWTH`] ×); each within
 /// the budget, the other way when the preferred one does not fit. A pure function, so that
 /// every runner that sees the same prefix decides the same.
@@ -104,9 +110,12 @@ pub fn decide(target: &Target, seen: &Observed) -> Decision {
     }
     let size = seen.size;
     let analysed = size.duration - seen.transient;
-    let short = seen
-        .mean_lifetime
-        .is_some_and(|l| analysed < EXTEND_BELOW_LIFETIMES * l);
+    // Without an episode nothing sets the time scale: extend (the start bias is the risk).
+    let short = seen.episodes == 0 || {
+        let recurrence = analysed * size.realizations as f64 / seen.episodes as f64;
+        let slowest = seen.mean_lifetime.unwrap_or(0.0).max(recurrence);
+        analysed < EXTEND_BELOW_LIFETIMES * slowest
+    };
     let wanted = error.map_or(usize::MAX, |e| {
         let ratio = e / target.relative_error;
         (size.realizations as f64 * ratio * ratio).ceil() as usize
@@ -178,19 +187,42 @@ pub fn standing(
         Ok(Some(r)) => Some(r),
         _ => compact.get(key).map(|r| (*r).clone()),
     };
+    let free: Vec<PointTarget> = (0..plan.points.len())
+        .map(|point| replay_point(plan, &target, point, &load, None))
+        .collect();
+    // The rounds go in lockstep: a point that the cache holds further (pooled from another
+    // manifest, or one shard's part of a round done before another's has started) waits at
+    // the others' round, so that every shard of a round sees the same plan.
+    let Some(round) = free
+        .iter()
+        .filter(|t| t.standing == Standing::Running)
+        .map(|t| t.round)
+        .min()
+    else {
+        return Some(free);
+    };
     Some(
-        (0..plan.points.len())
-            .map(|point| replay_point(plan, &target, point, &load))
+        free.into_iter()
+            .enumerate()
+            .map(|(point, t)| {
+                if t.round > round {
+                    replay_point(plan, &target, point, &load, Some(round))
+                } else {
+                    t
+                }
+            })
             .collect(),
     )
 }
 
-/// One point's rounds, from the run block's size, while each is complete in `load`.
+/// One point's rounds, from the run block's size, while each is complete in `load`, and up to
+/// round `last` (it is then `Running` at that round, complete or not).
 fn replay_point(
     plan: &Plan,
     target: &Target,
     point: usize,
     load: &dyn Fn(&str) -> Option<RealizationRecord>,
+    last: Option<usize>,
 ) -> PointTarget {
     let mut size = PointSize {
         realizations: plan.run.realizations,
@@ -222,7 +254,16 @@ fn replay_point(
         };
         let seen = Observed::of(size, plan, &records);
         observed = Some(seen);
-        match decide(target, &seen) {
+        let decision = decide(target, &seen);
+        if last == Some(round) && matches!(decision, Decision::Next(_)) {
+            return PointTarget {
+                size,
+                round,
+                standing: Standing::Running,
+                observed,
+            };
+        }
+        match decision {
             Decision::Next(next) => size = next,
             end => {
                 let standing = if end == Decision::Met {
@@ -416,12 +457,19 @@ pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
 /// times: the interval narrows as 1/√T whether realizations are added or extended, so
 /// T = spent × (error / target)², at least what is spent and at most the budget; the budget
 /// where no relative error is measured (P = 0: only a bound is reached).
-pub fn turnover_times_needed(target: &Target, seen: Option<&Observed>, spent: f64) -> f64 {
-    let needed = match seen.and_then(Observed::relative_error) {
-        Some(e) => spent * (e / target.relative_error).powi(2),
-        None => target.max_turnover_times,
-    };
-    needed.max(spent).min(target.max_turnover_times)
+/// Also returns the uncapped need (`None` without a relative error).
+pub fn turnover_times_needed(
+    target: &Target,
+    seen: Option<&Observed>,
+    spent: f64,
+) -> (f64, Option<f64>) {
+    let needed = seen
+        .and_then(Observed::relative_error)
+        .map(|e| (spent * (e / target.relative_error).powi(2)).max(spent));
+    let capped = needed
+        .unwrap_or(target.max_turnover_times)
+        .min(target.max_turnover_times);
+    (capped, needed)
 }
 
 /// The statistics of a committed results file's realizations of `plan`'s point `point`,
@@ -481,7 +529,13 @@ pub fn estimate(
             ),
             (None, None) => (None, 0.0, "no pilot: the budget".into()),
         };
-        let needed = turnover_times_needed(&target, seen.as_ref(), spent);
+        let (needed, uncapped) = turnover_times_needed(&target, seen.as_ref(), spent);
+        let capped = match uncapped {
+            Some(u) if u > needed => {
+                format!(" (the budget; the target needs ~{})", crate::format::sig(u))
+            }
+            _ => String::new(),
+        };
         // The cost model's CPU per turnover time at this point (`plan` is at its first round).
         let per_turnover = p.task_seconds / plan.run.duration;
         let cpu = needed * per_turnover;
@@ -493,7 +547,7 @@ pub fn estimate(
         };
         let _ = writeln!(
             out,
-            "  {}: {} turnover times, {} CPU ({source}; {measured})",
+            "  {}: {} turnover times{capped}, {} CPU ({source}; {measured})",
             crate::status::coords_label(p),
             crate::format::sig(needed),
             crate::format::format_seconds(cpu),
@@ -529,6 +583,7 @@ mod tests {
             low: p - half,
             high: p + half,
             knotted: if p > 0.0 { 100 } else { 0 },
+            episodes: if p > 0.0 { 200 } else { 0 },
             mean_lifetime: life,
         }
     }
@@ -572,6 +627,13 @@ mod tests {
             next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.09, Some(1.0)))),
             (8, 100.0)
         );
+        // Short-lived knots, but few episodes: 360 analysed turnover times over 4 episodes
+        // is one per 90, and 90 < 10 × 90: extend.
+        let rare = Observed {
+            episodes: 4,
+            ..seen(4, 100.0, 0.1, 0.09, Some(1.0))
+        };
+        assert_eq!(next(decide(&TARGET, &rare)), (4, 200.0));
     }
 
     /// The budget caps a round, the other way is taken when one does not fit, and a point
@@ -603,12 +665,33 @@ mod tests {
         );
     }
 
-    /// Without a knot no relative error is reached: realizations double up to the budget.
+    /// The need scales as the error squared, capped at the budget; at P = 0 it is the budget.
+    #[test]
+    fn the_estimate_scales_the_pilot_by_the_error_squared() {
+        let pilot = seen(4, 100.0, 0.1, 0.04, Some(1.0));
+        // Error 0.4 against 0.2 on 400 turnover times: 4 × 400.
+        let (t, u) = turnover_times_needed(&TARGET, Some(&pilot), 400.0);
+        assert!((t - 1600.0).abs() < 1e-9 && u == Some(t), "{t} {u:?}");
+        let tight = Target {
+            max_turnover_times: 1000.0,
+            ..TARGET
+        };
+        assert_eq!(turnover_times_needed(&tight, Some(&pilot), 400.0).0, 1000.0);
+        let none = seen(4, 100.0, 0.0, 0.01, None);
+        assert_eq!(
+            turnover_times_needed(&TARGET, Some(&none), 400.0),
+            (10_000.0, None)
+        );
+        assert_eq!(turnover_times_needed(&TARGET, None, 0.0), (10_000.0, None));
+    }
+
+    /// Without a knot no relative error is reached, nor a time scale: the realizations are
+    /// extended, doubling, up to the budget.
     #[test]
     fn a_point_without_knots_grows_to_its_budget() {
         let o = seen(4, 100.0, 0.0, 0.001, None);
         assert_eq!(o.relative_error(), None);
-        assert_eq!(next(decide(&TARGET, &o)), (8, 100.0));
+        assert_eq!(next(decide(&TARGET, &o)), (4, 200.0));
         // NaN (no samples at all) is no relative error either.
         assert_eq!(seen(4, 100.0, f64::NAN, 0.1, None).relative_error(), None);
     }

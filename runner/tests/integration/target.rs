@@ -8,8 +8,9 @@ use runner::results::ResultsFile;
 use runner::target::{Standing, TargetSummary};
 use std::process::Output;
 
-/// The tiny sweep (no knot at λ = 1: it doubles its realizations) with a target of 2 × 2
-/// turnover times first and a budget of 16 per point: rounds of 2, 4 and 8 realizations.
+/// The tiny sweep (no knot at λ = 1: nothing sets a time scale, so the realizations are
+/// extended) with 2 × 2 turnover times first and a budget of 16 per point: rounds of 2 × 2,
+/// 2 × 4 and 2 × 8, each extending the last from its end state.
 fn target_manifest() -> String {
     manifest("Target", "[1e-3, 1e-2]", 2.0).replace(
         "  checkpoint_every: 1\n",
@@ -42,17 +43,18 @@ fn a_target_run_gives_the_same_realizations_and_p_with_j1_and_j2() {
     let m = ws.write("m.yaml", &target_manifest());
     let one = ws.run(&m, "one", &["--jobs", "1", "--results", "one.jsonl"]);
     let two = ws.run(&m, "two", &["--jobs", "2", "--results", "two.jsonl"]);
-    assert_eq!(computed_in_all_rounds(&one), 16);
-    assert_eq!(computed_in_all_rounds(&two), 16);
+    // Three rounds of 2 × 2 realizations each computed or extended.
+    assert_eq!(computed_in_all_rounds(&one), 12);
+    assert_eq!(computed_in_all_rounds(&two), 12);
     // The same keys and result digests, the same P bits and standing.
     let (h1, h2) = (ws.hashes(&m, "one"), ws.hashes(&m, "two"));
-    assert_eq!(h1.len(), 16);
+    assert_eq!(h1.len(), 4);
     assert_eq!(h1, h2);
     let (s1, s2) = (summaries(&ws, "one.jsonl"), summaries(&ws, "two.jsonl"));
     assert_eq!(s1.len(), 2);
     assert_eq!(s1, s2);
     for s in &s1 {
-        assert_eq!((s.realizations, s.duration, s.rounds), (8, 2.0, 3));
+        assert_eq!((s.realizations, s.duration, s.rounds), (2, 8.0, 3));
     }
     assert_eq!(
         serde_json::to_string(&s1).unwrap(),
@@ -85,15 +87,14 @@ fn a_point_without_knots_spends_its_budget_and_reports_its_bound() {
 #[test]
 fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
     let ws = Workspace::new();
-    // A fixed run of 4 realizations first: the target's first two rounds find them.
-    let fixed = ws.write(
-        "fixed.yaml",
-        &manifest("Target", "[1e-3, 1e-2]", 2.0).replace("realizations: 2", "realizations: 4"),
-    );
+    // A fixed run of the target's last size first: every round reads a prefix of its
+    // trajectories, and the target run computes nothing.
+    let fixed = ws.write("fixed.yaml", &manifest("Target", "[1e-3, 1e-2]", 8.0));
     ws.run(&fixed, "cache", &["--no-report"]);
     let m = ws.write("m.yaml", &target_manifest());
     let first = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
-    assert_eq!(computed_in_all_rounds(&first), 2 * (8 - 4));
+    assert_eq!(computed_in_all_rounds(&first), 0);
+    assert_eq!(summaries(&ws, "r.jsonl").len(), 2);
     let files = ws.cache_files("cache");
     // Settled: nothing computed, nothing in the cache changed, the same summaries.
     let before = summaries(&ws, "r.jsonl");
@@ -102,7 +103,7 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
     assert!(!String::from_utf8_lossy(&again.stderr).contains("to run on"));
     assert_eq!(ws.cache_files("cache"), files);
     assert_eq!(summaries(&ws, "r.jsonl"), before);
-    // `plan` and `status` see the settled plan: 8 realizations per point, all cached.
+    // `plan` sees the settled plan: 2 realizations of 8 per point, all cached.
     let plan = std::process::Command::new(crate::run_cache::BIN)
         .args(["plan", "--results"])
         .arg(ws.path("r.jsonl"))
@@ -113,8 +114,51 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
         .unwrap();
     let text = String::from_utf8_lossy(&plan.stdout);
     assert!(
-        text.contains("total: 16 realizations, 16 cached, 0 to run"),
+        text.contains("total: 4 realizations, 4 cached, 0 to run"),
         "{text}"
     );
     assert!(text.contains("estimate of the target"), "{text}");
+}
+
+/// `runner slurm` writes the array of the current round, and nothing once the target is settled.
+#[test]
+fn slurm_submits_the_current_round_until_the_target_is_settled() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    let slurm = |cache: &str, out: &str| {
+        std::process::Command::new(crate::run_cache::BIN)
+            .args(["slurm", "--shards", "2", "--cache-dir"])
+            .arg(ws.path(cache))
+            .arg("--out")
+            .arg(ws.path(out))
+            .arg(&m)
+            .current_dir(ws.path(""))
+            .output()
+            .unwrap()
+    };
+    let first = slurm("cache", "first.sbatch");
+    let text = String::from_utf8_lossy(&first.stdout);
+    assert!(first.status.success(), "{text}");
+    assert!(text.contains("round 1 of 2 × 2 to run"), "{text}");
+    let script = std::fs::read_to_string(ws.path("first.sbatch")).unwrap();
+    assert!(
+        script.contains("--shard \"$SLURM_ARRAY_TASK_ID/2\""),
+        "{script}"
+    );
+    // Each array task computes its shard of the round, and only of that round.
+    for shard in ["0/2", "1/2"] {
+        ws.run(&m, "cache", &["--shard", shard, "--jobs", "1"]);
+    }
+    assert_eq!(ws.hashes(&m, "cache").len(), 4, "round 1 all in");
+    let second = slurm("cache", "second.sbatch");
+    let text = String::from_utf8_lossy(&second.stdout);
+    assert!(text.contains("round 2 of 2 × 4 to run"), "{text}");
+    ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    let settled = slurm("cache", "settled.sbatch");
+    let text = String::from_utf8_lossy(&settled.stdout);
+    assert!(
+        settled.status.success() && text.contains("nothing to submit"),
+        "{text}"
+    );
+    assert!(!ws.path("settled.sbatch").exists());
 }
