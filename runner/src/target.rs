@@ -27,6 +27,10 @@ pub const EXTEND_BELOW_LIFETIMES: f64 = 10.0;
 /// A round at most doubles the realizations or their length, so that the number of rounds
 /// grows as the logarithm of the budget and no round overshoots a target by much.
 pub const GROWTH: f64 = 2.0;
+/// Realizations added before any is extended: the interval's jackknife between realizations
+/// has R − 1 degrees of freedom (Student's t at 95 % is 12.7 for two realizations, 2.4 for
+/// eight), and no length narrows it while R is small.
+pub const MIN_REALIZATIONS_TO_EXTEND: usize = 8;
 /// Rounds replayed at most (2⁶⁴ realizations are out of reach well before).
 const MAX_ROUNDS: usize = 64;
 
@@ -97,7 +101,8 @@ pub enum Decision {
     Next(PointSize),
 }
 
-/// The next round of a point from what its last round `seen`: extend while the realizations
+/// The next round of a point from what its last round `seen`: at fewer than
+/// [`MIN_REALIZATIONS_TO_EXTEND`] realizations add some; then extend while the realizations
 /// are short against the knot lifetimes or the time between episodes
 /// ([`EXTEND_BELOW_LIFETIMES`]), else add realizations,
 /// as many as the error's 1/√R scaling asks (at least one, at most [`GROWTH`] ×); each within
@@ -111,11 +116,12 @@ pub fn decide(target: &Target, seen: &Observed) -> Decision {
     let size = seen.size;
     let analysed = size.duration - seen.transient;
     // Without an episode nothing sets the time scale: extend (the start bias is the risk).
-    let short = seen.episodes == 0 || {
-        let recurrence = analysed * size.realizations as f64 / seen.episodes as f64;
-        let slowest = seen.mean_lifetime.unwrap_or(0.0).max(recurrence);
-        analysed < EXTEND_BELOW_LIFETIMES * slowest
-    };
+    let short = size.realizations >= MIN_REALIZATIONS_TO_EXTEND
+        && (seen.episodes == 0 || {
+            let recurrence = analysed * size.realizations as f64 / seen.episodes as f64;
+            let slowest = seen.mean_lifetime.unwrap_or(0.0).max(recurrence);
+            analysed < EXTEND_BELOW_LIFETIMES * slowest
+        });
     let wanted = error.map_or(usize::MAX, |e| {
         let ratio = e / target.relative_error;
         (size.realizations as f64 * ratio * ratio).ceil() as usize
@@ -612,10 +618,14 @@ mod tests {
     /// realizations, as many as 1/√R asks but at most twice as many.
     #[test]
     fn short_runs_are_extended_long_ones_multiplied() {
-        // Analysed 90 < 10 × 20: extend.
+        // Analysed 90 < 10 × 20: extend (at 8 realizations; at 4 realizations are added first).
+        assert_eq!(
+            next(decide(&TARGET, &seen(8, 100.0, 0.1, 0.05, Some(20.0)))),
+            (8, 200.0)
+        );
         assert_eq!(
             next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.05, Some(20.0)))),
-            (4, 200.0)
+            (8, 100.0)
         );
         // Error 0.25 vs 0.2: (0.25/0.2)² × 4 = 6.25 → 7 realizations.
         assert_eq!(
@@ -627,13 +637,13 @@ mod tests {
             next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.09, Some(1.0)))),
             (8, 100.0)
         );
-        // Short-lived knots, but few episodes: 360 analysed turnover times over 4 episodes
+        // Short-lived knots, but few episodes: 720 analysed turnover times over 8 episodes
         // is one per 90, and 90 < 10 × 90: extend.
         let rare = Observed {
-            episodes: 4,
-            ..seen(4, 100.0, 0.1, 0.09, Some(1.0))
+            episodes: 8,
+            ..seen(8, 100.0, 0.1, 0.09, Some(1.0))
         };
-        assert_eq!(next(decide(&TARGET, &rare)), (4, 200.0));
+        assert_eq!(next(decide(&TARGET, &rare)), (8, 200.0));
     }
 
     /// The budget caps a round, the other way is taken when one does not fit, and a point
@@ -685,13 +695,17 @@ mod tests {
         assert_eq!(turnover_times_needed(&TARGET, None, 0.0), (10_000.0, None));
     }
 
-    /// Without a knot no relative error is reached, nor a time scale: the realizations are
-    /// extended, doubling, up to the budget.
+    /// Without a knot no relative error is reached, nor a time scale: once there are enough
+    /// realizations they are extended, doubling, up to the budget.
     #[test]
     fn a_point_without_knots_grows_to_its_budget() {
-        let o = seen(4, 100.0, 0.0, 0.001, None);
+        let o = seen(8, 100.0, 0.0, 0.001, None);
         assert_eq!(o.relative_error(), None);
-        assert_eq!(next(decide(&TARGET, &o)), (4, 200.0));
+        assert_eq!(next(decide(&TARGET, &o)), (8, 200.0));
+        assert_eq!(
+            next(decide(&TARGET, &seen(2, 100.0, 0.0, 0.001, None))),
+            (4, 100.0)
+        );
         // NaN (no samples at all) is no relative error either.
         assert_eq!(seen(4, 100.0, f64::NAN, 0.1, None).relative_error(), None);
     }

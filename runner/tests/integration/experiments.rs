@@ -46,7 +46,7 @@ fn every_experiment_is_valid_in_every_profile() {
             f.file_stem().unwrap().to_string_lossy(),
             "name matches the file"
         );
-        let profiles: &[&str] = if base.name == "quickstart" {
+        let profiles: &[&str] = if base.name == "quickstart" || base.name == "quickstart_target" {
             &["quick", "local"]
         } else if base.name == "stress" {
             // Not a paper figure: the engine's long-run benchmark (issue 8).

@@ -8,13 +8,13 @@ use runner::results::ResultsFile;
 use runner::target::{Standing, TargetSummary};
 use std::process::Output;
 
-/// The tiny sweep (no knot at λ = 1: nothing sets a time scale, so the realizations are
-/// extended) with 2 × 2 turnover times first and a budget of 16 per point: rounds of 2 × 2,
-/// 2 × 4 and 2 × 8, each extending the last from its end state.
+/// The tiny sweep (no knot at λ = 1) with 2 × 2 turnover times first and a budget of 32 per
+/// point: realizations are added up to 8 (2 × 2, 4 × 2, 8 × 2), then, nothing setting a time
+/// scale, extended from their end states (8 × 4).
 fn target_manifest() -> String {
     manifest("Target", "[1e-3, 1e-2]", 2.0).replace(
         "  checkpoint_every: 1\n",
-        "  checkpoint_every: 1\n  target: {relative_error: 0.3, max_turnover_times: 16}\n",
+        "  checkpoint_every: 1\n  target: {relative_error: 0.3, max_turnover_times: 32}\n",
     )
 }
 
@@ -43,18 +43,18 @@ fn a_target_run_gives_the_same_realizations_and_p_with_j1_and_j2() {
     let m = ws.write("m.yaml", &target_manifest());
     let one = ws.run(&m, "one", &["--jobs", "1", "--results", "one.jsonl"]);
     let two = ws.run(&m, "two", &["--jobs", "2", "--results", "two.jsonl"]);
-    // Three rounds of 2 × 2 realizations each computed or extended.
-    assert_eq!(computed_in_all_rounds(&one), 12);
-    assert_eq!(computed_in_all_rounds(&two), 12);
+    // Per point 2 + 2 + 4 realizations computed, then 8 extended.
+    assert_eq!(computed_in_all_rounds(&one), 32);
+    assert_eq!(computed_in_all_rounds(&two), 32);
     // The same keys and result digests, the same P bits and standing.
     let (h1, h2) = (ws.hashes(&m, "one"), ws.hashes(&m, "two"));
-    assert_eq!(h1.len(), 4);
+    assert_eq!(h1.len(), 16);
     assert_eq!(h1, h2);
     let (s1, s2) = (summaries(&ws, "one.jsonl"), summaries(&ws, "two.jsonl"));
     assert_eq!(s1.len(), 2);
     assert_eq!(s1, s2);
     for s in &s1 {
-        assert_eq!((s.realizations, s.duration, s.rounds), (2, 8.0, 3));
+        assert_eq!((s.realizations, s.duration, s.rounds), (8, 4.0, 4));
     }
     assert_eq!(
         serde_json::to_string(&s1).unwrap(),
@@ -71,7 +71,7 @@ fn a_point_without_knots_spends_its_budget_and_reports_its_bound() {
     for s in summaries(&ws, "r.jsonl") {
         assert_eq!(s.standing, Standing::BudgetSpent);
         assert!(s.turnover_times <= s.max_turnover_times);
-        assert_eq!(s.turnover_times, 16.0);
+        assert_eq!(s.turnover_times, 32.0);
         assert_eq!(s.relative_error, None, "P = 0 has no relative error");
         let bound = s.upper_bound_95.expect("a bound at P = 0");
         assert!(bound > 0.0 && bound < 1.0, "{bound}");
@@ -89,7 +89,10 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
     let ws = Workspace::new();
     // A fixed run of the target's last size first: every round reads a prefix of its
     // trajectories, and the target run computes nothing.
-    let fixed = ws.write("fixed.yaml", &manifest("Target", "[1e-3, 1e-2]", 8.0));
+    let fixed = ws.write(
+        "fixed.yaml",
+        &manifest("Target", "[1e-3, 1e-2]", 4.0).replace("realizations: 2", "realizations: 8"),
+    );
     ws.run(&fixed, "cache", &["--no-report"]);
     let m = ws.write("m.yaml", &target_manifest());
     let first = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
@@ -103,7 +106,7 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
     assert!(!String::from_utf8_lossy(&again.stderr).contains("to run on"));
     assert_eq!(ws.cache_files("cache"), files);
     assert_eq!(summaries(&ws, "r.jsonl"), before);
-    // `plan` sees the settled plan: 2 realizations of 8 per point, all cached.
+    // `plan` sees the settled plan: 8 realizations of 4 per point, all cached.
     let plan = std::process::Command::new(crate::run_cache::BIN)
         .args(["plan", "--results"])
         .arg(ws.path("r.jsonl"))
@@ -114,7 +117,7 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
         .unwrap();
     let text = String::from_utf8_lossy(&plan.stdout);
     assert!(
-        text.contains("total: 4 realizations, 4 cached, 0 to run"),
+        text.contains("total: 16 realizations, 16 cached, 0 to run"),
         "{text}"
     );
     assert!(text.contains("estimate of the target"), "{text}");
@@ -149,10 +152,14 @@ fn slurm_submits_the_current_round_until_the_target_is_settled() {
     for shard in ["0/2", "1/2"] {
         ws.run(&m, "cache", &["--shard", shard, "--jobs", "1"]);
     }
-    assert_eq!(ws.hashes(&m, "cache").len(), 4, "round 1 all in");
+    assert_eq!(
+        ws.hashes(&m, "cache").len(),
+        2 * 4,
+        "round 2 is next: 4 per point"
+    );
     let second = slurm("cache", "second.sbatch");
     let text = String::from_utf8_lossy(&second.stdout);
-    assert!(text.contains("round 2 of 2 × 4 to run"), "{text}");
+    assert!(text.contains("round 2 of 4 × 2 to run"), "{text}");
     ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
     let settled = slurm("cache", "settled.sbatch");
     let text = String::from_utf8_lossy(&settled.stdout);
