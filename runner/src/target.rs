@@ -407,6 +407,15 @@ pub fn summaries(plan: &Plan, targets: &[PointTarget]) -> Vec<TargetSummary> {
         .collect()
 }
 
+/// A point as the command lines name it: its sweep coordinates.
+fn point_label(p: &crate::plan::PlanPoint) -> String {
+    if p.coords.is_empty() {
+        "(single point)".to_string()
+    } else {
+        serde_json::Value::Object(p.coords.clone()).to_string()
+    }
+}
+
 /// The targets as `runner run`, `plan` and `status` print them, one line per point.
 pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
     let Some(target) = plan.run.target else {
@@ -450,11 +459,7 @@ pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
                 crate::format::sig(l.turnover_times())
             )
         });
-        let _ = writeln!(
-            out,
-            "  {}: {standing}; {spent}: {stats}",
-            crate::status::coords_label(p),
-        );
+        let _ = writeln!(out, "  {}: {standing}; {spent}: {stats}", point_label(p),);
     }
     out
 }
@@ -554,7 +559,7 @@ pub fn estimate(
         let _ = writeln!(
             out,
             "  {}: {} turnover times{capped}, {} CPU ({source}; {measured})",
-            crate::status::coords_label(p),
+            point_label(p),
             crate::format::sig(needed),
             crate::format::format_seconds(cpu),
         );

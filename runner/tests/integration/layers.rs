@@ -22,10 +22,17 @@ const LAYERS: &[(&str, &[&str])] = &[
     // Computing: realizations, their progress line, the FTLE of flows.
     ("execute", &["execute", "progress", "ftle"]),
     // Results read back: cache scans, compact results, what a report shows and its input;
-    // statistics held per configuration, across manifests.
+    // statistics held per configuration, across manifests; where precision targets stand.
     (
         "results",
-        &["results", "scan", "selection", "gather", "holdings"],
+        &[
+            "results",
+            "scan",
+            "selection",
+            "gather",
+            "holdings",
+            "target",
+        ],
     ),
     // Charts (generic: axes, legends, series; no report types).
     ("plots", &["plots"]),
