@@ -26,6 +26,12 @@ pub struct RunSettings {
     pub target: Option<Target>,
 }
 
+/// Realizations a target adds before it extends any ([`crate::target::decide`]): the
+/// interval's jackknife between realizations has R − 1 degrees of freedom (Student's t at 95 %
+/// is 12.7 for two realizations, 2.4 for eight), and no length narrows it while R is small.
+/// Here, below the manifest layer, because the manifest bounds a target's reach with it.
+pub const MIN_REALIZATIONS_TO_EXTEND: usize = 8;
+
 /// `run.target`: add or extend realizations until the 95 % interval of P is this narrow, or
 /// the point has spent its budget.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -27,10 +27,7 @@ pub const EXTEND_BELOW_LIFETIMES: f64 = 10.0;
 /// A round at most doubles the realizations or their length, so that the number of rounds
 /// grows as the logarithm of the budget and no round overshoots a target by much.
 pub const GROWTH: f64 = 2.0;
-/// Realizations added before any is extended: the interval's jackknife between realizations
-/// has R − 1 degrees of freedom (Student's t at 95 % is 12.7 for two realizations, 2.4 for
-/// eight), and no length narrows it while R is small.
-pub const MIN_REALIZATIONS_TO_EXTEND: usize = 8;
+pub use crate::settings::MIN_REALIZATIONS_TO_EXTEND;
 /// Rounds replayed at most (2⁶⁴ realizations are out of reach well before).
 const MAX_ROUNDS: usize = 64;
 

@@ -165,6 +165,55 @@ pub(super) fn estimate(
     Ok(estimate)
 }
 
+/// A target's largest reach within the same limits as a fixed plan's, so that no round can
+/// grow past what a manifest could ask for directly: its most realizations,
+/// `max_turnover_times` / `duration` per point, and its longest realization,
+/// `max_turnover_times` over the fewest realizations that are extended
+/// ([`crate::settings::MIN_REALIZATIONS_TO_EXTEND`]). Errors name `run.target.max_turnover_times`.
+pub(super) fn check_target_reach(
+    ctx: &Ctx,
+    b: &Blocks,
+    points: &[PlanPoint],
+) -> Result<(), ManifestError> {
+    let Some(target) = b.run.target else {
+        return Ok(());
+    };
+    let key = format!(
+        "{}.max_turnover_times",
+        b.run_block.origin_of("target", "run")
+    );
+    let budget = target.max_turnover_times;
+    let most = (budget / b.run.duration).floor();
+    let tasks = most * points.len() as f64;
+    if tasks > MAX_TASKS as f64 {
+        return Err(ctx.err(&key, format!("a round could hold {tasks:.0} realizations, beyond {MAX_TASKS}: lower the budget or raise run.duration")));
+    }
+    let extended = crate::settings::MIN_REALIZATIONS_TO_EXTEND.max(b.run.realizations) as f64;
+    let mut longest = b.run.clone();
+    longest.duration = b.run.duration.max(budget / extended);
+    let mut whole = Estimate {
+        core_seconds: 0.0,
+        max_task_seconds: 0.0,
+        max_task_bytes: 0.0,
+        cache_bytes: 0.0,
+    };
+    for p in points {
+        let (seconds, bytes, _) = Estimate::task(&p.spec, &longest, b.analysis);
+        whole.max_task_seconds = whole.max_task_seconds.max(seconds);
+        whole.max_task_bytes = whole.max_task_bytes.max(bytes);
+        whole.core_seconds += seconds / longest.duration * budget;
+    }
+    if whole.max_task_bytes > MAX_TASK_BYTES
+        || whole.max_task_seconds > MAX_TASK_CORE_HOURS * 3600.0
+    {
+        return Err(ctx.err(&key, format!("a realization extended to {} turnover times would hold about {} and take {} of CPU (limits {} and {MAX_TASK_CORE_HOURS} core-hours): lower the budget", longest.duration, format_bytes(whole.max_task_bytes), format_seconds(whole.max_task_seconds), format_bytes(MAX_TASK_BYTES))));
+    }
+    if whole.core_seconds > MAX_TOTAL_CORE_HOURS * 3600.0 {
+        return Err(ctx.err(&key, format!("the budget of every point would take about {} of CPU (limit {MAX_TOTAL_CORE_HOURS} core-hours)", format_seconds(whole.core_seconds))));
+    }
+    Ok(())
+}
+
 /// Every realization of every point, with its key and seed at engine numerics `engine`.
 pub(super) fn tasks(
     ctx: &Ctx,

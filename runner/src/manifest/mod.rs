@@ -160,6 +160,7 @@ pub fn parse(
     let points = build::points(&ctx, &blocks, &combos, base_dir)?;
     // Estimate before hashing, so that an absurd plan is refused cheaply.
     let estimate = build::estimate(&ctx, &blocks, &points)?;
+    build::check_target_reach(&ctx, &blocks, &points)?;
     // A manifest's plan is keyed at this runner's numerics: the one it can compute.
     let engine_version = engine::NUMERICS_VERSION;
     let tasks = build::tasks(&ctx, &blocks, &points, engine_version)?;

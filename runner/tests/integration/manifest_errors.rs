@@ -277,6 +277,11 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`run.target.max_turnover_times`", "m.yaml:11:", "3 × 2 = 6", "got 5"],
         ),
         case(
+            "target whose rounds could exceed the realization limit",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2, max_turnover_times: 1.0e+9}"),
+            &["`run.target.max_turnover_times`", "beyond 1000000"],
+        ),
+        case(
             "target without its budget",
             g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2}"),
             &["`run.target`", "max_turnover_times"],
