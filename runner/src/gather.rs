@@ -118,11 +118,19 @@ pub fn report_input_with(
     let mut warnings = scan.corrupt.clone();
     warnings.extend(scan.io_errors.iter().cloned());
     // Those long enough for the plan, read at its length (as the cache's are).
+    let point_of: HashMap<&str, usize> = plan
+        .tasks
+        .iter()
+        .map(|t| (t.key.as_str(), t.point))
+        .collect();
     let compact: HashMap<&str, RealizationRecord> = results
         .map(|f| {
             f.realizations
                 .iter()
-                .filter_map(|r| Some((r.key.as_str(), r.clone().prefix(&plan.run)?)))
+                .filter_map(|r| {
+                    let run = plan.run_of(*point_of.get(r.key.as_str())?);
+                    Some((r.key.as_str(), r.clone().prefix(&run)?))
+                })
                 .collect()
         })
         .unwrap_or_default();
@@ -158,7 +166,10 @@ pub fn report_input_with(
         runner_engine_version: (!plan.is_this_runners_numerics())
             .then(|| engine::NUMERICS_VERSION.to_string()),
         sweep_keys: plan.sweep_keys.clone(),
-        duration: plan.run.duration,
+        // A target sizes each point: the longest one's (a fixed plan's is the run block's).
+        duration: (0..plan.points.len())
+            .map(|i| plan.run_of(i).duration)
+            .fold(plan.run.duration, f64::max),
         transient: plan.run.transient,
         samples_per_time: plan.run.samples_per_time,
         settings: plan.report.clone(),
@@ -250,6 +261,9 @@ pub fn compact_results(
         engine_version: plan.engine_version.clone(),
         realizations: input.records.len(),
         ftle: input.ftle,
+        targets: crate::target::standing(plan, cache, previous)
+            .map(|t| crate::target::summaries(plan, &t))
+            .unwrap_or_default(),
     };
     (
         ResultsFile {
