@@ -82,36 +82,16 @@ pub struct RunSummary {
 
 /// Runs `tasks` (indices into `plan.tasks`) on a pool of `opts.jobs` threads.
 pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions) -> RunSummary {
-    // A plan keyed at another runner's numerics only finds that runner's results: computing
-    // it here would store this engine's results under those keys.
-    if !plan.is_computable() && !tasks.is_empty() {
-        let why = if plan.is_this_runners_numerics() {
-            "the plan is keyed with run durations (record format 1): nothing computed".into()
-        } else {
-            format!(
-                "the plan is keyed at engine numerics `{}`, this runner computes `{}`: nothing computed",
-                plan.engine_version,
-                engine::NUMERICS_VERSION
-            )
-        };
-        return RunSummary {
-            errors: vec![why],
-            ..RunSummary::default()
-        };
+    if !tasks.is_empty() {
+        if let Some(why) = uncomputable_plan(plan) {
+            return RunSummary {
+                errors: vec![why],
+                ..RunSummary::default()
+            };
+        }
     }
-    let samples: u64 = tasks
-        .iter()
-        .map(|&i| {
-            let duration = task_duration(plan, &plan.tasks[i]);
-            (duration * plan.run.samples_per_time).floor() as u64 + 1
-        })
-        .sum();
-    let progress = Progress::new(tasks.len() as u64, samples, opts.quiet);
-    let delay = std::env::var(SAMPLE_DELAY_ENV)
-        .ok()
-        .and_then(|v| v.parse::<f64>().ok())
-        .filter(|ms| *ms > 0.0)
-        .map(|ms| Duration::from_secs_f64(ms / 1000.0));
+    let progress = Progress::new(tasks.len() as u64, sample_count(plan, tasks), opts.quiet);
+    let delay = sample_delay_from_env();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .build();
@@ -152,20 +132,7 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
         let mut todo = tasks.to_vec();
         let mut first = true;
         loop {
-            let mut busy = Vec::new();
-            for (i, e) in pass(&todo) {
-                match e {
-                    TaskEnd::AlreadyCached => s.already_cached += 1,
-                    TaskEnd::Completed => s.computed += 1,
-                    TaskEnd::Failed(_) => {
-                        s.computed += 1;
-                        s.failed += 1
-                    }
-                    TaskEnd::Interrupted => s.interrupted += 1,
-                    TaskEnd::ClaimedElsewhere => busy.push(i),
-                    TaskEnd::Error(e) => s.errors.push(e.to_string()),
-                }
-            }
+            let busy = tally(&mut s, pass(&todo));
             let stopped = opts.stop.load(Ordering::SeqCst);
             if busy.is_empty() || !opts.wait_for_others || stopped {
                 s.claimed_elsewhere = busy.len();
@@ -187,6 +154,63 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
     progress.finish();
     s.leases_lost = lost.load(Ordering::SeqCst);
     s
+}
+
+/// Why `plan` cannot be computed here, if it cannot. A plan keyed at another runner's
+/// numerics only finds that runner's results: computing it here would store this engine's
+/// results under those keys.
+fn uncomputable_plan(plan: &Plan) -> Option<String> {
+    if plan.is_computable() {
+        return None;
+    }
+    Some(if plan.is_this_runners_numerics() {
+        "the plan is keyed with run durations (record format 1): nothing computed".into()
+    } else {
+        format!(
+            "the plan is keyed at engine numerics `{}`, this runner computes `{}`: nothing computed",
+            plan.engine_version,
+            engine::NUMERICS_VERSION
+        )
+    })
+}
+
+/// The samples the progress bar counts for `tasks`: one per sampling interval plus the first.
+fn sample_count(plan: &Plan, tasks: &[usize]) -> u64 {
+    tasks
+        .iter()
+        .map(|&i| {
+            let duration = task_duration(plan, &plan.tasks[i]);
+            (duration * plan.run.samples_per_time).floor() as u64 + 1
+        })
+        .sum()
+}
+
+/// The artificial per-sample delay the test hook asks for, if any.
+fn sample_delay_from_env() -> Option<Duration> {
+    std::env::var(SAMPLE_DELAY_ENV)
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|ms| *ms > 0.0)
+        .map(|ms| Duration::from_secs_f64(ms / 1000.0))
+}
+
+/// Adds one pass's task ends to `s`; returns the tasks another runner holds, to retry.
+fn tally(s: &mut RunSummary, ends: Vec<(usize, TaskEnd)>) -> Vec<usize> {
+    let mut busy = Vec::new();
+    for (i, e) in ends {
+        match e {
+            TaskEnd::AlreadyCached => s.already_cached += 1,
+            TaskEnd::Completed => s.computed += 1,
+            TaskEnd::Failed(_) => {
+                s.computed += 1;
+                s.failed += 1
+            }
+            TaskEnd::Interrupted => s.interrupted += 1,
+            TaskEnd::ClaimedElsewhere => busy.push(i),
+            TaskEnd::Error(e) => s.errors.push(e.to_string()),
+        }
+    }
+    busy
 }
 
 /// Sleeps `d`, waking early when `flag` is set.

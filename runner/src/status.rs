@@ -31,14 +31,45 @@ pub fn plan_summary(
     shard: Option<ShardSpec>,
 ) -> String {
     let scan = scan(plan, cache, |_, _| ());
-    let in_shard: Vec<bool> = match shard {
+    let in_shard = shard_members(plan, shard);
+    let mut out = plan_header(plan);
+    let in_cache: Vec<bool> = scan.records.iter().map(Option::is_some).collect();
+    let mut tally = PlanTally::default();
+    for (pi, p) in plan.points.iter().enumerate() {
+        let PointTally { total, cached } =
+            tally.add_point(plan, cache, held, &in_cache, &in_shard, pi);
+        if total == 0 {
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "  {}: N = {}, ~{} per realization, {cached}/{total} cached",
+            coords_label(p),
+            p.spec.numerics.points,
+            format_seconds(p.task_seconds)
+        );
+    }
+    out.push_str(&tally.total_line(plan, jobs, shard));
+    for c in &scan.corrupt {
+        let _ = writeln!(out, "warning: {c}");
+    }
+    out
+}
+
+/// Whether each task of `plan` is in `shard` (all of them without one).
+fn shard_members(plan: &Plan, shard: Option<ShardSpec>) -> Vec<bool> {
+    match shard {
         Some(s) => partition(plan, s.count)
             .0
             .iter()
             .map(|&i| i == s.index)
             .collect(),
         None => vec![true; plan.tasks.len()],
-    };
+    }
+}
+
+/// The plan's name and its run block.
+fn plan_header(plan: &Plan) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -50,63 +81,93 @@ pub fn plan_summary(
         "run: duration {} (transient {}), {} samples per turnover time, {} realizations per point, checkpoint every {}",
         plan.run.duration, plan.run.transient, plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
     );
-    let mut pending_seconds = 0.0;
-    let (mut planned, mut cached, mut compact, mut extended) = (0, 0, 0, 0);
-    for (pi, p) in plan.points.iter().enumerate() {
+    out
+}
+
+/// One point's realizations in the shard, and how many of them are cached.
+struct PointTally {
+    total: usize,
+    cached: usize,
+}
+
+/// What `runner plan` adds up over the points: realizations planned and cached, and the
+/// CPU seconds of the rest.
+#[derive(Default)]
+struct PlanTally {
+    planned: usize,
+    cached: usize,
+    /// Of `cached`: held only in the compact results.
+    compact: usize,
+    /// Of those to run: resumed from a checkpoint.
+    extended: usize,
+    pending_seconds: f64,
+}
+
+impl PlanTally {
+    /// Counts point `pi`'s tasks in the shard (`in_cache`: whether the cache holds each task).
+    fn add_point(
+        &mut self,
+        plan: &Plan,
+        cache: &Cache,
+        held: &HashSet<String>,
+        in_cache: &[bool],
+        in_shard: &[bool],
+        pi: usize,
+    ) -> PointTally {
+        let p = &plan.points[pi];
         let (mut total, mut here) = (0, 0);
         for (i, t) in plan.tasks.iter().enumerate() {
-            if t.point == pi && in_shard[i] {
-                total += 1;
-                let only_compact = scan.records[i].is_none() && held.contains(&t.key);
-                let done = scan.records[i].is_some() || only_compact;
-                here += usize::from(done);
-                compact += usize::from(only_compact);
-                if !done {
-                    // A checkpoint (a stopped run, or a shorter trajectory's end state) is
-                    // where the computation resumes: only the rest costs.
-                    let from = cache.load_checkpoint(&t.key).map_or(0.0, |c| c.last_time);
-                    extended += usize::from(from > 0.0);
-                    let left = (1.0 - from / plan.run.duration).clamp(0.0, 1.0);
-                    pending_seconds += p.task_seconds * left;
-                }
+            if t.point != pi || !in_shard[i] {
+                continue;
+            }
+            total += 1;
+            let only_compact = !in_cache[i] && held.contains(&t.key);
+            let done = in_cache[i] || only_compact;
+            here += usize::from(done);
+            self.compact += usize::from(only_compact);
+            if !done {
+                // A checkpoint (a stopped run, or a shorter trajectory's end state) is
+                // where the computation resumes: only the rest costs.
+                let from = cache.load_checkpoint(&t.key).map_or(0.0, |c| c.last_time);
+                self.extended += usize::from(from > 0.0);
+                let left = (1.0 - from / plan.run.duration).clamp(0.0, 1.0);
+                self.pending_seconds += p.task_seconds * left;
             }
         }
-        if total == 0 {
-            continue;
+        self.planned += total;
+        self.cached += here;
+        PointTally {
+            total,
+            cached: here,
         }
-        planned += total;
-        cached += here;
-        let _ = writeln!(
-            out,
-            "  {}: N = {}, ~{} per realization, {here}/{total} cached",
-            coords_label(p),
-            p.spec.numerics.points,
-            format_seconds(p.task_seconds)
-        );
     }
-    let of_shard = shard.map_or(String::new(), |s| format!(" in shard {s}"));
-    let in_compact = if compact > 0 {
-        format!(" ({compact} of them only in the compact results)")
-    } else {
-        String::new()
-    };
-    let resumed = if extended > 0 {
-        format!(" ({extended} of them resumed or extended from their checkpoints)")
-    } else {
-        String::new()
-    };
-    let _ = writeln!(
-        out,
-        "total: {planned} realizations{of_shard}, {cached} cached{in_compact}, {} to run{resumed}; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}",
-        planned - cached,
-        format_seconds(pending_seconds),
-        format_seconds(pending_seconds / jobs as f64),
-        format_bytes(plan.estimate.cache_bytes)
-    );
-    for c in &scan.corrupt {
-        let _ = writeln!(out, "warning: {c}");
+
+    /// The `total:` line: counts, the CPU and wall estimate, the cache size.
+    fn total_line(&self, plan: &Plan, jobs: usize, shard: Option<ShardSpec>) -> String {
+        let of_shard = shard.map_or(String::new(), |s| format!(" in shard {s}"));
+        let in_compact = if self.compact > 0 {
+            format!(" ({} of them only in the compact results)", self.compact)
+        } else {
+            String::new()
+        };
+        let resumed = if self.extended > 0 {
+            format!(
+                " ({} of them resumed or extended from their checkpoints)",
+                self.extended
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "total: {} realizations{of_shard}, {} cached{in_compact}, {} to run{resumed}; estimated {} of CPU, ~{} wall on {jobs} cores; cache of the whole plan ~{}\n",
+            self.planned,
+            self.cached,
+            self.planned - self.cached,
+            format_seconds(self.pending_seconds),
+            format_seconds(self.pending_seconds / jobs as f64),
+            format_bytes(plan.estimate.cache_bytes)
+        )
     }
-    out
 }
 
 /// Counts of one parameter point (or of the whole plan).

@@ -118,91 +118,114 @@ fn range_values(ctx: &Ctx, key: &str, m: &Mapping) -> Result<Vec<Value>, Manifes
     Ok(values)
 }
 
+/// One sweep point: each swept key with its value there.
+type Point = Vec<(String, Value)>;
+
 pub(super) fn combine_axes(
     ctx: &Ctx,
     sweep: &Layered,
     axes: &[(String, Vec<Value>)],
     combine: Combine,
-) -> Result<Vec<Vec<(String, Value)>>, ManifestError> {
+) -> Result<Vec<Point>, ManifestError> {
     if axes.is_empty() {
         return Ok(vec![Vec::new()]);
     }
     match combine {
-        Combine::Zip => {
-            let n = axes[0].1.len();
-            if n > MAX_SWEEP_POINTS {
-                return Err(ctx.err(
-                    "sweep",
-                    format!("{n} zipped points is too many (limit {MAX_SWEEP_POINTS} points)"),
-                ));
-            }
-            for (k, v) in axes {
-                if v.len() != n {
-                    return Err(ctx.err(
-                        &sweep.origin_of(k, "sweep"),
-                        format!(
-                            "has {} values but `{}` has {n}: `combine: zip` needs equal lengths",
-                            v.len(),
-                            axes[0].0
-                        ),
-                    ));
-                }
-            }
-            let points: Vec<Vec<(String, Value)>> = (0..n)
-                .map(|i| {
-                    axes.iter()
-                        .map(|(k, v)| (k.clone(), v[i].clone()))
-                        .collect()
-                })
-                .collect();
-            // Zipped lists may repeat a value (r0 changes while N per length stays); the
-            // points they make may not. Hashed: a quadratic scan of 10⁴ points takes seconds.
-            let mut first = std::collections::HashMap::new();
-            for (i, p) in points.iter().enumerate() {
-                if let Some(j) = first.insert(p, i) {
-                    return Err(ctx.err(
-                        "sweep",
-                        format!("zipped point {} repeats point {}: `combine: zip` needs distinct tuples", i + 1, j + 1),
-                    ));
-                }
-            }
-            Ok(points)
-        }
-        Combine::Product => {
-            for (k, values) in axes {
-                let mut seen = std::collections::HashSet::new();
-                for a in values {
-                    if !seen.insert(a) {
-                        return Err(ctx.err(
-                            &sweep.origin_of(k, "sweep"),
-                            format!("value {} appears twice", describe(a)),
-                        ));
-                    }
-                }
-            }
-            let total = axes
-                .iter()
-                .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len()));
-            if total.is_none_or(|t| t > MAX_SWEEP_POINTS) {
-                return Err(ctx.err(
-                    "sweep",
-                    format!("the product of the sweep lists is too large (limit {MAX_SWEEP_POINTS} points)"),
-                ));
-            }
-            let mut combos: Vec<Vec<(String, Value)>> = vec![Vec::new()];
-            for (k, values) in axes {
-                combos = combos
-                    .into_iter()
-                    .flat_map(|c| {
-                        values.iter().map(move |v| {
-                            let mut c = c.clone();
-                            c.push((k.clone(), v.clone()));
-                            c
-                        })
-                    })
-                    .collect();
-            }
-            Ok(combos)
+        Combine::Zip => zip_axes(ctx, sweep, axes),
+        Combine::Product => product_axes(ctx, sweep, axes),
+    }
+}
+
+/// `combine: zip`: the i-th point takes every list's i-th value.
+fn zip_axes(
+    ctx: &Ctx,
+    sweep: &Layered,
+    axes: &[(String, Vec<Value>)],
+) -> Result<Vec<Point>, ManifestError> {
+    let n = axes[0].1.len();
+    if n > MAX_SWEEP_POINTS {
+        return Err(ctx.err(
+            "sweep",
+            format!("{n} zipped points is too many (limit {MAX_SWEEP_POINTS} points)"),
+        ));
+    }
+    for (k, v) in axes {
+        if v.len() != n {
+            return Err(ctx.err(
+                &sweep.origin_of(k, "sweep"),
+                format!(
+                    "has {} values but `{}` has {n}: `combine: zip` needs equal lengths",
+                    v.len(),
+                    axes[0].0
+                ),
+            ));
         }
     }
+    let points: Vec<Point> = (0..n)
+        .map(|i| {
+            axes.iter()
+                .map(|(k, v)| (k.clone(), v[i].clone()))
+                .collect()
+        })
+        .collect();
+    // Zipped lists may repeat a value (r0 changes while N per length stays); the
+    // points they make may not. Hashed: a quadratic scan of 10⁴ points takes seconds.
+    let mut first = std::collections::HashMap::new();
+    for (i, p) in points.iter().enumerate() {
+        if let Some(j) = first.insert(p, i) {
+            return Err(ctx.err(
+                "sweep",
+                format!(
+                    "zipped point {} repeats point {}: `combine: zip` needs distinct tuples",
+                    i + 1,
+                    j + 1
+                ),
+            ));
+        }
+    }
+    Ok(points)
+}
+
+/// `combine: product`: every combination of the lists' values, the last list varying fastest.
+fn product_axes(
+    ctx: &Ctx,
+    sweep: &Layered,
+    axes: &[(String, Vec<Value>)],
+) -> Result<Vec<Point>, ManifestError> {
+    for (k, values) in axes {
+        let mut seen = std::collections::HashSet::new();
+        for a in values {
+            if !seen.insert(a) {
+                return Err(ctx.err(
+                    &sweep.origin_of(k, "sweep"),
+                    format!("value {} appears twice", describe(a)),
+                ));
+            }
+        }
+    }
+    let total = axes
+        .iter()
+        .try_fold(1usize, |acc, (_, v)| acc.checked_mul(v.len()));
+    if total.is_none_or(|t| t > MAX_SWEEP_POINTS) {
+        return Err(ctx.err(
+            "sweep",
+            format!(
+                "the product of the sweep lists is too large (limit {MAX_SWEEP_POINTS} points)"
+            ),
+        ));
+    }
+    let mut combos: Vec<Point> = vec![Vec::new()];
+    for (k, values) in axes {
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                values.iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.push((k.clone(), v.clone()));
+                    c
+                })
+            })
+            .collect();
+    }
+    Ok(combos)
 }
