@@ -136,7 +136,13 @@ pub fn render(points: &[PointHoldings], labels: &[String], engine: &str) -> Stri
     let mut out = String::from(
         "held per configuration (the same settings share realizations across manifests):\n",
     );
-    let held = |h: &Held| format!("{} × {} turnover times", h.realizations, h.turnover_times);
+    // The turnover times are summed over the realizations, which may differ in length.
+    let held = |h: &Held| {
+        format!(
+            "{} realizations, {} turnover times in all",
+            h.realizations, h.turnover_times
+        )
+    };
     for (p, label) in points.iter().zip(labels) {
         let _ = write!(out, "  {label}: cache {}", held(&p.cache));
         for (f, version, trajectory, legacy) in &p.results {

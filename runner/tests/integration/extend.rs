@@ -206,7 +206,7 @@ fn manifests_sharing_a_configuration_pool_their_realizations() {
     // in the cache and in the second manifest's compact results.
     assert_eq!(
         text.matches(
-            ": cache 3 × 15 turnover times; results/other/base.jsonl 3 × 15 turnover times\n"
+            ": cache 3 realizations, 15 turnover times in all; results/other/base.jsonl 3 realizations, 15 turnover times in all\n"
         )
         .count(),
         2,
