@@ -123,6 +123,7 @@ pub fn plan(a: &PlanOptions) -> i32 {
         Ok(h) => h,
         Err(c) => return c,
     };
+    let round = targets.as_deref().map(crate::target::current_round);
     print!(
         "{}",
         plan_summary(
@@ -130,7 +131,8 @@ pub fn plan(a: &PlanOptions) -> i32 {
             &Cache::new(&a.common.cache_dir),
             &held,
             jobs,
-            a.shard
+            a.shard,
+            round
         )
     );
     print!("{}", compact_note(&plan, a.results.as_deref()));
@@ -411,15 +413,23 @@ pub fn run(a: &RunOptions) -> i32 {
     let cache = Cache::new(&a.common.cache_dir);
     if a.dry_run {
         let results = results_path(&plan, a.out.results.as_deref());
-        let (shown, targets) = match crate::target::at_current_round(&plan, &cache, &results) {
-            Some((round, targets)) => (round, crate::target::render(&plan, &targets)),
-            None => (plan.clone(), String::new()),
+        let (shown, targets, round) = match crate::target::at_current_round(&plan, &cache, &results)
+        {
+            Some((sized, targets)) => (
+                sized,
+                crate::target::render(&plan, &targets),
+                Some(crate::target::current_round(&targets)),
+            ),
+            None => (plan.clone(), String::new(), None),
         };
         let (held, _) = match compact_keys(&shown, a.out.results.as_deref()) {
             Ok(h) => h,
             Err(c) => return c,
         };
-        print!("{}", plan_summary(&shown, &cache, &held, jobs, a.shard));
+        print!(
+            "{}",
+            plan_summary(&shown, &cache, &held, jobs, a.shard, round)
+        );
         print!("{targets}");
         return 0;
     }

@@ -22,17 +22,19 @@ pub(crate) fn coords_label(p: &PlanPoint) -> String {
 
 /// `runner plan`: the plan, what is cached and the cost of the rest (of one shard, if given).
 /// A realization whose key is in `held` (the compact results' keys) counts as cached: `run`
-/// does not compute it again.
+/// does not compute it again. `target_round`: the round a plan with a target is at (its
+/// points are then sized by the target, not by the run block).
 pub fn plan_summary(
     plan: &Plan,
     cache: &Cache,
     held: &HashSet<String>,
     jobs: usize,
     shard: Option<ShardSpec>,
+    target_round: Option<usize>,
 ) -> String {
     let scan = scan(plan, cache, |_, _| ());
     let in_shard = shard_members(plan, shard);
-    let mut out = plan_header(plan);
+    let mut out = plan_header(plan, target_round);
     let in_cache: Vec<bool> = scan.records.iter().map(Option::is_some).collect();
     let mut tally = PlanTally::default();
     for (pi, p) in plan.points.iter().enumerate() {
@@ -69,13 +71,22 @@ fn shard_members(plan: &Plan, shard: Option<ShardSpec>) -> Vec<bool> {
 }
 
 /// The plan's name and its run block.
-fn plan_header(plan: &Plan) -> String {
+fn plan_header(plan: &Plan, target_round: Option<usize>) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
         "{} — {} (profile {})",
         plan.name, plan.title, plan.profile
     );
+    if let Some(round) = target_round {
+        // The run block's duration and count are only the first round's size.
+        let _ = writeln!(
+            out,
+            "run: precision target, round {round} (each point's realizations and duration under `target:`), transient {}, {} samples per turnover time, checkpoint every {}",
+            plan.run.transient, plan.run.samples_per_time, plan.run.checkpoint_every
+        );
+        return out;
+    }
     let _ = writeln!(
         out,
         "run: duration {} (transient {}), {} samples per turnover time, {} realizations per point, checkpoint every {}",

@@ -349,6 +349,12 @@ pub fn at_current_round(
     Some((current_plan(plan, &targets), targets))
 }
 
+/// The round the plan is at: that of its running points (they go in lockstep), else the last
+/// round any point ran.
+pub fn current_round(targets: &[PointTarget]) -> usize {
+    targets.iter().map(|t| t.round).max().unwrap_or(1)
+}
+
 /// Whether every point has met its target or spent its budget.
 pub fn all_decided(targets: &[PointTarget]) -> bool {
     targets.iter().all(|t| t.standing != Standing::Running)
