@@ -43,6 +43,8 @@ pub struct ReportInput {
     pub planned: usize,
     /// Cached FTLE of the flows in the records (`runner ftle`); the report integrates nothing.
     pub ftle: Vec<crate::ftle::FtleResult>,
+    /// Per point, where a `run.target` plan's precision target stands (empty without one).
+    pub targets: Vec<crate::target::TargetSummary>,
 }
 
 impl ReportInput {
@@ -176,6 +178,9 @@ pub fn report_input_with(
         planned: plan.tasks.len(),
         records,
         ftle,
+        targets: crate::target::standing(plan, cache, results)
+            .map(|t| crate::target::summaries(plan, &t))
+            .unwrap_or_default(),
     };
     (input, warnings, from_results)
 }
@@ -261,9 +266,7 @@ pub fn compact_results(
         engine_version: plan.engine_version.clone(),
         realizations: input.records.len(),
         ftle: input.ftle,
-        targets: crate::target::standing(plan, cache, previous)
-            .map(|t| crate::target::summaries(plan, &t))
-            .unwrap_or_default(),
+        targets: input.targets,
     };
     (
         ResultsFile {

@@ -169,7 +169,7 @@ fn point_stats<'a>(mut recs: Vec<&'a RealizationRecord>, sweep_keys: &[String]) 
 
 /// A point's label: its coordinates, the sweep keys first in manifest order, or "(single
 /// point)" without any.
-fn point_label(point: &serde_json::Map<String, Value>, sweep_keys: &[String]) -> String {
+pub(crate) fn point_label(point: &serde_json::Map<String, Value>, sweep_keys: &[String]) -> String {
     let mut label_keys: Vec<&String> = sweep_keys
         .iter()
         .filter(|k| point.contains_key(*k))

@@ -184,6 +184,7 @@ fn input(
         planned: records.len() + 2,
         records,
         ftle: Vec::new(),
+        targets: Vec::new(),
     }
 }
 

@@ -169,3 +169,60 @@ fn slurm_submits_the_current_round_until_the_target_is_settled() {
     );
     assert!(!ws.path("settled.sbatch").exists());
 }
+
+/// The report of a target run has the target table (each point's size, spending and
+/// statistics) and sends the duration row to it; `plan` names the round; a fixed run's report
+/// has neither.
+#[test]
+fn a_target_report_tables_each_points_target_and_a_fixed_report_does_not() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    let report = std::fs::read_to_string(ws.path("reports/tiny.md")).unwrap();
+    assert!(report.contains("| Target relative error | Budget (turnover times) |"));
+    assert!(report.contains(
+        "| Duration per realization | per point: see the target table (transient 0.5 discarded) |"
+    ));
+    // No knot at either point: each spends its 32 turnover times in 4 rounds, 8 × 4 at the
+    // end, with P's upper bound and no relative error.
+    for s in summaries(&ws, "r.jsonl") {
+        let bound = runner::format::sig(s.upper_bound_95.unwrap());
+        let row = format!(
+            " | 0.3 | 32 | budget spent | 4 | 8 × 4 | 32 | no knot: < {bound} (95 % upper bound) | — |\n"
+        );
+        assert!(report.contains(&row), "{row} not in\n{report}");
+    }
+    let rows = report
+        .matches(" | 0.3 | 32 | budget spent | 4 | 8 × 4 | 32 |")
+        .count();
+    assert_eq!(rows, 2, "{report}");
+
+    let plan = std::process::Command::new(crate::run_cache::BIN)
+        .args(["plan", "--results"])
+        .arg(ws.path("r.jsonl"))
+        .arg("--cache-dir")
+        .arg(ws.path("cache"))
+        .arg(&m)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&plan.stdout);
+    assert!(
+        text.contains("\nrun: precision target, round 4 ("),
+        "{text}"
+    );
+    assert!(!text.contains("run: duration"), "{text}");
+
+    let fixed = ws.write(
+        "fixed.yaml",
+        &crate::run_cache::manifest("Fixed", "[1e-3]", 2.0),
+    );
+    ws.run(&fixed, "cache", &["--jobs", "2"]);
+    let report = std::fs::read_to_string(ws.path("reports/tiny.md")).unwrap();
+    assert!(report.contains("# Fixed"), "{report}");
+    assert!(!report.contains("Precision target"), "{report}");
+    assert!(
+        report
+            .contains("| Duration per realization | 2 turnover times (transient 0.5 discarded) |"),
+        "{report}"
+    );
+}

@@ -198,6 +198,7 @@ pub fn build(
         cache_keys,
         failures,
         probability_rows,
+        targets: target_rows(input),
         health_rows,
         paper_sources: {
             let mut s: Vec<String> = fits
@@ -241,6 +242,37 @@ pub fn build(
 }
 
 /// One point's row of the probability table; what was not measured is `None` with the reason.
+/// The target table's rows (none for a plan without a target).
+fn target_rows(input: &ReportInput) -> Vec<TargetRow> {
+    use crate::format::sig;
+    input
+        .targets
+        .iter()
+        .map(|t| TargetRow {
+            point: crate::report::analysis::point_label(&t.point, &input.sweep_keys),
+            relative_error_target: t.relative_error_target,
+            max_turnover_times: t.max_turnover_times,
+            standing: match t.standing {
+                crate::target::Standing::Met => "met".into(),
+                crate::target::Standing::BudgetSpent => "budget spent".into(),
+                crate::target::Standing::Running => format!("round {} running", t.rounds),
+            },
+            rounds: t.rounds,
+            realizations: t.realizations,
+            duration: t.duration,
+            turnover_times: t.turnover_times,
+            p: match (t.upper_bound_95, t.p, t.interval_95) {
+                (Some(bound), _, _) => format!("no knot: < {} (95 % upper bound)", sig(bound)),
+                (None, Some(p), Some([low, high])) => {
+                    format!("{} [{}, {}]", sig(p), sig(low), sig(high))
+                }
+                _ => "—".into(),
+            },
+            relative_error: t.relative_error,
+        })
+        .collect()
+}
+
 fn probability_row(p: &PointStats, per_time: f64) -> ProbabilityRow {
     let e = &p.estimate;
     let measured = e.correlation();

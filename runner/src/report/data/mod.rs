@@ -67,6 +67,10 @@ pub struct ReportData {
     pub cache_keys: Vec<String>,
     pub failures: Vec<String>,
     pub probability_rows: Vec<ProbabilityRow>,
+    /// A `run.target` plan's points: where each target stands (absent without a target, so
+    /// that the reports of fixed plans are what they were).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub targets: Vec<TargetRow>,
     /// Outcomes, recoveries and worst errors per point.
     pub health_rows: Vec<crate::report::health::HealthRow>,
     pub fit_rows: Vec<FitRow>,
@@ -138,6 +142,27 @@ pub struct CommitRow {
     /// `clean`, `dirty` (the engine or runner code had uncommitted changes) or `unknown`.
     pub tree: crate::provenance::Tree,
     pub realizations: usize,
+}
+
+/// One point of a `run.target` plan, its statistics those of its last complete round.
+#[derive(Clone, Debug, Serialize)]
+pub struct TargetRow {
+    pub point: String,
+    pub relative_error_target: f64,
+    /// Turnover times the point may spend, transients included.
+    pub max_turnover_times: f64,
+    /// "met", "budget spent" or the round still running.
+    pub standing: String,
+    pub rounds: usize,
+    pub realizations: usize,
+    /// Turnover times per realization.
+    pub duration: f64,
+    /// Turnover times of all its realizations, transients included.
+    pub turnover_times: f64,
+    /// P with its 95 % interval, or the 95 % upper bound of a point without a knot.
+    pub p: String,
+    /// Half-width of the 95 % interval over P (none without a knot).
+    pub relative_error: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize)]
