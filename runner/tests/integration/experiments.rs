@@ -48,8 +48,9 @@ fn every_experiment_is_valid_in_every_profile() {
         );
         let profiles: &[&str] = if base.name == "quickstart" || base.name == "quickstart_target" {
             &["quick", "local"]
-        } else if base.name == "stress" {
-            // Not a paper figure: the engine's long-run benchmark (issue 8).
+        } else if base.name == "stress" || base.name == "resolution" {
+            // Not paper figures: the engine's long-run benchmark (issue 8) and the grid
+            // resolution study (issue 25), which have no paper-scale protocol.
             &["full", "local", "quick"]
         } else {
             &["paper", "local", "quick"]

@@ -1,0 +1,46 @@
+# Issue 25, item 2: does the knot probability depend on the grid resolution? The paper's contact
+# force acts per pair of grid points, so its stiffness per unit length grows with the points per
+# unit length. The paper keeps the points per length constant and reaches N = 1536 at λ = 12:
+# 128 per unit length; knotflow's default is 64, the least the contact range 2 r0 allows.
+name: resolution
+title: "Knot probability at 64 and 128 grid points per unit length (L7, Γ = 1e-3)"
+description: >
+  The scene of Figure 2(b) (flow L7, Γ = 1e-3, St = 1e-2, r0 = 1e-2, F0 = K = 1e3, dt = 2e-3)
+  at two resolutions, 64 and 128 points per unit length. If P differs between them, the paper's
+  per-pair contact law has no continuum limit and the reproduction must use the paper's 128.
+default_profile: local
+scene:
+  flow: L7
+  stokes: 1.0e-2
+  rigidity: 1.0e-3
+  radius: 1.0e-2
+  contact_force: 1.0e+3
+  penalty: 1.0e+3
+  length: 10
+run:
+  duration: 500
+  transient: 10
+  samples_per_time: 4
+  realizations: 8
+  checkpoint_every: 100
+analysis:
+  closure: minimally_interfering
+  locate: false
+sweep:
+  points_per_length: [64, 128]
+profiles:
+  # λ = 10, where P ≈ 0.2 and knots live ~45 turnover times: 8 × 500 turnover times per
+  # resolution (runs ~10 knot lifetimes long), about ±20 %; ~1 h of CPU in all.
+  local: {}
+  # λ = 6 as well (P ≈ 0.03, ~40 000 turnover times for ±15 %): a multi-session run.
+  full:
+    run:
+      duration: 1000
+      realizations: 40
+    sweep:
+      length: [6, 10]
+  quick:
+    run:
+      duration: 40
+      realizations: 2
+      checkpoint_every: 20
