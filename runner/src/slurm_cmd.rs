@@ -1,6 +1,7 @@
 //! `runner slurm`: an sbatch script for a job array over a manifest's shards ([`crate::slurm`]
 //! writes it), written and, if asked, submitted.
 
+use crate::plan::Plan;
 use crate::run_cmd::{load_plan, ManifestArgs};
 use crate::slurm::{self, SlurmOptions};
 use std::path::{Path, PathBuf};
@@ -41,77 +42,21 @@ pub fn run(a: &SlurmCmdOptions) -> i32 {
         Ok(p) => p,
         Err(c) => return c,
     };
-    // A target plan: the array computes its next round, decided from the cache.
-    let results = crate::report_cmd::results_path(&plan, None);
-    let cache = crate::cache::Cache::new(&a.common.cache_dir);
-    let plan = match crate::target::at_current_round(&plan, &cache, &results) {
-        Some((_, targets)) if crate::target::all_decided(&targets) => {
-            print!("{}", crate::target::render(&plan, &targets));
-            println!("every point has met its target or spent its budget: nothing to submit (`runner report` renders it)");
-            return 0;
-        }
-        Some((round, targets)) => {
-            print!("{}", crate::target::render(&plan, &targets));
-            round
-        }
-        None => plan,
+    let Some(plan) = current_round(plan, &a.common.cache_dir) else {
+        return 0;
     };
     let workdir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    let log_dir = workdir.join("results/slurm/logs");
+    let opts = slurm_options(a, workdir);
     let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "results/slurm/{}-{}.sbatch",
             plan.name, plan.profile
         ))
     });
-    let runner = std::env::current_exe()
-        .and_then(|p| p.canonicalize())
-        .unwrap_or_else(|_| PathBuf::from("runner"));
-    let opts = SlurmOptions {
-        shards: a.shards,
-        partition: a.partition.clone(),
-        time: a.time.clone(),
-        cpus_per_task: a.cpus_per_task,
-        array_limit: a.array_limit,
-        runner,
-        manifest: absolute(&a.common.manifest),
-        cache_dir: absolute(&a.common.cache_dir),
-        workdir,
-        log_dir: log_dir.clone(),
-        lease_timeout_s: a.lease_timeout,
-        command_line: a.command_line.clone(),
-    };
-    let text = match slurm::script(&plan, &opts) {
-        Ok(t) => t,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
-    let written = out
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .map_or(Ok(()), std::fs::create_dir_all)
-        .and_then(|_| std::fs::create_dir_all(&log_dir))
-        .and_then(|_| std::fs::write(&out, &text));
-    if let Err(e) = written {
-        eprintln!("error: {}: {e}", out.display());
-        return 1;
+    if let Err(code) = write_script(&plan, &opts, &out) {
+        return code;
     }
-    println!(
-        "wrote {} ({} array tasks)",
-        out.display(),
-        slurm::shard_count(&plan, &opts)
-    );
-    let slowest =
-        slurm::slowest_task_seconds(&plan, slurm::shard_count(&plan, &opts), a.cpus_per_task);
-    if a.time.is_none() && slowest * slurm::TIME_MARGIN + slurm::TIME_FLOOR_S > 86400.0 {
-        eprintln!(
-            "note: the estimated limit is over a day, beyond many partitions' maximum: use more \
-             --shards or --cpus-per-task, or give --time and resubmit the tasks that hit it \
-             (they resume from their checkpoints)"
-        );
-    }
+    warn_if_over_a_day(&plan, &opts, a);
     if !a.submit {
         println!("submit it with: sbatch {}", out.display());
         return 0;
@@ -125,5 +70,83 @@ pub fn run(a: &SlurmCmdOptions) -> i32 {
             eprintln!("error: {e}");
             1
         }
+    }
+}
+
+/// The plan the array computes: for a target plan its next round, decided from the cache
+/// (printed), or `None` when every point is decided and there is nothing to submit.
+fn current_round(plan: Plan, cache_dir: &Path) -> Option<Plan> {
+    let results = crate::report_cmd::results_path(&plan, None);
+    let cache = crate::cache::Cache::new(cache_dir);
+    match crate::target::at_current_round(&plan, &cache, &results) {
+        Some((_, targets)) if crate::target::all_decided(&targets) => {
+            print!("{}", crate::target::render(&plan, &targets));
+            println!("every point has met its target or spent its budget: nothing to submit (`runner report` renders it)");
+            None
+        }
+        Some((round, targets)) => {
+            print!("{}", crate::target::render(&plan, &targets));
+            Some(round)
+        }
+        None => Some(plan),
+    }
+}
+
+/// The script's settings from the command line, run from `workdir`.
+fn slurm_options(a: &SlurmCmdOptions, workdir: PathBuf) -> SlurmOptions {
+    let runner = std::env::current_exe()
+        .and_then(|p| p.canonicalize())
+        .unwrap_or_else(|_| PathBuf::from("runner"));
+    SlurmOptions {
+        shards: a.shards,
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        cpus_per_task: a.cpus_per_task,
+        array_limit: a.array_limit,
+        runner,
+        manifest: absolute(&a.common.manifest),
+        cache_dir: absolute(&a.common.cache_dir),
+        log_dir: workdir.join("results/slurm/logs"),
+        workdir,
+        lease_timeout_s: a.lease_timeout,
+        command_line: a.command_line.clone(),
+    }
+}
+
+/// Writes the job-array script to `out` (and creates the log folder); the exit status on
+/// failure: 2 for a plan the script cannot hold, 1 for I/O.
+fn write_script(plan: &Plan, opts: &SlurmOptions, out: &Path) -> Result<(), i32> {
+    let text = slurm::script(plan, opts).map_err(|e| {
+        eprintln!("error: {e}");
+        2
+    })?;
+    let written = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map_or(Ok(()), std::fs::create_dir_all)
+        .and_then(|_| std::fs::create_dir_all(&opts.log_dir))
+        .and_then(|_| std::fs::write(out, &text));
+    if let Err(e) = written {
+        eprintln!("error: {}: {e}", out.display());
+        return Err(1);
+    }
+    println!(
+        "wrote {} ({} array tasks)",
+        out.display(),
+        slurm::shard_count(plan, opts)
+    );
+    Ok(())
+}
+
+/// A note when the estimated time limit exceeds a day, which many partitions refuse.
+fn warn_if_over_a_day(plan: &Plan, opts: &SlurmOptions, a: &SlurmCmdOptions) {
+    let slowest =
+        slurm::slowest_task_seconds(plan, slurm::shard_count(plan, opts), a.cpus_per_task);
+    if a.time.is_none() && slowest * slurm::TIME_MARGIN + slurm::TIME_FLOOR_S > 86400.0 {
+        eprintln!(
+            "note: the estimated limit is over a day, beyond many partitions' maximum: use more \
+             --shards or --cpus-per-task, or give --time and resubmit the tasks that hit it \
+             (they resume from their checkpoints)"
+        );
     }
 }
