@@ -107,15 +107,7 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
     assert_eq!(ws.cache_files("cache"), files);
     assert_eq!(summaries(&ws, "r.jsonl"), before);
     // `plan` sees the settled plan: 8 realizations of 4 per point, all cached.
-    let plan = std::process::Command::new(crate::run_cache::BIN)
-        .args(["plan", "--results"])
-        .arg(ws.path("r.jsonl"))
-        .arg("--cache-dir")
-        .arg(ws.path("cache"))
-        .arg(&m)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&plan.stdout);
+    let text = plan_with_results(&ws, &m);
     assert!(
         text.contains("total: 16 realizations, 16 cached, 0 to run"),
         "{text}"
@@ -197,15 +189,7 @@ fn a_target_report_tables_each_points_target_and_a_fixed_report_does_not() {
         .count();
     assert_eq!(rows, 2, "{report}");
 
-    let plan = std::process::Command::new(crate::run_cache::BIN)
-        .args(["plan", "--results"])
-        .arg(ws.path("r.jsonl"))
-        .arg("--cache-dir")
-        .arg(ws.path("cache"))
-        .arg(&m)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&plan.stdout);
+    let text = plan_with_results(&ws, &m);
     assert!(
         text.contains("\nrun: precision target, round 4 ("),
         "{text}"
@@ -225,4 +209,17 @@ fn a_target_report_tables_each_points_target_and_a_fixed_report_does_not() {
             .contains("| Duration per realization | 2 turnover times (transient 0.5 discarded) |"),
         "{report}"
     );
+}
+
+/// `runner plan` of manifest `m` against the workspace's `r.jsonl` and `cache`: its stdout.
+fn plan_with_results(ws: &Workspace, m: &std::path::Path) -> String {
+    let plan = std::process::Command::new(crate::run_cache::BIN)
+        .args(["plan", "--results"])
+        .arg(ws.path("r.jsonl"))
+        .arg("--cache-dir")
+        .arg(ws.path("cache"))
+        .arg(m)
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&plan.stdout).into_owned()
 }
