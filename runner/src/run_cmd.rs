@@ -404,7 +404,7 @@ fn check_outputs(a: &RunOptions, plan: &Plan, cache: &Cache, work: &Work) -> Res
 
 /// `runner run`: computes what [`pending_work`] leaves, then renders the report and writes the
 /// compact results beside it (not for a shard, nor with `no_report`). A plan with a target
-/// runs round after round ([`run_target`]).
+/// runs round after round (`run_target`).
 pub fn run(a: &RunOptions) -> i32 {
     let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
         Ok(pj) => pj,
