@@ -49,7 +49,7 @@ pub struct Task {
 }
 
 /// Rough cost of a plan (see [`Estimate::task`] for the model).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Estimate {
     /// Core-seconds for all tasks.
     pub core_seconds: f64,

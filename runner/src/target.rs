@@ -295,12 +295,7 @@ fn replay_point(
 /// cost of each point and of the whole recomputed.
 pub fn sized_plan(plan: &Plan, sizes: &[PointSize]) -> Plan {
     let mut sized = plan.clone();
-    sized.estimate = Estimate {
-        core_seconds: 0.0,
-        max_task_seconds: 0.0,
-        max_task_bytes: 0.0,
-        cache_bytes: 0.0,
-    };
+    sized.estimate = Estimate::default();
     for (p, size) in sized.points.iter_mut().zip(sizes) {
         p.size = Some(*size);
         let mut run = plan.run.clone();

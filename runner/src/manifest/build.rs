@@ -129,12 +129,7 @@ pub(super) fn estimate(
             format!("{task_count} realizations in total is beyond {MAX_TASKS}"),
         ));
     }
-    let mut estimate = Estimate {
-        core_seconds: 0.0,
-        max_task_seconds: 0.0,
-        max_task_bytes: 0.0,
-        cache_bytes: 0.0,
-    };
+    let mut estimate = Estimate::default();
     for p in points {
         let (s, bytes, c) = Estimate::task(&p.spec, run, b.analysis);
         let r = run.realizations as f64;
@@ -191,12 +186,7 @@ pub(super) fn check_target_reach(
     let extended = crate::settings::MIN_REALIZATIONS_TO_EXTEND.max(b.run.realizations) as f64;
     let mut longest = b.run.clone();
     longest.duration = b.run.duration.max(budget / extended);
-    let mut whole = Estimate {
-        core_seconds: 0.0,
-        max_task_seconds: 0.0,
-        max_task_bytes: 0.0,
-        cache_bytes: 0.0,
-    };
+    let mut whole = Estimate::default();
     for p in points {
         let (seconds, bytes, _) = Estimate::task(&p.spec, &longest, b.analysis);
         whole.max_task_seconds = whole.max_task_seconds.max(seconds);
