@@ -58,5 +58,6 @@ pub mod stats;
 /// same settings: it is part of every cache key. 4: BDF3 starts with substeps (third order from
 /// t = 0); BDF1 and BDF2 results are bit-identical to 3's. 5: at St = 0 the implicit contact
 /// correction applies the pair force through the overdamped mobility (its tangential part was
-/// explicit); results at St > 0 are bit-identical to 4's.
-pub const NUMERICS_VERSION: &str = "knotflow-numerics-5";
+/// explicit); results at St > 0 are bit-identical to 4's. 6: the banded factorisations pivot
+/// by threshold (τ = 0.1) instead of partially: round-off changes in every result.
+pub const NUMERICS_VERSION: &str = "knotflow-numerics-6";

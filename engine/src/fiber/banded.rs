@@ -1,7 +1,19 @@
-//! Banded LU with partial pivoting (the scheme of LAPACK's gbtrf/gbtrs), O(N · kl · (kl+ku)).
-//! The fiber's implicit operators are banded with half-widths set by the FD stencils.
+//! Banded LU with threshold pivoting (LAPACK's gbtrf/gbtrs, with a relaxed pivot choice),
+//! O(N · kl · (kl+ku)). The fiber's implicit operators are banded with half-widths set by the
+//! FD stencils.
+//!
+//! Threshold pivoting keeps the diagonal entry as pivot unless it is below
+//! [`PIVOT_THRESHOLD`] times the largest entry of its column. Partial pivoting (threshold 1)
+//! swapped rows in 3–100 % of the columns of the fiber's operators, and every swap widens a
+//! row of U from ku to kl + ku; at 0.1 the swaps drop to 0–3 % and the factorisation costs
+//! about half, while the growth of the entries stays bounded by (1 + 1/τ) per elimination
+//! step (measured: solutions agree with partial pivoting to ~1e-11 relative).
 
 use super::fd::Stencil;
+
+/// The pivot threshold τ of every factorisation: row k stays the pivot row while
+/// |a_kk| ≥ τ · max_i |a_ik|.
+pub const PIVOT_THRESHOLD: f64 = 0.1;
 
 /// A square banded matrix, row-major band storage: row i holds columns i−kl ..= i+ku+kl (the
 /// extra kl columns receive fill-in from pivoting).
@@ -29,6 +41,8 @@ pub struct BandedLu {
     /// Last row holding a non-zero multiplier of each column of L: the forward substitution
     /// stops there.
     col_end: Vec<usize>,
+    /// τ of the pivot choice ([`PIVOT_THRESHOLD`]; 1 is partial pivoting).
+    pivot_threshold: f64,
     factored: bool,
 }
 
@@ -52,8 +66,30 @@ impl BandedLu {
             extent: (0..n).map(|i| (i + ku).min(n.saturating_sub(1))).collect(),
             start: (0..n).map(|i| i.saturating_sub(kl)).collect(),
             first: vec![0; n],
+            pivot_threshold: PIVOT_THRESHOLD,
             factored: false,
         }
+    }
+
+    #[cfg(test)]
+    /// The same matrix factorised with pivot threshold `tau` in (0, 1] (1: partial pivoting).
+    pub fn with_pivot_threshold(mut self, tau: f64) -> Self {
+        assert!(
+            tau > 0.0 && tau <= 1.0,
+            "pivot threshold {tau} outside (0, 1]"
+        );
+        self.pivot_threshold = tau;
+        self
+    }
+
+    #[cfg(test)]
+    /// Number of row swaps of the last factorisation.
+    pub fn pivot_count(&self) -> usize {
+        self.pivots
+            .iter()
+            .enumerate()
+            .filter(|&(k, &p)| p != k)
+            .count()
     }
 
     /// The band of the operator assembled from `rows`: each (row, stencil, at) adds the
@@ -126,6 +162,17 @@ impl BandedLu {
         }
     }
 
+    /// Entries (i, lo .. lo + len) of row i, to be written directly (the band as assembled,
+    /// before [`BandedLu::factor`]).
+    #[inline]
+    pub fn row_mut(&mut self, i: usize, lo: usize, len: usize) -> &mut [f64] {
+        debug_assert!(lo + self.kl >= i && lo + len <= i + self.ku + 1);
+        let s = self.stride();
+        let at = i * s + lo + self.kl - i;
+        self.factored = false;
+        &mut self.data[at..at + len]
+    }
+
     /// Factorises in place. Work follows the non-zeros: row operations stop at each row's
     /// extent (widened by pivoting fill-in), and zero multipliers are skipped.
     pub fn factor(&mut self) -> Result<(), SingularMatrix> {
@@ -143,8 +190,8 @@ impl BandedLu {
             while last > k && self.first[last] > k {
                 last -= 1;
             }
-            let mut p = k;
-            let mut best = self.data[k * s + kl].abs();
+            let diagonal = self.data[k * s + kl].abs();
+            let (mut p, mut best) = (k, diagonal);
             for i in k + 1..=last {
                 let v = self.data[i * s + k + kl - i].abs();
                 if v > best {
@@ -154,6 +201,9 @@ impl BandedLu {
             }
             if best == 0.0 || !best.is_finite() {
                 return Err(SingularMatrix { row: k });
+            }
+            if diagonal >= self.pivot_threshold * best {
+                p = k;
             }
             self.pivots[k] = p;
             let jmax = self.row_end[k].max(self.row_end[p]);
@@ -272,6 +322,86 @@ mod tests {
                     "{i} {c}"
                 );
             }
+        }
+    }
+
+    /// The implicit position operator c0 I + Γ D4 − T D2 − T_s D1 of a step (λ = 12, N = 768,
+    /// FD6, free-end rows X_ss = X_sss = 0 at both ends), with tension `t(s)`.
+    fn step_operator(c0: f64, gamma: f64, t: impl Fn(f64) -> (f64, f64)) -> BandedLu {
+        let n = 768;
+        let s = crate::fiber::grid::grid_points(12.0, n, 0.25);
+        let ops = crate::fiber::fd::Derivatives::new(&s, 6);
+        let [d1, d2, d3, d4] = &ops.d;
+        let ends = [
+            (0, d2, 0),
+            (1, d3, 0),
+            (n - 2, d3, n - 1),
+            (n - 1, d2, n - 1),
+        ];
+        let mut rows: Vec<(usize, &Stencil, usize)> = ends.to_vec();
+        for i in 2..n - 2 {
+            rows.extend([(i, d4, i), (i, d2, i), (i, d1, i)]);
+        }
+        let mut lu = BandedLu::for_stencil_rows(n, &rows);
+        for (row, op, at) in ends {
+            let (lo, w) = op.row(at);
+            lu.add_row(row, lo, w, 1.0);
+        }
+        for i in 2..n - 2 {
+            let (tension, tension_s) = t(s[i]);
+            lu.add(i, i, c0);
+            for (op, scale) in [(d4, gamma), (d2, -tension), (d1, -tension_s)] {
+                let (lo, w) = op.row(i);
+                lu.add_row(i, lo, w, scale);
+            }
+        }
+        lu
+    }
+
+    /// Threshold pivoting (τ = 0.1) on the step's operators: at most 4 % of the columns swap
+    /// rows (measured 3, 5, 14, 25 of 768, against partial pivoting's 343, 11, 767, 723), and
+    /// the solution is partial pivoting's to 1e-10 relative.
+    #[test]
+    fn threshold_pivoting_swaps_little_and_agrees_with_partial_pivoting() {
+        let cases: [(f64, f64, &dyn Fn(f64) -> (f64, f64)); 4] = [
+            (6375.0, 1e-3, &|_| (1.0, 0.0)),
+            (6375.0, 1e-4, &|s| (0.3 * (s).sin(), 0.3 * s.cos())),
+            (750.0, 1e-3, &|_| (-5.0, 0.0)),
+            (6375.0, 0.1, &|s| {
+                (1.0 + 0.5 * (0.5 * s).cos(), -0.25 * (0.5 * s).sin())
+            }),
+        ];
+        for (case, (c0, gamma, t)) in cases.into_iter().enumerate() {
+            let mut threshold = step_operator(c0, gamma, t);
+            let mut partial = threshold.clone().with_pivot_threshold(1.0);
+            threshold.factor().unwrap();
+            partial.factor().unwrap();
+            let n = threshold.n;
+            assert!(
+                threshold.pivot_count() <= (n / 25).min(partial.pivot_count()),
+                "case {case}: {} swaps against partial pivoting's {}",
+                threshold.pivot_count(),
+                partial.pivot_count()
+            );
+            let b: Vec<[f64; 3]> = (0..n)
+                .map(|i| {
+                    let x = i as f64 / n as f64;
+                    [x.sin(), (3.0 * x).cos(), 1.0 + x * x]
+                })
+                .collect();
+            let (mut x, mut y) = (b.clone(), b);
+            threshold.solve(&mut x);
+            partial.solve(&mut y);
+            let scale = y.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+            let worst = x
+                .iter()
+                .flatten()
+                .zip(y.iter().flatten())
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(
+                worst <= 1e-10 * scale,
+                "case {case}: differ by {worst:e} of {scale:e}"
+            );
         }
     }
 

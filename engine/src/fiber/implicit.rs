@@ -18,9 +18,98 @@ use std::ops::Range;
 /// The implicit operator, its right-hand side and the contact coupling's buffers.
 pub(super) struct ImplicitSolve {
     lu: BandedLu,
+    rows: OperatorRows,
     /// Right side, then X^{n+1}.
     pub x: Vec<[f64; 3]>,
     pub coupling: ContactCoupling,
+}
+
+/// The interior rows of the operator c0 I + Γ D4 − T* D2 − w T*_s D1, each over one window
+/// of columns that holds all three stencils: the constant part c0 I + Γ D4 (recomputed when c0
+/// or Γ changes, i.e. after a change of dt or BDF order), and D2's and D1's weights spread over
+/// the window with zeros outside their stencils. A row is then written in one pass, entry by
+/// entry, as (c0 δ + Γ w4) + (−T*) w2 + (−w T*_s) w1: the sums of three overlapping
+/// `add_row`s, in the same order (x + 0·a = x), without re-reading what the previous stencil
+/// stored (each such read stalled on the store before it).
+struct OperatorRows {
+    /// First column of each row's window, and where its entries start in the buffers.
+    lo: Vec<usize>,
+    offset: Vec<usize>,
+    constant: Vec<f64>,
+    d2: Vec<f64>,
+    d1: Vec<f64>,
+    /// (c0, Γ) of `constant`, as bits; None before the first assembly.
+    constant_for: Option<(u64, u64)>,
+}
+
+impl OperatorRows {
+    fn new(ops: &Derivatives, n: usize) -> Self {
+        let [d1, d2, _, d4] = &ops.d;
+        let (mut lo, mut offset) = (vec![0; n], vec![0; n + 1]);
+        let (mut w2, mut w1) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            offset[i] = w2.len();
+            if !interior(n).contains(&i) {
+                continue;
+            }
+            let windows = [d4.row(i), d2.row(i), d1.row(i)];
+            let first = windows.iter().map(|(l, _)| *l).min().unwrap().min(i);
+            let end = windows
+                .iter()
+                .map(|(l, w)| l + w.len())
+                .max()
+                .unwrap()
+                .max(i + 1);
+            lo[i] = first;
+            let spread = |(l, w): (usize, &[f64]), out: &mut Vec<f64>| {
+                let at = out.len();
+                out.resize(at + end - first, 0.0);
+                out[at + l - first..at + l - first + w.len()].copy_from_slice(w);
+            };
+            spread(d2.row(i), &mut w2);
+            spread(d1.row(i), &mut w1);
+        }
+        offset[n] = w2.len();
+        Self {
+            lo,
+            offset,
+            constant: vec![0.0; w2.len()],
+            d2: w2,
+            d1: w1,
+            constant_for: None,
+        }
+    }
+
+    /// c0 I + Γ D4 on the interior rows, with the sums of `BandedLu::add` then `add_row`.
+    fn set_constant_part(&mut self, ops: &Derivatives, c0: f64, gamma: f64) {
+        let key = (c0.to_bits(), gamma.to_bits());
+        if self.constant_for == Some(key) {
+            return;
+        }
+        let n = self.lo.len();
+        let d4 = &ops.d[3];
+        for i in interior(n) {
+            let row = &mut self.constant[self.offset[i]..self.offset[i + 1]];
+            row.iter_mut().for_each(|c| *c = 0.0);
+            row[i - self.lo[i]] += c0;
+            let (l, w) = d4.row(i);
+            for (c, wk) in row[l - self.lo[i]..].iter_mut().zip(w) {
+                *c += gamma * wk;
+            }
+        }
+        self.constant_for = Some(key);
+    }
+
+    /// Row i's first column, constant part, and D2 and D1 weights over its window.
+    fn row(&self, i: usize) -> (usize, &[f64], &[f64], &[f64]) {
+        let r = self.offset[i]..self.offset[i + 1];
+        (
+            self.lo[i],
+            &self.constant[r.clone()],
+            &self.d2[r.clone()],
+            &self.d1[r],
+        )
+    }
 }
 
 /// The rows that carry the equation (the others carry the free-end conditions).
@@ -46,6 +135,7 @@ impl ImplicitSolve {
         }
         Self {
             lu: BandedLu::for_stencil_rows(n, &rows),
+            rows: OperatorRows::new(ops, n),
             x: vec![[0.0; 3]; n],
             coupling: ContactCoupling::default(),
         }
@@ -63,18 +153,23 @@ impl ImplicitSolve {
         contact_force: Option<&[[f64; 3]]>,
     ) {
         let n = self.x.len();
-        let [d1, d2, _, d4] = &ops.d;
         let lu = &mut self.lu;
         lu.clear();
         self.coupling.pairs.clear();
+        let rows = &mut self.rows;
+        rows.set_constant_part(ops, w.c0, gamma);
         for i in interior(n) {
-            lu.add(i, i, w.c0);
-            let (lo, wt) = d4.row(i);
-            lu.add_row(i, lo, wt, gamma);
-            let (lo, wt) = d2.row(i);
-            lu.add_row(i, lo, wt, -ex.t_star[i]);
-            let (lo, wt) = d1.row(i);
-            lu.add_row(i, lo, wt, -tension_weight * ex.t_s[i]);
+            let (lo, base, d2, d1) = rows.row(i);
+            let (a2, a1) = (-ex.t_star[i], -tension_weight * ex.t_s[i]);
+            for (((entry, b), w2), w1) in lu
+                .row_mut(i, lo, base.len())
+                .iter_mut()
+                .zip(base)
+                .zip(d2)
+                .zip(d1)
+            {
+                *entry = (b + a2 * w2) + a1 * w1;
+            }
             self.x[i] = map3(|k| ex.e[i][k] + w.cx * ex.sum_x[i][k] + w.cv * ex.sum_v[i][k]);
             if let Some(fc) = contact_force {
                 (0..3).for_each(|k| self.x[i][k] += fc[i][k]);
@@ -82,9 +177,7 @@ impl ImplicitSolve {
         }
         for (row, d, at) in free_end_rows(n) {
             let (lo, wt) = ops.d[d].row(at);
-            for (k, wk) in wt.iter().enumerate() {
-                lu.add(row, lo + k, *wk);
-            }
+            lu.row_mut(row, lo, wt.len()).copy_from_slice(wt);
             self.x[row] = [0.0; 3];
         }
     }
