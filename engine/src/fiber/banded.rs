@@ -363,7 +363,8 @@ mod tests {
     /// the solution is partial pivoting's to 1e-10 relative.
     #[test]
     fn threshold_pivoting_swaps_little_and_agrees_with_partial_pivoting() {
-        let cases: [(f64, f64, &dyn Fn(f64) -> (f64, f64)); 4] = [
+        type Tension<'a> = &'a dyn Fn(f64) -> (f64, f64);
+        let cases: [(f64, f64, Tension); 4] = [
             (6375.0, 1e-3, &|_| (1.0, 0.0)),
             (6375.0, 1e-4, &|s| (0.3 * (s).sin(), 0.3 * s.cos())),
             (750.0, 1e-3, &|_| (-5.0, 0.0)),
