@@ -55,6 +55,19 @@ profiles:
       duration: 650
     sweep:
       length: [1.5, 2, 3, 4, 5, 6, 8, 10]
+  # Issue 25: flow L7 on the paper's λ grid, each point to ±15 % or to 40 000 turnover times
+  # (which bounds P at the points below λc). Rounds start at 8 × 300 turnover times; the
+  # realizations pool with `local` (the same keys), and the compact results grow round by
+  # round (`runner run experiments/fig2b.yaml --profile target`; `runner plan` prices it).
+  target:
+    run:
+      duration: 300
+      realizations: 8
+      checkpoint_every: 50
+      target: {relative_error: 0.15, max_turnover_times: 40000}
+    sweep:
+      flow: [L7]
+      length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
   quick:
     run:
       duration: 100
