@@ -45,6 +45,9 @@ pub struct ReportInput {
     pub ftle: Vec<crate::ftle::FtleResult>,
     /// Per point, where a `run.target` plan's precision target stands (empty without one).
     pub targets: Vec<crate::target::TargetSummary>,
+    /// The realizations of the points' configurations in other committed compact results
+    /// ([`crate::holdings::elsewhere`]; empty unless the caller looked).
+    pub elsewhere: Vec<crate::holdings::Elsewhere>,
 }
 
 impl ReportInput {
@@ -181,6 +184,7 @@ pub fn report_input_with(
         targets: crate::target::standing(plan, cache, results)
             .map(|t| crate::target::summaries(plan, &t))
             .unwrap_or_default(),
+        elsewhere: Vec::new(),
     };
     (input, warnings, from_results)
 }

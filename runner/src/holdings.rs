@@ -1,7 +1,8 @@
 //! `runner status`'s count of the statistics held per configuration (issue 24): for each point
 //! of a plan, the turnover times the cache and every committed compact results file hold of
 //! its configuration ([`crate::settings::TaskSettings::configuration`]), whichever manifest
-//! computed them.
+//! computed them; and a report's list of the other committed results of its points'
+//! configurations ([`elsewhere`]).
 
 use crate::cache::Cache;
 use crate::plan::{KeyScheme, Plan, PointIdentity};
@@ -45,13 +46,7 @@ pub fn holdings(
 ) -> (Vec<PointHoldings>, Vec<String>) {
     let mut warnings = Vec::new();
     let identity = plan.run.identity(KeyScheme::Trajectory);
-    let configuration = |pi: usize| {
-        let task = plan.tasks.iter().find(|t| t.point == pi)?;
-        let mut s = plan.settings(task);
-        s.run = identity.clone();
-        s.configuration().ok()
-    };
-    let configurations: Vec<Option<String>> = (0..plan.points.len()).map(configuration).collect();
+    let configurations = configurations(plan);
     type PerFile = BTreeMap<(PathBuf, String), (Held, Held)>;
     let mut by_configuration: HashMap<&str, PerFile> = HashMap::new();
     for path in compact_files(results_root) {
@@ -114,6 +109,110 @@ pub fn holdings(
         })
         .collect();
     (points, warnings)
+}
+
+/// Another committed results file's realizations of one point's configuration, as a report
+/// lists them beside its own (issue 24): where else the same statistics are held.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Elsewhere {
+    /// Index into the plan's points.
+    #[serde(skip)]
+    pub point: usize,
+    /// That point's sweep coordinates.
+    #[serde(skip)]
+    pub coords: serde_json::Map<String, serde_json::Value>,
+    /// The file under the results folder, without `.jsonl`: `NAME/PROFILE`.
+    pub results: String,
+    pub engine_version: String,
+    /// Record format: 1 (keyed with the duration, the file's own seeds) or 2.
+    pub format: u32,
+    pub realizations: usize,
+    /// Turnover times simulated, transients included.
+    pub turnover_times: f64,
+    /// Start-corrected P of these realizations and its 95 % interval (`None` where not finite).
+    pub p: Option<f64>,
+    pub interval_95: Option<[f64; 2]>,
+}
+
+/// The configuration of each point of `plan` (`None` where it cannot be hashed).
+fn configurations(plan: &Plan) -> Vec<Option<String>> {
+    let identity = plan.run.identity(KeyScheme::Trajectory);
+    let configuration = |pi: usize| {
+        let task = plan.tasks.iter().find(|t| t.point == pi)?;
+        let mut s = plan.settings(task);
+        s.run = identity.clone();
+        s.configuration().ok()
+    };
+    (0..plan.points.len()).map(configuration).collect()
+}
+
+/// For each point of `plan`, the realizations of its configuration in every compact results
+/// file under `results_root` but `own` (the report's own), per file, numerics version and
+/// record format, with their P: records of format 1 as they are (their transient is in their
+/// key), those of format 2 after `plan`'s transient. Unreadable files are left out (`runner
+/// status` names them). Ordered by point, then file, version and format; only committed files
+/// are read, so that a report lists the same whatever the cache holds.
+pub fn elsewhere(plan: &Plan, results_root: &Path, own: Option<&Path>) -> Vec<Elsewhere> {
+    let configurations = configurations(plan);
+    let own = own.and_then(|p| p.canonicalize().ok());
+    type Group = (usize, PathBuf, String, u32);
+    let mut groups: BTreeMap<Group, Vec<RealizationRecord>> = BTreeMap::new();
+    for path in compact_files(results_root) {
+        if own.is_some() && path.canonicalize().ok() == own {
+            continue;
+        }
+        let Ok(file) = ResultsFile::read(&path) else {
+            continue;
+        };
+        for r in file.realizations {
+            let Ok(c) = r.settings.configuration() else {
+                continue;
+            };
+            for (pi, _) in
+                (configurations.iter().enumerate()).filter(|(_, x)| x.as_ref() == Some(&c))
+            {
+                let group = (pi, path.clone(), r.engine_version.clone(), r.format());
+                groups.entry(group).or_default().push(r.clone());
+            }
+        }
+    }
+    groups
+        .into_iter()
+        .map(|((point, path, engine_version, format), records)| {
+            let turnover_times = records
+                .iter()
+                .map(RealizationRecord::simulated_duration)
+                .sum();
+            let read: Vec<RealizationRecord> = records
+                .into_iter()
+                .filter_map(|r| {
+                    let mut run = plan.run.clone();
+                    run.duration = r.simulated_duration();
+                    r.prefix(&run)
+                })
+                .collect();
+            let series: Vec<&engine::stats::KnotSeries> = read.iter().map(|r| &r.series).collect();
+            let e = engine::stats::knot_probability(&series);
+            let (low, high) = e.interval_95();
+            let results = path
+                .strip_prefix(results_root)
+                .unwrap_or(&path)
+                .with_extension("")
+                .display()
+                .to_string();
+            Elsewhere {
+                point,
+                coords: plan.points[point].coords.clone(),
+                results,
+                engine_version,
+                format,
+                realizations: read.len(),
+                turnover_times,
+                p: e.interval.p.is_finite().then_some(e.interval.p),
+                interval_95: (low.is_finite() && high.is_finite()).then_some([low, high]),
+            }
+        })
+        .collect()
 }
 
 /// `<root>/<name>/<profile>.jsonl`, sorted.

@@ -137,7 +137,10 @@ pub fn render_cmd(
             crate::gather::scheme_words(plan.key_scheme)
         );
     }
-    let (input, warnings, from_results) = report_input_with(&shown, cache, compact.as_ref());
+    let (mut input, warnings, from_results) = report_input_with(&shown, cache, compact.as_ref());
+    // The other committed results of the same configurations: those under `results/` here.
+    let own = results_path(plan, dirs.results.as_deref());
+    input.elsewhere = crate::holdings::elsewhere(&shown, Path::new("results"), Some(&own));
     for w in &warnings {
         eprintln!("warning: {w}");
     }

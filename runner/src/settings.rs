@@ -40,6 +40,19 @@ pub struct Target {
     pub relative_error: f64,
     /// Turnover times the point's realizations may add up to, transients included.
     pub max_turnover_times: f64,
+    /// Whether a round may lengthen the realizations (default); `false`: rounds only add
+    /// realizations, each `run.duration` long, so that every round's work is new
+    /// realizations whether or not the cache holds the end states ([`crate::target::decide`]).
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub extend: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl RunSettings {

@@ -62,6 +62,10 @@ pub struct SlurmOptions {
     pub lease_timeout_s: u64,
     /// The command line that wrote the script (a comment at its top).
     pub command_line: String,
+    /// Points of a precision-targeted plan already decided (target met or budget spent),
+    /// indices into `plan.points`: their realizations are all done, so the array's time limit
+    /// and default shard count leave their work out.
+    pub decided_points: Vec<usize>,
 }
 
 /// Seconds → Slurm's `D-HH:MM:SS`, rounded up to whole minutes.
@@ -100,21 +104,42 @@ pub fn parse_time(s: &str) -> Result<u64, SlurmError> {
     Ok(secs)
 }
 
-/// The number of shards used for `opts` (given, or from [`DEFAULT_TASK_HOURS`]).
+/// The estimated core-seconds of each task of `plan` (in plan order) that the array computes:
+/// the cost model's, and none for the tasks of the `decided` points.
+pub fn task_work(plan: &Plan, decided: &[usize]) -> Vec<f64> {
+    plan.tasks
+        .iter()
+        .map(|t| {
+            if decided.contains(&t.point) {
+                0.0
+            } else {
+                plan.points[t.point].task_seconds
+            }
+        })
+        .collect()
+}
+
+/// The number of shards used for `opts` (given, or from [`DEFAULT_TASK_HOURS`] of the work
+/// left).
 pub fn shard_count(plan: &Plan, opts: &SlurmOptions) -> usize {
     let per_task = DEFAULT_TASK_HOURS * 3600.0 * opts.cpus_per_task as f64;
+    let work: f64 = task_work(plan, &opts.decided_points).iter().sum();
     opts.shards
-        .unwrap_or_else(|| (plan.estimate.core_seconds / per_task).ceil() as usize)
+        .unwrap_or_else(|| (work / per_task).ceil() as usize)
         .clamp(1, plan.tasks.len().max(1))
 }
 
-/// The estimated wall time of the slowest array task (seconds), before the margin.
-pub fn slowest_task_seconds(plan: &Plan, shards: usize, cpus: usize) -> f64 {
-    let (shard_of, loads) = partition(plan, shards);
+/// The estimated wall time of the slowest array task (seconds), before the margin: each
+/// shard of `runner run --shard`'s partition holds the `work` of its tasks ([`task_work`]).
+pub fn slowest_task_seconds(plan: &Plan, shards: usize, cpus: usize, work: &[f64]) -> f64 {
+    let (shard_of, _) = partition(plan, shards);
     let c = cpus.max(1) as f64;
-    let mut largest = vec![0.0f64; loads.len()];
+    let count = shard_of.iter().max().map_or(1, |s| s + 1);
+    let mut loads = vec![0.0f64; count];
+    let mut largest = vec![0.0f64; count];
     for (i, &s) in shard_of.iter().enumerate() {
-        largest[s] = largest[s].max(plan.points[plan.tasks[i].point].task_seconds);
+        loads[s] += work[i];
+        largest[s] = largest[s].max(work[i]);
     }
     loads
         .iter()
@@ -148,7 +173,8 @@ pub fn script(plan: &Plan, opts: &SlurmOptions) -> Result<String, SlurmError> {
     }
     let shards = shard_count(plan, opts);
     let cpus = opts.cpus_per_task;
-    let slowest = slowest_task_seconds(plan, shards, cpus);
+    let work = task_work(plan, &opts.decided_points);
+    let slowest = slowest_task_seconds(plan, shards, cpus, &work);
     let limit = match &opts.time {
         Some(t) => format_time(parse_time(t)? as f64),
         None => format_time(slowest * TIME_MARGIN + TIME_FLOOR_S),
@@ -166,6 +192,14 @@ pub fn script(plan: &Plan, opts: &SlurmOptions) -> Result<String, SlurmError> {
         format_seconds(plan.estimate.core_seconds),
         format_seconds(plan.estimate.max_task_seconds)
     );
+    if !opts.decided_points.is_empty() {
+        let _ = writeln!(
+            s,
+            "# {} point(s) already met their target or spent their budget: their realizations are done, and the limit counts only the others' ({} of CPU).",
+            opts.decided_points.len(),
+            format_seconds(work.iter().sum())
+        );
+    }
     let _ = writeln!(
         s,
         "# {shards} shards balanced by estimated cost; the slowest takes ~{} on {cpus} core(s);",
@@ -280,6 +314,7 @@ mod tests {
             log_dir: "/w/logs".into(),
             lease_timeout_s: 300,
             command_line: "runner slurm".into(),
+            decided_points: Vec::new(),
         }
     }
 
@@ -294,8 +329,14 @@ mod tests {
             .fold(0.0, f64::max);
         // One core: the shard's whole load; two cores: Graham's bound.
         let max_load = loads.iter().cloned().fold(0.0, f64::max);
-        assert_eq!(slowest_task_seconds(&plan, 4, 1), max_load);
-        let two = slowest_task_seconds(&plan, 4, 2);
+        let work = task_work(&plan, &[]);
+        // (summed in plan order, the partition's loads in cost order)
+        let one = slowest_task_seconds(&plan, 4, 1, &work);
+        assert!(
+            (one - max_load).abs() < 1e-9 * max_load,
+            "{one} vs {max_load}"
+        );
+        let two = slowest_task_seconds(&plan, 4, 2, &work);
         assert!(
             two < max_load && two >= max_load / 2.0,
             "{two} vs {max_load}"
@@ -314,6 +355,44 @@ mod tests {
         let text = script(&plan, &o).unwrap();
         assert!(text.contains("#SBATCH --time=0-01:30:00\n"), "{text}");
         assert!(text.contains("#SBATCH --array=0-14\n"), "{text}");
+    }
+
+    /// A precision target's round: the points already decided are done, and the limit counts
+    /// only the undecided points' work in each shard of the same partition.
+    #[test]
+    fn the_limit_counts_only_the_undecided_points() {
+        let plan = plan();
+        let (shard_of, _) = partition(&plan, 4);
+        // The longest point (λ = 8) decided: every shard keeps its tasks of λ = 2 and 4 only.
+        let decided = vec![2];
+        let work = task_work(&plan, &decided);
+        let mut loads = [0.0f64; 4];
+        for (i, t) in plan.tasks.iter().enumerate() {
+            if t.point != 2 {
+                loads[shard_of[i]] += plan.points[t.point].task_seconds;
+            }
+        }
+        let max_load = loads.iter().cloned().fold(0.0, f64::max);
+        assert_eq!(slowest_task_seconds(&plan, 4, 1, &work), max_load);
+        let all = slowest_task_seconds(&plan, 4, 1, &task_work(&plan, &[]));
+        assert!(max_load < all, "{max_load} vs {all}");
+        let mut o = options();
+        o.decided_points = decided;
+        let text = script(&plan, &o).unwrap();
+        let want = format_time(max_load * TIME_MARGIN + TIME_FLOOR_S);
+        assert!(text.contains(&format!("#SBATCH --time={want}\n")), "{text}");
+        assert!(
+            text.contains("# 1 point(s) already met their target"),
+            "{text}"
+        );
+        // Every point decided: nothing left but the floor.
+        o.decided_points = vec![0, 1, 2];
+        let text = script(&plan, &o).unwrap();
+        let floor = format_time(TIME_FLOOR_S);
+        assert!(
+            text.contains(&format!("#SBATCH --time={floor}\n")),
+            "{text}"
+        );
     }
 
     #[test]

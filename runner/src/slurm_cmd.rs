@@ -42,11 +42,14 @@ pub fn run(a: &SlurmCmdOptions) -> i32 {
         Ok(p) => p,
         Err(c) => return c,
     };
-    let Some(plan) = current_round(plan, &a.common.cache_dir) else {
+    let Some((plan, decided_points)) = current_round(plan, &a.common.cache_dir) else {
         return 0;
     };
     let workdir = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
-    let opts = slurm_options(a, workdir);
+    let opts = SlurmOptions {
+        decided_points,
+        ..slurm_options(a, workdir)
+    };
     let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "results/slurm/{}-{}.sbatch",
@@ -74,8 +77,9 @@ pub fn run(a: &SlurmCmdOptions) -> i32 {
 }
 
 /// The plan the array computes: for a target plan its next round, decided from the cache
-/// (printed), or `None` when every point is decided and there is nothing to submit.
-fn current_round(plan: Plan, cache_dir: &Path) -> Option<Plan> {
+/// (printed), with the points already decided (their work is done), or `None` when every point
+/// is decided and there is nothing to submit.
+fn current_round(plan: Plan, cache_dir: &Path) -> Option<(Plan, Vec<usize>)> {
     let results = crate::report_cmd::results_path(&plan, None);
     let cache = crate::cache::Cache::new(cache_dir);
     match crate::target::at_current_round(&plan, &cache, &results) {
@@ -86,9 +90,13 @@ fn current_round(plan: Plan, cache_dir: &Path) -> Option<Plan> {
         }
         Some((round, targets)) => {
             print!("{}", crate::target::render(&plan, &targets));
-            Some(round)
+            let decided = (targets.iter().enumerate())
+                .filter(|(_, t)| t.standing != crate::target::Standing::Running)
+                .map(|(i, _)| i)
+                .collect();
+            Some((round, decided))
         }
-        None => Some(plan),
+        None => Some((plan, Vec::new())),
     }
 }
 
@@ -110,6 +118,7 @@ fn slurm_options(a: &SlurmCmdOptions, workdir: PathBuf) -> SlurmOptions {
         workdir,
         lease_timeout_s: a.lease_timeout,
         command_line: a.command_line.clone(),
+        decided_points: Vec::new(),
     }
 }
 
@@ -140,8 +149,9 @@ fn write_script(plan: &Plan, opts: &SlurmOptions, out: &Path) -> Result<(), i32>
 
 /// A note when the estimated time limit exceeds a day, which many partitions refuse.
 fn warn_if_over_a_day(plan: &Plan, opts: &SlurmOptions, a: &SlurmCmdOptions) {
+    let work = slurm::task_work(plan, &opts.decided_points);
     let slowest =
-        slurm::slowest_task_seconds(plan, slurm::shard_count(plan, opts), a.cpus_per_task);
+        slurm::slowest_task_seconds(plan, slurm::shard_count(plan, opts), a.cpus_per_task, &work);
     if a.time.is_none() && slowest * slurm::TIME_MARGIN + slurm::TIME_FLOOR_S > 86400.0 {
         eprintln!(
             "note: the estimated limit is over a day, beyond many partitions' maximum: use more \

@@ -95,6 +95,15 @@ fn plan_header(plan: &Plan, target_round: Option<usize>) -> String {
     out
 }
 
+/// Core-seconds left of one realization of point `pi` whose computation resumes at `from`
+/// (turnover times; 0 without a checkpoint): the part of its run still to integrate, against
+/// the point's own length (a precision target lengthens points past the run block's).
+pub fn work_left(plan: &Plan, pi: usize, from: f64) -> f64 {
+    let duration = plan.run_of(pi).duration;
+    let left = (1.0 - from / duration).clamp(0.0, 1.0);
+    plan.points[pi].task_seconds * left
+}
+
 /// One point's realizations in the shard, and how many of them are cached.
 struct PointTally {
     total: usize,
@@ -125,7 +134,6 @@ impl PlanTally {
         in_shard: &[bool],
         pi: usize,
     ) -> PointTally {
-        let p = &plan.points[pi];
         let (mut total, mut here) = (0, 0);
         for (i, t) in plan.tasks.iter().enumerate() {
             if t.point != pi || !in_shard[i] {
@@ -141,8 +149,7 @@ impl PlanTally {
                 // where the computation resumes: only the rest costs.
                 let from = cache.load_checkpoint(&t.key).map_or(0.0, |c| c.last_time);
                 self.extended += usize::from(from > 0.0);
-                let left = (1.0 - from / plan.run.duration).clamp(0.0, 1.0);
-                self.pending_seconds += p.task_seconds * left;
+                self.pending_seconds += work_left(plan, pi, from);
             }
         }
         self.planned += total;
@@ -331,5 +338,45 @@ impl Status {
             let _ = writeln!(out, "{h}");
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::{parse, LoadOptions};
+    use crate::plan::PointSize;
+    use std::path::Path;
+
+    /// A target's round that lengthens a point past the run block's duration costs the turnover
+    /// times it adds: the rest of the point's own length, not of the first round's (issue 24).
+    #[test]
+    fn an_extended_point_costs_the_turnover_times_it_adds() {
+        let text = "name: t\nscene:\n  flow: L7\n  points: 64\n  contact_force: off\nrun:\n  duration: 100\n  realizations: 8\n  target: {relative_error: 0.2, max_turnover_times: 10000}\nsweep:\n  length: [2, 4]\n";
+        let base = parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap();
+        let size = |duration| PointSize {
+            realizations: 8,
+            duration,
+        };
+        // Point 0 lengthened from 100 to 200, then to 400; point 1 still at 100.
+        for (from, to) in [(100.0, 200.0), (200.0, 400.0)] {
+            let plan = crate::target::sized_plan(&base, &[size(to), size(100.0)]);
+            let fresh = work_left(&plan, 0, 0.0);
+            let extension = work_left(&plan, 0, from);
+            assert!(extension > 0.0, "{extension}");
+            // Half of the run is left: half its cost.
+            assert!(
+                (extension - 0.5 * fresh).abs() < 1e-12 * fresh,
+                "{extension} {fresh}"
+            );
+            // Proportional to the turnover times added, at the cost model's rate per turnover
+            // time (its knot analysis aside).
+            let per_turnover = plan.points[0].task_seconds / to;
+            assert!((extension / (to - from) - per_turnover).abs() < 1e-12 * per_turnover);
+        }
+        // A point at its first round's length and a finished realization cost what they did.
+        let plan = crate::target::sized_plan(&base, &[size(200.0), size(100.0)]);
+        assert_eq!(work_left(&plan, 1, 0.0), plan.points[1].task_seconds);
+        assert_eq!(work_left(&plan, 1, 100.0), 0.0);
     }
 }

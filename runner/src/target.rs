@@ -98,34 +98,52 @@ pub enum Decision {
     Next(PointSize),
 }
 
+/// Whether the realizations `seen` are long against the point's slower time, the mean knot
+/// lifetime or the mean time between knotting episodes ([`EXTEND_BELOW_LIFETIMES`] × it), with
+/// at least [`MIN_REALIZATIONS_TO_EXTEND`] of them to say so; never without an episode (nothing
+/// sets the time scale then).
+pub fn is_long(seen: &Observed) -> bool {
+    let size = seen.size;
+    let analysed = size.duration - seen.transient;
+    size.realizations >= MIN_REALIZATIONS_TO_EXTEND && seen.episodes > 0 && {
+        let recurrence = analysed * size.realizations as f64 / seen.episodes as f64;
+        let slowest = seen.mean_lifetime.unwrap_or(0.0).max(recurrence);
+        analysed >= EXTEND_BELOW_LIFETIMES * slowest
+    }
+}
+
 /// The next round of a point from what its last round `seen`: at fewer than
 /// [`MIN_REALIZATIONS_TO_EXTEND`] realizations add some; then extend while the realizations
-/// are short against the knot lifetimes or the time between episodes
-/// ([`EXTEND_BELOW_LIFETIMES`]), else add realizations,
-/// as many as the error's 1/√R scaling asks (at least one, at most [`GROWTH`] ×); each within
-/// the budget, the other way when the preferred one does not fit. A pure function, so that
-/// every runner that sees the same prefix decides the same.
-pub fn decide(target: &Target, seen: &Observed) -> Decision {
+/// are short against the knot lifetimes or the time between episodes (not [`is_long`]), else
+/// add realizations, as many as the error's 1/√R scaling asks (at least one, at most
+/// [`GROWTH`] ×); each within the budget, the other way when the preferred one does not fit.
+///
+/// `fixed_length`: the realizations are never lengthened again, only added — with
+/// `target.extend: false`, and from the first round at which they were long ([`standing`]
+/// passes it): so that once a point's realizations are long enough, its statistics grow by new
+/// realizations only, which no machine has to recompute from t = 0 (compact results hold no
+/// end state, and the cache may be gone). Decided from the rounds' statistics alone, never
+/// from what the cache holds, so that a machine with the cache and one without count the same
+/// realizations. A pure function, so that every runner that sees the same prefix decides the
+/// same.
+pub fn decide(target: &Target, seen: &Observed, fixed_length: bool) -> Decision {
     let error = seen.relative_error();
     if error.is_some_and(|e| e <= target.relative_error) {
         return Decision::Met;
     }
     let size = seen.size;
-    let analysed = size.duration - seen.transient;
+    let long = is_long(seen);
     // Without an episode nothing sets the time scale: extend (the start bias is the risk).
-    let short = size.realizations >= MIN_REALIZATIONS_TO_EXTEND
-        && (seen.episodes == 0 || {
-            let recurrence = analysed * size.realizations as f64 / seen.episodes as f64;
-            let slowest = seen.mean_lifetime.unwrap_or(0.0).max(recurrence);
-            analysed < EXTEND_BELOW_LIFETIMES * slowest
-        });
+    let short = size.realizations >= MIN_REALIZATIONS_TO_EXTEND && !long;
     let wanted = error.map_or(usize::MAX, |e| {
         let ratio = e / target.relative_error;
         (size.realizations as f64 * ratio * ratio).ceil() as usize
     });
     let extend = || extended(size, target.max_turnover_times, seen.samples_per_time);
     let add = || added(size, target.max_turnover_times, wanted);
-    let next = if short {
+    let next = if fixed_length || long {
+        add()
+    } else if short {
         extend().or_else(add)
     } else {
         add().or_else(extend)
@@ -232,6 +250,8 @@ fn replay_point(
         duration: plan.run.duration,
     };
     let mut observed = None;
+    // Once fixed, the realizations' length stays (see `decide`).
+    let mut fixed_length = !target.extend;
     let identity = PointIdentity::new(
         &plan.points[point].spec,
         &plan.run.identity(plan.key_scheme),
@@ -257,7 +277,8 @@ fn replay_point(
         };
         let seen = Observed::of(size, plan, &records);
         observed = Some(seen);
-        let decision = decide(target, &seen);
+        let decision = decide(target, &seen, fixed_length);
+        fixed_length = fixed_length || is_long(&seen);
         if last == Some(round) && matches!(decision, Decision::Next(_)) {
             return PointTarget {
                 size,
@@ -578,6 +599,7 @@ mod tests {
     const TARGET: Target = Target {
         relative_error: 0.2,
         max_turnover_times: 10_000.0,
+        extend: true,
     };
 
     fn seen(realizations: usize, duration: f64, p: f64, half: f64, life: Option<f64>) -> Observed {
@@ -607,12 +629,12 @@ mod tests {
     #[test]
     fn a_narrow_enough_interval_meets_the_target() {
         assert_eq!(
-            decide(&TARGET, &seen(4, 100.0, 0.1, 0.019, Some(1.0))),
+            decide(&TARGET, &seen(4, 100.0, 0.1, 0.019, Some(1.0)), false),
             Decision::Met
         );
         // Just wider than asked: not met.
         assert_ne!(
-            decide(&TARGET, &seen(4, 100.0, 0.1, 0.021, Some(1.0))),
+            decide(&TARGET, &seen(4, 100.0, 0.1, 0.021, Some(1.0)), false),
             Decision::Met
         );
     }
@@ -623,21 +645,37 @@ mod tests {
     fn short_runs_are_extended_long_ones_multiplied() {
         // Analysed 90 < 10 × 20: extend (at 8 realizations; at 4 realizations are added first).
         assert_eq!(
-            next(decide(&TARGET, &seen(8, 100.0, 0.1, 0.05, Some(20.0)))),
+            next(decide(
+                &TARGET,
+                &seen(8, 100.0, 0.1, 0.05, Some(20.0)),
+                false
+            )),
             (8, 200.0)
         );
         assert_eq!(
-            next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.05, Some(20.0)))),
+            next(decide(
+                &TARGET,
+                &seen(4, 100.0, 0.1, 0.05, Some(20.0)),
+                false
+            )),
             (8, 100.0)
         );
         // Error 0.25 vs 0.2: (0.25/0.2)² × 4 = 6.25 → 7 realizations.
         assert_eq!(
-            next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.025, Some(1.0)))),
+            next(decide(
+                &TARGET,
+                &seen(4, 100.0, 0.1, 0.025, Some(1.0)),
+                false
+            )),
             (7, 100.0)
         );
         // Far from the target: at most doubled.
         assert_eq!(
-            next(decide(&TARGET, &seen(4, 100.0, 0.1, 0.09, Some(1.0)))),
+            next(decide(
+                &TARGET,
+                &seen(4, 100.0, 0.1, 0.09, Some(1.0)),
+                false
+            )),
             (8, 100.0)
         );
         // Short-lived knots, but few episodes: 720 analysed turnover times over 8 episodes
@@ -646,7 +684,7 @@ mod tests {
             episodes: 8,
             ..seen(8, 100.0, 0.1, 0.09, Some(1.0))
         };
-        assert_eq!(next(decide(&TARGET, &rare)), (8, 200.0));
+        assert_eq!(next(decide(&TARGET, &rare, false)), (8, 200.0));
     }
 
     /// The budget caps a round, the other way is taken when one does not fit, and a point
@@ -659,23 +697,49 @@ mod tests {
         };
         // 8 × 100 spent: 10 realizations fit, not 16.
         assert_eq!(
-            next(decide(&tight, &seen(8, 100.0, 0.1, 0.09, Some(1.0)))),
+            next(decide(&tight, &seen(8, 100.0, 0.1, 0.09, Some(1.0)), false)),
             (10, 100.0)
         );
         // Extending 8 × 100 → 8 × 125 (the budget over 8, on the sample grid).
         assert_eq!(
-            next(decide(&tight, &seen(8, 100.0, 0.1, 0.09, Some(50.0)))),
+            next(decide(
+                &tight,
+                &seen(8, 100.0, 0.1, 0.09, Some(50.0)),
+                false
+            )),
             (8, 125.0)
         );
         // 10 × 100 is the whole budget: spent, knots or none.
         assert_eq!(
-            decide(&tight, &seen(10, 100.0, 0.1, 0.09, Some(50.0))),
+            decide(&tight, &seen(10, 100.0, 0.1, 0.09, Some(50.0)), false),
             Decision::BudgetSpent
         );
         assert_eq!(
-            decide(&tight, &seen(10, 100.0, 0.0, 0.003, None)),
+            decide(&tight, &seen(10, 100.0, 0.0, 0.003, None), false),
             Decision::BudgetSpent
         );
+    }
+
+    /// A fixed length (`extend: false`, or realizations once long) only ever adds
+    /// realizations: a short round adds instead of extending, and a long one that no more
+    /// realizations fit has spent its budget rather than lengthening them.
+    #[test]
+    fn a_fixed_length_only_adds_realizations() {
+        // Short (90 < 10 × 20): extended when free, added (as 1/√R asks, at most 2 ×) when fixed.
+        let short = seen(8, 100.0, 0.1, 0.05, Some(20.0));
+        assert_eq!(next(decide(&TARGET, &short, false)), (8, 200.0));
+        assert_eq!(next(decide(&TARGET, &short, true)), (16, 100.0));
+        // Long (90 ≥ 10 × 4.5), 10 × 100 of a budget of 1050: no realization more fits, and
+        // the 50 turnover times left do not lengthen them.
+        let tight = Target {
+            max_turnover_times: 1050.0,
+            ..TARGET
+        };
+        let long = seen(10, 100.0, 0.1, 0.09, Some(1.0));
+        assert!(is_long(&long) && !is_long(&short));
+        assert_eq!(decide(&tight, &long, false), Decision::BudgetSpent);
+        // Without an episode nothing is long.
+        assert!(!is_long(&seen(16, 100.0, 0.0, 0.001, None)));
     }
 
     /// The need scales as the error squared, capped at the budget; at P = 0 it is the budget.
@@ -704,9 +768,9 @@ mod tests {
     fn a_point_without_knots_grows_to_its_budget() {
         let o = seen(8, 100.0, 0.0, 0.001, None);
         assert_eq!(o.relative_error(), None);
-        assert_eq!(next(decide(&TARGET, &o)), (8, 200.0));
+        assert_eq!(next(decide(&TARGET, &o, false)), (8, 200.0));
         assert_eq!(
-            next(decide(&TARGET, &seen(2, 100.0, 0.0, 0.001, None))),
+            next(decide(&TARGET, &seen(2, 100.0, 0.0, 0.001, None), false)),
             (4, 100.0)
         );
         // NaN (no samples at all) is no relative error either.

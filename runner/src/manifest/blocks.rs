@@ -143,6 +143,7 @@ fn check_target(
     Ok(Target {
         relative_error: e,
         max_turnover_times: budget,
+        extend: t.extend.unwrap_or(true),
     })
 }
 

@@ -164,7 +164,8 @@ pub(super) fn estimate(
 /// grow past what a manifest could ask for directly: its most realizations,
 /// `max_turnover_times` / `duration` per point, and its longest realization,
 /// `max_turnover_times` over the fewest realizations that are extended
-/// ([`crate::settings::MIN_REALIZATIONS_TO_EXTEND`]). Errors name `run.target.max_turnover_times`.
+/// ([`crate::settings::MIN_REALIZATIONS_TO_EXTEND`]; `run.duration` with `extend: false`).
+/// Errors name `run.target.max_turnover_times`.
 pub(super) fn check_target_reach(
     ctx: &Ctx,
     b: &Blocks,
@@ -185,7 +186,9 @@ pub(super) fn check_target_reach(
     }
     let extended = crate::settings::MIN_REALIZATIONS_TO_EXTEND.max(b.run.realizations) as f64;
     let mut longest = b.run.clone();
-    longest.duration = b.run.duration.max(budget / extended);
+    if target.extend {
+        longest.duration = b.run.duration.max(budget / extended);
+    }
     let mut whole = Estimate::default();
     for p in points {
         let (seconds, bytes, _) = Estimate::task(&p.spec, &longest, b.analysis);

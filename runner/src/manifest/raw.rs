@@ -41,16 +41,19 @@ pub struct RawRun {
     pub realizations: Option<usize>,
     /// Checkpoint interval in turnover times. Default 100.
     pub checkpoint_every: Option<f64>,
-    /// A precision instead of a count: `{relative_error, max_turnover_times}`.
+    /// A precision instead of a count: `{relative_error, max_turnover_times, extend}`.
     pub target: Option<RawTarget>,
 }
 
-/// The raw `run.target:` block (both keys required).
+/// The raw `run.target:` block (`relative_error` and `max_turnover_times` required).
 #[derive(Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawTarget {
     pub relative_error: f64,
     pub max_turnover_times: f64,
+    /// Whether rounds may lengthen realizations. Default true.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extend: Option<bool>,
 }
 
 /// The raw `analysis:` block: the engine's [`KnotOptions`](engine::knot::KnotOptions) keys plus `snapshots`.

@@ -185,6 +185,7 @@ fn input(
         records,
         ftle: Vec::new(),
         targets: Vec::new(),
+        elsewhere: Vec::new(),
     }
 }
 

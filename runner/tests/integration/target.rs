@@ -3,7 +3,7 @@
 //! target the cache already settles computes nothing; a point without knots runs to its budget
 //! and reports its bound; the realizations pool with those of a fixed-count run.
 
-use crate::run_cache::{manifest, Workspace};
+use crate::run_cache::{count_ending, manifest, Workspace};
 use runner::results::ResultsFile;
 use runner::target::{Standing, TargetSummary};
 use std::process::Output;
@@ -222,4 +222,130 @@ fn plan_with_results(ws: &Workspace, m: &std::path::Path) -> String {
         .output()
         .unwrap();
     String::from_utf8_lossy(&plan.stdout).into_owned()
+}
+
+/// The tiny sweep's target with every round adding realizations (`extend: false`), 2 × 2
+/// turnover times first, and a budget of `budget` turnover times per point.
+fn adding_manifest(budget: u32) -> String {
+    manifest("Target", "[1e-3, 1e-2]", 2.0).replace(
+        "  checkpoint_every: 1\n",
+        &format!(
+            "  checkpoint_every: 1\n  target: {{relative_error: 0.3, max_turnover_times: {budget}, extend: false}}\n"
+        ),
+    )
+}
+
+/// A compact results file's lines as JSON, without the realizations' own timings and dates
+/// (`computed`, `wall_seconds`): what two runs of the same realizations share bit for bit.
+fn without_timings(ws: &Workspace, results: &str) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(ws.path(results))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            if let Some(o) = v.as_object_mut() {
+                o.remove("computed");
+                o.remove("wall_seconds");
+            }
+            v
+        })
+        .collect()
+}
+
+/// Issue 24, item 4: committed results that grow. A committed target whose rounds add
+/// realizations is raised on a machine without the cache (the compact results only, which
+/// hold no end state): only the new realizations are computed, and the compact results are
+/// those of a run of the larger target from scratch, whatever `-j`.
+#[test]
+fn committed_results_grow_by_new_realizations_only() {
+    let ws = Workspace::new();
+    let small = ws.write("small.yaml", &adding_manifest(8));
+    let first = ws.run(&small, "first", &["--jobs", "2", "--results", "r.jsonl"]);
+    // 2 × 2, then 4 × 2: the budget of 8.
+    assert_eq!(computed_in_all_rounds(&first), 2 * 4);
+    for s in summaries(&ws, "r.jsonl") {
+        assert_eq!(
+            (s.standing, s.realizations, s.duration),
+            (Standing::BudgetSpent, 4, 2.0)
+        );
+    }
+    // A fresh machine: the committed compact results, no cache. 4 → 8 → 16 realizations of 2.
+    let large = ws.write("large.yaml", &adding_manifest(32));
+    let grown = ws.run(&large, "fresh", &["--jobs", "2", "--results", "r.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&grown), 2 * 12, "only the new ones");
+    let records = |cache: &str| {
+        count_ending(&ws.path(cache), ".json") - count_ending(&ws.path(cache), ".ckpt.json")
+    };
+    assert_eq!(records("fresh"), 2 * 12);
+    for s in summaries(&ws, "r.jsonl") {
+        assert_eq!(
+            (s.standing, s.realizations, s.duration),
+            (Standing::BudgetSpent, 16, 2.0)
+        );
+        assert_eq!(s.rounds, 4);
+    }
+    // The same target from scratch, on one core.
+    let scratch = ws.run(&large, "scratch", &["--jobs", "1", "--results", "s.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&scratch), 2 * 16);
+    assert_eq!(
+        without_timings(&ws, "r.jsonl"),
+        without_timings(&ws, "s.jsonl")
+    );
+    // Written again from the same records, the file is the same bytes.
+    let before = std::fs::read(ws.path("r.jsonl")).unwrap();
+    let again = ws.run(&large, "fresh", &["--jobs", "2", "--results", "r.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&again), 0);
+    assert_eq!(std::fs::read(ws.path("r.jsonl")).unwrap(), before);
+}
+
+/// Issue 24, item 2: a report lists the other committed results that hold its points'
+/// configurations (whatever their length), with their realizations, turnover times and P;
+/// never its own file, and nothing where there are none.
+#[test]
+fn a_report_lists_the_same_configurations_in_other_committed_results() {
+    let ws = Workspace::new();
+    // `other` runs Γ = 1e-3 only, 3 turnover times; `tiny` both, 2.
+    let other = ws.write(
+        "other.yaml",
+        &manifest("Other", "[1e-3]", 3.0).replace("name: tiny", "name: other"),
+    );
+    ws.run(&other, "c1", &["--jobs", "2"]);
+    let alone = std::fs::read_to_string(ws.path("reports/other.md")).unwrap();
+    assert!(!alone.contains("other committed results"), "{alone}");
+    let m = ws.write("m.yaml", &manifest("Mine", "[1e-3, 1e-2]", 2.0));
+    ws.run(&m, "c2", &["--jobs", "2"]);
+    assert!(ws.path("results/tiny/base.jsonl").is_file());
+    let report = std::fs::read_to_string(ws.path("reports/tiny.md")).unwrap();
+    assert!(report.contains("other committed results"), "{report}");
+    let rows: Vec<&str> = report
+        .lines()
+        .filter(|l| l.contains("| `other/base` |"))
+        .collect();
+    assert_eq!(rows.len(), 1, "Γ = 1e-3 only: {report}");
+    let numerics = format!("| `{}` | 2 | 2 | 6.00 | 0 [0, ", engine::NUMERICS_VERSION);
+    assert!(rows[0].contains(&numerics), "{}", rows[0]);
+    assert!(
+        !report.contains("`tiny/base`"),
+        "its own file is not listed"
+    );
+    // Rendered again, `other` lists `tiny`'s realizations of Γ = 1e-3 (2 × 2 turnover times).
+    let again = std::process::Command::new(crate::run_cache::BIN)
+        .args(["report", "--cache-dir"])
+        .arg(ws.path("c1"))
+        .arg("--reports-dir")
+        .arg(ws.path("reports"))
+        .arg("--templates-dir")
+        .arg(crate::run_cache::TEMPLATES)
+        .arg(&other)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    let listed = std::fs::read_to_string(ws.path("reports/other.md")).unwrap();
+    let rows: Vec<&str> = listed
+        .lines()
+        .filter(|l| l.contains("| `tiny/base` |"))
+        .collect();
+    assert_eq!(rows.len(), 1, "{listed}");
+    assert!(rows[0].contains("| 2 | 2 | 4.00 | 0 [0, "), "{}", rows[0]);
 }

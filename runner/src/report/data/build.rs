@@ -199,6 +199,20 @@ pub fn build(
         failures,
         probability_rows,
         targets: target_rows(input),
+        elsewhere: input
+            .elsewhere
+            .iter()
+            .map(|e| ElsewhereRow {
+                point: crate::report::analysis::point_label(&e.coords, &input.sweep_keys),
+                results: e.results.clone(),
+                engine_version: e.engine_version.clone(),
+                format: e.format,
+                realizations: e.realizations,
+                turnover_times: e.turnover_times,
+                p: e.p,
+                interval_95: e.interval_95,
+            })
+            .collect(),
         health_rows,
         paper_sources: {
             let mut s: Vec<String> = fits

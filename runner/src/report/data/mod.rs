@@ -71,6 +71,10 @@ pub struct ReportData {
     /// that the reports of fixed plans are what they were).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub targets: Vec<TargetRow>,
+    /// The points' configurations in other committed compact results (absent where there are
+    /// none): where else the same statistics are held, and their P.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub elsewhere: Vec<ElsewhereRow>,
     /// Outcomes, recoveries and worst errors per point.
     pub health_rows: Vec<crate::report::health::HealthRow>,
     pub fit_rows: Vec<FitRow>,
@@ -99,6 +103,21 @@ pub struct ReportData {
     /// The paper's ranking statements checked against ours.
     pub ftle_ranking: Vec<String>,
     pub figures: Vec<Figure>,
+}
+
+/// One row of the table of the same configurations in other committed results.
+#[derive(Clone, Debug, Serialize)]
+pub struct ElsewhereRow {
+    pub point: String,
+    /// `NAME/PROFILE` under `results/`.
+    pub results: String,
+    pub engine_version: String,
+    /// 1: keyed with the duration, under the file's own seeds; 2: keyed by trajectory.
+    pub format: u32,
+    pub realizations: usize,
+    pub turnover_times: f64,
+    pub p: Option<f64>,
+    pub interval_95: Option<[f64; 2]>,
 }
 
 #[derive(Clone, Debug, Serialize)]
