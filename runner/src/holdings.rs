@@ -5,7 +5,8 @@
 //! configurations ([`elsewhere`]).
 
 use crate::cache::Cache;
-use crate::plan::{KeyScheme, Plan, PointIdentity};
+use crate::key::CanonicalError;
+use crate::plan::{KeyScheme, Plan, PointIdentity, TaskSettings};
 use crate::record::RealizationRecord;
 use crate::results::ResultsFile;
 use std::collections::{BTreeMap, HashMap};
@@ -134,26 +135,49 @@ pub struct Elsewhere {
     pub interval_95: Option<[f64; 2]>,
 }
 
-/// The configuration of each point of `plan` (`None` where it cannot be hashed).
-fn configurations(plan: &Plan) -> Vec<Option<String>> {
+/// The configuration of each point of `plan` (`None` where it cannot be hashed), by `of`.
+fn configurations_by(
+    plan: &Plan,
+    of: fn(&TaskSettings) -> Result<String, CanonicalError>,
+) -> Vec<Option<String>> {
     let identity = plan.run.identity(KeyScheme::Trajectory);
     let configuration = |pi: usize| {
         let task = plan.tasks.iter().find(|t| t.point == pi)?;
         let mut s = plan.settings(task);
         s.run = identity.clone();
-        s.configuration().ok()
+        of(&s).ok()
     };
     (0..plan.points.len()).map(configuration).collect()
 }
 
-/// For each point of `plan`, the realizations of its configuration in every compact results
+/// The configuration of each point of `plan` ([`TaskSettings::configuration`]).
+fn configurations(plan: &Plan) -> Vec<Option<String>> {
+    configurations_by(plan, TaskSettings::configuration)
+}
+
+/// What P's statistics depend on: the configuration with the analysis settings that change
+/// only what a record keeps, not whether a sample is knotted, at fixed values — the
+/// conformations kept (`snapshots`, `transition_interval`) and whether the knotted portion is
+/// located (`knot.locate`). So that realizations of the same trajectories and knot indicator
+/// (scene, sampling, closure, knot analysis on or off) are listed together, whichever
+/// manifest kept which conformations.
+pub fn statistics_configuration(s: &TaskSettings) -> Result<String, CanonicalError> {
+    let mut s = s.clone();
+    s.analysis.snapshots = 0;
+    s.analysis.transition_interval = None;
+    s.analysis.knot.locate = true;
+    s.configuration()
+}
+
+/// For each point of `plan`, the realizations of its statistics' configuration
+/// ([`statistics_configuration`]) in every compact results
 /// file under `results_root` but `own` (the report's own), per file, numerics version and
 /// record format, with their P: records of format 1 as they are (their transient is in their
 /// key), those of format 2 after `plan`'s transient. Unreadable files are left out (`runner
 /// status` names them). Ordered by point, then file, version and format; only committed files
 /// are read, so that a report lists the same whatever the cache holds.
 pub fn elsewhere(plan: &Plan, results_root: &Path, own: Option<&Path>) -> Vec<Elsewhere> {
-    let configurations = configurations(plan);
+    let configurations = configurations_by(plan, statistics_configuration);
     let own = own.and_then(|p| p.canonicalize().ok());
     type Group = (usize, PathBuf, String, u32);
     let mut groups: BTreeMap<Group, Vec<RealizationRecord>> = BTreeMap::new();
@@ -165,7 +189,7 @@ pub fn elsewhere(plan: &Plan, results_root: &Path, own: Option<&Path>) -> Vec<El
             continue;
         };
         for r in file.realizations {
-            let Ok(c) = r.settings.configuration() else {
+            let Ok(c) = statistics_configuration(&r.settings) else {
                 continue;
             };
             for (pi, _) in
