@@ -116,7 +116,8 @@ pub fn is_long(seen: &Observed) -> bool {
 /// [`MIN_REALIZATIONS_TO_EXTEND`] realizations add some; then extend while the realizations
 /// are short against the knot lifetimes or the time between episodes (not [`is_long`]), else
 /// add realizations, as many as the error's 1/√R scaling asks (at least one, at most
-/// [`GROWTH`] ×); each within the budget, the other way when the preferred one does not fit.
+/// [`GROWTH`] ×); each within the budget, the other way when the preferred one does not fit
+/// (while the length is not fixed).
 ///
 /// `fixed_length`: the realizations are never lengthened again, only added — with
 /// `target.extend: false`, and from the first round at which they were long ([`standing`]
