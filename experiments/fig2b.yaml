@@ -56,15 +56,17 @@ profiles:
     sweep:
       length: [1.5, 2, 3, 4, 5, 6, 8, 10]
   # Issue 25: flow L7 on the paper's λ grid, each point to ±15 % or to 40 000 turnover times
-  # (which bounds P at the points below λc). Rounds start at 8 × 300 turnover times; the
-  # realizations pool with `local` (the same keys), and the compact results grow round by
-  # round (`runner run experiments/fig2b.yaml --profile target`; `runner plan` prices it).
+  # (which bounds P at the points below λc). Realizations of 1000 turnover times, over 10× the
+  # longest knot lifetimes (τ ≈ 84 at λ = 12), and `extend: false`: rounds only add
+  # realizations, so each finished one is final and the compact results carry the run from
+  # session to session without the cache (`runner run experiments/fig2b.yaml --profile
+  # target`; `runner plan` prices it).
   target:
     run:
-      duration: 300
+      duration: 1000
       realizations: 8
-      checkpoint_every: 50
-      target: {relative_error: 0.15, max_turnover_times: 40000}
+      checkpoint_every: 100
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
     sweep:
       flow: [L7]
       length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
