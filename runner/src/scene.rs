@@ -45,6 +45,7 @@ pub fn scene_key(field: Setting) -> &'static str {
         Setting::MaxStretchError => "max_stretch_error",
         Setting::RecoveryLevels => "recovery_levels",
         Setting::ContactSpreading => "contact_spreading",
+        Setting::ConstraintCorrections => "constraint_corrections",
         Setting::InitialMode => "initial.mode",
         Setting::InitialAmplitude => "initial.amplitude",
         Setting::InitialCurve => "initial.file",
@@ -105,6 +106,8 @@ pub struct SceneConfig {
     pub implicit_contact: Option<bool>,
     /// Contact kernel width in widest grid spacings (default 1; explicit contact needs 2).
     pub contact_spreading: Option<f64>,
+    /// Tension corrections per step onto the length constraint (default 0: none).
+    pub constraint_corrections: Option<u32>,
     /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
     pub initial: Option<Value>,
     /// Duration in turnover times (`runner simulate` only; manifests use `run.duration`).
@@ -444,6 +447,9 @@ impl SceneConfig {
             recovery_samples: self.recovery_samples.unwrap_or(dn.recovery_samples),
             implicit_contact: self.implicit_contact.unwrap_or(dn.implicit_contact),
             contact_spreading: self.contact_spreading.unwrap_or(dn.contact_spreading),
+            constraint_corrections: self
+                .constraint_corrections
+                .unwrap_or(dn.constraint_corrections),
         })
     }
 }

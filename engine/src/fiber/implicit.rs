@@ -118,6 +118,17 @@ impl ImplicitSolve {
         Ok(())
     }
 
+    /// The rows that carry the equation of motion (the others carry the free-end conditions).
+    pub fn interior_rows(&self) -> Range<usize> {
+        interior(self.x.len())
+    }
+
+    /// `field` ← A⁻¹ `field` with the factored operator, without the contact pairs'
+    /// coupling (the constraint correction's response, [`super::projection`]).
+    pub fn respond(&self, field: &mut [[f64; 3]]) {
+        self.lu.solve(field);
+    }
+
     /// The Woodbury correction for the pairs taken by [`ImplicitSolve::linearise_contact`]
     /// (none: nothing to do); false when their capacitance matrix is singular.
     pub fn correct_contact(

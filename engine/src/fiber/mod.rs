@@ -106,6 +106,18 @@ pub struct Numerics {
     /// stretches the fiber faster than the tension responds). A narrower kernel keeps more of
     /// the repulsion of arc-close pairs (their spread forces overlap and cancel less).
     pub contact_spreading: f64,
+    /// Tension corrections per step that move X^{n+1} onto the linearised length constraint
+    /// (`projection.rs`): 0 (default) keeps the scheme without them, where the constraint
+    /// acts only through the extrapolated tension and its penalty rate min(K, 1/(2 dt)).
+    /// Left out of the serialised settings (and so of the cache key) when 0.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
+    pub constraint_corrections: u32,
+}
+
+/// Whether a count is 0 (a setting that is serialised only when it is not).
+#[cfg(feature = "serde")]
+fn is_zero(v: &u32) -> bool {
+    *v == 0
 }
 
 impl Default for Numerics {
@@ -122,6 +134,7 @@ impl Default for Numerics {
             recovery_samples: 4,
             implicit_contact: true,
             contact_spreading: 1.0,
+            constraint_corrections: 0,
         }
     }
 }
@@ -269,6 +282,7 @@ mod implicit_contact;
 mod initial;
 mod model;
 mod presets;
+mod projection;
 mod recovery;
 mod simulation;
 mod step;

@@ -10,6 +10,7 @@ use super::grid::grid_points;
 use super::implicit::ImplicitSolve;
 use super::initial::initial_positions;
 use super::model::{self, FiberModel};
+use super::projection::ConstraintProjection;
 use super::stepper::{Extrapolation, History};
 use super::tension::TensionSolve;
 use super::validate::validate_samples_per_time;
@@ -72,6 +73,8 @@ pub struct Simulation {
     pub(super) tension: TensionSolve,
     pub(super) extrapolation: Extrapolation,
     pub(super) implicit: ImplicitSolve,
+    /// The constraint correction's buffers, when `Numerics::constraint_corrections` > 0.
+    pub(super) projection: Option<ConstraintProjection>,
     pub(super) checks: Checks,
     /// X^n, kept for the strand-passage check against X^{n+1}.
     pub(super) prev_x: Vec<[f64; 3]>,
@@ -160,6 +163,7 @@ impl Simulation {
         let contact = p
             .contact_force
             .map(|f0| ContactModel::new(f0, p.radius, num.contact_spreading, &s, &checks.quad));
+        let projection = (num.constraint_corrections > 0).then(|| ConstraintProjection::new(n));
         Ok(Self {
             penalty_rate: p.penalty.min(0.5 / dt),
             base_dt: dt,
@@ -175,6 +179,7 @@ impl Simulation {
             tension: TensionSolve::new(&ops, n),
             extrapolation: Extrapolation::new(n),
             implicit: ImplicitSolve::new(&ops, n),
+            projection,
             checks,
             prev_x: vec![[0.0; 3]; n],
             state: Checkpoint {

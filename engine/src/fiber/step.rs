@@ -9,12 +9,15 @@
 //! 6. extrapolate E*, T* (b_j) and the BDF sums Σ a_j X, Σ a_j V ([`super::stepper`]);
 //! 7. assemble the implicit operator with free-end rows, factor, solve for X^{n+1}
 //!    ([`super::implicit`]); V^{n+1} from the BDF formula;
+//!    With `constraint_corrections` > 0, tension corrections then move X^{n+1} onto the
+//!    linearised length constraint ([`super::projection`]);
 //! 8. checks: finite values, length error, strand passage (contact on only; [`super::checks`]).
 //!
 //! The model ([`super::model`]) supplies every term that differs between St > 0 and St = 0;
 //! the stages here are the same for both. Each stage's wall time is taken between stages.
 
 use super::checks::Checks;
+use super::projection::Operator;
 use super::stepper::coefficients;
 use super::timers::lap;
 use super::vec3::map3;
@@ -190,6 +193,27 @@ impl Simulation {
             }
         }
 
+        if let Some(p) = &mut self.projection {
+            let op = Operator {
+                c0: model.bdf_weights(a0, dt).c0,
+                gamma: operator.0,
+                tension_weight: operator.1,
+                t_star: &ex.t_star,
+                t_s: &ex.t_s,
+            };
+            let interior = solve.interior_rows();
+            for _ in 0..self.numerics.constraint_corrections {
+                let tension = &self.tension;
+                if !p.correction_force(ops, &solve.x, op, tension, interior.clone()) {
+                    break;
+                }
+                solve.respond(&mut p.force);
+                for (x, d) in solve.x.iter_mut().zip(&p.force) {
+                    (0..3).for_each(|k| x[k] += d[k]);
+                }
+            }
+            clock = lap(&mut timers.tension, clock);
+        }
         self.prev_x.copy_from_slice(x);
         for (v, (x, s)) in ex.sum_v.iter_mut().zip(solve.x.iter().zip(&ex.sum_x)) {
             *v = map3(|k| (a0 * x[k] - s[k]) / dt);

@@ -59,4 +59,10 @@ impl TensionSolve {
         }
         Ok(())
     }
+
+    /// `rhs` ← the tension operator's inverse applied to it, with the factors of the last
+    /// [`TensionSolve::solve`] (the rows 0 and n−1 carry T = 0: set them to 0).
+    pub fn apply_inverse(&self, rhs: &mut [[f64; 1]]) {
+        self.lu.solve(rhs);
+    }
 }

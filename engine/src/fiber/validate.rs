@@ -19,6 +19,10 @@ pub const MAX_POINTS: usize = 200_000;
 /// the step counter must not overflow.
 pub const MAX_RECOVERY_LEVELS: u32 = 30;
 
+/// Most tension corrections per step ([`Numerics::constraint_corrections`]): each is a banded
+/// solve and a response of the implicit operator; past a few they change nothing.
+pub const MAX_CONSTRAINT_CORRECTIONS: u32 = 8;
+
 /// A setting of a scene, named as the engine's types name it (the runner maps each to its
 /// manifest key).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -53,6 +57,8 @@ pub enum Setting {
     RecoveryLevels,
     /// [`Numerics::contact_spreading`].
     ContactSpreading,
+    /// [`Numerics::constraint_corrections`].
+    ConstraintCorrections,
     /// The mode number of [`Initial::Mode`].
     InitialMode,
     /// The amplitude of [`Initial::Mode`].
@@ -83,6 +89,7 @@ impl Setting {
             Setting::MaxStretchError => "max_stretch_error",
             Setting::RecoveryLevels => "recovery_levels",
             Setting::ContactSpreading => "contact_spreading",
+            Setting::ConstraintCorrections => "constraint_corrections",
             Setting::InitialMode => "initial.mode",
             Setting::InitialAmplitude => "initial.amplitude",
             Setting::InitialCurve => "initial.curve",
@@ -225,6 +232,17 @@ impl Numerics {
                 "{levels} halvings of dt is beyond use (limit {MAX_RECOVERY_LEVELS}; the default is 3)"
             );
             return Err(SettingError::new(Setting::RecoveryLevels, levels, message));
+        }
+        let k = self.constraint_corrections;
+        if k > MAX_CONSTRAINT_CORRECTIONS {
+            let message = format!(
+                "{k} corrections per step is beyond use (limit {MAX_CONSTRAINT_CORRECTIONS}; 0 turns them off)"
+            );
+            return Err(SettingError::new(
+                Setting::ConstraintCorrections,
+                k,
+                message,
+            ));
         }
         positive(Setting::ContactSpreading, self.contact_spreading)
     }
