@@ -3,6 +3,7 @@
 mod extremes;
 mod fiber_initial;
 mod fiber_physics;
+mod fiber_projection;
 mod fiber_recovery;
 mod fiber_validate;
 mod knot_composites;
