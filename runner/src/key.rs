@@ -554,6 +554,31 @@ mod tests {
         );
     }
 
+    /// `constraint_corrections` (issue 22) is written only when it is not 0: the default's
+    /// text, and so every key computed before the setting existed, is unchanged
+    /// ([`keys_are_stable`] pins it); a record written without the field reads as 0.
+    #[test]
+    fn constraint_corrections_are_keyed_only_when_on() {
+        let base = settings(AnalysisSettings::default(), 3);
+        assert_eq!(base.scene.numerics.constraint_corrections, 0);
+        let text = canonical_json(&base).unwrap();
+        assert!(!text.contains("constraint_corrections"), "{text}");
+        let mut on = base.clone();
+        on.scene.numerics.constraint_corrections = 1;
+        let on_text = canonical_json(&on).unwrap();
+        assert!(
+            on_text.contains("\"constraint_corrections\":1"),
+            "{on_text}"
+        );
+        assert_ne!(on.key().unwrap(), base.key().unwrap());
+        let json = serde_json::to_string(&base).unwrap();
+        let back: TaskSettings = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, base);
+        let json = serde_json::to_string(&on).unwrap();
+        let back: TaskSettings = serde_json::from_str(&json).unwrap();
+        assert_eq!(back.key().unwrap(), on.key().unwrap());
+    }
+
     /// A non-finite setting is refused by the fast path as by the reference.
     #[test]
     fn the_fast_path_refuses_what_the_reference_refuses() {
