@@ -109,6 +109,9 @@ pub struct Numerics {
     /// Tension corrections per step that move X^{n+1} onto the linearised length constraint
     /// (`projection.rs`): 0 (default) keeps the scheme without them, where the constraint
     /// acts only through the extrapolated tension and its penalty rate min(K, 1/(2 dt)).
+    /// Measured (L7, Γ = 1e-3, λ = 10 and 12, seeds 1–3, 150 turnover times, no recovery):
+    /// 2 at dt = 4e-3 runs all six (length error ≤ 3.4e-5), where 0 fails one at 4e-3; at
+    /// 6e-3 three of six still fail, on the stretch bound (docs/accuracy-and-performance.md).
     /// Left out of the serialised settings (and so of the cache key) when 0.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub constraint_corrections: u32,
