@@ -393,6 +393,13 @@ mod tests {
         assert_ne!(plain.tasks[0].key, draft.tasks[0].key);
         assert_eq!(draft.points[0].spec.numerics.dt, 4e-3);
         assert_eq!(draft.points[0].spec.numerics.fd_order, 4);
+        assert_eq!(draft.points[0].spec.numerics.constraint_corrections, 2);
+        let draft_plain = plan(&base.replace(
+            "flow: L7",
+            "flow: L7\n  accuracy: draft\n  constraint_corrections: 0",
+        ))
+        .unwrap();
+        assert_ne!(draft_plain.tasks[0].key, draft.tasks[0].key);
         let fine = plan(&base.replace("flow: L7", "flow: L7\n  accuracy: fine")).unwrap();
         assert_eq!(fine.points[0].spec.numerics.points, 256);
         // An explicit key overrides the preset: fine with dt 2e-3 differs from fine only in dt.

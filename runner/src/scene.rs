@@ -449,7 +449,7 @@ impl SceneConfig {
             contact_spreading: self.contact_spreading.unwrap_or(dn.contact_spreading),
             constraint_corrections: self
                 .constraint_corrections
-                .unwrap_or(dn.constraint_corrections),
+                .unwrap_or(preset.constraint_corrections),
         })
     }
 }

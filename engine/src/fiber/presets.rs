@@ -13,8 +13,10 @@
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Accuracy {
-    /// Half the cost of `standard` (twice the step, fourth-order differences): exploration and
-    /// dynamics-only scenes.
+    /// Cheaper than `standard`: twice the step, fourth-order differences, and two tension
+    /// corrections per step onto the length constraint, which hold the length in dense contact
+    /// at that step (the step alone fails there). About 4× `standard`'s trajectory error:
+    /// exploration and dynamics-only scenes.
     Draft,
     /// Today's defaults (64 points per unit length, dt = 2e-3, FD order 6, BDF2).
     Standard,
@@ -33,6 +35,9 @@ pub struct PresetSettings {
     pub fd_order: usize,
     /// BDF order.
     pub bdf_order: usize,
+    /// Tension corrections per step onto the length constraint
+    /// ([`super::Numerics::constraint_corrections`]).
+    pub constraint_corrections: u32,
 }
 
 impl Accuracy {
@@ -63,18 +68,21 @@ impl Accuracy {
                 dt: 2.0 * d.dt,
                 fd_order: 4,
                 bdf_order: d.bdf_order,
+                constraint_corrections: 2,
             },
             Accuracy::Standard => PresetSettings {
                 points_per_length: DEFAULT_POINTS_PER_LENGTH,
                 dt: d.dt,
                 fd_order: d.fd_order,
                 bdf_order: d.bdf_order,
+                constraint_corrections: d.constraint_corrections,
             },
             Accuracy::Fine => PresetSettings {
                 points_per_length: 2.0 * DEFAULT_POINTS_PER_LENGTH,
                 dt: 0.5 * d.dt,
                 fd_order: d.fd_order,
                 bdf_order: d.bdf_order,
+                constraint_corrections: d.constraint_corrections,
             },
         }
     }
@@ -94,8 +102,8 @@ mod tests {
         let d = crate::fiber::Numerics::default();
         let s = Accuracy::Standard.settings();
         assert_eq!(
-            (s.dt, s.fd_order, s.bdf_order),
-            (d.dt, d.fd_order, d.bdf_order)
+            (s.dt, s.fd_order, s.bdf_order, s.constraint_corrections),
+            (d.dt, d.fd_order, d.bdf_order, d.constraint_corrections)
         );
         for a in Accuracy::ALL {
             assert_eq!(Accuracy::from_name(a.name()), Some(a));

@@ -78,8 +78,10 @@ fn corrections_off_is_the_default_scheme_bit_for_bit() {
 
 /// Positions after 2 turnover times of the scene above with seed 3, by the scheme without the
 /// option (the runner outputs of that scheme and of this one at the default are the same
-/// byte for byte over 150 turnover times of λ = 10 and 12 in dense contact).
-const STORED_DEFAULT_HASH: u64 = 0xe666_2186_7a1a_ee0e;
+/// byte for byte over 150 turnover times of λ = 10 and 12 in dense contact). Taken at
+/// `knotflow-numerics-6`: a change of it is a change of every default result, which needs a
+/// numerics bump (docs/changelog.md).
+const STORED_DEFAULT_HASH: u64 = 0x754b_f9aa_d6c9_d883;
 
 /// A bent, stiff fiber (Γ = 0.1) relaxing in L7 under a weak penalty (K = 10): the local
 /// stretch error after 20 steps, without and with the correction, for both models.
