@@ -204,13 +204,7 @@ pub fn build(
             .iter()
             .map(|e| ElsewhereRow {
                 point: crate::report::analysis::point_label(&e.coords, &input.sweep_keys),
-                results: e.results.clone(),
-                engine_version: e.engine_version.clone(),
-                format: e.format,
-                realizations: e.realizations,
-                turnover_times: e.turnover_times,
-                p: e.p,
-                interval_95: e.interval_95,
+                held: e.clone(),
             })
             .collect(),
         health_rows,

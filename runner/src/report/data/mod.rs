@@ -109,15 +109,9 @@ pub struct ReportData {
 #[derive(Clone, Debug, Serialize)]
 pub struct ElsewhereRow {
     pub point: String,
-    /// `NAME/PROFILE` under `results/`.
-    pub results: String,
-    pub engine_version: String,
-    /// 1: keyed with the duration, under the file's own seeds; 2: keyed by trajectory.
-    pub format: u32,
-    pub realizations: usize,
-    pub turnover_times: f64,
-    pub p: Option<f64>,
-    pub interval_95: Option<[f64; 2]>,
+    /// What the other file holds (its fields appear beside `point`).
+    #[serde(flatten)]
+    pub held: crate::holdings::Elsewhere,
 }
 
 #[derive(Clone, Debug, Serialize)]
