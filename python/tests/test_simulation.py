@@ -105,15 +105,23 @@ def test_checkpoint_restore_continues_bit_identically():
 
 def test_ctrl_c_interrupts_a_long_run_cleanly():
     sim = knotflow.Simulation(**SCENE)
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    timer.start()
+    # Ctrl-C every 0.5 s until the run has stopped: one interrupt was seen lost once in CI
+    # (2026-12-24, a loaded machine; not reproduced in 13 runs), and a lost one must not hang
+    # the suite. The run is bounded for the same reason (2e4 turnover times take minutes).
+    stopped = threading.Event()
+
+    def interrupt():
+        while not stopped.wait(0.5):
+            _thread.interrupt_main()
+
+    threading.Thread(target=interrupt, daemon=True).start()
     try:
         with pytest.raises(KeyboardInterrupt, match="interrupted at t ="):
-            sim.run(1e6, knots=False)
+            sim.run(2e4, knots=False)
     finally:
-        timer.cancel()
+        stopped.set()
     t = sim.time
-    assert 0 < t < 1e6
+    assert 0 < t < 2e4
     # The state is whole: the next run goes on from the sample it stopped at.
     run = sim.run(t + 0.5, knots=False)
     assert run.times[0] == pytest.approx(t + 0.25) and run.status == "completed"
