@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import _thread
 import json
+import signal
 import subprocess
 import threading
 
@@ -105,21 +106,18 @@ def test_checkpoint_restore_continues_bit_identically():
 
 def test_ctrl_c_interrupts_a_long_run_cleanly():
     sim = knotflow.Simulation(**SCENE)
-    # Ctrl-C every 0.5 s until the run has stopped: one interrupt was seen lost once in CI
-    # (2026-12-24, a loaded machine; not reproduced in 13 runs), and a lost one must not hang
-    # the suite. The run is bounded for the same reason (2e4 turnover times take minutes).
-    stopped = threading.Event()
-
-    def interrupt():
-        while not stopped.wait(0.5):
-            _thread.interrupt_main()
-
-    threading.Thread(target=interrupt, daemon=True).start()
+    # A process started with SIGINT ignored (a non-interactive shell's `cmd &`) has no Python
+    # handler, and interrupt_main() then does nothing: the run would never stop. Install
+    # Python's own handler for the test; the run is bounded so that a failure cannot hang.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
     try:
         with pytest.raises(KeyboardInterrupt, match="interrupted at t ="):
             sim.run(2e4, knots=False)
     finally:
-        stopped.set()
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     t = sim.time
     assert 0 < t < 2e4
     # The state is whole: the next run goes on from the sample it stopped at.
