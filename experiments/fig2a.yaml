@@ -60,6 +60,19 @@ profiles:
       duration: 950
     sweep:
       rigidity: [1.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 5.0e-3, 6.0e-3, 8.0e-3, 1.0e-2]
+  # Issue 25: flow L7 through the decay region, each point to ±15 % or to 40 000 turnover
+  # times, in rounds of 1000-turnover-time realizations (`extend: false`, as fig2b `target`).
+  # Its Γ = 1e-3 point is fig2b `target`'s λ = 4 point: the same settings, so the same
+  # realizations (pooled, computed once). `runner plan` prices it.
+  target:
+    run:
+      duration: 1000
+      realizations: 8
+      checkpoint_every: 100
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+    sweep:
+      flow: [L7]
+      rigidity: [1.0e-4, 5.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 6.0e-3]
   quick:
     run:
       duration: 100

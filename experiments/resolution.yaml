@@ -32,11 +32,18 @@ profiles:
   # λ = 10, where P ≈ 0.2 and knots live ~45 turnover times: 8 × 500 turnover times per
   # resolution (runs ~10 knot lifetimes long), about ±20 %; ~1 h of CPU in all.
   local: {}
-  # λ = 6 as well (P ≈ 0.03, ~40 000 turnover times for ±15 %): a multi-session run.
+  # λ = 6 and 10 to ±15 % or 40 000 turnover times each, in rounds of 1000-turnover-time
+  # realizations (`extend: false`), with fig2b's `target` analysis (`locate: true`), so that
+  # the 64-point arm is the same realizations as fig2b `target`'s λ = 6 and 10 (pooled: the
+  # same keys) and only the 128-point arm costs anything new. A multi-session run.
   full:
+    analysis:
+      locate: true
     run:
       duration: 1000
-      realizations: 40
+      transient: 5
+      realizations: 8
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
     sweep:
       length: [6, 10]
   quick:
