@@ -313,49 +313,7 @@ mod tests {
     use super::*;
     use crate::record::Outcome;
 
-    /// A record whose key is that of its settings (realization `r`).
-    fn record(r: usize, wall: f64) -> RealizationRecord {
-        let mut series = KnotSeries::new();
-        series.push(0.0, &engine::knot::KnotName::Unknot, None);
-        series.push(0.25, &"3_1".parse().unwrap(), Some((2, 9, 0.1 + 0.2)));
-        let settings = crate::settings::TaskSettings {
-            analysis: Default::default(),
-            engine: engine::NUMERICS_VERSION.into(),
-            realization: r,
-            run: crate::settings::RunIdentity {
-                duration: None,
-                transient: None,
-                samples_per_time: 4.0,
-            },
-            scene: engine::fiber::SceneSpec {
-                flow: engine::flow::FlowSpec::from_label("L7").unwrap(),
-                physics: Default::default(),
-                numerics: Default::default(),
-                initial: engine::fiber::Initial::RandomStraight,
-            },
-        };
-        RealizationRecord {
-            key: settings.key().unwrap(),
-            engine_version: engine::NUMERICS_VERSION.into(),
-            settings,
-            point: serde_json::Map::new(),
-            realization: r,
-            seed: 7,
-            duration: Some(1.0),
-            outcome: Outcome::Completed,
-            computed: None,
-            wall_seconds: wall,
-            steps: 10,
-            diagnostics: Diagnostics {
-                min_distance: f64::MAX,
-                ..Default::default()
-            },
-            series,
-            snapshots: vec![],
-            transition: vec![],
-            knot_limits: Vec::new(),
-        }
-    }
+    use crate::record::test_record as record;
 
     #[test]
     fn records_round_trip_and_are_write_once() {

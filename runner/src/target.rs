@@ -48,6 +48,9 @@ pub struct Observed {
     /// Mean duration of the knotting episodes seen (censored ones at their measured length);
     /// `None` without any.
     pub mean_lifetime: Option<f64>,
+    /// Computing seconds per turnover time that these realizations took (their wall times over
+    /// the turnover times they were integrated; one core each); `None` where none was timed.
+    pub seconds_per_turnover: Option<f64>,
 }
 
 impl Observed {
@@ -66,6 +69,9 @@ impl Observed {
             .chain(&lifetimes.censored)
             .copied()
             .collect();
+        let (wall, reached) = records.iter().fold((0.0, 0.0), |(w, t), r| {
+            (w + r.wall_seconds, t + r.reached_duration())
+        });
         Observed {
             size,
             transient: plan.run.transient,
@@ -76,6 +82,7 @@ impl Observed {
             knotted: estimate.knotted,
             episodes: estimate.interval.runs,
             mean_lifetime: (!all.is_empty()).then(|| all.iter().sum::<f64>() / all.len() as f64),
+            seconds_per_turnover: (wall > 0.0 && reached > 0.0).then(|| wall / reached),
         }
     }
 
@@ -567,8 +574,13 @@ pub fn estimate(
             }
             _ => String::new(),
         };
-        // The cost model's CPU per turnover time at this point (`plan` is at its first round).
-        let per_turnover = p.task_seconds / plan.run.duration;
+        // CPU per turnover time as the pilot measured it (the cost model's constants date from
+        // an older engine and miss fixed per-sample costs at small N), else the cost model's
+        // (`plan` is at its first round).
+        let (per_turnover, rate) = match seen.and_then(|o| o.seconds_per_turnover) {
+            Some(s) => (s, "CPU at the pilot's rate"),
+            None => (p.task_seconds / plan.run.duration, "CPU by the cost model"),
+        };
         let cpu = needed * per_turnover;
         total = (total.0 + needed, total.1 + cpu);
         let measured = match seen.and_then(|o| o.relative_error().map(|e| (o.p, e))) {
@@ -578,7 +590,7 @@ pub fn estimate(
         };
         let _ = writeln!(
             out,
-            "  {}: {} turnover times{capped}, {} CPU ({source}; {measured})",
+            "  {}: {} turnover times{capped}, {} {rate} ({source}; {measured})",
             point_label(p),
             crate::format::sig(needed),
             crate::format::format_seconds(cpu),
@@ -586,7 +598,7 @@ pub fn estimate(
     }
     let _ = writeln!(
         out,
-        "  total: {} turnover times, {} CPU by the cost model",
+        "  total: {} turnover times, {} CPU (at the pilots' rates, else by the cost model)",
         crate::format::sig(total.0),
         crate::format::format_seconds(total.1)
     );
@@ -617,6 +629,7 @@ mod tests {
             knotted: if p > 0.0 { 100 } else { 0 },
             episodes: if p > 0.0 { 200 } else { 0 },
             mean_lifetime: life,
+            seconds_per_turnover: None,
         }
     }
 

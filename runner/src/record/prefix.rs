@@ -44,6 +44,14 @@ impl RealizationRecord {
         self.duration.or(self.settings.run.duration).unwrap_or(0.0)
     }
 
+    /// Turnover times it was integrated: to its failure, or as far as it was simulated.
+    pub fn reached_duration(&self) -> f64 {
+        match self.outcome {
+            Outcome::Failed { time: Some(t), .. } => t.min(self.simulated_duration()),
+            _ => self.simulated_duration(),
+        }
+    }
+
     /// Whether it holds a run of `duration`. A failed trajectory holds every length: it
     /// ended, and computing it again gives the same end.
     pub fn covers(&self, duration: f64) -> bool {
@@ -62,6 +70,12 @@ impl RealizationRecord {
         }
         let end = run.duration + tolerance(run.samples_per_time);
         let mut r = self;
+        // The prefix's share of the computing, pro rata, so that a cost per turnover time read
+        // from it is the trajectory's.
+        let reached = r.reached_duration();
+        if reached > run.duration {
+            r.wall_seconds *= run.duration / reached;
+        }
         r.series = r.series.between(run.transient, end);
         // The last conformation is the trajectory's end (kept); the others are the first of
         // their knot type, kept where the prefix holds them.
@@ -122,5 +136,41 @@ impl Between for KnotSeries {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::test_record;
+
+    fn run(duration: f64) -> RunSettings {
+        RunSettings {
+            duration,
+            transient: 0.0,
+            samples_per_time: 4.0,
+            realizations: 1,
+            checkpoint_every: 1.0,
+            target: None,
+        }
+    }
+
+    #[test]
+    fn a_prefix_carries_its_share_of_the_computing() {
+        let mut long = test_record(0, 8.0);
+        long.duration = Some(4.0);
+        let half = long.clone().prefix(&run(2.0)).unwrap();
+        assert_eq!((half.simulated_duration(), half.wall_seconds), (2.0, 4.0));
+        // The whole length: unchanged.
+        assert_eq!(long.clone().prefix(&run(4.0)).unwrap().wall_seconds, 8.0);
+        // Failed at t = 1: all of its computing went into the first turnover time, which
+        // every prefix from t = 1 on holds.
+        long.outcome = Outcome::Failed {
+            error: "test".into(),
+            time: Some(1.0),
+            recoveries: vec![],
+        };
+        assert_eq!(long.reached_duration(), 1.0);
+        assert_eq!(long.prefix(&run(2.0)).unwrap().wall_seconds, 8.0);
     }
 }

@@ -113,6 +113,8 @@ fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
         "{text}"
     );
     assert!(text.contains("estimate of the target"), "{text}");
+    // Both points have a complete pilot in the cache: its measured rate prices them.
+    assert_eq!(text.matches("CPU at the pilot's rate").count(), 2, "{text}");
 }
 
 /// `runner slurm` writes the array of the current round, and nothing once the target is settled.
