@@ -64,6 +64,11 @@ profiles:
   target:
     run:
       duration: 1000
+      # The fiber starts straight: P stays near 0 for ~100 turnover times and reaches its
+      # stationary level by ~300 (measured on the committed L7 runs at λ = 6–12; docs,
+      # "The approach to the stationary state"), so the first 300 are not analysed. The
+      # transient is not in the key: the same realizations, read from t = 300.
+      transient: 300
       realizations: 8
       checkpoint_every: 100
       target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
