@@ -36,6 +36,10 @@ struct Case {
     p: f64,
     realizations: usize,
     stationary: bool,
+    samples: usize,
+    /// The knotting rate grows linearly from 0 at t = a to its stationary value at t = b, as
+    /// from a straight fiber's start (docs: "The approach to the stationary state").
+    ramp: Option<(f64, f64)>,
 }
 
 fn exponential(rng: &mut ChaCha8Rng, mean: f64) -> f64 {
@@ -66,6 +70,21 @@ fn lifetime(rng: &mut ChaCha8Rng, law: Lifetime, mean: f64, length_biased: bool)
     }
 }
 
+/// The end of an unknotted wait begun at `from`: exponential of mean `wait`, or under the
+/// case's ramp an inhomogeneous Poisson process drawn by thinning.
+fn unknotted_until(rng: &mut ChaCha8Rng, c: &Case, from: f64, wait: f64) -> f64 {
+    let Some((a, b)) = c.ramp else {
+        return from + exponential(rng, wait);
+    };
+    let mut t = from;
+    loop {
+        t += exponential(rng, wait);
+        if rng.gen::<f64>() < ((t - a) / (b - a)).clamp(0.0, 1.0) {
+            return t;
+        }
+    }
+}
+
 /// One realization of the alternating renewal process, sampled every DT.
 fn realization(rng: &mut ChaCha8Rng, c: &Case) -> Vec<bool> {
     let wait = c.mean * (1.0 - c.p) / c.p;
@@ -73,17 +92,17 @@ fn realization(rng: &mut ChaCha8Rng, c: &Case) -> Vec<bool> {
     let mut end = if knotted {
         rng.gen::<f64>() * lifetime(rng, c.lifetime, c.mean, true)
     } else {
-        exponential(rng, wait)
+        unknotted_until(rng, c, 0.0, wait)
     };
-    (0..SAMPLES)
+    (0..c.samples)
         .map(|i| {
             let t = i as f64 * DT;
             while t >= end {
                 knotted = !knotted;
-                end += if knotted {
-                    lifetime(rng, c.lifetime, c.mean, false)
+                end = if knotted {
+                    end + lifetime(rng, c.lifetime, c.mean, false)
                 } else {
-                    exponential(rng, wait)
+                    unknotted_until(rng, c, end, wait)
                 };
             }
             knotted
@@ -214,6 +233,8 @@ fn cases() -> Vec<(&'static str, Case)> {
                         p,
                         realizations,
                         stationary,
+                        samples: SAMPLES,
+                        ramp: None,
                     },
                 ));
             }
@@ -262,6 +283,8 @@ fn issue_21_old_honest_bar_misses_long_lived_knots_from_an_unknotted_start() {
         p: 0.2,
         realizations: 64,
         stationary: false,
+        samples: SAMPLES,
+        ramp: None,
     };
     // The old estimator's FFTs make this the slow part: 60 trials (σ of a coverage ≈ 0.065).
     let trials = 60;
@@ -283,6 +306,52 @@ fn issue_21_old_honest_bar_misses_long_lived_knots_from_an_unknotted_start() {
         "{:+.3} vs {:+.3}",
         new.bias,
         old.bias
+    );
+}
+
+/// A straight start: no knot for ~100 turnover times, the stationary P only from ~300 (the
+/// committed L7 runs at λ = 6–12). Lognormal lifetimes of mean 30 turnover times, P = 0.07
+/// (about λ = 8), 40 realizations of 1000 turnover times (the target profiles' budget):
+/// analysed from t = 5, P is ~20 % low in every data set, a bias that the interval (built
+/// from the scatter between realizations) does not see and that only its width hides
+/// (coverage 0.93 here, 0.87 at 160 realizations); from t = 300 (the target profiles'
+/// `transient`) P is unbiased.
+#[test]
+fn a_growing_knotting_rate_needs_the_transient_that_the_target_profiles_take() {
+    let case = Case {
+        lifetime: Lifetime::LogNormal(1.5),
+        mean: 30.0,
+        p: 0.07,
+        realizations: 40,
+        stationary: false,
+        samples: 4000,
+        ramp: Some((50.0, 300.0)),
+    };
+    let from = |t: f64| {
+        let first = (t / DT) as usize;
+        move |data: &[Vec<bool>]| {
+            let kept: Vec<Vec<bool>> = data.iter().map(|r| r[first..].to_vec()).collect();
+            new_interval(&kept)
+        }
+    };
+    let trials = 200;
+    let early = measure(&case, trials, 300, from(5.0));
+    let late = measure(&case, trials, 300, from(300.0));
+    println!(
+        "from t = 5: coverage {:.3}, bias {:+.3}, width/3.92σ {:.2}; from t = 300: coverage {:.3}, bias {:+.3}",
+        early.coverage, early.bias, early.width_ratio, late.coverage, late.bias
+    );
+    assert!(early.bias < -0.1, "from t = 5: bias {:+.3}", early.bias);
+    assert!(
+        late.bias.abs() < 0.05,
+        "from t = 300: bias {:+.3}",
+        late.bias
+    );
+    let tolerance = 2.0 * (0.9f64 * 0.1 / trials as f64).sqrt();
+    assert!(
+        late.coverage >= 0.90 - tolerance,
+        "from t = 300: coverage {:.3}",
+        late.coverage
     );
 }
 
