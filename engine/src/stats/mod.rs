@@ -13,6 +13,7 @@ pub mod knot_types;
 pub mod lifetimes;
 pub mod probability;
 pub mod quantiles;
+pub mod stationarity;
 
 pub use consistency::{chi2_survival, standardised_difference};
 pub use fit::{
@@ -30,6 +31,7 @@ pub use probability::{
     NotMeasured, ProbabilityEstimate,
 };
 pub use quantiles::{poisson_limits_95, student_t_quantile};
+pub use stationarity::{early_against_late, Drift, EarlyLate};
 
 /// What the analysis of one sample gave: a knot name, or a failure (e.g. coincident points).
 /// Stored as the name, or `?` for a failure.

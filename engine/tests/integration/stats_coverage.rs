@@ -12,7 +12,9 @@
 //! The old interval P ± 1.96 × honest error is measured on the worst case too, to show the
 //! test can fail (it covers ~0.5 there).
 
-use engine::stats::{interval_from_indicators, probability_from_indicators};
+use engine::stats::{
+    early_against_late, interval_from_indicators, probability_from_indicators, Drift,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -353,6 +355,52 @@ fn a_growing_knotting_rate_needs_the_transient_that_the_target_profiles_take() {
         "from t = 300: coverage {:.3}",
         late.coverage
     );
+}
+
+/// The reports' early-against-late check: on stationary processes it flags about the 5 % its
+/// two-sided 95 % test allows; on the growing knotting rate read from t = 5 (P 20 % low) it
+/// flags a third of the data sets of 16 realizations (a weak test: long-lived knots scatter
+/// each realization's thirds), and read from t = 300 no more than stationary ones.
+#[test]
+fn the_stationarity_check_flags_a_growing_rate_and_little_else() {
+    let trials = 200;
+    let flagged = |case: &Case, first: usize, seed: u64| {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let hits = (0..trials)
+            .filter(|_| {
+                let data: Vec<Vec<bool>> = (0..case.realizations)
+                    .map(|_| realization(&mut rng, case)[first..].to_vec())
+                    .collect();
+                early_against_late(&data).is_some_and(|e| e.drift() != Drift::None)
+            })
+            .count();
+        hits as f64 / trials as f64
+    };
+    let stationary = Case {
+        lifetime: Lifetime::LogNormal(1.5),
+        mean: 30.0,
+        p: 0.07,
+        realizations: 16,
+        stationary: true,
+        samples: 4000,
+        ramp: None,
+    };
+    let growing = Case {
+        stationary: false,
+        ramp: Some((50.0, 300.0)),
+        ..stationary
+    };
+    let false_alarms = flagged(&stationary, 20, 41);
+    let caught = flagged(&growing, 20, 42);
+    let after = flagged(&growing, 1200, 43);
+    println!("flagged: stationary {false_alarms:.3}, growing from t = 5 {caught:.3}, from t = 300 {after:.3}");
+    // 5 % allowed, plus two binomial sigmas at 200 trials.
+    assert!(false_alarms <= 0.081, "stationary: {false_alarms:.3}");
+    assert!(
+        caught >= 0.25 && caught >= 4.0 * false_alarms,
+        "growing, from t = 5: {caught:.3} (stationary {false_alarms:.3})"
+    );
+    assert!(after <= 0.081, "growing, from t = 300: {after:.3}");
 }
 
 /// The coverage table of issue 21, old (P ± 1.96 × honest error) beside new (`interval_95`),

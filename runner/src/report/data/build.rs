@@ -207,6 +207,7 @@ pub fn build(
                 held: e.clone(),
             })
             .collect(),
+        stationarity_rows: points.iter().filter_map(stationarity_row).collect(),
         health_rows,
         paper_sources: {
             let mut s: Vec<String> = fits
@@ -279,6 +280,30 @@ fn target_rows(input: &ReportInput) -> Vec<TargetRow> {
             relative_error: t.relative_error,
         })
         .collect()
+}
+
+/// A point's early third against the rest of its analysed samples; none without enough to
+/// compare (fewer than 3 realizations, or no knot).
+fn stationarity_row(p: &PointStats) -> Option<StationarityRow> {
+    let indicators: Vec<Vec<bool>> = p
+        .series()
+        .iter()
+        .map(|s| (0..s.len()).map(|i| s.is_knotted(i)).collect())
+        .collect();
+    let e = engine::stats::early_against_late(&indicators)?;
+    Some(StationarityRow {
+        point: p.label.clone(),
+        realizations: e.realizations,
+        early: e.early,
+        late: e.late,
+        difference: e.difference,
+        half_width_95: e.half_width_95,
+        verdict: match e.drift() {
+            engine::stats::Drift::EarlyLow => "**early P low**: a longer transient is needed",
+            engine::stats::Drift::EarlyHigh => "**early P high**",
+            engine::stats::Drift::None => "no significant difference",
+        },
+    })
 }
 
 fn probability_row(p: &PointStats, per_time: f64) -> ProbabilityRow {

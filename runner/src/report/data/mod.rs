@@ -75,6 +75,10 @@ pub struct ReportData {
     /// none): where else the same statistics are held, and their P.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub elsewhere: Vec<ElsewhereRow>,
+    /// Each point's first third of the analysed samples against the rest (absent where no
+    /// point has enough to compare).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub stationarity_rows: Vec<StationarityRow>,
     /// Outcomes, recoveries and worst errors per point.
     pub health_rows: Vec<crate::report::health::HealthRow>,
     pub fit_rows: Vec<FitRow>,
@@ -103,6 +107,18 @@ pub struct ReportData {
     /// The paper's ranking statements checked against ours.
     pub ftle_ranking: Vec<String>,
     pub figures: Vec<Figure>,
+}
+
+/// One point's early-against-late comparison ([`engine::stats::early_against_late`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct StationarityRow {
+    pub point: String,
+    pub realizations: usize,
+    pub early: f64,
+    pub late: f64,
+    pub difference: f64,
+    pub half_width_95: f64,
+    pub verdict: &'static str,
 }
 
 /// One row of the table of the same configurations in other committed results.
