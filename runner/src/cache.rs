@@ -311,8 +311,6 @@ pub fn result_digest(rec: &RealizationRecord) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::Outcome;
-
     use crate::record::test_record as record;
 
     #[test]

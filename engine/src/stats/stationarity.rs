@@ -51,42 +51,41 @@ impl EarlyLate {
     }
 }
 
+/// Knotted samples and samples of a part of a realization.
+type Count = (usize, usize);
+
 /// The comparison over `realizations` (knotted indicators after the transient). `None` with
 /// fewer than 3 realizations of at least 6 samples, or without a knotted sample: there is then
 /// nothing to compare.
 pub fn early_against_late<S: AsRef<[bool]>>(realizations: &[S]) -> Option<EarlyLate> {
-    let parts: Vec<((usize, usize), (usize, usize))> = realizations
+    let count = |s: &[bool]| (s.iter().filter(|&&k| k).count(), s.len());
+    let (early, late): (Vec<Count>, Vec<Count>) = realizations
         .iter()
         .map(|r| r.as_ref())
         .filter(|r| r.len() >= 6)
         .map(|r| {
             let split = (r.len() as f64 * EARLY_FRACTION).round() as usize;
-            let count = |s: &[bool]| (s.iter().filter(|&&k| k).count(), s.len());
             (count(&r[..split]), count(&r[split..]))
         })
-        .collect();
-    let r = parts.len();
-    let knotted: usize = parts.iter().map(|((a, _), (b, _))| a + b).sum();
+        .unzip();
+    let r = early.len();
+    let knotted: usize = early.iter().chain(&late).map(|c| c.0).sum();
     if r < 3 || knotted == 0 {
         return None;
     }
-    let fraction = |(k, n): (usize, usize)| k as f64 / n as f64;
-    let pooled = |pick: fn(&((usize, usize), (usize, usize))) -> (usize, usize)| {
-        let (k, n) = parts
-            .iter()
-            .map(pick)
-            .fold((0, 0), |(a, b), (k, n)| (a + k, b + n));
-        fraction((k, n))
-    };
-    let differences: Vec<f64> = parts
+    let fraction = |(k, n): Count| k as f64 / n as f64;
+    let pooled =
+        |parts: &[Count]| fraction(parts.iter().fold((0, 0), |(a, b), &(k, n)| (a + k, b + n)));
+    let differences: Vec<f64> = early
         .iter()
-        .map(|&(e, l)| fraction(e) - fraction(l))
+        .zip(&late)
+        .map(|(&e, &l)| fraction(e) - fraction(l))
         .collect();
     let mean = differences.iter().sum::<f64>() / r as f64;
     let variance = differences.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (r as f64 - 1.0);
     Some(EarlyLate {
-        early: pooled(|p| p.0),
-        late: pooled(|p| p.1),
+        early: pooled(&early),
+        late: pooled(&late),
         difference: mean,
         half_width_95: student_t_quantile(0.975, r as f64 - 1.0) * (variance / r as f64).sqrt(),
         realizations: r,
