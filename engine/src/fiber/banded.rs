@@ -43,7 +43,59 @@ pub struct BandedLu {
     col_end: Vec<usize>,
     /// τ of the pivot choice ([`PIVOT_THRESHOLD`]; 1 is partial pivoting).
     pivot_threshold: f64,
+    /// (rows below the diagonal, columns right of it) of a column of the band's interior as
+    /// assembled: the columns of that shape that do not pivot take the kernels compiled for
+    /// it ([`Shape`]).
+    shape: Shape,
     factored: bool,
+}
+
+/// The shape (R, C) of a column k of the elimination: multipliers in rows k+1 ..= k+R, each
+/// updating columns k+1 ..= k+C. In the interior of an FD operator every column has the
+/// same shape (R, C) = (w/2, w − w/2 − 1) for the widest interior stencil of w points, and
+/// pivots are rare, so nearly all the work runs in loops of constant length: unrolled, without
+/// the loop and bounds overhead that dominated columns of 5–7 short rows. Other columns, the
+/// ends and pivots, take the general loops; both perform the same operations in the same order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Shape(usize, usize);
+
+/// Calls `$body` with the constants `$r`, `$c` of the compiled shape `$shape` (none: the
+/// general loops for every column).
+macro_rules! with_shape {
+    ($shape:expr, $r:ident, $c:ident => $body:expr) => {
+        match $shape {
+            Shape(2, 1) => {
+                const $r: usize = 2;
+                const $c: usize = 1;
+                $body
+            }
+            Shape(3, 2) => {
+                const $r: usize = 3;
+                const $c: usize = 2;
+                $body
+            }
+            Shape(4, 3) => {
+                const $r: usize = 4;
+                const $c: usize = 3;
+                $body
+            }
+            Shape(5, 4) => {
+                const $r: usize = 5;
+                const $c: usize = 4;
+                $body
+            }
+            Shape(6, 5) => {
+                const $r: usize = 6;
+                const $c: usize = 5;
+                $body
+            }
+            _ => {
+                const $r: usize = 0;
+                const $c: usize = 0;
+                $body
+            }
+        }
+    };
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +106,7 @@ pub struct SingularMatrix {
 impl BandedLu {
     pub fn new(n: usize, kl: usize, ku: usize) -> Self {
         let stride = 2 * kl + ku + 1;
-        Self {
+        let mut lu = Self {
             n,
             kl,
             ku,
@@ -67,8 +119,11 @@ impl BandedLu {
             start: (0..n).map(|i| i.saturating_sub(kl)).collect(),
             first: vec![0; n],
             pivot_threshold: PIVOT_THRESHOLD,
+            shape: Shape(0, 0),
             factored: false,
-        }
+        };
+        lu.shape = lu.interior_shape();
+        lu
     }
 
     #[cfg(test)]
@@ -108,9 +163,23 @@ impl BandedLu {
             last[row] = last[row].max(end);
         }
         let mut lu = Self::new(n, kl, ku);
-        lu.set_row_extents(&last);
         lu.start = first;
+        lu.set_row_extents(&last);
         lu
+    }
+
+    /// The shape of the middle column before pivoting, from the rows' extents: that of the
+    /// interior.
+    fn interior_shape(&self) -> Shape {
+        if self.n == 0 {
+            return Shape(0, 0);
+        }
+        let k = self.n / 2;
+        let last = (k..=(k + self.kl).min(self.n - 1))
+            .rev()
+            .find(|&i| self.start[i] <= k)
+            .unwrap_or(k);
+        Shape(last - k, self.extent[k] - k)
     }
 
     #[inline]
@@ -148,6 +217,7 @@ impl BandedLu {
             );
             *e = l;
         }
+        self.shape = self.interior_shape();
     }
 
     /// Adds `scale · w[k]` to entries (i, lo + k): one stencil row (the products are those of
@@ -176,24 +246,32 @@ impl BandedLu {
     /// Factorises in place. Work follows the non-zeros: row operations stop at each row's
     /// extent (widened by pivoting fill-in), and zero multipliers are skipped.
     pub fn factor(&mut self) -> Result<(), SingularMatrix> {
+        with_shape!(self.shape, R, C => self.factor_as::<R, C>())
+    }
+
+    /// [`BandedLu::factor`] with the columns of shape (R, C) that keep their pivot row in
+    /// [`eliminate`].
+    fn factor_as<const R: usize, const C: usize>(&mut self) -> Result<(), SingularMatrix> {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
+        // Entry (i, k) sits at i*s + k+kl−i: down a column, rows are s − 1 apart.
+        let down = s - 1;
         self.row_end.copy_from_slice(&self.extent);
         self.first.copy_from_slice(&self.start);
         for k in 0..n {
             // Pivot search in column k over rows k ..= k+kl that can hold a non-zero there (the
             // FD operators' interior rows are narrower than the band): the rows skipped hold
             // exact zeros, which neither win the search (strict >) nor eliminate anything, so
-            // the factors read by `solve` are the same to the bit. Entry (i, k) sits at offset
-            // k+kl−i.
+            // the factors read by `solve` are the same to the bit.
             let mut last = (k + kl).min(n - 1);
             while last > k && self.first[last] > k {
                 last -= 1;
             }
-            let diagonal = self.data[k * s + kl].abs();
+            let at = k * s + kl;
+            let diagonal = self.data[at].abs();
             let (mut p, mut best) = (k, diagonal);
             for i in k + 1..=last {
-                let v = self.data[i * s + k + kl - i].abs();
+                let v = self.data[at + (i - k) * down].abs();
                 if v > best {
                     best = v;
                     p = i;
@@ -207,6 +285,14 @@ impl BandedLu {
             }
             self.pivots[k] = p;
             let jmax = self.row_end[k].max(self.row_end[p]);
+            if R > 0 && p == k && last - k == R && jmax - k == C {
+                let inv_pivot = 1.0 / self.data[at];
+                self.inv_diag[k] = inv_pivot;
+                let column = &mut self.data[at..at + R * down + C + 1];
+                let row_end = (&mut self.row_end[k + 1..k + 1 + R]).try_into().unwrap();
+                self.col_end[k] = k + eliminate::<R, C>(column, down, inv_pivot, jmax, row_end);
+                continue;
+            }
             let cols = jmax - k + 1;
             if p != k {
                 self.row_end.swap(k, p);
@@ -219,10 +305,10 @@ impl BandedLu {
                 let row_p = &mut tail[kl + k - p..kl + k - p + cols];
                 row_k.swap_with_slice(row_p);
             }
-            let inv_pivot = 1.0 / self.data[k * s + kl];
+            let inv_pivot = 1.0 / self.data[at];
             self.inv_diag[k] = inv_pivot;
             let (head, tail) = self.data.split_at_mut((k + 1) * s);
-            let u_row = &head[k * s + kl + 1..k * s + kl + cols];
+            let u_row = &head[at + 1..at + cols];
             let mut col_end = k;
             for i in k + 1..=last {
                 let base = (i - k - 1) * s;
@@ -247,28 +333,59 @@ impl BandedLu {
     /// Solves A x = b in place for `M` right-hand sides stored per row.
     pub fn solve<const M: usize>(&self, b: &mut [[f64; M]]) {
         assert!(self.factored, "solve before factor");
+        with_shape!(self.shape, R, C => self.solve_as::<M, R, C>(b))
+    }
+
+    /// [`BandedLu::solve`] with the columns of L of R rows and the rows of U of C columns in
+    /// loops of constant length (the same operations in the same order).
+    fn solve_as<const M: usize, const R: usize, const C: usize>(&self, b: &mut [[f64; M]]) {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
+        let down = s - 1;
         for k in 0..n {
             let p = self.pivots[k];
             if p != k {
                 b.swap(k, p);
             }
             let bk = b[k];
-            for i in k + 1..=self.col_end[k] {
-                let l = self.data[i * s + k + kl - i];
+            let at = k * s + kl;
+            let rows = self.col_end[k] - k;
+            if R > 0 && rows == R {
+                let column = &self.data[at..at + R * down + 1];
+                let below: &mut [[f64; M]; R] = (&mut b[k + 1..k + 1 + R]).try_into().unwrap();
+                for (m, bi) in below.iter_mut().enumerate() {
+                    let l = column[(m + 1) * down];
+                    for c in 0..M {
+                        bi[c] -= l * bk[c];
+                    }
+                }
+                continue;
+            }
+            for (m, bi) in b[k + 1..=k + rows].iter_mut().enumerate() {
+                let l = self.data[at + (m + 1) * down];
                 for c in 0..M {
-                    b[i][c] -= l * bk[c];
+                    bi[c] -= l * bk[c];
                 }
             }
         }
         for k in (0..n).rev() {
             let mut acc = b[k];
-            let jmax = self.row_end[k];
-            let row = &self.data[k * s + kl + 1..k * s + kl + 1 + (jmax - k)];
-            for (u, bj) in row.iter().zip(&b[k + 1..=jmax]) {
-                for c in 0..M {
-                    acc[c] -= u * bj[c];
+            let at = k * s + kl;
+            let width = self.row_end[k] - k;
+            if C > 0 && width == C {
+                let row: &[f64; C] = self.data[at + 1..at + 1 + C].try_into().unwrap();
+                let after: &[[f64; M]; C] = b[k + 1..k + 1 + C].try_into().unwrap();
+                for (u, bj) in row.iter().zip(after) {
+                    for c in 0..M {
+                        acc[c] -= u * bj[c];
+                    }
+                }
+            } else {
+                let row = &self.data[at + 1..at + 1 + width];
+                for (u, bj) in row.iter().zip(&b[k + 1..=k + width]) {
+                    for c in 0..M {
+                        acc[c] -= u * bj[c];
+                    }
                 }
             }
             let inv = self.inv_diag[k];
@@ -277,6 +394,36 @@ impl BandedLu {
             }
         }
     }
+}
+
+/// Column k of the factorisation in the shape (R, C), pivot row kept: `column` starts at the
+/// diagonal entry, rows `down` apart. Stores the multipliers, updates each row whose multiplier
+/// is non-zero over columns k+1 ..= k+C (and its `row_end` to at least `jmax` = k+C), and
+/// returns the offset below k of the last such row (0: none), as the general loop does.
+#[inline(always)]
+fn eliminate<const R: usize, const C: usize>(
+    column: &mut [f64],
+    down: usize,
+    inv_pivot: f64,
+    jmax: usize,
+    row_end: &mut [usize; R],
+) -> usize {
+    let (pivot_row, below) = column.split_at_mut(down);
+    let u: [f64; C] = pivot_row[1..=C].try_into().unwrap();
+    let mut last = 0;
+    for (m, end) in row_end.iter_mut().enumerate() {
+        let row = &mut below[m * down..m * down + C + 1];
+        let lik = row[0] * inv_pivot;
+        row[0] = lik;
+        if lik != 0.0 {
+            last = m + 1;
+            for (t, u) in row[1..].iter_mut().zip(&u) {
+                *t -= lik * u;
+            }
+            *end = (*end).max(jmax);
+        }
+    }
+    last
 }
 
 #[cfg(test)]
