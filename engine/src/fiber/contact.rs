@@ -1,7 +1,7 @@
 //! Self-contact (Favier eq. 12): F_c^{ij} = F0 (1 − |d|/2r0)² d/|d| for |d| < 2 r0 between grid
-//! points that are distant along the fiber. Candidate pairs come from a sorted cell list with a
+//! points that are distant along the fiber. Candidate pairs come from a hashed cell list with a
 //! Verlet skin (rebuilt only when some point has moved half the skin), so a step costs O(N) for
-//! the displacement check plus the candidates, and a rebuild O(N log N).
+//! the displacement check plus the candidates, and a rebuild O(N) plus the candidates.
 //!
 //! Arc-length exclusion: points closer than π r0 along the fiber never interact. A fiber bent
 //! with radius of curvature R ≥ r0 keeps points further than π r0 apart in arc length at a
@@ -35,7 +35,13 @@ pub struct ContactModel {
     pub exclusion: f64,
     /// Verlet skin: candidates are kept within range + skin.
     pub skin: f64,
-    keys: Vec<(u64, u32)>,
+    /// The cell list of the last rebuild: each point's cell and cell key, and the points
+    /// grouped by the hash bucket of their key (bucket b: `bucket_points[bucket_start[b]..
+    /// bucket_start[b + 1]]`, in increasing order).
+    cell_of: Vec<[i64; 3]>,
+    point_key: Vec<u64>,
+    bucket_start: Vec<u32>,
+    bucket_points: Vec<u32>,
     candidates: Vec<(u32, u32)>,
     reference: Vec<[f64; 3]>,
     /// Number of candidate-list rebuilds (for the benchmark's breakdown).
@@ -105,7 +111,10 @@ impl ContactModel {
             range: 2.0 * radius,
             exclusion: std::f64::consts::PI * radius,
             skin: SKIN_RADII * radius,
-            keys: Vec::new(),
+            cell_of: Vec::new(),
+            point_key: Vec::new(),
+            bucket_start: Vec::new(),
+            bucket_points: Vec::new(),
             candidates: Vec::new(),
             reference: Vec::new(),
             rebuilds: 0,
@@ -232,45 +241,77 @@ impl ContactModel {
         })
     }
 
-    /// Candidate pairs within range + skin, from a sorted cell list (cells of that size).
+    /// Candidate pairs within range + skin, from a cell list (cells of that size) hashed into
+    /// 2N–4N buckets by a counting sort: each of a cell's 27 neighbours is one bucket to scan,
+    /// where a sorted list took two binary searches per neighbouring column of cells. The
+    /// candidates are every pair within range + skin, however they are found, sorted.
     fn rebuild(&mut self, x: &[[f64; 3]], s: &[f64]) {
+        let n = x.len();
         let size = self.range + self.skin;
-        let cell = |p: [f64; 3]| {
-            let c = |v: f64| (v / size).floor() as i64;
-            [c(p[0]), c(p[1]), c(p[2])]
-        };
-        self.keys.clear();
-        self.keys.extend(
+        // Cells of edge size / (1 − 1e-9): a multiplication instead of three divisions per
+        // point, and a margin far above its rounding (1e-14 relative) keeps two points closer
+        // than `size` in neighbouring cells.
+        let per_cell = (1.0 - 1e-9) / size;
+        self.cell_of.clear();
+        self.cell_of.extend(
             x.iter()
-                .enumerate()
-                .map(|(i, &p)| (cell_key(cell(p)), i as u32)),
+                .map(|p| map3i(|k| (p[k] * per_cell).floor() as i64)),
         );
-        self.keys.sort_unstable();
+        self.point_key.clear();
+        self.point_key
+            .extend(self.cell_of.iter().map(|&c| cell_key(c)));
+        let bits = (2 * n).next_power_of_two().trailing_zeros();
+        let bucket = |key: u64| (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
+        let buckets = 1 << bits;
+        // Counting sort: counts, inclusive prefix sums (each bucket's end), then the points
+        // placed from the last, which leaves bucket_start[b] at bucket b's start.
+        let start = &mut self.bucket_start;
+        start.clear();
+        start.resize(buckets + 1, 0);
+        for &key in &self.point_key {
+            start[bucket(key)] += 1;
+        }
+        for b in 1..buckets {
+            start[b] += start[b - 1];
+        }
+        start[buckets] = n as u32;
+        self.bucket_points.resize(n, 0);
+        for (i, &key) in self.point_key.iter().enumerate().rev() {
+            let b = bucket(key);
+            start[b] -= 1;
+            self.bucket_points[start[b] as usize] = i as u32;
+        }
         self.candidates.clear();
         let r2 = size * size;
-        // Consecutive points mostly share a cell: reuse the nine key runs of the last cell.
+        // Consecutive points mostly share a cell: reuse the last cell's non-empty neighbours
+        // (cell key, bucket).
         let mut last_cell: Option<[i64; 3]> = None;
-        let mut runs = [(0usize, 0usize); 9];
-        for i in 0..x.len() {
-            let c = cell(x[i]);
+        let mut near = [(0u64, 0u32, 0u32); 27];
+        let mut occupied = 0;
+        for i in 0..n {
+            let c = self.cell_of[i];
             if last_cell != Some(c) {
-                for (r, (dx, dy)) in (-1..=1)
-                    .flat_map(|dx| (-1..=1).map(move |dy| (dx, dy)))
-                    .enumerate()
-                {
-                    // z is the lowest field of the key: the three z-neighbours are one run.
-                    let lo = cell_key([c[0] + dx, c[1] + dy, c[2] - 1]);
-                    let hi = cell_key([c[0] + dx, c[1] + dy, c[2] + 1]);
-                    let from = self.keys.partition_point(|&(k, _)| k < lo);
-                    let to = from + self.keys[from..].partition_point(|&(k, _)| k <= hi);
-                    runs[r] = (from, to);
+                occupied = 0;
+                for dx in -1..=1 {
+                    for dy in -1..=1 {
+                        for dz in -1..=1 {
+                            let key = cell_key([c[0] + dx, c[1] + dy, c[2] + dz]);
+                            let b = bucket(key);
+                            let (from, to) = (start[b], start[b + 1]);
+                            if from < to {
+                                near[occupied] = (key, from, to);
+                                occupied += 1;
+                            }
+                        }
+                    }
                 }
                 last_cell = Some(c);
             }
-            for &(from, to) in &runs {
-                for &(_, j) in &self.keys[from..to] {
+            let first = self.candidates.len();
+            for &(key, from, to) in &near[..occupied] {
+                for &j in &self.bucket_points[from as usize..to as usize] {
                     let j = j as usize;
-                    if j <= i || s[j] - s[i] < self.exclusion {
+                    if j <= i || self.point_key[j] != key || s[j] - s[i] < self.exclusion {
                         continue;
                     }
                     let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
@@ -279,12 +320,19 @@ impl ContactModel {
                     }
                 }
             }
+            // Pairs come in increasing i: sorting each point's own is sorting the list.
+            self.candidates[first..].sort_unstable();
         }
-        self.candidates.sort_unstable();
         self.reference.clear();
         self.reference.extend_from_slice(x);
         self.rebuilds += 1;
     }
+}
+
+/// `[f(0), f(1), f(2)]` for cell coordinates.
+#[inline(always)]
+fn map3i(f: impl Fn(usize) -> i64) -> [i64; 3] {
+    [f(0), f(1), f(2)]
 }
 
 /// `[f(0), f(1), f(2)]`, always inlined (`[0, 1, 2].map` was not, in the step's hot loops).
