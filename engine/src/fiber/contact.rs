@@ -309,9 +309,14 @@ impl ContactModel {
             }
             let first = self.candidates.len();
             for &(key, from, to) in &near[..occupied] {
-                for &j in &self.bucket_points[from as usize..to as usize] {
+                // A bucket's points increase, and so does s: from the last down to the first
+                // that is not past i by the exclusion.
+                for &j in self.bucket_points[from as usize..to as usize].iter().rev() {
                     let j = j as usize;
-                    if j <= i || self.point_key[j] != key || s[j] - s[i] < self.exclusion {
+                    if j <= i || s[j] - s[i] < self.exclusion {
+                        break;
+                    }
+                    if self.point_key[j] != key {
                         continue;
                     }
                     let d = [x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]];
