@@ -59,8 +59,9 @@ pub struct BandedLu {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Shape(usize, usize);
 
-/// Calls `$body` with the constants `$r`, `$c` of the compiled shape `$shape` (none: the
-/// general loops for every column).
+/// Calls `$body` with the constants `$r`, `$c` of `$shape` where it is one of the FD
+/// operators' interior shapes (FD2–FD6: the tension's D2 and the implicit operator's D4), and
+/// with (0, 0), the general loops for every column, otherwise.
 macro_rules! with_shape {
     ($shape:expr, $r:ident, $c:ident => $body:expr) => {
         match $shape {
@@ -82,11 +83,6 @@ macro_rules! with_shape {
             Shape(5, 4) => {
                 const $r: usize = 5;
                 const $c: usize = 4;
-                $body
-            }
-            Shape(6, 5) => {
-                const $r: usize = 6;
-                const $c: usize = 5;
                 $body
             }
             _ => {
@@ -192,8 +188,29 @@ impl BandedLu {
         self.factored = false;
     }
 
+    /// Zeroes what the last factorisation wrote outside the rows' structure (each row's
+    /// columns as assembled): pivoting's fill-in. For an assembly that then writes every entry
+    /// of every row's structure with [`BandedLu::row_mut`], it leaves the band that
+    /// [`BandedLu::clear`] would, without clearing the whole band (2–3 times a row's width)
+    /// first. The factorisation writes row i only from its first structural column on when
+    /// those increase with i, as an FD operator's do; otherwise this is `clear`.
+    pub fn clear_fill(&mut self) {
+        if !self.start.windows(2).all(|w| w[0] <= w[1]) {
+            return self.clear();
+        }
+        let s = self.stride();
+        for i in 0..self.n {
+            let (end, filled) = (self.extent[i], self.row_end[i]);
+            if filled > end {
+                let at = i * s + self.kl - i;
+                self.data[at + end + 1..=at + filled].fill(0.0);
+            }
+        }
+        self.factored = false;
+    }
+
     /// Adds `v` to entry (i, j); |i − j| must lie within the band.
-    #[inline]
+    #[cfg(test)]
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
         debug_assert!(
             j + self.kl >= i && j <= i + self.ku,
@@ -222,7 +239,7 @@ impl BandedLu {
 
     /// Adds `scale · w[k]` to entries (i, lo + k): one stencil row (the products are those of
     /// [`BandedLu::add`] with `scale * w[k]`).
-    #[inline]
+    #[cfg(test)]
     pub fn add_row(&mut self, i: usize, lo: usize, w: &[f64], scale: f64) {
         debug_assert!(lo + self.kl >= i && lo + w.len() <= i + self.ku + 1);
         let s = self.stride();
@@ -269,14 +286,12 @@ impl BandedLu {
             }
             let at = k * s + kl;
             let diagonal = self.data[at].abs();
-            let (mut p, mut best) = (k, diagonal);
-            for i in k + 1..=last {
-                let v = self.data[at + (i - k) * down].abs();
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
+            let (below, best) = if R > 0 && last - k == R {
+                largest(&self.data[at..at + R * down + 1], down, R)
+            } else {
+                largest(&self.data[at..], down, last - k)
+            };
+            let mut p = k + below;
             if best == 0.0 || !best.is_finite() {
                 return Err(SingularMatrix { row: k });
             }
@@ -394,6 +409,21 @@ impl BandedLu {
             }
         }
     }
+}
+
+/// The pivot search: (m, |a|) of the largest |a| of `rows` + 1 entries `down` apart from
+/// the start of `column`, the first of them on a tie (m = 0: the diagonal).
+#[inline(always)]
+fn largest(column: &[f64], down: usize, rows: usize) -> (usize, f64) {
+    let (mut at, mut best) = (0, column[0].abs());
+    for m in 1..=rows {
+        let v = column[m * down].abs();
+        if v > best {
+            best = v;
+            at = m;
+        }
+    }
+    (at, best)
 }
 
 /// Column k of the factorisation in the shape (R, C), pivot row kept: `column` starts at the
@@ -598,5 +628,81 @@ mod tests {
         whole_band.solve(&mut y);
         let bits = |v: &[[f64; 3]]| v.iter().flatten().map(|f| f.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&x), bits(&y));
+    }
+
+    /// The kernels of the interior's shape perform the general loops' operations: on
+    /// stencil-shaped matrices of every FD order's operators, some with diagonals small enough
+    /// to pivot, the factors and the solutions of 1 and 3 right sides are the same to the bit
+    /// as with every column taken by the general loops. And `clear_fill` followed by writing
+    /// each row whole leaves the band that `clear` does, after a factorisation with fill-in.
+    #[test]
+    fn kernels_of_the_interior_shape_are_bit_identical_to_the_general_loops() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let n = 90;
+        let s: Vec<f64> = (0..n)
+            .map(|i| (i as f64 / (n - 1) as f64).powf(1.2))
+            .collect();
+        let mut shapes = Vec::new();
+        for (fd, small_diagonal) in [(2, 0.0), (4, 0.0), (6, 0.0), (4, 0.05), (6, 0.02)] {
+            let ops = crate::fiber::fd::Derivatives::new(&s, fd);
+            let [d1, d2, _, d4] = &ops.d;
+            for stencils in [vec![d2], vec![d4, d2, d1]] {
+                let rows: Vec<_> = (0..n)
+                    .flat_map(|i| stencils.iter().map(move |&op| (i, op, i)))
+                    .collect();
+                let mut fast = BandedLu::for_stencil_rows(n, &rows);
+                let mut values = Vec::new();
+                let mut fill = |lu: &mut BandedLu, values: &mut Vec<f64>, fresh: bool| {
+                    let mut at = 0;
+                    for i in 0..n {
+                        let (lo, hi) = (lu.start[i], lu.extent[i]);
+                        for (j, e) in (lo..=hi).zip(lu.row_mut(i, lo, hi - lo + 1)) {
+                            if fresh {
+                                let v = if j == i {
+                                    1.0 + small_diagonal * rng.gen_range(-1.0..1.0)
+                                } else {
+                                    rng.gen_range(-1.0..1.0)
+                                };
+                                values.push(v);
+                            }
+                            *e = values[at];
+                            at += 1;
+                        }
+                    }
+                };
+                fill(&mut fast, &mut values, true);
+                let mut general = fast.clone();
+                general.shape = Shape(0, 0);
+                shapes.push(fast.shape);
+                fast.factor().unwrap();
+                general.factor().unwrap();
+                let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fast.data), bits(&general.data), "fd {fd}: factors");
+                assert_eq!(fast.pivots, general.pivots);
+                let b3: Vec<[f64; 3]> = (0..n).map(|i| [1.0, (i as f64).cos(), s[i]]).collect();
+                let b1: Vec<[f64; 1]> = (0..n).map(|i| [(i as f64).sin()]).collect();
+                let (mut x3, mut y3, mut x1, mut y1) = (b3.clone(), b3, b1.clone(), b1);
+                fast.solve(&mut x3);
+                general.solve(&mut y3);
+                fast.solve(&mut x1);
+                general.solve(&mut y1);
+                assert_eq!(bits(x3.as_flattened()), bits(y3.as_flattened()));
+                assert_eq!(bits(x1.as_flattened()), bits(y1.as_flattened()));
+                if small_diagonal > 0.0 {
+                    assert!(fast.pivot_count() > 0, "fd {fd}: no pivoting");
+                    assert!(fast.row_end.iter().zip(&fast.extent).any(|(r, e)| r > e));
+                    let mut cleared = fast.clone();
+                    cleared.clear();
+                    fast.clear_fill();
+                    fill(&mut cleared, &mut values, false);
+                    fill(&mut fast, &mut values, false);
+                    assert_eq!(bits(&fast.data), bits(&cleared.data), "fd {fd}: clear_fill");
+                }
+            }
+        }
+        // Every compiled shape was exercised: the tension's and the implicit operator's.
+        for shape in [Shape(2, 1), Shape(3, 2), Shape(4, 3), Shape(5, 4)] {
+            assert!(shapes.contains(&shape), "{shape:?} not among {shapes:?}");
+        }
     }
 }

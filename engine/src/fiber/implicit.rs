@@ -154,7 +154,8 @@ impl ImplicitSolve {
     ) {
         let n = self.x.len();
         let lu = &mut self.lu;
-        lu.clear();
+        // Every row below is written whole.
+        lu.clear_fill();
         self.coupling.pairs.clear();
         let rows = &mut self.rows;
         rows.set_constant_part(ops, w.c0, gamma);

@@ -41,15 +41,20 @@ impl TensionSolve {
         let n = self.t.len();
         let d2 = &ops.d[1];
         let weight = model.tension_weight();
-        self.lu.clear();
+        // Each row is written whole (its structure: D2's row, or the diagonal at the ends),
+        // with the sums of adding to a cleared band: 0 + weight w_k, then the diagonal's
+        // −|X_ss|².
+        self.lu.clear_fill();
         for i in 1..n - 1 {
             let (lo, w) = d2.row(i);
-            self.lu.add_row(i, lo, w, weight);
-            self.lu.add(i, i, -dot(f.xss[i], f.xss[i]));
+            for (e, wk) in self.lu.row_mut(i, lo, w.len()).iter_mut().zip(w) {
+                *e = 0.0 + weight * wk;
+            }
+            self.lu.row_mut(i, i, 1)[0] += -dot(f.xss[i], f.xss[i]);
         }
         model.tension_rhs(f, v, kappa, &mut self.t);
         for i in [0, n - 1] {
-            self.lu.add(i, i, 1.0);
+            self.lu.row_mut(i, i, 1)[0] = 1.0;
             self.t[i][0] = 0.0;
         }
         self.lu.factor()?;
