@@ -47,6 +47,9 @@ pub struct BandedLu {
     /// assembled: the columns of that shape that do not pivot take the kernels compiled for
     /// it ([`Shape`]).
     shape: Shape,
+    /// Whether each row's first structural column is at or after the previous row's (an FD
+    /// operator's are): then [`BandedLu::clear_fill`] need not clear the whole band.
+    monotone_start: bool,
     factored: bool,
 }
 
@@ -116,9 +119,10 @@ impl BandedLu {
             first: vec![0; n],
             pivot_threshold: PIVOT_THRESHOLD,
             shape: Shape(0, 0),
+            monotone_start: true,
             factored: false,
         };
-        lu.shape = lu.interior_shape();
+        lu.structure_set();
         lu
     }
 
@@ -164,6 +168,13 @@ impl BandedLu {
         lu
     }
 
+    /// What follows from the rows' structure: the interior's shape, and whether the rows'
+    /// first columns increase.
+    fn structure_set(&mut self) {
+        self.shape = self.interior_shape();
+        self.monotone_start = self.start.windows(2).all(|w| w[0] <= w[1]);
+    }
+
     /// The shape of the middle column before pivoting, from the rows' extents: that of the
     /// interior.
     fn interior_shape(&self) -> Shape {
@@ -195,12 +206,11 @@ impl BandedLu {
     /// first. The factorisation writes row i only from its first structural column on when
     /// those increase with i, as an FD operator's do; otherwise this is `clear`.
     pub fn clear_fill(&mut self) {
-        if !self.start.windows(2).all(|w| w[0] <= w[1]) {
+        if !self.monotone_start {
             return self.clear();
         }
         let s = self.stride();
-        for i in 0..self.n {
-            let (end, filled) = (self.extent[i], self.row_end[i]);
+        for (i, (&end, &filled)) in self.extent.iter().zip(&self.row_end).enumerate() {
             if filled > end {
                 let at = i * s + self.kl - i;
                 self.data[at + end + 1..=at + filled].fill(0.0);
@@ -234,7 +244,7 @@ impl BandedLu {
             );
             *e = l;
         }
-        self.shape = self.interior_shape();
+        self.structure_set();
     }
 
     /// Adds `scale · w[k]` to entries (i, lo + k): one stencil row (the products are those of

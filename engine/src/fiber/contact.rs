@@ -35,8 +35,8 @@ pub struct ContactModel {
     pub exclusion: f64,
     /// Verlet skin: candidates are kept within range + skin.
     pub skin: f64,
-    /// The cell list of the last rebuild: each point's cell and cell key, and the points
-    /// grouped by the hash bucket of their key (bucket b: `bucket_points[bucket_start[b]..
+    /// The cell list of the last rebuild: each point's half-cell and its cell's key, and the
+    /// points grouped by the hash bucket of their key (bucket b: `bucket_points[bucket_start[b]..
     /// bucket_start[b + 1]]`, in increasing order).
     cell_of: Vec<[i64; 3]>,
     point_key: Vec<u64>,
@@ -241,25 +241,30 @@ impl ContactModel {
         })
     }
 
-    /// Candidate pairs within range + skin, from a cell list (cells of that size) hashed into
-    /// 2N–4N buckets by a counting sort: each of a cell's 27 neighbours is one bucket to scan,
-    /// where a sorted list took two binary searches per neighbouring column of cells. The
-    /// candidates are every pair within range + skin, however they are found, sorted.
+    /// Candidate pairs within range + skin (= a), from a cell list hashed into 2N–4N buckets
+    /// by a counting sort. The cells have edge 2a, so that the points within a of a point lie
+    /// in 2 × 2 × 2 of them, picked by the half of its cell it is in: 8 buckets to look up
+    /// where cells of edge a need 27, and where a sorted list took two binary searches per
+    /// neighbouring column of cells. The candidates are every pair within a, however they are
+    /// found, sorted.
     fn rebuild(&mut self, x: &[[f64; 3]], s: &[f64]) {
         let n = x.len();
         let size = self.range + self.skin;
-        // Cells of edge size / (1 − 1e-9): a multiplication instead of three divisions per
+        // Half-cells of edge a / (1 − 1e-9): a multiplication instead of three divisions per
         // point, and a margin far above its rounding (1e-14 relative) keeps two points closer
-        // than `size` in neighbouring cells.
-        let per_cell = (1.0 - 1e-9) / size;
+        // than a in neighbouring half-cells.
+        let per_half = (1.0 - 1e-9) / size;
         self.cell_of.clear();
         self.cell_of.extend(
             x.iter()
-                .map(|p| map3i(|k| (p[k] * per_cell).floor() as i64)),
+                .map(|p| map3i(|k| (p[k] * per_half).floor() as i64)),
         );
         self.point_key.clear();
-        self.point_key
-            .extend(self.cell_of.iter().map(|&c| cell_key(c)));
+        self.point_key.extend(
+            self.cell_of
+                .iter()
+                .map(|&h| cell_key(map3i(|k| h[k].div_euclid(2)))),
+        );
         let bits = (2 * n).next_power_of_two().trailing_zeros();
         let bucket = |key: u64| (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize;
         let buckets = 1 << bits;
@@ -283,19 +288,21 @@ impl ContactModel {
         }
         self.candidates.clear();
         let r2 = size * size;
-        // Consecutive points mostly share a cell: reuse the last cell's non-empty neighbours
-        // (cell key, bucket).
-        let mut last_cell: Option<[i64; 3]> = None;
-        let mut near = [(0u64, 0u32, 0u32); 27];
+        // Consecutive points mostly share a half-cell: reuse the last one's non-empty
+        // neighbours (cell key, bucket).
+        let mut last_half: Option<[i64; 3]> = None;
+        let mut near = [(0u64, 0u32, 0u32); 8];
         let mut occupied = 0;
         for i in 0..n {
-            let c = self.cell_of[i];
-            if last_cell != Some(c) {
+            let h = self.cell_of[i];
+            if last_half != Some(h) {
+                // Half-cells h−1 ..= h+1 lie in cells lo and lo + 1.
+                let lo = map3i(|k| (h[k] - 1).div_euclid(2));
                 occupied = 0;
-                for dx in -1..=1 {
-                    for dy in -1..=1 {
-                        for dz in -1..=1 {
-                            let key = cell_key([c[0] + dx, c[1] + dy, c[2] + dz]);
+                for dx in 0..=1 {
+                    for dy in 0..=1 {
+                        for dz in 0..=1 {
+                            let key = cell_key([lo[0] + dx, lo[1] + dy, lo[2] + dz]);
                             let b = bucket(key);
                             let (from, to) = (start[b], start[b + 1]);
                             if from < to {
@@ -305,7 +312,7 @@ impl ContactModel {
                         }
                     }
                 }
-                last_cell = Some(c);
+                last_half = Some(h);
             }
             let first = self.candidates.len();
             for &(key, from, to) in &near[..occupied] {
