@@ -40,6 +40,8 @@ struct OperatorRows {
     d1: Vec<f64>,
     /// (c0, Γ) of `constant`, as bits; None before the first assembly.
     constant_for: Option<(u64, u64)>,
+    /// The windows' width, when every interior row has the same.
+    width: Option<usize>,
 }
 
 impl OperatorRows {
@@ -70,7 +72,13 @@ impl OperatorRows {
             spread(d1.row(i), &mut w1);
         }
         offset[n] = w2.len();
+        let rows = interior(n);
+        let widths = offset[rows.start..=rows.end]
+            .windows(2)
+            .map(|w| w[1] - w[0]);
+        let width = widths.clone().min().filter(|&w| widths.max() == Some(w));
         Self {
+            width,
             lo,
             offset,
             constant: vec![0.0; w2.len()],
@@ -109,6 +117,55 @@ impl OperatorRows {
             &self.d2[r.clone()],
             &self.d1[r],
         )
+    }
+
+    /// Writes the interior rows into `lu` with the tension T* (`t_star`, `t_s`) and weight
+    /// `tension_weight`. Every interior window is D4's row (FD2–FD6: 6, 8 or 10 columns): a
+    /// loop of that constant length, unrolled, where the general one paid its loop overhead on
+    /// every row.
+    fn write(&self, lu: &mut BandedLu, t_star: &[f64], t_s: &[f64], tension_weight: f64) {
+        let n = self.lo.len();
+        let a = |i: usize| (-t_star[i], -tension_weight * t_s[i]);
+        match self.width {
+            Some(6) => self.write_fixed::<6>(lu, a),
+            Some(8) => self.write_fixed::<8>(lu, a),
+            Some(10) => self.write_fixed::<10>(lu, a),
+            _ => {
+                for i in interior(n) {
+                    let (lo, base, d2, d1) = self.row(i);
+                    let (a2, a1) = a(i);
+                    for (((entry, b), w2), w1) in lu
+                        .row_mut(i, lo, base.len())
+                        .iter_mut()
+                        .zip(base)
+                        .zip(d2)
+                        .zip(d1)
+                    {
+                        *entry = (b + a2 * w2) + a1 * w1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// [`OperatorRows::write`] for interior windows of `W` columns, with the coefficients
+    /// (−T*, −w T*_s) of row i from `a`.
+    fn write_fixed<const W: usize>(&self, lu: &mut BandedLu, a: impl Fn(usize) -> (f64, f64)) {
+        let windows = (self.constant.chunks_exact(W))
+            .zip(self.d2.chunks_exact(W))
+            .zip(self.d1.chunks_exact(W));
+        for (i, ((base, d2), d1)) in interior(self.lo.len()).zip(windows) {
+            let (base, d2, d1): (&[f64; W], &[f64; W], &[f64; W]) = (
+                base.try_into().unwrap(),
+                d2.try_into().unwrap(),
+                d1.try_into().unwrap(),
+            );
+            let entry: &mut [f64; W] = lu.row_mut(i, self.lo[i], W).try_into().unwrap();
+            let (a2, a1) = a(i);
+            for k in 0..W {
+                entry[k] = (base[k] + a2 * d2[k]) + a1 * d1[k];
+            }
+        }
     }
 }
 
@@ -159,18 +216,8 @@ impl ImplicitSolve {
         self.coupling.pairs.clear();
         let rows = &mut self.rows;
         rows.set_constant_part(ops, w.c0, gamma);
+        rows.write(lu, &ex.t_star, &ex.t_s, tension_weight);
         for i in interior(n) {
-            let (lo, base, d2, d1) = rows.row(i);
-            let (a2, a1) = (-ex.t_star[i], -tension_weight * ex.t_s[i]);
-            for (((entry, b), w2), w1) in lu
-                .row_mut(i, lo, base.len())
-                .iter_mut()
-                .zip(base)
-                .zip(d2)
-                .zip(d1)
-            {
-                *entry = (b + a2 * w2) + a1 * w1;
-            }
             self.x[i] = map3(|k| ex.e[i][k] + w.cx * ex.sum_x[i][k] + w.cv * ex.sum_v[i][k]);
             if let Some(fc) = contact_force {
                 (0..3).for_each(|k| self.x[i][k] += fc[i][k]);

@@ -47,10 +47,13 @@ impl TensionSolve {
         self.lu.clear_fill();
         for i in 1..n - 1 {
             let (lo, w) = d2.row(i);
-            for (e, wk) in self.lu.row_mut(i, lo, w.len()).iter_mut().zip(w) {
+            let row = self.lu.row_mut(i, lo, w.len());
+            for (e, wk) in row.iter_mut().zip(w) {
                 *e = 0.0 + weight * wk;
             }
-            self.lu.row_mut(i, i, 1)[0] += -dot(f.xss[i], f.xss[i]);
+            // The diagonal written again rather than read back: a load of what the loop's
+            // vector store has just written waits for the store.
+            row[i - lo] = (0.0 + weight * w[i - lo]) + -dot(f.xss[i], f.xss[i]);
         }
         model.tension_rhs(f, v, kappa, &mut self.t);
         for i in [0, n - 1] {
