@@ -146,7 +146,8 @@ impl Simulation {
             }
         }
         let s = &mut self.state;
-        s.explicit.push_from(&ex.e, depth);
+        // E^n's buffer moves into the history; ex.e is overwritten with E* below.
+        s.explicit.push_swap(&mut ex.e, depth);
         s.tension.push_from(&self.tension.tension, depth);
         ex.compute((a, b), &s.explicit, &s.tension, &s.x, &s.v, &self.ops.d[0]);
         lap(&mut self.timers.bending, clock)
@@ -218,8 +219,10 @@ impl Simulation {
         for (v, (x, s)) in ex.sum_v.iter_mut().zip(solve.x.iter().zip(&ex.sum_x)) {
             *v = map3(|k| (a0 * x[k] - s[k]) / dt);
         }
-        self.state.x.push_from(&solve.x, depth);
-        self.state.v.push_from(&ex.sum_v, depth);
+        // The buffers move into the histories: the next step overwrites both (the assembly
+        // writes every row of the right side, stage 6 the BDF sums) before reading them.
+        self.state.x.push_swap(&mut solve.x, depth);
+        self.state.v.push_swap(&mut ex.sum_v, depth);
         self.state.step += 1;
         Ok(lap(&mut timers.bending, clock))
     }

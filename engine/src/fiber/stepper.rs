@@ -43,6 +43,19 @@ impl<T: Copy> History<T> {
         }
     }
 
+    /// Pushes `level` as the newest level, keeping at most `depth`; when full, `level` gets
+    /// the oldest level's buffer (stale: for a caller that overwrites it before reading), so
+    /// that nothing is copied.
+    pub fn push_swap(&mut self, level: &mut Vec<T>, depth: usize) {
+        if self.levels.len() >= depth {
+            let mut old = self.levels.pop().expect("depth ≥ 1");
+            std::mem::swap(&mut old, level);
+            self.levels.insert(0, old);
+        } else {
+            self.levels.insert(0, level.clone());
+        }
+    }
+
     /// The newest level (panics when empty).
     pub fn newest(&self) -> &[T] {
         &self.levels[0]

@@ -4,7 +4,7 @@
 //! the overdamped tension equations are written there). One banded solve per step.
 
 use super::banded::{BandedLu, SingularMatrix};
-use super::fd::Derivatives;
+use super::fd::{Derivatives, Stencil};
 use super::fields::Fields;
 use super::model::FiberModel;
 use super::vec3::dot;
@@ -45,15 +45,21 @@ impl TensionSolve {
         // with the sums of adding to a cleared band: 0 + weight w_k, then the diagonal's
         // −|X_ss|².
         self.lu.clear_fill();
-        for i in 1..n - 1 {
-            let (lo, w) = d2.row(i);
-            let row = self.lu.row_mut(i, lo, w.len());
-            for (e, wk) in row.iter_mut().zip(w) {
-                *e = 0.0 + weight * wk;
+        let lu = &mut self.lu;
+        match d2.width {
+            4 => write_rows::<4>(lu, d2, weight, &f.xss),
+            6 => write_rows::<6>(lu, d2, weight, &f.xss),
+            8 => write_rows::<8>(lu, d2, weight, &f.xss),
+            _ => {
+                for i in 1..n - 1 {
+                    let (lo, w) = d2.row(i);
+                    let row = lu.row_mut(i, lo, w.len());
+                    for (e, wk) in row.iter_mut().zip(w) {
+                        *e = 0.0 + weight * wk;
+                    }
+                    row[i - lo] = (0.0 + weight * w[i - lo]) + -dot(f.xss[i], f.xss[i]);
+                }
             }
-            // The diagonal written again rather than read back: a load of what the loop's
-            // vector store has just written waits for the store.
-            row[i - lo] = (0.0 + weight * w[i - lo]) + -dot(f.xss[i], f.xss[i]);
         }
         model.tension_rhs(f, v, kappa, &mut self.t);
         for i in [0, n - 1] {
@@ -71,5 +77,22 @@ impl TensionSolve {
     /// [`TensionSolve::solve`] (the rows 0 and n−1 carry T = 0: set them to 0).
     pub fn apply_inverse(&self, rhs: &mut [[f64; 1]]) {
         self.lu.solve(rhs);
+    }
+}
+
+/// The rows 1 ..= n−2 of the tension operator, `weight` D2 − |X_ss|² I, for D2's rows of `W`
+/// points (FD2–FD6: 4, 6, 8): loops of constant length, unrolled. The diagonal is written
+/// again rather than read back: a load of what the row's vector store has just written waits
+/// for the store.
+fn write_rows<const W: usize>(lu: &mut BandedLu, d2: &Stencil, weight: f64, xss: &[[f64; 3]]) {
+    let n = xss.len();
+    let rows = d2.weights.chunks_exact(W).zip(&d2.start).enumerate();
+    for (i, (w, &lo)) in rows.take(n - 1).skip(1) {
+        let w: &[f64; W] = w.try_into().unwrap();
+        let row: &mut [f64; W] = lu.row_mut(i, lo, W).try_into().unwrap();
+        for k in 0..W {
+            row[k] = 0.0 + weight * w[k];
+        }
+        row[i - lo] = (0.0 + weight * w[i - lo]) + -dot(xss[i], xss[i]);
     }
 }
