@@ -271,34 +271,14 @@ impl BandedLu {
     }
 
     /// Factorises in place. Work follows the non-zeros: row operations stop at each row's
-    /// extent (widened by pivoting fill-in), and zero multipliers are skipped. (The step
-    /// factors with [`BandedLu::factor_solve`].)
-    #[cfg(test)]
+    /// extent (widened by pivoting fill-in), and zero multipliers are skipped.
     pub fn factor(&mut self) -> Result<(), SingularMatrix> {
-        with_shape!(self.shape, R, C => self.factor_as::<R, C, 0>(&mut []))
-    }
-
-    /// [`BandedLu::factor`], then [`BandedLu::solve`] of `b`: the same operations, with the
-    /// forward substitution of each column done as soon as its multipliers are, where its
-    /// chain of dependent updates runs alongside the factorisation's instead of after it. On
-    /// a singular matrix `b` is left part-way.
-    pub fn factor_solve<const M: usize>(
-        &mut self,
-        b: &mut [[f64; M]],
-    ) -> Result<(), SingularMatrix> {
-        with_shape!(self.shape, R, C => {
-            self.factor_as::<R, C, M>(b)?;
-            self.back_substitute::<M, C>(b);
-        });
-        Ok(())
+        with_shape!(self.shape, R, C => self.factor_as::<R, C>())
     }
 
     /// [`BandedLu::factor`] with the columns of shape (R, C) that keep their pivot row in
-    /// [`eliminate`], and the forward substitution of `b` (none when empty) column by column.
-    fn factor_as<const R: usize, const C: usize, const M: usize>(
-        &mut self,
-        b: &mut [[f64; M]],
-    ) -> Result<(), SingularMatrix> {
+    /// [`eliminate`].
+    fn factor_as<const R: usize, const C: usize>(&mut self) -> Result<(), SingularMatrix> {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
         // Entry (i, k) sits at i*s + k+kl−i: down a column, rows are s − 1 apart.
@@ -336,9 +316,6 @@ impl BandedLu {
                 let column = &mut self.data[at..at + R * down + C + 1];
                 let row_end = (&mut self.row_end[k + 1..k + 1 + R]).try_into().unwrap();
                 self.col_end[k] = k + eliminate::<R, C>(column, down, inv_pivot, jmax, row_end);
-                if !b.is_empty() {
-                    self.forward_column::<M, R>(k, b);
-                }
                 continue;
             }
             let cols = jmax - k + 1;
@@ -373,62 +350,50 @@ impl BandedLu {
                 }
             }
             self.col_end[k] = col_end;
-            if !b.is_empty() {
-                self.forward_column::<M, R>(k, b);
-            }
         }
         self.factored = true;
         Ok(())
     }
 
-    /// Column k of the forward substitution (row swap, then the multipliers of column k of
-    /// L), those of R rows in a loop of constant length.
-    #[inline(always)]
-    fn forward_column<const M: usize, const R: usize>(&self, k: usize, b: &mut [[f64; M]]) {
-        let p = self.pivots[k];
-        if p != k {
-            b.swap(k, p);
-        }
+    /// Solves A x = b in place for `M` right-hand sides stored per row.
+    pub fn solve<const M: usize>(&self, b: &mut [[f64; M]]) {
+        assert!(self.factored, "solve before factor");
+        with_shape!(self.shape, R, C => self.solve_as::<M, R, C>(b))
+    }
+
+    /// [`BandedLu::solve`] with the columns of L of R rows and the rows of U of C columns in
+    /// loops of constant length (the same operations in the same order).
+    fn solve_as<const M: usize, const R: usize, const C: usize>(&self, b: &mut [[f64; M]]) {
+        let (n, kl) = (self.n, self.kl);
         let s = self.stride();
         let down = s - 1;
-        let bk = b[k];
-        let at = k * s + self.kl;
-        let rows = self.col_end[k] - k;
-        if R > 0 && rows == R {
-            let column = &self.data[at..at + R * down + 1];
-            let below: &mut [[f64; M]; R] = (&mut b[k + 1..k + 1 + R]).try_into().unwrap();
-            for (m, bi) in below.iter_mut().enumerate() {
-                let l = column[(m + 1) * down];
+        for k in 0..n {
+            let p = self.pivots[k];
+            if p != k {
+                b.swap(k, p);
+            }
+            let bk = b[k];
+            let at = k * s + kl;
+            let rows = self.col_end[k] - k;
+            if R > 0 && rows == R {
+                let column = &self.data[at..at + R * down + 1];
+                let below: &mut [[f64; M]; R] = (&mut b[k + 1..k + 1 + R]).try_into().unwrap();
+                for (m, bi) in below.iter_mut().enumerate() {
+                    let l = column[(m + 1) * down];
+                    for c in 0..M {
+                        bi[c] -= l * bk[c];
+                    }
+                }
+                continue;
+            }
+            for (m, bi) in b[k + 1..=k + rows].iter_mut().enumerate() {
+                let l = self.data[at + (m + 1) * down];
                 for c in 0..M {
                     bi[c] -= l * bk[c];
                 }
             }
-            return;
         }
-        for (m, bi) in b[k + 1..=k + rows].iter_mut().enumerate() {
-            let l = self.data[at + (m + 1) * down];
-            for c in 0..M {
-                bi[c] -= l * bk[c];
-            }
-        }
-    }
-
-    /// Solves A x = b in place for `M` right-hand sides stored per row.
-    pub fn solve<const M: usize>(&self, b: &mut [[f64; M]]) {
-        assert!(self.factored, "solve before factor");
-        with_shape!(self.shape, R, C => {
-            for k in 0..self.n {
-                self.forward_column::<M, R>(k, b);
-            }
-            self.back_substitute::<M, C>(b);
-        })
-    }
-
-    /// The back-substitution with U, its rows of C columns in a loop of constant length.
-    fn back_substitute<const M: usize, const C: usize>(&self, b: &mut [[f64; M]]) {
-        let kl = self.kl;
-        let s = self.stride();
-        for k in (0..self.n).rev() {
+        for k in (0..n).rev() {
             let mut acc = b[k];
             let at = k * s + kl;
             let width = self.row_end[k] - k;
@@ -678,7 +643,7 @@ mod tests {
     /// The kernels of the interior's shape perform the general loops' operations: on
     /// stencil-shaped matrices of every FD order's operators, some with diagonals small enough
     /// to pivot, the factors and the solutions of 1 and 3 right sides are the same to the bit
-    /// as with every column taken by the general loops, and so are `factor_solve`'s. And `clear_fill` followed by writing
+    /// as with every column taken by the general loops. And `clear_fill` followed by writing
     /// each row whole leaves the band that `clear` does, after a factorisation with fill-in.
     #[test]
     fn kernels_of_the_interior_shape_are_bit_identical_to_the_general_loops() {
@@ -718,7 +683,6 @@ mod tests {
                 fill(&mut fast, &mut values, true);
                 let mut general = fast.clone();
                 general.shape = Shape(0, 0);
-                let mut fused = fast.clone();
                 shapes.push(fast.shape);
                 fast.factor().unwrap();
                 general.factor().unwrap();
@@ -727,20 +691,12 @@ mod tests {
                 assert_eq!(fast.pivots, general.pivots);
                 let b3: Vec<[f64; 3]> = (0..n).map(|i| [1.0, (i as f64).cos(), s[i]]).collect();
                 let b1: Vec<[f64; 1]> = (0..n).map(|i| [(i as f64).sin()]).collect();
-                let mut z3 = b3.clone();
-                fused.factor_solve(&mut z3).unwrap();
                 let (mut x3, mut y3, mut x1, mut y1) = (b3.clone(), b3, b1.clone(), b1);
                 fast.solve(&mut x3);
                 general.solve(&mut y3);
                 fast.solve(&mut x1);
                 general.solve(&mut y1);
                 assert_eq!(bits(x3.as_flattened()), bits(y3.as_flattened()));
-                assert_eq!(
-                    bits(x3.as_flattened()),
-                    bits(z3.as_flattened()),
-                    "factor_solve"
-                );
-                assert_eq!(bits(&fused.data), bits(&fast.data));
                 assert_eq!(bits(x1.as_flattened()), bits(y1.as_flattened()));
                 if small_diagonal > 0.0 {
                     assert!(fast.pivot_count() > 0, "fd {fd}: no pivoting");

@@ -254,7 +254,8 @@ impl ImplicitSolve {
 
     /// Factors and solves: `self.x` becomes X^{n+1} before any contact correction.
     pub fn solve(&mut self) -> Result<(), SingularMatrix> {
-        self.lu.factor_solve(&mut self.x)?;
+        self.lu.factor()?;
+        self.lu.solve(&mut self.x);
         Ok(())
     }
 

@@ -66,7 +66,8 @@ impl TensionSolve {
             self.lu.row_mut(i, i, 1)[0] = 1.0;
             self.t[i][0] = 0.0;
         }
-        self.lu.factor_solve(&mut self.t)?;
+        self.lu.factor()?;
+        self.lu.solve(&mut self.t);
         for (o, t) in self.tension.iter_mut().zip(&self.t) {
             *o = t[0];
         }
