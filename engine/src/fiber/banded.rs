@@ -367,12 +367,17 @@ impl BandedLu {
         let (n, kl) = (self.n, self.kl);
         let s = self.stride();
         let down = s - 1;
+        // Both substitutions are chains: each row waits for the row just computed. That row
+        // is carried in a register as well as stored, so that the next one does not wait for
+        // the store to be read back.
+        let (mut carried, mut current) = ([0.0; M], false);
         for k in 0..n {
             let p = self.pivots[k];
             if p != k {
                 b.swap(k, p);
+                current = false;
             }
-            let bk = b[k];
+            let bk = if current { carried } else { b[k] };
             let at = k * s + kl;
             let rows = self.col_end[k] - k;
             if R > 0 && rows == R {
@@ -384,6 +389,7 @@ impl BandedLu {
                         bi[c] -= l * bk[c];
                     }
                 }
+                (carried, current) = (below[0], true);
                 continue;
             }
             for (m, bi) in b[k + 1..=k + rows].iter_mut().enumerate() {
@@ -392,7 +398,13 @@ impl BandedLu {
                     bi[c] -= l * bk[c];
                 }
             }
+            if rows > 0 {
+                carried = b[k + 1];
+            }
+            current = rows > 0;
         }
+        // x[k+1] at row k.
+        let mut newest = [0.0; M];
         for k in (0..n).rev() {
             let mut acc = b[k];
             let at = k * s + kl;
@@ -400,7 +412,10 @@ impl BandedLu {
             if C > 0 && width == C {
                 let row: &[f64; C] = self.data[at + 1..at + 1 + C].try_into().unwrap();
                 let after: &[[f64; M]; C] = b[k + 1..k + 1 + C].try_into().unwrap();
-                for (u, bj) in row.iter().zip(after) {
+                for c in 0..M {
+                    acc[c] -= row[0] * newest[c];
+                }
+                for (u, bj) in row[1..].iter().zip(&after[1..]) {
                     for c in 0..M {
                         acc[c] -= u * bj[c];
                     }
@@ -414,9 +429,8 @@ impl BandedLu {
                 }
             }
             let inv = self.inv_diag[k];
-            for c in 0..M {
-                b[k][c] = acc[c] * inv;
-            }
+            newest = acc.map(|a| a * inv);
+            b[k] = newest;
         }
     }
 }
