@@ -57,6 +57,10 @@ pub struct CheckpointFile {
     pub last_time: f64,
     /// Wall time spent before this checkpoint (not part of the result's identity).
     pub wall_seconds: f64,
+    /// CPU time spent before it ([`crate::provenance::Computed::cpu_seconds`]); absent in
+    /// checkpoints written before it was measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_seconds: Option<f64>,
     /// When the first attempt began (UTC), carried into the record's provenance.
     #[serde(default)]
     pub started: Option<String>,
@@ -428,6 +432,7 @@ mod tests {
         let mut b = record(0, 2.0);
         b.computed = Some(crate::provenance::Computed::by_this_build(
             "2026-01-01T00:00:00Z".into(),
+            Some(1.5),
         ));
         assert_eq!(result_digest(&a), result_digest(&b));
         let mut c = a.clone();

@@ -381,8 +381,8 @@ impl Accumulator {
         }
     }
 
-    /// The checkpoint of this state with the integrator's, after `wall_seconds` of work.
-    fn checkpoint(&self, key: &str, sim: &Simulation, wall_seconds: f64) -> CheckpointFile {
+    /// The checkpoint of this state with the integrator's, after `spent` of work.
+    fn checkpoint(&self, key: &str, sim: &Simulation, spent: Spent) -> CheckpointFile {
         CheckpointFile {
             format: CHECKPOINT_FORMAT,
             key: key.to_string(),
@@ -393,7 +393,8 @@ impl Accumulator {
             worst: storable(self.worst.clone()),
             last_positions: self.last_positions.clone(),
             last_time: self.last_time,
-            wall_seconds,
+            wall_seconds: spent.wall,
+            cpu_seconds: spent.cpu,
             started: Some(self.started.clone()),
             transition: self.transition.clone(),
             knot_limits: self.knot_limits.clone(),
@@ -488,7 +489,42 @@ fn run_one(
 struct Resumed {
     sim: Simulation,
     acc: Accumulator,
-    wall_before: f64,
+    spent_before: Spent,
+}
+
+/// A realization's work so far: elapsed seconds of its thread, and its CPU seconds where the
+/// thread clock and every earlier attempt measured them.
+#[derive(Clone, Copy, Debug)]
+struct Spent {
+    wall: f64,
+    cpu: Option<f64>,
+}
+
+/// The clocks of one attempt, from its start.
+struct Clock {
+    started: Instant,
+    cpu_started: Option<f64>,
+}
+
+impl Clock {
+    fn start() -> Self {
+        Self {
+            started: Instant::now(),
+            cpu_started: crate::provenance::thread_cpu_seconds(),
+        }
+    }
+
+    /// `before` plus this attempt's work up to now.
+    fn spent(&self, before: Spent) -> Spent {
+        let cpu = before
+            .cpu
+            .zip(self.cpu_started)
+            .and_then(|(b, s)| crate::provenance::thread_cpu_seconds().map(|now| b + (now - s)));
+        Spent {
+            wall: before.wall + self.started.elapsed().as_secs_f64(),
+            cpu,
+        }
+    }
 }
 
 /// Where a realization's trajectory stands, if a checkpoint holds it: a run in progress, or
@@ -497,7 +533,10 @@ fn resume(plan: &Plan, task: &Task, cache: &Cache, progress: &Progress) -> Optio
     let spec = &plan.points[task.point].spec;
     let cp = cache.load_checkpoint(&task.key)?;
     let sim = Simulation::restore(spec, &cp.simulation, plan.run.samples_per_time).ok()?;
-    let wall_before = cp.wall_seconds;
+    let spent_before = Spent {
+        wall: cp.wall_seconds,
+        cpu: cp.cpu_seconds,
+    };
     let acc = Accumulator::from_checkpoint(cp, plan);
     progress.samples(acc.last_sample.map_or(0, |i| i as u64 + 1));
     progress.println(&format!(
@@ -508,7 +547,7 @@ fn resume(plan: &Plan, task: &Task, cache: &Cache, progress: &Progress) -> Optio
     Some(Resumed {
         sim,
         acc,
-        wall_before,
+        spent_before,
     })
 }
 
@@ -532,7 +571,11 @@ fn compute(
             return TaskEnd::Error(e);
         }
     }
-    let started = Instant::now();
+    let clock = Clock::start();
+    let fresh = Spent {
+        wall: 0.0,
+        cpu: Some(0.0),
+    };
     let spec = &plan.points[task.point].spec;
     let run = &plan.run;
     let spt = run.samples_per_time;
@@ -540,13 +583,13 @@ fn compute(
     // A checkpoint one past the request (an extension killed after its record was read) is
     // carried to its own time rather than thrown away.
     let mut duration = task_duration(plan, task);
-    let (mut sim, mut acc, wall_before) = match resume(plan, task, cache, progress) {
+    let (mut sim, mut acc, spent_before) = match resume(plan, task, cache, progress) {
         Some(r) => {
             duration = duration.max(r.sim.time());
-            (r.sim, r.acc, r.wall_before)
+            (r.sim, r.acc, r.spent_before)
         }
         None => match Simulation::new(spec, task.seed, spt) {
-            Ok(sim) => (sim, Accumulator::fresh(plan), 0.0),
+            Ok(sim) => (sim, Accumulator::fresh(plan), fresh),
             Err(e) => {
                 return finish(
                     plan,
@@ -555,7 +598,7 @@ fn compute(
                     Accumulator::fresh(plan),
                     (None, duration),
                     Outcome::new(Some(&e), &[]),
-                    started.elapsed().as_secs_f64(),
+                    clock.spent(fresh),
                 )
             }
         },
@@ -625,8 +668,8 @@ fn compute(
             break;
         }
         // Also at the end: the state a longer request extends from.
-        let wall = wall_before + started.elapsed().as_secs_f64();
-        if let Err(e) = cache.write_checkpoint(&acc.checkpoint(&task.key, &sim, wall)) {
+        let spent = clock.spent(spent_before);
+        if let Err(e) = cache.write_checkpoint(&acc.checkpoint(&task.key, &sim, spent)) {
             return TaskEnd::Error(e);
         }
     }
@@ -639,7 +682,7 @@ fn compute(
         acc,
         (Some(steps), duration),
         outcome,
-        wall_before + started.elapsed().as_secs_f64(),
+        clock.spent(spent_before),
     )
 }
 
@@ -650,7 +693,7 @@ fn finish(
     mut acc: Accumulator,
     (steps, duration): (Option<u64>, f64),
     outcome: Outcome,
-    wall_seconds: f64,
+    spent: Spent,
 ) -> TaskEnd {
     if !acc.last_positions.is_empty() {
         let (knot, start, end) = acc.last_knot.clone();
@@ -686,8 +729,11 @@ fn finish(
         seed: task.seed,
         duration: Some(duration),
         outcome: outcome.clone(),
-        computed: Some(crate::provenance::Computed::by_this_build(acc.started)),
-        wall_seconds,
+        computed: Some(crate::provenance::Computed::by_this_build(
+            acc.started,
+            spent.cpu,
+        )),
+        wall_seconds: spent.wall,
         steps,
         diagnostics: storable(acc.worst),
         series: acc.series,

@@ -44,18 +44,39 @@ pub struct Computed {
     pub started: String,
     /// When its record was written (UTC).
     pub finished: String,
+    /// CPU seconds of the thread that computed it, summed over resumed attempts: its cost
+    /// whatever the load on the machine, where `wall_seconds` also counts the time the thread
+    /// waited for a core. Absent where it was not measured (records written before it was, a
+    /// resume from such a checkpoint, a platform without a thread clock).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_seconds: Option<f64>,
 }
 
 impl Computed {
-    /// This build's commit and tree, between `started` and now.
-    pub fn by_this_build(started: String) -> Self {
+    /// This build's commit and tree, between `started` and now, after `cpu_seconds` of CPU.
+    pub fn by_this_build(started: String, cpu_seconds: Option<f64>) -> Self {
         Self {
             commit: build_commit().to_string(),
             tree: Tree::of_build(),
             started,
             finished: utc_now(),
+            cpu_seconds,
         }
     }
+}
+
+/// CPU time the calling thread has used (seconds), where the platform has a thread clock.
+#[cfg(target_os = "linux")]
+pub fn thread_cpu_seconds() -> Option<f64> {
+    use nix::time::{clock_gettime, ClockId};
+    let t = clock_gettime(ClockId::CLOCK_THREAD_CPUTIME_ID).ok()?;
+    Some(t.tv_sec() as f64 + t.tv_nsec() as f64 * 1e-9)
+}
+
+/// No thread clock here: the cost falls back to wall time.
+#[cfg(not(target_os = "linux"))]
+pub fn thread_cpu_seconds() -> Option<f64> {
+    None
 }
 
 /// Now, in UTC.

@@ -48,8 +48,9 @@ pub struct Observed {
     /// Mean duration of the knotting episodes seen (censored ones at their measured length);
     /// `None` without any.
     pub mean_lifetime: Option<f64>,
-    /// Computing seconds per turnover time that these realizations took (their wall times over
-    /// the turnover times they were integrated; one core each); `None` where none was timed.
+    /// Computing seconds per turnover time that these realizations took (their CPU times, or
+    /// their wall times where a record has none, over the turnover times they were
+    /// integrated); `None` where none was timed.
     pub seconds_per_turnover: Option<f64>,
 }
 
@@ -69,9 +70,14 @@ impl Observed {
             .chain(&lifetimes.censored)
             .copied()
             .collect();
-        let (wall, reached) = records.iter().fold((0.0, 0.0), |(w, t), r| {
-            (w + r.wall_seconds, t + r.reached_duration())
-        });
+        // CPU seconds where every record measured them (the work, whatever the load), else
+        // wall seconds (the work and the waits for a core).
+        let reached: f64 = records.iter().map(|r| r.reached_duration()).sum();
+        let cpu: Option<f64> = records
+            .iter()
+            .map(|r| r.computed.as_ref()?.cpu_seconds)
+            .sum();
+        let wall = cpu.unwrap_or_else(|| records.iter().map(|r| r.wall_seconds).sum());
         Observed {
             size,
             transient: plan.run.transient,

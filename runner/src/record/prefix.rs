@@ -74,7 +74,11 @@ impl RealizationRecord {
         // from it is the trajectory's.
         let reached = r.reached_duration();
         if reached > run.duration {
-            r.wall_seconds *= run.duration / reached;
+            let share = run.duration / reached;
+            r.wall_seconds *= share;
+            if let Some(cpu) = r.computed.as_mut().and_then(|c| c.cpu_seconds.as_mut()) {
+                *cpu *= share;
+            }
         }
         r.series = r.series.between(run.transient, end);
         // The last conformation is the trajectory's end (kept); the others are the first of
@@ -159,8 +163,13 @@ mod tests {
     fn a_prefix_carries_its_share_of_the_computing() {
         let mut long = test_record(0, 8.0);
         long.duration = Some(4.0);
+        long.computed = Some(crate::provenance::Computed::by_this_build(
+            "2026-01-01T00:00:00Z".into(),
+            Some(6.0),
+        ));
         let half = long.clone().prefix(&run(2.0)).unwrap();
         assert_eq!((half.simulated_duration(), half.wall_seconds), (2.0, 4.0));
+        assert_eq!(half.computed.unwrap().cpu_seconds, Some(3.0));
         // The whole length: unchanged.
         assert_eq!(long.clone().prefix(&run(4.0)).unwrap().wall_seconds, 8.0);
         // Failed at t = 1: all of its computing went into the first turnover time, which

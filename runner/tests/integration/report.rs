@@ -131,6 +131,7 @@ fn record(
             tree: runner::provenance::Tree::Clean,
             started: runner::provenance::format_utc(1_797_000_000 + 60 * realization as i64),
             finished: runner::provenance::format_utc(1_797_000_100 + 60 * realization as i64),
+            cpu_seconds: None,
         }),
         wall_seconds: 12.5,
         steps: 1000,

@@ -241,16 +241,23 @@ fn jobs_1_and_jobs_2_give_identical_results() {
             .into_iter()
             .map(|(k, v)| {
                 let mut j: serde_json::Value = serde_json::from_slice(&v).unwrap();
+                let wall = j["wall_seconds"].as_f64().expect("wall time recorded");
                 j["wall_seconds"] = serde_json::Value::Null;
                 if k.ends_with(".ckpt.json") {
                     // An end state: its start time is in `started`.
                     j["started"] = serde_json::Value::Null;
+                    j["cpu_seconds"] = serde_json::Value::Null;
                     return (k, j);
                 }
                 let computed = j["computed"].as_object_mut().expect("provenance recorded");
                 assert_eq!(computed["commit"], runner::provenance::build_commit());
+                // The thread's CPU time: positive, and no more than its elapsed time (one
+                // thread; a millisecond for the clocks' granularity).
+                let cpu = computed["cpu_seconds"].as_f64().expect("CPU time recorded");
+                assert!(cpu > 0.0 && cpu <= wall + 1e-3, "cpu {cpu} wall {wall}");
                 computed.remove("started");
                 computed.remove("finished");
+                computed.remove("cpu_seconds");
                 (k, j)
             })
             .collect()
