@@ -77,7 +77,7 @@ impl Observed {
             .iter()
             .map(|r| r.computed.as_ref()?.cpu_seconds)
             .sum();
-        let wall = cpu.unwrap_or_else(|| records.iter().map(|r| r.wall_seconds).sum());
+        let seconds = cpu.unwrap_or_else(|| records.iter().map(|r| r.wall_seconds).sum());
         Observed {
             size,
             transient: plan.run.transient,
@@ -88,7 +88,7 @@ impl Observed {
             knotted: estimate.knotted,
             episodes: estimate.interval.runs,
             mean_lifetime: (!all.is_empty()).then(|| all.iter().sum::<f64>() / all.len() as f64),
-            seconds_per_turnover: (wall > 0.0 && reached > 0.0).then(|| wall / reached),
+            seconds_per_turnover: (seconds > 0.0 && reached > 0.0).then(|| seconds / reached),
         }
     }
 
