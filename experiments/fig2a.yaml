@@ -78,6 +78,19 @@ profiles:
     sweep:
       flow: [L7]
       rigidity: [1.0e-4, 5.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 6.0e-3]
+  # Issue 25, after L7: flows L11 and 111 on `target`'s grid, each point to ±25 % or to
+  # 16 000 turnover times, read from t = 300 as `target` is (the straight start's transient
+  # was measured in L7 only; each report's stationarity check says whether it holds here).
+  target_other_flows:
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      checkpoint_every: 100
+      target: {relative_error: 0.25, max_turnover_times: 16000, extend: false}
+    sweep:
+      flow: [L11, 111]
+      rigidity: [1.0e-4, 5.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 6.0e-3]
   quick:
     run:
       duration: 100

@@ -75,6 +75,19 @@ profiles:
     sweep:
       flow: [L7]
       length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
+  # Issue 25, after L7: flows L11 and 111 on `target`'s grid, each point to ±25 % or to
+  # 16 000 turnover times, read from t = 300 as `target` is (the straight start's transient
+  # was measured in L7 only; each report's stationarity check says whether it holds here).
+  target_other_flows:
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      checkpoint_every: 100
+      target: {relative_error: 0.25, max_turnover_times: 16000, extend: false}
+    sweep:
+      flow: [L11, 111]
+      length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
   quick:
     run:
       duration: 100
