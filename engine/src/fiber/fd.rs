@@ -5,6 +5,8 @@
 //! gives derivative d to order m − d, so derivative d at order p uses m = p + d points, centred
 //! where the grid allows and shifted one-sided near the ends.
 
+use std::ops::Range;
+
 /// Fornberg weights: `w[d][j]` approximates the d-th derivative at `z` from values at `x[j]`,
 /// for d = 0..=max_derivative.
 pub fn fornberg_weights(z: f64, x: &[f64], max_derivative: usize) -> Vec<Vec<f64>> {
@@ -38,6 +40,11 @@ pub fn fornberg_weights(z: f64, x: &[f64], max_derivative: usize) -> Vec<Vec<f64
     c
 }
 
+/// Rows per block of the interior kernels: 8 rows of a vector field are 24 lanes, six
+/// 256-bit accumulators, enough independent sums to hide the add latency. The scalar kernel
+/// takes two blocks at a time (four accumulators).
+const ROWS: usize = 8;
+
 /// One derivative operator: for point i, `weights[i*width..(i+1)*width]` act on points
 /// `start[i]..start[i]+width`.
 #[derive(Clone, Debug)]
@@ -48,6 +55,11 @@ pub struct Stencil {
     pub start: Vec<usize>,
     /// Row-major weights, `width` per point.
     pub weights: Vec<f64>,
+    /// Whole blocks of [`ROWS`] centred rows (`start[i] = i - width / 2`).
+    blocked: Range<usize>,
+    /// Their weights block by block, k-major within a block (`[block][k][row]`), so that a block
+    /// reads weight k of its rows from consecutive lanes.
+    blocked_wt: Vec<f64>,
 }
 
 impl Stencil {
@@ -63,10 +75,22 @@ impl Stencil {
             start.push(lo);
             weights.extend_from_slice(&w[d]);
         }
+        let first = width / 2;
+        let centred = n - width + 1;
+        let blocked = first..first + centred / ROWS * ROWS;
+        debug_assert!(blocked.clone().all(|i| start[i] + width / 2 == i));
+        let blocked_wt = blocked
+            .clone()
+            .step_by(ROWS)
+            .flat_map(|b| (0..width).flat_map(move |k| (b..b + ROWS).map(move |i| (i, k))))
+            .map(|(i, k)| weights[i * width + k])
+            .collect();
         Self {
             width,
             start,
             weights,
+            blocked,
+            blocked_wt,
         }
     }
 
@@ -81,7 +105,7 @@ impl Stencil {
 
     /// Applies the operator to a vector field.
     pub fn apply3(&self, f: &[[f64; 3]], out: &mut [[f64; 3]]) {
-        // The stencil width as a constant lets the compiler unroll the inner loop; the
+        // The stencil width as a constant lets the compiler unroll the inner loops; the
         // summation order is the same for every width, so so are the results.
         match self.width {
             3 => self.apply3_fixed::<3>(f, out),
@@ -92,27 +116,39 @@ impl Stencil {
             8 => self.apply3_fixed::<8>(f, out),
             9 => self.apply3_fixed::<9>(f, out),
             10 => self.apply3_fixed::<10>(f, out),
-            _ => self.apply3_any(f, out),
+            _ => self.apply3_rows(f, out, 0..out.len()),
         }
     }
 
+    /// The blocked rows [`ROWS`] at a time, each row's sum in the same order as
+    /// [`Self::apply3_rows`] (0.0, then + w_k f_k for k = 0, 1, …), so bit-identical to it; the
+    /// other rows (boundary, remainder) row by row. Flattened, row r's component c is lane
+    /// 3 r + c of the block and reads lane 3 r + c shifted by 3 k: the points stay interleaved,
+    /// only the weights are spread over lanes.
     fn apply3_fixed<const W: usize>(&self, f: &[[f64; 3]], out: &mut [[f64; 3]]) {
-        let rows = self.weights.chunks_exact(W).zip(&self.start);
-        for (o, (w, &lo)) in out.iter_mut().zip(rows) {
-            let w: &[f64; W] = w.try_into().expect("chunks of W");
-            let fk: &[[f64; 3]; W] = f[lo..lo + W].try_into().expect("W points");
-            let mut acc = [0.0; 3];
+        let Range { start, end } = self.blocked;
+        self.apply3_rows(f, out, 0..start);
+        self.apply3_rows(f, out, end..out.len());
+        let f = &f.as_flattened()[3 * (start - W / 2)..];
+        let blocks = self.blocked_wt.chunks_exact(W * ROWS);
+        let out = out[start..end]
+            .as_flattened_mut()
+            .chunks_exact_mut(3 * ROWS);
+        for (b, (w, o)) in blocks.zip(out).enumerate() {
+            let x = &f[3 * ROWS * b..][..3 * (ROWS + W - 1)];
+            let mut acc = [0.0; 3 * ROWS];
             for k in 0..W {
-                acc[0] += w[k] * fk[k][0];
-                acc[1] += w[k] * fk[k][1];
-                acc[2] += w[k] * fk[k][2];
+                for l in 0..3 * ROWS {
+                    acc[l] += w[k * ROWS + l / 3] * x[3 * k + l];
+                }
             }
-            *o = acc;
+            o.copy_from_slice(&acc);
         }
     }
 
-    fn apply3_any(&self, f: &[[f64; 3]], out: &mut [[f64; 3]]) {
-        for (i, o) in out.iter_mut().enumerate() {
+    /// Rows `rows` one at a time.
+    fn apply3_rows(&self, f: &[[f64; 3]], out: &mut [[f64; 3]], rows: Range<usize>) {
+        for i in rows {
             let (lo, w) = self.row(i);
             let mut acc = [0.0; 3];
             for (wk, fk) in w.iter().zip(&f[lo..lo + self.width]) {
@@ -120,15 +156,53 @@ impl Stencil {
                 acc[1] += wk * fk[1];
                 acc[2] += wk * fk[2];
             }
-            *o = acc;
+            out[i] = acc;
         }
     }
 
     /// Applies the operator to a scalar field.
     pub fn apply(&self, f: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
+        match self.width {
+            3 => self.apply_fixed::<3>(f, out),
+            4 => self.apply_fixed::<4>(f, out),
+            5 => self.apply_fixed::<5>(f, out),
+            6 => self.apply_fixed::<6>(f, out),
+            7 => self.apply_fixed::<7>(f, out),
+            8 => self.apply_fixed::<8>(f, out),
+            9 => self.apply_fixed::<9>(f, out),
+            10 => self.apply_fixed::<10>(f, out),
+            _ => self.apply_rows(f, out, 0..out.len()),
+        }
+    }
+
+    /// The blocked rows two blocks at a time, each sum in the order of [`Self::apply_rows`];
+    /// the other rows (an odd last block too) row by row.
+    fn apply_fixed<const W: usize>(&self, f: &[f64], out: &mut [f64]) {
+        let start = self.blocked.start;
+        let end = start + self.blocked.len() / (2 * ROWS) * (2 * ROWS);
+        self.apply_rows(f, out, 0..start);
+        self.apply_rows(f, out, end..out.len());
+        let f = &f[start - W / 2..];
+        let pairs = self.blocked_wt.chunks_exact(2 * W * ROWS);
+        let out = out[start..end].chunks_exact_mut(2 * ROWS);
+        for (b, (w, o)) in pairs.zip(out).enumerate() {
+            let x = &f[2 * ROWS * b..][..2 * ROWS + W - 1];
+            // -0.0, where `Iterator::sum` of f64 starts.
+            let mut acc = [-0.0; 2 * ROWS];
+            for k in 0..W {
+                for l in 0..2 * ROWS {
+                    acc[l] += w[(l / ROWS * W + k) * ROWS + l % ROWS] * x[k + l];
+                }
+            }
+            o.copy_from_slice(&acc);
+        }
+    }
+
+    /// Rows `rows` one at a time.
+    fn apply_rows(&self, f: &[f64], out: &mut [f64], rows: Range<usize>) {
+        for i in rows {
             let (lo, w) = self.row(i);
-            *o = w
+            out[i] = w
                 .iter()
                 .zip(&f[lo..lo + self.width])
                 .map(|(a, b)| a * b)
@@ -162,6 +236,40 @@ mod tests {
         let w = fornberg_weights(0.0, &[-1.0, 0.0, 1.0], 2);
         assert!((w[1][0] + 0.5).abs() < 1e-15 && (w[1][2] - 0.5).abs() < 1e-15);
         assert!((w[2][0] - 1.0).abs() < 1e-15 && (w[2][1] + 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn blocked_kernels_match_row_loop_bit_for_bit() {
+        // Sizes with and without a partial last block; a stretch of ±0.0 makes whole rows sum
+        // to signed zeros, where the initial accumulator shows.
+        for n in [11, 40, 77, 131] {
+            let s = super::super::grid::grid_points(3.0, n, 0.25);
+            let val = |j: usize| match j % 40 {
+                9..=26 if j.is_multiple_of(2) => 0.0,
+                9..=26 => -0.0,
+                _ => (1.3 * j as f64).sin(),
+            };
+            let f: Vec<f64> = (0..n).map(val).collect();
+            let f3: Vec<[f64; 3]> = (0..n).map(|j| [val(j), val(j + 3), -val(j + 5)]).collect();
+            for p in [2, 4, 6] {
+                for d in 1..=4 {
+                    let st = Stencil::new(&s, d, p);
+                    let (mut new, mut old) = (vec![0.0; n], vec![0.0; n]);
+                    st.apply(&f, &mut new);
+                    st.apply_rows(&f, &mut old, 0..n);
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&new), bits(&old), "scalar n={n} p={p} d={d}");
+                    let (mut new3, mut old3) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+                    st.apply3(&f3, &mut new3);
+                    st.apply3_rows(&f3, &mut old3, 0..n);
+                    assert_eq!(
+                        bits(new3.as_flattened()),
+                        bits(old3.as_flattened()),
+                        "vector n={n} p={p} d={d}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
