@@ -67,8 +67,12 @@ profiles:
       # The fiber starts straight: P stays near 0 for ~100 turnover times and reaches its
       # stationary level by ~300 (measured on the committed L7 runs at λ = 6–12; docs,
       # "The approach to the stationary state"), so the first 300 are not analysed. The
-      # transient is not in the key: the same realizations, read from t = 300.
+      # transient is not in the key: the same realizations, read from t = 300. Except the
+      # longest fibers: at λ = 12, P over t = 300–500 is 0.57 [0.41, 0.75] of P over 500–1000
+      # (32 realizations), flat from 500 on; at λ ≤ 10 the ratio holds 1 (docs, "λ = 12
+      # relaxes more slowly"). So 300 up to λ = 10, rising to 500 at λ = 12.
       transient: 300
+      transient_law: {by: length, points: [[10, 300], [12, 500]]}
       realizations: 8
       checkpoint_every: 100
       target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
@@ -76,12 +80,13 @@ profiles:
       flow: [L7]
       length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
   # Issue 25, after L7: flows L11 and 111 on `target`'s grid, each point to ±25 % or to
-  # 16 000 turnover times, read from t = 300 as `target` is (the straight start's transient
-  # was measured in L7 only; each report's stationarity check says whether it holds here).
+  # 16 000 turnover times, read as `target` is (the straight start's transient was measured
+  # in L7 only; each report's stationarity check says whether it holds here).
   target_other_flows:
     run:
       duration: 1000
       transient: 300
+      transient_law: {by: length, points: [[10, 300], [12, 500]]}
       realizations: 8
       checkpoint_every: 100
       target: {relative_error: 0.25, max_turnover_times: 16000, extend: false}

@@ -34,7 +34,9 @@ pub struct ReportInput {
     /// Names of the swept parameters, in manifest order.
     pub sweep_keys: Vec<String>,
     pub duration: f64,
+    /// The least transient of any point; a point's own is [`ReportInput::transient_at`].
     pub transient: f64,
+    pub transient_law: Option<crate::settings::TransientLaw>,
     pub samples_per_time: f64,
     pub settings: ReportSettings,
     /// Every realization of the plan found in the cache (missing ones are simply absent).
@@ -54,6 +56,11 @@ impl ReportInput {
     /// File stem of the report and of its figure folder.
     pub fn file_stem(&self) -> &str {
         self.stem.as_deref().unwrap_or(&self.name)
+    }
+
+    /// The transient the point at `coords` was read from.
+    pub fn transient_at(&self, coords: &serde_json::Map<String, serde_json::Value>) -> f64 {
+        crate::settings::transient_at(self.transient, self.transient_law.as_ref(), coords)
     }
 }
 
@@ -176,6 +183,7 @@ pub fn report_input_with(
             .map(|i| plan.run_of(i).duration)
             .fold(plan.run.duration, f64::max),
         transient: plan.run.transient,
+        transient_law: plan.run.transient_law.clone(),
         samples_per_time: plan.run.samples_per_time,
         settings: plan.report.clone(),
         planned: plan.tasks.len(),
@@ -260,8 +268,17 @@ pub fn compact_results(
     cache: &Cache,
     previous: Option<&ResultsFile>,
 ) -> (ResultsFile, Vec<String>) {
-    let (mut input, warnings, _) = report_input_with(plan, cache, previous);
+    // Every sample from the least transient, so that the file serves any later law as well.
+    let mut read = plan.clone();
+    read.run.transient_law = None;
+    let (mut input, warnings, _) = report_input_with(&read, cache, previous);
     crate::selection::retain_snapshots(&mut input.records);
+    // The targets' standing as the plan reads its points.
+    if plan.run.transient_law.is_some() {
+        input.targets = crate::target::standing(plan, cache, previous)
+            .map(|t| crate::target::summaries(plan, &t))
+            .unwrap_or_default();
+    }
     let header = Header {
         format: crate::results::FORMAT.into(),
         version: crate::results::version_of(plan.key_scheme),
@@ -309,4 +326,64 @@ pub fn records_by_point(
         }
     }
     Ok((plan, by_point))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::execute::{run_tasks, ExecOptions};
+    use crate::manifest::parse;
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+
+    /// Two lengths, the longer read from t = 1.5 by the law, the shorter from the floor 0.5.
+    fn plan() -> Plan {
+        let text = "name: t\nscene:\n  points: 32\n  contact_force: off\nrun:\n  duration: 2\n  transient: 0.5\n  transient_law: {by: length, points: [[1, 0.25], [1.5, 1.5]]}\n  realizations: 2\nsweep:\n  length: [1, 1.5]\n";
+        parse(
+            text,
+            "t.yaml",
+            std::path::Path::new("."),
+            &Default::default(),
+        )
+        .unwrap()
+    }
+
+    fn first_times(records: &[RealizationRecord], length: f64) -> Vec<f64> {
+        records
+            .iter()
+            .filter(|r| r.point["length"].as_f64() == Some(length))
+            .map(|r| r.series.time[0])
+            .collect()
+    }
+
+    #[test]
+    fn each_point_is_read_from_its_own_transient_and_compact_results_keep_the_floor() {
+        let plan = plan();
+        assert_eq!(plan.run_of(0).transient, 0.5);
+        assert_eq!(plan.run_of(1).transient, 1.5);
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::new(dir.path());
+        let opts = ExecOptions::new(1, true, Arc::new(AtomicBool::new(false)));
+        let tasks: Vec<usize> = (0..plan.tasks.len()).collect();
+        assert_eq!(run_tasks(&plan, &cache, &tasks, &opts).computed, 4);
+        let (input, warnings) = report_input(&plan, &cache);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(first_times(&input.records, 1.0), [0.5, 0.5]);
+        assert_eq!(first_times(&input.records, 1.5), [1.5, 1.5]);
+        // 4 samples per turnover time: t = 1.5, 1.75, 2.
+        assert!(input
+            .records
+            .iter()
+            .all(|r| r.series.len() == if r.point["length"] == 1.5 { 3 } else { 7 }));
+        // The compact results hold both points from the floor, and read back as the cache does.
+        let (compact, _) = compact_results(&plan, &cache, None);
+        assert_eq!(first_times(&compact.realizations, 1.5), [0.5, 0.5]);
+        let empty = Cache::new(dir.path().join("empty"));
+        let (again, _, from_results) = report_input_with(&plan, &empty, Some(&compact));
+        assert_eq!(from_results, 4);
+        assert_eq!(first_times(&again.records, 1.5), [1.5, 1.5]);
+        let lengths =
+            |i: &ReportInput| i.records.iter().map(|r| r.series.len()).collect::<Vec<_>>();
+        assert_eq!(lengths(&again), lengths(&input));
+    }
 }

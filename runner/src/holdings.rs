@@ -216,7 +216,7 @@ pub fn elsewhere(plan: &Plan, results_root: &Path, own: Option<&Path>) -> Vec<El
             let read: Vec<RealizationRecord> = records
                 .into_iter()
                 .filter_map(|r| {
-                    let mut run = plan.run.clone();
+                    let mut run = plan.run_of(point);
                     run.duration = r.simulated_duration();
                     r.prefix(&run)
                 })

@@ -487,6 +487,7 @@ mod tests {
         RunSettings {
             duration: 12.5,
             transient: 1.0,
+            transient_law: None,
             samples_per_time: 4.0,
             realizations: 3,
             checkpoint_every: 5.0,

@@ -148,9 +148,11 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The run settings of point `point`: the run block's, at the point's own size if it has one.
+    /// The run settings of point `point`: the run block's, at the point's own size if it has
+    /// one, read from its own transient ([`RunSettings::transient_at`]).
     pub fn run_of(&self, point: usize) -> RunSettings {
         let mut run = self.run.clone();
+        run.transient = self.run.transient_at(&self.points[point].coords);
         if let Some(size) = self.points[point].size {
             run.duration = size.duration;
             run.realizations = size.realizations;

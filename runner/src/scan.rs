@@ -38,10 +38,15 @@ pub fn scan<T>(
         corrupt: Vec::new(),
         io_errors: Vec::new(),
     };
-    // A point sized by a precision target has its own length.
-    let run_of = |t: &Task| match plan.points[t.point].size {
-        Some(_) => std::borrow::Cow::Owned(plan.run_of(t.point)),
-        None => std::borrow::Cow::Borrowed(&plan.run),
+    // A point sized by a precision target has its own length, one under a transient law its
+    // own transient.
+    let own = |t: &Task| plan.points[t.point].size.is_some() || plan.run.transient_law.is_some();
+    let run_of = |t: &Task| {
+        if own(t) {
+            std::borrow::Cow::Owned(plan.run_of(t.point))
+        } else {
+            std::borrow::Cow::Borrowed(&plan.run)
+        }
     };
     for t in &plan.tasks {
         match cache.load_record(&t.key) {

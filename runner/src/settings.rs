@@ -11,8 +11,13 @@ use serde::{Deserialize, Serialize};
 pub struct RunSettings {
     /// Simulated time per realization (turnover times).
     pub duration: f64,
-    /// Samples with time < transient are not analysed.
+    /// Samples with time < transient are not analysed. With a [`TransientLaw`], the least
+    /// transient of any point (and what compact results keep).
     pub transient: f64,
+    /// A later start of the analysis at some sweep points (`run.transient_law`); none: every
+    /// point reads from `transient`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transient_law: Option<TransientLaw>,
     /// Conformations sampled (and analysed) per turnover time.
     pub samples_per_time: f64,
     /// Realizations per sweep point.
@@ -55,7 +60,51 @@ fn is_true(b: &bool) -> bool {
     *b
 }
 
+/// `run.transient_law`: the transient as a function of one swept parameter, linear between
+/// the given `(value, transient)` anchors and constant beyond them, never below
+/// `run.transient`. A fiber starts straight, and how long it takes to reach the stationary
+/// state grows with its length (docs, "λ = 12 relaxes more slowly"): one transient for every
+/// point either biases the long fibers' P low or throws away the short ones' samples.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TransientLaw {
+    /// The swept parameter it is a function of (e.g. `length`).
+    pub by: String,
+    /// `(value, transient)` anchors in increasing value.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl TransientLaw {
+    /// The law at `x`: interpolated between the anchors, the end value beyond them.
+    pub fn at(&self, x: f64) -> f64 {
+        let (first, last) = (self.points[0], self.points[self.points.len() - 1]);
+        if x <= first.0 {
+            return first.1;
+        }
+        if x >= last.0 {
+            return last.1;
+        }
+        let i = self.points.partition_point(|p| p.0 <= x);
+        let ((x0, y0), (x1, y1)) = (self.points[i - 1], self.points[i]);
+        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    }
+}
+
+/// The transient of the sweep point at `coords` under `law`, never below `least`.
+pub fn transient_at(
+    least: f64,
+    law: Option<&TransientLaw>,
+    coords: &serde_json::Map<String, serde_json::Value>,
+) -> f64 {
+    let at = law.and_then(|law| Some(law.at(coords.get(&law.by)?.as_f64()?)));
+    at.map_or(least, |t| t.max(least))
+}
+
 impl RunSettings {
+    /// The transient of the sweep point at `coords`: `transient`, or the law there if later.
+    pub fn transient_at(&self, coords: &serde_json::Map<String, serde_json::Value>) -> f64 {
+        transient_at(self.transient, self.transient_law.as_ref(), coords)
+    }
+
     /// The part of the run block that a trajectory depends on (and so is hashed), under
     /// `scheme`: since issue 24 only the sampling, so that a longer run extends a shorter one.
     pub fn identity(&self, scheme: KeyScheme) -> RunIdentity {
@@ -184,4 +233,51 @@ pub struct TaskSettings {
     pub realization: usize,
     pub run: RunIdentity,
     pub scene: SceneSpec,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law() -> TransientLaw {
+        TransientLaw {
+            by: "length".into(),
+            points: vec![(10.0, 300.0), (12.0, 500.0), (16.0, 600.0)],
+        }
+    }
+
+    #[test]
+    fn a_transient_law_interpolates_and_holds_its_ends() {
+        let law = law();
+        for (x, t) in [
+            (1.0, 300.0),
+            (10.0, 300.0),
+            (11.0, 400.0),
+            (12.0, 500.0),
+            (14.0, 550.0),
+            (16.0, 600.0),
+            (40.0, 600.0),
+        ] {
+            assert!(
+                (law.at(x) - t).abs() < 1e-9,
+                "at {x}: {} against {t}",
+                law.at(x)
+            );
+        }
+    }
+
+    #[test]
+    fn a_point_reads_from_the_later_of_the_floor_and_the_law() {
+        let coords = |v: serde_json::Value| {
+            let mut m = serde_json::Map::new();
+            m.insert("length".into(), v);
+            m
+        };
+        let law = law();
+        assert_eq!(transient_at(350.0, Some(&law), &coords(10.0.into())), 350.0);
+        assert_eq!(transient_at(350.0, Some(&law), &coords(12.0.into())), 500.0);
+        // Not a number there, or no law: the floor.
+        assert_eq!(transient_at(350.0, Some(&law), &coords("L7".into())), 350.0);
+        assert_eq!(transient_at(350.0, None, &coords(12.0.into())), 350.0);
+    }
 }

@@ -48,6 +48,7 @@ fn check_size(scene: &ResolvedScene, vtk: bool) -> Result<(), KeyError> {
     let run = RunSettings {
         duration: scene.duration,
         transient: 0.0,
+        transient_law: None,
         samples_per_time: scene.samples_per_time,
         realizations: 1,
         checkpoint_every: scene.duration,

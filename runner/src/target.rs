@@ -13,7 +13,7 @@ use crate::cache::Cache;
 use crate::plan::{Estimate, Plan, PointIdentity, PointSize};
 use crate::record::RealizationRecord;
 use crate::results::ResultsFile;
-use crate::settings::Target;
+use crate::settings::{RunSettings, Target};
 use engine::stats::{knot_probability, KnotSeries, Lifetimes};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -56,7 +56,7 @@ pub struct Observed {
 
 impl Observed {
     /// The statistics of `records` (a point's realizations at `size`, each read at its length).
-    pub fn of(size: PointSize, plan: &Plan, records: &[RealizationRecord]) -> Self {
+    pub fn of(size: PointSize, run: &RunSettings, records: &[RealizationRecord]) -> Self {
         let series: Vec<&KnotSeries> = records.iter().map(|r| &r.series).collect();
         let estimate = knot_probability(&series);
         let (low, high) = estimate.interval_95();
@@ -80,8 +80,8 @@ impl Observed {
         let seconds = cpu.unwrap_or_else(|| records.iter().map(|r| r.wall_seconds).sum());
         Observed {
             size,
-            transient: plan.run.transient,
-            samples_per_time: plan.run.samples_per_time,
+            transient: run.transient,
+            samples_per_time: run.samples_per_time,
             p: estimate.interval.p,
             low,
             high,
@@ -273,7 +273,7 @@ fn replay_point(
         &plan.engine_version,
     );
     for round in 1..=MAX_ROUNDS {
-        let mut run = plan.run.clone();
+        let mut run = plan.run_of(point);
         run.duration = size.duration;
         let records: Option<Vec<RealizationRecord>> = match &identity {
             Ok(id) => (0..size.realizations)
@@ -289,7 +289,7 @@ fn replay_point(
                 observed,
             };
         };
-        let seen = Observed::of(size, plan, &records);
+        let seen = Observed::of(size, &run, &records);
         observed = Some(seen);
         let decision = decide(target, &seen, fixed_length);
         fixed_length = fixed_length || is_long(&seen);
@@ -533,9 +533,9 @@ fn committed_pilot(plan: &Plan, point: usize, file: &ResultsFile) -> Option<Obse
         realizations: records.len(),
         duration: first.simulated_duration(),
     };
-    let mut view = plan.clone();
-    view.run.transient = first.settings.run.transient.unwrap_or(plan.run.transient);
-    Some(Observed::of(size, &view, &records))
+    let mut run = plan.run_of(point);
+    run.transient = first.settings.run.transient.unwrap_or(run.transient);
+    Some(Observed::of(size, &run, &records))
 }
 
 /// `runner plan`'s estimate of a target plan, one line per point: the turnover times each

@@ -6,7 +6,7 @@ use super::error::{Ctx, ManifestError};
 use super::profiles::Layered;
 use super::raw::{RawAnalysisExtra, RawRun};
 use crate::scene::SceneConfig;
-use crate::settings::{AnalysisSettings, RunSettings, Target};
+use crate::settings::{AnalysisSettings, RunSettings, Target, TransientLaw};
 use engine::knot::KnotOptions;
 use serde_yaml::{Mapping, Value};
 
@@ -78,6 +78,10 @@ pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, Manifes
             format!("must be ≥ 0 and below run.duration = {duration}, got {transient}"),
         ));
     }
+    let transient_law = match &raw.transient_law {
+        Some(law) => Some(check_transient_law(ctx, &origin("transient_law"), law)?),
+        None => None,
+    };
     // The engine's rule: the scene is sampled at this rate.
     let samples_per_time = raw.samples_per_time.unwrap_or(4.0);
     engine::fiber::validate_samples_per_time(samples_per_time)
@@ -100,10 +104,48 @@ pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, Manifes
     Ok(RunSettings {
         duration,
         transient,
+        transient_law,
         samples_per_time,
         realizations,
         checkpoint_every,
         target,
+    })
+}
+
+/// `run.transient_law` on its own: finite anchors in increasing value, transients ≥ 0 (that
+/// `by` is swept and the law ends before each point's duration is checked with the points).
+fn check_transient_law(
+    ctx: &Ctx,
+    key: &str,
+    law: &super::raw::RawTransientLaw,
+) -> Result<TransientLaw, ManifestError> {
+    let hint = "e.g. `transient_law: {by: length, points: [[10, 300], [12, 500]]}`: 300 up to λ = 10, rising linearly to 500 at λ = 12";
+    let fail = |why: String| {
+        let mut e = ctx.err(&format!("{key}.points"), why);
+        e.hint = Some(hint.into());
+        e
+    };
+    if law.points.is_empty() {
+        return Err(fail(
+            "must hold at least one [value, transient] pair".into(),
+        ));
+    }
+    for (i, &[x, t]) in law.points.iter().enumerate() {
+        if !(x.is_finite() && t.is_finite() && t >= 0.0) {
+            return Err(fail(format!(
+                "pair {i} is [{x}, {t}]: the value must be finite and the transient a finite number ≥ 0"
+            )));
+        }
+        if i > 0 && x <= law.points[i - 1][0] {
+            return Err(fail(format!(
+                "the values must increase: pair {i} ({x}) does not follow {}",
+                law.points[i - 1][0]
+            )));
+        }
+    }
+    Ok(TransientLaw {
+        by: law.by.clone(),
+        points: law.points.iter().map(|&[x, t]| (x, t)).collect(),
     })
 }
 

@@ -207,6 +207,58 @@ pub(super) fn check_target_reach(
     Ok(())
 }
 
+/// `run.transient_law` against the points: a function of a swept number, ending before each
+/// point's realizations do.
+pub(super) fn check_transient_law(
+    ctx: &Ctx,
+    b: &Blocks,
+    sweep_keys: &[String],
+    points: &[PlanPoint],
+) -> Result<(), ManifestError> {
+    let Some(law) = &b.run.transient_law else {
+        return Ok(());
+    };
+    let key = b.run_block.origin_of("transient_law", "run");
+    if !sweep_keys.contains(&law.by) {
+        return Err(ctx.err(
+            &format!("{key}.by"),
+            format!(
+                "`{}` is not swept here (swept: {}): the law is a function of a swept parameter",
+                law.by,
+                if sweep_keys.is_empty() {
+                    "none".to_string()
+                } else {
+                    sweep_keys.join(", ")
+                }
+            ),
+        ));
+    }
+    for p in points {
+        let coords = serde_json::Value::Object(p.coords.clone());
+        if p.coords
+            .get(&law.by)
+            .and_then(serde_json::Value::as_f64)
+            .is_none()
+        {
+            return Err(ctx.err(
+                &format!("{key}.by"),
+                format!("`{}` is not a number at sweep point {coords}", law.by),
+            ));
+        }
+        let transient = b.run.transient_at(&p.coords);
+        if transient >= b.run.duration {
+            return Err(ctx.err(
+                &format!("{key}.points"),
+                format!(
+                    "gives a transient of {transient} at sweep point {coords}, not below run.duration = {}",
+                    b.run.duration
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Every realization of every point, with its key and seed at engine numerics `engine`.
 pub(super) fn tasks(
     ctx: &Ctx,

@@ -35,6 +35,8 @@ pub struct RawRun {
     pub duration: Option<f64>,
     /// Initial time not analysed. Default 0.
     pub transient: Option<f64>,
+    /// A later transient at some points: `{by: <swept key>, points: [[value, transient], …]}`.
+    pub transient_law: Option<RawTransientLaw>,
     /// Samples per turnover time. Default 4 (the paper's).
     pub samples_per_time: Option<f64>,
     /// Realizations per sweep point. Default 1.
@@ -43,6 +45,14 @@ pub struct RawRun {
     pub checkpoint_every: Option<f64>,
     /// A precision instead of a count: `{relative_error, max_turnover_times, extend}`.
     pub target: Option<RawTarget>,
+}
+
+/// The raw `run.transient_law:` block.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTransientLaw {
+    pub by: String,
+    pub points: Vec<[f64; 2]>,
 }
 
 /// The raw `run.target:` block (`relative_error` and `max_turnover_times` required).

@@ -152,6 +152,7 @@ mod tests {
         RunSettings {
             duration,
             transient: 0.0,
+            transient_law: None,
             samples_per_time: 4.0,
             realizations: 1,
             checkpoint_every: 1.0,

@@ -55,11 +55,11 @@ fn stored(v: f64) -> Option<f64> {
     (v.is_finite() && v < f64::MAX).then_some(v)
 }
 
-/// `duration`, `transient`: of every realization, in turnover times.
+/// `duration`: of every realization, `transient_of`: a point's, in turnover times.
 pub fn rows(
     points: &[PointStats],
     duration: f64,
-    transient: f64,
+    transient_of: impl Fn(&PointStats) -> f64,
     samples_per_time: f64,
 ) -> Vec<HealthRow> {
     points
@@ -69,7 +69,7 @@ pub fn rows(
                 p.label.clone(),
                 &p.records,
                 p.scene.as_ref().map(|s| s.physics.radius),
-                (duration, transient, samples_per_time),
+                (duration, transient_of(p), samples_per_time),
             )
         })
         .collect()

@@ -159,6 +159,29 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`run.transient`"],
         ),
         case(
+            "transient law of an unswept key",
+            g("duration: 2", "duration: 2\n  transient_law: {by: length, points: [[1, 0.5]]}"),
+            &["`run.transient_law.by`", "not swept"],
+        ),
+        case(
+            "transient law with decreasing values",
+            g("realizations: 1", "realizations: 1\n  transient_law: {by: length, points: [[2, 0.5], [1, 1]]}")
+                + "sweep:\n  length: [1, 2]\n",
+            &["`run.transient_law.points`", "must increase"],
+        ),
+        case(
+            "transient law reaching the duration",
+            g("realizations: 1", "realizations: 1\n  transient_law: {by: length, points: [[1, 0.5], [2, 3]]}")
+                + "sweep:\n  length: [1, 2]\n",
+            &["`run.transient_law.points`", "transient of 3", "run.duration = 2"],
+        ),
+        case(
+            "transient law with a NaN",
+            g("realizations: 1", "realizations: 1\n  transient_law: {by: length, points: [[1, .nan]]}")
+                + "sweep:\n  length: [1, 2]\n",
+            &["`run.transient_law.points`", "finite"],
+        ),
+        case(
             "negative realizations",
             g("realizations: 1", "realizations: -3"),
             &["`run.realizations`", "m.yaml:8:"],

@@ -176,6 +176,7 @@ fn input(
         sweep_keys: sweep_keys.iter().map(|s| s.to_string()).collect(),
         duration: 10005.0,
         transient: 5.0,
+        transient_law: None,
         samples_per_time: 4.0,
         settings: ReportSettings {
             template: None,

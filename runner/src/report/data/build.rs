@@ -142,7 +142,7 @@ pub fn build(
     let health_rows = crate::report::health::rows(
         points,
         input.duration,
-        input.transient,
+        |p| input.transient_at(&p.point),
         input.samples_per_time,
     );
     let cpu: f64 = input.records.iter().map(|r| r.wall_seconds).sum();
@@ -174,6 +174,7 @@ pub fn build(
         sweep_keys: input.sweep_keys.clone(),
         duration: input.duration,
         transient: input.transient,
+        later_transients: super::text::later_transients(input, points),
         samples_per_time: input.samples_per_time,
         planned: input.planned,
         found: input.records.len(),

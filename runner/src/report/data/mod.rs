@@ -44,7 +44,11 @@ pub struct ReportData {
     pub sweep_keys: Vec<String>,
     /// Turnover times per realization, transient included.
     pub duration: f64,
+    /// The least transient of any point, and the points read from later (see
+    /// `text::later_transients`).
     pub transient: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub later_transients: Option<String>,
     pub samples_per_time: f64,
     pub planned: usize,
     pub found: usize,

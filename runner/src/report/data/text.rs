@@ -35,6 +35,18 @@ pub fn refusal_sentence(e: &FitError) -> String {
     reason
 }
 
+/// The points read from later than `input.transient` and from when, `500 at length = 12, …`
+/// (by `run.transient_law`); none without any.
+pub(super) fn later_transients(input: &ReportInput, points: &[PointStats]) -> Option<String> {
+    let later: Vec<String> = points
+        .iter()
+        .map(|p| (p, input.transient_at(&p.point)))
+        .filter(|&(_, t)| t > input.transient)
+        .map(|(p, t)| format!("{} at {}", crate::format::sig(t), p.label))
+        .collect();
+    (!later.is_empty()).then(|| later.join(", "))
+}
+
 pub(super) fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[CurveFit]) -> String {
     use crate::format::sig;
     let per_point: Vec<f64> = points
@@ -45,13 +57,15 @@ pub(super) fn scale_note(input: &ReportInput, points: &[PointStats], fits: &[Cur
     let events: usize = points.iter().map(|p| p.lifetimes.events()).sum();
     let refused = fits.iter().filter(|f| f.outcome.is_err()).count();
     let mut note = format!(
-        "Profile `{}`: {} realization(s) found of {} planned, {} turnover time(s) of samples per realization after a transient of {}; \
+        "Profile `{}`: {} realization(s) found of {} planned, {} turnover time(s) of samples per realization after a transient of {}{}; \
          the thinnest point holds {} turnover time(s) in all, and {} knotting event(s) were seen over the whole sweep. ",
         input.profile,
         input.records.len(),
         input.planned,
         sig(input.duration - input.transient),
         sig(input.transient),
+        later_transients(input, points)
+            .map_or(String::new(), |l| format!(" (and {l}, by `run.transient_law`)")),
         sig(if least.is_finite() { least } else { 0.0 }),
         events,
     );
