@@ -1,7 +1,8 @@
 //! Running a plan: each realization integrates its scene, analyses every sample after the
 //! transient as it is produced, checkpoints every `checkpoint_every` turnover times, and ends
-//! as one record in the cache. Realizations run in parallel on a rayon pool; each one is
-//! single-threaded and depends only on its key, so results do not depend on `--jobs`.
+//! as one record in the cache. Realizations run in parallel on `--jobs` threads that take them
+//! from one queue in [`completion_order`]; each one is single-threaded and depends only on its
+//! key, so results do not depend on `--jobs` or on that order.
 //!
 //! With claims on ([`ExecOptions::lease`]), a realization is computed only under a lease (see
 //! [`crate::lease`]): one claimed by another runner is skipped, then looked at again every
@@ -17,7 +18,6 @@ use engine::fiber::{Diagnostics, FiberError, Sample, Simulation};
 use engine::knot::KnotAnalyzer;
 use engine::knot::KnotName;
 use engine::stats::{KnotSeries, SampleKnot};
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -92,34 +92,44 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
     }
     let progress = Progress::new(tasks.len() as u64, sample_count(plan, tasks), opts.quiet);
     let delay = sample_delay_from_env();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs.max(1))
-        .build();
     let claims = opts.lease.clone().map(|c| Claims::new(cache, c));
     let claims = claims.as_ref();
+    // One shared queue, not rayon's halving split: every worker takes the next task when it
+    // finishes one, so the threads work on the same point and finish it before the next.
     let pass = |todo: &[usize]| {
-        let run = || {
-            todo.par_iter()
-                .with_max_len(1)
-                .map(|&i| {
-                    let task = &plan.tasks[i];
-                    let end = run_one(plan, task, cache, claims, &opts.stop, &progress, delay);
-                    let label = task_label(plan, task);
-                    match &end {
-                        TaskEnd::Completed => progress.task_done(&format!("done {label}")),
-                        TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
-                        TaskEnd::AlreadyCached => progress.task_done(""),
-                        TaskEnd::Interrupted | TaskEnd::ClaimedElsewhere => {}
-                        TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
-                    }
-                    (i, end)
-                })
-                .collect::<Vec<_>>()
+        let next = AtomicUsize::new(0);
+        let worker = || {
+            let mut ends = Vec::new();
+            loop {
+                let at = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&i) = todo.get(at) else { break };
+                let task = &plan.tasks[i];
+                let end = run_one(plan, task, cache, claims, &opts.stop, &progress, delay);
+                let label = task_label(plan, task);
+                match &end {
+                    TaskEnd::Completed => progress.task_done(&format!("done {label}")),
+                    TaskEnd::Failed(e) => progress.task_done(&format!("FAILED {label}: {e}")),
+                    TaskEnd::AlreadyCached => progress.task_done(""),
+                    TaskEnd::Interrupted | TaskEnd::ClaimedElsewhere => {}
+                    TaskEnd::Error(e) => progress.task_done(&format!("ERROR {label}: {e}")),
+                }
+                ends.push((at, i, end));
+            }
+            ends
         };
-        match &pool {
-            Ok(p) => p.install(run),
-            Err(_) => run(),
-        }
+        let threads = opts.jobs.min(todo.len()).max(1);
+        let mut ends: Vec<(usize, usize, TaskEnd)> = std::thread::scope(|scope| {
+            let workers: Vec<_> = (0..threads).map(|_| scope.spawn(worker)).collect();
+            workers
+                .into_iter()
+                .flat_map(|w| w.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        });
+        // In queue order, so that the tasks left to retry keep the completion order.
+        ends.sort_by_key(|&(at, _, _)| at);
+        ends.into_iter()
+            .map(|(_, i, end)| (i, end))
+            .collect::<Vec<_>>()
     };
     let mut s = RunSummary::default();
     let finished = AtomicBool::new(false);
@@ -129,7 +139,7 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
             let (finished, lost) = (&finished, &lost);
             scope.spawn(move || heartbeat_loop(c, finished, lost));
         }
-        let mut todo = tasks.to_vec();
+        let mut todo = completion_order(plan, tasks);
         let mut first = true;
         loop {
             let busy = tally(&mut s, pass(&todo));
@@ -154,6 +164,24 @@ pub fn run_tasks(plan: &Plan, cache: &Cache, tasks: &[usize], opts: &ExecOptions
     progress.finish();
     s.leases_lost = lost.load(Ordering::SeqCst);
     s
+}
+
+/// The order in which `tasks` are computed: grouped by point, the points most expensive per
+/// realization first (ties in plan order), each point's realizations in index order. A point's
+/// statistics change only once all its realizations are in, so it is finished before the next
+/// is started, and the longest point is not left for last (when it would run alone on one
+/// thread while the others are idle).
+pub fn completion_order(plan: &Plan, tasks: &[usize]) -> Vec<usize> {
+    let mut order = tasks.to_vec();
+    order.sort_by(|&a, &b| {
+        let (ta, tb) = (&plan.tasks[a], &plan.tasks[b]);
+        let cost = |t: &Task| plan.points[t.point].task_seconds;
+        cost(tb)
+            .total_cmp(&cost(ta))
+            .then(ta.point.cmp(&tb.point))
+            .then(ta.realization.cmp(&tb.realization))
+    });
+    order
 }
 
 /// Why `plan` cannot be computed here, if it cannot. A plan keyed at another runner's
@@ -763,6 +791,44 @@ mod tests {
     fn plan() -> Plan {
         let text = "name: t\nscene:\n  length: 1\n  points: 32\n  contact_force: off\nrun:\n  duration: 2\n  transient: 1\n  realizations: 2\n  checkpoint_every: 0.5\n";
         parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap()
+    }
+
+    /// All of a point's realizations before the next point's, the costliest point first (ties
+    /// in plan order), realizations in index order, whatever order the tasks are given in.
+    #[test]
+    fn realizations_run_point_by_point_costliest_first() {
+        let text = "name: t\nscene:\n  flow: L7\n  points_per_length: 32\n  contact_force: off\nrun:\n  duration: 2\n  realizations: 3\nsweep:\n  flow: [L7, L11]\n  length: [2, 8, 4]\n";
+        let plan = parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap();
+        let lengths: Vec<f64> = plan.points.iter().map(|p| p.spec.physics.length).collect();
+        assert_eq!(lengths, [2.0, 8.0, 4.0, 2.0, 8.0, 4.0]);
+        // Points 1 and 4 (λ = 8) cost the same: plan order between them.
+        assert_eq!(plan.points[1].task_seconds, plan.points[4].task_seconds);
+        let mut tasks: Vec<usize> = (0..plan.tasks.len()).rev().collect();
+        tasks.retain(|&i| i != 4); // point 1, #1: already cached
+        let order: Vec<(usize, usize)> = completion_order(&plan, &tasks)
+            .into_iter()
+            .map(|i| (plan.tasks[i].point, plan.tasks[i].realization))
+            .collect();
+        let expected = [
+            (1, 0),
+            (1, 2),
+            (4, 0),
+            (4, 1),
+            (4, 2),
+            (2, 0),
+            (2, 1),
+            (2, 2),
+            (5, 0),
+            (5, 1),
+            (5, 2),
+            (0, 0),
+            (0, 1),
+            (0, 2),
+            (3, 0),
+            (3, 1),
+            (3, 2),
+        ];
+        assert_eq!(order, expected);
     }
 
     #[test]
