@@ -3,9 +3,11 @@
 //! term of a step. Seeded and sized from its flags; a measurement, never a test.
 
 use engine::fiber::bench::{measure, BenchResult};
-use engine::fiber::{packed_helix, Initial, Numerics, Physics, SceneSpec};
+use engine::fiber::{packed_helix, ContactGuess, Initial, Numerics, Physics, SceneSpec};
 use engine::flow::FlowSpec;
 use engine::knot::KnotOptions;
+
+use crate::scene::read_initial_file;
 
 /// The options of `runner bench` (parsed by the binary's `cli`).
 #[derive(Debug, Clone)]
@@ -31,6 +33,17 @@ pub struct BenchArgs {
     /// Start from a packed helix (radius 0.15, pitch 0.017 < 2 r0: every turn presses on the
     /// next) instead of a random straight fiber: the cost in dense contact.
     pub packed: bool,
+    /// Start from this `x y z` curve file (read and checked as the manifest's
+    /// `initial: {file: path}`; resampled onto the grid), e.g. a crumpled state of a long run
+    /// (`experiments/data/crumpled_L7_lambda12_N768.xyz`). Excludes `packed`.
+    pub initial: Option<std::path::PathBuf>,
+    /// Write the end state's positions here (`x y z` per grid point, full precision), to
+    /// compare numerical options on the same start.
+    pub final_positions: Option<std::path::PathBuf>,
+    /// First guess of the contact GMRES ([`Numerics::contact_guess`]).
+    pub contact_guess: ContactGuess,
+    /// Jacobi-precondition the contact GMRES ([`Numerics::contact_jacobi`]).
+    pub contact_jacobi: bool,
     /// Seed of the random straight initial state.
     pub seed: u64,
     /// Print one JSON object per configuration instead of the tables.
@@ -44,7 +57,7 @@ fn parse_config(text: &str) -> Option<(f64, usize)> {
 }
 
 /// The benchmark's scene for one configuration.
-fn scene(args: &BenchArgs, length: f64, points: usize) -> SceneSpec {
+fn scene(args: &BenchArgs, length: f64, points: usize, curve: Option<&Initial>) -> SceneSpec {
     let (dp, dn) = (Physics::default(), Numerics::default());
     SceneSpec {
         flow: FlowSpec::from_label("L7").expect("L7 is in Table I"),
@@ -64,9 +77,13 @@ fn scene(args: &BenchArgs, length: f64, points: usize) -> SceneSpec {
             bdf_order: args.bdf_order.unwrap_or(dn.bdf_order),
             fd_order: args.fd_order.unwrap_or(dn.fd_order),
             implicit_contact: dn.implicit_contact && !args.explicit_contact,
+            contact_guess: args.contact_guess,
+            contact_jacobi: args.contact_jacobi,
             ..dn
         },
-        initial: if args.packed {
+        initial: if let Some(curve) = curve {
+            curve.clone()
+        } else if args.packed {
             Initial::Curve(packed_helix(length, 0.15, 0.017))
         } else {
             Initial::RandomStraight
@@ -98,12 +115,44 @@ pub fn run(args: &BenchArgs) -> i32 {
             }
         }
     }
+    if args.packed && args.initial.is_some() {
+        eprintln!("error: --packed and --initial both choose the initial state; give one");
+        return 2;
+    }
+    let initial = match args.initial.as_deref().map(read_initial_file).transpose() {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: {}: {}", e.key, e.message);
+            return 2;
+        }
+    };
     let knots = args.knots.then(KnotOptions::default);
     let mut results = Vec::new();
     for (length, points) in configs {
-        let spec = scene(args, length, points);
+        let spec = scene(args, length, points, initial.as_ref().map(|(c, _)| c));
+        if let Some((_, source)) = &initial {
+            if let Err(e) = spec.validate_runnable() {
+                let e = source.locate(&e);
+                eprintln!(
+                    "error: λ = {length}, N = {points}: {}: {}",
+                    e.key, e.message
+                );
+                return 2;
+            }
+        }
         match measure(&spec, args.seed, args.duration, knots.as_ref()) {
             Ok(r) => {
+                if let Some(path) = &args.final_positions {
+                    let text: String = r
+                        .final_positions
+                        .iter()
+                        .map(|p| format!("{:?} {:?} {:?}\n", p[0], p[1], p[2]))
+                        .collect();
+                    if let Err(e) = std::fs::write(path, text) {
+                        eprintln!("error: cannot write {}: {e}", path.display());
+                        return 2;
+                    }
+                }
                 if args.json {
                     println!("{}", serde_json::to_string(&r).unwrap_or_default());
                 }
@@ -188,8 +237,8 @@ fn print_tables(results: &[BenchResult]) {
     for r in results {
         if r.contact {
             println!(
-                "\nλ = {}: contact list rebuilt {} times in {} steps, {} candidate pairs at the end; {:.1} GMRES iterations per implicit-contact solve",
-                r.length, r.contact_rebuilds, r.steps, r.contact_candidates, r.mean_contact_iterations
+                "\nλ = {}: contact list rebuilt {} times in {} steps, {} candidate pairs at the end; {:.2} GMRES iterations per implicit-contact solve ({} solves, {:.1} pairs per solve)",
+                r.length, r.contact_rebuilds, r.steps, r.contact_candidates, r.mean_contact_iterations, r.contact_solves, r.mean_contact_pairs
             );
         }
         if let Some(e) = &r.error {

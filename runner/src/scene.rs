@@ -232,7 +232,7 @@ pub struct CurveSource {
 
 impl CurveSource {
     /// The engine's error on the curve, at the file's line of its point.
-    fn locate(&self, e: &SettingError) -> KeyError {
+    pub fn locate(&self, e: &SettingError) -> KeyError {
         let point: usize = e.value.parse().unwrap_or(0);
         let line = self
             .lines
@@ -266,16 +266,8 @@ pub fn parse_initial(
         let path = file
             .as_str()
             .ok_or_else(|| KeyError::new("initial.file", "expected a path"))?;
-        let path = base_dir.join(path);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            KeyError::new(
-                "initial.file",
-                format!("cannot read {}: {e}", path.display()),
-            )
-        })?;
-        let (curve, lines) = read_curve_lines(&text)
-            .map_err(|e| KeyError::new("initial.file", format!("{}: {e}", path.display())))?;
-        return Ok((Initial::Curve(curve), Some(CurveSource { path, lines })));
+        let (initial, source) = read_initial_file(&base_dir.join(path))?;
+        return Ok((initial, Some(source)));
     }
     let mode = map
         .get("mode")
@@ -296,6 +288,22 @@ pub fn parse_initial(
     }
     let mode = mode as usize;
     Ok((Initial::Mode { mode, amplitude }, None))
+}
+
+/// Reads an `x y z` curve file as the initial state `{file: path}` does (also `runner bench
+/// --initial`). The engine checks the curve against the fiber ([`Initial::validate`];
+/// [`CurveSource::locate`] names the file line of a refused point).
+pub fn read_initial_file(path: &std::path::Path) -> Result<(Initial, CurveSource), KeyError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        KeyError::new(
+            "initial.file",
+            format!("cannot read {}: {e}", path.display()),
+        )
+    })?;
+    let (curve, lines) = read_curve_lines(&text)
+        .map_err(|e| KeyError::new("initial.file", format!("{}: {e}", path.display())))?;
+    let path = path.to_path_buf();
+    Ok((Initial::Curve(curve), CurveSource { path, lines }))
 }
 
 /// Parses the fields of one `x y z` line (line numbers from 1, for the message).
@@ -450,6 +458,8 @@ impl SceneConfig {
             constraint_corrections: self
                 .constraint_corrections
                 .unwrap_or(preset.constraint_corrections),
+            contact_guess: dn.contact_guess,
+            contact_jacobi: dn.contact_jacobi,
         })
     }
 }

@@ -53,8 +53,15 @@ pub struct BenchResult {
     pub max_active_pairs: usize,
     /// Mean GMRES iterations per implicit-contact correction (0 when none was needed).
     pub mean_contact_iterations: f64,
+    /// Implicit-contact corrections solved (with at least one pair and a non-zero right side).
+    pub contact_solves: u64,
+    /// Mean pairs per implicit-contact correction (the size m of its GMRES system).
+    pub mean_contact_pairs: f64,
     /// `None` when the run completed.
     pub error: Option<String>,
+    /// Positions at the end (not serialised: `runner bench --final` writes them).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub final_positions: Vec<[f64; 3]>,
 }
 
 /// Runs `spec` with `seed` for `duration` turnover times at 4 samples per turnover time;
@@ -109,6 +116,12 @@ pub fn measure(
             let (solves, iterations) = sim.contact_solve_stats();
             iterations as f64 / solves.max(1) as f64
         },
+        contact_solves: sim.contact_solve_stats().0,
+        mean_contact_pairs: {
+            let (solves, pairs) = sim.contact_pair_stats();
+            pairs as f64 / solves.max(1) as f64
+        },
         error: outcome.err().map(|e| e.to_string()),
+        final_positions: sim.positions().to_vec(),
     })
 }

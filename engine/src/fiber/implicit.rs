@@ -9,7 +9,7 @@
 use super::banded::{BandedLu, SingularMatrix};
 use super::contact::ContactModel;
 use super::fd::Derivatives;
-use super::implicit_contact::{ContactCoupling, ForceResponse};
+use super::implicit_contact::{ContactCoupling, ForceResponse, Motion};
 use super::model::BdfWeights;
 use super::stepper::Extrapolation;
 use super::vec3::map3;
@@ -198,6 +198,14 @@ impl ImplicitSolve {
         }
     }
 
+    /// Sets the contact GMRES's options ([`super::Numerics::contact_guess`],
+    /// [`super::Numerics::contact_jacobi`]).
+    pub fn with_gmres_options(mut self, guess: super::ContactGuess, jacobi: bool) -> Self {
+        self.coupling.guess = guess;
+        self.coupling.jacobi = jacobi;
+        self
+    }
+
     /// Assembles the operator with rigidity `gamma` and tension weight `tension_weight`, and
     /// its right side E* + cx Σa X + cv Σa V, plus `contact_force` where contact is implicit
     /// (explicit contact is part of E*).
@@ -271,18 +279,27 @@ impl ImplicitSolve {
     }
 
     /// The Woodbury correction for the pairs taken by [`ImplicitSolve::linearise_contact`]
-    /// (none: nothing to do); false when their capacitance matrix is singular.
+    /// (none: nothing to do); false when their capacitance matrix is singular. `motion`
+    /// (X^n, V^n, dt) serves [`super::ContactGuess::Predicted`].
     pub fn correct_contact(
         &mut self,
         contact: &ContactModel,
         response: ForceResponse,
         xs: &[[f64; 3]],
+        motion: Motion,
     ) -> bool {
         if self.coupling.pairs.is_empty() {
             return true;
         }
         let n = self.x.len();
-        self.coupling
-            .correct(&self.lu, contact, response, xs, interior(n), &mut self.x)
+        self.coupling.correct(
+            &self.lu,
+            contact,
+            response,
+            xs,
+            interior(n),
+            &mut self.x,
+            motion,
+        )
     }
 }

@@ -20,11 +20,54 @@
 
 use super::banded::BandedLu;
 use super::contact::{ContactModel, ContactPair};
+use super::ContactGuess;
+
+/// X^n, V^n, V^{n−1} (when the history holds it) and dt, for the
+/// [`ContactGuess::Predicted`] guess.
+#[derive(Clone, Copy)]
+pub struct Motion<'a> {
+    pub x: &'a [[f64; 3]],
+    pub v: &'a [[f64; 3]],
+    pub v_old: Option<&'a [[f64; 3]]>,
+    pub dt: f64,
+}
+
+impl Motion<'_> {
+    /// X^{n+1} predicted at point l: X^n + dt (3 V^n − V^{n−1}) / 2 (error O(dt³)), or
+    /// X^n + dt V^n without V^{n−1}.
+    fn predict(&self, l: usize) -> [f64; 3] {
+        let (x, v, dt) = (self.x[l], self.v[l], self.dt);
+        match self.v_old {
+            Some(old) => std::array::from_fn(|k| x[k] + dt * (1.5 * v[k] - 0.5 * old[l][k])),
+            None => std::array::from_fn(|k| x[k] + dt * v[k]),
+        }
+    }
+}
 
 /// GMRES stops when the scaled residual falls below this fraction of the scaled right side:
 /// far below the step's truncation error, and near enough to rounding that the result does not
 /// depend on the iteration path.
 const RELATIVE_TOLERANCE: f64 = 1e-13;
+
+/// Jacobi probing: pairs probed together have spread rows more than this many grid points
+/// apart, where Ā⁻¹ has decayed (its length (Γ/c0)^{1/4} is about one spacing at the
+/// reference settings), so that one banded solve gives each of them its own diagonal entry.
+const PROBE_SEPARATION: usize = 12;
+
+/// Solves after which every pair's diagonal entry is probed again (in between, a pair kept
+/// from the previous step keeps its compliance; only new pairs are probed).
+const PROBE_REFRESH: u32 = 50;
+
+/// What a pair's solve leaves for the next step: its points, its unscaled coefficient
+/// c = √k ĉ (the warm start's guess) and its compliance b_pᵀ Ā⁻¹ a_p (the Jacobi diagonal
+/// is 1 + k_p times it).
+#[derive(Clone, Copy, Debug)]
+struct PairMemory {
+    i: u32,
+    j: u32,
+    coefficient: f64,
+    compliance: f64,
+}
 
 /// Reusable buffers of the Woodbury correction.
 #[derive(Default)]
@@ -48,6 +91,23 @@ pub struct ContactCoupling {
     /// Corrections applied and GMRES iterations summed over them (for the benchmark).
     pub(crate) solves: u64,
     pub(crate) total_iterations: u64,
+    /// Pairs summed over the solves (for the benchmark).
+    pub(crate) total_pairs: u64,
+    /// GMRES's first guess ([`super::Numerics::contact_guess`]).
+    pub(crate) guess: ContactGuess,
+    /// Jacobi right preconditioning ([`super::Numerics::contact_jacobi`]).
+    pub(crate) jacobi: bool,
+    /// The last solve's pairs, sorted by (i, j) (only with the `Previous` guess or `jacobi`).
+    memory: Vec<PairMemory>,
+    /// 1 / diagonal of the capacitance matrix, per pair (only with `jacobi`).
+    inv_diagonal: Vec<f64>,
+    /// Compliance of every pair (NaN: to probe) and the probing's occupancy of grid points.
+    compliance: Vec<f64>,
+    occupied: Vec<bool>,
+    /// Solves since the last full probe.
+    probe_age: u32,
+    /// Banded solves spent on probing (for the benchmark and the tests).
+    pub(crate) probe_solves: u64,
 }
 
 /// How the position equation applies a force at a grid point, and so how the correction must
@@ -175,6 +235,7 @@ impl ContactCoupling {
         tangents: &[[f64; 3]],
         interior: std::ops::Range<usize>,
         y: &mut [[f64; 3]],
+        motion: Motion,
     ) -> bool {
         let m = self.pairs.len();
         self.last_iterations = 0;
@@ -199,7 +260,7 @@ impl ContactCoupling {
         // GMRES from ĉ = 0 on Ĉ ĉ = g, g = √K Bᵀ y: Arnoldi with modified Gram–Schmidt,
         // Givens rotations for the least-squares problem.
         let mut krylov = std::mem::take(&mut self.krylov);
-        let converged = self.solve_capacitance(lu, &mut krylov, y);
+        let converged = self.solve_capacitance(lu, &mut krylov, y, motion);
         if converged {
             // y ← y − Ā⁻¹ U √K ĉ.
             self.solve_spread(lu, &krylov.coef);
@@ -219,6 +280,7 @@ impl ContactCoupling {
         lu: &BandedLu,
         krylov: &mut KrylovScratch,
         y: &[[f64; 3]],
+        motion: Motion,
     ) -> bool {
         let m = self.pairs.len();
         krylov.g.clear();
@@ -232,19 +294,159 @@ impl ContactCoupling {
         krylov.coef.clear();
         krylov.coef.resize(m, 0.0);
         if beta > 0.0 {
-            let Some(iterations) = self.gmres(lu, krylov, beta) else {
-                return false;
+            let tolerance = RELATIVE_TOLERANCE * beta;
+            if self.jacobi {
+                self.jacobi_diagonal(lu);
+            }
+            // A warm start's guess ĉ0: GMRES then solves for the correction from the residual
+            // g − Ĉ ĉ0, to the same absolute tolerance.
+            let mut start = beta;
+            if self.guess(&mut krylov.coef, motion) {
+                let (x0, mut w) = (krylov.coef.clone(), std::mem::take(&mut krylov.w));
+                w.resize(m, 0.0);
+                self.apply_capacitance(lu, &x0, &mut w);
+                for (gi, wi) in krylov.g.iter_mut().zip(&w) {
+                    *gi -= wi;
+                }
+                krylov.w = w;
+                start = krylov.g.iter().map(|v| v * v).sum::<f64>().sqrt();
+            }
+            let iterations = if start <= tolerance {
+                0
+            } else {
+                let Some(iterations) = self.gmres(lu, krylov, start, tolerance) else {
+                    return false;
+                };
+                iterations
             };
             self.last_iterations = iterations;
             self.solves += 1;
             self.total_iterations += iterations as u64;
+            self.total_pairs += m as u64;
+        }
+        if self.guess == ContactGuess::Previous || self.jacobi {
+            self.remember(&krylov.coef);
         }
         true
     }
 
-    /// Solves Ĉ x = g (‖g‖ = beta; `krylov.g`, x into `krylov.coef`); returns the iterations,
-    /// or None without convergence.
-    fn gmres(&mut self, lu: &BandedLu, krylov: &mut KrylovScratch, beta: f64) -> Option<usize> {
+    /// The previous solve's record of pair (i, j).
+    fn recall(&self, p: &ContactPair) -> Option<&PairMemory> {
+        self.memory
+            .binary_search_by_key(&(p.i, p.j), |r| (r.i, r.j))
+            .ok()
+            .map(|k| &self.memory[k])
+    }
+
+    /// The first guess ĉ0 into `x` (zero: unchanged); false when it is all zero.
+    fn guess(&self, x: &mut [f64], motion: Motion) -> bool {
+        let mut any = false;
+        for ((xq, p), rk) in x.iter_mut().zip(&self.pairs).zip(&self.root_k) {
+            *xq = match self.guess {
+                ContactGuess::Zero => 0.0,
+                ContactGuess::Previous => self.recall(p).map_or(0.0, |r| r.coefficient / rk),
+                ContactGuess::Predicted => {
+                    let (i, j) = (p.i as usize, p.j as usize);
+                    rk * along(p.normal, motion.predict(i), motion.predict(j))
+                }
+            };
+            any |= *xq != 0.0;
+        }
+        any
+    }
+
+    /// Keeps this solve's pairs for the next (sorted by (i, j)).
+    fn remember(&mut self, coef: &[f64]) {
+        self.memory.clear();
+        for (q, p) in self.pairs.iter().enumerate() {
+            self.memory.push(PairMemory {
+                i: p.i,
+                j: p.j,
+                coefficient: self.root_k[q] * coef[q],
+                compliance: self.compliance.get(q).copied().unwrap_or(f64::NAN),
+            });
+        }
+        self.memory.sort_unstable_by_key(|r| (r.i, r.j));
+    }
+
+    /// `inv_diagonal` ← 1 / diag(Ĉ) = 1 / (1 + k_p b_pᵀ Ā⁻¹ a_p). Pairs kept from the last
+    /// solve keep their compliance (all are probed again every [`PROBE_REFRESH`] solves); the
+    /// others are probed in groups whose spread rows lie [`PROBE_SEPARATION`] points apart,
+    /// one banded solve per group.
+    fn jacobi_diagonal(&mut self, lu: &BandedLu) {
+        let m = self.pairs.len();
+        let refresh = self.probe_age >= PROBE_REFRESH;
+        self.probe_age = if refresh { 0 } else { self.probe_age + 1 };
+        let mut compliance = std::mem::take(&mut self.compliance);
+        compliance.clear();
+        compliance.extend(self.pairs.iter().map(|p| match self.recall(p) {
+            Some(r) if !refresh => r.compliance,
+            _ => f64::NAN,
+        }));
+        let n = self.field.len();
+        let mut group = Vec::new();
+        loop {
+            self.occupied.clear();
+            self.occupied.resize(n, false);
+            group.clear();
+            for q in 0..m {
+                if !compliance[q].is_nan() {
+                    continue;
+                }
+                let rows = &self.spread[self.offsets[q]..self.offsets[q + 1]];
+                if rows.iter().any(|&(l, _)| self.occupied[l as usize]) {
+                    continue;
+                }
+                for &(l, _) in rows {
+                    let l = l as usize;
+                    let (lo, hi) = (l.saturating_sub(PROBE_SEPARATION), l + PROBE_SEPARATION);
+                    self.occupied[lo..(hi + 1).min(n)].fill(true);
+                }
+                group.push(q);
+            }
+            if group.is_empty() {
+                break;
+            }
+            self.field.iter_mut().for_each(|f| *f = [0.0; 3]);
+            for &q in &group {
+                for &(l, a) in &self.spread[self.offsets[q]..self.offsets[q + 1]] {
+                    let f = &mut self.field[l as usize];
+                    for k in 0..3 {
+                        f[k] += a[k];
+                    }
+                }
+            }
+            lu.solve(&mut self.field);
+            self.probe_solves += 1;
+            for &q in &group {
+                let p = &self.pairs[q];
+                compliance[q] = along(p.normal, self.field[p.i as usize], self.field[p.j as usize]);
+            }
+        }
+        self.inv_diagonal.clear();
+        self.inv_diagonal
+            .extend(self.pairs.iter().zip(&compliance).map(|(p, c)| {
+                let d = 1.0 + p.stiffness * c;
+                // A diagonal of the wrong sign or near zero would do harm: keep 1 there.
+                if d.is_finite() && d > 0.5 {
+                    1.0 / d
+                } else {
+                    1.0
+                }
+            }));
+        self.compliance = compliance;
+    }
+
+    /// Solves Ĉ δ = r (‖r‖ = beta; `krylov.g`) until the residual is below `tolerance`, and
+    /// adds δ to `krylov.coef` (right-preconditioned by `inv_diagonal` with `jacobi`); returns
+    /// the iterations, or None without convergence.
+    fn gmres(
+        &mut self,
+        lu: &BandedLu,
+        krylov: &mut KrylovScratch,
+        beta: f64,
+        tolerance: f64,
+    ) -> Option<usize> {
         let KrylovScratch {
             g,
             coef: x,
@@ -272,6 +474,11 @@ impl ContactCoupling {
         for k in 0..m {
             v.clear();
             v.extend_from_slice(&self.basis[k * m..(k + 1) * m]);
+            if self.jacobi {
+                v.iter_mut()
+                    .zip(&self.inv_diagonal)
+                    .for_each(|(a, d)| *a *= d);
+            }
             self.apply_capacitance(lu, v, w);
             let h = &mut self.hessenberg[k * cap..(k + 1) * cap];
             for (j, hj) in h.iter_mut().enumerate().take(k + 1) {
@@ -299,12 +506,12 @@ impl ContactCoupling {
             residual[k + 1] = -sn[k] * residual[k];
             residual[k] *= cs[k];
             done = k + 1;
-            if residual[k + 1].abs() <= RELATIVE_TOLERANCE * beta || norm == 0.0 {
+            if residual[k + 1].abs() <= tolerance || norm == 0.0 {
                 break;
             }
             self.basis.extend(w.iter().map(|v| v / norm));
         }
-        if residual[done].abs() > RELATIVE_TOLERANCE * beta {
+        if residual[done].abs() > tolerance {
             return None;
         }
         // Back substitution for the Krylov coefficients, then x = V c.
@@ -316,10 +523,23 @@ impl ContactCoupling {
             }
             c[i] /= self.hessenberg[i * cap + i];
         }
-        x.iter_mut().for_each(|v| *v = 0.0);
-        for (j, cj) in c.iter().enumerate() {
-            for (xi, vi) in x.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
-                *xi += cj * vi;
+        // x starts at zero (cold) or the guess (warm); x += V c, or D⁻¹ V c preconditioned.
+        if self.jacobi {
+            v.clear();
+            v.resize(m, 0.0);
+            for (j, cj) in c.iter().enumerate() {
+                for (vi, bi) in v.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
+                    *vi += cj * bi;
+                }
+            }
+            for ((xi, vi), d) in x.iter_mut().zip(v.iter()).zip(&self.inv_diagonal) {
+                *xi += d * vi;
+            }
+        } else {
+            for (j, cj) in c.iter().enumerate() {
+                for (xi, vi) in x.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
+                    *xi += cj * vi;
+                }
             }
         }
         Some(done)
@@ -414,7 +634,21 @@ mod tests {
             pairs: pairs.clone(),
             ..Default::default()
         };
-        assert!(coupling.correct(&lu, &model, response, &tangents, interior.clone(), &mut x));
+        let motion = Motion {
+            x: &[],
+            v: &[],
+            v_old: None,
+            dt: 0.0,
+        };
+        assert!(coupling.correct(
+            &lu,
+            &model,
+            response,
+            &tangents,
+            interior.clone(),
+            &mut x,
+            motion
+        ));
         assert!(coupling.last_iterations > 1 && coupling.last_iterations <= pairs.len());
 
         // Residual of the full system, dense.

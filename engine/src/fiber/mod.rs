@@ -115,6 +115,61 @@ pub struct Numerics {
     /// Left out of the serialised settings (and so of the cache key) when 0.
     #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub constraint_corrections: u32,
+    /// First guess of the implicit contact's GMRES (`implicit_contact.rs`, [`ContactGuess`]);
+    /// the stopping rule (residual ≤ 1e-13 of the right side) is the cold start's. Default
+    /// `zero`; left out of the serialised settings (and so of the cache key) when `zero`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "ContactGuess::is_zero")
+    )]
+    pub contact_guess: ContactGuess,
+    /// Jacobi (diagonal) right preconditioning of the implicit contact's GMRES, the diagonal
+    /// of the capacitance matrix probed a few pairs at a time (`implicit_contact.rs`); the
+    /// stopping rule is the unpreconditioned residual's. Default false; left out of the
+    /// serialised settings when false.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_false"))]
+    pub contact_jacobi: bool,
+}
+
+/// The implicit contact's first guess of the pair coefficients ĉ_p = √k_p b_pᵀ X^{n+1} (the
+/// scaled pair separation along its normal at the new step).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum ContactGuess {
+    /// GMRES from ĉ = 0 (the scheme's default).
+    #[default]
+    Zero,
+    /// The previous step's coefficient c_p = √k ĉ of the same pair (points (i, j)), over the
+    /// new √k_p; zero for a new pair.
+    Previous,
+    /// The separation predicted from the motion, √k_p b_pᵀ (X^n + dt V^n), for every pair.
+    Predicted,
+}
+
+impl ContactGuess {
+    /// Every guess, by name (`runner bench --contact-guess`).
+    pub const ALL: [Self; 3] = [Self::Zero, Self::Previous, Self::Predicted];
+
+    /// The name in settings files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Zero => "zero",
+            Self::Previous => "previous",
+            Self::Predicted => "predicted",
+        }
+    }
+
+    /// Whether this is the default (left out of the serialised settings).
+    pub fn is_zero(&self) -> bool {
+        *self == Self::Zero
+    }
+}
+
+/// Whether a flag is off (a setting that is serialised only when it is on).
+#[cfg(feature = "serde")]
+fn is_false(v: &bool) -> bool {
+    !*v
 }
 
 /// Whether a count is 0 (a setting that is serialised only when it is not).
@@ -138,6 +193,8 @@ impl Default for Numerics {
             implicit_contact: true,
             contact_spreading: 1.0,
             constraint_corrections: 0,
+            contact_guess: ContactGuess::Zero,
+            contact_jacobi: false,
         }
     }
 }

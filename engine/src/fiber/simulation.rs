@@ -145,6 +145,7 @@ impl Simulation {
     fn empty(spec: &SceneSpec, samples_per_time: f64) -> Result<Self, FiberError> {
         let p = spec.physics.clone();
         let num = spec.numerics.clone();
+        let gmres_options = (num.contact_guess, num.contact_jacobi);
         // Every rule lives in `validate.rs`; the resolution rule is the runner's to enforce.
         spec.validate_runnable()?;
         validate_samples_per_time(samples_per_time)?;
@@ -178,7 +179,8 @@ impl Simulation {
             fields: Fields::new(n),
             tension: TensionSolve::new(&ops, n),
             extrapolation: Extrapolation::new(n),
-            implicit: ImplicitSolve::new(&ops, n),
+            implicit: ImplicitSolve::new(&ops, n)
+                .with_gmres_options(gmres_options.0, gmres_options.1),
             projection,
             checks,
             prev_x: vec![[0.0; 3]; n],
@@ -238,6 +240,11 @@ impl Simulation {
     pub fn contact_solve_stats(&self) -> (u64, u64) {
         let c = &self.implicit.coupling;
         (c.solves, c.total_iterations)
+    }
+    /// Implicit-contact corrections solved and their pairs in all.
+    pub fn contact_pair_stats(&self) -> (u64, u64) {
+        let c = &self.implicit.coupling;
+        (c.solves, c.total_pairs)
     }
 
     /// Contact neighbour-list statistics: (rebuilds so far, current candidate pairs); zeros

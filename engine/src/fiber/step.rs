@@ -17,6 +17,7 @@
 //! the stages here are the same for both. Each stage's wall time is taken between stages.
 
 use super::checks::Checks;
+use super::implicit_contact::Motion;
 use super::projection::Operator;
 use super::stepper::coefficients;
 use super::timers::lap;
@@ -186,7 +187,14 @@ impl Simulation {
             unstable(time, cause, &self.state.worst)
         })?;
         if let Some(c) = &self.contact {
-            let ok = solve.correct_contact(c, response, &f.xs);
+            let v = &self.state.v.levels;
+            let motion = Motion {
+                x,
+                v: &v[0],
+                v_old: v.get(1).map(Vec::as_slice),
+                dt,
+            };
+            let ok = solve.correct_contact(c, response, &f.xs, motion);
             clock = lap(&mut timers.contact_implicit, clock);
             if !ok {
                 let cause = "contact capacitance matrix singular".into();

@@ -3,6 +3,7 @@
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::Args;
+use engine::fiber::ContactGuess;
 use engine::knot::Closure;
 use runner::{bench_cmd, compare_cmd, converge_cmd, ftle_cmd, knots_cmd, simulate_cmd};
 use std::path::PathBuf;
@@ -76,6 +77,16 @@ impl KnotsArgs {
     }
 }
 
+/// Parses `--contact-guess` with the engine's names.
+fn contact_guess_parser() -> impl TypedValueParser<Value = ContactGuess> {
+    PossibleValuesParser::new(ContactGuess::ALL.map(ContactGuess::name)).map(|name| {
+        ContactGuess::ALL
+            .into_iter()
+            .find(|g| g.name() == name)
+            .expect("a listed guess name")
+    })
+}
+
 /// Parses `--closure` with the engine's names, which clap lists in `--help` and in errors.
 fn closure_parser() -> impl TypedValueParser<Value = Closure> {
     PossibleValuesParser::new(Closure::ALL.map(Closure::name))
@@ -115,6 +126,22 @@ pub struct BenchArgs {
     /// next) instead of a random straight fiber: the cost in dense contact.
     #[arg(long)]
     pub packed: bool,
+    /// Start from this `x y z` curve file (checked as the manifest's `initial: {file: path}`),
+    /// e.g. the crumpled λ = 12 state experiments/data/crumpled_L7_lambda12_N768.xyz.
+    #[arg(long, value_name = "FILE", conflicts_with = "packed")]
+    pub initial: Option<PathBuf>,
+    /// Write the end state's positions to FILE (`x y z` per grid point, full precision).
+    #[arg(long = "final", value_name = "FILE")]
+    pub final_positions: Option<PathBuf>,
+    /// First guess of the implicit contact's GMRES (numerics option `contact_guess`):
+    /// zero (the default), the previous step's pair coefficients, or the separations
+    /// predicted from X^n + dt V^n.
+    #[arg(long, default_value = "zero", value_parser = contact_guess_parser())]
+    pub contact_guess: ContactGuess,
+    /// Jacobi-precondition the implicit contact's GMRES (numerics option `contact_jacobi`,
+    /// off by default).
+    #[arg(long)]
+    pub contact_jacobi: bool,
     /// Seed of the random straight initial state.
     #[arg(long, default_value_t = 3)]
     pub seed: u64,
@@ -136,6 +163,10 @@ impl BenchArgs {
             explicit_contact: self.explicit_contact,
             knots: self.knots,
             packed: self.packed,
+            initial: self.initial.clone(),
+            final_positions: self.final_positions.clone(),
+            contact_guess: self.contact_guess,
+            contact_jacobi: self.contact_jacobi,
             seed: self.seed,
             json: self.json,
         }
