@@ -2,7 +2,9 @@
 //! around N steps after a warm-up. Its own test binary, with one test, so that no other test's
 //! allocations are counted.
 
-use engine::fiber::{packed_helix, Initial, Numerics, Physics, SceneSpec, Simulation};
+use engine::fiber::{
+    packed_helix, ContactGuess, Initial, Numerics, Physics, SceneSpec, Simulation,
+};
 use engine::flow::FlowSpec;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
@@ -67,7 +69,13 @@ fn steps_allocate_nothing_after_warm_up() {
             ),
         ),
     ];
-    for (name, spec) in &cases {
+    // The GMRES first guesses (off by default) keep their buffers too.
+    let guessed = [ContactGuess::Previous, ContactGuess::Predicted].map(|guess| {
+        let mut spec = cases[2].1.clone();
+        spec.numerics.contact_guess = guess;
+        (guess.name(), spec)
+    });
+    for (name, spec) in cases.iter().chain(&guessed) {
         let (count, bytes) = allocations_in_steps(spec, 200, 300);
         assert_eq!(
             (count, bytes),

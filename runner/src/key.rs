@@ -587,6 +587,31 @@ mod tests {
         assert_eq!(back.key().unwrap(), on.key().unwrap());
     }
 
+    /// `contact_guess` is written only when it is not `zero`, as `constraint_corrections`:
+    /// the default's text and key are unchanged; a record without the field reads as `zero`.
+    #[test]
+    fn contact_guess_is_keyed_only_when_on() {
+        use engine::fiber::ContactGuess;
+        let base = settings(AnalysisSettings::default(), 3);
+        assert_eq!(base.scene.numerics.contact_guess, ContactGuess::Zero);
+        let text = canonical_json(&base).unwrap();
+        assert!(!text.contains("contact_guess"), "{text}");
+        let mut on = base.clone();
+        on.scene.numerics.contact_guess = ContactGuess::Predicted;
+        let on_text = canonical_json(&on).unwrap();
+        assert!(
+            on_text.contains("\"contact_guess\":\"predicted\""),
+            "{on_text}"
+        );
+        assert_ne!(on.key().unwrap(), base.key().unwrap());
+        let back: TaskSettings =
+            serde_json::from_str(&serde_json::to_string(&on).unwrap()).unwrap();
+        assert_eq!(back.key().unwrap(), on.key().unwrap());
+        let back: TaskSettings =
+            serde_json::from_str(&serde_json::to_string(&base).unwrap()).unwrap();
+        assert_eq!(back, base);
+    }
+
     /// A non-finite setting is refused by the fast path as by the reference.
     #[test]
     fn the_fast_path_refuses_what_the_reference_refuses() {

@@ -459,7 +459,6 @@ impl SceneConfig {
                 .constraint_corrections
                 .unwrap_or(preset.constraint_corrections),
             contact_guess: dn.contact_guess,
-            contact_jacobi: dn.contact_jacobi,
         })
     }
 }

@@ -198,11 +198,9 @@ impl ImplicitSolve {
         }
     }
 
-    /// Sets the contact GMRES's options ([`super::Numerics::contact_guess`],
-    /// [`super::Numerics::contact_jacobi`]).
-    pub fn with_gmres_options(mut self, guess: super::ContactGuess, jacobi: bool) -> Self {
+    /// Sets the contact GMRES's first guess ([`super::Numerics::contact_guess`]).
+    pub fn with_contact_guess(mut self, guess: super::ContactGuess) -> Self {
         self.coupling.guess = guess;
-        self.coupling.jacobi = jacobi;
         self
     }
 

@@ -17,6 +17,12 @@
 //! converges in a few tens of iterations where the direct solve (multi-column banded solve for
 //! Z = Ā⁻¹ U and a dense LU) cost O(N m + m³) per step: 93 % of a λ = 12 run at m ≈ 300 pairs.
 //! GMRES without restart is exact after m iterations, so it is also the fallback.
+//!
+//! The first guess ([`ContactGuess`], `Numerics::contact_guess`) is ĉ = 0 by default. Since
+//! ĉ = √K Bᵀ X^{n+1} exactly (c = K Bᵀ X^{n+1}: each pair's stiffness times its new separation),
+//! `predicted` starts from √K Bᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): 17.8 → 12.3 iterations per
+//! solve on a crumpled λ = 12 state, the same tolerance 1e-13 ‖g‖ on the residual
+//! (docs/accuracy-and-performance.md).
 
 use super::banded::BandedLu;
 use super::contact::{ContactModel, ContactPair};
@@ -49,24 +55,13 @@ impl Motion<'_> {
 /// depend on the iteration path.
 const RELATIVE_TOLERANCE: f64 = 1e-13;
 
-/// Jacobi probing: pairs probed together have spread rows more than this many grid points
-/// apart, where Ā⁻¹ has decayed (its length (Γ/c0)^{1/4} is about one spacing at the
-/// reference settings), so that one banded solve gives each of them its own diagonal entry.
-const PROBE_SEPARATION: usize = 12;
-
-/// Solves after which every pair's diagonal entry is probed again (in between, a pair kept
-/// from the previous step keeps its compliance; only new pairs are probed).
-const PROBE_REFRESH: u32 = 50;
-
-/// What a pair's solve leaves for the next step: its points, its unscaled coefficient
-/// c = √k ĉ (the warm start's guess) and its compliance b_pᵀ Ā⁻¹ a_p (the Jacobi diagonal
-/// is 1 + k_p times it).
+/// What a pair's solve leaves for the next step: its points and its unscaled coefficient
+/// c = √k ĉ (the [`ContactGuess::Previous`] guess).
 #[derive(Clone, Copy, Debug)]
 struct PairMemory {
     i: u32,
     j: u32,
     coefficient: f64,
-    compliance: f64,
 }
 
 /// Reusable buffers of the Woodbury correction.
@@ -95,19 +90,8 @@ pub struct ContactCoupling {
     pub(crate) total_pairs: u64,
     /// GMRES's first guess ([`super::Numerics::contact_guess`]).
     pub(crate) guess: ContactGuess,
-    /// Jacobi right preconditioning ([`super::Numerics::contact_jacobi`]).
-    pub(crate) jacobi: bool,
-    /// The last solve's pairs, sorted by (i, j) (only with the `Previous` guess or `jacobi`).
+    /// The last solve's pairs, sorted by (i, j) (only with the `Previous` guess).
     memory: Vec<PairMemory>,
-    /// 1 / diagonal of the capacitance matrix, per pair (only with `jacobi`).
-    inv_diagonal: Vec<f64>,
-    /// Compliance of every pair (NaN: to probe) and the probing's occupancy of grid points.
-    compliance: Vec<f64>,
-    occupied: Vec<bool>,
-    /// Solves since the last full probe.
-    probe_age: u32,
-    /// Banded solves spent on probing (for the benchmark and the tests).
-    pub(crate) probe_solves: u64,
 }
 
 /// How the position equation applies a force at a grid point, and so how the correction must
@@ -227,6 +211,7 @@ impl ContactCoupling {
     /// Turns y = Ā⁻¹ r' (already solved, in place) into M⁻¹ r'. `lu` is the factored A.
     /// Returns false when GMRES does not reach its tolerance within m iterations (the
     /// capacitance matrix is singular to working precision).
+    #[allow(clippy::too_many_arguments)] // the step's fields, each read once
     pub fn correct(
         &mut self,
         lu: &BandedLu,
@@ -257,8 +242,8 @@ impl ContactCoupling {
             .extend(self.pairs.iter().map(|p| p.stiffness.sqrt()));
         self.field.resize(y.len(), [0.0; 3]);
 
-        // GMRES from ĉ = 0 on Ĉ ĉ = g, g = √K Bᵀ y: Arnoldi with modified Gram–Schmidt,
-        // Givens rotations for the least-squares problem.
+        // GMRES from ĉ = 0 (or the first guess of `self.guess`) on Ĉ ĉ = g, g = √K Bᵀ y:
+        // Arnoldi with modified Gram–Schmidt, Givens rotations for the least-squares problem.
         let mut krylov = std::mem::take(&mut self.krylov);
         let converged = self.solve_capacitance(lu, &mut krylov, y, motion);
         if converged {
@@ -295,20 +280,15 @@ impl ContactCoupling {
         krylov.coef.resize(m, 0.0);
         if beta > 0.0 {
             let tolerance = RELATIVE_TOLERANCE * beta;
-            if self.jacobi {
-                self.jacobi_diagonal(lu);
-            }
             // A warm start's guess ĉ0: GMRES then solves for the correction from the residual
             // g − Ĉ ĉ0, to the same absolute tolerance.
             let mut start = beta;
             if self.guess(&mut krylov.coef, motion) {
-                let (x0, mut w) = (krylov.coef.clone(), std::mem::take(&mut krylov.w));
-                w.resize(m, 0.0);
-                self.apply_capacitance(lu, &x0, &mut w);
-                for (gi, wi) in krylov.g.iter_mut().zip(&w) {
+                krylov.w.resize(m, 0.0);
+                self.apply_capacitance(lu, &krylov.coef, &mut krylov.w);
+                for (gi, wi) in krylov.g.iter_mut().zip(&krylov.w) {
                     *gi -= wi;
                 }
-                krylov.w = w;
                 start = krylov.g.iter().map(|v| v * v).sum::<f64>().sqrt();
             }
             let iterations = if start <= tolerance {
@@ -324,7 +304,7 @@ impl ContactCoupling {
             self.total_iterations += iterations as u64;
             self.total_pairs += m as u64;
         }
-        if self.guess == ContactGuess::Previous || self.jacobi {
+        if self.guess == ContactGuess::Previous {
             self.remember(&krylov.coef);
         }
         true
@@ -363,83 +343,13 @@ impl ContactCoupling {
                 i: p.i,
                 j: p.j,
                 coefficient: self.root_k[q] * coef[q],
-                compliance: self.compliance.get(q).copied().unwrap_or(f64::NAN),
             });
         }
         self.memory.sort_unstable_by_key(|r| (r.i, r.j));
     }
 
-    /// `inv_diagonal` ← 1 / diag(Ĉ) = 1 / (1 + k_p b_pᵀ Ā⁻¹ a_p). Pairs kept from the last
-    /// solve keep their compliance (all are probed again every [`PROBE_REFRESH`] solves); the
-    /// others are probed in groups whose spread rows lie [`PROBE_SEPARATION`] points apart,
-    /// one banded solve per group.
-    fn jacobi_diagonal(&mut self, lu: &BandedLu) {
-        let m = self.pairs.len();
-        let refresh = self.probe_age >= PROBE_REFRESH;
-        self.probe_age = if refresh { 0 } else { self.probe_age + 1 };
-        let mut compliance = std::mem::take(&mut self.compliance);
-        compliance.clear();
-        compliance.extend(self.pairs.iter().map(|p| match self.recall(p) {
-            Some(r) if !refresh => r.compliance,
-            _ => f64::NAN,
-        }));
-        let n = self.field.len();
-        let mut group = Vec::new();
-        loop {
-            self.occupied.clear();
-            self.occupied.resize(n, false);
-            group.clear();
-            for q in 0..m {
-                if !compliance[q].is_nan() {
-                    continue;
-                }
-                let rows = &self.spread[self.offsets[q]..self.offsets[q + 1]];
-                if rows.iter().any(|&(l, _)| self.occupied[l as usize]) {
-                    continue;
-                }
-                for &(l, _) in rows {
-                    let l = l as usize;
-                    let (lo, hi) = (l.saturating_sub(PROBE_SEPARATION), l + PROBE_SEPARATION);
-                    self.occupied[lo..(hi + 1).min(n)].fill(true);
-                }
-                group.push(q);
-            }
-            if group.is_empty() {
-                break;
-            }
-            self.field.iter_mut().for_each(|f| *f = [0.0; 3]);
-            for &q in &group {
-                for &(l, a) in &self.spread[self.offsets[q]..self.offsets[q + 1]] {
-                    let f = &mut self.field[l as usize];
-                    for k in 0..3 {
-                        f[k] += a[k];
-                    }
-                }
-            }
-            lu.solve(&mut self.field);
-            self.probe_solves += 1;
-            for &q in &group {
-                let p = &self.pairs[q];
-                compliance[q] = along(p.normal, self.field[p.i as usize], self.field[p.j as usize]);
-            }
-        }
-        self.inv_diagonal.clear();
-        self.inv_diagonal
-            .extend(self.pairs.iter().zip(&compliance).map(|(p, c)| {
-                let d = 1.0 + p.stiffness * c;
-                // A diagonal of the wrong sign or near zero would do harm: keep 1 there.
-                if d.is_finite() && d > 0.5 {
-                    1.0 / d
-                } else {
-                    1.0
-                }
-            }));
-        self.compliance = compliance;
-    }
-
     /// Solves Ĉ δ = r (‖r‖ = beta; `krylov.g`) until the residual is below `tolerance`, and
-    /// adds δ to `krylov.coef` (right-preconditioned by `inv_diagonal` with `jacobi`); returns
-    /// the iterations, or None without convergence.
+    /// adds δ to `krylov.coef`; returns the iterations, or None without convergence.
     fn gmres(
         &mut self,
         lu: &BandedLu,
@@ -474,11 +384,6 @@ impl ContactCoupling {
         for k in 0..m {
             v.clear();
             v.extend_from_slice(&self.basis[k * m..(k + 1) * m]);
-            if self.jacobi {
-                v.iter_mut()
-                    .zip(&self.inv_diagonal)
-                    .for_each(|(a, d)| *a *= d);
-            }
             self.apply_capacitance(lu, v, w);
             let h = &mut self.hessenberg[k * cap..(k + 1) * cap];
             for (j, hj) in h.iter_mut().enumerate().take(k + 1) {
@@ -523,23 +428,10 @@ impl ContactCoupling {
             }
             c[i] /= self.hessenberg[i * cap + i];
         }
-        // x starts at zero (cold) or the guess (warm); x += V c, or D⁻¹ V c preconditioned.
-        if self.jacobi {
-            v.clear();
-            v.resize(m, 0.0);
-            for (j, cj) in c.iter().enumerate() {
-                for (vi, bi) in v.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
-                    *vi += cj * bi;
-                }
-            }
-            for ((xi, vi), d) in x.iter_mut().zip(v.iter()).zip(&self.inv_diagonal) {
-                *xi += d * vi;
-            }
-        } else {
-            for (j, cj) in c.iter().enumerate() {
-                for (xi, vi) in x.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
-                    *xi += cj * vi;
-                }
+        // x starts at zero (cold) or at the guess (warm): x += V c.
+        for (j, cj) in c.iter().enumerate() {
+            for (xi, vi) in x.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
+                *xi += cj * vi;
             }
         }
         Some(done)
@@ -586,7 +478,22 @@ mod tests {
     }
 
     /// (~95 lines: one hand-built system, its reference solution and the comparison.)
-    fn correction_solves_the_coupled_system_for(response: ForceResponse) {
+    /// The hand-built system of the tests: a non-symmetric banded operator (factored, and
+    /// dense for the residual), 40 overlapping pairs (stiffness 50–450 times `stiffness`:
+    /// at 1 GMRES needs all 40 iterations, at 0.05 it converges geometrically, in fewer), a
+    /// random right side.
+    struct Synthetic {
+        n: usize,
+        dense: Vec<Vec<f64>>,
+        lu: BandedLu,
+        model: ContactModel,
+        tangents: Vec<[f64; 3]>,
+        pairs: Vec<ContactPair>,
+        interior: std::ops::Range<usize>,
+        r: Vec<[f64; 3]>,
+    }
+
+    fn synthetic(stiffness: f64) -> Synthetic {
         let n = 120;
         let s: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
         let ds = s[1];
@@ -623,22 +530,46 @@ mod tests {
                 i: i as u32,
                 j: j as u32,
                 normal: nrm,
-                stiffness: 50.0 + 400.0 * (next() + 0.5),
+                stiffness: stiffness * (50.0 + 400.0 * (next() + 0.5)),
             });
         }
         let interior = 2..n - 2;
         let r: Vec<[f64; 3]> = (0..n).map(|_| [next(), next(), next()]).collect();
+        Synthetic {
+            n,
+            dense,
+            lu,
+            model,
+            tangents,
+            pairs,
+            interior,
+            r,
+        }
+    }
+
+    const NO_MOTION: Motion = Motion {
+        x: &[],
+        v: &[],
+        v_old: None,
+        dt: 0.0,
+    };
+
+    fn correction_solves_the_coupled_system_for(response: ForceResponse) {
+        let Synthetic {
+            n,
+            dense,
+            lu,
+            model,
+            tangents,
+            pairs,
+            interior,
+            r,
+        } = synthetic(1.0);
         let mut x = r.clone();
         lu.solve(&mut x);
         let mut coupling = ContactCoupling {
             pairs: pairs.clone(),
             ..Default::default()
-        };
-        let motion = Motion {
-            x: &[],
-            v: &[],
-            v_old: None,
-            dt: 0.0,
         };
         assert!(coupling.correct(
             &lu,
@@ -647,7 +578,7 @@ mod tests {
             &tangents,
             interior.clone(),
             &mut x,
-            motion
+            NO_MOTION
         ));
         assert!(coupling.last_iterations > 1 && coupling.last_iterations <= pairs.len());
 
@@ -693,5 +624,128 @@ mod tests {
             moved > 1e-2 * norm(&plain),
             "contact changed x by only {moved}"
         );
+    }
+
+    /// Solves the synthetic system for right side `r` with `coupling`; returns the solution.
+    fn solve_with(
+        coupling: &mut ContactCoupling,
+        sys: &Synthetic,
+        r: &[[f64; 3]],
+        motion: Motion,
+    ) -> Vec<[f64; 3]> {
+        let mut x = r.to_vec();
+        sys.lu.solve(&mut x);
+        coupling.pairs.clone_from(&sys.pairs);
+        let response = ForceResponse::Inertial;
+        let (t, i) = (&sys.tangents, sys.interior.clone());
+        assert!(coupling.correct(&sys.lu, &sys.model, response, t, i, &mut x, motion));
+        x
+    }
+
+    fn relative_difference(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+        let norm = |f: &mut dyn Iterator<Item = f64>| f.map(|v| v * v).sum::<f64>().sqrt();
+        let diff = norm(
+            &mut a
+                .iter()
+                .flatten()
+                .zip(b.iter().flatten())
+                .map(|(x, y)| x - y),
+        );
+        diff / norm(&mut b.iter().flatten().copied())
+    }
+
+    /// The `Previous` guess: after a solve, a nearby right side (the next step's) converges in
+    /// fewer iterations than from zero, to the same solution; a pair not seen before starts
+    /// from zero.
+    #[test]
+    fn previous_guess_converges_faster_to_the_same_solution() {
+        let sys = synthetic(0.05);
+        let mut warm = ContactCoupling {
+            guess: ContactGuess::Previous,
+            ..Default::default()
+        };
+        let first = solve_with(&mut warm, &sys, &sys.r, NO_MOTION);
+        let mut cold = ContactCoupling::default();
+        assert_eq!(first, solve_with(&mut cold, &sys, &sys.r, NO_MOTION));
+        assert_eq!(warm.last_iterations, cold.last_iterations);
+        // The next right side: 1e-3 away.
+        let next: Vec<[f64; 3]> = sys
+            .r
+            .iter()
+            .enumerate()
+            .map(|(l, v)| std::array::from_fn(|k| v[k] * (1.0 + 1e-3 * ((l + k) as f64).sin())))
+            .collect();
+        let x_cold = solve_with(&mut cold, &sys, &next, NO_MOTION);
+        let x_warm = solve_with(&mut warm, &sys, &next, NO_MOTION);
+        assert!(
+            warm.last_iterations < cold.last_iterations,
+            "warm {} cold {}",
+            warm.last_iterations,
+            cold.last_iterations
+        );
+        let d = relative_difference(&x_warm, &x_cold);
+        assert!(d < 1e-12, "warm and cold solutions differ by {d:e}");
+        // The memory is keyed by the points: a pair moved to new points gets no guess.
+        let mut moved = ContactCoupling {
+            guess: ContactGuess::Previous,
+            ..Default::default()
+        };
+        solve_with(&mut moved, &sys, &sys.r, NO_MOTION);
+        moved.pairs.clone_from(&sys.pairs);
+        moved.root_k = vec![1.0; sys.pairs.len()];
+        moved.pairs[0].j += 1;
+        let mut x0 = vec![0.0; sys.pairs.len()];
+        assert!(moved.guess(&mut x0, NO_MOTION));
+        assert_eq!(x0[0], 0.0);
+        assert!(x0[1..].iter().all(|&v| v != 0.0));
+    }
+
+    /// The `Predicted` guess √k b_pᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): from a motion whose
+    /// prediction lands near the solution, GMRES needs fewer iterations than from zero and
+    /// reaches the same solution (ĉ = √K Bᵀ X^{n+1} holds for any right side).
+    #[test]
+    fn predicted_guess_converges_faster_to_the_same_solution() {
+        let sys = synthetic(0.05);
+        let mut cold = ContactCoupling::default();
+        let x_cold = solve_with(&mut cold, &sys, &sys.r, NO_MOTION);
+        let dt = 1e-3;
+        let v: Vec<[f64; 3]> = (0..sys.n)
+            .map(|l| [(l as f64).cos(), (0.5 * l as f64).sin(), 1.0])
+            .collect();
+        // X^n such that the prediction misses the solution by 1e-6 of its size.
+        let x_n: Vec<[f64; 3]> = x_cold
+            .iter()
+            .zip(&v)
+            .enumerate()
+            .map(|(l, (x, v))| {
+                std::array::from_fn(|k| x[k] * (1.0 + 1e-6 * (l as f64).sin()) - dt * v[k])
+            })
+            .collect();
+        let motion = Motion {
+            x: &x_n,
+            v: &v,
+            v_old: Some(&v),
+            dt,
+        };
+        let mut warm = ContactCoupling {
+            guess: ContactGuess::Predicted,
+            ..Default::default()
+        };
+        let x_warm = solve_with(&mut warm, &sys, &sys.r, motion);
+        assert!(
+            warm.last_iterations + 3 <= cold.last_iterations,
+            "warm {} cold {}",
+            warm.last_iterations,
+            cold.last_iterations
+        );
+        let d = relative_difference(&x_warm, &x_cold);
+        assert!(d < 1e-12, "predicted and cold solutions differ by {d:e}");
+        // Without V^{n−1} the prediction is X^n + dt V^n: the same here (V^{n−1} = V^n).
+        let first_order = Motion {
+            v_old: None,
+            ..motion
+        };
+        let x_first = solve_with(&mut warm, &sys, &sys.r, first_order);
+        assert!(relative_difference(&x_first, &x_cold) < 1e-12);
     }
 }

@@ -123,12 +123,6 @@ pub struct Numerics {
         serde(default, skip_serializing_if = "ContactGuess::is_zero")
     )]
     pub contact_guess: ContactGuess,
-    /// Jacobi (diagonal) right preconditioning of the implicit contact's GMRES, the diagonal
-    /// of the capacitance matrix probed a few pairs at a time (`implicit_contact.rs`); the
-    /// stopping rule is the unpreconditioned residual's. Default false; left out of the
-    /// serialised settings when false.
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_false"))]
-    pub contact_jacobi: bool,
 }
 
 /// The implicit contact's first guess of the pair coefficients ĉ_p = √k_p b_pᵀ X^{n+1} (the
@@ -166,12 +160,6 @@ impl ContactGuess {
     }
 }
 
-/// Whether a flag is off (a setting that is serialised only when it is on).
-#[cfg(feature = "serde")]
-fn is_false(v: &bool) -> bool {
-    !*v
-}
-
 /// Whether a count is 0 (a setting that is serialised only when it is not).
 #[cfg(feature = "serde")]
 fn is_zero(v: &u32) -> bool {
@@ -194,7 +182,6 @@ impl Default for Numerics {
             contact_spreading: 1.0,
             constraint_corrections: 0,
             contact_guess: ContactGuess::Zero,
-            contact_jacobi: false,
         }
     }
 }

@@ -138,10 +138,6 @@ pub struct BenchArgs {
     /// predicted from X^n + dt V^n.
     #[arg(long, default_value = "zero", value_parser = contact_guess_parser())]
     pub contact_guess: ContactGuess,
-    /// Jacobi-precondition the implicit contact's GMRES (numerics option `contact_jacobi`,
-    /// off by default).
-    #[arg(long)]
-    pub contact_jacobi: bool,
     /// Seed of the random straight initial state.
     #[arg(long, default_value_t = 3)]
     pub seed: u64,
@@ -166,7 +162,6 @@ impl BenchArgs {
             initial: self.initial.clone(),
             final_positions: self.final_positions.clone(),
             contact_guess: self.contact_guess,
-            contact_jacobi: self.contact_jacobi,
             seed: self.seed,
             json: self.json,
         }
