@@ -17,14 +17,52 @@
 //! converges in a few tens of iterations where the direct solve (multi-column banded solve for
 //! Z = Ā⁻¹ U and a dense LU) cost O(N m + m³) per step: 93 % of a λ = 12 run at m ≈ 300 pairs.
 //! GMRES without restart is exact after m iterations, so it is also the fallback.
+//!
+//! The first guess ([`ContactGuess`], `Numerics::contact_guess`) is ĉ = 0 by default. Since
+//! ĉ = √K Bᵀ X^{n+1} exactly (c = K Bᵀ X^{n+1}: each pair's stiffness times its new separation),
+//! `predicted` starts from √K Bᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): 17.8 → 12.3 iterations per
+//! solve on a crumpled λ = 12 state, the same tolerance 1e-13 ‖g‖ on the residual
+//! (docs/accuracy-and-performance.md).
 
 use super::banded::BandedLu;
 use super::contact::{ContactModel, ContactPair};
+use super::ContactGuess;
+
+/// X^n, V^n, V^{n−1} (when the history holds it) and dt, for the
+/// [`ContactGuess::Predicted`] guess.
+#[derive(Clone, Copy)]
+pub struct Motion<'a> {
+    pub x: &'a [[f64; 3]],
+    pub v: &'a [[f64; 3]],
+    pub v_old: Option<&'a [[f64; 3]]>,
+    pub dt: f64,
+}
+
+impl Motion<'_> {
+    /// X^{n+1} predicted at point l: X^n + dt (3 V^n − V^{n−1}) / 2 (error O(dt³)), or
+    /// X^n + dt V^n without V^{n−1}.
+    fn predict(&self, l: usize) -> [f64; 3] {
+        let (x, v, dt) = (self.x[l], self.v[l], self.dt);
+        match self.v_old {
+            Some(old) => std::array::from_fn(|k| x[k] + dt * (1.5 * v[k] - 0.5 * old[l][k])),
+            None => std::array::from_fn(|k| x[k] + dt * v[k]),
+        }
+    }
+}
 
 /// GMRES stops when the scaled residual falls below this fraction of the scaled right side:
 /// far below the step's truncation error, and near enough to rounding that the result does not
 /// depend on the iteration path.
 const RELATIVE_TOLERANCE: f64 = 1e-13;
+
+/// What a pair's solve leaves for the next step: its points and its unscaled coefficient
+/// c = √k ĉ (the [`ContactGuess::Previous`] guess).
+#[derive(Clone, Copy, Debug)]
+struct PairMemory {
+    i: u32,
+    j: u32,
+    coefficient: f64,
+}
 
 /// Reusable buffers of the Woodbury correction.
 #[derive(Default)]
@@ -48,6 +86,12 @@ pub struct ContactCoupling {
     /// Corrections applied and GMRES iterations summed over them (for the benchmark).
     pub(crate) solves: u64,
     pub(crate) total_iterations: u64,
+    /// Pairs summed over the solves (for the benchmark).
+    pub(crate) total_pairs: u64,
+    /// GMRES's first guess ([`super::Numerics::contact_guess`]).
+    pub(crate) guess: ContactGuess,
+    /// The last solve's pairs, sorted by (i, j) (only with the `Previous` guess).
+    memory: Vec<PairMemory>,
 }
 
 /// How the position equation applies a force at a grid point, and so how the correction must
@@ -167,6 +211,7 @@ impl ContactCoupling {
     /// Turns y = Ā⁻¹ r' (already solved, in place) into M⁻¹ r'. `lu` is the factored A.
     /// Returns false when GMRES does not reach its tolerance within m iterations (the
     /// capacitance matrix is singular to working precision).
+    #[allow(clippy::too_many_arguments)] // the step's fields, each read once
     pub fn correct(
         &mut self,
         lu: &BandedLu,
@@ -175,6 +220,7 @@ impl ContactCoupling {
         tangents: &[[f64; 3]],
         interior: std::ops::Range<usize>,
         y: &mut [[f64; 3]],
+        motion: Motion,
     ) -> bool {
         let m = self.pairs.len();
         self.last_iterations = 0;
@@ -196,10 +242,10 @@ impl ContactCoupling {
             .extend(self.pairs.iter().map(|p| p.stiffness.sqrt()));
         self.field.resize(y.len(), [0.0; 3]);
 
-        // GMRES from ĉ = 0 on Ĉ ĉ = g, g = √K Bᵀ y: Arnoldi with modified Gram–Schmidt,
-        // Givens rotations for the least-squares problem.
+        // GMRES from ĉ = 0 (or the first guess of `self.guess`) on Ĉ ĉ = g, g = √K Bᵀ y:
+        // Arnoldi with modified Gram–Schmidt, Givens rotations for the least-squares problem.
         let mut krylov = std::mem::take(&mut self.krylov);
-        let converged = self.solve_capacitance(lu, &mut krylov, y);
+        let converged = self.solve_capacitance(lu, &mut krylov, y, motion);
         if converged {
             // y ← y − Ā⁻¹ U √K ĉ.
             self.solve_spread(lu, &krylov.coef);
@@ -219,6 +265,7 @@ impl ContactCoupling {
         lu: &BandedLu,
         krylov: &mut KrylovScratch,
         y: &[[f64; 3]],
+        motion: Motion,
     ) -> bool {
         let m = self.pairs.len();
         krylov.g.clear();
@@ -232,19 +279,84 @@ impl ContactCoupling {
         krylov.coef.clear();
         krylov.coef.resize(m, 0.0);
         if beta > 0.0 {
-            let Some(iterations) = self.gmres(lu, krylov, beta) else {
-                return false;
+            let tolerance = RELATIVE_TOLERANCE * beta;
+            // A warm start's guess ĉ0: GMRES then solves for the correction from the residual
+            // g − Ĉ ĉ0, to the same absolute tolerance.
+            let mut start = beta;
+            if self.guess(&mut krylov.coef, motion) {
+                krylov.w.resize(m, 0.0);
+                self.apply_capacitance(lu, &krylov.coef, &mut krylov.w);
+                for (gi, wi) in krylov.g.iter_mut().zip(&krylov.w) {
+                    *gi -= wi;
+                }
+                start = krylov.g.iter().map(|v| v * v).sum::<f64>().sqrt();
+            }
+            let iterations = if start <= tolerance {
+                0
+            } else {
+                let Some(iterations) = self.gmres(lu, krylov, start, tolerance) else {
+                    return false;
+                };
+                iterations
             };
             self.last_iterations = iterations;
             self.solves += 1;
             self.total_iterations += iterations as u64;
+            self.total_pairs += m as u64;
+        }
+        if self.guess == ContactGuess::Previous {
+            self.remember(&krylov.coef);
         }
         true
     }
 
-    /// Solves Ĉ x = g (‖g‖ = beta; `krylov.g`, x into `krylov.coef`); returns the iterations,
-    /// or None without convergence.
-    fn gmres(&mut self, lu: &BandedLu, krylov: &mut KrylovScratch, beta: f64) -> Option<usize> {
+    /// The previous solve's record of pair (i, j).
+    fn recall(&self, p: &ContactPair) -> Option<&PairMemory> {
+        self.memory
+            .binary_search_by_key(&(p.i, p.j), |r| (r.i, r.j))
+            .ok()
+            .map(|k| &self.memory[k])
+    }
+
+    /// The first guess ĉ0 into `x` (zero: unchanged); false when it is all zero.
+    fn guess(&self, x: &mut [f64], motion: Motion) -> bool {
+        let mut any = false;
+        for ((xq, p), rk) in x.iter_mut().zip(&self.pairs).zip(&self.root_k) {
+            *xq = match self.guess {
+                ContactGuess::Zero => 0.0,
+                ContactGuess::Previous => self.recall(p).map_or(0.0, |r| r.coefficient / rk),
+                ContactGuess::Predicted => {
+                    let (i, j) = (p.i as usize, p.j as usize);
+                    rk * along(p.normal, motion.predict(i), motion.predict(j))
+                }
+            };
+            any |= *xq != 0.0;
+        }
+        any
+    }
+
+    /// Keeps this solve's pairs for the next (sorted by (i, j)).
+    fn remember(&mut self, coef: &[f64]) {
+        self.memory.clear();
+        for (q, p) in self.pairs.iter().enumerate() {
+            self.memory.push(PairMemory {
+                i: p.i,
+                j: p.j,
+                coefficient: self.root_k[q] * coef[q],
+            });
+        }
+        self.memory.sort_unstable_by_key(|r| (r.i, r.j));
+    }
+
+    /// Solves Ĉ δ = r (‖r‖ = beta; `krylov.g`) until the residual is below `tolerance`, and
+    /// adds δ to `krylov.coef`; returns the iterations, or None without convergence.
+    fn gmres(
+        &mut self,
+        lu: &BandedLu,
+        krylov: &mut KrylovScratch,
+        beta: f64,
+        tolerance: f64,
+    ) -> Option<usize> {
         let KrylovScratch {
             g,
             coef: x,
@@ -299,12 +411,12 @@ impl ContactCoupling {
             residual[k + 1] = -sn[k] * residual[k];
             residual[k] *= cs[k];
             done = k + 1;
-            if residual[k + 1].abs() <= RELATIVE_TOLERANCE * beta || norm == 0.0 {
+            if residual[k + 1].abs() <= tolerance || norm == 0.0 {
                 break;
             }
             self.basis.extend(w.iter().map(|v| v / norm));
         }
-        if residual[done].abs() > RELATIVE_TOLERANCE * beta {
+        if residual[done].abs() > tolerance {
             return None;
         }
         // Back substitution for the Krylov coefficients, then x = V c.
@@ -316,7 +428,7 @@ impl ContactCoupling {
             }
             c[i] /= self.hessenberg[i * cap + i];
         }
-        x.iter_mut().for_each(|v| *v = 0.0);
+        // x starts at zero (cold) or at the guess (warm): x += V c.
         for (j, cj) in c.iter().enumerate() {
             for (xi, vi) in x.iter_mut().zip(&self.basis[j * m..(j + 1) * m]) {
                 *xi += cj * vi;
@@ -366,7 +478,22 @@ mod tests {
     }
 
     /// (~95 lines: one hand-built system, its reference solution and the comparison.)
-    fn correction_solves_the_coupled_system_for(response: ForceResponse) {
+    /// The hand-built system of the tests: a non-symmetric banded operator (factored, and
+    /// dense for the residual), 40 overlapping pairs (stiffness 50–450 times `stiffness`:
+    /// at 1 GMRES needs all 40 iterations, at 0.05 it converges geometrically, in fewer), a
+    /// random right side.
+    struct Synthetic {
+        n: usize,
+        dense: Vec<Vec<f64>>,
+        lu: BandedLu,
+        model: ContactModel,
+        tangents: Vec<[f64; 3]>,
+        pairs: Vec<ContactPair>,
+        interior: std::ops::Range<usize>,
+        r: Vec<[f64; 3]>,
+    }
+
+    fn synthetic(stiffness: f64) -> Synthetic {
         let n = 120;
         let s: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
         let ds = s[1];
@@ -403,18 +530,56 @@ mod tests {
                 i: i as u32,
                 j: j as u32,
                 normal: nrm,
-                stiffness: 50.0 + 400.0 * (next() + 0.5),
+                stiffness: stiffness * (50.0 + 400.0 * (next() + 0.5)),
             });
         }
         let interior = 2..n - 2;
         let r: Vec<[f64; 3]> = (0..n).map(|_| [next(), next(), next()]).collect();
+        Synthetic {
+            n,
+            dense,
+            lu,
+            model,
+            tangents,
+            pairs,
+            interior,
+            r,
+        }
+    }
+
+    const NO_MOTION: Motion = Motion {
+        x: &[],
+        v: &[],
+        v_old: None,
+        dt: 0.0,
+    };
+
+    fn correction_solves_the_coupled_system_for(response: ForceResponse) {
+        let Synthetic {
+            n,
+            dense,
+            lu,
+            model,
+            tangents,
+            pairs,
+            interior,
+            r,
+        } = synthetic(1.0);
         let mut x = r.clone();
         lu.solve(&mut x);
         let mut coupling = ContactCoupling {
             pairs: pairs.clone(),
             ..Default::default()
         };
-        assert!(coupling.correct(&lu, &model, response, &tangents, interior.clone(), &mut x));
+        assert!(coupling.correct(
+            &lu,
+            &model,
+            response,
+            &tangents,
+            interior.clone(),
+            &mut x,
+            NO_MOTION
+        ));
         assert!(coupling.last_iterations > 1 && coupling.last_iterations <= pairs.len());
 
         // Residual of the full system, dense.
@@ -459,5 +624,128 @@ mod tests {
             moved > 1e-2 * norm(&plain),
             "contact changed x by only {moved}"
         );
+    }
+
+    /// Solves the synthetic system for right side `r` with `coupling`; returns the solution.
+    fn solve_with(
+        coupling: &mut ContactCoupling,
+        sys: &Synthetic,
+        r: &[[f64; 3]],
+        motion: Motion,
+    ) -> Vec<[f64; 3]> {
+        let mut x = r.to_vec();
+        sys.lu.solve(&mut x);
+        coupling.pairs.clone_from(&sys.pairs);
+        let response = ForceResponse::Inertial;
+        let (t, i) = (&sys.tangents, sys.interior.clone());
+        assert!(coupling.correct(&sys.lu, &sys.model, response, t, i, &mut x, motion));
+        x
+    }
+
+    fn relative_difference(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+        let norm = |f: &mut dyn Iterator<Item = f64>| f.map(|v| v * v).sum::<f64>().sqrt();
+        let diff = norm(
+            &mut a
+                .iter()
+                .flatten()
+                .zip(b.iter().flatten())
+                .map(|(x, y)| x - y),
+        );
+        diff / norm(&mut b.iter().flatten().copied())
+    }
+
+    /// The `Previous` guess: after a solve, a nearby right side (the next step's) converges in
+    /// fewer iterations than from zero, to the same solution; a pair not seen before starts
+    /// from zero.
+    #[test]
+    fn previous_guess_converges_faster_to_the_same_solution() {
+        let sys = synthetic(0.05);
+        let mut warm = ContactCoupling {
+            guess: ContactGuess::Previous,
+            ..Default::default()
+        };
+        let first = solve_with(&mut warm, &sys, &sys.r, NO_MOTION);
+        let mut cold = ContactCoupling::default();
+        assert_eq!(first, solve_with(&mut cold, &sys, &sys.r, NO_MOTION));
+        assert_eq!(warm.last_iterations, cold.last_iterations);
+        // The next right side: 1e-3 away.
+        let next: Vec<[f64; 3]> = sys
+            .r
+            .iter()
+            .enumerate()
+            .map(|(l, v)| std::array::from_fn(|k| v[k] * (1.0 + 1e-3 * ((l + k) as f64).sin())))
+            .collect();
+        let x_cold = solve_with(&mut cold, &sys, &next, NO_MOTION);
+        let x_warm = solve_with(&mut warm, &sys, &next, NO_MOTION);
+        assert!(
+            warm.last_iterations < cold.last_iterations,
+            "warm {} cold {}",
+            warm.last_iterations,
+            cold.last_iterations
+        );
+        let d = relative_difference(&x_warm, &x_cold);
+        assert!(d < 1e-12, "warm and cold solutions differ by {d:e}");
+        // The memory is keyed by the points: a pair moved to new points gets no guess.
+        let mut moved = ContactCoupling {
+            guess: ContactGuess::Previous,
+            ..Default::default()
+        };
+        solve_with(&mut moved, &sys, &sys.r, NO_MOTION);
+        moved.pairs.clone_from(&sys.pairs);
+        moved.root_k = vec![1.0; sys.pairs.len()];
+        moved.pairs[0].j += 1;
+        let mut x0 = vec![0.0; sys.pairs.len()];
+        assert!(moved.guess(&mut x0, NO_MOTION));
+        assert_eq!(x0[0], 0.0);
+        assert!(x0[1..].iter().all(|&v| v != 0.0));
+    }
+
+    /// The `Predicted` guess √k b_pᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): from a motion whose
+    /// prediction lands near the solution, GMRES needs fewer iterations than from zero and
+    /// reaches the same solution (ĉ = √K Bᵀ X^{n+1} holds for any right side).
+    #[test]
+    fn predicted_guess_converges_faster_to_the_same_solution() {
+        let sys = synthetic(0.05);
+        let mut cold = ContactCoupling::default();
+        let x_cold = solve_with(&mut cold, &sys, &sys.r, NO_MOTION);
+        let dt = 1e-3;
+        let v: Vec<[f64; 3]> = (0..sys.n)
+            .map(|l| [(l as f64).cos(), (0.5 * l as f64).sin(), 1.0])
+            .collect();
+        // X^n such that the prediction misses the solution by 1e-6 of its size.
+        let x_n: Vec<[f64; 3]> = x_cold
+            .iter()
+            .zip(&v)
+            .enumerate()
+            .map(|(l, (x, v))| {
+                std::array::from_fn(|k| x[k] * (1.0 + 1e-6 * (l as f64).sin()) - dt * v[k])
+            })
+            .collect();
+        let motion = Motion {
+            x: &x_n,
+            v: &v,
+            v_old: Some(&v),
+            dt,
+        };
+        let mut warm = ContactCoupling {
+            guess: ContactGuess::Predicted,
+            ..Default::default()
+        };
+        let x_warm = solve_with(&mut warm, &sys, &sys.r, motion);
+        assert!(
+            warm.last_iterations + 3 <= cold.last_iterations,
+            "warm {} cold {}",
+            warm.last_iterations,
+            cold.last_iterations
+        );
+        let d = relative_difference(&x_warm, &x_cold);
+        assert!(d < 1e-12, "predicted and cold solutions differ by {d:e}");
+        // Without V^{n−1} the prediction is X^n + dt V^n: the same here (V^{n−1} = V^n).
+        let first_order = Motion {
+            v_old: None,
+            ..motion
+        };
+        let x_first = solve_with(&mut warm, &sys, &sys.r, first_order);
+        assert!(relative_difference(&x_first, &x_cold) < 1e-12);
     }
 }
