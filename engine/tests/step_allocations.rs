@@ -70,7 +70,7 @@ fn steps_allocate_nothing_after_warm_up() {
         ),
     ];
     // The GMRES first guesses (off by default) keep their buffers too.
-    let guessed = [ContactGuess::Previous, ContactGuess::Predicted].map(|guess| {
+    let guessed = [ContactGuess::Predicted].map(|guess| {
         let mut spec = cases[2].1.clone();
         spec.numerics.contact_guess = guess;
         (guess.name(), spec)

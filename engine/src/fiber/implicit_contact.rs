@@ -55,15 +55,6 @@ impl Motion<'_> {
 /// depend on the iteration path.
 const RELATIVE_TOLERANCE: f64 = 1e-13;
 
-/// What a pair's solve leaves for the next step: its points and its unscaled coefficient
-/// c = √k ĉ (the [`ContactGuess::Previous`] guess).
-#[derive(Clone, Copy, Debug)]
-struct PairMemory {
-    i: u32,
-    j: u32,
-    coefficient: f64,
-}
-
 /// Reusable buffers of the Woodbury correction.
 #[derive(Default)]
 pub struct ContactCoupling {
@@ -90,8 +81,6 @@ pub struct ContactCoupling {
     pub(crate) total_pairs: u64,
     /// GMRES's first guess ([`super::Numerics::contact_guess`]).
     pub(crate) guess: ContactGuess,
-    /// The last solve's pairs, sorted by (i, j) (only with the `Previous` guess).
-    memory: Vec<PairMemory>,
 }
 
 /// How the position equation applies a force at a grid point, and so how the correction must
@@ -304,18 +293,7 @@ impl ContactCoupling {
             self.total_iterations += iterations as u64;
             self.total_pairs += m as u64;
         }
-        if self.guess == ContactGuess::Previous {
-            self.remember(&krylov.coef);
-        }
         true
-    }
-
-    /// The previous solve's record of pair (i, j).
-    fn recall(&self, p: &ContactPair) -> Option<&PairMemory> {
-        self.memory
-            .binary_search_by_key(&(p.i, p.j), |r| (r.i, r.j))
-            .ok()
-            .map(|k| &self.memory[k])
     }
 
     /// The first guess ĉ0 into `x` (zero: unchanged); false when it is all zero.
@@ -324,7 +302,6 @@ impl ContactCoupling {
         for ((xq, p), rk) in x.iter_mut().zip(&self.pairs).zip(&self.root_k) {
             *xq = match self.guess {
                 ContactGuess::Zero => 0.0,
-                ContactGuess::Previous => self.recall(p).map_or(0.0, |r| r.coefficient / rk),
                 ContactGuess::Predicted => {
                     let (i, j) = (p.i as usize, p.j as usize);
                     rk * along(p.normal, motion.predict(i), motion.predict(j))
@@ -333,19 +310,6 @@ impl ContactCoupling {
             any |= *xq != 0.0;
         }
         any
-    }
-
-    /// Keeps this solve's pairs for the next (sorted by (i, j)).
-    fn remember(&mut self, coef: &[f64]) {
-        self.memory.clear();
-        for (q, p) in self.pairs.iter().enumerate() {
-            self.memory.push(PairMemory {
-                i: p.i,
-                j: p.j,
-                coefficient: self.root_k[q] * coef[q],
-            });
-        }
-        self.memory.sort_unstable_by_key(|r| (r.i, r.j));
     }
 
     /// Solves Ĉ δ = r (‖r‖ = beta; `krylov.g`) until the residual is below `tolerance`, and
@@ -652,52 +616,6 @@ mod tests {
                 .map(|(x, y)| x - y),
         );
         diff / norm(&mut b.iter().flatten().copied())
-    }
-
-    /// The `Previous` guess: after a solve, a nearby right side (the next step's) converges in
-    /// fewer iterations than from zero, to the same solution; a pair not seen before starts
-    /// from zero.
-    #[test]
-    fn previous_guess_converges_faster_to_the_same_solution() {
-        let sys = synthetic(0.05);
-        let mut warm = ContactCoupling {
-            guess: ContactGuess::Previous,
-            ..Default::default()
-        };
-        let first = solve_with(&mut warm, &sys, &sys.r, NO_MOTION);
-        let mut cold = ContactCoupling::default();
-        assert_eq!(first, solve_with(&mut cold, &sys, &sys.r, NO_MOTION));
-        assert_eq!(warm.last_iterations, cold.last_iterations);
-        // The next right side: 1e-3 away.
-        let next: Vec<[f64; 3]> = sys
-            .r
-            .iter()
-            .enumerate()
-            .map(|(l, v)| std::array::from_fn(|k| v[k] * (1.0 + 1e-3 * ((l + k) as f64).sin())))
-            .collect();
-        let x_cold = solve_with(&mut cold, &sys, &next, NO_MOTION);
-        let x_warm = solve_with(&mut warm, &sys, &next, NO_MOTION);
-        assert!(
-            warm.last_iterations < cold.last_iterations,
-            "warm {} cold {}",
-            warm.last_iterations,
-            cold.last_iterations
-        );
-        let d = relative_difference(&x_warm, &x_cold);
-        assert!(d < 1e-12, "warm and cold solutions differ by {d:e}");
-        // The memory is keyed by the points: a pair moved to new points gets no guess.
-        let mut moved = ContactCoupling {
-            guess: ContactGuess::Previous,
-            ..Default::default()
-        };
-        solve_with(&mut moved, &sys, &sys.r, NO_MOTION);
-        moved.pairs.clone_from(&sys.pairs);
-        moved.root_k = vec![1.0; sys.pairs.len()];
-        moved.pairs[0].j += 1;
-        let mut x0 = vec![0.0; sys.pairs.len()];
-        assert!(moved.guess(&mut x0, NO_MOTION));
-        assert_eq!(x0[0], 0.0);
-        assert!(x0[1..].iter().all(|&v| v != 0.0));
     }
 
     /// The `Predicted` guess √k b_pᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): from a motion whose

@@ -134,22 +134,21 @@ pub enum ContactGuess {
     /// GMRES from ĉ = 0 (the scheme's default).
     #[default]
     Zero,
-    /// The previous step's coefficient c_p = √k ĉ of the same pair (points (i, j)), over the
-    /// new √k_p; zero for a new pair.
-    Previous,
-    /// The separation predicted from the motion, √k_p b_pᵀ (X^n + dt V^n), for every pair.
+    /// The separation predicted from the motion, √k_p b_pᵀ X̃, X̃ = X^n + dt (3 V^n − V^{n−1})/2
+    /// (X^n + dt V^n without V^{n−1}): from the state alone, so a resumed run continues bit
+    /// for bit. (The previous step's coefficients were also measured, 10 % fewer iterations
+    /// against this one's 30 %, and left out: that memory is not in the checkpoint.)
     Predicted,
 }
 
 impl ContactGuess {
     /// Every guess, by name (`runner bench --contact-guess`).
-    pub const ALL: [Self; 3] = [Self::Zero, Self::Previous, Self::Predicted];
+    pub const ALL: [Self; 2] = [Self::Zero, Self::Predicted];
 
     /// The name in settings files.
     pub fn name(self) -> &'static str {
         match self {
             Self::Zero => "zero",
-            Self::Previous => "previous",
             Self::Predicted => "predicted",
         }
     }

@@ -134,8 +134,8 @@ pub struct BenchArgs {
     #[arg(long = "final", value_name = "FILE")]
     pub final_positions: Option<PathBuf>,
     /// First guess of the implicit contact's GMRES (numerics option `contact_guess`):
-    /// zero (the default), the previous step's pair coefficients, or the separations
-    /// predicted from X^n + dt V^n.
+    /// zero (the default) or the pairs' separations predicted from the motion,
+    /// X^n + dt (3 V^n − V^{n−1}) / 2.
     #[arg(long, default_value = "zero", value_parser = contact_guess_parser())]
     pub contact_guess: ContactGuess,
     /// Seed of the random straight initial state.
