@@ -173,7 +173,7 @@ pub fn statistics_configuration(s: &TaskSettings) -> Result<String, CanonicalErr
 /// ([`statistics_configuration`]) in every compact results file under `results_root` but
 /// `own` (the report's own) and those of the plan's own name and profile, per file, numerics
 /// version and record format, with their P: records of format 1 as they are (their transient
-/// is in their key), those of format 2 after `plan`'s transient. Unreadable files are left out
+/// is in their key), those of format 2 after the point's transient. Unreadable files are left out
 /// (`runner status` names them). Ordered by point, then file, version and format; only
 /// committed files are read, so that a report lists the same whatever the cache holds.
 pub fn elsewhere(plan: &Plan, results_root: &Path, own: Option<&Path>) -> Vec<Elsewhere> {

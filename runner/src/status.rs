@@ -82,17 +82,37 @@ fn plan_header(plan: &Plan, target_round: Option<usize>) -> String {
         // The run block's duration and count are only the first round's size.
         let _ = writeln!(
             out,
-            "run: precision target, round {round} (each point's realizations and duration under `target:`), transient {}, {} samples per turnover time, checkpoint every {}",
-            plan.run.transient, plan.run.samples_per_time, plan.run.checkpoint_every
+            "run: precision target, round {round} (each point's realizations and duration under `target:`), transient {}{}, {} samples per turnover time, checkpoint every {}",
+            plan.run.transient, later_transients(plan), plan.run.samples_per_time, plan.run.checkpoint_every
         );
         return out;
     }
     let _ = writeln!(
         out,
-        "run: duration {} (transient {}), {} samples per turnover time, {} realizations per point, checkpoint every {}",
-        plan.run.duration, plan.run.transient, plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
+        "run: duration {} (transient {}{}), {} samples per turnover time, {} realizations per point, checkpoint every {}",
+        plan.run.duration, plan.run.transient, later_transients(plan), plan.run.samples_per_time, plan.run.realizations, plan.run.checkpoint_every
     );
     out
+}
+
+/// `; 500 at {"length":12}, … by run.transient_law` for the points read from later than
+/// `run.transient`; empty without any.
+fn later_transients(plan: &Plan) -> String {
+    let later: Vec<String> = (0..plan.points.len())
+        .map(|i| (i, plan.run_of(i).transient))
+        .filter(|&(_, t)| t > plan.run.transient)
+        .map(|(i, t)| {
+            format!(
+                "{t} at {}",
+                serde_json::Value::Object(plan.points[i].coords.clone())
+            )
+        })
+        .collect();
+    if later.is_empty() {
+        String::new()
+    } else {
+        format!("; {} by run.transient_law", later.join(", "))
+    }
 }
 
 /// Core-seconds left of one realization of point `pi` whose computation resumes at `from`
@@ -347,6 +367,23 @@ mod tests {
     use crate::manifest::{parse, LoadOptions};
     use crate::plan::PointSize;
     use std::path::Path;
+
+    #[test]
+    fn the_header_names_the_points_read_from_a_later_transient() {
+        let text = "name: t\nscene:\n  points: 32\n  contact_force: off\nrun:\n  duration: 2\n  transient: 0.5\n  transient_law: {by: length, points: [[1, 0.25], [1.5, 1.5]]}\nsweep:\n  length: [1, 1.25, 1.5]\n";
+        let plan = parse(text, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap();
+        let header = plan_header(&plan, None);
+        assert!(
+            header.contains(r#"(transient 0.5; 0.875 at {"length":1.25}, 1.5 at {"length":1.5} by run.transient_law)"#),
+            "{header}"
+        );
+        let plain = text.replace(
+            "  transient_law: {by: length, points: [[1, 0.25], [1.5, 1.5]]}\n",
+            "",
+        );
+        let plan = parse(&plain, "t.yaml", Path::new("."), &LoadOptions::default()).unwrap();
+        assert!(plan_header(&plan, None).contains("(transient 0.5),"));
+    }
 
     /// A target's round that lengthens a point past the run block's duration costs the turnover
     /// times it adds: the rest of the point's own length, not of the first round's (issue 24).
