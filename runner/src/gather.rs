@@ -268,9 +268,16 @@ pub fn compact_results(
     cache: &Cache,
     previous: Option<&ResultsFile>,
 ) -> (ResultsFile, Vec<String>) {
-    // Every sample from the least transient, so that the file serves any later law as well.
-    let mut read = plan.clone();
-    read.run.transient_law = None;
+    // Every sample from the least transient, so that the file serves any later law as well
+    // (the plan is copied only when it has a law).
+    let read: Cow<Plan> = match plan.run.transient_law {
+        Some(_) => {
+            let mut floor = plan.clone();
+            floor.run.transient_law = None;
+            Cow::Owned(floor)
+        }
+        None => Cow::Borrowed(plan),
+    };
     let (mut input, warnings, _) = report_input_with(&read, cache, previous);
     crate::selection::retain_snapshots(&mut input.records);
     // The targets' standing as the plan reads its points.
