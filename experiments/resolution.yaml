@@ -3,7 +3,7 @@
 # unit length. The paper keeps the points per length constant and reaches N = 1536 at λ = 12:
 # 128 per unit length; knotflow's default is 64, the least the contact range 2 r0 allows.
 name: resolution
-title: "Knot probability at 64 and 128 grid points per unit length (L7, Γ = 1e-3)"
+title: "Knot probability at 64 and 128 grid points per unit length (L7)"
 description: >
   The scene of Figure 2(b) (flow L7, Γ = 1e-3, St = 1e-2, r0 = 1e-2, F0 = K = 1e3, dt = 2e-3)
   at two resolutions, 64 and 128 points per unit length. If P differs between them, the paper's
@@ -50,6 +50,21 @@ profiles:
       target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
     sweep:
       length: [6, 10]
+  # fig2a `target` finds P at Γ = 1e-4 (λ = 4) 2.6× below P at Γ = 1e-3: a maximum where the
+  # paper has a plateau. A softer fiber bends on shorter scales, so this is where the grid
+  # could matter. The same point at 64 and 128 points per unit length, 32 000 turnover times
+  # each: the 64-point arm is fig2a `target`'s Γ = 1e-4 point (the same keys, computed once).
+  small_rigidity:
+    scene:
+      length: 4
+      rigidity: 1.0e-4
+    analysis:
+      locate: true
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      target: {relative_error: 0.15, max_turnover_times: 32000, extend: false}
   quick:
     run:
       duration: 40
