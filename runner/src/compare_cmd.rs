@@ -1,6 +1,7 @@
 //! `runner compare MANIFEST --profiles A,B`: two profiles of one manifest, point by point —
 //! for example the paper's inertial model against the overdamped one, or two accuracy
-//! settings. Each point's knot probability (95 % interval) in both, their standardised
+//! settings. `--profiles P --along KEY`: one profile's two values of a swept KEY instead (the
+//! grid resolution, say), each point at the second value against the same point at the first. Each point's knot probability (95 % interval) in both, their standardised
 //! difference z, χ² = Σ z² over the points with knots on both sides with its probability
 //! under the hypothesis that the two give the same P, and an equivalence test per point with
 //! a stated margin (a χ² that fails to reject is not a test of equivalence, issue 21); also
@@ -24,8 +25,11 @@ use std::path::PathBuf;
 pub struct CompareArgs {
     /// The experiment manifest (YAML).
     pub manifest: PathBuf,
-    /// The two profiles, `A,B`: B is compared with A.
+    /// The two profiles, `A,B`: B is compared with A; with `along`, the one profile.
     pub profiles: Vec<String>,
+    /// A swept key with two values in the profile: the points at its second value compared
+    /// with those at its first.
+    pub along: Option<String>,
     /// Cache folder.
     pub cache_dir: PathBuf,
     /// Folder of the compact results (`NAME/PROFILE.jsonl`).
@@ -141,51 +145,207 @@ fn differences(a: &Plan, b: &Plan) -> Result<Vec<String>, String> {
 /// The equivalence margin: B equivalent to A where P_B − P_A lies within ±50 % of P_A.
 pub const EQUIVALENCE_MARGIN: f64 = 0.5;
 
-/// The comparison as Markdown.
-pub fn compare(args: &CompareArgs) -> Result<String, String> {
-    let [a_name, b_name] = args.profiles.as_slice() else {
+/// The two sides of a comparison: their names, the points matched between them and the
+/// header's lines, before any statistics.
+struct Matched {
+    a_name: String,
+    b_name: String,
+    title: String,
+    command: String,
+    differences: String,
+    engines: (String, String),
+    /// (label, A's records, B's records) per point of A matched in B.
+    pairs: Vec<(String, Vec<RealizationRecord>, Vec<RealizationRecord>)>,
+    /// Plans of A and B (the run settings that [`Side::of`] reads).
+    plans: (Plan, Plan),
+    unmatched: Vec<String>,
+}
+
+/// A profile's plan and its records per point. A precision-targeted profile is read at its
+/// current round and each point keeps the realizations of its last complete round, the
+/// statistics its report gives.
+fn load_plan(
+    args: &CompareArgs,
+    cache: &Cache,
+    profile: &str,
+) -> Result<(Plan, Vec<Vec<RealizationRecord>>), String> {
+    let plan = manifest::load(
+        &args.manifest,
+        &LoadOptions {
+            profile: Some(profile.to_string()),
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    let results = crate::results::default_path(&args.results_root, &plan.name, &plan.profile);
+    let Some((current, targets)) = crate::target::at_current_round(&plan, cache, &results) else {
+        return records_by_point(&plan, cache, &args.results_root);
+    };
+    let (current, mut records) = records_by_point(&current, cache, &args.results_root)?;
+    for (point, target) in records.iter_mut().zip(&targets) {
+        let complete = target.observed.map_or(0, |o| o.size.realizations);
+        point.retain(|r| r.realization < complete);
+    }
+    Ok((current, records))
+}
+
+fn label_of(coords: &serde_json::Map<String, serde_json::Value>) -> String {
+    serde_json::Value::Object(coords.clone()).to_string()
+}
+
+/// Two profiles, point by point.
+fn match_profiles(
+    args: &CompareArgs,
+    cache: &Cache,
+    a_name: &str,
+    b_name: &str,
+) -> Result<Matched, String> {
+    let (a, a_records) = load_plan(args, cache, a_name)?;
+    let (b, b_records) = load_plan(args, cache, b_name)?;
+    let mut pairs = Vec::new();
+    let mut unmatched = Vec::new();
+    for (pa, ra) in a.points.iter().zip(a_records) {
+        let label = label_of(&pa.coords);
+        match b.points.iter().position(|p| p.coords == pa.coords) {
+            Some(pb) => pairs.push((label, ra, b_records[pb].clone())),
+            None => unmatched.push(label),
+        }
+    }
+    Ok(Matched {
+        a_name: a_name.into(),
+        b_name: b_name.into(),
+        title: format!("{}: profile `{b_name}` against `{a_name}`", a.title),
+        command: format!(
+            "runner compare {} --profiles {a_name},{b_name}",
+            args.manifest.display()
+        ),
+        differences: differences(&a, &b)?.join("; "),
+        engines: (a.engine_version.clone(), b.engine_version.clone()),
+        pairs,
+        plans: (a, b),
+        unmatched,
+    })
+}
+
+/// One profile's points at the second value of `key` against the same points at the first.
+fn match_along(
+    args: &CompareArgs,
+    cache: &Cache,
+    profile: &str,
+    key: &str,
+) -> Result<Matched, String> {
+    let (plan, records) = load_plan(args, cache, profile)?;
+    let mut values: Vec<&serde_json::Value> = Vec::new();
+    for p in &plan.points {
+        if let Some(v) = p.coords.get(key) {
+            if !values.contains(&v) {
+                values.push(v);
+            }
+        }
+    }
+    let [va, vb] = values.as_slice() else {
+        let swept: Vec<&String> = plan
+            .points
+            .first()
+            .map(|p| p.coords.keys().collect())
+            .unwrap_or_default();
         return Err(format!(
-            "--profiles: give two profiles, `A,B`, got {}",
-            args.profiles.len()
+            "--along {key}: profile `{profile}` must sweep `{key}` over two values, it has {} ({}); its swept keys: {}",
+            values.len(),
+            values.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+            swept.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
         ));
     };
-    let cache = Cache::new(&args.cache_dir);
-    let load = |profile: &str| -> Result<(Plan, Vec<Vec<RealizationRecord>>), String> {
-        let plan = manifest::load(
-            &args.manifest,
-            &LoadOptions {
-                profile: Some(profile.to_string()),
-            },
-        )
-        .map_err(|e| e.to_string())?;
-        records_by_point(&plan, &cache, &args.results_root)
+    let (va, vb) = ((*va).clone(), (*vb).clone());
+    let without = |c: &serde_json::Map<String, serde_json::Value>| {
+        let mut c = c.clone();
+        c.remove(key);
+        c
     };
-    let (a, a_records) = load(a_name)?;
-    let (b, b_records) = load(b_name)?;
+    let mut pairs = Vec::new();
+    let mut unmatched = Vec::new();
+    for (pa, ra) in plan.points.iter().zip(&records) {
+        if pa.coords.get(key) != Some(&va) {
+            continue;
+        }
+        let rest = without(&pa.coords);
+        let label = label_of(&rest);
+        match plan
+            .points
+            .iter()
+            .position(|p| p.coords.get(key) == Some(&vb) && without(&p.coords) == rest)
+        {
+            Some(pb) => pairs.push((label, ra.clone(), records[pb].clone())),
+            None => unmatched.push(label),
+        }
+    }
+    let (a_name, b_name) = (format!("{key} = {va}"), format!("{key} = {vb}"));
+    Ok(Matched {
+        title: format!(
+            "{}: {b_name} against {a_name} (profile `{profile}`)",
+            plan.title
+        ),
+        command: format!(
+            "runner compare {} --profiles {profile} --along {key}",
+            args.manifest.display()
+        ),
+        differences: format!("`{key}`: {va} → {vb}"),
+        engines: (plan.engine_version.clone(), plan.engine_version.clone()),
+        a_name,
+        b_name,
+        pairs,
+        plans: (plan.clone(), plan),
+        unmatched,
+    })
+}
+
+/// The comparison as Markdown.
+pub fn compare(args: &CompareArgs) -> Result<String, String> {
+    let cache = Cache::new(&args.cache_dir);
+    let matched = match (args.along.as_deref(), args.profiles.as_slice()) {
+        (None, [a, b]) => match_profiles(args, &cache, a, b)?,
+        (Some(key), [profile]) => match_along(args, &cache, profile, key)?,
+        (None, given) => {
+            return Err(format!(
+                "--profiles: give two profiles, `A,B` (or one with --along KEY), got {}",
+                given.len()
+            ))
+        }
+        (Some(key), given) => {
+            return Err(format!(
+                "--along {key}: give one profile with --profiles, got {}",
+                given.len()
+            ))
+        }
+    };
+    let Matched {
+        a_name,
+        b_name,
+        title,
+        command,
+        differences,
+        engines,
+        pairs,
+        plans,
+        unmatched,
+    } = matched;
     let margin = 100.0 * EQUIVALENCE_MARGIN;
     let mut md = format!(
-        "# {}: profile `{b_name}` against `{a_name}`\n\n`runner compare {} --profiles {a_name},{b_name}`. Differences: {}. Engine numerics: `{}` and `{}`. P (start-corrected) with its 95 % interval (or the 95 % bound on n_eff without a knotted sample); z = (P_B − P_A)/√(σ_A² + σ_B²), each σ the interval's half-width toward the other value / 1.96; equivalence: two one-sided tests at 5 %, the 90 % interval of P_B − P_A within ±{margin:.0} % of P_A; realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
-        a.title,
-        args.manifest.display(),
-        differences(&a, &b)?.join("; "),
-        a.engine_version,
-        b.engine_version
+        "# {title}\n\n`{command}`. Differences: {differences}. Engine numerics: `{}` and `{}`. P (start-corrected) with its 95 % interval (or the 95 % bound on n_eff without a knotted sample); z = (P_B − P_A)/√(σ_A² + σ_B²), each σ the interval's half-width toward the other value / 1.96; equivalence: two one-sided tests at 5 %, the 90 % interval of P_B − P_A within ±{margin:.0} % of P_A; realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
+        engines.0, engines.1
     );
     md.push_str(&format!(
         "| point | P ({a_name}) | P ({b_name}) | z | equivalent within ±{margin:.0} %? | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|---|\n"
     ));
-    let mut tally = Tally::default();
-    for (pa, ra) in a.points.iter().zip(&a_records) {
-        let label = serde_json::Value::Object(pa.coords.clone()).to_string();
-        let Some(pb) = b.points.iter().position(|p| p.coords == pa.coords) else {
-            tally.unmatched.push(label);
-            continue;
-        };
-        let (sa, sb) = (Side::of(ra, &a), Side::of(&b_records[pb], &b));
-        md.push_str(&tally.row(&label, &sa, &sb));
+    let mut tally = Tally {
+        unmatched,
+        ..Tally::default()
+    };
+    for (label, ra, rb) in &pairs {
+        let (sa, sb) = (Side::of(ra, &plans.0), Side::of(rb, &plans.1));
+        md.push_str(&tally.row(label, &sa, &sb));
     }
     md.push('\n');
-    md.push_str(&tally.summary(a_name, b_name));
+    md.push_str(&tally.summary(&a_name, &b_name));
     md.push('\n');
     Ok(md)
 }

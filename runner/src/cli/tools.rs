@@ -203,9 +203,13 @@ impl ConvergeArgs {
 pub struct CompareArgs {
     /// The experiment manifest (YAML).
     pub manifest: PathBuf,
-    /// The two profiles, `A,B`: B is compared with A.
+    /// The two profiles, `A,B`: B is compared with A (with --along, one profile).
     #[arg(long, value_delimiter = ',', required = true)]
     pub profiles: Vec<String>,
+    /// Compare the profile's points at the second value of this swept key with those at its
+    /// first (e.g. `points_per_length`), instead of two profiles.
+    #[arg(long)]
+    pub along: Option<String>,
     /// Cache folder.
     #[arg(long, default_value = "results/cache")]
     pub cache_dir: PathBuf,
@@ -222,6 +226,7 @@ impl CompareArgs {
         compare_cmd::CompareArgs {
             manifest: self.manifest.clone(),
             profiles: self.profiles.clone(),
+            along: self.along.clone(),
             cache_dir: self.cache_dir.clone(),
             results_root: self.results_root.clone(),
             out: self.out.clone(),

@@ -125,3 +125,56 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("fine"));
 }
+
+fn compare_along(w: &Workspace, profiles: &str, key: &str) -> Output {
+    Command::new(BIN)
+        .args(["compare", "m.yaml", "--profiles", profiles, "--along", key])
+        .args(["--cache-dir", "no-cache"])
+        .current_dir(w.path(""))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn compare_along_a_swept_key_pairs_its_two_values_within_one_profile() {
+    let w = Workspace::new();
+    let m = w.write("m.yaml", MANIFEST);
+    w.run(&m, "results/cache", &["--jobs", "2"]);
+    std::fs::remove_dir_all(w.path("results/cache")).unwrap();
+    w.write(
+        "m.yaml",
+        &MANIFEST.replace("duration: 2", "duration: 1000.25"),
+    );
+
+    // The same P at both rigidities: one row (no other swept key), not rejected.
+    give_series(&w, "base", 5, |_| 0.05);
+    let same = table(&compare_along(&w, "base", "rigidity"));
+    assert!(
+        same.contains("# Pair: rigidity = 0.01 against rigidity = 0.001 (profile `base`)"),
+        "{same}"
+    );
+    assert!(same.contains("`rigidity`: 0.001 → 0.01"), "{same}");
+    let rows: Vec<&str> = same.lines().filter(|l| l.starts_with("| {")).collect();
+    assert_eq!(rows.len(), 1, "{same}");
+    assert!(rows[0].starts_with("| {} |"), "{}", rows[0]);
+    assert!(rows[0].contains("| 2 (0) / 2 (0) |"), "{}", rows[0]);
+    assert!(same.contains("not rejected (at 5 %)"), "{same}");
+
+    // Ten times higher at the second value: rejected.
+    give_series(&w, "base", 6, |g| if g < 5e-3 { 0.05 } else { 0.5 });
+    let differ = table(&compare_along(&w, "base", "rigidity"));
+    assert!(differ.contains("**rejected** (at 5 %)"), "{differ}");
+    assert!(differ.contains("no: they differ"), "{differ}");
+
+    // A key not swept over two values, or two profiles with --along, is refused.
+    let out = compare_along(&w, "base", "flow");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--along flow") && err.contains("its swept keys: rigidity"),
+        "{err}"
+    );
+    let out = compare_along(&w, "base,coarse", "rigidity");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give one profile"));
+}
