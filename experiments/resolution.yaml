@@ -65,6 +65,24 @@ profiles:
       transient: 300
       realizations: 8
       target: {relative_error: 0.15, max_turnover_times: 32000, extend: false}
+  # Where P depends on the resolution, is it the contact law? The paper's force acts per pair
+  # of grid points, so at twice the points per unit length a pressed strand feels twice the
+  # force density: 64 points per unit length with F0 doubled has the contact density of 128
+  # with the paper's F0 and the 64-point grid's bending. λ = 6, each to ±15 % or 40 000
+  # turnover times; the F0 = 1e3 arm is fig2b `target`'s λ = 6 point (the same keys).
+  contact_density:
+    scene:
+      length: 6
+    analysis:
+      locate: true
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+    sweep:
+      points_per_length: [64]
+      contact_force: [1.0e+3, 2.0e+3]
   quick:
     run:
       duration: 40
