@@ -587,6 +587,27 @@ mod tests {
         assert_eq!(back.key().unwrap(), on.key().unwrap());
     }
 
+    /// `contact_normalised_to` (the contact law per unit length) is written only when set: the
+    /// paper's law keeps every key it had.
+    #[test]
+    fn contact_normalised_to_is_keyed_only_when_set() {
+        let base = settings(AnalysisSettings::default(), 3);
+        assert_eq!(base.scene.physics.contact_normalised_to, None);
+        let text = canonical_json(&base).unwrap();
+        assert!(!text.contains("contact_normalised_to"), "{text}");
+        let mut on = base.clone();
+        on.scene.physics.contact_normalised_to = Some(128.0);
+        let on_text = canonical_json(&on).unwrap();
+        assert!(
+            on_text.contains("\"contact_normalised_to\":1.28e2"),
+            "{on_text}"
+        );
+        assert_ne!(on.key().unwrap(), base.key().unwrap());
+        let back: TaskSettings =
+            serde_json::from_str(&serde_json::to_string(&on).unwrap()).unwrap();
+        assert_eq!(back.key().unwrap(), on.key().unwrap());
+    }
+
     /// `contact_guess` is written only when it is not `zero`, as `constraint_corrections`:
     /// the default's text and key are unchanged; a record without the field reads as `zero`.
     #[test]

@@ -35,6 +35,7 @@ pub fn scene_key(field: Setting) -> &'static str {
         Setting::Length => "length",
         Setting::Radius => "radius",
         Setting::ContactForce => "contact_force",
+        Setting::ContactNormalisedTo => "contact_normalised_to",
         Setting::Penalty => "penalty",
         Setting::Points => "points",
         Setting::FdOrder => "fd_order",
@@ -78,6 +79,10 @@ pub struct SceneConfig {
     pub contact_force: Option<Value>,
     /// Length penalty K ≥ 0. Default 1e3.
     pub penalty: Option<f64>,
+    /// The contact law per unit length, equal to the paper's per-pair law at this many grid
+    /// points per unit length (default: the paper's law, whose force density grows with the
+    /// resolution).
+    pub contact_normalised_to: Option<f64>,
     /// Accuracy preset `draft`, `standard` (the defaults) or `fine`: points per length, dt,
     /// FD and BDF orders (engine::fiber::Accuracy). Explicit `points`, `points_per_length`,
     /// `dt`, `fd_order` or `bdf_order` override it; only the resolved settings are hashed.
@@ -410,6 +415,7 @@ impl SceneConfig {
                 None => d.contact_force,
             },
             penalty: self.penalty.unwrap_or(d.penalty),
+            contact_normalised_to: self.contact_normalised_to,
         })
     }
 

@@ -55,6 +55,9 @@ pub struct ContactModel {
     kernel: Vec<Vec<f64>>,
     /// The trapezoid weights q of the grid.
     quad: Vec<f64>,
+    /// [`super::Physics::contact_normalised_to`]: pair weight q_i q_j n instead of
+    /// ½(q_i + q_j).
+    normalised_to: Option<f64>,
     /// Integrated pair forces summed per source point (before spreading).
     pub(crate) raw: Vec<[f64; 3]>,
 }
@@ -106,6 +109,7 @@ impl ContactModel {
             kernel_start,
             kernel,
             quad: quad.to_vec(),
+            normalised_to: None,
             raw: vec![[0.0; 3]; n],
             f0,
             range: 2.0 * radius,
@@ -121,6 +125,13 @@ impl ContactModel {
             pairs: Vec::new(),
             min_distance: f64::INFINITY,
         }
+    }
+
+    /// The law per unit length, equal to the paper's at `n` points per unit length
+    /// ([`super::Physics::contact_normalised_to`]); `None`: the paper's per-pair law.
+    pub fn normalised_to(mut self, n: Option<f64>) -> Self {
+        self.normalised_to = n;
+        self
     }
 
     /// Candidate pairs in the current Verlet list.
@@ -187,7 +198,10 @@ impl ContactModel {
             // ended in strand passages.)
             let normal = [d[0] / dist, d[1] / dist, d[2] / dist];
             let gap = 1.0 - dist / self.range;
-            let weight = 0.5 * (self.quad[i] + self.quad[j]);
+            let weight = match self.normalised_to {
+                None => 0.5 * (self.quad[i] + self.quad[j]),
+                Some(n) => self.quad[i] * self.quad[j] * n,
+            };
             let mag = weight * self.f0 * gap * gap;
             for k in 0..3 {
                 self.raw[i][k] += mag * normal[k];
@@ -542,28 +556,32 @@ mod tests {
         }
     }
 
-    /// The paper's law is per pair of grid points, so the force density on a strand pressed
-    /// against another is Σ_j f(d_ij) ≈ (1/ds) ∫ f(d(u)) du: it grows in proportion to the
-    /// resolution and has no continuum limit (nor has the stiffness that the implicit step
-    /// carries). Two antiparallel straight strands a distance d = r0 apart: the spread density
-    /// equals the paper's nodal sum, and ds times it approaches the integral (Simpson) once a
-    /// few points lie within 2 r0 (at 64 per unit length only three do: 9 % above).
-    #[test]
-    fn nodal_law_stiffens_in_proportion_to_the_resolution() {
-        let (f0, r0, d): (f64, f64, f64) = (1e3, 0.01, 0.01);
+    /// Two antiparallel straight strands a distance `HAIRPIN_GAP` apart (a hairpin without
+    /// its bend, on a uniform grid of `per_length` points per unit length): the spread contact
+    /// force density on the node at x = 0.25, far from the cut and the ends, and the paper's
+    /// nodal sum Σ_j f(d_ij) there.
+    const HAIRPIN_GAP: f64 = 0.01;
+    const HAIRPIN_F0: f64 = 1e3;
+    const HAIRPIN_R0: f64 = 0.01;
+
+    /// Normal component of the pair force at offset u along the strands.
+    fn hairpin_normal_force(u: f64) -> f64 {
+        let (f0, r0, d) = (HAIRPIN_F0, HAIRPIN_R0, HAIRPIN_GAP);
+        let dist = (d * d + u * u).sqrt();
+        if dist < 2.0 * r0 {
+            f0 * (1.0 - dist / (2.0 * r0)).powi(2) * d / dist
+        } else {
+            0.0
+        }
+    }
+
+    /// ∫ f du across the range (Simpson, 2000 intervals).
+    fn hairpin_integral() -> f64 {
+        let (r0, d) = (HAIRPIN_R0, HAIRPIN_GAP);
         let half_width = (4.0 * r0 * r0 - d * d).sqrt();
-        // Normal component of the pair force at offset u along the strands.
-        let normal_force = |u: f64| {
-            let dist = (d * d + u * u).sqrt();
-            if dist < 2.0 * r0 {
-                f0 * (1.0 - dist / (2.0 * r0)).powi(2) * d / dist
-            } else {
-                0.0
-            }
-        };
         let m = 2000;
         let h = 2.0 * half_width / m as f64;
-        let integral: f64 = (0..=m)
+        (0..=m)
             .map(|k| {
                 let w = if k == 0 || k == m {
                     1.0
@@ -572,38 +590,57 @@ mod tests {
                 } else {
                     2.0
                 };
-                w * normal_force(-half_width + k as f64 * h)
+                w * hairpin_normal_force(-half_width + k as f64 * h)
             })
             .sum::<f64>()
             * h
-            / 3.0;
+            / 3.0
+    }
+
+    /// (spread density, nodal sum) at the node x = 0.25.
+    fn hairpin_density(per_length: usize, normalised_to: Option<f64>) -> (f64, f64) {
+        let n = per_length + 1;
+        let ds = 1.0 / per_length as f64;
+        let s: Vec<f64> = (0..n).map(|k| k as f64 * ds).collect();
+        let mut quad = vec![ds; n];
+        quad[0] = 0.5 * ds;
+        quad[n - 1] = 0.5 * ds;
+        let x: Vec<[f64; 3]> = s
+            .iter()
+            .map(|&si| {
+                if si < 0.5 {
+                    [si, 0.0, 0.0]
+                } else {
+                    [1.0 - si, HAIRPIN_GAP, 0.0]
+                }
+            })
+            .collect();
+        let mut c =
+            ContactModel::new(HAIRPIN_F0, HAIRPIN_R0, 1.0, &s, &quad).normalised_to(normalised_to);
+        let mut f = vec![[0.0; 3]; n];
+        c.update_candidates(&x, &s);
+        assert!(c.forces(&x, &mut f));
+        // The node at x = 0.25 is pushed towards −y.
+        let i = per_length / 4;
+        let nodal: f64 = (-10..=10)
+            .map(|k| hairpin_normal_force(k as f64 * ds))
+            .sum();
+        (-f[i][1], nodal)
+    }
+
+    /// The paper's law is per pair of grid points, so the force density on a strand pressed
+    /// against another is Σ_j f(d_ij) ≈ (1/ds) ∫ f(d(u)) du: it grows in proportion to the
+    /// resolution and has no continuum limit (nor has the stiffness that the implicit step
+    /// carries). Two antiparallel straight strands a distance d = r0 apart: the spread density
+    /// equals the paper's nodal sum, and ds times it approaches the integral (Simpson) once a
+    /// few points lie within 2 r0 (at 64 per unit length only three do: 9 % above).
+    #[test]
+    fn nodal_law_stiffens_in_proportion_to_the_resolution() {
+        let integral = hairpin_integral();
         let mut densities = Vec::new();
         for (per_length, tolerance) in [(64usize, 0.12), (128, 0.01), (192, 0.01)] {
-            let n = per_length + 1;
+            let (density, nodal) = hairpin_density(per_length, None);
             let ds = 1.0 / per_length as f64;
-            let s: Vec<f64> = (0..n).map(|k| k as f64 * ds).collect();
-            let mut quad = vec![ds; n];
-            quad[0] = 0.5 * ds;
-            quad[n - 1] = 0.5 * ds;
-            // A hairpin without its bend: the second half runs back at distance d.
-            let x: Vec<[f64; 3]> = s
-                .iter()
-                .map(|&si| {
-                    if si < 0.5 {
-                        [si, 0.0, 0.0]
-                    } else {
-                        [1.0 - si, d, 0.0]
-                    }
-                })
-                .collect();
-            let mut c = ContactModel::new(f0, r0, 1.0, &s, &quad);
-            let mut f = vec![[0.0; 3]; n];
-            c.update_candidates(&x, &s);
-            assert!(c.forces(&x, &mut f));
-            // The node at x = 0.25, far from the cut and the ends, is pushed towards −y.
-            let i = per_length / 4;
-            let density = -f[i][1];
-            let nodal: f64 = (-10..=10).map(|k| normal_force(k as f64 * ds)).sum();
             assert!((density / nodal - 1.0).abs() < 1e-9, "{density} vs {nodal}");
             assert!(
                 (density * ds / integral - 1.0).abs() < tolerance,
@@ -614,6 +651,31 @@ mod tests {
         assert!(
             (densities[2] / densities[1] - 1.5).abs() < 0.015,
             "{densities:?}"
+        );
+    }
+
+    /// The law per unit length (`contact_normalised_to: n`) has the continuum limit
+    /// n ∫ f du: the same density at 128 and 192 points per unit length (where the nodal law
+    /// differs by 1.5×), within the quadrature's error of 64 points per unit length, and
+    /// exactly the paper's at n points per unit length.
+    #[test]
+    fn law_per_unit_length_has_a_continuum_limit() {
+        let n = 128.0;
+        let limit = n * hairpin_integral();
+        for (per_length, tolerance) in [(64usize, 0.12), (128, 0.01), (192, 0.01), (256, 0.01)] {
+            let (density, _) = hairpin_density(per_length, Some(n));
+            assert!(
+                (density / limit - 1.0).abs() < tolerance,
+                "{per_length} per unit length: {density} against the limit {limit}"
+            );
+        }
+        let (normalised, _) = hairpin_density(128, Some(n));
+        let (paper, _) = hairpin_density(128, None);
+        assert_eq!(normalised.to_bits(), paper.to_bits());
+        let (at_192, _) = hairpin_density(192, Some(n));
+        assert!(
+            (at_192 / normalised - 1.0).abs() < 0.015,
+            "{at_192} vs {normalised}"
         );
     }
 

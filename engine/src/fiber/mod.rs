@@ -42,6 +42,18 @@ pub struct Physics {
     pub contact_force: Option<f64>,
     /// Length penalty K in ∂_t|X_s| = K (1 − |X_s|). Paper: 1e3.
     pub penalty: f64,
+    /// The contact law per unit length instead of per pair of grid points: `Some(n)` gives
+    /// every pair the weight q_i q_j n (q the quadrature weights) instead of the paper's
+    /// ½(q_i + q_j), so that the force density on a pressed strand, Σ_j q_j n f(d_ij) ≈ n ∫ f du,
+    /// has a continuum limit and equals the paper's at n grid points per unit length (the
+    /// paper's per-pair sum grows with the resolution: docs/model.md, "Contact stiffness and
+    /// resolution"). `None` (default): the paper's law. Left out of the serialised settings
+    /// (and so of the cache key) when `None`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub contact_normalised_to: Option<f64>,
 }
 
 impl Default for Physics {
@@ -53,6 +65,7 @@ impl Default for Physics {
             radius: 1e-2,
             contact_force: Some(1e3),
             penalty: 1e3,
+            contact_normalised_to: None,
         }
     }
 }

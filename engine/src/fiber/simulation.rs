@@ -161,9 +161,10 @@ impl Simulation {
         let dt = interval / steps_per_sample as f64;
         let initial_is_curve = matches!(spec.initial, Initial::Curve(_));
         let checks = Checks::new(&s, p.length, &num, initial_is_curve);
-        let contact = p
-            .contact_force
-            .map(|f0| ContactModel::new(f0, p.radius, num.contact_spreading, &s, &checks.quad));
+        let contact = p.contact_force.map(|f0| {
+            ContactModel::new(f0, p.radius, num.contact_spreading, &s, &checks.quad)
+                .normalised_to(p.contact_normalised_to)
+        });
         let projection = (num.constraint_corrections > 0).then(|| ConstraintProjection::new(n));
         Ok(Self {
             penalty_rate: p.penalty.min(0.5 / dt),

@@ -37,6 +37,8 @@ pub enum Setting {
     Radius,
     /// [`Physics::contact_force`].
     ContactForce,
+    /// [`Physics::contact_normalised_to`].
+    ContactNormalisedTo,
     /// [`Physics::penalty`].
     Penalty,
     /// [`Numerics::points`].
@@ -79,6 +81,7 @@ impl Setting {
             Setting::Length => "length",
             Setting::Radius => "radius",
             Setting::ContactForce => "contact_force",
+            Setting::ContactNormalisedTo => "contact_normalised_to",
             Setting::Penalty => "penalty",
             Setting::Points => "points",
             Setting::FdOrder => "fd_order",
@@ -174,6 +177,16 @@ impl Physics {
             }
         }
         non_negative(Setting::Penalty, self.penalty)?;
+        if let Some(n) = self.contact_normalised_to {
+            positive(Setting::ContactNormalisedTo, n)?;
+            if self.contact_force.is_none() {
+                return Err(SettingError::new(
+                    Setting::ContactNormalisedTo,
+                    n,
+                    "normalises the contact law, but contact is off (no contact_force): give a contact force or leave this out".to_string(),
+                ));
+            }
+        }
         // Contact ignores points closer than π r0 along the fiber: with π r0 ≥ λ/2 no two
         // points of the fiber could ever repel.
         if self.contact_force.is_some() && PI * self.radius >= 0.5 * self.length {

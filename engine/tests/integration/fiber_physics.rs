@@ -20,6 +20,7 @@ fn quiet(stokes: f64, rigidity: f64, length: f64) -> Physics {
         radius: 0.01,
         contact_force: None,
         penalty: 1e3,
+        contact_normalised_to: None,
     }
 }
 

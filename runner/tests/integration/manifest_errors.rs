@@ -99,6 +99,16 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`scene.contact_force`", "m.yaml:5:", "got -5", "`off`"],
         ),
         case(
+            "contact law normalised to a resolution ≤ 0",
+            g("contact_force: off", "contact_normalised_to: -128"),
+            &["`scene.contact_normalised_to`", "got -128"],
+        ),
+        case(
+            "contact law normalised with contact off",
+            g("contact_force: off", "contact_force: off\n  contact_normalised_to: 128"),
+            &["`scene.contact_normalised_to`", "contact is off"],
+        ),
+        case(
             "grid clustering outside [0, 1)",
             g("points: 16", "points: 16\n  grid_clustering: 1.5"),
             &["`scene.grid_clustering`", "m.yaml:5:", "[0, 1)", "1.5"],
