@@ -188,7 +188,11 @@ fn load_plan(
     Ok((current, records))
 }
 
+/// A point's coordinates as the table names it (as `runner plan` does a plan of one point).
 fn label_of(coords: &serde_json::Map<String, serde_json::Value>) -> String {
+    if coords.is_empty() {
+        return "(single point)".into();
+    }
     serde_json::Value::Object(coords.clone()).to_string()
 }
 

@@ -154,9 +154,11 @@ fn compare_along_a_swept_key_pairs_its_two_values_within_one_profile() {
         "{same}"
     );
     assert!(same.contains("`rigidity`: 0.001 → 0.01"), "{same}");
-    let rows: Vec<&str> = same.lines().filter(|l| l.starts_with("| {")).collect();
+    let rows: Vec<&str> = same
+        .lines()
+        .filter(|l| l.starts_with("| (single point) |"))
+        .collect();
     assert_eq!(rows.len(), 1, "{same}");
-    assert!(rows[0].starts_with("| {} |"), "{}", rows[0]);
     assert!(rows[0].contains("| 2 (0) / 2 (0) |"), "{}", rows[0]);
     assert!(same.contains("not rejected (at 5 %)"), "{same}");
 
