@@ -45,8 +45,14 @@ fn give_series(w: &Workspace, profile: &str, seed: u64, p_of: impl Fn(f64) -> f6
 }
 
 fn compare(w: &Workspace, profiles: &str) -> Output {
+    compare_with(w, &["--profiles", profiles])
+}
+
+/// `runner compare m.yaml ARGS…` in the workspace, without a cache.
+fn compare_with(w: &Workspace, args: &[&str]) -> Output {
     Command::new(BIN)
-        .args(["compare", "m.yaml", "--profiles", profiles])
+        .args(["compare", "m.yaml"])
+        .args(args)
         .args(["--cache-dir", "no-cache"])
         .current_dir(w.path(""))
         .output()
@@ -127,12 +133,7 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
 }
 
 fn compare_along(w: &Workspace, profiles: &str, key: &str) -> Output {
-    Command::new(BIN)
-        .args(["compare", "m.yaml", "--profiles", profiles, "--along", key])
-        .args(["--cache-dir", "no-cache"])
-        .current_dir(w.path(""))
-        .output()
-        .unwrap()
+    compare_with(w, &["--profiles", profiles, "--along", key])
 }
 
 #[test]
