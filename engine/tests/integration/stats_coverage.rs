@@ -436,3 +436,85 @@ fn coverage_table_old_and_new() {
     assert!(old_worst < 0.90 - tolerance, "old worst {old_worst:.3}");
     assert!(new_worst >= 0.90 - tolerance, "new worst {new_worst:.3}");
 }
+
+/// The comparison of two points (`runner compare`, issue 25's resolution question): z of
+/// their difference, each side's error toward the other from its 95 % interval. Two arms of
+/// 32 and 16 stationary realizations of 2800 samples (700 turnover times after a transient, as
+/// the resolution runs read them): at equal P, z must exceed 1.96 in about 5 % of the data
+/// sets (at most 5 % plus the trial count's two-sigma tolerance). Its power at twice the P
+/// is asserted where knots are short-lived (≥ 0.5); where they live ~30 turnover times it is
+/// low (measured 0.15: the interval is conservative there), which is why a "same P" verdict
+/// needs the equivalence test and not a failure to reject.
+#[test]
+fn the_difference_test_of_two_points_holds_its_false_alarm_rate_and_sees_a_doubling() {
+    use engine::stats::hypothesis::{difference_z, Bracketed, Z_95};
+    let trials = trials();
+    let arm = |rng: &mut ChaCha8Rng, case: &Case, realizations: usize| {
+        let data: Vec<Vec<bool>> = (0..realizations).map(|_| realization(rng, case)).collect();
+        let e = interval_from_indicators(&data, 4.0);
+        Bracketed {
+            p: e.p,
+            low: e.low,
+            high: e.high,
+        }
+    };
+    // (name, lifetimes, mean lifetime, P, least power asserted at 2 P)
+    let laws = [
+        (
+            "lognormal σ = 1 5 TT, P = 0.02",
+            Lifetime::LogNormal(1.0),
+            5.0,
+            0.02,
+            0.5,
+        ),
+        (
+            "lognormal 30 TT, P = 0.07",
+            Lifetime::LogNormal(1.5),
+            30.0,
+            0.07,
+            0.0,
+        ),
+        (
+            "exponential 1 TT, P = 0.0025",
+            Lifetime::Exponential,
+            1.0,
+            0.0025,
+            0.5,
+        ),
+    ];
+    let tolerance = 2.0 * (0.05f64 * 0.95 / trials as f64).sqrt();
+    println!("| lifetimes | false alarms at equal P | detections at 2 P |");
+    for (k, (name, lifetime, mean, p, least_power)) in laws.into_iter().enumerate() {
+        let case = |p| Case {
+            lifetime,
+            mean,
+            p,
+            realizations: 0,
+            stationary: true,
+            samples: 2800,
+            ramp: None,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(31_000 + k as u64);
+        let (mut alarms, mut detections) = (0, 0);
+        for _ in 0..trials {
+            let a = arm(&mut rng, &case(p), 32);
+            let same = arm(&mut rng, &case(p), 16);
+            let double = arm(&mut rng, &case(2.0 * p), 16);
+            alarms += usize::from(difference_z(same, a).is_some_and(|z| z.abs() > Z_95));
+            detections += usize::from(difference_z(double, a).is_some_and(|z| z > Z_95));
+        }
+        let (alarm_rate, power) = (
+            alarms as f64 / trials as f64,
+            detections as f64 / trials as f64,
+        );
+        println!("| {name} | {alarm_rate:.3} | {power:.3} |");
+        assert!(
+            alarm_rate <= 0.05 + tolerance,
+            "{name}: z > 1.96 in {alarm_rate} of {trials} data sets at equal P"
+        );
+        assert!(
+            power >= least_power,
+            "{name}: a doubling seen in only {power}"
+        );
+    }
+}
