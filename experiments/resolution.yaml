@@ -50,6 +50,19 @@ profiles:
       target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
     sweep:
       length: [6, 10]
+  # `full` at λ = 6 alone: a profile's points go through their rounds in lockstep, so in
+  # `full` the λ = 6 arms would wait for λ = 10's (twice the cost per turnover time at 128
+  # points per unit length). The same realizations as `full`'s λ = 6 points.
+  full_at_6:
+    analysis:
+      locate: true
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+    sweep:
+      length: [6]
   # fig2a `target` finds P at Γ = 1e-4 (λ = 4) 2.6× below P at Γ = 1e-3: a maximum where the
   # paper has a plateau. A softer fiber bends on shorter scales, so this is where the grid
   # could matter. The same point at 64 and 128 points per unit length, 32 000 turnover times
