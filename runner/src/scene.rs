@@ -4,7 +4,9 @@
 //! there). This file only parses, fills defaults, checks its own keys (`accuracy`,
 //! `points_per_length`, `duration`) and maps an engine [`Setting`] to its key.
 
-use engine::fiber::{Accuracy, Initial, Numerics, Physics, SceneSpec, Setting, SettingError};
+use engine::fiber::{
+    Accuracy, ContactGuess, Initial, Numerics, Physics, SceneSpec, Setting, SettingError,
+};
 use engine::flow::FlowSpec;
 use serde::{Deserialize, Serialize};
 use serde_yaml::Value;
@@ -113,6 +115,10 @@ pub struct SceneConfig {
     pub contact_spreading: Option<f64>,
     /// Tension corrections per step onto the length constraint (default 0: none).
     pub constraint_corrections: Option<u32>,
+    /// First guess of the implicit contact's GMRES: `zero` (default) or `predicted` (the
+    /// pairs' separations predicted from the motion: ~30 % fewer iterations in dense contact,
+    /// the same stopping rule).
+    pub contact_guess: Option<String>,
     /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
     pub initial: Option<Value>,
     /// Duration in turnover times (`runner simulate` only; manifests use `run.duration`).
@@ -464,7 +470,46 @@ impl SceneConfig {
             constraint_corrections: self
                 .constraint_corrections
                 .unwrap_or(preset.constraint_corrections),
-            contact_guess: dn.contact_guess,
+            contact_guess: match &self.contact_guess {
+                None => dn.contact_guess,
+                Some(name) => ContactGuess::ALL
+                    .into_iter()
+                    .find(|g| g.name() == name)
+                    .ok_or_else(|| {
+                        let names: Vec<&str> = ContactGuess::ALL.iter().map(|g| g.name()).collect();
+                        KeyError::new(
+                            "contact_guess",
+                            format!("unknown guess `{name}`: expected {}", names.join(" or ")),
+                        )
+                    })?,
+            },
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn resolve(text: &str) -> Result<ResolvedScene, KeyError> {
+        let config: SceneConfig = serde_yaml::from_str(text).unwrap();
+        config.resolve(std::path::Path::new("."))
+    }
+
+    /// The scene keys that choose among the engine's options reach its settings, and the
+    /// defaults stay the paper's law and the cold GMRES start.
+    #[test]
+    fn contact_options_reach_the_engine() {
+        let base = resolve("flow: L7\nlength: 1\n").unwrap().spec;
+        assert_eq!(base.numerics.contact_guess, ContactGuess::Zero);
+        assert_eq!(base.physics.contact_normalised_to, None);
+        let chosen =
+            resolve("flow: L7\nlength: 1\ncontact_guess: predicted\ncontact_normalised_to: 128\n")
+                .unwrap()
+                .spec;
+        assert_eq!(chosen.numerics.contact_guess, ContactGuess::Predicted);
+        assert_eq!(chosen.physics.contact_normalised_to, Some(128.0));
+        let err = resolve("flow: L7\nlength: 1\ncontact_guess: warm\n").unwrap_err();
+        assert_eq!(err.key, "contact_guess");
     }
 }

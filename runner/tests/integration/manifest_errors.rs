@@ -99,6 +99,11 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`scene.contact_force`", "m.yaml:5:", "got -5", "`off`"],
         ),
         case(
+            "unknown contact guess",
+            g("contact_force: off", "contact_guess: previous"),
+            &["`scene.contact_guess`", "unknown guess `previous`", "zero or predicted"],
+        ),
+        case(
             "contact law normalised to a resolution ≤ 0",
             g("contact_force: off", "contact_normalised_to: -128"),
             &["`scene.contact_normalised_to`", "got -128"],
