@@ -15,7 +15,9 @@ use crate::plan::Plan;
 use crate::record::RealizationRecord;
 use crate::report::health::{self, HealthRow};
 use crate::scan::records_by_point;
-use engine::stats::hypothesis::{difference_z, equivalence, Bracketed, Outcome};
+use engine::stats::hypothesis::{
+    difference_z, equivalence, pooled_ratio_95, ratio_interval_95, Bracketed, Outcome,
+};
 use engine::stats::{chi2_survival, knot_probability, ProbabilityEstimate};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -334,11 +336,11 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
     } = matched;
     let margin = 100.0 * EQUIVALENCE_MARGIN;
     let mut md = format!(
-        "# {title}\n\n`{command}`. Differences: {differences}. Engine numerics: `{}` and `{}`. P (start-corrected) with its 95 % interval (or the 95 % bound on n_eff without a knotted sample); z = (P_B − P_A)/√(σ_A² + σ_B²), each σ the interval's half-width toward the other value / 1.96; equivalence: two one-sided tests at 5 %, the 90 % interval of P_B − P_A within ±{margin:.0} % of P_A; realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
+        "# {title}\n\n`{command}`. Differences: {differences}. Engine numerics: `{}` and `{}`. P (start-corrected) with its 95 % interval (or the 95 % bound on n_eff without a knotted sample); the ratio P_B / P_A with its 95 % interval on the log scale (each side's σ(ln P) from its interval; — where either interval reaches 0); z = (P_B − P_A)/√(σ_A² + σ_B²), each σ the interval's half-width toward the other value / 1.96; equivalence: two one-sided tests at 5 %, the 90 % interval of P_B − P_A within ±{margin:.0} % of P_A; realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
         engines.0, engines.1
     );
     md.push_str(&format!(
-        "| point | P ({a_name}) | P ({b_name}) | z | equivalent within ±{margin:.0} %? | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|---|\n"
+        "| point | P ({a_name}) | P ({b_name}) | ratio B / A [95 %] | z | equivalent within ±{margin:.0} %? | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|---|---|\n"
     ));
     let mut tally = Tally {
         unmatched,
@@ -365,6 +367,8 @@ struct Tally {
     neither: usize,
     /// The equivalence verdicts at the points with knots in A.
     outcomes: Vec<Outcome>,
+    /// Both sides' estimates at every point, for the pooled ratio.
+    estimates: Vec<(Bracketed, Bracketed)>,
     /// Points of A missing from B.
     unmatched: Vec<String>,
     /// (CPU seconds, turnover times simulated) of A and B.
@@ -384,6 +388,10 @@ impl Tally {
             self.cost_b.1 + sb.health.simulated,
         );
         let (ba, bb) = (Bracketed::of(&sa.estimate), Bracketed::of(&sb.estimate));
+        self.estimates.push((ba, bb));
+        let ratio = ratio_interval_95(ba, bb).map_or("—".into(), |(r, low, high)| {
+            format!("{r:.2} [{low:.2}, {high:.2}]")
+        });
         let equivalent = if sa.knotted() > 0 {
             let o = equivalence(ba, bb, EQUIVALENCE_MARGIN * ba.p);
             self.outcomes.push(o);
@@ -410,7 +418,7 @@ impl Tally {
             "no knots in either".into()
         };
         format!(
-            "| {label} | {} | {} | {z} | {equivalent} | {} ({}) / {} ({}) | {} / {} | {} / {} |\n",
+            "| {label} | {} | {} | {ratio} | {z} | {equivalent} | {} ({}) / {} ({}) | {} / {} | {} / {} |\n",
             sa.probability(),
             sb.probability(),
             sa.realizations,
@@ -453,6 +461,29 @@ impl Tally {
                 count(Outcome::Supported),
                 count(Outcome::Contradicted),
                 count(Outcome::NotConstrained)
+            ));
+        }
+        if let Some(pooled) = pooled_ratio_95(&self.estimates) {
+            let consistency = if pooled.pairs < 2 {
+                String::new()
+            } else if pooled.p_value >= 0.05 {
+                format!(
+                    "; the ratios about it: χ² = {:.2} on {} dof, p = {:.3}, consistent with one ratio (a failure to reject)",
+                    pooled.chi2,
+                    pooled.pairs - 1,
+                    pooled.p_value
+                )
+            } else {
+                format!(
+                    "; but the ratios about it: χ² = {:.2} on {} dof, p = {:.3}: **they differ between points**, so this mean describes none of them",
+                    pooled.chi2,
+                    pooled.pairs - 1,
+                    pooled.p_value
+                )
+            };
+            md.push_str(&format!(
+                " **Ratio P ({b_name}) / P ({a_name}) pooled over the {} point(s) that bound it** (inverse-variance mean of ln ratio): {:.2} [{:.2}, {:.2}]{consistency}.",
+                pooled.pairs, pooled.ratio, pooled.low, pooled.high
             ));
         }
         if self.one_sided > 0 {

@@ -155,6 +155,68 @@ pub fn equivalence(a: Bracketed, b: Bracketed, margin: f64) -> Outcome {
     }
 }
 
+/// The ratio b / a with its 95 % interval, on the log scale: each side's σ(ln P) is the width
+/// of its 95 % interval in ln P over 2 × 1.96 (the intervals are asymmetric in P, nearly
+/// symmetric in ln P), the two added in quadrature. `None` where either side has no lower
+/// limit above 0 (no knot, or an interval reaching 0): no ratio is bounded then.
+pub fn ratio_interval_95(a: Bracketed, b: Bracketed) -> Option<(f64, f64, f64)> {
+    let sigma_ln = |x: Bracketed| {
+        (x.p > 0.0 && x.low > 0.0 && x.high.is_finite())
+            .then(|| (x.high.ln() - x.low.ln()) / (2.0 * Z_95))
+    };
+    let s = sigma_ln(a)?.hypot(sigma_ln(b)?);
+    let r = b.p / a.p;
+    Some((r, r * (-Z_95 * s).exp(), r * (Z_95 * s).exp()))
+}
+
+/// Several pairs' ratios b / a pooled as one ([`pooled_ratio_95`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PooledRatio {
+    /// The pooled ratio.
+    pub ratio: f64,
+    /// Lower 95 % limit.
+    pub low: f64,
+    /// Upper 95 % limit.
+    pub high: f64,
+    /// The pairs that bound a ratio.
+    pub pairs: usize,
+    /// Σ ((ln r − ln ratio) / σ)² over them: whether one ratio describes them all.
+    pub chi2: f64,
+    /// P(χ²_{pairs − 1} ≥ chi2); 1 for a single pair.
+    pub p_value: f64,
+}
+
+/// The ratios b / a of several pairs pooled as one (the same ratio at every pair assumed):
+/// the inverse-variance mean of their ln ratios, with its 95 % interval and the χ² of the
+/// ratios about it; the pairs without a bounded ratio are left out. `None` where none has one.
+pub fn pooled_ratio_95(pairs: &[(Bracketed, Bracketed)]) -> Option<PooledRatio> {
+    let logs: Vec<(f64, f64)> = pairs
+        .iter()
+        .filter_map(|&(a, b)| ratio_interval_95(a, b))
+        .map(|(r, low, high)| (r.ln(), (high.ln() - low.ln()) / (2.0 * Z_95)))
+        .collect();
+    let weights: f64 = logs.iter().map(|(_, s)| 1.0 / (s * s)).sum();
+    if logs.is_empty() || !(weights > 0.0 && weights.is_finite()) {
+        return None;
+    }
+    let mean = logs.iter().map(|(l, s)| l / (s * s)).sum::<f64>() / weights;
+    let half = Z_95 / weights.sqrt();
+    let chi2 = logs.iter().map(|(l, s)| ((l - mean) / s).powi(2)).sum();
+    let dof = logs.len() - 1;
+    Some(PooledRatio {
+        ratio: mean.exp(),
+        low: (mean - half).exp(),
+        high: (mean + half).exp(),
+        pairs: logs.len(),
+        chi2,
+        p_value: if dof == 0 {
+            1.0
+        } else {
+            chi2_survival(chi2, dof)
+        },
+    })
+}
+
 /// Two counts compared over realizations: Σ a_r − Σ b_r with the larger of its spread between
 /// realizations and its Poisson error.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -371,6 +433,35 @@ mod tests {
         assert!(!significantly_above(y, x));
         assert!(significantly_above(b(0.5, 0.45, 0.6), x));
         assert_eq!(difference_z(b(0.1, 0.1, 0.1), b(0.2, 0.2, 0.2)), None);
+    }
+
+    /// The ratio's interval from log-symmetric intervals: exp(±1.96 √(σ_a² + σ_b²)) about
+    /// b / a; pooling two equal pairs narrows it by √2; an unbounded side gives none.
+    #[test]
+    fn ratio_intervals_add_the_log_widths() {
+        let e = |p: f64, s: f64| b(p, p * (-Z_95 * s).exp(), p * (Z_95 * s).exp());
+        let (r, low, high) = ratio_interval_95(e(0.02, 0.3), e(0.04, 0.4)).unwrap();
+        assert!((r - 2.0).abs() < 1e-12);
+        assert!((high / r - (Z_95 * 0.5f64).exp()).abs() < 1e-12, "{high}");
+        assert!((r / low - (Z_95 * 0.5f64).exp()).abs() < 1e-12, "{low}");
+        let pair = (e(0.02, 0.3), e(0.04, 0.4));
+        let pooled = pooled_ratio_95(&[pair, pair]).unwrap();
+        assert!((pooled.ratio - 2.0).abs() < 1e-12);
+        let half = (pooled.high / pooled.low).ln() / 2.0;
+        assert!((half - Z_95 * 0.5 / 2f64.sqrt()).abs() < 1e-12, "{half}");
+        assert_eq!((pooled.pairs, pooled.chi2, pooled.p_value), (2, 0.0, 1.0));
+        // Ratios 2 and 0.5, each with σ(ln r) = 0.5, about 1: χ² = 2 (ln 2 / 0.5)² = 3.84 on 1 dof.
+        let other = (e(0.04, 0.3), e(0.02, 0.4));
+        let split = pooled_ratio_95(&[pair, other]).unwrap();
+        assert!((split.ratio - 1.0).abs() < 1e-12);
+        assert!(
+            (split.chi2 - 2.0 * (2f64.ln() / 0.5).powi(2)).abs() < 1e-9,
+            "{split:?}"
+        );
+        assert!(split.p_value < 0.05 && split.p_value > 0.049, "{split:?}");
+        assert_eq!(ratio_interval_95(b(0.0, 0.0, 0.01), e(0.04, 0.4)), None);
+        assert_eq!(ratio_interval_95(b(0.01, 0.0, 0.03), e(0.04, 0.4)), None);
+        assert_eq!(pooled_ratio_95(&[(b(0.0, 0.0, 0.01), e(0.04, 0.4))]), None);
     }
 
     /// Equal symmetric errors: the weighted mean is the plain one and χ² = Σ z²; k = 2 gives

@@ -444,10 +444,14 @@ fn coverage_table_old_and_new() {
 /// sets (at most 5 % plus the trial count's two-sigma tolerance). Its power at twice the P
 /// is asserted where knots are short-lived (≥ 0.5); where they live ~30 turnover times it is
 /// low (measured 0.15: the interval is conservative there), which is why a "same P" verdict
-/// needs the equivalence test and not a failure to reject.
+/// needs the equivalence test and not a failure to reject. The ratio's 95 % interval
+/// (`ratio_interval_95`, and pooled over two pairs) must cover the true ratio as the interval
+/// of P does (≥ 0.90 less the trial count's tolerance).
 #[test]
 fn the_difference_test_of_two_points_holds_its_false_alarm_rate_and_sees_a_doubling() {
-    use engine::stats::hypothesis::{difference_z, Bracketed, Z_95};
+    use engine::stats::hypothesis::{
+        difference_z, pooled_ratio_95, ratio_interval_95, Bracketed, Z_95,
+    };
     let trials = trials();
     let arm = |rng: &mut ChaCha8Rng, case: &Case, realizations: usize| {
         let data: Vec<Vec<bool>> = (0..realizations).map(|_| realization(rng, case)).collect();
@@ -496,12 +500,40 @@ fn the_difference_test_of_two_points_holds_its_false_alarm_rate_and_sees_a_doubl
         };
         let mut rng = ChaCha8Rng::seed_from_u64(31_000 + k as u64);
         let (mut alarms, mut detections) = (0, 0);
+        // Ratio intervals that cover the true ratio (1, 2, and 2 pooled over two pairs), of
+        // those that are bounded.
+        let (mut covered, mut bounded) = ([0usize; 3], [0usize; 3]);
+        let mut tally = |k: usize, ratio: Option<(f64, f64, f64)>, truth: f64| {
+            if let Some((_, low, high)) = ratio {
+                bounded[k] += 1;
+                covered[k] += usize::from(low <= truth && truth <= high);
+            }
+        };
         for _ in 0..trials {
             let a = arm(&mut rng, &case(p), 32);
             let same = arm(&mut rng, &case(p), 16);
             let double = arm(&mut rng, &case(2.0 * p), 16);
             alarms += usize::from(difference_z(same, a).is_some_and(|z| z.abs() > Z_95));
             detections += usize::from(difference_z(double, a).is_some_and(|z| z > Z_95));
+            tally(0, ratio_interval_95(a, same), 1.0);
+            tally(1, ratio_interval_95(a, double), 2.0);
+            let (a2, double2) = (
+                arm(&mut rng, &case(p), 16),
+                arm(&mut rng, &case(2.0 * p), 16),
+            );
+            let pooled = pooled_ratio_95(&[(a, double), (a2, double2)]);
+            tally(2, pooled.map(|p| (p.ratio, p.low, p.high)), 2.0);
+        }
+        let coverage: Vec<f64> = (0..3)
+            .map(|k| covered[k] as f64 / bounded[k].max(1) as f64)
+            .collect();
+        println!(
+            "ratio coverage (equal, doubled, doubled pooled) {coverage:.3?} of {bounded:?} bounded"
+        );
+        let needed = 0.90 - 2.0 * (0.9f64 * 0.1 / trials as f64).sqrt();
+        for (k, c) in coverage.iter().enumerate() {
+            assert!(bounded[k] * 10 >= trials * 9, "{name}: {bounded:?} bounded");
+            assert!(*c >= needed, "{name}: ratio interval {k} covers {c}");
         }
         let (alarm_rate, power) = (
             alarms as f64 / trials as f64,

@@ -92,7 +92,7 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
     for row in &rows {
         // Two realizations on each side, none failed, and a z of either sign.
         assert!(row.contains("| 2 (0) / 2 (0) |"), "{row}");
-        let z: f64 = row.split(" | ").nth(3).unwrap().parse().unwrap();
+        let z: f64 = row.split(" | ").nth(4).unwrap().parse().unwrap();
         assert!(z.abs() < 4.0, "{row}");
     }
     assert!(
@@ -162,12 +162,27 @@ fn compare_along_a_swept_key_pairs_its_two_values_within_one_profile() {
     assert_eq!(rows.len(), 1, "{same}");
     assert!(rows[0].contains("| 2 (0) / 2 (0) |"), "{}", rows[0]);
     assert!(same.contains("not rejected (at 5 %)"), "{same}");
+    // The ratio's interval holds 1 at equal P, and excludes it at ten times the P.
+    let ratio_of = |table: &str| -> (f64, f64) {
+        let row = table
+            .lines()
+            .find(|l| l.starts_with("| (single point) |"))
+            .unwrap();
+        let cell = row.split(" | ").nth(3).unwrap();
+        let (_, bounds) = cell.split_once(" [").unwrap();
+        let (low, high) = bounds.trim_end_matches(']').split_once(", ").unwrap();
+        (low.parse().unwrap(), high.parse().unwrap())
+    };
+    let (low, high) = ratio_of(&same);
+    assert!(low < 1.0 && 1.0 < high, "{same}");
 
     // Ten times higher at the second value: rejected.
     give_series(&w, "base", 6, |g| if g < 5e-3 { 0.05 } else { 0.5 });
     let differ = table(&compare_along(&w, "base", "rigidity"));
     assert!(differ.contains("**rejected** (at 5 %)"), "{differ}");
     assert!(differ.contains("no: they differ"), "{differ}");
+    let (low, high) = ratio_of(&differ);
+    assert!(1.0 < low && low < 10.0 && 10.0 < high * 1.5, "{differ}");
 
     // A key not swept over two values, or two profiles with --along, is refused.
     let out = compare_along(&w, "base", "flow");
