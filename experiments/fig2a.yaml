@@ -30,6 +30,10 @@ report:
 profiles:
   # The paper's scale: 10^4 turnover times, 4 samples per turnover time, 512 realizations.
   paper:
+    # The paper's resolution, 128 points per unit length: P depends on it (twice the P at
+    # 128 as at 64 at λ = 6: resolution.yaml, profile `full_at_6`).
+    scene:
+      points_per_length: 128
     run:
       duration: 10000
       transient: 0

@@ -28,6 +28,10 @@ report:
   fits: [length_power_law]
 profiles:
   paper:
+    # The paper's resolution, 128 points per unit length: P depends on it (twice the P at
+    # 128 as at 64 at λ = 6: resolution.yaml, profile `full_at_6`).
+    scene:
+      points_per_length: 128
     run:
       duration: 10000
       transient: 0

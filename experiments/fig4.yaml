@@ -27,6 +27,10 @@ sweep:
   flow: [RF, 111, L1, L2, L3, L4, L5, L6, L7, L8, L9, L10, L11, L12]
 profiles:
   paper:
+    # The paper's resolution, 128 points per unit length: P depends on it (twice the P at
+    # 128 as at 64 at λ = 6: resolution.yaml, profile `full_at_6`).
+    scene:
+      points_per_length: 128
     run:
       duration: 10000
       transient: 0
