@@ -63,6 +63,20 @@ profiles:
       target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
     sweep:
       length: [6]
+  # Is 128 converged at λ = 6, where P doubles from 64 to 128 (`full_at_6`)? 192 points per
+  # unit length against 128, 40 000 turnover times each; the 128 arm is `full_at_6`'s (the
+  # same keys), so only the 192 arm costs anything new (~2.3× the 128 arm per turnover time).
+  converged_at_6:
+    analysis:
+      locate: true
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+    sweep:
+      length: [6]
+      points_per_length: [128, 192]
   # fig2a `target` finds P at Γ = 1e-4 (λ = 4) 2.6× below P at Γ = 1e-3: a maximum where the
   # paper has a plateau. A softer fiber bends on shorter scales, so this is where the grid
   # could matter. The same point at 64 and 128 points per unit length, 32 000 turnover times
