@@ -155,7 +155,6 @@ struct Matched {
     title: String,
     command: String,
     differences: String,
-    engines: (String, String),
     /// (label, A's records, B's records) per point of A matched in B.
     pairs: Vec<(String, Vec<RealizationRecord>, Vec<RealizationRecord>)>,
     /// Plans of A and B (the run settings that [`Side::of`] reads).
@@ -225,7 +224,6 @@ fn match_profiles(
             args.manifest.display()
         ),
         differences: differences(&a, &b)?.join("; "),
-        engines: (a.engine_version.clone(), b.engine_version.clone()),
         pairs,
         plans: (a, b),
         unmatched,
@@ -295,7 +293,6 @@ fn match_along(
             args.manifest.display()
         ),
         differences: format!("`{key}`: {va} → {vb}"),
-        engines: (plan.engine_version.clone(), plan.engine_version.clone()),
         a_name,
         b_name,
         pairs,
@@ -329,7 +326,6 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
         title,
         command,
         differences,
-        engines,
         pairs,
         plans,
         unmatched,
@@ -337,7 +333,7 @@ pub fn compare(args: &CompareArgs) -> Result<String, String> {
     let margin = 100.0 * EQUIVALENCE_MARGIN;
     let mut md = format!(
         "# {title}\n\n`{command}`. Differences: {differences}. Engine numerics: `{}` and `{}`. P (start-corrected) with its 95 % interval (or the 95 % bound on n_eff without a knotted sample); the ratio P_B / P_A with its 95 % interval on the log scale (each side's σ(ln P) from its interval; — where either interval reaches 0); z = (P_B − P_A)/√(σ_A² + σ_B²), each σ the interval's half-width toward the other value / 1.96; equivalence: two one-sided tests at 5 %, the 90 % interval of P_B − P_A within ±{margin:.0} % of P_A; realizations with failed ones in brackets; recoveries per 1000 turnover times; cost: CPU s per turnover time (each realization's own wall time).\n\n",
-        engines.0, engines.1
+        plans.0.engine_version, plans.1.engine_version
     );
     md.push_str(&format!(
         "| point | P ({a_name}) | P ({b_name}) | ratio B / A [95 %] | z | equivalent within ±{margin:.0} %? | realizations (failed) | recoveries per 1000 | cost |\n|---|---|---|---|---|---|---|---|---|\n"
