@@ -83,6 +83,22 @@ profiles:
     sweep:
       flow: [L7]
       length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
+  # `target` at the paper's 128 points per unit length (the `paper` profile's model; at 64
+  # P at λ = 6 is half of it: resolution.yaml `full_at_6`), computed from numerics-7 on, in
+  # the same rounds and with the same reading.
+  target_128:
+    scene:
+      points_per_length: 128
+    run:
+      duration: 1000
+      transient: 300
+      transient_law: {by: length, points: [[10, 300], [12, 500]]}
+      realizations: 8
+      checkpoint_every: 100
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+    sweep:
+      flow: [L7]
+      length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]
   # Issue 25, after L7: flows L11 and 111 on `target`'s grid, each point to ±25 % or to
   # 16 000 turnover times, read as `target` is (the straight start's transient was measured
   # in L7 only; each report's stationarity check says whether it holds here).

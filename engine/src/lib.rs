@@ -59,5 +59,8 @@ pub mod stats;
 /// t = 0); BDF1 and BDF2 results are bit-identical to 3's. 5: at St = 0 the implicit contact
 /// correction applies the pair force through the overdamped mobility (its tangential part was
 /// explicit); results at St > 0 are bit-identical to 4's. 6: the banded factorisations pivot
-/// by threshold (τ = 0.1) instead of partially: round-off changes in every result.
-pub const NUMERICS_VERSION: &str = "knotflow-numerics-6";
+/// by threshold (τ = 0.1) instead of partially: round-off changes in every result. 7: the
+/// implicit contact's GMRES starts from the predicted pair separations
+/// ([`fiber::ContactGuess::Predicted`]) instead of zero: results with pairs in range change
+/// at the solver's tolerance (1e-9 of the length after a turnover time), contact-free ones not.
+pub const NUMERICS_VERSION: &str = "knotflow-numerics-7";

@@ -608,26 +608,28 @@ mod tests {
         assert_eq!(back.key().unwrap(), on.key().unwrap());
     }
 
-    /// `contact_guess` is written only when it is not `zero`, as `constraint_corrections`:
-    /// the default's text and key are unchanged; a record without the field reads as `zero`.
+    /// `contact_guess` is written only when it is not the default (`predicted` since
+    /// numerics-7), as `constraint_corrections`: a default scene's text is that of earlier
+    /// versions but for the version, so their records are still found; a record without the
+    /// field reads as the default.
     #[test]
-    fn contact_guess_is_keyed_only_when_on() {
+    fn contact_guess_is_keyed_only_off_its_default() {
         use engine::fiber::ContactGuess;
         let base = settings(AnalysisSettings::default(), 3);
-        assert_eq!(base.scene.numerics.contact_guess, ContactGuess::Zero);
+        assert_eq!(base.scene.numerics.contact_guess, ContactGuess::Predicted);
         let text = canonical_json(&base).unwrap();
         assert!(!text.contains("contact_guess"), "{text}");
-        let mut on = base.clone();
-        on.scene.numerics.contact_guess = ContactGuess::Predicted;
-        let on_text = canonical_json(&on).unwrap();
+        let mut cold = base.clone();
+        cold.scene.numerics.contact_guess = ContactGuess::Zero;
+        let cold_text = canonical_json(&cold).unwrap();
         assert!(
-            on_text.contains("\"contact_guess\":\"predicted\""),
-            "{on_text}"
+            cold_text.contains("\"contact_guess\":\"zero\""),
+            "{cold_text}"
         );
-        assert_ne!(on.key().unwrap(), base.key().unwrap());
+        assert_ne!(cold.key().unwrap(), base.key().unwrap());
         let back: TaskSettings =
-            serde_json::from_str(&serde_json::to_string(&on).unwrap()).unwrap();
-        assert_eq!(back.key().unwrap(), on.key().unwrap());
+            serde_json::from_str(&serde_json::to_string(&cold).unwrap()).unwrap();
+        assert_eq!(back.key().unwrap(), cold.key().unwrap());
         let back: TaskSettings =
             serde_json::from_str(&serde_json::to_string(&base).unwrap()).unwrap();
         assert_eq!(back, base);

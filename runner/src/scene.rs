@@ -497,17 +497,17 @@ mod tests {
     }
 
     /// The scene keys that choose among the engine's options reach its settings, and the
-    /// defaults stay the paper's law and the cold GMRES start.
+    /// defaults stay the paper's law and the predicted GMRES start (numerics-7).
     #[test]
     fn contact_options_reach_the_engine() {
         let base = resolve("flow: L7\nlength: 1\n").unwrap().spec;
-        assert_eq!(base.numerics.contact_guess, ContactGuess::Zero);
+        assert_eq!(base.numerics.contact_guess, ContactGuess::Predicted);
         assert_eq!(base.physics.contact_normalised_to, None);
         let chosen =
-            resolve("flow: L7\nlength: 1\ncontact_guess: predicted\ncontact_normalised_to: 128\n")
+            resolve("flow: L7\nlength: 1\ncontact_guess: zero\ncontact_normalised_to: 128\n")
                 .unwrap()
                 .spec;
-        assert_eq!(chosen.numerics.contact_guess, ContactGuess::Predicted);
+        assert_eq!(chosen.numerics.contact_guess, ContactGuess::Zero);
         assert_eq!(chosen.physics.contact_normalised_to, Some(128.0));
         let err = resolve("flow: L7\nlength: 1\ncontact_guess: warm\n").unwrap_err();
         assert_eq!(err.key, "contact_guess");

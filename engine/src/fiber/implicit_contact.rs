@@ -18,9 +18,9 @@
 //! Z = Ā⁻¹ U and a dense LU) cost O(N m + m³) per step: 93 % of a λ = 12 run at m ≈ 300 pairs.
 //! GMRES without restart is exact after m iterations, so it is also the fallback.
 //!
-//! The first guess ([`ContactGuess`], `Numerics::contact_guess`) is ĉ = 0 by default. Since
+//! The first guess ([`ContactGuess`], `Numerics::contact_guess`; ĉ = 0 up to numerics-6). Since
 //! ĉ = √K Bᵀ X^{n+1} exactly (c = K Bᵀ X^{n+1}: each pair's stiffness times its new separation),
-//! `predicted` starts from √K Bᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): 17.8 → 12.3 iterations per
+//! `predicted`, the default, starts from √K Bᵀ (X^n + dt (3 V^n − V^{n−1}) / 2): 17.8 → 12.3 iterations per
 //! solve on a crumpled λ = 12 state, the same tolerance 1e-13 ‖g‖ on the residual
 //! (docs/accuracy-and-performance.md).
 
@@ -531,8 +531,10 @@ mod tests {
         } = synthetic(1.0);
         let mut x = r.clone();
         lu.solve(&mut x);
+        // From zero: the motion is not needed, and the iterations are those of the system.
         let mut coupling = ContactCoupling {
             pairs: pairs.clone(),
+            guess: ContactGuess::Zero,
             ..Default::default()
         };
         assert!(coupling.correct(
@@ -624,7 +626,10 @@ mod tests {
     #[test]
     fn predicted_guess_converges_faster_to_the_same_solution() {
         let sys = synthetic(0.05);
-        let mut cold = ContactCoupling::default();
+        let mut cold = ContactCoupling {
+            guess: ContactGuess::Zero,
+            ..Default::default()
+        };
         let x_cold = solve_with(&mut cold, &sys, &sys.r, NO_MOTION);
         let dt = 1e-3;
         let v: Vec<[f64; 3]> = (0..sys.n)

@@ -130,10 +130,12 @@ pub struct Numerics {
     pub constraint_corrections: u32,
     /// First guess of the implicit contact's GMRES (`implicit_contact.rs`, [`ContactGuess`]);
     /// the stopping rule (residual ≤ 1e-13 of the right side) is the cold start's. Default
-    /// `zero`; left out of the serialised settings (and so of the cache key) when `zero`.
+    /// `predicted` since numerics-7 (`zero` before); left out of the serialised settings (and
+    /// so of the cache key) at the default, so that a default scene's settings read the same
+    /// at every version: a record reads as its own version's default when the field is absent.
     #[cfg_attr(
         feature = "serde",
-        serde(default, skip_serializing_if = "ContactGuess::is_zero")
+        serde(default, skip_serializing_if = "ContactGuess::is_default")
     )]
     pub contact_guess: ContactGuess,
 }
@@ -144,13 +146,14 @@ pub struct Numerics {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum ContactGuess {
-    /// GMRES from ĉ = 0 (the scheme's default).
-    #[default]
+    /// GMRES from ĉ = 0 (the default up to numerics-6).
     Zero,
     /// The separation predicted from the motion, √k_p b_pᵀ X̃, X̃ = X^n + dt (3 V^n − V^{n−1})/2
     /// (X^n + dt V^n without V^{n−1}): from the state alone, so a resumed run continues bit
     /// for bit. (The previous step's coefficients were also measured, 10 % fewer iterations
-    /// against this one's 30 %, and left out: that memory is not in the checkpoint.)
+    /// against this one's 30 %, and left out: that memory is not in the checkpoint.) The
+    /// default since numerics-7.
+    #[default]
     Predicted,
 }
 
@@ -167,8 +170,8 @@ impl ContactGuess {
     }
 
     /// Whether this is the default (left out of the serialised settings).
-    pub fn is_zero(&self) -> bool {
-        *self == Self::Zero
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
     }
 }
 
@@ -193,7 +196,7 @@ impl Default for Numerics {
             implicit_contact: true,
             contact_spreading: 1.0,
             constraint_corrections: 0,
-            contact_guess: ContactGuess::Zero,
+            contact_guess: ContactGuess::Predicted,
         }
     }
 }

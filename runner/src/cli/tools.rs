@@ -134,9 +134,9 @@ pub struct BenchArgs {
     #[arg(long = "final", value_name = "FILE")]
     pub final_positions: Option<PathBuf>,
     /// First guess of the implicit contact's GMRES (numerics option `contact_guess`):
-    /// zero (the default) or the pairs' separations predicted from the motion,
-    /// X^n + dt (3 V^n − V^{n−1}) / 2.
-    #[arg(long, default_value = "zero", value_parser = contact_guess_parser())]
+    /// the pairs' separations predicted from the motion, X^n + dt (3 V^n − V^{n−1}) / 2 (the
+    /// default since numerics-7), or zero (numerics-6's cold start).
+    #[arg(long, default_value = "predicted", value_parser = contact_guess_parser())]
     pub contact_guess: ContactGuess,
     /// Seed of the random straight initial state.
     #[arg(long, default_value_t = 3)]
