@@ -178,7 +178,7 @@ fn load_plan(
     )
     .map_err(|e| e.to_string())?;
     let results = crate::results::default_path(&args.results_root, &plan.name, &plan.profile);
-    let Some((current, targets)) = crate::target::at_current_round(&plan, cache, &results) else {
+    let Some((current, targets)) = crate::target::at_shown_round(&plan, cache, &results) else {
         return records_by_point(&plan, cache, &args.results_root);
     };
     let (current, mut records) = records_by_point(&current, cache, &args.results_root)?;

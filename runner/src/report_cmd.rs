@@ -7,7 +7,7 @@ use crate::gather::compact_results;
 use crate::gather::{report_input_with, report_plan};
 use crate::plan::Plan;
 use crate::results::{self, ResultsFile};
-use crate::run_cmd::{load_plan_at_round, ManifestArgs};
+use crate::run_cmd::{load_plan_at_round, load_plan_at_shown_round, ManifestArgs};
 use std::path::{Path, PathBuf};
 
 /// Where a report reads compact results and templates, and where it is written.
@@ -182,7 +182,7 @@ pub fn render_cmd(
 
 /// `runner report`.
 pub fn report(a: &ReportOptions) -> i32 {
-    match load_plan_at_round(&a.common, a.out.results.as_deref()) {
+    match load_plan_at_shown_round(&a.common, a.out.results.as_deref()) {
         Ok(plan) => {
             render_cmd(
                 &plan,

@@ -84,13 +84,24 @@ pub fn load_plan(c: &ManifestArgs) -> Result<Plan, i32> {
 }
 
 /// [`load_plan`], a plan with a target at its current round ([`crate::target::at_current_round`]
-/// over the cache and the compact results `results`, else the default file): what `report`,
+/// over the cache and the compact results `results`, else the default file): what
 /// `export-results`, `status` and `slurm` see of it.
 pub fn load_plan_at_round(c: &ManifestArgs, results: Option<&Path>) -> Result<Plan, i32> {
     let plan = load_plan(c)?;
     let file = results_path(&plan, results);
     Ok(
         crate::target::at_current_round(&plan, &Cache::new(&c.cache_dir), &file)
+            .map_or(plan, |(round, _)| round),
+    )
+}
+
+/// [`load_plan_at_round`] at the numerics the report shows
+/// ([`crate::target::at_shown_round`]): what `report` sees.
+pub fn load_plan_at_shown_round(c: &ManifestArgs, results: Option<&Path>) -> Result<Plan, i32> {
+    let plan = load_plan(c)?;
+    let file = results_path(&plan, results);
+    Ok(
+        crate::target::at_shown_round(&plan, &Cache::new(&c.cache_dir), &file)
             .map_or(plan, |(round, _)| round),
     )
 }

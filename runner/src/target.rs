@@ -379,6 +379,26 @@ pub fn at_current_round(
     Some((current_plan(plan, &targets), targets))
 }
 
+/// [`at_current_round`] at the numerics its report shows ([`crate::gather::report_plan`]):
+/// after a numerics bump, a campaign whose compact results are of an earlier version is
+/// replayed at theirs, so that its report shows the rounds it ran, not this runner's first.
+/// What `report` and `compare` read; `run`, `status` and `export-results` keep
+/// [`at_current_round`], the rounds this runner would compute.
+pub fn at_shown_round(
+    plan: &Plan,
+    cache: &Cache,
+    results_file: &std::path::Path,
+) -> Option<(Plan, Vec<PointTarget>)> {
+    plan.run.target?;
+    let compact = results_file
+        .is_file()
+        .then(|| ResultsFile::read(results_file).ok())
+        .flatten();
+    let shown = crate::gather::report_plan(plan, cache, compact.as_ref()).ok()?;
+    let targets = standing(&shown, cache, compact.as_ref())?;
+    Some((current_plan(&shown, &targets), targets))
+}
+
 /// The round the plan is at: that of its running points (they go in lockstep), else the last
 /// round any point ran.
 pub fn current_round(targets: &[PointTarget]) -> usize {

@@ -351,3 +351,71 @@ fn a_report_lists_the_same_configurations_in_other_committed_results() {
     assert_eq!(rows.len(), 1, "{listed}");
     assert!(rows[0].contains("| 2 | 2 | 4.00 | 0 [0, "), "{}", rows[0]);
 }
+
+/// After a numerics bump a target campaign's compact results are of the earlier version, and
+/// this runner has computed none of its first round: the report replays the rounds at the
+/// results' version and shows the campaign where it stood (4 rounds, 8 × 4 per point), not
+/// this runner's first round (2 × 2), while `plan` starts this runner's campaign at round 1.
+#[test]
+fn a_target_report_after_a_numerics_bump_shows_the_rounds_it_ran() {
+    use crate::results::{relabelled, OLDER};
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    let plan = runner::manifest::load(&m, &Default::default()).unwrap();
+    let cache = runner::cache::Cache::new(ws.path("cache"));
+    let (last_round, _) =
+        runner::target::at_current_round(&plan, &cache, &ws.path("r.jsonl")).unwrap();
+    let file = ResultsFile::read(&ws.path("r.jsonl")).unwrap();
+    relabelled(&file, &last_round, OLDER, None)
+        .write(&ws.path("older.jsonl"))
+        .unwrap();
+    let out = std::process::Command::new(crate::run_cache::BIN)
+        .arg("report")
+        .arg("--cache-dir")
+        .arg(ws.path("empty-cache"))
+        .arg("--reports-dir")
+        .arg(ws.path("older-reports"))
+        .arg("--templates-dir")
+        .arg(crate::run_cache::TEMPLATES)
+        .arg("--results")
+        .arg(ws.path("older.jsonl"))
+        .arg(&m)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = std::fs::read_to_string(ws.path("older-reports/tiny.md")).unwrap();
+    assert!(
+        report.contains(&format!("| Engine version | `{OLDER}` (this runner: `")),
+        "{report}"
+    );
+    let rows = report
+        .matches(" | 0.3 | 32 | budget spent | 4 | 8 × 4 | 32 |")
+        .count();
+    assert_eq!(rows, 2, "{report}");
+    assert!(
+        report.contains("| Realizations found / planned | 16 / 16 |"),
+        "{report}"
+    );
+
+    let plan_text = std::process::Command::new(crate::run_cache::BIN)
+        .arg("plan")
+        .arg("--cache-dir")
+        .arg(ws.path("empty-cache"))
+        .arg("--results")
+        .arg(ws.path("older.jsonl"))
+        .arg(&m)
+        .current_dir(ws.path(""))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&plan_text.stdout);
+    assert!(
+        text.contains("\nrun: precision target, round 1 ("),
+        "{text}"
+    );
+}
