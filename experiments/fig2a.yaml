@@ -82,6 +82,20 @@ profiles:
     sweep:
       flow: [L7]
       rigidity: [1.0e-4, 5.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 6.0e-3]
+  # `target` at the paper's 128 points per unit length, from numerics-7 on (fig2b
+  # `target_128`'s companion: its Γ = 1e-3 point is that profile's λ = 4 point, pooled).
+  target_128:
+    scene:
+      points_per_length: 128
+    run:
+      duration: 1000
+      transient: 300
+      realizations: 8
+      checkpoint_every: 100
+      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+    sweep:
+      flow: [L7]
+      rigidity: [1.0e-4, 5.0e-4, 1.0e-3, 2.0e-3, 3.0e-3, 4.0e-3, 6.0e-3]
   # Issue 25, after L7: flows L11 and 111 on `target`'s grid, each point to ±25 % or to
   # 16 000 turnover times, read from t = 300 as `target` is (the straight start's transient
   # was measured in L7 only; each report's stationarity check says whether it holds here).
