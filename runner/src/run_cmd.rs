@@ -87,23 +87,25 @@ pub fn load_plan(c: &ManifestArgs) -> Result<Plan, i32> {
 /// over the cache and the compact results `results`, else the default file): what
 /// `export-results`, `status` and `slurm` see of it.
 pub fn load_plan_at_round(c: &ManifestArgs, results: Option<&Path>) -> Result<Plan, i32> {
-    let plan = load_plan(c)?;
-    let file = results_path(&plan, results);
-    Ok(
-        crate::target::at_current_round(&plan, &Cache::new(&c.cache_dir), &file)
-            .map_or(plan, |(round, _)| round),
-    )
+    load_plan_replayed(c, results, crate::target::at_current_round)
 }
 
 /// [`load_plan_at_round`] at the numerics the report shows
 /// ([`crate::target::at_shown_round`]): what `report` sees.
 pub fn load_plan_at_shown_round(c: &ManifestArgs, results: Option<&Path>) -> Result<Plan, i32> {
+    load_plan_replayed(c, results, crate::target::at_shown_round)
+}
+
+type Replay = fn(&Plan, &Cache, &Path) -> Option<(Plan, Vec<crate::target::PointTarget>)>;
+
+fn load_plan_replayed(
+    c: &ManifestArgs,
+    results: Option<&Path>,
+    replay: Replay,
+) -> Result<Plan, i32> {
     let plan = load_plan(c)?;
     let file = results_path(&plan, results);
-    Ok(
-        crate::target::at_shown_round(&plan, &Cache::new(&c.cache_dir), &file)
-            .map_or(plan, |(round, _)| round),
-    )
+    Ok(replay(&plan, &Cache::new(&c.cache_dir), &file).map_or(plan, |(round, _)| round))
 }
 
 /// `--jobs`, else the number of cores; 0 is refused.

@@ -371,11 +371,23 @@ pub fn at_current_round(
     results_file: &std::path::Path,
 ) -> Option<(Plan, Vec<PointTarget>)> {
     plan.run.target?;
-    let compact = results_file
-        .is_file()
-        .then(|| ResultsFile::read(results_file).ok())
-        .flatten();
-    let targets = standing(plan, cache, compact.as_ref())?;
+    replayed(plan, cache, readable(results_file).as_ref())
+}
+
+/// The compact results at `file`, where readable.
+fn readable(file: &std::path::Path) -> Option<ResultsFile> {
+    file.is_file()
+        .then(|| ResultsFile::read(file).ok())
+        .flatten()
+}
+
+/// `plan` at the round its points stand at, with their targets.
+fn replayed(
+    plan: &Plan,
+    cache: &Cache,
+    compact: Option<&ResultsFile>,
+) -> Option<(Plan, Vec<PointTarget>)> {
+    let targets = standing(plan, cache, compact)?;
     Some((current_plan(plan, &targets), targets))
 }
 
@@ -390,13 +402,9 @@ pub fn at_shown_round(
     results_file: &std::path::Path,
 ) -> Option<(Plan, Vec<PointTarget>)> {
     plan.run.target?;
-    let compact = results_file
-        .is_file()
-        .then(|| ResultsFile::read(results_file).ok())
-        .flatten();
+    let compact = readable(results_file);
     let shown = crate::gather::report_plan(plan, cache, compact.as_ref()).ok()?;
-    let targets = standing(&shown, cache, compact.as_ref())?;
-    Some((current_plan(&shown, &targets), targets))
+    replayed(&shown, cache, compact.as_ref())
 }
 
 /// The round the plan is at: that of its running points (they go in lockstep), else the last

@@ -370,20 +370,30 @@ fn a_target_report_after_a_numerics_bump_shows_the_rounds_it_ran() {
     relabelled(&file, &last_round, OLDER, None)
         .write(&ws.path("older.jsonl"))
         .unwrap();
-    let out = std::process::Command::new(crate::run_cache::BIN)
-        .arg("report")
-        .arg("--cache-dir")
-        .arg(ws.path("empty-cache"))
-        .arg("--reports-dir")
-        .arg(ws.path("older-reports"))
-        .arg("--templates-dir")
-        .arg(crate::run_cache::TEMPLATES)
-        .arg("--results")
-        .arg(ws.path("older.jsonl"))
-        .arg(&m)
-        .current_dir(ws.path(""))
-        .output()
-        .unwrap();
+    // `runner SUB` on the older results, from an empty cache.
+    let older_run = |sub: &str, extra: &[&str]| {
+        std::process::Command::new(crate::run_cache::BIN)
+            .arg(sub)
+            .arg("--cache-dir")
+            .arg(ws.path("empty-cache"))
+            .arg("--results")
+            .arg(ws.path("older.jsonl"))
+            .args(extra)
+            .arg(&m)
+            .current_dir(ws.path(""))
+            .output()
+            .unwrap()
+    };
+    let reports = ws.path("older-reports");
+    let out = older_run(
+        "report",
+        &[
+            "--reports-dir",
+            reports.to_str().unwrap(),
+            "--templates-dir",
+            crate::run_cache::TEMPLATES,
+        ],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -403,16 +413,7 @@ fn a_target_report_after_a_numerics_bump_shows_the_rounds_it_ran() {
         "{report}"
     );
 
-    let plan_text = std::process::Command::new(crate::run_cache::BIN)
-        .arg("plan")
-        .arg("--cache-dir")
-        .arg(ws.path("empty-cache"))
-        .arg("--results")
-        .arg(ws.path("older.jsonl"))
-        .arg(&m)
-        .current_dir(ws.path(""))
-        .output()
-        .unwrap();
+    let plan_text = older_run("plan", &[]);
     let text = String::from_utf8_lossy(&plan_text.stdout);
     assert!(
         text.contains("\nrun: precision target, round 1 ("),
