@@ -361,6 +361,8 @@ struct Tally {
     /// Points with knots in one profile only, and in neither.
     one_sided: usize,
     neither: usize,
+    /// Points that one profile has not computed yet (no realization): not compared.
+    not_computed: usize,
     /// The equivalence verdicts at the points with knots in A.
     outcomes: Vec<Outcome>,
     /// Both sides' estimates at every point, for the pooled ratio.
@@ -375,6 +377,26 @@ struct Tally {
 impl Tally {
     /// The table row of one point (`label`) seen by both profiles, counted in.
     fn row(&mut self, label: &str, sa: &Side, sb: &Side) -> String {
+        if sa.realizations == 0 || sb.realizations == 0 {
+            // A point without realizations has no P, not a P of zero.
+            self.not_computed += 1;
+            let side = |s: &Side| {
+                if s.realizations == 0 {
+                    "not computed".to_string()
+                } else {
+                    s.probability()
+                }
+            };
+            return format!(
+                "| {label} | {} | {} | — | — | — | {} ({}) / {} ({}) | — | — |\n",
+                side(sa),
+                side(sb),
+                sa.realizations,
+                sa.health.failed,
+                sb.realizations,
+                sb.health.failed,
+            );
+        }
         self.cost_a = (
             self.cost_a.0 + sa.cpu(),
             self.cost_a.1 + sa.health.simulated,
@@ -492,6 +514,12 @@ impl Tally {
             md.push_str(&format!(
                 " {} point(s) have no knot in either.",
                 self.neither
+            ));
+        }
+        if self.not_computed > 0 {
+            md.push_str(&format!(
+                " {} point(s) have no realization yet in one profile (left out of every count above).",
+                self.not_computed
             ));
         }
         if !self.unmatched.is_empty() {

@@ -123,6 +123,27 @@ fn compare_finds_agreement_and_disagreement_of_two_profiles() {
     assert!(one_sided.contains("over 1 point(s)"), "{one_sided}");
     assert!(one_sided.contains("1 point(s) have knots in one profile only"));
 
+    // A point not yet computed in one profile has no P there (not a P of zero): named, and
+    // left out of every count.
+    let file = w.path("results/pair/coarse.jsonl");
+    let mut compact = ResultsFile::read(&file).unwrap();
+    compact
+        .realizations
+        .retain(|r| r.point["rigidity"].as_f64().unwrap() > 5e-3);
+    compact.write(&file).unwrap();
+    let partial = table(&compare(&w, "base,coarse"));
+    let row = partial
+        .lines()
+        .find(|l| l.starts_with("| {") && l.contains("| not computed |"))
+        .unwrap_or_else(|| panic!("{partial}"));
+    assert!(row.contains("| 2 (0) / 0 (0) |"), "{row}");
+    assert!(
+        partial.contains("1 point(s) have no realization yet in one profile"),
+        "{partial}"
+    );
+    assert!(!partial.contains("knots in one profile only"), "{partial}");
+    assert!(partial.contains("over 1 point(s)"), "{partial}");
+
     // One profile, or one the manifest lacks, is refused, naming what is wrong.
     let out = compare(&w, "base");
     assert_eq!(out.status.code(), Some(2));
