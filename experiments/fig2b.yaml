@@ -2,8 +2,9 @@
 name: fig2b
 title: "Knot probability versus fiber length (Γ = 1e-3)"
 description: >
-  Favier, Figure 2(b). The resolution grows with the length (64 points per unit length, as
-  the contact range 2 r0 requires); the paper fits (λ − λc)^δ.
+  Favier, Figure 2(b). The resolution grows with the length: 64 points per unit length (as
+  the contact range 2 r0 requires) except in the `paper` and `target_128` profiles, which run
+  the paper's 128; the paper fits (λ − λc)^δ.
 default_profile: local
 scene:
   stokes: 1.0e-2
