@@ -17,7 +17,8 @@ pub mod stationarity;
 
 pub use consistency::{chi2_survival, standardised_difference};
 pub use fit::{
-    fit_amplitude, fit_points, FitError, FitGuard, FitModel, FitPoint, RealizationCounts, Verdict,
+    fit_amplitude, fit_points, test_published, FitError, FitGuard, FitModel, FitPoint, JointTest,
+    RealizationCounts, Verdict,
 };
 pub use hypothesis::{
     common_mean, difference_z, equivalence, mode_over_groups, spearman, Bracketed, CommonMean,

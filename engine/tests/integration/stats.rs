@@ -267,6 +267,11 @@ fn power_law_fit_recovers_known_parameters_within_its_intervals() {
     }
     let (lo, hi) = fit.interval_95[1];
     assert!(hi - lo < 1.5, "λc interval [{lo}, {hi}] is uninformative");
+    // Away from its bound, λc leaves δ's verdict to δ's interval.
+    assert_eq!(fit.bound_limited(), None);
+    assert!(fit.constrains(2));
+    assert_eq!(fit.verdict(2, truth[2]), Verdict::Consistent);
+    assert_eq!(fit.verdict(2, 2.0 * truth[2]), Verdict::Inconsistent);
 }
 
 #[test]
@@ -578,6 +583,13 @@ fn lambda_c_stays_below_the_smallest_knotted_length_and_at_the_bound_is_unconstr
         Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 2.1),
         Verdict::Unconstrained
     );
+    // With λc held at its bound, δ's interval is conditional on it: no verdict on δ either,
+    // whatever its width (fig2b target_128: δ [1.78, 2.66] was called inconsistent with 2.9).
+    assert_eq!(fit.bound_limited(), Some(1));
+    for k in 0..3 {
+        assert!(!fit.constrains(k), "parameter {k}");
+        assert_eq!(fit.verdict(k, fit.params[k]), Verdict::Unconstrained);
+    }
 }
 
 #[test]
@@ -609,18 +621,34 @@ fn verdicts_follow_the_interval() {
 /// consistent with 2.35, though only the bound limits the interval from above.
 #[test]
 fn issue_21_an_interval_that_reaches_its_bound_constrains_nothing() {
+    let fit_with = |lambda_c: (f64, f64)| engine::stats::fit::Fit {
+        model: FitModel::LengthPowerLaw,
+        params: vec![1e-3, 2.54, 2.9],
+        std_errors: vec![1e-4, 0.2, 0.3],
+        interval_68: vec![(9e-4, 1.1e-3), lambda_c, (2.7, 3.1)],
+        interval_95: vec![(8e-4, 1.2e-3), lambda_c, (2.5, 3.3)],
+        chi2: 3.0,
+        dof: 5,
+        x_used: vec![3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0],
+        bootstrap_converged: 200,
+        upper_bounds: vec![None, Some(3.0), None],
+        at_bound: vec![false; 3],
+        condition: 10.0,
+    };
+    let reaching = fit_with((1.17, 3.0));
+    assert!(reaching.limited_by_bound(1));
+    assert_eq!(reaching.verdict(1, 2.35), Verdict::Unconstrained);
+    // δ's interval holds only with λc against the bound: no verdict on it either.
+    assert_eq!(reaching.verdict(2, 2.9), Verdict::Unconstrained);
+    let inside = fit_with((2.2, 2.8));
+    assert_eq!(inside.bound_limited(), None);
+    assert_eq!(inside.verdict(1, 2.35), Verdict::Consistent);
+    assert_eq!(inside.verdict(2, 2.9), Verdict::Consistent);
     assert_eq!(
-        Verdict::bounded(2.54, (1.17, 3.0), false, Some(3.0), 2.35),
-        Verdict::Unconstrained
-    );
-    assert_eq!(
-        Verdict::bounded(2.54, (2.2, 2.8), false, Some(3.0), 2.35),
-        Verdict::Consistent
-    );
-    assert_eq!(
-        Verdict::bounded(2.54, (2.45, 2.8), false, Some(3.0), 2.35),
+        fit_with((2.45, 2.8)).verdict(1, 2.35),
         Verdict::Inconsistent
     );
+    assert_eq!(inside.verdict(2, 4.0), Verdict::Inconsistent);
 }
 
 #[test]
@@ -632,4 +660,100 @@ fn amplitude_with_the_shape_held_fixed_recovers_the_generating_one() {
     assert!((a / truth[0] - 1.0).abs() < 0.01, "A = {a}");
     // No point above λc: nothing to fit.
     assert!(fit_amplitude(model, &points, &[20.0, 2.9]).is_none());
+}
+
+/// Synthetic L7-like sweeps for the joint test: `law` at the target campaign's λ grid, 8
+/// realizations × 1000 samples, knot lifetimes growing along λ as the campaign's do (1 turnover
+/// time at λ = 3, ~60 at λ = 12), so the pooled κ is wrong at most points.
+fn campaign_like_sweep(
+    rng: &mut ChaCha8Rng,
+    law: &dyn Fn(f64) -> f64,
+    realizations: usize,
+) -> Vec<FitPoint> {
+    let xs = [1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0];
+    xs.iter()
+        .map(|&x| {
+            let p = law(x);
+            let lifetime = 1.0 + 7.0 * (x - 3.0).max(0.0);
+            let data: Vec<Vec<bool>> = (0..realizations)
+                .map(|_| telegraph(rng, 1000, p, (1.0 / lifetime).min(1.0)))
+                .collect();
+            let estimate = probability_from_indicators(&data);
+            FitPoint {
+                x,
+                sigma: estimate.fit_sigma(),
+                realizations: data
+                    .iter()
+                    .map(|d| RealizationCounts {
+                        samples: d.len(),
+                        knotted: d.iter().filter(|&&k| k).count(),
+                        events: (0..d.len())
+                            .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
+                            .count(),
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// Rejections at 95 % of the paper's (λc, δ) = (2.1, 2.9) over `runs` sweeps of `truth`, and
+/// the sweeps the guard refused.
+fn joint_rejections(truth: [f64; 3], realizations: usize, runs: u64, seed: u64) -> (usize, usize) {
+    let model = FitModel::LengthPowerLaw;
+    let guard = FitGuard {
+        bootstrap: 100,
+        ..FitGuard::default()
+    };
+    let (mut rejected, mut refused) = (0, 0);
+    for run in 0..runs {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + run);
+        let points = campaign_like_sweep(&mut rng, &|l| model.evaluate(&truth, l), realizations);
+        match test_published(model, &points, &[None, Some(2.1), Some(2.9)], &guard, run) {
+            Ok(t) => rejected += usize::from(t.rejects()),
+            Err(_) => refused += 1,
+        }
+    }
+    (rejected, refused)
+}
+
+/// The joint test's size (rejections of the true law) and power (rejections of the paper's
+/// values where the truth is λc = 3, δ = 2, as `fig2b target_128`'s fit suggested), on sweeps
+/// shaped like the target campaign's. Measured: at 8 realizations per point (one round) size
+/// 15/198 = 7.6 %, power 52/198 = 26 %; at 32 (four rounds) size 1/100, power 73/100 (and, in a
+/// one-off probe, size 9/184 at 4 realizations and 6/99 at 16). The
+/// pooled κ alone (T against χ²(2)) would reject 0/198 and 1/198: it is set by the long-lived
+/// knots of large λ and overstates the spread where λc and δ are decided.
+#[test]
+fn joint_test_of_the_papers_lambda_c_and_delta_has_its_nominal_size_and_power() {
+    let (rejected, refused) = joint_rejections([5.8e-4, 2.1, 2.9], 8, 200, 7000);
+    let (rejected_far, refused_far) = joint_rejections([3.3e-3, 3.0, 2.0], 8, 200, 9000);
+    let (rejected_32, refused_32) = joint_rejections([5.8e-4, 2.1, 2.9], 32, 100, 11000);
+    let (rejected_far_32, _) = joint_rejections([3.3e-3, 3.0, 2.0], 32, 100, 13000);
+    println!(
+        "8 realizations: size {rejected}/{}, power {rejected_far}/{}; 32: size \
+         {rejected_32}/{}, power {rejected_far_32}/100",
+        200 - refused,
+        200 - refused_far,
+        100 - refused_32
+    );
+    assert!(
+        refused <= 10 && refused_far <= 10,
+        "{refused}, {refused_far} refused"
+    );
+    // Size: 5 % nominal; a test at 12 % would reject more than 24 of 200 with probability ½.
+    assert!(rejected <= 24, "size at 8 realizations: {rejected}/200");
+    assert!(
+        rejected_32 <= 10,
+        "size at 32 realizations: {rejected_32}/100"
+    );
+    // Power: it can come out against the paper, and more so with more rounds.
+    assert!(
+        rejected_far >= 30,
+        "power at 8 realizations: {rejected_far}/200"
+    );
+    assert!(
+        rejected_far_32 >= 55,
+        "power at 32 realizations: {rejected_far_32}/100"
+    );
 }

@@ -8,9 +8,9 @@ pub use crate::selection::{
 };
 use engine::fiber::SceneSpec;
 use engine::stats::{
-    fit_amplitude, fit_points, knot_events, knot_probability, knot_sizes, FitError, FitGuard,
-    FitModel, FitPoint, KnotSeries, KnotTypeCounts, Lifetimes, ProbabilityEstimate,
-    RealizationCounts,
+    fit_amplitude, fit_points, knot_events, knot_probability, knot_sizes, test_published, FitError,
+    FitGuard, FitModel, FitPoint, JointTest, KnotSeries, KnotTypeCounts, Lifetimes,
+    ProbabilityEstimate, RealizationCounts,
 };
 use serde_json::{Map, Value};
 use std::cmp::Ordering;
@@ -208,6 +208,27 @@ pub fn paper_curve(model: FitModel, paper: &[PaperValue], points: &[FitPoint]) -
     }
 }
 
+/// The paper's values of `model`'s parameters in its order, `None` for one it does not quote
+/// (the amplitude of the length law); `None` without a full set to test.
+fn published_set(model: FitModel, paper: &[PaperValue]) -> Option<Vec<Option<f64>>> {
+    let get = |name: &str| paper.iter().find(|v| v.parameter == name).map(|v| v.value);
+    let set: Vec<Option<f64>> = model.parameter_names().iter().map(|n| get(n)).collect();
+    set[1..].iter().all(Option::is_some).then_some(set)
+}
+
+/// The joint test of the paper's parameter set on a fitted curve's points (the intervals'
+/// guard and bootstrap seed).
+fn paper_joint_test(
+    model: FitModel,
+    paper: &[PaperValue],
+    points: &[FitPoint],
+    guard: &FitGuard,
+    seed: u64,
+) -> Option<Result<JointTest, FitError>> {
+    let published = published_set(model, paper)?;
+    Some(test_published(model, points, &published, guard, seed))
+}
+
 /// One fitted (or refused) curve.
 #[derive(Debug)]
 pub struct CurveFit {
@@ -223,6 +244,9 @@ pub struct CurveFit {
     pub paper: Option<Vec<PaperValue>>,
     /// Parameters of the paper's law on these points (see [`paper_curve`]).
     pub paper_params: Option<Vec<f64>>,
+    /// The joint test of the paper's values (see [`paper_joint_test`]); `None` where the fit was
+    /// refused or the paper quotes no full set.
+    pub joint: Option<Result<JointTest, FitError>>,
 }
 
 /// Curve label of a point: its coordinates except `exclude`, plus contact when off.
@@ -386,6 +410,12 @@ pub fn fit_curves(
             let paper_params = paper
                 .as_ref()
                 .and_then(|p| paper_curve(model, p, &fit_input));
+            let joint = match (&outcome, &paper) {
+                (Ok(_), Some(p)) => {
+                    paper_joint_test(model, p, &fit_input, guard, 0x5eed + ci as u64)
+                }
+                _ => None,
+            };
             out.push(CurveFit {
                 model,
                 curve,
@@ -395,6 +425,7 @@ pub fn fit_curves(
                 outcome,
                 paper,
                 paper_params,
+                joint,
             });
         }
     }

@@ -120,6 +120,35 @@ pub struct Fit {
     pub condition: f64,
 }
 
+impl Fit {
+    /// Whether the fit's bound, not the data, limits parameter k: it ended at the bound, or its
+    /// 95 % interval reaches it (fig5's λc [1.17, 3.00] under the bound 3, issue 21).
+    pub fn limited_by_bound(&self, k: usize) -> bool {
+        self.at_bound[k]
+            || self.upper_bounds[k].is_some_and(|b| self.interval_95[k].1 >= b * (1.0 - 1e-9))
+    }
+
+    /// The first parameter that its bound limits, if any. Its partners' intervals then hold
+    /// only with it pushed against the bound: λc and δ are strongly correlated, and with λc
+    /// held at the smallest knotted λ the bootstrap's δ comes out lower than it would.
+    pub fn bound_limited(&self) -> Option<usize> {
+        (0..self.params.len()).find(|&k| self.limited_by_bound(k))
+    }
+
+    /// The verdict on a published value of parameter k: unconstrained where any parameter of
+    /// the fit is limited by its bound, or k's 95 % interval is not finite or is wider than its
+    /// value ([`Verdict::of`]).
+    pub fn verdict(&self, k: usize, published: f64) -> Verdict {
+        let limited = self.bound_limited().is_some();
+        Verdict::of(self.params[k], self.interval_95[k], limited, published)
+    }
+
+    /// Whether the data constrain parameter k (its [`Self::verdict`] is not unconstrained).
+    pub fn constrains(&self, k: usize) -> bool {
+        self.verdict(k, self.params[k]) != Verdict::Unconstrained
+    }
+}
+
 /// Fits `model` to the points, with bootstrap over realizations (seeded ChaCha8).
 ///
 /// Weights: iteratively reweighted from the model, σ_i² = κ f_i (1 − f_i) / n_i, with κ the
@@ -179,7 +208,7 @@ pub fn fit_points(
 
 /// The points with a finite P in order of x; for [`FitModel::GammaExponential`] only those
 /// from the maximum of P on.
-fn points_to_fit(model: FitModel, points: &[FitPoint]) -> Vec<FitPoint> {
+pub(super) fn points_to_fit(model: FitModel, points: &[FitPoint]) -> Vec<FitPoint> {
     let mut points: Vec<FitPoint> = points
         .iter()
         .filter(|p| p.probability().is_finite())
@@ -198,7 +227,11 @@ fn points_to_fit(model: FitModel, points: &[FitPoint]) -> Vec<FitPoint> {
 
 /// Refuses too thin a set of points: too few with knots, too few degrees of freedom or too
 /// few knotting events.
-fn enough_to_fit(model: FitModel, points: &[FitPoint], guard: &FitGuard) -> Result<(), FitError> {
+pub(super) fn enough_to_fit(
+    model: FitModel,
+    points: &[FitPoint],
+    guard: &FitGuard,
+) -> Result<(), FitError> {
     let with_knots = points.iter().filter(|p| p.probability() > 0.0).count();
     let needed = guard
         .min_points_with_knots
@@ -261,7 +294,7 @@ fn bootstrap(
 }
 
 /// One point's P and sample count with its realizations drawn with replacement.
-fn resampled(p: &FitPoint, rng: &mut ChaCha8Rng) -> (f64, f64) {
+pub(super) fn resampled(p: &FitPoint, rng: &mut ChaCha8Rng) -> (f64, f64) {
     let r = p.realizations.len();
     let (mut n, mut k) = (0usize, 0usize);
     for _ in 0..r {
@@ -428,10 +461,15 @@ pub fn fit_amplitude(model: FitModel, points: &[FitPoint], shape: &[f64]) -> Opt
             )
         })
         .collect();
-    let inflation = variance_inflation(points);
+    amplitude_reweighted(&data, variance_inflation(points))
+}
+
+/// The amplitude of least squares over (g, y, σ, n) = (law at unit amplitude, P, error bar,
+/// samples) per point: first weighted by the error bars, then reweighted from the model.
+pub(super) fn amplitude_reweighted(data: &[(f64, f64, f64, f64)], inflation: f64) -> Option<f64> {
     let solve = |weights: &dyn Fn(f64, f64, f64) -> f64| -> Option<f64> {
         let (mut num, mut den) = (0.0, 0.0);
-        for &(g, y, s, n) in &data {
+        for &(g, y, s, n) in data {
             let w = weights(g, s, n);
             num += w * y * g;
             den += w * g * g;

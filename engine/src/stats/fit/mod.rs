@@ -11,15 +11,18 @@
 
 //!
 //! One module per job: [`lm`] (the solver), [`laws`] (the two laws and the data they are
-//! fitted to), [`bootstrap`] (fits with intervals, guards and amplitude fits) and [`verdict`].
+//! fitted to), [`bootstrap`] (fits with intervals, guards and amplitude fits), [`joint`] (the joint test of
+//! published values) and [`verdict`].
 //! Every item is re-exported here, so `engine::stats::fit::X` paths are unchanged.
 
 pub mod bootstrap;
+pub mod joint;
 pub mod laws;
 pub mod lm;
 pub mod verdict;
 
 pub use bootstrap::{fit_amplitude, fit_once, fit_points, Fit, FitGuard};
+pub use joint::{test_published, JointTest};
 pub use laws::{lambda_c_bound, FitModel, FitPoint, RealizationCounts};
 pub use lm::{levenberg_marquardt, LmResult};
 pub use verdict::Verdict;

@@ -15,25 +15,12 @@ pub enum Verdict {
 }
 
 impl Verdict {
-    /// The verdict on `published` for a parameter fitted to `value` with 95 % interval `interval_95`; `at_bound` when the fit ended at the parameter's bound.
+    /// The verdict on `published` for a parameter fitted to `value` with 95 % interval `interval_95`; `at_bound` when a bound, not the data, limits it (see [`Fit::verdict`]).
+    ///
+    /// [`Fit::verdict`]: super::Fit::verdict
     pub fn of(value: f64, interval_95: (f64, f64), at_bound: bool, published: f64) -> Self {
-        Self::bounded(value, interval_95, at_bound, None, published)
-    }
-
-    /// [`Self::of`] for a parameter held below `bound`: an interval that reaches the bound is
-    /// limited there by the fit, not by the data (fig5's λc [1.17, 3.00] under the bound 3,
-    /// issue 21), so it constrains nothing.
-    pub fn bounded(
-        value: f64,
-        interval_95: (f64, f64),
-        at_bound: bool,
-        bound: Option<f64>,
-        published: f64,
-    ) -> Self {
         let (lo, hi) = interval_95;
-        let reaches_bound = bound.is_some_and(|b| hi >= b * (1.0 - 1e-9));
-        if at_bound || reaches_bound || !(lo.is_finite() && hi.is_finite()) || hi - lo > value.abs()
-        {
+        if at_bound || !(lo.is_finite() && hi.is_finite()) || hi - lo > value.abs() {
             Verdict::Unconstrained
         } else if lo <= published && published <= hi {
             Verdict::Consistent

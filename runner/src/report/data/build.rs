@@ -221,6 +221,7 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
+        joint_rows: joint_table(fits),
         claims: crate::report::favier::statements::claims(points, &input.sweep_keys, &input.ftle),
         claims_left_out: points
             .iter()
@@ -556,6 +557,62 @@ pub(super) fn fit_table(fits: &[CurveFit]) -> Vec<FitRow> {
     rows
 }
 
+/// The joint test of the paper's values on each fitted curve that has one.
+pub(super) fn joint_table(fits: &[CurveFit]) -> Vec<JointRow> {
+    fits.iter()
+        .filter_map(|f| {
+            let joint = f.joint.as_ref()?;
+            let fit = f.outcome.as_ref().ok()?;
+            let names = f.model.parameter_names();
+            let printed: Vec<String> = f
+                .paper
+                .iter()
+                .flatten()
+                .filter(|v| names.contains(&v.parameter))
+                .map(|v| format!("{} = {}", symbol(v.parameter), v.printed))
+                .collect();
+            let base = JointRow {
+                curve: f.curve.clone(),
+                law: law_text(f.model).into(),
+                tested: printed.join(", "),
+                amplitude: None,
+                statistic: None,
+                p_value: None,
+                replicates: 0,
+                refused: String::new(),
+                verdict: String::new(),
+            };
+            Some(match joint {
+                Err(e) => JointRow {
+                    refused: refusal_sentence(e),
+                    verdict: "not compared".into(),
+                    ..base
+                },
+                Ok(t) => {
+                    let tested: Vec<usize> = (0..names.len())
+                        .filter(|&k| t.tested.iter().any(|n| n == names[k]))
+                        .collect();
+                    let verdict = if t.rejects() {
+                        Verdict::Inconsistent
+                    } else if tested.iter().all(|&k| fit.constrains(k)) {
+                        Verdict::Consistent
+                    } else {
+                        Verdict::Unconstrained
+                    };
+                    JointRow {
+                        amplitude: (tested.len() < names.len()).then(|| t.params[0]),
+                        statistic: Some(t.statistic),
+                        p_value: Some(t.p_value),
+                        replicates: t.replicates,
+                        verdict: verdict.as_str().into(),
+                        ..base
+                    }
+                }
+            })
+        })
+        .collect()
+}
+
 /// The paper column of a parameter the paper does not quote: the amplitude of the length law,
 /// fitted with λc and δ held at the paper's, else a dash.
 fn amplitude_note(f: &CurveFit, k: usize) -> String {
@@ -572,11 +629,13 @@ fn amplitude_note(f: &CurveFit, k: usize) -> String {
 fn parameter_row(f: &CurveFit, fit: &engine::stats::fit::Fit, k: usize, name: &str) -> FitRow {
     let (l68, h68) = fit.interval_68[k];
     let (l95, h95) = fit.interval_95[k];
-    let bound = fit.upper_bounds[k];
-    let verdict_on = |published: f64| {
-        Verdict::bounded(fit.params[k], (l95, h95), fit.at_bound[k], bound, published)
-    };
-    let unconstrained = verdict_on(0.0) == Verdict::Unconstrained;
+    let verdict_on = |published: f64| fit.verdict(k, published);
+    let unconstrained = !fit.constrains(k);
+    // Another parameter pushed against its bound holds this one's interval with it.
+    let limited_by = fit
+        .bound_limited()
+        .filter(|&j| j != k && !fit.at_bound[k])
+        .map_or_else(String::new, |j| f.model.parameter_names()[j].to_string());
     let q = f
         .paper
         .iter()
@@ -595,6 +654,7 @@ fn parameter_row(f: &CurveFit, fit: &engine::stats::fit::Fit, k: usize, name: &s
         bound: fit.upper_bounds[k],
         at_bound: fit.at_bound[k],
         constrained: !unconstrained,
+        limited_by,
         paper: q.map(|v| v.value),
         paper_printed: q.map_or_else(|| amplitude_note(f, k), |v| v.printed.into()),
         paper_source: q.map_or_else(String::new, |v| v.source.into()),
@@ -619,6 +679,7 @@ fn refused_row(f: &CurveFit, e: &FitError) -> FitRow {
         bound: None,
         at_bound: false,
         constrained: false,
+        limited_by: String::new(),
         paper: None,
         paper_printed: if paper.is_empty() {
             "—".into()
@@ -640,5 +701,78 @@ fn refused_row(f: &CurveFit, e: &FitError) -> FitRow {
         },
         chi2_dof: None,
         points: f.members.len(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use engine::stats::fit::{Fit, JointTest};
+
+    fn curve(lambda_c_95: (f64, f64), joint: Result<JointTest, FitError>) -> CurveFit {
+        let model = FitModel::LengthPowerLaw;
+        CurveFit {
+            model,
+            curve: "flow = L7".into(),
+            flow: "L7".into(),
+            contact: true,
+            members: vec![0; 8],
+            outcome: Ok(Fit {
+                model,
+                params: vec![1e-3, 2.3, 2.9],
+                std_errors: vec![1e-4, 0.1, 0.2],
+                interval_68: vec![(9e-4, 1.1e-3), lambda_c_95, (2.7, 3.1)],
+                interval_95: vec![(8e-4, 1.2e-3), lambda_c_95, (2.5, 3.3)],
+                chi2: 4.0,
+                dof: 5,
+                x_used: vec![3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0],
+                bootstrap_converged: 200,
+                upper_bounds: vec![None, Some(3.0), None],
+                at_bound: vec![false; 3],
+                condition: 10.0,
+            }),
+            paper: crate::report::analysis::paper_values(model, "L7", true),
+            paper_params: None,
+            joint: Some(joint),
+        }
+    }
+
+    fn tested(p_value: f64) -> Result<JointTest, FitError> {
+        Ok(JointTest {
+            tested: vec!["lambda_c".into(), "delta".into()],
+            params: vec![4e-4, 2.1, 2.9],
+            statistic: 1.0,
+            p_value,
+            replicates: 200,
+        })
+    }
+
+    /// Rejection is a verdict whatever the marginals; agreement needs every tested parameter
+    /// constrained, and none is when λc's interval reaches its bound.
+    #[test]
+    fn the_joint_verdict_rejects_on_p_and_agrees_only_where_the_fit_constrains() {
+        let verdict = |c: CurveFit| joint_table(&[c])[0].verdict.clone();
+        assert_eq!(verdict(curve((2.1, 2.5), tested(0.3))), "consistent");
+        assert_eq!(verdict(curve((2.1, 2.5), tested(0.01))), "inconsistent");
+        assert_eq!(verdict(curve((1.2, 3.0), tested(0.3))), "unconstrained");
+        assert_eq!(verdict(curve((1.2, 3.0), tested(0.01))), "inconsistent");
+        let refused = joint_table(&[curve(
+            (2.1, 2.5),
+            Err(FitError::TooThin("4 point(s) with knots".into())),
+        )]);
+        assert_eq!(refused[0].verdict, "not compared");
+        assert!(
+            refused[0].refused.contains("4 point(s)"),
+            "{}",
+            refused[0].refused
+        );
+        let row = &joint_table(&[curve((2.1, 2.5), tested(0.3))])[0];
+        assert_eq!(row.tested, "λc = 2.1, δ = 2.9");
+        assert_eq!(row.amplitude, Some(4e-4));
+        // The marginal rows: δ loses its verdict with λc against the bound, and says why.
+        let rows = fit_table(&[curve((1.2, 3.0), tested(0.3))]);
+        let delta = rows.iter().find(|r| r.parameter == "delta").unwrap();
+        assert_eq!(delta.verdict, "unconstrained");
+        assert_eq!(delta.limited_by, "lambda_c");
     }
 }

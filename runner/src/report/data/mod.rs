@@ -86,6 +86,8 @@ pub struct ReportData {
     /// Outcomes, recoveries and worst errors per point.
     pub health_rows: Vec<crate::report::health::HealthRow>,
     pub fit_rows: Vec<FitRow>,
+    /// The joint test of the paper's parameter set on each fitted curve that has one.
+    pub joint_rows: Vec<JointRow>,
     /// Where the paper prints the values compared.
     pub paper_sources: Vec<String>,
     /// The paper's other statements (onsets, absences, rankings, bounds) against ours.
@@ -258,8 +260,11 @@ pub struct FitRow {
     /// Upper bound imposed on the parameter (λc: the smallest λ with knots).
     pub bound: Option<f64>,
     pub at_bound: bool,
-    /// False when the parameter ended at its bound or its 95 % interval is wider than its value.
+    /// False when the parameter ended at its bound or its 95 % interval is wider than its value,
+    /// or when another parameter of the fit is limited by its bound (`limited_by`).
     pub constrained: bool,
+    /// The parameter whose bound limits this one's interval (empty: none, or this one's own).
+    pub limited_by: String,
     pub paper: Option<f64>,
     /// The paper's value as it prints it (or, for A, which it does not quote, our amplitude
     /// with its λc and δ held fixed).
@@ -270,6 +275,26 @@ pub struct FitRow {
     pub verdict: String,
     pub chi2_dof: Option<f64>,
     pub points: usize,
+}
+
+/// The joint test of the paper's values on one curve ([`engine::stats::test_published`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct JointRow {
+    pub curve: String,
+    pub law: String,
+    /// The values tested, as the paper prints them (`λc = 2.1, δ = 2.9`).
+    pub tested: String,
+    /// The amplitude refitted with the rest held, where the paper quotes none.
+    pub amplitude: Option<f64>,
+    /// D(paper) − D(best), quasi-likelihood deviance over the pooled inflation.
+    pub statistic: Option<f64>,
+    pub p_value: Option<f64>,
+    pub replicates: usize,
+    /// Empty when tested; otherwise why not, in one sentence.
+    pub refused: String,
+    /// inconsistent (p < 0.05), consistent (p ≥ 0.05 and the fit constrains every tested
+    /// parameter), unconstrained, or `not compared`.
+    pub verdict: String,
 }
 
 #[derive(Clone, Debug, Serialize)]

@@ -199,11 +199,7 @@ struct PowerLaw {
 impl PowerLaw {
     /// `None` when our λc is not constrained and the paper gives none.
     fn chosen(f: &CurveFit) -> Option<Self> {
-        let ours = f.outcome.as_ref().ok().filter(|fit| {
-            let (lo, hi) = fit.interval_95[1];
-            engine::stats::Verdict::of(fit.params[1], (lo, hi), fit.at_bound[1], 0.0)
-                != engine::stats::Verdict::Unconstrained
-        });
+        let ours = f.outcome.as_ref().ok().filter(|fit| fit.constrains(1));
         // The paper's values as it prints them (2.1, not 2.10).
         let printed = |name: &str, v: f64| {
             f.paper
@@ -431,11 +427,7 @@ fn span(xs: &[f64]) -> (f64, f64) {
 /// of its parameters (a curve through unconstrained values would read as a result).
 fn fit_line(f: &CurveFit, xs: &[f64]) -> Option<Vec<(f64, f64)>> {
     let fit = f.outcome.as_ref().ok()?;
-    let constrained = (0..fit.params.len()).any(|k| {
-        engine::stats::Verdict::of(fit.params[k], fit.interval_95[k], fit.at_bound[k], 0.0)
-            != engine::stats::Verdict::Unconstrained
-    });
-    if !constrained {
+    if !(0..fit.params.len()).any(|k| fit.constrains(k)) {
         return None;
     }
     let (lo, hi) = span(&fit.x_used);
