@@ -720,32 +720,43 @@ fn joint_rejections(truth: [f64; 3], realizations: usize, runs: u64, seed: u64) 
 /// The joint test's size (rejections of the true law) and power (rejections of the paper's
 /// values where the truth is λc = 3, δ = 2, as `fig2b target_128`'s fit suggested), on sweeps
 /// shaped like the target campaign's. Measured: at 8 realizations per point (one round) size
-/// 15/198 = 7.6 %, power 52/198 = 26 %; at 32 (four rounds) size 1/100, power 73/100 (and, in a
-/// one-off probe, size 9/184 at 4 realizations and 6/99 at 16). The
-/// pooled κ alone (T against χ²(2)) would reject 0/198 and 1/198: it is set by the long-lived
-/// knots of large λ and overstates the spread where λc and δ are decided.
+/// 8/131 = 6.1 % and power 50/187 = 27 %, with 69 and 13 sweeps not tested (most replicates
+/// put λc at its bound); at 32 (four rounds) size 1/85 and power 73/100 (15 and 0 not tested).
+/// Before the rule that leaves those sweeps untested, the size was 15/198: 8/75 where the best
+/// fit itself sat at the bound. The pooled κ alone (T against χ²(2)) would reject 0/198 and
+/// 1/198: it is set by the long-lived knots of large λ and overstates the spread where λc and
+/// δ are decided.
 #[test]
 fn joint_test_of_the_papers_lambda_c_and_delta_has_its_nominal_size_and_power() {
     let (rejected, refused) = joint_rejections([5.8e-4, 2.1, 2.9], 8, 200, 7000);
     let (rejected_far, refused_far) = joint_rejections([3.3e-3, 3.0, 2.0], 8, 200, 9000);
     let (rejected_32, refused_32) = joint_rejections([5.8e-4, 2.1, 2.9], 32, 100, 11000);
-    let (rejected_far_32, _) = joint_rejections([3.3e-3, 3.0, 2.0], 32, 100, 13000);
+    let (rejected_far_32, refused_far_32) = joint_rejections([3.3e-3, 3.0, 2.0], 32, 100, 13000);
+    let (tested, tested_32) = (200 - refused, 100 - refused_32);
     println!(
-        "8 realizations: size {rejected}/{}, power {rejected_far}/{}; 32: size \
-         {rejected_32}/{}, power {rejected_far_32}/100",
-        200 - refused,
+        "8 realizations: size {rejected}/{tested}, power {rejected_far}/{} ({refused} and \
+         {refused_far} not tested); 32: size {rejected_32}/{tested_32}, power \
+         {rejected_far_32}/{} ({refused_32} and {refused_far_32} not tested)",
         200 - refused_far,
-        100 - refused_32
+        100 - refused_far_32,
+    );
+    // Thin data leave λc at its bound often, but not mostly, and ever less with more rounds.
+    assert!(
+        refused <= 100 && refused_far <= 40,
+        "{refused}, {refused_far} not tested"
     );
     assert!(
-        refused <= 10 && refused_far <= 10,
-        "{refused}, {refused_far} refused"
+        refused_32 <= 30 && refused_far_32 <= 10,
+        "{refused_32}, {refused_far_32}"
     );
-    // Size: 5 % nominal; a test at 12 % would reject more than 24 of 200 with probability ½.
-    assert!(rejected <= 24, "size at 8 realizations: {rejected}/200");
+    // Size: 5 % nominal, required ≤ 12 % of the sweeps tested.
     assert!(
-        rejected_32 <= 10,
-        "size at 32 realizations: {rejected_32}/100"
+        100 * rejected <= 12 * tested,
+        "size at 8: {rejected}/{tested}"
+    );
+    assert!(
+        100 * rejected_32 <= 12 * tested_32,
+        "size at 32: {rejected_32}/{tested_32}"
     );
     // Power: it can come out against the paper, and more so with more rounds.
     assert!(

@@ -184,9 +184,8 @@ pub fn fit_points(
     let bound = lambda_c_bound(model, &x, &y);
     let upper_bounds: Vec<Option<f64>> =
         (0..m).map(|k| if k == 1 { bound } else { None }).collect();
-    // The solver stops short of a bound it pushes against: within 1e-3 of it counts as on it.
     let at_bound = (0..m)
-        .map(|k| upper_bounds[k].is_some_and(|b| b - best.params[k] < 1e-3 * b.abs().max(1.0)))
+        .map(|k| at_its_bound(upper_bounds[k], best.params[k]))
         .collect();
     let interval_95 = percentile_intervals(&replicates, m, 0.025, 0.975);
     within_ranges(model, &interval_95)?;
@@ -204,6 +203,11 @@ pub fn fit_points(
         at_bound,
         condition: best.condition,
     })
+}
+
+/// The solver stops short of a bound it pushes against: within 1e-3 of it counts as on it.
+pub(super) fn at_its_bound(bound: Option<f64>, value: f64) -> bool {
+    bound.is_some_and(|b| b - value < 1e-3 * b.abs().max(1.0))
 }
 
 /// The points with a finite P in order of x; for [`FitModel::GammaExponential`] only those

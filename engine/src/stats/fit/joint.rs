@@ -9,9 +9,13 @@
 //! the resampled world, so the replicates' T* are T's distribution under a true hypothesis,
 //! with this data's correlation at every point (the pooled κ that scales D cancels; it is not
 //! trusted per point, where lifetimes differ a hundredfold along λ).
+//!
+//! Not where most replicates put λc at its bound (the smallest λ with knots): their best fits
+//! sit there with the hypothesis they test, T* collapse towards 0, and any T would look
+//! significant.
 
 use super::bootstrap::{
-    amplitude_reweighted, enough_to_fit, fit_reweighted, points_to_fit, resampled,
+    amplitude_reweighted, at_its_bound, enough_to_fit, fit_reweighted, points_to_fit, resampled,
     variance_inflation,
 };
 use super::*;
@@ -32,6 +36,8 @@ pub struct JointTest {
     pub p_value: f64,
     /// Bootstrap replicates that gave a T*.
     pub replicates: usize,
+    /// Replicates whose best fit put λc at its bound (0 for laws without one).
+    pub pinned: usize,
 }
 
 impl JointTest {
@@ -73,6 +79,8 @@ pub fn test_published(
         inflation,
     };
     let best = fit_reweighted(model, &x, &y, &sigma, &n, inflation)?.params;
+    // λc at the smallest knotted λ (no other law has a bound).
+    let pinned = |params: &[f64], y: &[f64]| at_its_bound(lambda_c_bound(model, &x, y), params[1]);
     let shape: Vec<f64> = published[1..].iter().flatten().copied().collect();
     let hypothesis = data
         .under(published[0], &shape, &y, &n)
@@ -92,6 +100,7 @@ pub fn test_published(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut exceed = 0usize;
     let mut replicates = 0usize;
+    let mut pinned_replicates = 0usize;
     for _ in 0..guard.bootstrap {
         let (yb, nb): (Vec<f64>, Vec<f64>) = points.iter().map(|p| resampled(p, &mut rng)).unzip();
         if yb.iter().filter(|&&v| v > 0.0).count() < names.len() {
@@ -100,6 +109,7 @@ pub fn test_published(
         let Ok(fit) = fit_reweighted(model, &x, &yb, &sigma, &nb, inflation) else {
             continue;
         };
+        pinned_replicates += usize::from(pinned(&fit.params, &yb));
         let Some(held) = data.under(best_amplitude, best_shape, &yb, &nb) else {
             continue;
         };
@@ -116,6 +126,12 @@ pub fn test_published(
             guard.bootstrap
         )));
     }
+    // Replicates pinned at the bound fit the hypothesis they test as well as any: with most of
+    // them there, T* collapse towards 0 and any T looks significant. The calibration was
+    // measured with up to half pinned (engine test of the test's size).
+    if 2 * pinned_replicates > replicates {
+        return Err(pinned_refusal(pinned_replicates, replicates));
+    }
     Ok(JointTest {
         tested: (0..names.len())
             .filter(|&k| published[k].is_some())
@@ -125,7 +141,16 @@ pub fn test_published(
         statistic,
         p_value: (1 + exceed) as f64 / (1 + replicates) as f64,
         replicates,
+        pinned: pinned_replicates,
     })
+}
+
+/// Why a test is not made with λc pinned at its bound in `pinned` of `of` replicates.
+fn pinned_refusal(pinned: usize, of: usize) -> FitError {
+    FitError::AtBound(format!(
+        "{pinned} of {of} bootstrap fits put λc at its bound (the smallest λ with knots), too \
+         many to calibrate the test"
+    ))
 }
 
 /// The abscissae, error bars and pooled inflation shared by the original points and every

@@ -46,6 +46,10 @@ pub enum FitError {
     /// points do not bound it, and no interval would mean anything.
     #[error("not bounded by the data: {0}")]
     Unbounded(String),
+    /// A parameter sits at its bound, or the bootstrap pushes it there, where a test's
+    /// resampled distribution collapses (the replicates are pinned with the hypothesis).
+    #[error("at its bound: {0}")]
+    AtBound(String),
     /// The parameters' correlation matrix is singular or too ill-conditioned to trust.
     #[error("ill-conditioned fit: {0}")]
     IllConditioned(String),

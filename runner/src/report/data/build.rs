@@ -579,6 +579,7 @@ pub(super) fn joint_table(fits: &[CurveFit]) -> Vec<JointRow> {
                 statistic: None,
                 p_value: None,
                 replicates: 0,
+                pinned: 0,
                 refused: String::new(),
                 verdict: String::new(),
             };
@@ -604,6 +605,7 @@ pub(super) fn joint_table(fits: &[CurveFit]) -> Vec<JointRow> {
                         statistic: Some(t.statistic),
                         p_value: Some(t.p_value),
                         replicates: t.replicates,
+                        pinned: t.pinned,
                         verdict: verdict.as_str().into(),
                         ..base
                     }
@@ -744,6 +746,7 @@ mod tests {
             statistic: 1.0,
             p_value,
             replicates: 200,
+            pinned: 20,
         })
     }
 

@@ -290,6 +290,8 @@ pub struct JointRow {
     pub statistic: Option<f64>,
     pub p_value: Option<f64>,
     pub replicates: usize,
+    /// Replicates that put λc at its bound.
+    pub pinned: usize,
     /// Empty when tested; otherwise why not, in one sentence.
     pub refused: String,
     /// inconsistent (p < 0.05), consistent (p ≥ 0.05 and the fit constrains every tested

@@ -31,6 +31,7 @@ pub fn refusal_sentence(e: &FitError) -> String {
         FitError::NoConvergence(r) => format!("Refused, no convergence: {r}."),
         FitError::Unbounded(r) => format!("Refused, not bounded by the data: {r}."),
         FitError::InvalidInput(r) => format!("Refused, invalid input: {r}."),
+        FitError::AtBound(r) => format!("Not tested: {r}."),
     };
     reason
 }
