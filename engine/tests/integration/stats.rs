@@ -194,24 +194,27 @@ fn synthetic_points(
             let data: Vec<Vec<bool>> = (0..realizations)
                 .map(|_| telegraph(rng, samples, p, 0.2))
                 .collect();
-            let estimate = probability_from_indicators(&data);
-            let counts = data
-                .iter()
-                .map(|d| RealizationCounts {
-                    samples: d.len(),
-                    knotted: d.iter().filter(|&&k| k).count(),
-                    events: (0..d.len())
-                        .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
-                        .count(),
-                })
-                .collect();
-            FitPoint {
-                x,
-                sigma: estimate.fit_sigma(),
-                realizations: counts,
-            }
+            fit_point(x, &data)
         })
         .collect()
+}
+
+/// The fit's view of one point's knotted indicators, one series per realization.
+fn fit_point(x: f64, data: &[Vec<bool>]) -> FitPoint {
+    FitPoint {
+        x,
+        sigma: probability_from_indicators(data).fit_sigma(),
+        realizations: data
+            .iter()
+            .map(|d| RealizationCounts {
+                samples: d.len(),
+                knotted: d.iter().filter(|&&k| k).count(),
+                events: (0..d.len())
+                    .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
+                    .count(),
+            })
+            .collect(),
+    }
 }
 
 #[test]
@@ -678,21 +681,7 @@ fn campaign_like_sweep(
             let data: Vec<Vec<bool>> = (0..realizations)
                 .map(|_| telegraph(rng, 1000, p, (1.0 / lifetime).min(1.0)))
                 .collect();
-            let estimate = probability_from_indicators(&data);
-            FitPoint {
-                x,
-                sigma: estimate.fit_sigma(),
-                realizations: data
-                    .iter()
-                    .map(|d| RealizationCounts {
-                        samples: d.len(),
-                        knotted: d.iter().filter(|&&k| k).count(),
-                        events: (0..d.len())
-                            .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
-                            .count(),
-                    })
-                    .collect(),
-            }
+            fit_point(x, &data)
         })
         .collect()
 }
