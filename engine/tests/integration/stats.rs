@@ -757,3 +757,67 @@ fn joint_test_of_the_papers_lambda_c_and_delta_has_its_nominal_size_and_power() 
         "power at 32 realizations: {rejected_far_32}/100"
     );
 }
+
+/// The joint test of the paper's (α, β) on synthetic Γ sweeps shaped like fig2a's target
+/// campaign (λ = 4, 8 realizations × 1000 samples per point, knot lifetimes of 4 samples).
+fn gamma_joint_rejections(
+    truth: [f64; 2],
+    realizations: usize,
+    runs: u64,
+    seed: u64,
+) -> (usize, usize) {
+    let model = FitModel::GammaExponential;
+    let guard = FitGuard {
+        bootstrap: 100,
+        ..FitGuard::default()
+    };
+    let xs = [1e-3, 2e-3, 3e-3, 4e-3, 5e-3];
+    let (mut rejected, mut refused) = (0, 0);
+    for run in 0..runs {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + run);
+        let points: Vec<FitPoint> = xs
+            .iter()
+            .map(|&g| {
+                let p = model.evaluate(&truth, g);
+                let data: Vec<Vec<bool>> = (0..realizations)
+                    .map(|_| telegraph(&mut rng, 4000, p, 0.25))
+                    .collect();
+                fit_point(g, &data)
+            })
+            .collect();
+        match test_published(model, &points, &[Some(2.6e-3), Some(9.6e4)], &guard, run) {
+            Ok(t) => rejected += usize::from(t.rejects()),
+            Err(_) => refused += 1,
+        }
+    }
+    (rejected, refused)
+}
+
+/// The joint test on the Γ law has its size, and rejects the paper's (α, β) where the truth is
+/// fig2a target's fit (6.4e-3, 1.45e5). Measured: size 7/121 at 8 realizations and 2/89 at 32,
+/// power 139/141 at 8; the sweeps that the guard refuses (fewer than 5 points with knots: P is
+/// 1e-4 at Γ = 5e-3) are not tested.
+#[test]
+fn joint_test_of_the_papers_alpha_and_beta_has_its_size_and_power() {
+    let (rejected, refused) = gamma_joint_rejections([2.6e-3, 9.6e4], 8, 200, 31000);
+    let (rejected_far, refused_far) = gamma_joint_rejections([6.4e-3, 1.45e5], 8, 200, 33000);
+    let (rejected_32, refused_32) = gamma_joint_rejections([2.6e-3, 9.6e4], 32, 100, 35000);
+    let (tested, tested_far, tested_32) = (200 - refused, 200 - refused_far, 100 - refused_32);
+    println!(
+        "α, β: size {rejected}/{tested} at 8, {rejected_32}/{tested_32} at 32; power \
+         {rejected_far}/{tested_far} at 8"
+    );
+    assert!(tested >= 100 && tested_far >= 100 && tested_32 >= 80);
+    assert!(
+        100 * rejected <= 12 * tested,
+        "size at 8: {rejected}/{tested}"
+    );
+    assert!(
+        100 * rejected_32 <= 12 * tested_32,
+        "size at 32: {rejected_32}/{tested_32}"
+    );
+    assert!(
+        100 * rejected_far >= 70 * tested_far,
+        "power at 8: {rejected_far}/{tested_far}"
+    );
+}
