@@ -244,7 +244,7 @@ pub struct CurveFit {
     pub paper: Option<Vec<PaperValue>>,
     /// Parameters of the paper's law on these points (see [`paper_curve`]).
     pub paper_params: Option<Vec<f64>>,
-    /// The joint test of the paper's values (see [`paper_joint_test`]); `None` where the fit was
+    /// The joint test of the paper's values (see `paper_joint_test`); `None` where the fit was
     /// refused or the paper quotes no full set.
     pub joint: Option<Result<JointTest, FitError>>,
 }
