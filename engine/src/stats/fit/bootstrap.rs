@@ -274,18 +274,10 @@ fn bootstrap(
     guard: &FitGuard,
     seed: u64,
 ) -> Result<Vec<Vec<f64>>, FitError> {
-    let x: Vec<f64> = points.iter().map(|p| p.x).collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut replicates: Vec<Vec<f64>> = Vec::new();
-    for _ in 0..guard.bootstrap {
-        let (yb, nb): (Vec<f64>, Vec<f64>) = points.iter().map(|p| resampled(p, &mut rng)).unzip();
-        if yb.iter().filter(|&&v| v > 0.0).count() < model.parameter_names().len() {
-            continue;
-        }
-        if let Ok(f) = fit_reweighted(model, &x, &yb, sigma, &nb, inflation) {
-            replicates.push(f.params);
-        }
-    }
+    for_each_replicate(model, points, sigma, inflation, guard, seed, |_, _, fit| {
+        replicates.push(fit.params.clone())
+    });
     let wanted = (guard.min_bootstrap_fraction * guard.bootstrap as f64).ceil() as usize;
     if replicates.len() < wanted {
         return Err(FitError::NoConvergence(format!(
@@ -297,8 +289,33 @@ fn bootstrap(
     Ok(replicates)
 }
 
+/// Calls `each(y, n, fit)` for every bootstrap replicate (seeded ChaCha8) that has at least as
+/// many points with knots as parameters and whose reweighted fit converges: the intervals and
+/// the joint test draw the same replicates from the same seed.
+pub(super) fn for_each_replicate(
+    model: FitModel,
+    points: &[FitPoint],
+    sigma: &[f64],
+    inflation: f64,
+    guard: &FitGuard,
+    seed: u64,
+    mut each: impl FnMut(&[f64], &[f64], &LmResult),
+) {
+    let x: Vec<f64> = points.iter().map(|p| p.x).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for _ in 0..guard.bootstrap {
+        let (yb, nb): (Vec<f64>, Vec<f64>) = points.iter().map(|p| resampled(p, &mut rng)).unzip();
+        if yb.iter().filter(|&&v| v > 0.0).count() < model.parameter_names().len() {
+            continue;
+        }
+        if let Ok(f) = fit_reweighted(model, &x, &yb, sigma, &nb, inflation) {
+            each(&yb, &nb, &f);
+        }
+    }
+}
+
 /// One point's P and sample count with its realizations drawn with replacement.
-pub(super) fn resampled(p: &FitPoint, rng: &mut ChaCha8Rng) -> (f64, f64) {
+fn resampled(p: &FitPoint, rng: &mut ChaCha8Rng) -> (f64, f64) {
     let r = p.realizations.len();
     let (mut n, mut k) = (0usize, 0usize);
     for _ in 0..r {

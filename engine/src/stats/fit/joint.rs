@@ -15,12 +15,10 @@
 //! significant.
 
 use super::bootstrap::{
-    amplitude_reweighted, at_its_bound, enough_to_fit, fit_reweighted, points_to_fit, resampled,
-    variance_inflation,
+    amplitude_reweighted, at_its_bound, enough_to_fit, fit_reweighted, for_each_replicate,
+    points_to_fit, variance_inflation,
 };
 use super::*;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 /// The outcome of [`test_published`].
 #[derive(Clone, Debug, PartialEq)]
@@ -97,27 +95,27 @@ pub fn test_published(
         .min()
         .unwrap_or(1) as f64;
     let stretch = if r > 1.0 { r / (r - 1.0) } else { 1.0 };
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut exceed = 0usize;
     let mut replicates = 0usize;
     let mut pinned_replicates = 0usize;
-    for _ in 0..guard.bootstrap {
-        let (yb, nb): (Vec<f64>, Vec<f64>) = points.iter().map(|p| resampled(p, &mut rng)).unzip();
-        if yb.iter().filter(|&&v| v > 0.0).count() < names.len() {
-            continue;
-        }
-        let Ok(fit) = fit_reweighted(model, &x, &yb, &sigma, &nb, inflation) else {
-            continue;
-        };
-        pinned_replicates += usize::from(pinned(&fit.params, &yb));
-        let Some(held) = data.under(best_amplitude, best_shape, &yb, &nb) else {
-            continue;
-        };
-        let t = stretch
-            * (data.deviance(&held, &yb, &nb) - data.deviance(&fit.params, &yb, &nb)).max(0.0);
-        replicates += 1;
-        exceed += usize::from(t >= statistic);
-    }
+    for_each_replicate(
+        model,
+        &points,
+        &sigma,
+        inflation,
+        guard,
+        seed,
+        |yb, nb, fit| {
+            pinned_replicates += usize::from(pinned(&fit.params, yb));
+            let Some(held) = data.under(best_amplitude, best_shape, yb, nb) else {
+                return;
+            };
+            let t = stretch
+                * (data.deviance(&held, yb, nb) - data.deviance(&fit.params, yb, nb)).max(0.0);
+            replicates += 1;
+            exceed += usize::from(t >= statistic);
+        },
+    );
     let wanted = (guard.min_bootstrap_fraction * guard.bootstrap as f64).ceil() as usize;
     if replicates < wanted.max(1) {
         return Err(FitError::NoConvergence(format!(
