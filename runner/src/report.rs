@@ -97,7 +97,13 @@ pub fn render_report_with(
     std::fs::create_dir_all(&figure_dir).map_err(|e| ReportError::Io(figure_dir.clone(), e))?;
 
     let points = analysis::group_points(&input.records, &input.sweep_keys);
-    let fits = analysis::fit_curves(&points, &input.sweep_keys, &models, &FitGuard::default());
+    let fits = analysis::fit_curves(
+        &points,
+        &input.sweep_keys,
+        &models,
+        &input.settings.fit_range,
+        &FitGuard::default(),
+    );
     let pooled = data::pooled_types(&points);
     let lookup = |name: &str| unknotting.and_then(|f| f(name));
     let within = pooled.within_crossing(&lookup);

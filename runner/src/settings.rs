@@ -4,6 +4,7 @@
 
 use engine::fiber::SceneSpec;
 use engine::knot::KnotOptions;
+use engine::stats::fit::FitModel;
 use serde::{Deserialize, Serialize};
 
 /// The manifest's `run:` block, validated.
@@ -180,10 +181,23 @@ pub struct ReportSettings {
     /// abscissa (rigidity, length) is swept.
     #[serde(default)]
     pub fits: Vec<String>,
+    /// The stretch of a law's abscissa it is fitted on, e.g. `{rigidity: [1.0e-3, 1.0e-2]}`
+    /// (ends included): the points outside it are drawn but not fitted. A law without an entry
+    /// is fitted to all its points.
+    #[serde(default)]
+    pub fit_range: std::collections::BTreeMap<String, [f64; 2]>,
     /// Figures drawn only when asked for, e.g. `[tight_transition, composite_knots]` or
     /// `[knot_examples]`.
     #[serde(default)]
     pub panels: Vec<Panel>,
+}
+
+/// The sweep key that a law is a function of.
+pub fn abscissa(model: FitModel) -> &'static str {
+    match model {
+        FitModel::GammaExponential => "rigidity",
+        FitModel::LengthPowerLaw => "length",
+    }
 }
 
 /// A figure of one of the paper's experiments that other reports leave out.

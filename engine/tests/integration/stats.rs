@@ -222,7 +222,7 @@ fn gamma_fit_recovers_known_parameters_within_its_intervals() {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     let truth = [2.6e-3, 9.6e4];
     let model = FitModel::GammaExponential;
-    // A low-Γ point below the peak is excluded by the high-Γ rule.
+    // A low-Γ point off the law, left out by the caller (the runner's `report.fit_range`).
     let xs = [5e-4, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3];
     let law = |g: f64| {
         if g < 1e-3 {
@@ -231,7 +231,8 @@ fn gamma_fit_recovers_known_parameters_within_its_intervals() {
             model.evaluate(&truth, g)
         }
     };
-    let points = synthetic_points(&mut rng, &xs, &law, 16, 40_000);
+    let mut points = synthetic_points(&mut rng, &xs, &law, 16, 40_000);
+    points.retain(|p| p.x >= 1e-3);
     let fit = fit_points(model, &points, &FitGuard::default(), 5).unwrap();
     println!("{fit:?}");
     assert_eq!(fit.x_used.len(), 6);
@@ -794,8 +795,8 @@ fn gamma_joint_rejections(
 }
 
 /// The joint test on the Γ law has its size, and rejects the paper's (α, β) where the truth is
-/// fig2a target's fit (6.4e-3, 1.45e5). Measured: size 7/121 at 8 realizations and 2/89 at 32,
-/// power 139/141 at 8; the sweeps that the guard refuses (fewer than 5 points with knots: P is
+/// fig2a target's fit (6.4e-3, 1.45e5). Measured: size 8/163 at 8 realizations and 3/100 at 32,
+/// power 148/150 at 8; the sweeps that the guard refuses (fewer than 5 points with knots: P is
 /// 1e-4 at Γ = 5e-3) are not tested.
 #[test]
 fn joint_test_of_the_papers_alpha_and_beta_has_its_size_and_power() {

@@ -32,6 +32,7 @@ pub use suggest::{did_you_mean, edit_distance};
 use crate::plan::Plan;
 use crate::settings::ReportSettings;
 use check::{describe, parse_block};
+use engine::stats::fit::FitModel;
 use error::Ctx;
 use serde_yaml::Value;
 use std::collections::BTreeSet;
@@ -137,6 +138,7 @@ pub fn parse(
         None => ReportSettings::default(),
     };
     check_transition(&ctx, &analysis_block, &run, &analysis, &report)?;
+    check_fit_range(&ctx, &report)?;
 
     let sweep = sel.layer("sweep", raw.sweep.as_ref(), |p| p.sweep.as_ref());
     let combine = sel
@@ -224,6 +226,34 @@ fn check_transition(
         );
         e.hint = Some("set `analysis.transition_interval: 10` (turnover times between frames, as in Favier Fig. 6b)".into());
         return Err(e);
+    }
+    Ok(())
+}
+
+/// Each `report.fit_range` entry names a law's abscissa and an interval with finite ends in
+/// increasing order.
+fn check_fit_range(ctx: &Ctx, report: &ReportSettings) -> Result<(), ManifestError> {
+    let abscissas: Vec<&str> = [FitModel::GammaExponential, FitModel::LengthPowerLaw]
+        .into_iter()
+        .map(crate::settings::abscissa)
+        .collect();
+    for (key, &[lo, hi]) in &report.fit_range {
+        let field = format!("report.fit_range.{key}");
+        if !abscissas.contains(&key.as_str()) {
+            return Err(ctx.err(
+                &field,
+                format!(
+                    "`{key}` is no fitted law's abscissa: expected one of {}",
+                    abscissas.join(", ")
+                ),
+            ));
+        }
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(ctx.err(
+                &field,
+                format!("[{lo}, {hi}] is not an interval: two finite numbers, the lower first"),
+            ));
+        }
     }
     Ok(())
 }

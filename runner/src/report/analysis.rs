@@ -14,6 +14,7 @@ use engine::stats::{
 };
 use serde_json::{Map, Value};
 use std::cmp::Ordering;
+use std::collections::BTreeMap;
 
 /// All realizations of one sweep point and their statistics.
 #[derive(Clone, Debug)]
@@ -186,13 +187,7 @@ pub(crate) fn point_label(point: &serde_json::Map<String, Value>, sweep_keys: &[
     }
 }
 
-/// The sweep key that a law is a function of.
-pub fn abscissa(model: FitModel) -> &'static str {
-    match model {
-        FitModel::GammaExponential => "rigidity",
-        FitModel::LengthPowerLaw => "length",
-    }
-}
+pub use crate::settings::abscissa;
 
 /// The paper's law on our axes: its quoted parameters, with the amplitude A (which it does not
 /// quote) fitted to our points with λc and δ held at its values.
@@ -375,21 +370,31 @@ pub fn fits_to_make(names: &[String], sweep_keys: &[String]) -> (Vec<FitModel>, 
     (models, unknown)
 }
 
-/// Fits every curve along each model's abscissa. Seeds are fixed so that a report is
-/// reproducible from the cache.
+/// Fits every curve along each model's abscissa, on the stretch `fit_range` gives it (all of
+/// it without an entry). Seeds are fixed so that a report is reproducible from the cache.
 pub fn fit_curves(
     points: &[PointStats],
     sweep_keys: &[String],
     models: &[FitModel],
+    fit_range: &BTreeMap<String, [f64; 2]>,
     guard: &FitGuard,
 ) -> Vec<CurveFit> {
     let mut out = Vec::new();
     for &model in models {
         let key = abscissa(model);
-        for (ci, (curve, members)) in curves_along(points, sweep_keys, key)
+        let in_range = |i: &usize| {
+            fit_range.get(key).is_none_or(|&[lo, hi]| {
+                points[*i]
+                    .coordinate(key)
+                    .is_some_and(|x| lo <= x && x <= hi)
+            })
+        };
+        for (ci, (curve, along)) in curves_along(points, sweep_keys, key)
             .into_iter()
             .enumerate()
         {
+            let first = &points[along[0]];
+            let members: Vec<usize> = along.iter().copied().filter(in_range).collect();
             let fit_input: Vec<FitPoint> = members
                 .iter()
                 .map(|&i| FitPoint {
@@ -399,13 +404,16 @@ pub fn fit_curves(
                 })
                 .collect();
             let outcome = if members.len() < 2 {
-                Err(FitError::TooThin(format!(
-                    "{key} takes a single value on this curve"
-                )))
+                Err(FitError::TooThin(match fit_range.get(key) {
+                    Some([lo, hi]) => format!(
+                        "{} point(s) with {key} in report.fit_range [{lo}, {hi}]",
+                        members.len()
+                    ),
+                    None => format!("{key} takes a single value on this curve"),
+                }))
             } else {
                 fit_points(model, &fit_input, guard, 0x5eed + ci as u64)
             };
-            let first = &points[members[0]];
             let paper = paper_values(model, &first.flow, first.contact());
             let paper_params = paper
                 .as_ref()

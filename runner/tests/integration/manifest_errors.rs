@@ -295,6 +295,21 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`analysis.transition_interval`", "sample interval"],
         ),
         case(
+            "fit range on a key that no law is fitted along",
+            format!("{GOOD}report:\n  fit_range: {{radius: [0.1, 1]}}\n"),
+            &["`report.fit_range.radius`", "no fitted law's abscissa", "rigidity, length"],
+        ),
+        case(
+            "fit range with its ends reversed",
+            format!("{GOOD}report:\n  fit_range:\n    rigidity: [1.0e-2, 1.0e-3]\n"),
+            &["`report.fit_range.rigidity`", "m.yaml:", "not an interval"],
+        ),
+        case(
+            "fit range with one end",
+            format!("{GOOD}report:\n  fit_range: {{rigidity: [1.0e-3]}}\n"),
+            &["`report", "2"],
+        ),
+        case(
             "tight-transition panel without its frames",
             format!("{GOOD}report:\n  panels: [tight_transition]\n"),
             &["`report.panels`", "analysis.transition_interval: 10"],

@@ -181,6 +181,7 @@ fn input(
         settings: ReportSettings {
             template: None,
             fits: fits.iter().map(|s| s.to_string()).collect(),
+            fit_range: Default::default(),
             panels: Vec::new(),
         },
         planned: records.len() + 2,
@@ -269,6 +270,48 @@ fn check_figures(md: &str, out: &Path, expected: &[&str]) {
             path.display()
         );
     }
+}
+
+/// `report.fit_range` fits a stretch of the abscissa: the points outside it are left out of
+/// the fit (the Points column counts the fitted ones) and the text names the stretch; a
+/// stretch without two points refuses the fit, saying so.
+#[test]
+fn a_fit_range_leaves_the_points_outside_it_out_of_the_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let l7_row = |range: Option<[f64; 2]>| {
+        let mut input = gamma_sweep();
+        input.settings.fit_range = range
+            .map(|r| [("rigidity".to_string(), r)].into_iter().collect())
+            .unwrap_or_default();
+        let md =
+            std::fs::read_to_string(render(&input, &templates(), dir.path()).unwrap()).unwrap();
+        let row = md
+            .lines()
+            .find(|l| l.starts_with("| flow = L7 | P = α exp(−β Γ²) |"))
+            .unwrap()
+            .to_string();
+        (md, row)
+    };
+    let (md, row) = l7_row(None);
+    assert!(
+        md.contains("A law is\nfitted to all its points. Intervals"),
+        "{md}"
+    );
+    assert!(row.ends_with("| 6 |"), "{row}");
+    // The sweep's Γ run from 5e-4 to 5e-3: the range drops the first.
+    let (md, row) = l7_row(Some([1e-3, 1e-2]));
+    assert!(
+        md.contains("abscissa: rigidity from 0.001 to 0.01 (the points outside"),
+        "{md}"
+    );
+    assert!(row.ends_with("| 5 |"), "{row}");
+    let (_, row) = l7_row(Some([6e-3, 1e-2]));
+    assert!(
+        row.contains(
+            "**Refused, too thin: 0 point(s) with rigidity in report.fit_range [0.006, 0.01]"
+        ),
+        "{row}"
+    );
 }
 
 #[test]

@@ -155,16 +155,16 @@ impl Fit {
 /// variance inflation pooled over points from their error bars. Each bootstrap replicate draws
 /// each point's realizations with replacement and refits the same way.
 ///
-/// For [`FitModel::GammaExponential`] only the high-Γ side is fitted: points at or beyond the
-/// maximum of P. For [`FitModel::LengthPowerLaw`] all points are used (those below λc contribute
-/// through the model's zero).
+/// Every point with a finite P is fitted (for [`FitModel::LengthPowerLaw`] those below λc
+/// contribute through the model's zero); a caller that fits a stretch of the abscissa passes
+/// only its points.
 pub fn fit_points(
     model: FitModel,
     points: &[FitPoint],
     guard: &FitGuard,
     seed: u64,
 ) -> Result<Fit, FitError> {
-    let points = points_to_fit(model, points);
+    let points = points_to_fit(points);
     enough_to_fit(model, &points, guard)?;
     let m = model.parameter_names().len();
     let x: Vec<f64> = points.iter().map(|p| p.x).collect();
@@ -210,22 +210,14 @@ pub(super) fn at_its_bound(bound: Option<f64>, value: f64) -> bool {
     bound.is_some_and(|b| b - value < 1e-3 * b.abs().max(1.0))
 }
 
-/// The points with a finite P in order of x; for [`FitModel::GammaExponential`] only those
-/// from the maximum of P on.
-pub(super) fn points_to_fit(model: FitModel, points: &[FitPoint]) -> Vec<FitPoint> {
+/// The points with a finite P, in order of x.
+pub(super) fn points_to_fit(points: &[FitPoint]) -> Vec<FitPoint> {
     let mut points: Vec<FitPoint> = points
         .iter()
         .filter(|p| p.probability().is_finite())
         .cloned()
         .collect();
     points.sort_by(|a, b| a.x.total_cmp(&b.x));
-    if model == FitModel::GammaExponential {
-        if let Some(peak) = (0..points.len())
-            .max_by(|&i, &j| points[i].probability().total_cmp(&points[j].probability()))
-        {
-            points.drain(..peak);
-        }
-    }
     points
 }
 

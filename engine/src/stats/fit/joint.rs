@@ -63,7 +63,7 @@ pub fn test_published(
             names[1..].join(", ")
         )));
     }
-    let points = points_to_fit(model, points);
+    let points = points_to_fit(points);
     enough_to_fit(model, &points, guard)?;
     let x: Vec<f64> = points.iter().map(|p| p.x).collect();
     let sigma: Vec<f64> = points.iter().map(|p| p.sigma).collect();

@@ -221,6 +221,12 @@ pub fn build(
             s
         },
         fit_rows: fit_table(fits),
+        fit_ranges: input
+            .settings
+            .fit_range
+            .iter()
+            .map(|(key, [lo, hi])| format!("{key} from {lo} to {hi}"))
+            .collect(),
         joint_rows: joint_table(fits),
         claims: crate::report::favier::statements::claims(points, &input.sweep_keys, &input.ftle),
         claims_left_out: points

@@ -86,6 +86,10 @@ pub struct ReportData {
     /// Outcomes, recoveries and worst errors per point.
     pub health_rows: Vec<crate::report::health::HealthRow>,
     pub fit_rows: Vec<FitRow>,
+    /// The stretches of an abscissa that its law is fitted on (`report.fit_range`), e.g.
+    /// "rigidity from 0.001 to 0.01"; absent where every law takes all its points.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub fit_ranges: Vec<String>,
     /// The joint test of the paper's parameter set on each fitted curve that has one.
     pub joint_rows: Vec<JointRow>,
     /// Where the paper prints the values compared.
