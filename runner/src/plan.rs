@@ -178,6 +178,41 @@ impl Plan {
         self.is_this_runners_numerics() && self.key_scheme == KeyScheme::Trajectory
     }
 
+    /// The plan at the points `keep` selects (`runner run --only`): their tasks under the same
+    /// keys, and the cost of those alone.
+    pub fn restricted(&self, keep: &[bool]) -> Plan {
+        let mut index = vec![None; self.points.len()];
+        let mut points = Vec::new();
+        let mut estimate = Estimate::default();
+        for (i, p) in self.points.iter().enumerate().filter(|(i, _)| keep[*i]) {
+            index[i] = Some(points.len());
+            points.push(p.clone());
+            let run = self.run_of(i);
+            let (seconds, bytes, cache) = Estimate::task(&p.spec, &run, &self.analysis);
+            let r = run.realizations as f64;
+            estimate.core_seconds += seconds * r;
+            estimate.max_task_seconds = estimate.max_task_seconds.max(seconds);
+            estimate.max_task_bytes = estimate.max_task_bytes.max(bytes);
+            estimate.cache_bytes += cache * r;
+        }
+        let tasks = self
+            .tasks
+            .iter()
+            .filter_map(|t| {
+                Some(Task {
+                    point: index[t.point]?,
+                    ..t.clone()
+                })
+            })
+            .collect();
+        Plan {
+            points,
+            tasks,
+            estimate,
+            ..self.clone()
+        }
+    }
+
     /// The same plan under key scheme `scheme` (see [`Plan::with_engine_version`]).
     pub fn with_key_scheme(&self, scheme: KeyScheme) -> Result<Plan, CanonicalError> {
         let run = self.run.identity(scheme);

@@ -39,6 +39,9 @@ pub struct RunOptions {
     pub no_report: bool,
     pub quiet: bool,
     pub shard: Option<ShardSpec>,
+    /// Only the sweep points these select (`--only KEY=V1,V2`; none: every point). Like a
+    /// shard, such a run writes no report and no compact results.
+    pub only: Vec<PointFilter>,
     /// Do not wait for realizations that other runners are computing.
     pub no_wait: bool,
     pub lease: LeaseConfig,
@@ -48,6 +51,86 @@ pub struct RunOptions {
     pub stop: Arc<AtomicBool>,
     /// Install a Ctrl-C handler that sets `stop` ([`stop_on_interrupt`]); the binary does.
     pub handle_interrupts: bool,
+}
+
+/// `--only KEY=V1,V2,…`: the sweep points whose coordinate KEY takes one of the values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointFilter {
+    pub key: String,
+    pub values: Vec<String>,
+}
+
+impl std::str::FromStr for PointFilter {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (key, values) = s
+            .split_once('=')
+            .ok_or_else(|| format!("`{s}`: expected KEY=V1,V2,… (e.g. length=8,10,12)"))?;
+        let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).collect();
+        if key.trim().is_empty() || values.iter().any(String::is_empty) {
+            return Err(format!("`{s}`: expected KEY=V1,V2,… (e.g. length=8,10,12)"));
+        }
+        Ok(PointFilter {
+            key: key.trim().to_string(),
+            values,
+        })
+    }
+}
+
+/// Which of the plan's points pass every filter. `Err` names a key that is not swept, a value
+/// of the wrong kind, or one that no point takes (a typo must not select nothing silently).
+pub fn select_points(plan: &Plan, filters: &[PointFilter]) -> Result<Vec<bool>, String> {
+    let mut keep = vec![true; plan.points.len()];
+    for f in filters {
+        if !plan.sweep_keys.contains(&f.key) {
+            return Err(format!(
+                "--only {}: `{}` is not swept here (swept: {})",
+                f.key,
+                f.key,
+                plan.sweep_keys.join(", ")
+            ));
+        }
+        let coords: Vec<&serde_json::Value> =
+            plan.points.iter().map(|p| &p.coords[&f.key]).collect();
+        let mut matched = vec![false; coords.len()];
+        for v in &f.values {
+            let hits: Vec<usize> = (0..coords.len())
+                .filter(|&i| coordinate_is(coords[i], v))
+                .collect();
+            if hits.is_empty() {
+                let mut taken: Vec<String> = coords.iter().map(|c| display(c)).collect();
+                taken.dedup();
+                return Err(format!(
+                    "--only {}={v}: no point has {} = {v} (it takes {})",
+                    f.key,
+                    f.key,
+                    taken.join(", ")
+                ));
+            }
+            for i in hits {
+                matched[i] = true;
+            }
+        }
+        for (k, m) in keep.iter_mut().zip(matched) {
+            *k &= m;
+        }
+    }
+    Ok(keep)
+}
+
+/// A coordinate against a value as written on the command line: numbers equal to 1e-12
+/// relative (so `1e-3` selects 0.001), anything else as its text.
+fn coordinate_is(coordinate: &serde_json::Value, written: &str) -> bool {
+    match (coordinate.as_f64(), written.parse::<f64>()) {
+        (Some(c), Ok(w)) => (c - w).abs() <= 1e-12 * c.abs().max(w.abs()),
+        (Some(_), Err(_)) => false,
+        _ => display(coordinate) == written,
+    }
+}
+
+fn display(v: &serde_json::Value) -> String {
+    v.as_str().map_or_else(|| v.to_string(), str::to_string)
 }
 
 /// `runner plan`.
@@ -398,7 +481,7 @@ fn check_outputs(a: &RunOptions, plan: &Plan, cache: &Cache, work: &Work) -> Res
         let what = format!("the cache folder {}", cache.dir().display());
         check_writable(cache.dir(), &cache.temp_path("probe"), &what)?;
     }
-    if a.shard.is_none() && !a.no_report && cfg!(feature = "reports") {
+    if a.shard.is_none() && a.only.is_empty() && !a.no_report && cfg!(feature = "reports") {
         let out = results_path(plan, a.out.results.as_deref());
         let dir = out
             .parent()
@@ -422,6 +505,17 @@ pub fn run(a: &RunOptions) -> i32 {
     let (plan, jobs) = match load_plan(&a.common).and_then(|p| Ok((p, default_jobs(a.jobs)?))) {
         Ok(pj) => pj,
         Err(c) => return c,
+    };
+    let plan = if a.only.is_empty() {
+        plan
+    } else {
+        match select_points(&plan, &a.only) {
+            Ok(keep) => plan.restricted(&keep),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 2;
+            }
+        }
     };
     let cache = Cache::new(&a.common.cache_dir);
     if a.dry_run {
@@ -587,6 +681,10 @@ fn finish(a: &RunOptions, plan: &Plan, cache: &Cache) -> i32 {
     if a.no_report {
         return 0;
     }
+    if !a.only.is_empty() {
+        eprintln!("[runner] --only ran a part of the plan: no report or compact results written (`runner report` renders what the cache holds)");
+        return 0;
+    }
     if !cfg!(feature = "reports") {
         eprintln!("[runner] built without the `reports` feature: no report rendered");
         return 0;
@@ -612,6 +710,59 @@ fn finish(a: &RunOptions, plan: &Plan, cache: &Cache) -> i32 {
 mod tests {
     use super::*;
     use crate::manifest::test_support::{plan, BASE};
+
+    /// `--only` keeps the points whose coordinates it names, their tasks under the same keys
+    /// and their cost; a key not swept or a value no point takes is refused, naming it.
+    #[test]
+    fn a_point_selection_keeps_the_named_points_and_their_keys() {
+        let p = plan(&format!(
+            "{BASE}sweep:\n  flow: [L7, L11]\n  rigidity: [1.0e-3, 2.0e-3, 4.0e-3]\n"
+        ))
+        .unwrap();
+        let only = |args: &[&str]| -> Result<Plan, String> {
+            let filters: Vec<PointFilter> = args.iter().map(|a| a.parse().unwrap()).collect();
+            Ok(p.restricted(&select_points(&p, &filters)?))
+        };
+        let part = only(&["rigidity=1e-3,0.004", "flow=L11"]).unwrap();
+        let coords: Vec<String> = part
+            .points
+            .iter()
+            .map(|q| format!("{}/{}", q.coords["flow"], q.coords["rigidity"]))
+            .collect();
+        assert_eq!(coords, ["\"L11\"/0.001", "\"L11\"/0.004"]);
+        let kept: Vec<&crate::plan::Task> = p
+            .tasks
+            .iter()
+            .filter(|t| part.tasks.iter().any(|u| u.key == t.key))
+            .collect();
+        assert_eq!(kept.len(), 4);
+        for (t, u) in kept.iter().zip(&part.tasks) {
+            assert_eq!(
+                (&t.key, t.seed, t.realization),
+                (&u.key, u.seed, u.realization)
+            );
+            assert_eq!(p.points[t.point].coords, part.points[u.point].coords);
+        }
+        let whole = p.estimate.core_seconds;
+        assert!((part.estimate.core_seconds - whole / 3.0).abs() < 1e-9 * whole);
+        for (args, says) in [
+            (
+                ["radius=0.01"],
+                "`radius` is not swept here (swept: flow, rigidity)",
+            ),
+            (
+                ["rigidity=3e-3"],
+                "no point has rigidity = 3e-3 (it takes 0.001, 0.002, 0.004",
+            ),
+            (["flow=L9"], "no point has flow = L9"),
+            (["rigidity=abc"], "no point has rigidity = abc"),
+        ] {
+            let e = only(&args).unwrap_err();
+            assert!(e.contains(says), "{e}");
+        }
+        assert!("rigidity".parse::<PointFilter>().is_err());
+        assert!("rigidity=1e-3,".parse::<PointFilter>().is_err());
+    }
 
     /// What counts as done: a realization in the compact results is not computed again, and
     /// a shard sees only its own tasks.

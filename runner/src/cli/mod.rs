@@ -87,6 +87,10 @@ pub struct RunArgs {
     /// Run only shard I of N (I from 0): a cost-balanced part of the plan. Implies --no-report.
     #[arg(long, value_name = "I/N")]
     shard: Option<ShardSpec>,
+    /// Run only the sweep points whose KEY takes one of the values (repeat for several keys;
+    /// the same keys and targets as the whole plan). Implies --no-report.
+    #[arg(long, value_name = "KEY=V1,V2")]
+    only: Vec<runner::run_cmd::PointFilter>,
     /// Do not wait for realizations that other runners are computing.
     #[arg(long)]
     no_wait: bool,
@@ -263,6 +267,7 @@ pub fn dispatch(command: &Command) -> i32 {
             no_report: a.no_report,
             quiet: a.quiet,
             shard: a.shard,
+            only: a.only.clone(),
             no_wait: a.no_wait,
             lease: a.lease.config(),
             out: a.out.dirs(),

@@ -420,3 +420,35 @@ fn a_target_report_after_a_numerics_bump_shows_the_rounds_it_ran() {
         "{text}"
     );
 }
+
+/// `--only` runs the rounds of the selected points alone, with the keys of the whole plan and
+/// no compact results; the whole run then computes only the rest and ends with the
+/// realizations of a run made in one go.
+#[test]
+fn a_run_of_some_points_is_part_of_the_whole_plan() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    let part = ws.run(
+        &m,
+        "cache",
+        &[
+            "--jobs",
+            "2",
+            "--only",
+            "rigidity=1e-3",
+            "--results",
+            "r.jsonl",
+        ],
+    );
+    // The point's 2 + 2 + 4 realizations, then its 8 extended: half of the whole run's 32.
+    assert_eq!(computed_in_all_rounds(&part), 16, "{part:?}");
+    assert!(
+        !ws.path("r.jsonl").exists(),
+        "a part writes no compact results"
+    );
+    let rest = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&rest), 16);
+    ws.run(&m, "one", &["--jobs", "2", "--results", "one.jsonl"]);
+    assert_eq!(ws.hashes(&m, "cache"), ws.hashes(&m, "one"));
+    assert_eq!(summaries(&ws, "r.jsonl"), summaries(&ws, "one.jsonl"));
+}
