@@ -27,12 +27,10 @@ sweep:
   rigidity: {log: [1.0e-4, 1.0e-1], points: 7}
 report:
   fits: [gamma_exponential]
-  # The law is fitted where it decays: with the paper's β, exp(−βΓ²) > 0.9 below Γ = 1e-3, so
-  # the points there only inform α, and there our P is not flat (at 64 points per unit length
-  # it rises from 0.0024 at Γ = 1e-4 to 0.0061 at 1e-3, fig2a `target`), which the law does not
-  # describe. Stated here, not taken from the data's maximum, so that one noisy point cannot
-  # choose the fitted points.
-  fit_range: {rigidity: [1.0e-3, 1.0e-1]}
+  # Every Γ is fitted, as the paper's α (the plateau) implies: the law is flat below
+  # Γ ≈ 1/√β ≈ 3e-3, so the small-Γ points set α and the decay sets β. (`fit_range` would fit
+  # a stretch only; taking the points from P's maximum on, as the reports did until
+  # 2026-12-25, let one noisy point choose the fitted ones.)
 profiles:
   # The paper's scale: 10^4 turnover times, 4 samples per turnover time, 512 realizations.
   paper:
