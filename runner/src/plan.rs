@@ -80,6 +80,24 @@ pub const SECONDS_PER_ANALYSIS_N256: f64 = 0.0005;
 pub const RECORD_BYTES_PER_SAMPLE: f64 = 64.0;
 
 impl Estimate {
+    /// Adds a point of `realizations` realizations, each costing [`Estimate::task`]; returns
+    /// the core-seconds of one.
+    pub fn add_point(
+        &mut self,
+        spec: &SceneSpec,
+        run: &RunSettings,
+        analysis: &AnalysisSettings,
+        realizations: usize,
+    ) -> f64 {
+        let (seconds, bytes, cache) = Estimate::task(spec, run, analysis);
+        let r = realizations as f64;
+        self.core_seconds += seconds * r;
+        self.max_task_seconds = self.max_task_seconds.max(seconds);
+        self.max_task_bytes = self.max_task_bytes.max(bytes);
+        self.cache_bytes += cache * r;
+        seconds
+    }
+
     /// Cost of one realization: duration × (0.03 s + 0.009 s × λ with contact) × (N/256) ×
     /// (2e-3/dt) for the integrator plus samples × 0.5 ms × (N/256) for knot analysis (when
     /// on). Memory: the series (40 B per sample) plus
@@ -188,12 +206,7 @@ impl Plan {
             index[i] = Some(points.len());
             points.push(p.clone());
             let run = self.run_of(i);
-            let (seconds, bytes, cache) = Estimate::task(&p.spec, &run, &self.analysis);
-            let r = run.realizations as f64;
-            estimate.core_seconds += seconds * r;
-            estimate.max_task_seconds = estimate.max_task_seconds.max(seconds);
-            estimate.max_task_bytes = estimate.max_task_bytes.max(bytes);
-            estimate.cache_bytes += cache * r;
+            estimate.add_point(&p.spec, &run, &self.analysis, run.realizations);
         }
         let tasks = self
             .tasks

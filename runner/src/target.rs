@@ -335,14 +335,9 @@ pub fn sized_plan(plan: &Plan, sizes: &[PointSize]) -> Plan {
         p.size = Some(*size);
         let mut run = plan.run.clone();
         run.duration = size.duration;
-        let (seconds, bytes, cache) = Estimate::task(&p.spec, &run, &plan.analysis);
-        p.task_seconds = seconds;
-        let e = &mut sized.estimate;
-        let r = size.realizations as f64;
-        e.core_seconds += seconds * r;
-        e.max_task_seconds = e.max_task_seconds.max(seconds);
-        e.max_task_bytes = e.max_task_bytes.max(bytes);
-        e.cache_bytes += cache * r;
+        p.task_seconds = sized
+            .estimate
+            .add_point(&p.spec, &run, &plan.analysis, size.realizations);
     }
     let rekeyed = crate::plan::keyed_tasks(
         &sized.points,

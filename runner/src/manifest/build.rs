@@ -131,12 +131,7 @@ pub(super) fn estimate(
     }
     let mut estimate = Estimate::default();
     for p in points {
-        let (s, bytes, c) = Estimate::task(&p.spec, run, b.analysis);
-        let r = run.realizations as f64;
-        estimate.core_seconds += s * r;
-        estimate.max_task_seconds = estimate.max_task_seconds.max(s);
-        estimate.max_task_bytes = estimate.max_task_bytes.max(bytes);
-        estimate.cache_bytes += c * r;
+        estimate.add_point(&p.spec, run, b.analysis, run.realizations);
     }
     if estimate.max_task_bytes > MAX_TASK_BYTES {
         return Err(ctx.err(&run_l.origin_of("duration", "run"), format!("one realization would hold about {} in memory (limit {}): shorten run.duration, lower run.samples_per_time or scene.points", format_bytes(estimate.max_task_bytes), format_bytes(MAX_TASK_BYTES))));
