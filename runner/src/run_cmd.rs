@@ -99,8 +99,12 @@ pub fn select_points(plan: &Plan, filters: &[PointFilter]) -> Result<Vec<bool>, 
                 .filter(|&i| coordinate_is(coords[i], v))
                 .collect();
             if hits.is_empty() {
-                let mut taken: Vec<String> = coords.iter().map(|c| display(c)).collect();
-                taken.dedup();
+                let mut taken: Vec<String> = Vec::new();
+                for c in coords.iter().map(|c| display(c)) {
+                    if !taken.contains(&c) {
+                        taken.push(c);
+                    }
+                }
                 return Err(format!(
                     "--only {}={v}: no point has {} = {v} (it takes {})",
                     f.key,
@@ -752,7 +756,7 @@ mod tests {
             ),
             (
                 ["rigidity=3e-3"],
-                "no point has rigidity = 3e-3 (it takes 0.001, 0.002, 0.004",
+                "no point has rigidity = 3e-3 (it takes 0.001, 0.002, 0.004)",
             ),
             (["flow=L9"], "no point has flow = L9"),
             (["rigidity=abc"], "no point has rigidity = abc"),
