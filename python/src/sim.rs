@@ -172,7 +172,7 @@ impl Checkpoint {
 /// length, radius, contact_force (a number or `"off"`), penalty, accuracy (`draft`, `standard`,
 /// `fine`), points, points_per_length, fd_order, bdf_order, dt, grid_clustering,
 /// max_length_error, max_stretch_error, recovery_levels, recovery_samples, implicit_contact,
-/// contact_spreading, initial (`"random_straight"`, `{"mode": n, "amplitude": a}`,
+/// contact_spreading, constraint_corrections, contact_guess, contact_tolerance, initial (`"random_straight"`, `{"mode": n, "amplitude": a}`,
 /// `{"file": path}`), duration (the default of `run`), samples_per_time, seed.
 ///
 /// The same keys and seed give bit-identical trajectories to `runner simulate` (and at any

@@ -42,6 +42,8 @@ pub struct BenchArgs {
     pub final_positions: Option<std::path::PathBuf>,
     /// First guess of the contact GMRES ([`Numerics::contact_guess`]).
     pub contact_guess: ContactGuess,
+    /// Where the contact GMRES stops ([`Numerics::contact_tolerance`]).
+    pub contact_tolerance: f64,
     /// Seed of the random straight initial state.
     pub seed: u64,
     /// Print one JSON object per configuration instead of the tables.
@@ -76,6 +78,7 @@ fn scene(args: &BenchArgs, length: f64, points: usize, curve: Option<&Initial>) 
             fd_order: args.fd_order.unwrap_or(dn.fd_order),
             implicit_contact: dn.implicit_contact && !args.explicit_contact,
             contact_guess: args.contact_guess,
+            contact_tolerance: args.contact_tolerance,
             ..dn
         },
         initial: if let Some(curve) = curve {

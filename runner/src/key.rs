@@ -608,28 +608,42 @@ mod tests {
         assert_eq!(back.key().unwrap(), on.key().unwrap());
     }
 
-    /// `contact_guess` is written only when it is not the default (`predicted` since
-    /// numerics-7), as `constraint_corrections`: a default scene's text is that of earlier
-    /// versions but for the version, so their records are still found; a record without the
-    /// field reads as the default.
+    /// The contact solver's options (`contact_guess`, `predicted` since numerics-7, and
+    /// `contact_tolerance`) are written only away from their defaults, as
+    /// `constraint_corrections`: a default scene's text is that of earlier versions but for the
+    /// version, so their records are still found; a record without the field reads as the
+    /// default.
     #[test]
-    fn contact_guess_is_keyed_only_off_its_default() {
-        use engine::fiber::ContactGuess;
+    fn contact_solver_options_are_keyed_only_off_their_defaults() {
+        use engine::fiber::{ContactGuess, Numerics, DEFAULT_CONTACT_TOLERANCE};
         let base = settings(AnalysisSettings::default(), 3);
         assert_eq!(base.scene.numerics.contact_guess, ContactGuess::Predicted);
-        let text = canonical_json(&base).unwrap();
-        assert!(!text.contains("contact_guess"), "{text}");
-        let mut cold = base.clone();
-        cold.scene.numerics.contact_guess = ContactGuess::Zero;
-        let cold_text = canonical_json(&cold).unwrap();
-        assert!(
-            cold_text.contains("\"contact_guess\":\"zero\""),
-            "{cold_text}"
+        assert_eq!(
+            base.scene.numerics.contact_tolerance,
+            DEFAULT_CONTACT_TOLERANCE
         );
-        assert_ne!(cold.key().unwrap(), base.key().unwrap());
-        let back: TaskSettings =
-            serde_json::from_str(&serde_json::to_string(&cold).unwrap()).unwrap();
-        assert_eq!(back.key().unwrap(), cold.key().unwrap());
+        let text = canonical_json(&base).unwrap();
+        for name in ["contact_guess", "contact_tolerance"] {
+            assert!(!text.contains(name), "{text}");
+        }
+        type SetOption = fn(&mut Numerics);
+        let options: [(SetOption, &str); 2] = [
+            (
+                |n| n.contact_guess = ContactGuess::Zero,
+                "\"contact_guess\":\"zero\"",
+            ),
+            (|n| n.contact_tolerance = 1e-8, "\"contact_tolerance\":1e-8"),
+        ];
+        for (set, written) in options {
+            let mut changed = base.clone();
+            set(&mut changed.scene.numerics);
+            let changed_text = canonical_json(&changed).unwrap();
+            assert!(changed_text.contains(written), "{changed_text}");
+            assert_ne!(changed.key().unwrap(), base.key().unwrap());
+            let back: TaskSettings =
+                serde_json::from_str(&serde_json::to_string(&changed).unwrap()).unwrap();
+            assert_eq!(back.key().unwrap(), changed.key().unwrap());
+        }
         let back: TaskSettings =
             serde_json::from_str(&serde_json::to_string(&base).unwrap()).unwrap();
         assert_eq!(back, base);

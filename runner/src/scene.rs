@@ -49,6 +49,7 @@ pub fn scene_key(field: Setting) -> &'static str {
         Setting::RecoveryLevels => "recovery_levels",
         Setting::ContactSpreading => "contact_spreading",
         Setting::ConstraintCorrections => "constraint_corrections",
+        Setting::ContactTolerance => "contact_tolerance",
         Setting::InitialMode => "initial.mode",
         Setting::InitialAmplitude => "initial.amplitude",
         Setting::InitialCurve => "initial.file",
@@ -115,10 +116,13 @@ pub struct SceneConfig {
     pub contact_spreading: Option<f64>,
     /// Tension corrections per step onto the length constraint (default 0: none).
     pub constraint_corrections: Option<u32>,
-    /// First guess of the implicit contact's GMRES: `zero` (default) or `predicted` (the
-    /// pairs' separations predicted from the motion: ~30 % fewer iterations in dense contact,
-    /// the same stopping rule).
+    /// First guess of the implicit contact's GMRES: `predicted` (default since numerics-7: the
+    /// pairs' separations predicted from the motion, ~30 % fewer iterations in dense contact,
+    /// the same stopping rule) or `zero`.
     pub contact_guess: Option<String>,
+    /// Where the implicit contact's GMRES stops, a fraction of its right side in (0, 1)
+    /// (default 1e-13).
+    pub contact_tolerance: Option<f64>,
     /// `random_straight` (default), `{mode: n, amplitude: a}` or `{file: path}`.
     pub initial: Option<Value>,
     /// Duration in turnover times (`runner simulate` only; manifests use `run.duration`).
@@ -483,6 +487,7 @@ impl SceneConfig {
                         )
                     })?,
             },
+            contact_tolerance: self.contact_tolerance.unwrap_or(dn.contact_tolerance),
         })
     }
 }

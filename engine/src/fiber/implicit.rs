@@ -198,9 +198,11 @@ impl ImplicitSolve {
         }
     }
 
-    /// Sets the contact GMRES's first guess ([`super::Numerics::contact_guess`]).
-    pub fn with_contact_guess(mut self, guess: super::ContactGuess) -> Self {
+    /// Sets the contact GMRES's first guess and stopping rule
+    /// ([`super::Numerics::contact_guess`], [`super::Numerics::contact_tolerance`]).
+    pub fn with_contact_solver(mut self, guess: super::ContactGuess, tolerance: f64) -> Self {
         self.coupling.guess = guess;
+        self.coupling.tolerance = tolerance;
         self
     }
 

@@ -50,13 +50,7 @@ impl Motion<'_> {
     }
 }
 
-/// GMRES stops when the scaled residual falls below this fraction of the scaled right side:
-/// far below the step's truncation error, and near enough to rounding that the result does not
-/// depend on the iteration path.
-const RELATIVE_TOLERANCE: f64 = 1e-13;
-
 /// Reusable buffers of the Woodbury correction.
-#[derive(Default)]
 pub struct ContactCoupling {
     /// Pairs whose correction is applied (copied, so the model can move on).
     pub(crate) pairs: Vec<ContactPair>,
@@ -81,6 +75,30 @@ pub struct ContactCoupling {
     pub(crate) total_pairs: u64,
     /// GMRES's first guess ([`super::Numerics::contact_guess`]).
     pub(crate) guess: ContactGuess,
+    /// GMRES stops when the scaled residual falls below this fraction of the scaled right
+    /// side ([`super::Numerics::contact_tolerance`]).
+    pub(crate) tolerance: f64,
+}
+
+impl Default for ContactCoupling {
+    fn default() -> Self {
+        Self {
+            pairs: Vec::new(),
+            spread: Vec::new(),
+            offsets: Vec::new(),
+            root_k: Vec::new(),
+            field: Vec::new(),
+            basis: Vec::new(),
+            hessenberg: Vec::new(),
+            krylov: KrylovScratch::default(),
+            last_iterations: 0,
+            solves: 0,
+            total_iterations: 0,
+            total_pairs: 0,
+            guess: ContactGuess::default(),
+            tolerance: super::DEFAULT_CONTACT_TOLERANCE,
+        }
+    }
 }
 
 /// How the position equation applies a force at a grid point, and so how the correction must
@@ -268,7 +286,7 @@ impl ContactCoupling {
         krylov.coef.clear();
         krylov.coef.resize(m, 0.0);
         if beta > 0.0 {
-            let tolerance = RELATIVE_TOLERANCE * beta;
+            let tolerance = self.tolerance * beta;
             // A warm start's guess ĉ0: GMRES then solves for the correction from the residual
             // g − Ĉ ĉ0, to the same absolute tolerance.
             let mut start = beta;
@@ -670,5 +688,37 @@ mod tests {
         };
         let x_first = solve_with(&mut warm, &sys, &sys.r, first_order);
         assert!(relative_difference(&x_first, &x_cold) < 1e-12);
+    }
+
+    /// `Numerics::contact_tolerance`: a looser stopping rule takes fewer iterations, and moves
+    /// the solution by no more than the tolerance allows. The capacitance matrix Ĉ = I +
+    /// (compliance coupling) has its eigenvalues at 1 and above, so a residual below tol ‖g‖
+    /// bounds the coefficients' error by tol ‖g‖; the solution's error stays within a small
+    /// multiple of tol.
+    #[test]
+    fn a_looser_contact_tolerance_takes_fewer_iterations_within_its_error() {
+        let sys = synthetic(1.0);
+        let solve = |tolerance: f64| {
+            let mut coupling = ContactCoupling {
+                guess: ContactGuess::Zero,
+                tolerance,
+                ..Default::default()
+            };
+            let x = solve_with(&mut coupling, &sys, &sys.r, NO_MOTION);
+            (x, coupling.last_iterations)
+        };
+        let (reference, tight) = solve(crate::fiber::DEFAULT_CONTACT_TOLERANCE);
+        let mut previous = tight;
+        for tolerance in [1e-10, 1e-7, 1e-4, 1e-2] {
+            let (x, iterations) = solve(tolerance);
+            let error = relative_difference(&x, &reference);
+            assert!(
+                iterations <= previous,
+                "{iterations} > {previous} at {tolerance:e}"
+            );
+            assert!(error < 10.0 * tolerance, "error {error:e} at {tolerance:e}");
+            previous = iterations;
+        }
+        assert!(previous + 3 <= tight, "{previous} against {tight}");
     }
 }

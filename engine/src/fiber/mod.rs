@@ -138,6 +138,33 @@ pub struct Numerics {
         serde(default, skip_serializing_if = "ContactGuess::is_default")
     )]
     pub contact_guess: ContactGuess,
+    /// Where the implicit contact's GMRES stops: the residual of the scaled capacitance system
+    /// at this fraction of its right side ([`DEFAULT_CONTACT_TOLERANCE`], near rounding, so
+    /// that the result does not depend on the iteration path). A looser tolerance trades the
+    /// contact solve's accuracy for fewer iterations (docs/accuracy-and-performance.md);
+    /// 0 < tolerance < 1. Left out of the serialised settings (and so of the cache key) at the
+    /// default.
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            default = "default_contact_tolerance",
+            skip_serializing_if = "is_default_contact_tolerance"
+        )
+    )]
+    pub contact_tolerance: f64,
+}
+
+/// [`Numerics::contact_tolerance`]'s default, the stopping rule of every numerics version.
+pub const DEFAULT_CONTACT_TOLERANCE: f64 = 1e-13;
+
+#[cfg(feature = "serde")]
+fn default_contact_tolerance() -> f64 {
+    DEFAULT_CONTACT_TOLERANCE
+}
+
+#[cfg(feature = "serde")]
+fn is_default_contact_tolerance(v: &f64) -> bool {
+    v.to_bits() == DEFAULT_CONTACT_TOLERANCE.to_bits()
 }
 
 /// The implicit contact's first guess of the pair coefficients ĉ_p = √k_p b_pᵀ X^{n+1} (the
@@ -197,6 +224,7 @@ impl Default for Numerics {
             contact_spreading: 1.0,
             constraint_corrections: 0,
             contact_guess: ContactGuess::Predicted,
+            contact_tolerance: DEFAULT_CONTACT_TOLERANCE,
         }
     }
 }

@@ -145,7 +145,7 @@ impl Simulation {
     fn empty(spec: &SceneSpec, samples_per_time: f64) -> Result<Self, FiberError> {
         let p = spec.physics.clone();
         let num = spec.numerics.clone();
-        let contact_guess = num.contact_guess;
+        let (contact_guess, contact_tolerance) = (num.contact_guess, num.contact_tolerance);
         // Every rule lives in `validate.rs`; the resolution rule is the runner's to enforce.
         spec.validate_runnable()?;
         validate_samples_per_time(samples_per_time)?;
@@ -180,7 +180,8 @@ impl Simulation {
             fields: Fields::new(n),
             tension: TensionSolve::new(&ops, n),
             extrapolation: Extrapolation::new(n),
-            implicit: ImplicitSolve::new(&ops, n).with_contact_guess(contact_guess),
+            implicit: ImplicitSolve::new(&ops, n)
+                .with_contact_solver(contact_guess, contact_tolerance),
             projection,
             checks,
             prev_x: vec![[0.0; 3]; n],

@@ -8,7 +8,7 @@
 
 use super::grid::{points_for_spacing, widest_spacing};
 use super::initial::{free_free_mode, free_free_wavenumber};
-use super::{FiberError, Initial, Numerics, Physics, SceneSpec};
+use super::{FiberError, Initial, Numerics, Physics, SceneSpec, DEFAULT_CONTACT_TOLERANCE};
 use std::f64::consts::PI;
 
 /// Largest grid a realization may have: far beyond any experiment (λ = 24 at 64 per unit
@@ -61,6 +61,8 @@ pub enum Setting {
     ContactSpreading,
     /// [`Numerics::constraint_corrections`].
     ConstraintCorrections,
+    /// [`Numerics::contact_tolerance`].
+    ContactTolerance,
     /// The mode number of [`Initial::Mode`].
     InitialMode,
     /// The amplitude of [`Initial::Mode`].
@@ -93,6 +95,7 @@ impl Setting {
             Setting::RecoveryLevels => "recovery_levels",
             Setting::ContactSpreading => "contact_spreading",
             Setting::ConstraintCorrections => "constraint_corrections",
+            Setting::ContactTolerance => "contact_tolerance",
             Setting::InitialMode => "initial.mode",
             Setting::InitialAmplitude => "initial.amplitude",
             Setting::InitialCurve => "initial.curve",
@@ -254,6 +257,17 @@ impl Numerics {
             return Err(SettingError::new(
                 Setting::ConstraintCorrections,
                 k,
+                message,
+            ));
+        }
+        let tolerance = self.contact_tolerance;
+        if !(tolerance > 0.0 && tolerance < 1.0) {
+            let message = format!(
+                "must lie in (0, 1), got {tolerance} (a fraction of the contact system's right side; the default is {DEFAULT_CONTACT_TOLERANCE:e})"
+            );
+            return Err(SettingError::new(
+                Setting::ContactTolerance,
+                tolerance,
                 message,
             ));
         }

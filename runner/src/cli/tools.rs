@@ -138,6 +138,10 @@ pub struct BenchArgs {
     /// default since numerics-7), or zero (numerics-6's cold start).
     #[arg(long, default_value = "predicted", value_parser = contact_guess_parser())]
     pub contact_guess: ContactGuess,
+    /// Where the implicit contact's GMRES stops (numerics option `contact_tolerance`): its
+    /// residual at this fraction of the right side, 0 < T < 1.
+    #[arg(long, value_name = "T", default_value_t = engine::fiber::DEFAULT_CONTACT_TOLERANCE)]
+    pub contact_tolerance: f64,
     /// Seed of the random straight initial state.
     #[arg(long, default_value_t = 3)]
     pub seed: u64,
@@ -162,6 +166,7 @@ impl BenchArgs {
             initial: self.initial.clone(),
             final_positions: self.final_positions.clone(),
             contact_guess: self.contact_guess,
+            contact_tolerance: self.contact_tolerance,
             seed: self.seed,
             json: self.json,
         }

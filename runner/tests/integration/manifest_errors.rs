@@ -104,6 +104,11 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`scene.contact_guess`", "unknown guess `previous`", "zero or predicted"],
         ),
         case(
+            "contact tolerance of 1 or more",
+            g("contact_force: off", "contact_tolerance: 1.5"),
+            &["`scene.contact_tolerance`", "must lie in (0, 1), got 1.5"],
+        ),
+        case(
             "contact law normalised to a resolution ≤ 0",
             g("contact_force: off", "contact_normalised_to: -128"),
             &["`scene.contact_normalised_to`", "got -128"],
