@@ -103,7 +103,11 @@ profiles:
   # Issue 25, after L7: flows L11 and 111 on `target`'s grid, each point to ±25 % or to
   # 16 000 turnover times, read from t = 300 as `target` is (the straight start's transient
   # was measured in L7 only; each report's stationarity check says whether it holds here).
+  # At the paper's 128 points per unit length, as `target_128`: the grid changes P near the
+  # onset (L7, λ = 4 and 6), so the flows are compared in the paper's model.
   target_other_flows:
+    scene:
+      points_per_length: 128
     run:
       duration: 1000
       transient: 300

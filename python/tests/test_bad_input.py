@@ -65,6 +65,7 @@ def test_bad_options():
         (dict(bdf_order=5), ValueError, "`bdf_order`"),
         (dict(accuracy="ultra"), ValueError, "`accuracy`"),
         (dict(contact_force="on"), ValueError, "`contact_force`: expected a number or `off`"),
+        (dict(contact_tolerance=0.0), ValueError, r"`contact_tolerance`: must lie in \(0, 1\), got 0"),
         (dict(stokes="abc"), TypeError, "`stokes`"),
         (dict(points=-3), TypeError, "`points`"),
         (dict(flwo="L7"), TypeError, "unknown field `flwo`"),

@@ -218,7 +218,8 @@ pub fn export(a: &ExportOptions) -> i32 {
 }
 
 /// Writes `plan`'s compact results to `out`, keeping the realizations of an existing file that
-/// the cache no longer holds.
+/// the cache no longer holds, and, for a target, those of rounds that some points reached
+/// ahead of the plan's.
 pub fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
     let previous = if out.is_file() {
         match ResultsFile::read(out) {
@@ -231,7 +232,11 @@ pub fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
     } else {
         None
     };
-    let (file, warnings) = compact_results(plan, cache, previous.as_ref());
+    // A target's points each at the furthest round they reached: a lockstep plan would drop
+    // the realizations of a point run ahead of the others.
+    let furthest = crate::target::furthest_plan(plan, cache, previous.as_ref());
+    let (file, warnings) =
+        compact_results(furthest.as_ref().unwrap_or(plan), cache, previous.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
     }

@@ -214,6 +214,25 @@ pub fn standing(
     cache: &Cache,
     results: Option<&ResultsFile>,
 ) -> Option<Vec<PointTarget>> {
+    replayed_standing(plan, cache, results, true)
+}
+
+/// `plan` with each point at the furthest round the cache and `results` hold of it, without
+/// the lockstep of [`standing`]: what compact results keep, so that a point run ahead of the
+/// others (`runner run --only`) loses nothing when only they survive (replayed, it waits at
+/// the others' round, and a later round finds its realizations). `None` without a target.
+pub fn furthest_plan(plan: &Plan, cache: &Cache, results: Option<&ResultsFile>) -> Option<Plan> {
+    let targets = replayed_standing(plan, cache, results, false)?;
+    Some(current_plan(plan, &targets))
+}
+
+/// [`standing`], with the points in lockstep or each as far as it goes.
+fn replayed_standing(
+    plan: &Plan,
+    cache: &Cache,
+    results: Option<&ResultsFile>,
+    lockstep: bool,
+) -> Option<Vec<PointTarget>> {
     let target = plan.run.target?;
     let compact: HashMap<&str, &RealizationRecord> = results
         .map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)).collect())
@@ -225,6 +244,9 @@ pub fn standing(
     let free: Vec<PointTarget> = (0..plan.points.len())
         .map(|point| replay_point(plan, &target, point, &load, None))
         .collect();
+    if !lockstep {
+        return Some(free);
+    }
     // The rounds go in lockstep: a point that the cache holds further (pooled from another
     // manifest, or one shard's part of a round done before another's has started) waits at
     // the others' round, so that every shard of a round sees the same plan.

@@ -452,3 +452,31 @@ fn a_run_of_some_points_is_part_of_the_whole_plan() {
     assert_eq!(ws.hashes(&m, "cache"), ws.hashes(&m, "one"));
     assert_eq!(summaries(&ws, "r.jsonl"), summaries(&ws, "one.jsonl"));
 }
+
+/// A point run ahead of the others (`--only`) keeps every round it ran in the compact
+/// results, though the plan's lockstep round is still the first: a run from them alone (a
+/// fresh cache, as on a new machine) computes only the other point's realizations and ends
+/// with the standing of a run made in one go.
+#[test]
+fn compact_results_keep_the_rounds_a_point_ran_ahead() {
+    let ws = Workspace::new();
+    let m = ws.write("m.yaml", &target_manifest());
+    let part = ws.run(&m, "cache", &["--jobs", "2", "--only", "rigidity=1e-3"]);
+    assert_eq!(computed_in_all_rounds(&part), 16, "{part:?}");
+    let export = std::process::Command::new(env!("CARGO_BIN_EXE_runner"))
+        .args(["export-results", "--cache-dir"])
+        .arg(ws.path("cache"))
+        .arg("--out")
+        .arg(ws.path("part.jsonl"))
+        .arg(&m)
+        .output()
+        .unwrap();
+    assert!(export.status.success(), "{export:?}");
+    // The point's final 8 realizations, not the 2 of the plan's first round.
+    let kept = ResultsFile::read(&ws.path("part.jsonl")).unwrap();
+    assert_eq!(kept.realizations.len(), 8);
+    let resumed = ws.run(&m, "fresh", &["--jobs", "2", "--results", "part.jsonl"]);
+    assert_eq!(computed_in_all_rounds(&resumed), 16, "{resumed:?}");
+    ws.run(&m, "one", &["--jobs", "2", "--results", "one.jsonl"]);
+    assert_eq!(summaries(&ws, "part.jsonl"), summaries(&ws, "one.jsonl"));
+}
