@@ -691,10 +691,10 @@ mod tests {
     }
 
     /// `Numerics::contact_tolerance`: a looser stopping rule takes fewer iterations, and moves
-    /// the solution by no more than the tolerance allows. The capacitance matrix Ĉ = I +
-    /// (compliance coupling) has its eigenvalues at 1 and above, so a residual below tol ‖g‖
-    /// bounds the coefficients' error by tol ‖g‖; the solution's error stays within a small
-    /// multiple of tol.
+    /// the solution by no more than the tolerance allows. A residual below tol ‖g‖ bounds the
+    /// coefficients' error by ‖Ĉ⁻¹‖ tol ‖g‖, and Ĉ (the identity plus the pairs' compliance
+    /// coupling) is well conditioned, so the solution's error stays within a small multiple
+    /// of tol (1.4 × at 1e-7 here).
     #[test]
     fn a_looser_contact_tolerance_takes_fewer_iterations_within_its_error() {
         let sys = synthetic(1.0);

@@ -140,10 +140,11 @@ pub struct Numerics {
     pub contact_guess: ContactGuess,
     /// Where the implicit contact's GMRES stops: the residual of the scaled capacitance system
     /// at this fraction of its right side ([`DEFAULT_CONTACT_TOLERANCE`], near rounding, so
-    /// that the result does not depend on the iteration path). A looser tolerance trades the
-    /// contact solve's accuracy for fewer iterations (docs/accuracy-and-performance.md);
-    /// 0 < tolerance < 1. Left out of the serialised settings (and so of the cache key) at the
-    /// default.
+    /// that the result does not depend on the iteration path). A looser one takes fewer
+    /// iterations, but in dense contact it costs robustness before accuracy: at 1e-6, 16 of
+    /// 24 stress realizations needed a recovery against 6 at the default, 1e-9 kept the
+    /// default's count (docs/accuracy-and-performance.md); 0 < tolerance < 1. Left out of the
+    /// serialised settings (and so of the cache key) at the default.
     #[cfg_attr(
         feature = "serde",
         serde(
