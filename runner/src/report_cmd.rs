@@ -235,8 +235,8 @@ pub fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
     // A target's points each at the furthest round they reached: a lockstep plan would drop
     // the realizations of a point run ahead of the others.
     let furthest = crate::target::furthest_plan(plan, cache, previous.as_ref());
-    let (file, warnings) =
-        compact_results(furthest.as_ref().unwrap_or(plan), cache, previous.as_ref());
+    let exported = furthest.as_ref().unwrap_or(plan);
+    let (file, warnings) = compact_results(exported, cache, previous.as_ref());
     for w in &warnings {
         eprintln!("warning: {w}");
     }
@@ -255,7 +255,7 @@ pub fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
         return 1;
     }
     let size = std::fs::metadata(out).map_or(0, |m| m.len());
-    let partial = if found < plan.tasks.len() {
+    let partial = if found < exported.tasks.len() {
         " — partial"
     } else {
         ""
@@ -263,7 +263,7 @@ pub fn export_to(plan: &Plan, cache: &Cache, out: &Path) -> i32 {
     println!(
         "compact results: {}: {found} of {} realizations, {:.2} MB{partial}",
         out.display(),
-        plan.tasks.len(),
+        exported.tasks.len(),
         size as f64 / 1e6
     );
     0

@@ -472,6 +472,9 @@ fn compact_results_keep_the_rounds_a_point_ran_ahead() {
         .output()
         .unwrap();
     assert!(export.status.success(), "{export:?}");
+    // Counted against the points' own rounds: 8 of the point's 8 and the other's first 2.
+    let said = String::from_utf8_lossy(&export.stdout);
+    assert!(said.contains("8 of 10 realizations"), "{said}");
     // The point's final 8 realizations, not the 2 of the plan's first round.
     let kept = ResultsFile::read(&ws.path("part.jsonl")).unwrap();
     assert_eq!(kept.realizations.len(), 8);
