@@ -202,7 +202,7 @@ impl ImplicitSolve {
     /// ([`super::Numerics::contact_guess`], [`super::Numerics::contact_tolerance`]).
     pub fn with_contact_solver(mut self, guess: super::ContactGuess, tolerance: f64) -> Self {
         self.coupling.guess = guess;
-        self.coupling.tolerance = tolerance;
+        self.coupling.tolerance = super::implicit_contact::StoppingRule(tolerance);
         self
     }
 

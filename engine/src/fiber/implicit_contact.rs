@@ -51,6 +51,7 @@ impl Motion<'_> {
 }
 
 /// Reusable buffers of the Woodbury correction.
+#[derive(Default)]
 pub struct ContactCoupling {
     /// Pairs whose correction is applied (copied, so the model can move on).
     pub(crate) pairs: Vec<ContactPair>,
@@ -77,27 +78,16 @@ pub struct ContactCoupling {
     pub(crate) guess: ContactGuess,
     /// GMRES stops when the scaled residual falls below this fraction of the scaled right
     /// side ([`super::Numerics::contact_tolerance`]).
-    pub(crate) tolerance: f64,
+    pub(crate) tolerance: StoppingRule,
 }
 
-impl Default for ContactCoupling {
+/// [`ContactCoupling::tolerance`], whose default is the stopping rule of every numerics version.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct StoppingRule(pub(crate) f64);
+
+impl Default for StoppingRule {
     fn default() -> Self {
-        Self {
-            pairs: Vec::new(),
-            spread: Vec::new(),
-            offsets: Vec::new(),
-            root_k: Vec::new(),
-            field: Vec::new(),
-            basis: Vec::new(),
-            hessenberg: Vec::new(),
-            krylov: KrylovScratch::default(),
-            last_iterations: 0,
-            solves: 0,
-            total_iterations: 0,
-            total_pairs: 0,
-            guess: ContactGuess::default(),
-            tolerance: super::DEFAULT_CONTACT_TOLERANCE,
-        }
+        Self(super::DEFAULT_CONTACT_TOLERANCE)
     }
 }
 
@@ -286,7 +276,7 @@ impl ContactCoupling {
         krylov.coef.clear();
         krylov.coef.resize(m, 0.0);
         if beta > 0.0 {
-            let tolerance = self.tolerance * beta;
+            let tolerance = self.tolerance.0 * beta;
             // A warm start's guess ĉ0: GMRES then solves for the correction from the residual
             // g − Ĉ ĉ0, to the same absolute tolerance.
             let mut start = beta;
@@ -701,7 +691,7 @@ mod tests {
         let solve = |tolerance: f64| {
             let mut coupling = ContactCoupling {
                 guess: ContactGuess::Zero,
-                tolerance,
+                tolerance: StoppingRule(tolerance),
                 ..Default::default()
             };
             let x = solve_with(&mut coupling, &sys, &sys.r, NO_MOTION);
