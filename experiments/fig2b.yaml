@@ -87,6 +87,11 @@ profiles:
   # `target` at the paper's 128 points per unit length (the `paper` profile's model; at 64
   # P at λ = 6 is half of it: resolution.yaml `full_at_6`), computed from numerics-7 on, in
   # the same rounds and with the same reading.
+  # λ = 2.5, the lowest λ with knots, gets 4× the budget: the fit's λc is decided there. A
+  # Fisher forecast at the law (λc, δ) = (2.1, 2.9) and each point's measured variance after
+  # round 3 puts σ(λc) at 0.30 with every point at 40 000 and at 0.18 with 160 000 at λ = 2.5,
+  # for 1.3 CPU-h more (`scripts/fit_design_forecast.py`; docs, "Where the turnover times
+  # decide λc").
   target_128:
     scene:
       points_per_length: 128
@@ -96,7 +101,11 @@ profiles:
       transient_law: {by: length, points: [[10, 300], [12, 500]]}
       realizations: 8
       checkpoint_every: 100
-      target: {relative_error: 0.15, max_turnover_times: 40000, extend: false}
+      target:
+        relative_error: 0.15
+        max_turnover_times: 40000
+        extend: false
+        budget_law: {by: length, points: [[2, 40000], [2.5, 160000], [3, 40000]]}
     sweep:
       flow: [L7]
       length: [1, 1.25, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 12]

@@ -36,7 +36,7 @@ pub struct ReportInput {
     pub duration: f64,
     /// The least transient of any point; a point's own is [`ReportInput::transient_at`].
     pub transient: f64,
-    pub transient_law: Option<crate::settings::TransientLaw>,
+    pub transient_law: Option<crate::settings::SweptLaw>,
     pub samples_per_time: f64,
     pub settings: ReportSettings,
     /// Every realization of the plan found in the cache (missing ones are simply absent).
@@ -60,7 +60,7 @@ impl ReportInput {
 
     /// The transient the point at `coords` was read from.
     pub fn transient_at(&self, coords: &serde_json::Map<String, serde_json::Value>) -> f64 {
-        crate::settings::transient_at(self.transient, self.transient_law.as_ref(), coords)
+        crate::settings::law_at(self.transient, self.transient_law.as_ref(), coords)
     }
 }
 

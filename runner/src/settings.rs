@@ -12,13 +12,13 @@ use serde::{Deserialize, Serialize};
 pub struct RunSettings {
     /// Simulated time per realization (turnover times).
     pub duration: f64,
-    /// Samples with time < transient are not analysed. With a [`TransientLaw`], the least
+    /// Samples with time < transient are not analysed. With a [`SweptLaw`], the least
     /// transient of any point (and what compact results keep).
     pub transient: f64,
     /// A later start of the analysis at some sweep points (`run.transient_law`); none: every
     /// point reads from `transient`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub transient_law: Option<TransientLaw>,
+    pub transient_law: Option<SweptLaw>,
     /// Conformations sampled (and analysed) per turnover time.
     pub samples_per_time: f64,
     /// Realizations per sweep point.
@@ -40,17 +40,39 @@ pub const MIN_REALIZATIONS_TO_EXTEND: usize = 8;
 
 /// `run.target`: add or extend realizations until the 95 % interval of P is this narrow, or
 /// the point has spent its budget.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Target {
     /// Half-width of the 95 % interval over the estimate it brackets, in (0, 1).
     pub relative_error: f64,
-    /// Turnover times the point's realizations may add up to, transients included.
+    /// Turnover times the point's realizations may add up to, transients included; with a
+    /// `budget_law`, the least budget of any point.
     pub max_turnover_times: f64,
     /// Whether a round may lengthen the realizations (default); `false`: rounds only add
     /// realizations, each `run.duration` long, so that every round's work is new
     /// realizations whether or not the cache holds the end states ([`crate::target::decide`]).
     #[serde(default = "yes", skip_serializing_if = "is_true")]
     pub extend: bool,
+    /// A larger budget at some sweep points (`run.target.budget_law`): where a fit's
+    /// parameter is decided, not where each point's own precision is cheapest to reach.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget_law: Option<SweptLaw>,
+}
+
+impl Target {
+    /// The budget of the sweep point at `coords`: `max_turnover_times`, or the law there if
+    /// larger.
+    pub fn budget_at(&self, coords: &serde_json::Map<String, serde_json::Value>) -> f64 {
+        law_at(self.max_turnover_times, self.budget_law.as_ref(), coords)
+    }
+
+    /// The target of the sweep point at `coords`: its own budget, no law.
+    pub fn at(&self, coords: &serde_json::Map<String, serde_json::Value>) -> Target {
+        Target {
+            max_turnover_times: self.budget_at(coords),
+            budget_law: None,
+            ..self.clone()
+        }
+    }
 }
 
 fn yes() -> bool {
@@ -61,20 +83,21 @@ fn is_true(b: &bool) -> bool {
     *b
 }
 
-/// `run.transient_law`: the transient as a function of one swept parameter, linear between
-/// the given `(value, transient)` anchors and constant beyond them, never below
-/// `run.transient`. A fiber starts straight, and how long it takes to reach the stationary
-/// state grows with its length (docs, "λ = 12 relaxes more slowly"): one transient for every
-/// point either biases the long fibers' P low or throws away the short ones' samples.
+/// A setting of each sweep point as a function of one swept parameter, linear between the
+/// given `(value, setting)` anchors and constant beyond them, never below the setting it
+/// raises. `run.transient_law`: a fiber starts straight, and how long it takes to reach the
+/// stationary state grows with its length (docs, "λ = 12 relaxes more slowly"): one transient
+/// for every point either biases the long fibers' P low or throws away the short ones'
+/// samples. `run.target.budget_law`: more turnover times where a fit's parameter is decided.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TransientLaw {
+pub struct SweptLaw {
     /// The swept parameter it is a function of (e.g. `length`).
     pub by: String,
-    /// `(value, transient)` anchors in increasing value.
+    /// `(value, setting)` anchors in increasing value.
     pub points: Vec<(f64, f64)>,
 }
 
-impl TransientLaw {
+impl SweptLaw {
     /// The law at `x`: interpolated between the anchors, the end value beyond them.
     pub fn at(&self, x: f64) -> f64 {
         let (first, last) = (self.points[0], self.points[self.points.len() - 1]);
@@ -90,10 +113,10 @@ impl TransientLaw {
     }
 }
 
-/// The transient of the sweep point at `coords` under `law`, never below `least`.
-pub fn transient_at(
+/// The setting of the sweep point at `coords` under `law`, never below `least`.
+pub fn law_at(
     least: f64,
-    law: Option<&TransientLaw>,
+    law: Option<&SweptLaw>,
     coords: &serde_json::Map<String, serde_json::Value>,
 ) -> f64 {
     let at = law.and_then(|law| Some(law.at(coords.get(&law.by)?.as_f64()?)));
@@ -103,7 +126,7 @@ pub fn transient_at(
 impl RunSettings {
     /// The transient of the sweep point at `coords`: `transient`, or the law there if later.
     pub fn transient_at(&self, coords: &serde_json::Map<String, serde_json::Value>) -> f64 {
-        transient_at(self.transient, self.transient_law.as_ref(), coords)
+        law_at(self.transient, self.transient_law.as_ref(), coords)
     }
 
     /// The part of the run block that a trajectory depends on (and so is hashed), under
@@ -253,8 +276,8 @@ pub struct TaskSettings {
 mod tests {
     use super::*;
 
-    fn law() -> TransientLaw {
-        TransientLaw {
+    fn law() -> SweptLaw {
+        SweptLaw {
             by: "length".into(),
             points: vec![(10.0, 300.0), (12.0, 500.0), (16.0, 600.0)],
         }
@@ -288,10 +311,10 @@ mod tests {
             m
         };
         let law = law();
-        assert_eq!(transient_at(350.0, Some(&law), &coords(10.0.into())), 350.0);
-        assert_eq!(transient_at(350.0, Some(&law), &coords(12.0.into())), 500.0);
+        assert_eq!(law_at(350.0, Some(&law), &coords(10.0.into())), 350.0);
+        assert_eq!(law_at(350.0, Some(&law), &coords(12.0.into())), 500.0);
         // Not a number there, or no law: the floor.
-        assert_eq!(transient_at(350.0, Some(&law), &coords("L7".into())), 350.0);
-        assert_eq!(transient_at(350.0, None, &coords(12.0.into())), 350.0);
+        assert_eq!(law_at(350.0, Some(&law), &coords("L7".into())), 350.0);
+        assert_eq!(law_at(350.0, None, &coords(12.0.into())), 350.0);
     }
 }

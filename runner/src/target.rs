@@ -233,7 +233,7 @@ fn replayed_standing(
     results: Option<&ResultsFile>,
     lockstep: bool,
 ) -> Option<Vec<PointTarget>> {
-    let target = plan.run.target?;
+    let target = plan.run.target.as_ref()?;
     let compact: HashMap<&str, &RealizationRecord> = results
         .map(|f| f.realizations.iter().map(|r| (r.key.as_str(), r)).collect())
         .unwrap_or_default();
@@ -242,7 +242,7 @@ fn replayed_standing(
         _ => compact.get(key).map(|r| (*r).clone()),
     };
     let free: Vec<PointTarget> = (0..plan.points.len())
-        .map(|point| replay_point(plan, &target, point, &load, None))
+        .map(|point| replay_point(plan, target, point, &load, None))
         .collect();
     if !lockstep {
         return Some(free);
@@ -263,7 +263,7 @@ fn replayed_standing(
             .enumerate()
             .map(|(point, t)| {
                 if t.round > round {
-                    replay_point(plan, &target, point, &load, Some(round))
+                    replay_point(plan, target, point, &load, Some(round))
                 } else {
                     t
                 }
@@ -281,6 +281,7 @@ fn replay_point(
     load: &dyn Fn(&str) -> Option<RealizationRecord>,
     last: Option<usize>,
 ) -> PointTarget {
+    let target = &target.at(&plan.points[point].coords);
     let mut size = PointSize {
         realizations: plan.run.realizations,
         duration: plan.run.duration,
@@ -387,7 +388,7 @@ pub fn at_current_round(
     cache: &Cache,
     results_file: &std::path::Path,
 ) -> Option<(Plan, Vec<PointTarget>)> {
-    plan.run.target?;
+    plan.run.target.as_ref()?;
     replayed(plan, cache, readable(results_file).as_ref())
 }
 
@@ -418,7 +419,7 @@ pub fn at_shown_round(
     cache: &Cache,
     results_file: &std::path::Path,
 ) -> Option<(Plan, Vec<PointTarget>)> {
-    plan.run.target?;
+    plan.run.target.as_ref()?;
     let compact = readable(results_file);
     let shown = crate::gather::report_plan(plan, cache, compact.as_ref()).ok()?;
     replayed(&shown, cache, compact.as_ref())
@@ -457,7 +458,7 @@ pub struct TargetSummary {
 
 /// The summaries of every point (those of the last complete round's statistics).
 pub fn summaries(plan: &Plan, targets: &[PointTarget]) -> Vec<TargetSummary> {
-    let Some(target) = plan.run.target else {
+    let Some(target) = &plan.run.target else {
         return Vec::new();
     };
     plan.points
@@ -468,7 +469,7 @@ pub fn summaries(plan: &Plan, targets: &[PointTarget]) -> Vec<TargetSummary> {
             TargetSummary {
                 point: p.coords.clone(),
                 relative_error_target: target.relative_error,
-                max_turnover_times: target.max_turnover_times,
+                max_turnover_times: target.budget_at(&p.coords),
                 standing: t.standing,
                 rounds: t.round,
                 realizations: t.size.realizations,
@@ -494,14 +495,33 @@ fn point_label(p: &crate::plan::PlanPoint) -> String {
     }
 }
 
+/// The points whose budget the target's `budget_law` raises, for the header lines: `, and
+/// B at {point}, …`; empty without a law or where it raises none.
+fn raised_budgets(plan: &Plan, target: &Target) -> String {
+    let raised: Vec<String> = plan
+        .points
+        .iter()
+        .map(|p| (p, target.budget_at(&p.coords)))
+        .filter(|&(_, b)| b > target.max_turnover_times)
+        .map(|(p, b)| format!("{b} at {}", point_label(p)))
+        .collect();
+    if raised.is_empty() {
+        String::new()
+    } else {
+        format!(" ({} by run.target.budget_law)", raised.join(", "))
+    }
+}
+
 /// The targets as `runner run`, `plan` and `status` print them, one line per point.
 pub fn render(plan: &Plan, targets: &[PointTarget]) -> String {
-    let Some(target) = plan.run.target else {
+    let Some(target) = &plan.run.target else {
         return String::new();
     };
     let mut out = format!(
-        "target: relative error {} of P (95 % half-width / P), at most {} turnover times per point\n",
-        target.relative_error, target.max_turnover_times
+        "target: relative error {} of P (95 % half-width / P), at most {} turnover times per point{}\n",
+        target.relative_error,
+        target.max_turnover_times,
+        raised_budgets(plan, target)
     );
     for ((s, p), t) in summaries(plan, targets)
         .iter()
@@ -592,12 +612,14 @@ pub fn estimate(
     targets: &[PointTarget],
     committed: Option<(&str, &ResultsFile)>,
 ) -> String {
-    let Some(target) = plan.run.target else {
+    let Some(target) = &plan.run.target else {
         return String::new();
     };
     let mut out = format!(
-        "estimate of the target (relative error {}, at most {} turnover times per point):\n",
-        target.relative_error, target.max_turnover_times
+        "estimate of the target (relative error {}, at most {} turnover times per point{}):\n",
+        target.relative_error,
+        target.max_turnover_times,
+        raised_budgets(plan, target)
     );
     let mut total = (0.0, 0.0);
     for (i, (p, t)) in plan.points.iter().zip(targets).enumerate() {
@@ -618,7 +640,8 @@ pub fn estimate(
             ),
             (None, None) => (None, 0.0, "no pilot: the budget".into()),
         };
-        let (needed, uncapped) = turnover_times_needed(&target, seen.as_ref(), spent);
+        let point_target = target.at(&p.coords);
+        let (needed, uncapped) = turnover_times_needed(&point_target, seen.as_ref(), spent);
         let capped = match uncapped {
             Some(u) if u > needed => {
                 format!(" (the budget; the target needs ~{})", crate::format::sig(u))
@@ -664,6 +687,7 @@ mod tests {
         relative_error: 0.2,
         max_turnover_times: 10_000.0,
         extend: true,
+        budget_law: None,
     };
 
     fn seen(realizations: usize, duration: f64, p: f64, half: f64, life: Option<f64>) -> Observed {

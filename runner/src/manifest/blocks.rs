@@ -6,7 +6,7 @@ use super::error::{Ctx, ManifestError};
 use super::profiles::Layered;
 use super::raw::{RawAnalysisExtra, RawRun};
 use crate::scene::SceneConfig;
-use crate::settings::{AnalysisSettings, RunSettings, Target, TransientLaw};
+use crate::settings::{AnalysisSettings, RunSettings, SweptLaw, Target};
 use engine::knot::KnotOptions;
 use serde_yaml::{Mapping, Value};
 
@@ -79,7 +79,12 @@ pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, Manifes
         ));
     }
     let transient_law = match &raw.transient_law {
-        Some(law) => Some(check_transient_law(ctx, &origin("transient_law"), law)?),
+        Some(law) => Some(check_swept_law(
+            ctx,
+            &origin("transient_law"),
+            law,
+            TRANSIENT_LAW,
+        )?),
         None => None,
     };
     // The engine's rule: the scene is sampled at this rate.
@@ -112,28 +117,46 @@ pub(super) fn resolve_run(ctx: &Ctx, l: &Layered) -> Result<RunSettings, Manifes
     })
 }
 
-/// `run.transient_law` on its own: finite anchors in increasing value, transients ≥ 0 (that
-/// `by` is swept and the law ends before each point's duration is checked with the points).
-fn check_transient_law(
+/// What a [`SweptLaw`] sets, for its messages: the setting's name and an example.
+struct LawKind {
+    setting: &'static str,
+    hint: &'static str,
+}
+
+const TRANSIENT_LAW: LawKind = LawKind {
+    setting: "transient",
+    hint: "e.g. `transient_law: {by: length, points: [[10, 300], [12, 500]]}`: 300 up to λ = 10, rising linearly to 500 at λ = 12",
+};
+
+const BUDGET_LAW: LawKind = LawKind {
+    setting: "budget",
+    hint: "e.g. `budget_law: {by: length, points: [[2, 40000], [2.5, 160000], [3, 40000]]}`: 160 000 turnover times at λ = 2.5, max_turnover_times elsewhere",
+};
+
+/// A `run.transient_law` or `run.target.budget_law` on its own: finite anchors in increasing
+/// value, settings finite and ≥ 0 (that `by` is swept, and what the law gives at each point,
+/// is checked with the points).
+fn check_swept_law(
     ctx: &Ctx,
     key: &str,
-    law: &super::raw::RawTransientLaw,
-) -> Result<TransientLaw, ManifestError> {
-    let hint = "e.g. `transient_law: {by: length, points: [[10, 300], [12, 500]]}`: 300 up to λ = 10, rising linearly to 500 at λ = 12";
+    law: &super::raw::RawSweptLaw,
+    kind: LawKind,
+) -> Result<SweptLaw, ManifestError> {
     let fail = |why: String| {
         let mut e = ctx.err(&format!("{key}.points"), why);
-        e.hint = Some(hint.into());
+        e.hint = Some(kind.hint.into());
         e
     };
+    let setting = kind.setting;
     if law.points.is_empty() {
-        return Err(fail(
-            "must hold at least one [value, transient] pair".into(),
-        ));
+        return Err(fail(format!(
+            "must hold at least one [value, {setting}] pair"
+        )));
     }
     for (i, &[x, t]) in law.points.iter().enumerate() {
         if !(x.is_finite() && t.is_finite() && t >= 0.0) {
             return Err(fail(format!(
-                "pair {i} is [{x}, {t}]: the value must be finite and the transient a finite number ≥ 0"
+                "pair {i} is [{x}, {t}]: the value must be finite and the {setting} a finite number ≥ 0"
             )));
         }
         if i > 0 && x <= law.points[i - 1][0] {
@@ -143,7 +166,7 @@ fn check_transient_law(
             )));
         }
     }
-    Ok(TransientLaw {
+    Ok(SweptLaw {
         by: law.by.clone(),
         points: law.points.iter().map(|&[x, t]| (x, t)).collect(),
     })
@@ -182,10 +205,20 @@ fn check_target(
         );
         return Err(err);
     }
+    let budget_law = match &t.budget_law {
+        Some(law) => Some(check_swept_law(
+            ctx,
+            &format!("{key}.budget_law"),
+            law,
+            BUDGET_LAW,
+        )?),
+        None => None,
+    };
     Ok(Target {
         relative_error: e,
         max_turnover_times: budget,
         extend: t.extend.unwrap_or(true),
+        budget_law,
     })
 }
 

@@ -156,36 +156,40 @@ pub(super) fn estimate(
 }
 
 /// A target's largest reach within the same limits as a fixed plan's, so that no round can
-/// grow past what a manifest could ask for directly: its most realizations,
-/// `max_turnover_times` / `duration` per point, and its longest realization,
-/// `max_turnover_times` over the fewest realizations that are extended
-/// ([`crate::settings::MIN_REALIZATIONS_TO_EXTEND`]; `run.duration` with `extend: false`).
-/// Errors name `run.target.max_turnover_times`.
+/// grow past what a manifest could ask for directly: its most realizations, each point's
+/// budget / `duration`, and its longest realization, the largest budget over the fewest
+/// realizations that are extended ([`crate::settings::MIN_REALIZATIONS_TO_EXTEND`];
+/// `run.duration` with `extend: false`). Errors name `run.target.max_turnover_times` (or its
+/// `budget_law`, where that sets a budget).
 pub(super) fn check_target_reach(
     ctx: &Ctx,
     b: &Blocks,
     points: &[PlanPoint],
 ) -> Result<(), ManifestError> {
-    let Some(target) = b.run.target else {
+    let Some(target) = &b.run.target else {
         return Ok(());
     };
-    let key = format!(
-        "{}.max_turnover_times",
-        b.run_block.origin_of("target", "run")
-    );
-    let budget = target.max_turnover_times;
-    let most = (budget / b.run.duration).floor();
-    let tasks = most * points.len() as f64;
+    let origin = b.run_block.origin_of("target", "run");
+    let key = match target.budget_law {
+        Some(_) => format!("{origin}.budget_law"),
+        None => format!("{origin}.max_turnover_times"),
+    };
+    let budgets: Vec<f64> = points.iter().map(|p| target.budget_at(&p.coords)).collect();
+    let largest = budgets
+        .iter()
+        .copied()
+        .fold(target.max_turnover_times, f64::max);
+    let tasks: f64 = budgets.iter().map(|b_| (b_ / b.run.duration).floor()).sum();
     if tasks > MAX_TASKS as f64 {
         return Err(ctx.err(&key, format!("a round could hold {tasks:.0} realizations, beyond {MAX_TASKS}: lower the budget or raise run.duration")));
     }
     let extended = crate::settings::MIN_REALIZATIONS_TO_EXTEND.max(b.run.realizations) as f64;
     let mut longest = b.run.clone();
     if target.extend {
-        longest.duration = b.run.duration.max(budget / extended);
+        longest.duration = b.run.duration.max(largest / extended);
     }
     let mut whole = Estimate::default();
-    for p in points {
+    for (p, budget) in points.iter().zip(&budgets) {
         let (seconds, bytes, _) = Estimate::task(&p.spec, &longest, b.analysis);
         whole.max_task_seconds = whole.max_task_seconds.max(seconds);
         whole.max_task_bytes = whole.max_task_bytes.max(bytes);
@@ -202,18 +206,59 @@ pub(super) fn check_target_reach(
     Ok(())
 }
 
-/// `run.transient_law` against the points: a function of a swept number, ending before each
-/// point's realizations do.
-pub(super) fn check_transient_law(
+/// The laws of a swept parameter (`run.transient_law`, `run.target.budget_law`) against the
+/// points: each a function of a swept number, and the transient ending before each point's
+/// realizations do.
+pub(super) fn check_swept_laws(
     ctx: &Ctx,
     b: &Blocks,
     sweep_keys: &[String],
     points: &[PlanPoint],
 ) -> Result<(), ManifestError> {
-    let Some(law) = &b.run.transient_law else {
+    let target_origin = b.run_block.origin_of("target", "run");
+    let laws = [
+        (
+            b.run.transient_law.as_ref(),
+            b.run_block.origin_of("transient_law", "run"),
+        ),
+        (
+            b.run.target.as_ref().and_then(|t| t.budget_law.as_ref()),
+            format!("{target_origin}.budget_law"),
+        ),
+    ];
+    for (law, key) in laws {
+        if let Some(law) = law {
+            check_law_argument(ctx, law, &key, sweep_keys, points)?;
+        }
+    }
+    if b.run.transient_law.is_none() {
         return Ok(());
-    };
+    }
     let key = b.run_block.origin_of("transient_law", "run");
+    for p in points {
+        let transient = b.run.transient_at(&p.coords);
+        if transient >= b.run.duration {
+            let coords = serde_json::Value::Object(p.coords.clone());
+            return Err(ctx.err(
+                &format!("{key}.points"),
+                format!(
+                    "gives a transient of {transient} at sweep point {coords}, not below run.duration = {}",
+                    b.run.duration
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `law.by` is swept, and a number at every point.
+fn check_law_argument(
+    ctx: &Ctx,
+    law: &crate::settings::SweptLaw,
+    key: &str,
+    sweep_keys: &[String],
+    points: &[PlanPoint],
+) -> Result<(), ManifestError> {
     if !sweep_keys.contains(&law.by) {
         return Err(ctx.err(
             &format!("{key}.by"),
@@ -229,25 +274,15 @@ pub(super) fn check_transient_law(
         ));
     }
     for p in points {
-        let coords = serde_json::Value::Object(p.coords.clone());
         if p.coords
             .get(&law.by)
             .and_then(serde_json::Value::as_f64)
             .is_none()
         {
+            let coords = serde_json::Value::Object(p.coords.clone());
             return Err(ctx.err(
                 &format!("{key}.by"),
                 format!("`{}` is not a number at sweep point {coords}", law.by),
-            ));
-        }
-        let transient = b.run.transient_at(&p.coords);
-        if transient >= b.run.duration {
-            return Err(ctx.err(
-                &format!("{key}.points"),
-                format!(
-                    "gives a transient of {transient} at sweep point {coords}, not below run.duration = {}",
-                    b.run.duration
-                ),
             ));
         }
     }

@@ -164,7 +164,7 @@ pub fn parse(
     let estimate = build::estimate(&ctx, &blocks, &points)?;
     build::check_target_reach(&ctx, &blocks, &points)?;
     let sweep_keys: Vec<String> = axes.iter().map(|(k, _)| k.clone()).collect();
-    build::check_transient_law(&ctx, &blocks, &sweep_keys, &points)?;
+    build::check_swept_laws(&ctx, &blocks, &sweep_keys, &points)?;
     // A manifest's plan is keyed at this runner's numerics: the one it can compute.
     let engine_version = engine::NUMERICS_VERSION;
     let tasks = build::tasks(&ctx, &blocks, &points, engine_version)?;

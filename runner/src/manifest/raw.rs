@@ -36,21 +36,21 @@ pub struct RawRun {
     /// Initial time not analysed. Default 0.
     pub transient: Option<f64>,
     /// A later transient at some points: `{by: <swept key>, points: [[value, transient], …]}`.
-    pub transient_law: Option<RawTransientLaw>,
+    pub transient_law: Option<RawSweptLaw>,
     /// Samples per turnover time. Default 4 (the paper's).
     pub samples_per_time: Option<f64>,
     /// Realizations per sweep point. Default 1.
     pub realizations: Option<usize>,
     /// Checkpoint interval in turnover times. Default 100.
     pub checkpoint_every: Option<f64>,
-    /// A precision instead of a count: `{relative_error, max_turnover_times, extend}`.
+    /// A precision instead of a count: `{relative_error, max_turnover_times, extend, budget_law}`.
     pub target: Option<RawTarget>,
 }
 
-/// The raw `run.transient_law:` block.
+/// The raw `run.transient_law:` and `run.target.budget_law:` blocks.
 #[derive(Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RawTransientLaw {
+pub struct RawSweptLaw {
     pub by: String,
     pub points: Vec<[f64; 2]>,
 }
@@ -64,6 +64,9 @@ pub struct RawTarget {
     /// Whether rounds may lengthen realizations. Default true.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub extend: Option<bool>,
+    /// A larger budget at some points: `{by: <swept key>, points: [[value, budget], …]}`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget_law: Option<RawSweptLaw>,
 }
 
 /// The raw `analysis:` block: the engine's [`KnotOptions`](engine::knot::KnotOptions) keys plus `snapshots`.

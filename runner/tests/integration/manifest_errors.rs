@@ -340,6 +340,29 @@ fn malformed_manifests_exit_2_naming_the_key() {
             &["`run.target.max_turnover_times`", "beyond 1000000"],
         ),
         case(
+            "budget law of an unswept key",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2, max_turnover_times: 10, budget_law: {by: length, points: [[1, 20]]}}"),
+            &["`run.target.budget_law.by`", "not swept"],
+        ),
+        case(
+            "budget law with decreasing values",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2, max_turnover_times: 10, budget_law: {by: length, points: [[2, 20], [1, 30]]}}")
+                + "sweep:\n  length: [1, 2]\n",
+            &["`run.target.budget_law.points`", "must increase"],
+        ),
+        case(
+            "budget law with a NaN",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2, max_turnover_times: 10, budget_law: {by: length, points: [[1, .nan]]}}")
+                + "sweep:\n  length: [1, 2]\n",
+            &["`run.target.budget_law.points`", "budget a finite number"],
+        ),
+        case(
+            "budget law whose rounds could exceed the realization limit",
+            g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2, max_turnover_times: 10, budget_law: {by: length, points: [[2, 1.0e+9]]}}")
+                + "sweep:\n  length: [1, 2]\n",
+            &["`run.target.budget_law`", "beyond 1000000"],
+        ),
+        case(
             "target without its budget",
             g("realizations: 1", "realizations: 1\n  target: {relative_error: 0.2}"),
             &["`run.target`", "max_turnover_times"],

@@ -84,6 +84,39 @@ fn a_point_without_knots_spends_its_budget_and_reports_its_bound() {
     );
 }
 
+/// `run.target.budget_law` raises the budget where it says, and only there: the point at
+/// Γ = 1e-2 runs one round more (its 8 realizations extended to 8 turnover times), the other
+/// stops at the common budget, and both report their own.
+#[test]
+fn a_budget_law_raises_the_budget_of_its_points_only() {
+    let ws = Workspace::new();
+    let text = target_manifest().replace(
+        "max_turnover_times: 32}",
+        "max_turnover_times: 32, budget_law: {by: rigidity, points: [[1e-3, 0], [1e-2, 64]]}}",
+    );
+    let m = ws.write("m.yaml", &text);
+    let out = ws.run(&m, "cache", &["--jobs", "2", "--results", "r.jsonl"]);
+    // 2 + 2 + 4 realizations then 8 extended at each point, and 8 extended again at 1e-2.
+    assert_eq!(computed_in_all_rounds(&out), 40, "{out:?}");
+    let s = summaries(&ws, "r.jsonl");
+    let got: Vec<_> = s
+        .iter()
+        .map(|s| (s.max_turnover_times, s.turnover_times, s.rounds, s.standing))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            (32.0, 32.0, 4, Standing::BudgetSpent),
+            (64.0, 64.0, 5, Standing::BudgetSpent)
+        ]
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("at most 32 turnover times per point (64 at {\"rigidity\":0.01} by run.target.budget_law)"),
+        "{stdout}"
+    );
+}
+
 #[test]
 fn a_target_the_cache_settles_computes_nothing_and_pools_with_a_fixed_run() {
     let ws = Workspace::new();
