@@ -304,6 +304,39 @@ mod tests {
     }
 
     #[test]
+    fn a_points_budget_is_the_larger_of_the_targets_and_its_law() {
+        let target = Target {
+            relative_error: 0.15,
+            max_turnover_times: 40_000.0,
+            extend: false,
+            budget_law: Some(SweptLaw {
+                by: "length".into(),
+                points: vec![(2.0, 0.0), (2.5, 160_000.0), (3.0, 0.0)],
+            }),
+        };
+        let at = |length: f64| {
+            let mut m = serde_json::Map::new();
+            m.insert("length".into(), length.into());
+            m
+        };
+        // Raised at 2.5 only; halfway up the law's slope, and the floor where the law is lower.
+        for (length, budget) in [
+            (1.0, 40_000.0),
+            (2.5, 160_000.0),
+            (2.75, 80_000.0),
+            (4.0, 40_000.0),
+        ] {
+            assert_eq!(target.budget_at(&at(length)), budget, "at λ = {length}");
+        }
+        let point = target.at(&at(2.5));
+        assert_eq!(
+            (point.max_turnover_times, point.budget_law),
+            (160_000.0, None)
+        );
+        assert_eq!((point.relative_error, point.extend), (0.15, false));
+    }
+
+    #[test]
     fn a_point_reads_from_the_later_of_the_floor_and_the_law() {
         let coords = |v: serde_json::Value| {
             let mut m = serde_json::Map::new();
