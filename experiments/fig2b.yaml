@@ -90,8 +90,9 @@ profiles:
   # λ = 2.5, the lowest λ with knots, gets 4× the budget: the fit's λc is decided there. A
   # Fisher forecast at the law (λc, δ) = (2.1, 2.9) and each point's measured variance after
   # round 3 puts σ(λc) at 0.30 with every point at 40 000 and at 0.18 with 160 000 at λ = 2.5,
-  # for 1.3 CPU-h more (`scripts/fit_design_forecast.py`; docs, "Where the turnover times
-  # decide λc").
+  # for 1.3 CPU-h more (`scripts/fit_design_forecast.py`); the reports' own fit, on synthetic
+  # sweeps of this design, narrows λc's 95 % interval by a third, which still reaches its
+  # bound (engine example `fit_design`; docs, "Where the turnover times decide λc").
   target_128:
     scene:
       points_per_length: 128
