@@ -7,7 +7,9 @@
 //! (`scripts/fit_design_forecast.py`'s τ, in turnover times per independent sample). Prints, per
 //! design: sweeps the guard refused, sweeps whose λc is constrained (not limited by its bound,
 //! interval narrower than its value), the median width of λc's and δ's 95 % intervals, how
-//! often they hold the truth, and how often the joint test of the truth is made and rejects.
+//! often they hold the truth (and on which side λc's misses), the median best fits, and how
+//! often the joint test of the truth is made and rejects. Results: docs/accuracy-and-
+//! performance.md, "Where the turnover times decide λc".
 //!
 //!     cargo run --release -p knotflow-engine --example fit_design -- [sweeps] [seed]
 
@@ -93,11 +95,13 @@ fn main() {
         ..FitGuard::default()
     };
     println!("truth (A, λc, δ) = {truth:?}; {sweeps} sweeps per design, seed {seed}");
-    println!("design | refused | λc constrained | median 95 % width λc, δ | truth inside λc, δ | joint test made | rejects");
+    println!("design | refused | λc constrained | median 95 % width λc, δ | truth inside λc, δ (λc's interval above, below it) | median best λc, δ | joint test made | rejects");
     for (name, onset) in [("40 everywhere", 40), ("160 at λ = 2.5", 160)] {
         let (mut refused, mut constrained, mut made, mut rejects) = (0, 0, 0, 0);
         let (mut inside_lc, mut inside_d) = (0, 0);
         let (mut width_lc, mut width_d) = (Vec::new(), Vec::new());
+        let (mut best_lc, mut best_d) = (Vec::new(), Vec::new());
+        let (mut above, mut below) = (0, 0);
         for s in 0..sweeps {
             // The same stream per sweep in both designs: the onset's first 40 realizations too.
             let mut rng = ChaCha8Rng::seed_from_u64(seed * 1_000_003 + s);
@@ -127,6 +131,10 @@ fn main() {
             if fit.constrains(1) {
                 constrained += 1;
             }
+            best_lc.push(fit.params[1]);
+            best_d.push(fit.params[2]);
+            above += usize::from(fit.interval_95[1].0 > truth[1]);
+            below += usize::from(fit.interval_95[1].1 < truth[1]);
             for (k, (inside, widths)) in [
                 (1, (&mut inside_lc, &mut width_lc)),
                 (2, (&mut inside_d, &mut width_d)),
@@ -148,9 +156,11 @@ fn main() {
         }
         let fitted = sweeps as usize - refused;
         println!(
-            "{name} | {refused} | {constrained}/{fitted} | {:.2}, {:.2} | {inside_lc}/{fitted}, {inside_d}/{fitted} | {made}/{fitted} | {rejects}/{made}",
+            "{name} | {refused} | {constrained}/{fitted} | {:.2}, {:.2} | {inside_lc}/{fitted}, {inside_d}/{fitted} ({above}, {below}) | {:.2}, {:.2} | {made}/{fitted} | {rejects}/{made}",
             median(width_lc),
-            median(width_d)
+            median(width_d),
+            median(best_lc),
+            median(best_d)
         );
     }
 }
