@@ -95,13 +95,15 @@ fn main() {
         ..FitGuard::default()
     };
     println!("truth (A, λc, δ) = {truth:?}; {sweeps} sweeps per design, seed {seed}");
-    println!("design | refused | λc constrained | median 95 % width λc, δ | truth inside λc, δ (λc's interval above, below it) | median best λc, δ | joint test made | rejects");
+    println!("design | refused | λc constrained | median 95 % width λc, δ | truth inside λc, δ (λc's interval above, below it) | median best λc, δ | joint test made | rejects | λc's basic interval: holds the truth, median width");
     for (name, onset) in [("40 everywhere", 40), ("160 at λ = 2.5", 160)] {
         let (mut refused, mut constrained, mut made, mut rejects) = (0, 0, 0, 0);
         let (mut inside_lc, mut inside_d) = (0, 0);
         let (mut width_lc, mut width_d) = (Vec::new(), Vec::new());
         let (mut best_lc, mut best_d) = (Vec::new(), Vec::new());
         let (mut above, mut below) = (0, 0);
+        // The basic bootstrap interval (2θ̂ − q_hi, 2θ̂ − q_lo): the percentile one reflected.
+        let (mut basic_inside, mut basic_width) = (0, Vec::new());
         for s in 0..sweeps {
             // The same stream per sweep in both designs: the onset's first 40 realizations too.
             let mut rng = ChaCha8Rng::seed_from_u64(seed * 1_000_003 + s);
@@ -135,6 +137,10 @@ fn main() {
             best_d.push(fit.params[2]);
             above += usize::from(fit.interval_95[1].0 > truth[1]);
             below += usize::from(fit.interval_95[1].1 < truth[1]);
+            let (lo, hi) = fit.interval_95[1];
+            let basic = (2.0 * fit.params[1] - hi, 2.0 * fit.params[1] - lo);
+            basic_inside += usize::from(basic.0 <= truth[1] && truth[1] <= basic.1);
+            basic_width.push(basic.1 - basic.0);
             for (k, (inside, widths)) in [
                 (1, (&mut inside_lc, &mut width_lc)),
                 (2, (&mut inside_d, &mut width_d)),
@@ -156,11 +162,12 @@ fn main() {
         }
         let fitted = sweeps as usize - refused;
         println!(
-            "{name} | {refused} | {constrained}/{fitted} | {:.2}, {:.2} | {inside_lc}/{fitted}, {inside_d}/{fitted} ({above}, {below}) | {:.2}, {:.2} | {made}/{fitted} | {rejects}/{made}",
+            "{name} | {refused} | {constrained}/{fitted} | {:.2}, {:.2} | {inside_lc}/{fitted}, {inside_d}/{fitted} ({above}, {below}) | {:.2}, {:.2} | {made}/{fitted} | {rejects}/{made} | {basic_inside}/{fitted}, {:.2}",
             median(width_lc),
             median(width_d),
             median(best_lc),
-            median(best_d)
+            median(best_d),
+            median(basic_width)
         );
     }
 }
