@@ -15,10 +15,12 @@
 
 use engine::stats::{
     fit_points, probability_with_sampling, test_published, FitGuard, FitModel, FitPoint,
-    RealizationCounts,
 };
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+mod synthetic;
+use synthetic::{realization_counts, telegraph};
 
 const SAMPLES: usize = 2800;
 const SAMPLES_PER_TURNOVER: f64 = 4.0;
@@ -40,36 +42,18 @@ const POINTS: [(f64, f64); 12] = [
     (12.0, 214.7),
 ];
 
-/// A chain with stationary fraction `p` and integrated correlation time `tau_samples`.
-fn telegraph(rng: &mut ChaCha8Rng, p: f64, tau_samples: f64) -> Vec<bool> {
+/// A realization with stationary fraction `p` and integrated correlation time `tau_samples`.
+fn realization(rng: &mut ChaCha8Rng, p: f64, tau_samples: f64) -> Vec<bool> {
     // τ_int = (2 − rate) / rate for the two-state chain.
     let rate = (2.0 / (tau_samples + 1.0)).min(1.0);
-    let mut state = rng.gen::<f64>() < p;
-    (0..SAMPLES)
-        .map(|_| {
-            let flip = if state { (1.0 - p) * rate } else { p * rate };
-            if rng.gen::<f64>() < flip {
-                state = !state;
-            }
-            state
-        })
-        .collect()
+    telegraph(rng, SAMPLES, p, rate)
 }
 
 fn point(x: f64, data: &[Vec<bool>]) -> FitPoint {
     FitPoint {
         x,
         sigma: probability_with_sampling(data, SAMPLES_PER_TURNOVER).fit_sigma(),
-        realizations: data
-            .iter()
-            .map(|d| RealizationCounts {
-                samples: d.len(),
-                knotted: d.iter().filter(|&&k| k).count(),
-                events: (0..d.len())
-                    .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
-                    .count(),
-            })
-            .collect(),
+        realizations: realization_counts(data),
     }
 }
 
@@ -113,12 +97,12 @@ fn main() {
                     let p = model.evaluate(&truth, x);
                     let count = if x == 2.5 { onset } else { 40 };
                     let mut data: Vec<Vec<bool>> = (0..40)
-                        .map(|_| telegraph(&mut rng, p, tau * SAMPLES_PER_TURNOVER))
+                        .map(|_| realization(&mut rng, p, tau * SAMPLES_PER_TURNOVER))
                         .collect();
                     data.truncate(count.min(40));
                     let mut extra = ChaCha8Rng::seed_from_u64(seed * 7_919 + s * 131 + 17);
                     data.extend(
-                        (40..count).map(|_| telegraph(&mut extra, p, tau * SAMPLES_PER_TURNOVER)),
+                        (40..count).map(|_| realization(&mut extra, p, tau * SAMPLES_PER_TURNOVER)),
                     );
                     point(x, &data)
                 })

@@ -6,21 +6,9 @@ use engine::stats::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Two-state Markov chain with stationary knotted fraction `p` and per-sample switching
-/// scale `rate`: P(0→1) = p·rate, P(1→0) = (1−p)·rate. Its lag-k autocorrelation is
-/// (1 − rate)^k, so τ_int = (2 − rate) / rate. Starts from the stationary law.
-fn telegraph(rng: &mut ChaCha8Rng, n: usize, p: f64, rate: f64) -> Vec<bool> {
-    let mut state = rng.gen::<f64>() < p;
-    (0..n)
-        .map(|_| {
-            let flip = if state { (1.0 - p) * rate } else { p * rate };
-            if rng.gen::<f64>() < flip {
-                state = !state;
-            }
-            state
-        })
-        .collect()
-}
+#[path = "../../examples/synthetic/mod.rs"]
+mod synthetic;
+use synthetic::{realization_counts, telegraph};
 
 fn series_of(indicator: &[bool], dt: f64) -> KnotSeries {
     let mut s = KnotSeries::new();
@@ -204,16 +192,7 @@ fn fit_point(x: f64, data: &[Vec<bool>]) -> FitPoint {
     FitPoint {
         x,
         sigma: probability_from_indicators(data).fit_sigma(),
-        realizations: data
-            .iter()
-            .map(|d| RealizationCounts {
-                samples: d.len(),
-                knotted: d.iter().filter(|&&k| k).count(),
-                events: (0..d.len())
-                    .filter(|&i| d[i] && (i == 0 || !d[i - 1]))
-                    .count(),
-            })
-            .collect(),
+        realizations: realization_counts(data),
     }
 }
 
