@@ -179,7 +179,10 @@ pub(super) fn check_target_reach(
         .iter()
         .copied()
         .fold(target.max_turnover_times, f64::max);
-    let tasks: f64 = budgets.iter().map(|b_| (b_ / b.run.duration).floor()).sum();
+    let tasks: f64 = budgets
+        .iter()
+        .map(|budget| (budget / b.run.duration).floor())
+        .sum();
     if tasks > MAX_TASKS as f64 {
         return Err(ctx.err(&key, format!("a round could hold {tasks:.0} realizations, beyond {MAX_TASKS}: lower the budget or raise run.duration")));
     }
@@ -215,32 +218,29 @@ pub(super) fn check_swept_laws(
     sweep_keys: &[String],
     points: &[PlanPoint],
 ) -> Result<(), ManifestError> {
-    let target_origin = b.run_block.origin_of("target", "run");
+    let transient_key = b.run_block.origin_of("transient_law", "run");
+    let budget_key = format!("{}.budget_law", b.run_block.origin_of("target", "run"));
     let laws = [
-        (
-            b.run.transient_law.as_ref(),
-            b.run_block.origin_of("transient_law", "run"),
-        ),
+        (b.run.transient_law.as_ref(), &transient_key),
         (
             b.run.target.as_ref().and_then(|t| t.budget_law.as_ref()),
-            format!("{target_origin}.budget_law"),
+            &budget_key,
         ),
     ];
     for (law, key) in laws {
         if let Some(law) = law {
-            check_law_argument(ctx, law, &key, sweep_keys, points)?;
+            check_law_argument(ctx, law, key, sweep_keys, points)?;
         }
     }
     if b.run.transient_law.is_none() {
         return Ok(());
     }
-    let key = b.run_block.origin_of("transient_law", "run");
     for p in points {
         let transient = b.run.transient_at(&p.coords);
         if transient >= b.run.duration {
             let coords = serde_json::Value::Object(p.coords.clone());
             return Err(ctx.err(
-                &format!("{key}.points"),
+                &format!("{transient_key}.points"),
                 format!(
                     "gives a transient of {transient} at sweep point {coords}, not below run.duration = {}",
                     b.run.duration
